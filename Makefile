@@ -1,0 +1,53 @@
+# Thin wrapper over CMake. Every target first makes sure the Debian packages are there
+# (scripts/install-deps.sh does nothing when pkg-config already finds them).
+BUILD      ?= build
+BUILD_ASAN ?= build-asan
+JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
+CMAKE_ARGS ?=
+
+.PHONY: all deps build demo test test-unit test-corpus test-asan bench fuzz samples format clean
+
+all: build
+
+deps:
+	@./scripts/install-deps.sh
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) -DSC_WERROR=ON $(CMAKE_ARGS)
+
+build: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+# Renders the bundled sample model headless and prints what it did.
+demo: build
+	@mkdir -p out
+	./$(BUILD)/splinecast demo -o out/demo.png
+
+# The whole suite: unit tests, then the real-data corpus tests (they skip with a message when
+# ../shared/data is absent), then the sanitizer build of the bad-input tests.
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+test-unit: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L unit
+
+test-corpus: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L corpus
+
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the same suite.
+test-asan: deps
+	cmake -S . -B $(BUILD_ASAN) -DSC_WERROR=ON -DSC_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug $(CMAKE_ARGS)
+	cmake --build $(BUILD_ASAN) -j $(JOBS)
+	cd $(BUILD_ASAN) && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS)
+
+bench: build
+	./$(BUILD)/splinecast bench trim --append bench/RESULTS.md
+
+samples: build
+	./$(BUILD)/gen_samples samples
+
+format:
+	clang-format -i $$(git ls-files '*.c' '*.h')
+
+clean:
+	rm -rf $(BUILD) $(BUILD_ASAN) out

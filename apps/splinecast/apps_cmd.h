@@ -1,0 +1,14 @@
+/* Subcommand table shared by main.c and the cmd_*.c files. Each run() gets argv starting at the
+ * subcommand's name and returns the process exit status (0 ok, 1 failure, 2 usage). */
+#ifndef SC_APPS_CMD_H
+#define SC_APPS_CMD_H
+
+typedef struct sc_cmd {
+    const char *name;
+    const char *help;
+    int (*run)(int argc, char **argv);
+} sc_cmd;
+
+int sc_cmd_info(int argc, char **argv);
+
+#endif

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs the Debian packages Splinecast needs, but only when something is missing, so that the
+# make targets can call it every time. Uses sudo when not root. Why each package is needed is in
+# README.md ("Dependencies").
+set -euo pipefail
+
+PKGS=(build-essential cmake pkg-config
+      libegl-dev libgl-dev libepoxy-dev libgl1-mesa-dri libegl-mesa0 libglfw3-dev
+      libpng-dev libqhull-dev libcjson-dev libxml2-dev libcmocka-dev)
+# pkg-config modules and commands that prove the packages above are present.
+MODULES=(epoxy egl glfw3 libpng libcjson libxml-2.0 cmocka)
+COMMANDS=(cc cmake pkg-config)
+
+missing=0
+for c in "${COMMANDS[@]}"; do command -v "$c" >/dev/null 2>&1 || missing=1; done
+if [ $missing -eq 0 ]; then
+  for m in "${MODULES[@]}"; do pkg-config --exists "$m" || { missing=1; break; }; done
+fi
+# qhull_r has no pkg-config file on Debian 12; the llvmpipe driver has none either.
+[ -e /usr/include/libqhull_r/libqhull_r.h ] || missing=1
+ls /usr/lib/*/dri/swrast_dri.so >/dev/null 2>&1 || missing=1
+[ "${1:-}" = "--check" ] && exit $missing
+[ $missing -eq 0 ] && exit 0
+
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+echo "install-deps: installing ${PKGS[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${PKGS[@]}"

@@ -1,0 +1,137 @@
+#include "model/model.h"
+
+#include "core/alloc.h"
+#include "core/error.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+sc_status sc_model_init(sc_model *m)
+{
+    memset(m, 0, sizeof *m);
+    m->unit_mm = 1.0;
+    return SC_OK;
+}
+
+void sc_face_free(sc_face *f)
+{
+    if (!f)
+        return;
+    sc_nurbs_surface_free(&f->surface);
+    for (int i = 0; i < f->n_loops; ++i) {
+        for (int j = 0; j < f->loops[i].n_curves; ++j)
+            sc_nurbs_curve_free(&f->loops[i].curves[j]);
+        free(f->loops[i].curves);
+    }
+    free(f->loops);
+    for (int i = 0; i < f->n_patches; ++i)
+        sc_bezier_surface_free(&f->patches[i]);
+    free(f->patches);
+    memset(f, 0, sizeof *f);
+}
+
+void sc_model_free(sc_model *m)
+{
+    if (!m)
+        return;
+    for (int i = 0; i < m->n_faces; ++i)
+        sc_face_free(&m->faces[i]);
+    free(m->faces);
+    memset(m, 0, sizeof *m);
+}
+
+sc_status sc_model_add_face(sc_model *m, sc_face *f)
+{
+    size_t cap = (size_t)m->cap_faces;
+    if (sc_grow((void **)&m->faces, &cap, (size_t)m->n_faces + 1, sizeof *m->faces))
+        return SC_ERR_NOMEM;
+    m->cap_faces = (int)cap;
+    m->faces[m->n_faces++] = *f;
+    memset(f, 0, sizeof *f);
+    return SC_OK;
+}
+
+sc_status sc_face_add_loop(sc_face *f, sc_trim_loop *loop)
+{
+    sc_trim_loop *l = sc_realloc_array(f->loops, (size_t)f->n_loops + 1, sizeof *l);
+    if (!l)
+        return SC_ERR_NOMEM;
+    f->loops = l;
+    f->loops[f->n_loops++] = *loop;
+    memset(loop, 0, sizeof *loop);
+    return SC_OK;
+}
+
+sc_status sc_face_extract_patches(sc_face *f)
+{
+    for (int i = 0; i < f->n_patches; ++i)
+        sc_bezier_surface_free(&f->patches[i]);
+    free(f->patches);
+    f->patches = NULL;
+    f->n_patches = 0;
+    return sc_nurbs_surface_to_bezier(&f->surface, &f->patches, &f->n_patches);
+}
+
+sc_status sc_model_extract_patches(sc_model *m, sc_error *err)
+{
+    for (int i = 0; i < m->n_faces; ++i) {
+        sc_status st = sc_face_extract_patches(&m->faces[i]);
+        if (st != SC_OK)
+            return sc_error_set(err, st, m->source, 0, m->faces[i].entity,
+                                "face %d: Bezier extraction failed", i);
+    }
+    return SC_OK;
+}
+
+static int degree_bin(int d) { return d < SC_STATS_DEGREES - 1 ? d : SC_STATS_DEGREES - 1; }
+
+void sc_model_compute_stats(const sc_model *m, sc_model_stats *out)
+{
+    memset(out, 0, sizeof *out);
+    out->bounds = sc_box3_empty();
+    out->faces = m->n_faces;
+    for (int i = 0; i < m->n_faces; ++i) {
+        const sc_face *f = &m->faces[i];
+        const sc_nurbs_surface *s = &f->surface;
+        out->patches += f->n_patches;
+        int d = s->degree_u > s->degree_v ? s->degree_u : s->degree_v;
+        out->surfaces_by_degree[degree_bin(d)]++;
+        for (int k = 0; k < s->n_u * s->n_v; ++k)
+            sc_box3_add(&out->bounds, sc_v3(s->ctrl[3 * k], s->ctrl[3 * k + 1], s->ctrl[3 * k + 2]));
+        out->loops += f->n_loops;
+        for (int l = 0; l < f->n_loops; ++l) {
+            out->trim_curves += f->loops[l].n_curves;
+            for (int c = 0; c < f->loops[l].n_curves; ++c)
+                out->trim_curves_by_degree[degree_bin(f->loops[l].curves[c].degree)]++;
+        }
+    }
+}
+
+double sc_model_size(const sc_model *m)
+{
+    sc_model_stats st;
+    sc_model_compute_stats(m, &st);
+    return st.faces ? sc_box3_diag(st.bounds) : 0.0;
+}
+
+static void transform_points(double *p, size_t n, int dim, const double m[12])
+{
+    for (size_t i = 0; i < n; ++i) {
+        double *q = p + i * (size_t)dim;
+        double x = q[0], y = q[1], z = q[2];
+        q[0] = m[0] * x + m[1] * y + m[2] * z + m[3];
+        q[1] = m[4] * x + m[5] * y + m[6] * z + m[7];
+        q[2] = m[8] * x + m[9] * y + m[10] * z + m[11];
+    }
+}
+
+void sc_nurbs_surface_transform(sc_nurbs_surface *s, const double m[12])
+{
+    transform_points(s->ctrl, (size_t)s->n_u * (size_t)s->n_v, 3, m);
+}
+
+void sc_nurbs_curve_transform(sc_nurbs_curve *c, const double m[12])
+{
+    if (c->dim >= 3)
+        transform_points(c->ctrl, (size_t)c->n_ctrl, c->dim, m);
+}

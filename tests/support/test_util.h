@@ -1,0 +1,52 @@
+/* Shared helpers for the cmocka tests: corpus lookup, a seeded RNG, and tolerance asserts. */
+#ifndef SC_TEST_UTIL_H
+#define SC_TEST_UTIL_H
+
+#include <setjmp.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+/* ../shared/data relative to the repository root (ctest runs there), or $SC_DATA_DIR.
+ * Returns NULL when absent; the caller then skips with a message (sc_test_skip_no_data). */
+const char *sc_test_data_dir(void);
+/* Prints why and calls cmocka's skip(). */
+#define sc_test_skip_no_data()                                                                     \
+    do {                                                                                           \
+        print_message("SKIP: ../shared/data not found (set SC_DATA_DIR); corpus test skipped\n");   \
+        skip();                                                                                    \
+    } while (0)
+
+/* Lists files in <data>/<sub> ending in one of the extensions (e.g. ".igs,.iges"), sorted.
+ * Returns the count; *paths is malloc'ed (free with sc_test_free_list). */
+int sc_test_list_files(const char *sub, const char *exts, char ***paths);
+void sc_test_free_list(char **paths, int n);
+
+/* Directory of the build tree (for running the CLI from tests): $SC_BIN_DIR or "build". */
+const char *sc_test_bin_dir(void);
+
+/* xorshift64* with an explicit state, so each test prints and reuses its seed. */
+typedef struct sc_rng {
+    uint64_t s;
+} sc_rng;
+static inline uint64_t sc_rng_next(sc_rng *r)
+{
+    r->s ^= r->s >> 12, r->s ^= r->s << 25, r->s ^= r->s >> 27;
+    return r->s * 2685821657736338717ull;
+}
+/* Uniform in [0,1). */
+static inline double sc_rng_uniform(sc_rng *r) { return (double)(sc_rng_next(r) >> 11) * 0x1.0p-53; }
+static inline double sc_rng_range(sc_rng *r, double a, double b) { return a + (b - a) * sc_rng_uniform(r); }
+
+/* Fails with both values and the tolerance printed when |a-b| > tol. */
+#define sc_assert_near(a, b, tol)                                                                  \
+    do {                                                                                           \
+        double a_ = (a), b_ = (b), t_ = (tol);                                                     \
+        if (!(fabs(a_ - b_) <= t_))                                                                \
+            fail_msg("%s = %.17g vs %s = %.17g differ by %.3g > %.3g", #a, a_, #b, b_, fabs(a_ - b_), t_); \
+    } while (0)
+
+#endif
