@@ -1,0 +1,120 @@
+// Estimation pass (thesis §3.6.1): per patch, the screen area of its projected OBB, the
+// tessellation factors of eq. 3.6–3.8 and, where they exceed the hardware limit, a split into
+// rectangular sub-patches (our compute-shader equivalent of the transform-feedback
+// pre-tessellation of Fig. 3.7: the output is the same — rectangles with their domain ranges).
+// Mirrors src/render/surface/estimate.c; the sub-patch list is appended with an atomic counter
+// that lives in the indirect draw command, so the tessellation pass draws exactly what was
+// written. Overflow is counted, never silently dropped: the host grows the list and reruns.
+#version 450
+layout(local_size_x = 64) in;
+
+#include "surface/patch.glsl"
+
+layout(std430, binding = 2) buffer sc_sub_buf { sc_subpatch sc_subs[]; };
+// DrawArraysIndirectCommand {count, instanceCount, first, baseInstance} + needed total.
+layout(std430, binding = 3) buffer sc_draw_buf {
+    uint draw_count;
+    uint draw_instances;
+    uint draw_first;
+    uint draw_base_instance;
+    uint needed;
+};
+
+uniform mat4 u_mvp;
+uniform vec2 u_viewport;
+uniform float u_pixels_per_segment;
+uniform float u_max_level;
+uniform bool u_pretessellate;
+uniform uint u_patch_count;
+uniform uint u_capacity;
+
+float hull_area(inout vec2 p[8])
+{
+    for (int i = 1; i < 8; ++i)
+        for (int j = i; j > 0 && (p[j].x < p[j - 1].x || (p[j].x == p[j - 1].x && p[j].y < p[j - 1].y)); --j) {
+            vec2 t = p[j];
+            p[j] = p[j - 1];
+            p[j - 1] = t;
+        }
+    vec2 h[17];
+    int k = 0;
+    for (int pass = 0; pass < 2; ++pass) {
+        int start = k;
+        for (int ii = 0; ii < 8; ++ii) {
+            int i = pass == 1 ? 7 - ii : ii;
+            while (k >= start + 2 && (h[k - 1].x - h[k - 2].x) * (p[i].y - h[k - 2].y) -
+                                             (h[k - 1].y - h[k - 2].y) * (p[i].x - h[k - 2].x) <= 0.0)
+                --k;
+            h[k] = p[i];
+            ++k;
+        }
+        --k;
+    }
+    float a = 0.0;
+    for (int i = 0; i < k; ++i) {
+        int j = (i + 1) % k;
+        a += h[i].x * h[j].y - h[j].x * h[i].y;
+    }
+    return 0.5 * abs(a);
+}
+
+void main()
+{
+    uint index = gl_GlobalInvocationID.x;
+    if (index >= u_patch_count)
+        return;
+    sc_gpu_patch P = sc_patches[index];
+    vec2 pts[8];
+    int outside[6] = int[6](0, 0, 0, 0, 0, 0);
+    bool behind = false;
+    for (int c = 0; c < 8; ++c) {
+        vec3 x = P.obb_center_eu.xyz;
+        for (int a = 0; a < 3; ++a)
+            x += (((c >> a) & 1) == 1 ? 1.0 : -1.0) * P.obb_axis[a].xyz;
+        vec4 clip = u_mvp * vec4(x, 1.0);
+        for (int a = 0; a < 3; ++a) {
+            outside[2 * a] += clip[a] < -clip.w ? 1 : 0;
+            outside[2 * a + 1] += clip[a] > clip.w ? 1 : 0;
+        }
+        if (clip.w <= 1e-6 * abs(clip.z) || clip.w <= 0.0) {
+            behind = true;
+            pts[c] = vec2(0.0);
+            continue;
+        }
+        pts[c] = (clip.xy / clip.w * 0.5 + 0.5) * u_viewport;
+    }
+    for (int i = 0; i < 6; ++i)
+        if (outside[i] == 8)
+            return; // culled
+    float area = behind ? u_viewport.x * u_viewport.y : hull_area(pts);
+
+    // eq. 3.8 with aspect e_u/e_v (see sc_tess_factors)
+    float segs = area / (u_pixels_per_segment * u_pixels_per_segment);
+    float e_u = P.obb_center_eu.w, e_v = P.obb_axis[0].w;
+    float ratio = (e_u > 0.0 && e_v > 0.0) ? clamp(e_u / e_v, 1e-3, 1e3) : 1.0;
+    float tu = max(1.0, sqrt(segs * ratio));
+    float tv = max(1.0, sqrt(segs / ratio));
+    int ku = 1, kv = 1;
+    if (u_pretessellate) {
+        ku = int(min(ceil(tu / u_max_level), 64.0));
+        kv = int(min(ceil(tv / u_max_level), 64.0));
+    }
+    float fu = min(tu / float(ku), u_max_level), fv = min(tv / float(kv), u_max_level);
+    uint n = uint(ku * kv);
+    uint first = atomicAdd(needed, n);
+    if (first + n > u_capacity)
+        return; // host sees needed > capacity, grows the list and reruns
+    atomicAdd(draw_count, n);
+    for (int j = 0; j < kv; ++j)
+        for (int i = 0; i < ku; ++i) {
+            sc_subpatch s;
+            s.patch = index;
+            s.s0 = float(i) / float(ku);
+            s.s1 = float(i + 1) / float(ku);
+            s.t0 = float(j) / float(kv);
+            s.t1 = float(j + 1) / float(kv);
+            s.tess_u = fu;
+            s.tess_v = fv;
+            sc_subs[first + uint(j * ku + i)] = s;
+        }
+}

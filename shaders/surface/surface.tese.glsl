@@ -1,0 +1,39 @@
+// Tessellation pass, evaluation stage: Horner evaluation of the rational Bézier patch with both
+// partial derivatives (§2.1.4.2) at the sub-patch's domain point; passes the face-domain (u,v)
+// on for per-fragment trimming.
+#version 450
+layout(quads, equal_spacing, ccw) in;
+
+#include "surface/patch.glsl"
+#include "common/bezier.glsl"
+
+layout(std430, binding = 2) readonly buffer sc_sub_buf { sc_subpatch sc_subs[]; };
+
+uniform mat4 u_mvp;
+uniform mat4 u_model_view;
+
+flat in uint c_sub[];
+out vec3 e_position;   // eye space
+out vec3 e_normal;     // eye space, unnormalised
+out vec2 e_uv;         // face (u,v) domain
+flat out uint e_face;
+flat out uint e_flags;
+
+void main()
+{
+    sc_subpatch s = sc_subs[c_sub[0]];
+    sc_gpu_patch P = sc_patches[s.patch];
+    vec2 st = vec2(mix(s.s0, s.s1, gl_TessCoord.x), mix(s.t0, s.t1, gl_TessCoord.y));
+    int du = int(P.info.y & 0xffffu), dv = int(P.info.y >> 16);
+    vec3 ds_du, ds_dv;
+    vec3 x = sc_bezier_surface_eval(P.info.x, du, dv, st, ds_du, ds_dv);
+    vec3 n = cross(ds_du, ds_dv);
+    if ((P.info.w & 1u) != 0u)
+        n = -n;
+    gl_Position = u_mvp * vec4(x, 1.0);
+    e_position = (u_model_view * vec4(x, 1.0)).xyz;
+    e_normal = mat3(u_model_view) * n;
+    e_uv = vec2(mix(P.domain.x, P.domain.y, st.x), mix(P.domain.z, P.domain.w, st.y));
+    e_face = P.info.z;
+    e_flags = P.info.w;
+}
