@@ -178,7 +178,8 @@ sc_status sc_nurbs_volume_validate(const sc_nurbs_volume *v, sc_error *err)
         if (st != SC_OK)
             return st;
     }
-    return check_points(v->ctrl, v->weights, (size_t)v->n[0] * (size_t)v->n[1] * (size_t)v->n[2], v->dim, err);
+    return check_points(v->ctrl, v->weights, (size_t)v->n[0] * (size_t)v->n[1] * (size_t)v->n[2], v->dim,
+                        err);
 }
 
 int sc_nurbs_find_span(int degree, int n_ctrl, const double *knots, double t)
@@ -225,7 +226,10 @@ void sc_nurbs_basis(int span, double t, int degree, const double *knots, double 
     }
 }
 
-static double clampd(double t, double a, double b) { return t < a ? a : (t > b ? b : t); }
+static double clampd(double t, double a, double b)
+{
+    return t < a ? a : (t > b ? b : t);
+}
 
 void sc_nurbs_curve_domain(const sc_nurbs_curve *c, double *t0, double *t1)
 {
@@ -289,7 +293,8 @@ void sc_nurbs_volume_eval(const sc_nurbs_volume *vol, const double uvw[3], doubl
         for (int j = 0; j <= vol->degree[1]; ++j)
             for (int i = 0; i <= vol->degree[0]; ++i) {
                 size_t idx = ((size_t)(span[2] - vol->degree[2] + k) * (size_t)vol->n[1] +
-                              (size_t)(span[1] - vol->degree[1] + j)) * (size_t)vol->n[0] +
+                              (size_t)(span[1] - vol->degree[1] + j)) *
+                                 (size_t)vol->n[0] +
                              (size_t)(span[0] - vol->degree[0] + i);
                 double w = b[0][i] * b[1][j] * b[2][k] * vol->weights[idx];
                 for (int d = 0; d < vol->dim; ++d)

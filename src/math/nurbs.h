@@ -31,11 +31,11 @@ typedef struct sc_nurbs_curve {
 typedef struct sc_nurbs_surface {
     int degree_u, degree_v;
     int n_u, n_v;
-    int dim;                 /* 3 */
-    double *knots_u;         /* n_u + degree_u + 1 */
-    double *knots_v;         /* n_v + degree_v + 1 */
-    double *ctrl;            /* n_u * n_v * dim, u fastest */
-    double *weights;         /* n_u * n_v */
+    int dim;         /* 3 */
+    double *knots_u; /* n_u + degree_u + 1 */
+    double *knots_v; /* n_v + degree_v + 1 */
+    double *ctrl;    /* n_u * n_v * dim, u fastest */
+    double *weights; /* n_u * n_v */
 } sc_nurbs_surface;
 
 typedef struct sc_nurbs_volume {

@@ -27,8 +27,8 @@ sc_status sc_surface_invert(const sc_nurbs_surface *s, const double p[3], const 
  * inversion along the curve, continuation from the previous parameter, then sc_fit_curve within
  * tol (model units, measured as the 3D distance between S(pcurve(t)) and c3(t)). Handles seams
  * of closed surfaces by unwrapping consecutive parameters. */
-sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, double tol, sc_nurbs_curve *out2d,
-                        double *max_err, sc_error *err);
+sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, double tol,
+                        sc_nurbs_curve *out2d, double *max_err, sc_error *err);
 
 /* Offset surface S(u,v) + d * N(u,v) (IGES 140) as a fitted B-spline surface over the same
  * domain, within tol (model units). */

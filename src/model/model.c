@@ -83,7 +83,10 @@ sc_status sc_model_extract_patches(sc_model *m, sc_error *err)
     return SC_OK;
 }
 
-static int degree_bin(int d) { return d < SC_STATS_DEGREES - 1 ? d : SC_STATS_DEGREES - 1; }
+static int degree_bin(int d)
+{
+    return d < SC_STATS_DEGREES - 1 ? d : SC_STATS_DEGREES - 1;
+}
 
 void sc_model_compute_stats(const sc_model *m, sc_model_stats *out)
 {

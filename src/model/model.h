@@ -29,10 +29,10 @@ typedef struct sc_face {
     sc_trim_loop *loops;
     int n_patches; /* filled by sc_face_extract_patches() */
     sc_bezier_surface *patches;
-    int reversed;     /* 1: the visible normal is -(dS/du x dS/dv) */
+    int reversed; /* 1: the visible normal is -(dS/du x dS/dv) */
     int has_color;
-    float color[3];   /* linear RGB in [0,1], from IGES 314 / STEP colour */
-    int entity;       /* source entity: IGES directory-entry number, STEP #id; -1 if generated */
+    float color[3]; /* linear RGB in [0,1], from IGES 314 / STEP colour */
+    int entity;     /* source entity: IGES directory-entry number, STEP #id; -1 if generated */
 } sc_face;
 
 typedef struct sc_model {

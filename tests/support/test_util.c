@@ -38,7 +38,10 @@ static int has_ext(const char *name, const char *exts)
     return 0;
 }
 
-static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+static int cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
 
 int sc_test_list_files(const char *sub, const char *exts, char ***paths)
 {

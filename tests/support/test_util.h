@@ -2,8 +2,8 @@
 #ifndef SC_TEST_UTIL_H
 #define SC_TEST_UTIL_H
 
-#include <setjmp.h>
 #include <math.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -14,10 +14,10 @@
  * Returns NULL when absent; the caller then skips with a message (sc_test_skip_no_data). */
 const char *sc_test_data_dir(void);
 /* Prints why and calls cmocka's skip(). */
-#define sc_test_skip_no_data()                                                                     \
-    do {                                                                                           \
-        print_message("SKIP: ../shared/data not found (set SC_DATA_DIR); corpus test skipped\n");   \
-        skip();                                                                                    \
+#define sc_test_skip_no_data()                                                                               \
+    do {                                                                                                     \
+        print_message("SKIP: ../shared/data not found (set SC_DATA_DIR); corpus test skipped\n");            \
+        skip();                                                                                              \
     } while (0)
 
 /* Lists files in <data>/<sub> ending in one of the extensions (e.g. ".igs,.iges"), sorted.
@@ -38,15 +38,21 @@ static inline uint64_t sc_rng_next(sc_rng *r)
     return r->s * 2685821657736338717ull;
 }
 /* Uniform in [0,1). */
-static inline double sc_rng_uniform(sc_rng *r) { return (double)(sc_rng_next(r) >> 11) * 0x1.0p-53; }
-static inline double sc_rng_range(sc_rng *r, double a, double b) { return a + (b - a) * sc_rng_uniform(r); }
+static inline double sc_rng_uniform(sc_rng *r)
+{
+    return (double)(sc_rng_next(r) >> 11) * 0x1.0p-53;
+}
+static inline double sc_rng_range(sc_rng *r, double a, double b)
+{
+    return a + (b - a) * sc_rng_uniform(r);
+}
 
 /* Fails with both values and the tolerance printed when |a-b| > tol. */
-#define sc_assert_near(a, b, tol)                                                                  \
-    do {                                                                                           \
-        double a_ = (a), b_ = (b), t_ = (tol);                                                     \
-        if (!(fabs(a_ - b_) <= t_))                                                                \
-            fail_msg("%s = %.17g vs %s = %.17g differ by %.3g > %.3g", #a, a_, #b, b_, fabs(a_ - b_), t_); \
+#define sc_assert_near(a, b, tol)                                                                            \
+    do {                                                                                                     \
+        double a_ = (a), b_ = (b), t_ = (tol);                                                               \
+        if (!(fabs(a_ - b_) <= t_))                                                                          \
+            fail_msg("%s = %.17g vs %s = %.17g differ by %.3g > %.3g", #a, a_, #b, b_, fabs(a_ - b_), t_);   \
     } while (0)
 
 #endif

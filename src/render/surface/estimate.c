@@ -7,7 +7,8 @@ static double hull_area(double (*pt)[2], int n)
 {
     /* insertion sort by x, then y */
     for (int i = 1; i < n; ++i)
-        for (int j = i; j > 0 && (pt[j][0] < pt[j - 1][0] || (pt[j][0] == pt[j - 1][0] && pt[j][1] < pt[j - 1][1]));
+        for (int j = i;
+             j > 0 && (pt[j][0] < pt[j - 1][0] || (pt[j][0] == pt[j - 1][0] && pt[j][1] < pt[j - 1][1]));
              --j) {
             double tx = pt[j][0], ty = pt[j][1];
             pt[j][0] = pt[j - 1][0], pt[j][1] = pt[j - 1][1];
@@ -101,8 +102,9 @@ int sc_estimate_patch(const sc_gpu_patch *p, uint32_t index, const float mvp[16]
         for (int i = 0; i < ku; ++i, ++k) {
             if (k >= cap)
                 continue;
-            out[k] = (sc_subpatch){index,       (float)i / ku, (float)(i + 1) / ku, (float)j / kv,
-                                   (float)(j + 1) / kv, (float)fu,   (float)fv};
+            out[k] = (sc_subpatch){index,         (float)i / ku,       (float)(i + 1) / ku,
+                                   (float)j / kv, (float)(j + 1) / kv, (float)fu,
+                                   (float)fv};
         }
     return n;
 }

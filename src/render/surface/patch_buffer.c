@@ -7,7 +7,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-static sc_vec3 euclid(const double *pw) { return sc_v3(pw[0] / pw[3], pw[1] / pw[3], pw[2] / pw[3]); }
+static sc_vec3 euclid(const double *pw)
+{
+    return sc_v3(pw[0] / pw[3], pw[1] / pw[3], pw[2] / pw[3]);
+}
 
 void sc_patch_polygon_lengths(const sc_bezier_surface *p, double *e_u, double *e_v)
 {
@@ -16,13 +19,15 @@ void sc_patch_polygon_lengths(const sc_bezier_surface *p, double *e_u, double *e
     for (int j = 0; j < nv; ++j) {
         double len = 0;
         for (int i = 0; i + 1 < nu; ++i)
-            len += sc_v3_len(sc_v3_sub(euclid(p->pw + 4 * (j * nu + i + 1)), euclid(p->pw + 4 * (j * nu + i))));
+            len +=
+                sc_v3_len(sc_v3_sub(euclid(p->pw + 4 * (j * nu + i + 1)), euclid(p->pw + 4 * (j * nu + i))));
         *e_u = fmax(*e_u, len);
     }
     for (int i = 0; i < nu; ++i) {
         double len = 0;
         for (int j = 0; j + 1 < nv; ++j)
-            len += sc_v3_len(sc_v3_sub(euclid(p->pw + 4 * ((j + 1) * nu + i)), euclid(p->pw + 4 * (j * nu + i))));
+            len += sc_v3_len(
+                sc_v3_sub(euclid(p->pw + 4 * ((j + 1) * nu + i)), euclid(p->pw + 4 * (j * nu + i))));
         *e_v = fmax(*e_v, len);
     }
 }

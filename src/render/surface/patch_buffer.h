@@ -9,18 +9,19 @@
 
 #include "model/model.h"
 
+#include <stddef.h>
 #include <stdint.h>
 
 /* std430 layout, 96 bytes; mirrored by `struct sc_gpu_patch` in shaders/surface/patch.glsl. */
 typedef struct sc_gpu_patch {
-    float obb_center[3]; /* recentred model space */
-    float e_u;           /* max control-polygon length along u, eq. 3.6 */
-    float obb_axis[3][4];/* axis_i * half_extent_i in xyz; obb_axis[0][3] = e_v (eq. 3.7) */
-    uint32_t ctrl_offset;/* first control point in the point pool */
-    uint32_t degrees;    /* degree_u | degree_v << 16 */
-    uint32_t face;       /* face index (G-buffer face id, trim face index) */
-    uint32_t flags;      /* bit 0: face reversed; bit 1: face trimmed */
-    float domain[4];     /* u0, u1, v0, v1 of the patch in its face's (u,v) domain */
+    float obb_center[3];  /* recentred model space */
+    float e_u;            /* max control-polygon length along u, eq. 3.6 */
+    float obb_axis[3][4]; /* axis_i * half_extent_i in xyz; obb_axis[0][3] = e_v (eq. 3.7) */
+    uint32_t ctrl_offset; /* first control point in the point pool */
+    uint32_t degrees;     /* degree_u | degree_v << 16 */
+    uint32_t face;        /* face index (G-buffer face id, trim face index) */
+    uint32_t flags;       /* bit 0: face reversed; bit 1: face trimmed */
+    float domain[4];      /* u0, u1, v0, v1 of the patch in its face's (u,v) domain */
 } sc_gpu_patch;
 
 typedef struct sc_patch_buffer {
