@@ -1,0 +1,46 @@
+#include "render/surface/crackfill.h"
+
+#include <math.h>
+
+/* Opposite neighbour offsets of the 3x3 kernel: horizontal, vertical, the two diagonals. */
+static const int k_pairs[4][2][2] = {
+    {{-1, 0}, {1, 0}}, {{0, -1}, {0, 1}}, {{-1, -1}, {1, 1}}, {{-1, 1}, {1, -1}}};
+
+int sc_crackfill(const float *depth, int width, int height, const sc_crackfill_desc *d, float *depth_out,
+                 int *source)
+{
+    double similar = d && d->similar > 0 ? d->similar : 0.02;
+    double gap = d && d->gap > 0 ? d->gap : 0.02;
+    double tol = d ? d->tolerance : 0.0;
+    int filled = 0;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            int i = y * width + x;
+            float dp = depth[i];
+            depth_out[i] = dp;
+            source[i] = -1;
+            double best_spread = INFINITY;
+            for (int k = 0; k < 4; ++k) {
+                int ax = x + k_pairs[k][0][0], ay = y + k_pairs[k][0][1];
+                int bx = x + k_pairs[k][1][0], by = y + k_pairs[k][1][1];
+                if (ax < 0 || ay < 0 || bx < 0 || by < 0 || ax >= width || bx >= width || ay >= height ||
+                    by >= height)
+                    continue;
+                float da = depth[ay * width + ax], db = depth[by * width + bx];
+                if (da <= 0 || db <= 0)
+                    continue;
+                double dmax = fmax(da, db), spread = fabs(da - db);
+                if (spread > similar * dmax)
+                    continue;
+                if (dp > 0 && dp < (1.0 + gap) * dmax)
+                    continue; /* the pixel is on (or in front of) that surface: no crack */
+                if (spread < best_spread) {
+                    best_spread = spread;
+                    source[i] = da <= db ? ay * width + ax : by * width + bx;
+                    depth_out[i] = (float)fmax(0.5 * (da + db) - tol, 1e-30);
+                }
+            }
+            filled += source[i] >= 0;
+        }
+    return filled;
+}
