@@ -11,6 +11,8 @@
 
 #include "math/nurbs.h"
 
+#include <stddef.h>
+
 /* One Bézier segment of a NURBS curve: the homogeneous control points and the knot interval of
  * the source curve that it covers (t in [t0,t1] maps to the Bézier parameter (t-t0)/(t1-t0)). */
 typedef struct sc_bezier_curve {
@@ -38,6 +40,10 @@ typedef struct sc_bezier_volume {
 void sc_bezier_curve_free(sc_bezier_curve *c);
 void sc_bezier_surface_free(sc_bezier_surface *s);
 void sc_bezier_volume_free(sc_bezier_volume *v);
+/* Free every element of an array returned by sc_nurbs_*_to_bezier, then the array (NULL ok). */
+void sc_bezier_curves_free(sc_bezier_curve *arr, int count);
+void sc_bezier_surfaces_free(sc_bezier_surface *arr, int count);
+void sc_bezier_volumes_free(sc_bezier_volume *arr, int count);
 
 /* --- Raw evaluators on homogeneous arrays (no allocation; t in [0,1]) --------------------- */
 
@@ -50,17 +56,30 @@ void sc_bezier_horner_deriv(const double *pw, int degree, int dim, double t, dou
 void sc_bezier_decasteljau(const double *pw, int degree, int dim, double t, double *out, double *dt);
 
 /* Surface: point, dS/du, dS/dv (3 values each; du/dv may be NULL). Tensor-product nesting as
- * §2.1.4.2 describes: Horner over rows, then the derivative adaptation in the other direction. */
+ * §2.1.4.2 describes: Horner over rows, then the derivative adaptation in the other direction.
+ * u, v are the patch's own parameters in [0,1] and the derivatives are taken with respect to
+ * them; for the source surface's parameters divide by (u1-u0) resp. (v1-v0). */
 void sc_bezier_surface_eval(const sc_bezier_surface *s, double u, double v, double *out, double *du,
                             double *dv);
 /* Volume: point (dim values) and the dim x 3 Jacobian d/du,d/dv,d/dw (jac may be NULL),
- * jac[c*3 + d] = d out[c] / d uvw[d]. */
+ * jac[c*3 + d] = d out[c] / d uvw[d]. uvw are the cell's own parameters in [0,1] (derivatives
+ * likewise; divide column d by hi[d]-lo[d] for the source volume's parameters).
+ * The raw evaluators write NaN when degree or dim is outside [1, SC_MAX_DEGREE] / [1, SC_MAX_DIM]. */
 void sc_bezier_volume_eval(const sc_bezier_volume *v, const double uvw[3], double *out, double *jac);
 
 /* --- Knot insertion and Bézier extraction ------------------------------------------------ */
 
-/* Inserts knot t r times (Boehm / Piegl & Tiller A5.1) into a copy: dst gets the refined curve. */
+/* Inserts knot t r times (Boehm / Piegl & Tiller A5.1) into a copy: dst gets the refined curve.
+ * dst must be uninitialised or freed, or equal to src (then src is replaced). SC_ERR_INVALID for
+ * an invalid curve, r < 0, t outside the domain, or a resulting multiplicity above the degree
+ * (r = 0 always succeeds with a copy). */
 sc_status sc_nurbs_curve_insert_knot(const sc_nurbs_curve *src, double t, int r, sc_nurbs_curve *dst);
+/* Raw single Boehm insertion of x into the closed span [knots[span], knots[span+1]] (non-empty,
+ * degree <= span < n_ctrl) of a B-spline whose n_ctrl points are `stride` doubles each (any
+ * linear data: homogeneous points, whole rows of a grid). pts must have room for n_ctrl+1 points
+ * and knots for n_ctrl+degree+2 values; the new knot lands at index span+1. No checks. */
+void sc_knot_insert_once(double *pts, size_t stride, double *knots, int n_ctrl, int degree, int span,
+                         double x);
 
 /* Complete Bézier extraction by knot insertion (every interior knot raised to multiplicity
  * degree); one segment per non-empty knot span, in increasing t. *out is allocated. */
