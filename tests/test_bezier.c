@@ -47,10 +47,18 @@ static double richardson(double fp1, double fm1, double fp2, double fm2, double 
 #define FD_STEP 1e-5
 #define TOL     1e-9
 
-/* t = 0 and t = 1 exactly, then random values. */
+/* t = 0 and t = 1 exactly, t within 1e-12..1e-1 of either end (where high degrees would expose
+ * cancellation or underflow in t^i (1-t)^(n-i)), then uniform values. */
 static double pick_t(sc_rng *rng, int k)
 {
-    return k == 0 ? 0.0 : k == 1 ? 1.0 : sc_rng_uniform(rng);
+    const double near = pow(10.0, -sc_rng_range(rng, 1, 12));
+    switch (k) {
+    case 0: return 0.0;
+    case 1: return 1.0;
+    case 2: return near;
+    case 3: return 1.0 - near;
+    default: return sc_rng_uniform(rng);
+    }
 }
 
 static void test_horner_matches_decasteljau(void **state)
@@ -237,11 +245,11 @@ static void test_volume_eval(void **state)
         int deg[3], n[3];
         for (int d = 0; d < 3; ++d)
             deg[d] = 1 + (int)(sc_rng_next(&rng) % 5), n[d] = deg[d] + 1;
-        const int dim = 1 + (int)(sc_rng_next(&rng) % 4);
+        const int dim = 1 + (int)(sc_rng_next(&rng) % SC_MAX_DIM);
         sc_nurbs_volume nv;
         assert_int_equal(sc_nurbs_volume_init(&nv, deg, n, dim), SC_OK);
         const size_t npts = (size_t)n[0] * (size_t)n[1] * (size_t)n[2];
-        double pw[6 * 6 * 6 * 5];
+        double pw[6 * 6 * 6 * (SC_MAX_DIM + 1)];
         random_net(&rng, (int)npts, dim, pw);
         sc_bezier_volume bv = {.degree = {deg[0], deg[1], deg[2]}, .dim = dim, .pw = pw, .hi = {1, 1, 1}};
         for (int d = 0; d < 3; ++d)
@@ -251,7 +259,7 @@ static void test_volume_eval(void **state)
             double x[3];
             for (int d = 0; d < 3; ++d)
                 x[d] = pick_interior(&rng, k < 2 ? (k + d) % 2 : k, FD_STEP);
-            double p[4], jac[12], ref[4], q[4];
+            double p[SC_MAX_DIM], jac[3 * SC_MAX_DIM], ref[SC_MAX_DIM], q[SC_MAX_DIM];
             sc_bezier_volume_eval(&bv, x, p, jac);
             sc_bezier_volume_eval(&bv, x, q, NULL);
             sc_nurbs_volume_eval(&nv, x, ref);
@@ -263,7 +271,7 @@ static void test_volume_eval(void **state)
             if (k < 2)
                 continue;
             for (int d = 0; d < 3; ++d) {
-                double fd[4];
+                double fd[SC_MAX_DIM];
                 fd_partial(volume_fn, &nv, x, d, dim, FD_STEP, fd);
                 for (int c = 0; c < dim; ++c) {
                     if (!(fabs(fd[c] - jac[c * 3 + d]) <= TOL))

@@ -297,7 +297,7 @@ static void test_volume_extraction(void **state)
         for (int d = 0; d < 3; ++d)
             deg[d] = rand_int(&rng, 1, 7), n[d] = deg[d] + 1 + rand_int(&rng, 0, 3),
             cl[d] = (int)(sc_rng_next(&rng) & 1);
-        const int dim = rand_int(&rng, 1, 4);
+        const int dim = rand_int(&rng, 1, SC_MAX_DIM);
         sc_nurbs_volume v;
         assert_int_equal(sc_nurbs_volume_init(&v, deg, n, dim), SC_OK);
         for (int d = 0; d < 3; ++d) {
@@ -328,7 +328,7 @@ static void test_volume_extraction(void **state)
                 stride *= ns[d];
             }
             const sc_bezier_volume *b = &cell[(idx[2] * ns[1] + idx[1]) * ns[0] + idx[0]];
-            double y[3], a[4], r[4];
+            double y[3], a[SC_MAX_DIM], r[SC_MAX_DIM];
             for (int d = 0; d < 3; ++d) {
                 assert_true(b->lo[d] <= x[d] && x[d] <= b->hi[d]);
                 y[d] = local(x[d], b->lo[d], b->hi[d]);

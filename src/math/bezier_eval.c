@@ -103,7 +103,7 @@ static void horner_deriv(const double *pw, size_t stride, int p, int nc, double 
 
 void sc_bezier_horner(const double *pw, int degree, int dim, double t, double *out)
 {
-    if (bad_args(degree, dim)) {
+    if (!pw || bad_args(degree, dim)) {
         fill_nan(out, dim > 0 && dim <= SC_MAX_DIM ? dim : 0);
         return;
     }
@@ -115,7 +115,7 @@ void sc_bezier_horner(const double *pw, int degree, int dim, double t, double *o
 
 void sc_bezier_horner_deriv(const double *pw, int degree, int dim, double t, double *out, double *dt)
 {
-    if (bad_args(degree, dim)) {
+    if (!pw || bad_args(degree, dim)) {
         int n = dim > 0 && dim <= SC_MAX_DIM ? dim : 0;
         fill_nan(out, n), fill_nan(dt, n);
         return;
@@ -125,7 +125,7 @@ void sc_bezier_horner_deriv(const double *pw, int degree, int dim, double t, dou
 
 void sc_bezier_decasteljau(const double *pw, int degree, int dim, double t, double *out, double *dt)
 {
-    if (bad_args(degree, dim)) {
+    if (!pw || bad_args(degree, dim)) {
         int n = dim > 0 && dim <= SC_MAX_DIM ? dim : 0;
         fill_nan(out, n), fill_nan(dt, n);
         return;
@@ -194,7 +194,7 @@ static void tensor_eval(const double *pw, const int deg[3], int nc, const double
 void sc_bezier_surface_eval(const sc_bezier_surface *s, double u, double v, double *out, double *du,
                             double *dv)
 {
-    if (bad_args(s->degree_u, 3) || bad_args(s->degree_v, 3)) {
+    if (!s->pw || bad_args(s->degree_u, 3) || bad_args(s->degree_v, 3)) {
         fill_nan(out, 3), fill_nan(du, 3), fill_nan(dv, 3);
         return;
     }
@@ -212,7 +212,8 @@ void sc_bezier_surface_eval(const sc_bezier_surface *s, double u, double v, doub
 
 void sc_bezier_volume_eval(const sc_bezier_volume *v, const double uvw[3], double *out, double *jac)
 {
-    if (bad_args(v->degree[0], v->dim) || bad_args(v->degree[1], v->dim) || bad_args(v->degree[2], v->dim)) {
+    if (!v->pw || bad_args(v->degree[0], v->dim) || bad_args(v->degree[1], v->dim) ||
+        bad_args(v->degree[2], v->dim)) {
         int n = v->dim > 0 && v->dim <= SC_MAX_DIM ? v->dim : 0;
         fill_nan(out, n), fill_nan(jac, 3 * n);
         return;
