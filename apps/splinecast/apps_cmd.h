@@ -10,5 +10,7 @@ typedef struct sc_cmd {
 } sc_cmd;
 
 int sc_cmd_info(int argc, char **argv);
+/* info --gpu [--json]: GPU capabilities (cmd_info_gpu.c); argv[0] is "info". */
+int sc_cmd_info_gpu(int argc, char **argv);
 
 #endif

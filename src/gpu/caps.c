@@ -1,0 +1,157 @@
+/* Capability probe: what the driver offers and which algorithm variants that selects. Variants
+ * are chosen here, once, so that every later module asks caps instead of re-testing extensions
+ * (DESIGN.md: "Features are probed at start-up, not assumed"). */
+#include "gpu/caps.h"
+
+#include <cjson/cJSON.h>
+#include <epoxy/gl.h>
+
+#include <stdio.h>
+#include <string.h>
+
+bool sc_gl_has_extension(const char *name)
+{
+    GLint n = 0;
+    glGetIntegerv(GL_NUM_EXTENSIONS, &n);
+    for (GLint i = 0; i < n; ++i) {
+        const char *ext = (const char *)glGetStringi(GL_EXTENSIONS, (GLuint)i);
+        if (ext && !strcmp(ext, name))
+            return true;
+    }
+    return false;
+}
+
+static void copy_string(char *dst, size_t size, GLenum name)
+{
+    const char *s = (const char *)glGetString(name);
+    snprintf(dst, size, "%s", s ? s : "");
+}
+
+const char *sc_abuffer_insert_name(sc_abuffer_insert v)
+{
+    return v == SC_ABUFFER_INSERT_LOCK_FREE ? "lock-free" : "critical-section";
+}
+
+void sc_gpu_caps_probe(sc_gpu_caps *caps, const char *platform)
+{
+    memset(caps, 0, sizeof *caps);
+    copy_string(caps->renderer, sizeof caps->renderer, GL_RENDERER);
+    copy_string(caps->vendor, sizeof caps->vendor, GL_VENDOR);
+    copy_string(caps->version, sizeof caps->version, GL_VERSION);
+    copy_string(caps->glsl_version, sizeof caps->glsl_version, GL_SHADING_LANGUAGE_VERSION);
+    snprintf(caps->platform, sizeof caps->platform, "%s", platform);
+    glGetIntegerv(GL_MAJOR_VERSION, &caps->gl_major);
+    glGetIntegerv(GL_MINOR_VERSION, &caps->gl_minor);
+    caps->software = strstr(caps->renderer, "llvmpipe") || strstr(caps->renderer, "softpipe") ||
+                     strstr(caps->renderer, "swrast");
+    int version = caps->gl_major * 10 + caps->gl_minor;
+    caps->tessellation = version >= 40;
+    caps->compute = version >= 43;
+    if (caps->tessellation)
+        glGetIntegerv(GL_MAX_TESS_GEN_LEVEL, &caps->max_tess_gen_level);
+    if (caps->compute) {
+        GLint64 ssbo = 0;
+        glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &ssbo);
+        caps->max_ssbo_size = (long long)ssbo;
+        glGetIntegerv(GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS, &caps->max_ssbo_bindings);
+        for (GLuint i = 0; i < 3; ++i)
+            glGetIntegeri_v(GL_MAX_COMPUTE_WORK_GROUP_SIZE, i, &caps->max_compute_work_group_size[i]);
+        glGetIntegerv(GL_MAX_COMPUTE_WORK_GROUP_INVOCATIONS, &caps->max_compute_work_group_invocations);
+    }
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &caps->max_texture_size);
+    glGetIntegerv(GL_MAX_DRAW_BUFFERS, &caps->max_draw_buffers);
+    caps->gpu_shader_int64 = sc_gl_has_extension("GL_ARB_gpu_shader_int64");
+    /* ARB_gpu_shader_int64 has no atomic functions; only the NV extension adds 64-bit atomics on
+     * buffer variables, which the lock-free insertion (depth in the high word, §5.5.2) needs. */
+    caps->int64_atomics = sc_gl_has_extension("GL_NV_shader_atomic_int64");
+    const char *cr[] = {"GL_NV_conservative_raster", "GL_INTEL_conservative_rasterization"};
+    for (int i = 0; i < 2 && !caps->conservative_raster; ++i)
+        if (sc_gl_has_extension(cr[i])) {
+            caps->conservative_raster = true;
+            snprintf(caps->conservative_raster_ext, sizeof caps->conservative_raster_ext, "%s", cr[i]);
+        }
+    caps->abuffer_insert =
+        caps->int64_atomics ? SC_ABUFFER_INSERT_LOCK_FREE : SC_ABUFFER_INSERT_CRITICAL_SECTION;
+    caps->light_grid_conservative = caps->conservative_raster;
+}
+
+static const char *yes_no(bool b)
+{
+    return b ? "yes" : "no";
+}
+
+void sc_gpu_caps_print(const sc_gpu_caps *caps, FILE *out)
+{
+    if (!caps || !out)
+        return;
+    fprintf(out, "renderer:            %s\n", caps->renderer);
+    fprintf(out, "vendor:              %s\n", caps->vendor);
+    fprintf(out, "GL version:          %s (%d.%d core)\n", caps->version, caps->gl_major, caps->gl_minor);
+    fprintf(out, "GLSL version:        %s\n", caps->glsl_version);
+    fprintf(out, "platform:            %s%s\n", caps->platform, caps->software ? " (software renderer)" : "");
+    fprintf(out, "max tess gen level:  %d\n", caps->max_tess_gen_level);
+    fprintf(out, "max SSBO size:       %lld bytes\n", caps->max_ssbo_size);
+    fprintf(out, "max SSBO bindings:   %d\n", caps->max_ssbo_bindings);
+    fprintf(out, "max work group size: %d x %d x %d (%d invocations)\n", caps->max_compute_work_group_size[0],
+            caps->max_compute_work_group_size[1], caps->max_compute_work_group_size[2],
+            caps->max_compute_work_group_invocations);
+    fprintf(out, "max texture size:    %d\n", caps->max_texture_size);
+    fprintf(out, "max draw buffers:    %d\n", caps->max_draw_buffers);
+    fprintf(out, "tessellation:        %s\n", yes_no(caps->tessellation));
+    fprintf(out, "compute:             %s\n", yes_no(caps->compute));
+    fprintf(out, "int64 types:         %s\n", yes_no(caps->gpu_shader_int64));
+    fprintf(out, "int64 atomics:       %s\n", yes_no(caps->int64_atomics));
+    fprintf(out, "conservative raster: %s%s%s\n", yes_no(caps->conservative_raster),
+            caps->conservative_raster ? " " : "", caps->conservative_raster_ext);
+    fprintf(out, "active variants:\n");
+    fprintf(out, "  A-buffer insertion: %s\n", sc_abuffer_insert_name(caps->abuffer_insert));
+    fprintf(out, "  light grid:         %s\n",
+            caps->light_grid_conservative ? "conservative rasterisation" : "fallback (§5.5.3)");
+}
+
+char *sc_gpu_caps_to_json(const sc_gpu_caps *caps)
+{
+    if (!caps)
+        return NULL;
+    cJSON *root = cJSON_CreateObject();
+    cJSON *limits = cJSON_CreateObject();
+    cJSON *features = cJSON_CreateObject();
+    cJSON *variants = cJSON_CreateObject();
+    cJSON *wg = cJSON_CreateIntArray(caps->max_compute_work_group_size, 3);
+    if (!root || !limits || !features || !variants || !wg) {
+        cJSON_Delete(root), cJSON_Delete(limits), cJSON_Delete(features), cJSON_Delete(variants),
+            cJSON_Delete(wg);
+        return NULL;
+    }
+    cJSON_AddStringToObject(root, "renderer", caps->renderer);
+    cJSON_AddStringToObject(root, "vendor", caps->vendor);
+    cJSON_AddStringToObject(root, "gl_version", caps->version);
+    cJSON_AddNumberToObject(root, "gl_major", caps->gl_major);
+    cJSON_AddNumberToObject(root, "gl_minor", caps->gl_minor);
+    cJSON_AddStringToObject(root, "glsl_version", caps->glsl_version);
+    cJSON_AddStringToObject(root, "platform", caps->platform);
+    cJSON_AddBoolToObject(root, "software", caps->software);
+    cJSON_AddNumberToObject(limits, "max_tess_gen_level", caps->max_tess_gen_level);
+    cJSON_AddNumberToObject(limits, "max_ssbo_size", (double)caps->max_ssbo_size);
+    cJSON_AddNumberToObject(limits, "max_ssbo_bindings", caps->max_ssbo_bindings);
+    cJSON_AddItemToObject(limits, "max_compute_work_group_size", wg);
+    cJSON_AddNumberToObject(limits, "max_compute_work_group_invocations",
+                            caps->max_compute_work_group_invocations);
+    cJSON_AddNumberToObject(limits, "max_texture_size", caps->max_texture_size);
+    cJSON_AddNumberToObject(limits, "max_draw_buffers", caps->max_draw_buffers);
+    cJSON_AddItemToObject(root, "limits", limits);
+    cJSON_AddBoolToObject(features, "tessellation", caps->tessellation);
+    cJSON_AddBoolToObject(features, "compute", caps->compute);
+    cJSON_AddBoolToObject(features, "gpu_shader_int64", caps->gpu_shader_int64);
+    cJSON_AddBoolToObject(features, "int64_atomics", caps->int64_atomics);
+    cJSON_AddBoolToObject(features, "conservative_raster", caps->conservative_raster);
+    cJSON_AddStringToObject(features, "conservative_raster_ext", caps->conservative_raster_ext);
+    cJSON_AddItemToObject(root, "features", features);
+    cJSON_AddStringToObject(variants, "abuffer_insert", sc_abuffer_insert_name(caps->abuffer_insert));
+    cJSON_AddStringToObject(variants, "light_grid",
+                            caps->light_grid_conservative ? "conservative" : "fallback");
+    cJSON_AddItemToObject(root, "variants", variants);
+    char *text = cJSON_Print(root);
+    cJSON_Delete(root);
+    return text;
+}

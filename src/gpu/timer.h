@@ -1,0 +1,20 @@
+/* GPU timer queries (GL_TIME_ELAPSED), one per pass slot. Results are read after the frame, so a
+ * slot must not be begun twice before its result was read. Non-nesting, as GL requires. */
+#ifndef SC_GPU_TIMER_H
+#define SC_GPU_TIMER_H
+
+#include "splinecast/sc_status.h"
+
+#include <stdbool.h>
+
+typedef struct sc_gpu_timer sc_gpu_timer;
+
+sc_status sc_gpu_timer_create(int slots, sc_gpu_timer **timer, sc_error *err);
+void sc_gpu_timer_destroy(sc_gpu_timer *timer);
+void sc_gpu_timer_begin(sc_gpu_timer *timer, int slot);
+void sc_gpu_timer_end(sc_gpu_timer *timer, int slot);
+/* Milliseconds the GPU spent between begin and end of slot (waits for the result); -1 if the slot
+ * was not measured since the last read. */
+double sc_gpu_timer_ms(sc_gpu_timer *timer, int slot);
+
+#endif
