@@ -1,3 +1,4 @@
+#version 450
 // Estimation pass (thesis §3.6.1): per patch, the screen area of its projected OBB, the
 // tessellation factors of eq. 3.6–3.8 and, where they exceed the hardware limit, a split into
 // rectangular sub-patches (our compute-shader equivalent of the transform-feedback
@@ -5,7 +6,6 @@
 // Mirrors src/render/surface/estimate.c; the sub-patch list is appended with an atomic counter
 // that lives in the indirect draw command, so the tessellation pass draws exactly what was
 // written. Overflow is counted, never silently dropped: the host grows the list and reruns.
-#version 450
 layout(local_size_x = 64) in;
 
 #include "surface/patch.glsl"
@@ -28,34 +28,26 @@ uniform bool u_pretessellate;
 uniform uint u_patch_count;
 uniform uint u_capacity;
 
-float hull_area(inout vec2 p[8])
+// Screen area of the projected box. A convex solid projects onto its silhouette exactly twice
+// (once by its front faces, once by its back faces), so the silhouette area is half the sum of
+// the absolute projected areas of the 6 faces — what the silhouette lookup of Schmalstieg and
+// Tobler [117] yields, without sorting or a hull (valid while all corners are in front of the
+// eye, which the caller checks). Corner c has bit a set for +axis a.
+vec2 g_pts[8];
+
+float box_area()
 {
-    for (int i = 1; i < 8; ++i)
-        for (int j = i; j > 0 && (p[j].x < p[j - 1].x || (p[j].x == p[j - 1].x && p[j].y < p[j - 1].y)); --j) {
-            vec2 t = p[j];
-            p[j] = p[j - 1];
-            p[j - 1] = t;
+    float sum = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        int b = 1 << ((a + 1) % 3), c = 1 << ((a + 2) % 3);
+        for (int side = 0; side < 2; ++side) {
+            int o = side << a;
+            vec2 d0 = g_pts[o + b + c] - g_pts[o];
+            vec2 d1 = g_pts[o + c] - g_pts[o + b];
+            sum += abs(d0.x * d1.y - d0.y * d1.x);
         }
-    vec2 h[17];
-    int k = 0;
-    for (int pass = 0; pass < 2; ++pass) {
-        int start = k;
-        for (int ii = 0; ii < 8; ++ii) {
-            int i = pass == 1 ? 7 - ii : ii;
-            while (k >= start + 2 && (h[k - 1].x - h[k - 2].x) * (p[i].y - h[k - 2].y) -
-                                             (h[k - 1].y - h[k - 2].y) * (p[i].x - h[k - 2].x) <= 0.0)
-                --k;
-            h[k] = p[i];
-            ++k;
-        }
-        --k;
     }
-    float a = 0.0;
-    for (int i = 0; i < k; ++i) {
-        int j = (i + 1) % k;
-        a += h[i].x * h[j].y - h[j].x * h[i].y;
-    }
-    return 0.5 * abs(a);
+    return 0.25 * sum; // 0.5 per quad (diagonal cross product) times 0.5 for the double cover
 }
 
 void main()
@@ -64,7 +56,6 @@ void main()
     if (index >= u_patch_count)
         return;
     sc_gpu_patch P = sc_patches[index];
-    vec2 pts[8];
     int outside[6] = int[6](0, 0, 0, 0, 0, 0);
     bool behind = false;
     for (int c = 0; c < 8; ++c) {
@@ -78,15 +69,15 @@ void main()
         }
         if (clip.w <= 1e-6 * abs(clip.z) || clip.w <= 0.0) {
             behind = true;
-            pts[c] = vec2(0.0);
+            g_pts[c] = vec2(0.0);
             continue;
         }
-        pts[c] = (clip.xy / clip.w * 0.5 + 0.5) * u_viewport;
+        g_pts[c] = (clip.xy / clip.w * 0.5 + 0.5) * u_viewport;
     }
     for (int i = 0; i < 6; ++i)
         if (outside[i] == 8)
             return; // culled
-    float area = behind ? u_viewport.x * u_viewport.y : hull_area(pts);
+    float area = behind ? u_viewport.x * u_viewport.y : box_area();
 
     // eq. 3.8 with aspect e_u/e_v (see sc_tess_factors)
     float segs = area / (u_pixels_per_segment * u_pixels_per_segment);
@@ -108,7 +99,7 @@ void main()
     for (int j = 0; j < kv; ++j)
         for (int i = 0; i < ku; ++i) {
             sc_subpatch s;
-            s.patch = index;
+            s.patch_index = index;
             s.s0 = float(i) / float(ku);
             s.s1 = float(i + 1) / float(ku);
             s.t0 = float(j) / float(kv);

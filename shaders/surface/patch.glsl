@@ -10,7 +10,7 @@ struct sc_gpu_patch {
 };
 
 struct sc_subpatch {
-    uint patch;
+    uint patch_index;
     float s0, s1, t0, t1;
     float tess_u, tess_v;
 };

@@ -1,7 +1,7 @@
+#version 450
 // Tessellation pass, control stage: the factors estimated per sub-patch (eq. 3.8) become the
 // inner levels; the outer levels use the same values so that the sub-patches of one patch meet
 // without T-junctions (they share tess_u/tess_v by construction).
-#version 450
 layout(vertices = 1) out;
 
 #include "surface/patch.glsl"

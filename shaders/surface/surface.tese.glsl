@@ -1,7 +1,7 @@
+#version 450
 // Tessellation pass, evaluation stage: Horner evaluation of the rational Bézier patch with both
 // partial derivatives (§2.1.4.2) at the sub-patch's domain point; passes the face-domain (u,v)
 // on for per-fragment trimming.
-#version 450
 layout(quads, equal_spacing, ccw) in;
 
 #include "surface/patch.glsl"
@@ -22,7 +22,7 @@ flat out uint e_flags;
 void main()
 {
     sc_subpatch s = sc_subs[c_sub[0]];
-    sc_gpu_patch P = sc_patches[s.patch];
+    sc_gpu_patch P = sc_patches[s.patch_index];
     vec2 st = vec2(mix(s.s0, s.s1, gl_TessCoord.x), mix(s.t0, s.t1, gl_TessCoord.y));
     int du = int(P.info.y & 0xffffu), dv = int(P.info.y >> 16);
     vec3 ds_du, ds_dv;

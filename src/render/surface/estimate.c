@@ -2,38 +2,23 @@
 
 #include <math.h>
 
-/* Signed area of the convex hull of n <= 8 points (monotone chain). */
-static double hull_area(double (*pt)[2], int n)
+/* A convex solid projects onto its silhouette exactly twice (front faces once, back faces once),
+ * so the silhouette area is half the sum of the absolute projected face areas — the quantity
+ * Schmalstieg and Tobler's silhouette lookup [117] computes, here without sorting or a hull.
+ * Corner c has bit a set for +axis a. Mirrored by box_area() in estimate.comp.glsl. */
+static double box_area(double (*pt)[2])
 {
-    /* insertion sort by x, then y */
-    for (int i = 1; i < n; ++i)
-        for (int j = i;
-             j > 0 && (pt[j][0] < pt[j - 1][0] || (pt[j][0] == pt[j - 1][0] && pt[j][1] < pt[j - 1][1]));
-             --j) {
-            double tx = pt[j][0], ty = pt[j][1];
-            pt[j][0] = pt[j - 1][0], pt[j][1] = pt[j - 1][1];
-            pt[j - 1][0] = tx, pt[j - 1][1] = ty;
+    double sum = 0;
+    for (int a = 0; a < 3; ++a) {
+        int b = 1 << ((a + 1) % 3), c = 1 << ((a + 2) % 3);
+        for (int side = 0; side < 2; ++side) {
+            int o = side << a;
+            double d0x = pt[o + b + c][0] - pt[o][0], d0y = pt[o + b + c][1] - pt[o][1];
+            double d1x = pt[o + c][0] - pt[o + b][0], d1y = pt[o + c][1] - pt[o + b][1];
+            sum += fabs(d0x * d1y - d0y * d1x);
         }
-    double h[17][2];
-    int k = 0;
-    for (int pass = 0; pass < 2; ++pass) {
-        int start = k;
-        for (int ii = 0; ii < n; ++ii) {
-            int i = pass ? n - 1 - ii : ii;
-            while (k >= start + 2 && (h[k - 1][0] - h[k - 2][0]) * (pt[i][1] - h[k - 2][1]) -
-                                             (h[k - 1][1] - h[k - 2][1]) * (pt[i][0] - h[k - 2][0]) <=
-                                         0)
-                --k;
-            h[k][0] = pt[i][0], h[k][1] = pt[i][1], ++k;
-        }
-        --k; /* last point of each chain is the first of the other */
     }
-    double a = 0;
-    for (int i = 0; i < k; ++i) {
-        int j = (i + 1) % k;
-        a += h[i][0] * h[j][1] - h[j][0] * h[i][1];
-    }
-    return 0.5 * fabs(a);
+    return 0.25 * sum; /* 0.5 per quad (diagonal cross product), 0.5 for the double cover */
 }
 
 double sc_obb_screen_area(const sc_gpu_patch *p, const float mvp[16], int width, int height, int *culled)
@@ -67,7 +52,7 @@ double sc_obb_screen_area(const sc_gpu_patch *p, const float mvp[16], int width,
             *culled = 1;
     if (behind)
         return (double)width * (double)height;
-    return hull_area(pts, 8);
+    return box_area(pts);
 }
 
 void sc_tess_factors(double area, double e_u, double e_v, double pixels_per_segment, double *tau_u,
