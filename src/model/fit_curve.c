@@ -1,0 +1,291 @@
+/* sc_fit_curve: least-squares B-spline approximation of a function with adaptive knot insertion
+ * (P&T §9.4.1 for the fit; the refinement loop is the usual "split the spans that miss the
+ * tolerance" strategy of P&T §9.5). */
+#include "model/fit.h"
+
+#include "core/alloc.h"
+#include "core/error.h"
+#include "model/fit_lsq.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Fit samples per knot span. More than degree + 1 keeps the system well determined
+ * (Schoenberg–Whitney holds span by span); the error check uses SC_FIT_CHECK_FACTOR times as
+ * many points per span. */
+#define FIT_SAMPLES_PER_SPAN(degree) ((degree) + 2)
+#define SC_FIT_CHECK_FACTOR          10
+/* Spans the first fit starts with (before refinement) when max_ctrl allows. */
+#define INITIAL_SPANS 4
+/* Points of the chord-length pre-sampling that places the initial knots. */
+#define CHORD_SAMPLES 64
+
+typedef struct fit_target {
+    sc_curve_fn f;
+    void *ctx;
+    int dim;
+} fit_target;
+
+static sc_status eval_target(const fit_target *tg, double t, double *out, sc_error *err)
+{
+    tg->f(tg->ctx, t, out);
+    for (int d = 0; d < tg->dim; ++d)
+        if (!isfinite(out[d]))
+            return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                                "fit: function value %d is not finite at t=%.17g", d, t);
+    return SC_OK;
+}
+
+static double dist_n(const double *a, const double *b, int dim)
+{
+    double s = 0;
+    for (int d = 0; d < dim; ++d)
+        s += (a[d] - b[d]) * (a[d] - b[d]);
+    return sqrt(s);
+}
+
+/* Initial breakpoints: the average of equal chord-length and equal parameter spacing. Chord
+ * length concentrates knots where the curve moves fast; the parameter part keeps every span
+ * non-empty where the function is (nearly) constant. */
+static sc_status initial_breaks(const fit_target *tg, double t0, double t1, int n_spans, double *bp,
+                                sc_error *err)
+{
+    double len[CHORD_SAMPLES + 1], prev[SC_MAX_DIM], cur[SC_MAX_DIM];
+    sc_status st = eval_target(tg, t0, prev, err);
+    len[0] = 0;
+    for (int k = 1; k <= CHORD_SAMPLES && st == SC_OK; ++k) {
+        st = eval_target(tg, t0 + (t1 - t0) * k / CHORD_SAMPLES, cur, err);
+        len[k] = len[k - 1] + dist_n(prev, cur, tg->dim);
+        memcpy(prev, cur, sizeof cur);
+    }
+    if (st != SC_OK)
+        return st;
+    bp[0] = t0, bp[n_spans] = t1;
+    for (int s = 1; s < n_spans; ++s) {
+        double frac = (double)s / n_spans, chord = frac;
+        if (len[CHORD_SAMPLES] > 0) {
+            double target = frac * len[CHORD_SAMPLES];
+            int k = 1;
+            while (k < CHORD_SAMPLES && len[k] < target)
+                ++k;
+            double seg = len[k] - len[k - 1];
+            double local = seg > 0 ? (target - len[k - 1]) / seg : 0;
+            chord = (k - 1 + local) / CHORD_SAMPLES;
+        }
+        bp[s] = t0 + (t1 - t0) * 0.5 * (frac + chord);
+    }
+    return SC_OK;
+}
+
+/* Clamped knot vector from breakpoints bp[0..n_spans]. */
+static void make_knots(const double *bp, int n_spans, int degree, double *knots)
+{
+    int k = 0;
+    for (int i = 0; i <= degree; ++i)
+        knots[k++] = bp[0];
+    for (int s = 1; s < n_spans; ++s)
+        knots[k++] = bp[s];
+    for (int i = 0; i <= degree; ++i)
+        knots[k++] = bp[n_spans];
+}
+
+/* Fit parameters: both ends, then FIT_SAMPLES_PER_SPAN midpoints of equal sub-intervals of
+ * every span. */
+static int fit_params(const double *bp, int n_spans, int degree, double *t)
+{
+    const int per = FIT_SAMPLES_PER_SPAN(degree);
+    int k = 0;
+    t[k++] = bp[0];
+    for (int s = 0; s < n_spans; ++s)
+        for (int j = 0; j < per; ++j)
+            t[k++] = bp[s] + (bp[s + 1] - bp[s]) * (j + 0.5) / per;
+    t[k++] = bp[n_spans];
+    return k;
+}
+
+typedef struct span_err {
+    double err;
+    int span;
+} span_err;
+
+static int by_err_desc(const void *a, const void *b)
+{
+    const span_err *x = a, *y = b;
+    if (x->err != y->err)
+        return x->err < y->err ? 1 : -1;
+    return x->span - y->span; /* ties in span order: deterministic */
+}
+
+/* Buffers of one fit; bp (the breakpoints) survives refinement, the rest is sized per fit. */
+typedef struct fit_work {
+    double *bp, *knots, *t, *vals, *ctrl, *weights;
+    span_err *serr;
+} fit_work;
+
+static void work_free_fit(fit_work *w)
+{
+    free(w->knots), free(w->t), free(w->vals), free(w->ctrl), free(w->weights), free(w->serr);
+    w->knots = w->t = w->vals = w->ctrl = w->weights = NULL;
+    w->serr = NULL;
+}
+
+static sc_status work_alloc_fit(fit_work *w, int n_spans, int degree, int dim, sc_error *err)
+{
+    work_free_fit(w);
+    size_t n_ctrl = (size_t)n_spans + (size_t)degree;
+    size_t ns = (size_t)n_spans * FIT_SAMPLES_PER_SPAN(degree) + 2;
+    w->knots = sc_calloc(n_ctrl + (size_t)degree + 1, sizeof(double));
+    w->t = sc_calloc(ns, sizeof(double));
+    w->vals = sc_calloc(ns * (size_t)dim, sizeof(double));
+    w->ctrl = sc_calloc(n_ctrl * (size_t)dim, sizeof(double));
+    w->weights = sc_calloc(n_ctrl, sizeof(double));
+    w->serr = sc_calloc((size_t)n_spans, sizeof(span_err));
+    if (!w->knots || !w->t || !w->vals || !w->ctrl || !w->weights || !w->serr)
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "fit: out of memory for %d spans", n_spans);
+    for (size_t i = 0; i < n_ctrl; ++i)
+        w->weights[i] = 1.0;
+    return SC_OK;
+}
+
+/* One least-squares fit for the current breakpoints, then the maximal deviation of every span
+ * on the dense check sampling. */
+static sc_status fit_once(const fit_target *tg, int degree, int n_spans, fit_work *w, double *max_dev,
+                          sc_error *err)
+{
+    const int dim = tg->dim, n_ctrl = n_spans + degree;
+    make_knots(w->bp, n_spans, degree, w->knots);
+    int ns = fit_params(w->bp, n_spans, degree, w->t);
+    sc_status st = SC_OK;
+    for (int k = 0; k < ns && st == SC_OK; ++k)
+        st = eval_target(tg, w->t[k], w->vals + (size_t)k * (size_t)dim, err);
+    if (st != SC_OK)
+        return st;
+    sc_fit_lsq ls;
+    st = sc_fit_lsq_init(&ls, degree, n_ctrl, w->knots, ns, w->t, err);
+    if (st != SC_OK)
+        return st;
+    sc_fit_lsq_solve(&ls, dim, w->vals, w->ctrl);
+    sc_fit_lsq_free(&ls);
+    sc_nurbs_curve c = {.degree = degree,
+                        .n_ctrl = n_ctrl,
+                        .dim = dim,
+                        .knots = w->knots,
+                        .ctrl = w->ctrl,
+                        .weights = w->weights};
+    const int n_check = SC_FIT_CHECK_FACTOR * FIT_SAMPLES_PER_SPAN(degree);
+    *max_dev = 0;
+    for (int s = 0; s < n_spans; ++s) {
+        double e = 0;
+        for (int j = 0; j <= n_check; ++j) {
+            double t = w->bp[s] + (w->bp[s + 1] - w->bp[s]) * j / n_check;
+            double want[SC_MAX_DIM], got[SC_MAX_DIM];
+            st = eval_target(tg, t, want, err);
+            if (st != SC_OK)
+                return st;
+            sc_nurbs_curve_eval(&c, t, got);
+            e = fmax(e, dist_n(want, got, dim));
+        }
+        w->serr[s] = (span_err){e, s};
+        *max_dev = fmax(*max_dev, e);
+    }
+    return SC_OK;
+}
+
+/* Splits (at the midpoint) the spans that miss tol, worst first, as far as the control-point
+ * budget allows, writing the breakpoints to new_bp. Returns the new span count (n_spans when
+ * nothing could be split). Spans narrower than min_width are not split: the function is then
+ * not approximable at this tolerance (a jump), and splitting forever would not help. */
+static int refine(fit_work *w, int n_spans, int budget, double tol, double min_width, double *new_bp)
+{
+    qsort(w->serr, (size_t)n_spans, sizeof *w->serr, by_err_desc);
+    int n_split = 0;
+    for (int k = 0; k < n_spans && n_split < budget && w->serr[k].err > tol; ++k) {
+        int s = w->serr[k].span;
+        if (w->bp[s + 1] - w->bp[s] > min_width)
+            w->serr[n_split++].span = s;
+    }
+    /* The chosen spans are now serr[0..n_split-1].span; re-sort them by position. */
+    for (int k = 0; k < n_split; ++k)
+        w->serr[k].err = -(double)w->serr[k].span;
+    qsort(w->serr, (size_t)n_split, sizeof *w->serr, by_err_desc);
+    int out = 0, next = 0;
+    for (int s = 0; s < n_spans; ++s) {
+        new_bp[out++] = w->bp[s];
+        if (next < n_split && w->serr[next].span == s) {
+            new_bp[out++] = 0.5 * (w->bp[s] + w->bp[s + 1]);
+            ++next;
+        }
+    }
+    new_bp[out] = w->bp[n_spans];
+    return out;
+}
+
+sc_status sc_fit_curve(sc_curve_fn f, void *ctx, int dim, double t0, double t1, int degree, double tol,
+                       int max_ctrl, sc_nurbs_curve *out, double *max_err, sc_error *err)
+{
+    if (out)
+        memset(out, 0, sizeof *out);
+    if (max_err)
+        *max_err = INFINITY;
+    if (!f || !out)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "fit: no function or no output");
+    if (dim < 1 || dim > SC_MAX_DIM || degree < 1 || degree > SC_MAX_DEGREE)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "fit: dim %d / degree %d out of range", dim,
+                            degree);
+    if (!isfinite(t0) || !isfinite(t1) || !(t1 > t0))
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "fit: bad interval [%g, %g]", t0, t1);
+    if (!(tol > 0) || !isfinite(tol))
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "fit: tolerance %g must be positive", tol);
+    if (max_ctrl < degree + 1)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "fit: max_ctrl %d below degree + 1 = %d",
+                            max_ctrl, degree + 1);
+
+    const fit_target tg = {f, ctx, dim};
+    const int max_spans = max_ctrl - degree;
+    /* Relative to the interval, below which splitting no longer changes anything in double. */
+    const double min_width = 1e-12 * (t1 - t0);
+    fit_work w = {0};
+    int n_spans = max_spans < INITIAL_SPANS ? max_spans : INITIAL_SPANS;
+    w.bp = sc_calloc((size_t)n_spans + 1, sizeof(double));
+    if (!w.bp)
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "fit: out of memory");
+    sc_status st = initial_breaks(&tg, t0, t1, n_spans, w.bp, err);
+    double best = INFINITY;
+    while (st == SC_OK) {
+        st = work_alloc_fit(&w, n_spans, degree, dim, err);
+        if (st == SC_OK)
+            st = fit_once(&tg, degree, n_spans, &w, &best, err);
+        if (st != SC_OK || best <= tol)
+            break;
+        double *nbp = sc_calloc(2 * (size_t)n_spans + 1, sizeof(double));
+        if (!nbp) {
+            st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "fit: out of memory");
+            break;
+        }
+        int grown = refine(&w, n_spans, max_spans - n_spans, tol, min_width, nbp);
+        if (grown == n_spans) {
+            free(nbp);
+            st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                              "fit: deviation %.3g > tolerance %.3g with %d control points (limit %d)", best,
+                              tol, n_spans + degree, max_ctrl);
+            break;
+        }
+        free(w.bp);
+        w.bp = nbp, n_spans = grown;
+    }
+    if (max_err)
+        *max_err = best;
+    if (st == SC_OK) {
+        st = sc_nurbs_curve_init(out, degree, n_spans + degree, dim);
+        if (st == SC_OK) {
+            memcpy(out->knots, w.knots, sizeof(double) * (size_t)(n_spans + 2 * degree + 1));
+            memcpy(out->ctrl, w.ctrl, sizeof(double) * (size_t)(n_spans + degree) * (size_t)dim);
+        } else {
+            sc_error_set(err, st, NULL, 0, -1, "fit: out of memory for the result");
+        }
+    }
+    free(w.bp);
+    work_free_fit(&w);
+    return st;
+}
