@@ -153,6 +153,295 @@ static void test_fit_bad_input(void **state)
     assert_int_equal(sc_fit_curve(NULL, NULL, 1, 0, 1, 3, 1e-6, 100, &c, &e, NULL), SC_ERR_INVALID);
 }
 
+/* ---- surfaces built as exact rational NURBS ---- */
+
+static const double UNIT_CIRCLE[] = {1, 0, 1, 1, 0, 1, -1, 1, -1, 0, -1, -1, 0, -1, 1, -1, 1, 0};
+static const double CIRCLE_KNOTS[] = {0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4};
+
+/* Cylinder x^2 + y^2 = r^2, z in [0, h]: u in [0,4] the exact rational circle (angle 0 at u = 0
+ * and u = 4: the seam), v in [0,1] linear in z. */
+static void make_cylinder(sc_nurbs_surface *s, double r, double h)
+{
+    assert_int_equal(sc_nurbs_surface_init(s, 2, 1, 9, 2), SC_OK);
+    memcpy(s->knots_u, CIRCLE_KNOTS, sizeof CIRCLE_KNOTS);
+    s->knots_v[0] = s->knots_v[1] = 0, s->knots_v[2] = s->knots_v[3] = 1;
+    for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 9; ++i) {
+            double *P = s->ctrl + 3 * (j * 9 + i);
+            P[0] = r * UNIT_CIRCLE[2 * i], P[1] = r * UNIT_CIRCLE[2 * i + 1], P[2] = h * j;
+            s->weights[j * 9 + i] = (i % 2) ? sqrt(0.5) : 1.0;
+        }
+}
+
+/* Sphere of radius r about the origin: revolution (u, the circle above) of the exact rational
+ * half circle from the south pole (v = 0) to the north pole (v = 2). Both v edges collapse to a
+ * pole; u is closed. */
+static void make_sphere(sc_nurbs_surface *s, double r)
+{
+    static const double prof[] = {0, -1, 1, -1, 1, 0, 1, 1, 0, 1}; /* (x, z) */
+    assert_int_equal(sc_nurbs_surface_init(s, 2, 2, 9, 5), SC_OK);
+    memcpy(s->knots_u, CIRCLE_KNOTS, sizeof CIRCLE_KNOTS);
+    const double kv[] = {0, 0, 0, 1, 1, 2, 2, 2};
+    memcpy(s->knots_v, kv, sizeof kv);
+    for (int j = 0; j < 5; ++j)
+        for (int i = 0; i < 9; ++i) {
+            double *P = s->ctrl + 3 * (j * 9 + i);
+            P[0] = r * prof[2 * j] * UNIT_CIRCLE[2 * i], P[1] = r * prof[2 * j] * UNIT_CIRCLE[2 * i + 1];
+            P[2] = r * prof[2 * j + 1];
+            s->weights[j * 9 + i] = ((i % 2) ? sqrt(0.5) : 1.0) * ((j % 2) ? sqrt(0.5) : 1.0);
+        }
+}
+
+static double dist3(const double *a, const double *b)
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/* Seams and poles are found from the control net: a wrong row index would miss the sphere's
+ * poles or report the cylinder closed in v. */
+static void test_topology(void **state)
+{
+    (void)state;
+    sc_nurbs_surface cyl, sph;
+    make_cylinder(&cyl, 2, 3);
+    make_sphere(&sph, 1.5);
+    sc_surface_topology t;
+    sc_surface_detect_topology(&cyl, &t);
+    assert_int_equal(t.closed[0], 1);
+    assert_int_equal(t.closed[1], 0);
+    for (int e = 0; e < 4; ++e)
+        assert_int_equal(t.degenerate[e], 0);
+    sc_surface_detect_topology(&sph, &t);
+    assert_int_equal(t.closed[0], 1);
+    assert_int_equal(t.closed[1], 0);
+    assert_int_equal(t.degenerate[0] + t.degenerate[1], 0);
+    assert_int_equal(t.degenerate[2], 1);
+    assert_int_equal(t.degenerate[3], 1);
+    sc_assert_near(t.pole[2][2], -1.5, 1e-15);
+    sc_assert_near(t.pole[3][2], 1.5, 1e-15);
+    /* Moving one seam point opens the seam. */
+    cyl.ctrl[3 * 8 + 1] += 1e-3;
+    sc_surface_detect_topology(&cyl, &t);
+    assert_int_equal(t.closed[0], 0);
+    sc_nurbs_surface_free(&cyl);
+    sc_nurbs_surface_free(&sph);
+}
+
+/* Foot points on a cylinder are radial projections (z clamped to the height), on a sphere the
+ * point scaled to radius r; the distance is | |p| - r | there. Checked from the grid start and
+ * from a perturbed guess, including points on the sphere's axis whose foot is a pole. */
+static void test_invert_closed_form(void **state)
+{
+    (void)state;
+    const uint64_t seed = 0x1a7e55;
+    sc_rng rng = {seed};
+    const double R = 2, H = 3, r = 1.5;
+    sc_nurbs_surface cyl, sph;
+    make_cylinder(&cyl, R, H);
+    make_sphere(&sph, r);
+    for (int k = 0; k < 400; ++k) {
+        double th = sc_rng_range(&rng, 0, TWO_PI), rho = sc_rng_range(&rng, 0.2 * R, 3 * R);
+        double z = sc_rng_range(&rng, -0.5, H + 0.5);
+        double p[3] = {rho * cos(th), rho * sin(th), z};
+        double foot[3] = {R * cos(th), R * sin(th), fmin(fmax(z, 0), H)};
+        double uv[2], d, q[3];
+        assert_int_equal(sc_surface_invert(&cyl, p, NULL, uv, &d), SC_OK);
+        sc_nurbs_surface_eval(&cyl, uv[0], uv[1], q);
+        if (!(dist3(q, foot) <= 1e-9) || !(fabs(d - dist3(p, foot)) <= 1e-9))
+            fail_msg("seed %#llx cylinder point %d: foot off by %.3g, dist %.17g vs %.17g",
+                     (unsigned long long)seed, k, dist3(q, foot), d, dist3(p, foot));
+        double guess[2] = {uv[0] + sc_rng_range(&rng, -0.1, 0.1), uv[1] + sc_rng_range(&rng, -0.1, 0.1)};
+        assert_int_equal(sc_surface_invert(&cyl, p, guess, uv, &d), SC_OK);
+        sc_nurbs_surface_eval(&cyl, uv[0], uv[1], q);
+        if (!(dist3(q, foot) <= 1e-9))
+            fail_msg("seed %#llx cylinder point %d from guess: foot off by %.3g", (unsigned long long)seed, k,
+                     dist3(q, foot));
+    }
+    for (int k = 0; k < 400; ++k) {
+        double p[3], len;
+        do {
+            p[0] = sc_rng_range(&rng, -1, 1), p[1] = sc_rng_range(&rng, -1, 1),
+            p[2] = sc_rng_range(&rng, -1, 1);
+            len = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        } while (len < 0.1 || len > 1);
+        if (k < 4) /* on the axis: the foot is a pole */
+            p[0] = p[1] = 0, p[2] = (k % 2 ? 1 : -1) * (0.5 + k), len = fabs(p[2]);
+        double rho = sc_rng_range(&rng, 0.3 * r, 3 * r) / len;
+        for (int d = 0; d < 3; ++d)
+            p[d] *= rho;
+        double plen = rho * len, foot[3] = {p[0] * r / plen, p[1] * r / plen, p[2] * r / plen};
+        double uv[2], d, q[3];
+        assert_int_equal(sc_surface_invert(&sph, p, NULL, uv, &d), SC_OK);
+        sc_nurbs_surface_eval(&sph, uv[0], uv[1], q);
+        if (!(dist3(q, foot) <= 1e-8) || !(fabs(d - fabs(plen - r)) <= 1e-8))
+            fail_msg("seed %#llx sphere point %d: foot off by %.3g, dist %.17g vs %.17g",
+                     (unsigned long long)seed, k, dist3(q, foot), d, fabs(plen - r));
+    }
+    double bad[3] = {0, NAN, 0}, uv[2], d;
+    assert_int_equal(sc_surface_invert(&sph, bad, NULL, uv, &d), SC_ERR_INVALID);
+    double p[3] = {1, 1, 1}, nan_guess[2] = {NAN, 0};
+    assert_int_equal(sc_surface_invert(&sph, p, nan_guess, uv, &d), SC_ERR_INVALID);
+    sc_nurbs_surface_free(&cyl);
+    sc_nurbs_surface_free(&sph);
+}
+
+/* A model-space curve given analytically in cylindrical/spherical coordinates. */
+typedef struct polar_curve {
+    double th0, th1; /* angle range */
+    double z0, z1;   /* height (cylinder) or latitude (sphere) range */
+    double r;        /* radius */
+    int on_sphere;
+} polar_curve;
+
+static void polar_fn(void *ctx, double t, double *out)
+{
+    const polar_curve *pc = ctx;
+    double th = pc->th0 + (pc->th1 - pc->th0) * t, z = pc->z0 + (pc->z1 - pc->z0) * t;
+    if (pc->on_sphere)
+        out[0] = pc->r * cos(z) * cos(th), out[1] = pc->r * cos(z) * sin(th), out[2] = pc->r * sin(z);
+    else
+        out[0] = pc->r * cos(th), out[1] = pc->r * sin(th), out[2] = z;
+}
+
+/* c3 as a B-spline within 1e-10 of the analytic curve (so it lies on the surface to 1e-10,
+ * far below the pcurve tolerance). */
+static void make_polar_curve(const polar_curve *pc, sc_nurbs_curve *c3)
+{
+    double e;
+    assert_int_equal(sc_fit_curve(polar_fn, (void *)pc, 3, 0, 1, 3, 1e-10, 4000, c3, &e, NULL), SC_OK);
+}
+
+/* Independent check of a pcurve: 3D deviation on random parameters (u wrapped by the period),
+ * continuity (no jump between 4000 consecutive samples beyond what the curve's speed allows),
+ * and the unwrapped u range. */
+static void check_pcurve(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, const sc_nurbs_curve *pc,
+                         double tol, uint64_t seed, double *u_min, double *u_max)
+{
+    double u0, u1, v0, v1, t0, t1;
+    sc_nurbs_surface_domain(s, &u0, &u1, &v0, &v1);
+    sc_nurbs_curve_domain(c3, &t0, &t1);
+    double t0p, t1p;
+    sc_nurbs_curve_domain(pc, &t0p, &t1p);
+    sc_assert_near(t0p, t0, 0);
+    sc_assert_near(t1p, t1, 0);
+    sc_rng rng = {seed};
+    double e = 0;
+    for (int k = 0; k < 5000; ++k) {
+        double t = sc_rng_range(&rng, t0, t1), p[3], uv[2], q[3];
+        sc_nurbs_curve_eval(c3, t, p);
+        sc_nurbs_curve_eval(pc, t, uv);
+        double per = u1 - u0, w = fmod(uv[0] - u0, per);
+        uv[0] = u0 + (w < 0 ? w + per : w);
+        sc_nurbs_surface_eval(s, uv[0], uv[1], q);
+        e = fmax(e, dist3(p, q));
+    }
+    if (!(e <= tol))
+        fail_msg("seed %#llx: pcurve 3D deviation %.3g > %.3g", (unsigned long long)seed, e, tol);
+    double prev[2];
+    *u_min = INFINITY, *u_max = -INFINITY;
+    for (int k = 0; k <= 4000; ++k) {
+        double uv[2];
+        sc_nurbs_curve_eval(pc, t0 + (t1 - t0) * k / 4000, uv);
+        if (k > 0 && (fabs(uv[0] - prev[0]) > 0.01 * (u1 - u0) || fabs(uv[1] - prev[1]) > 0.01 * (v1 - v0)))
+            fail_msg("pcurve jumps from (%g,%g) to (%g,%g) at sample %d", prev[0], prev[1], uv[0], uv[1], k);
+        prev[0] = uv[0], prev[1] = uv[1];
+        *u_min = fmin(*u_min, uv[0]), *u_max = fmax(*u_max, uv[0]);
+    }
+    print_message("pcurve: %d control points, 3D deviation %.3g\n", pc->n_ctrl, e);
+}
+
+/* The circle z = 1.5 on the cylinder, with the cylinder's own parametrisation: the pcurve is
+ * v = 0.5 and u = t (the same rational parametrisation), running exactly seam to seam. */
+static void test_pcurve_circle_on_cylinder(void **state)
+{
+    (void)state;
+    sc_nurbs_surface cyl;
+    sc_nurbs_curve c3, pc;
+    make_cylinder(&cyl, 2, 3);
+    make_circle(&c3, 2, 1.5, 1);
+    double e;
+    sc_error err = {0};
+    assert_int_equal(sc_pcurve_fit(&cyl, &c3, 1e-6, &pc, &e, &err), SC_OK);
+    assert_true(e <= 1e-6);
+    double umin, umax;
+    check_pcurve(&cyl, &c3, &pc, 1e-6, 0xc71, &umin, &umax);
+    sc_assert_near(umin, 0, 1e-6);
+    sc_assert_near(umax, 4, 1e-6);
+    for (int k = 0; k <= 100; ++k) {
+        double uv[2];
+        sc_nurbs_curve_eval(&pc, 4.0 * k / 100, uv);
+        sc_assert_near(uv[0], 4.0 * k / 100, 1e-6);
+        sc_assert_near(uv[1], 0.5, 1e-7);
+    }
+    sc_nurbs_curve_free(&pc);
+    sc_nurbs_curve_free(&c3);
+    sc_nurbs_surface_free(&cyl);
+}
+
+/* Curves crossing the seam: a helix arc on the cylinder from angle -1 to 1.5 rad, and a full
+ * latitude circle on the sphere starting at angle 2. The pcurve must be continuous (unwrapped),
+ * so its u range leaves the domain, and still within tol in 3D. */
+static void test_pcurve_across_seam(void **state)
+{
+    (void)state;
+    sc_nurbs_surface cyl, sph;
+    sc_nurbs_curve c3, pc;
+    make_cylinder(&cyl, 2, 3);
+    make_sphere(&sph, 1.5);
+    double e, umin, umax;
+    sc_error err = {0};
+
+    const polar_curve helix = {.th0 = -1, .th1 = 1.5, .z0 = 0.5, .z1 = 2.5, .r = 2};
+    make_polar_curve(&helix, &c3);
+    assert_int_equal(sc_pcurve_fit(&cyl, &c3, 1e-6, &pc, &e, &err), SC_OK);
+    check_pcurve(&cyl, &c3, &pc, 1e-6, 0x5ea1, &umin, &umax);
+    assert_true(umin < -1e-3 && umax > 1e-3); /* crosses u = 0 instead of jumping to 4 */
+    assert_true(umax - umin < 4);
+    sc_nurbs_curve_free(&pc), sc_nurbs_curve_free(&c3);
+
+    const polar_curve lat = {.th0 = 2, .th1 = 2 + TWO_PI, .z0 = 0.6, .z1 = 0.6, .r = 1.5, .on_sphere = 1};
+    make_polar_curve(&lat, &c3);
+    assert_int_equal(sc_pcurve_fit(&sph, &c3, 1e-6, &pc, &e, &err), SC_OK);
+    check_pcurve(&sph, &c3, &pc, 1e-6, 0x5ea2, &umin, &umax);
+    sc_assert_near(umax - umin, 4, 1e-6); /* exactly one period, continuously */
+    sc_nurbs_curve_free(&pc), sc_nurbs_curve_free(&c3);
+
+    /* A meridian from the equator up to the north pole: at the pole u is free and must follow
+     * the neighbours (constant), not whatever the inversion returned. */
+    const polar_curve mer = {.th0 = 1, .th1 = 1, .z0 = 0, .z1 = TWO_PI / 4, .r = 1.5, .on_sphere = 1};
+    make_polar_curve(&mer, &c3);
+    assert_int_equal(sc_pcurve_fit(&sph, &c3, 1e-6, &pc, &e, &err), SC_OK);
+    check_pcurve(&sph, &c3, &pc, 1e-6, 0x5ea3, &umin, &umax);
+    assert_true(umax - umin < 1e-6);
+    sc_nurbs_curve_free(&pc), sc_nurbs_curve_free(&c3);
+    sc_nurbs_surface_free(&cyl), sc_nurbs_surface_free(&sph);
+}
+
+static void test_pcurve_bad_input(void **state)
+{
+    (void)state;
+    sc_nurbs_surface cyl;
+    sc_nurbs_curve c3, pc;
+    make_cylinder(&cyl, 2, 3);
+    make_circle(&c3, 3, 1.5, 1); /* radius 3 around a radius-2 cylinder: 1 away */
+    double e = 0;
+    sc_error err = {0};
+    assert_int_equal(sc_pcurve_fit(&cyl, &c3, 1e-6, &pc, &e, &err), SC_ERR_INVALID);
+    assert_non_null(strstr(err.message, "from the surface"));
+    sc_assert_near(e, 1.0, 1e-9);
+    assert_null(pc.ctrl);
+    assert_int_equal(sc_pcurve_fit(&cyl, &c3, 0, &pc, &e, NULL), SC_ERR_INVALID);
+    assert_int_equal(sc_pcurve_fit(&cyl, &c3, NAN, &pc, &e, NULL), SC_ERR_INVALID);
+    c3.ctrl[4] = NAN;
+    assert_int_equal(sc_pcurve_fit(&cyl, &c3, 1e-6, &pc, &e, NULL), SC_ERR_INVALID);
+    c3.dim = 2;
+    assert_int_equal(sc_pcurve_fit(&cyl, &c3, 1e-6, &pc, &e, NULL), SC_ERR_INVALID);
+    c3.dim = 3;
+    sc_nurbs_curve_free(&c3);
+    sc_nurbs_surface_free(&cyl);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -160,6 +449,11 @@ int main(void)
         cmocka_unit_test(test_fit_rational_circle),
         cmocka_unit_test(test_fit_impossible),
         cmocka_unit_test(test_fit_bad_input),
+        cmocka_unit_test(test_topology),
+        cmocka_unit_test(test_invert_closed_form),
+        cmocka_unit_test(test_pcurve_circle_on_cylinder),
+        cmocka_unit_test(test_pcurve_across_seam),
+        cmocka_unit_test(test_pcurve_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

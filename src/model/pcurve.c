@@ -1,0 +1,303 @@
+/* sc_pcurve_fit: the parameter-space image of a model-space curve lying on a surface.
+ * A dense table of inverted samples (continuation from the previous parameter, unwrapped across
+ * seams, free parameter at poles interpolated) gives every later inversion a start close to the
+ * right branch, so the function handed to sc_fit_curve is single-valued and continuous. The 2D
+ * fit tolerance comes from the surface's parametric speed and is tightened until the 3D
+ * deviation |S(pcurve(t)) - c3(t)| meets tol. */
+#include "model/fit.h"
+
+#include "core/alloc.h"
+#include "core/error.h"
+#include "math/nurbs_deriv.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define PCURVE_DEGREE 3
+/* Table samples per knot span of c3, within bounds. */
+#define TABLE_PER_SPAN 64
+#define TABLE_MIN      257
+#define TABLE_MAX      8193
+/* Refits with a tighter 2D tolerance before giving up. */
+#define MAX_REFITS 8
+
+typedef struct pcurve_ctx {
+    const sc_nurbs_surface *s;
+    const sc_nurbs_curve *c3;
+    sc_surface_topology topo;
+    double lo[2], hi[2], t0, t1;
+    double tol;
+    int n;         /* table size */
+    double *uv;    /* n unwrapped parameter pairs, at t0 + (t1 - t0) * i / (n - 1) */
+    double fail_t; /* first parameter where an inversion missed tol (NaN if none) */
+    double fail_d;
+} pcurve_ctx;
+
+static double period(const pcurve_ctx *pc, int d)
+{
+    return pc->hi[d] - pc->lo[d];
+}
+
+/* x shifted by whole periods (in closed directions) to be nearest to ref. */
+static double unwrap(const pcurve_ctx *pc, int d, double x, double ref)
+{
+    if (!pc->topo.closed[d])
+        return x;
+    double per = period(pc, d);
+    return x + per * nearbyint((ref - x) / per);
+}
+
+/* x back into the domain in a closed direction (where S repeats with the period). */
+static double wrap(const pcurve_ctx *pc, int d, double x)
+{
+    if (!pc->topo.closed[d])
+        return x;
+    double r = fmod(x - pc->lo[d], period(pc, d));
+    return pc->lo[d] + (r < 0 ? r + period(pc, d) : r);
+}
+
+/* The parameter left free at uv when S(uv) is a pole: 1 (v free, on a u edge), 0 (u free, on
+ * a v edge), -1 if uv is not at a pole. */
+static int free_param(const pcurve_ctx *pc, const double uv[2])
+{
+    static const int dir_of_edge[4] = {0, 0, 1, 1};
+    for (int e = 0; e < 4; ++e) {
+        if (!pc->topo.degenerate[e])
+            continue;
+        int d = dir_of_edge[e];
+        double edge = (e % 2) ? pc->hi[d] : pc->lo[d];
+        double q[3];
+        sc_nurbs_surface_eval(pc->s, uv[0], uv[1], q);
+        double dq = sqrt((q[0] - pc->topo.pole[e][0]) * (q[0] - pc->topo.pole[e][0]) +
+                         (q[1] - pc->topo.pole[e][1]) * (q[1] - pc->topo.pole[e][1]) +
+                         (q[2] - pc->topo.pole[e][2]) * (q[2] - pc->topo.pole[e][2]));
+        if (fabs(uv[d] - edge) <= 1e-9 * period(pc, d) || dq <= pc->topo.eps)
+            return 1 - d;
+    }
+    return -1;
+}
+
+/* Inverts c3(t) starting from the unwrapped guess g; writes the unwrapped result. */
+static double invert_near(const pcurve_ctx *pc, const double p[3], const double *g, double uv[2])
+{
+    double d = INFINITY;
+    if (sc_surface_invert_topo(pc->s, &pc->topo, p, g, uv, &d) != SC_OK)
+        return INFINITY;
+    if (g && !(d <= pc->tol)) {
+        /* The continuation lost the branch (or never had it): restart from the grid. */
+        double uv2[2], d2;
+        if (sc_surface_invert_topo(pc->s, &pc->topo, p, NULL, uv2, &d2) == SC_OK && d2 < d)
+            uv[0] = uv2[0], uv[1] = uv2[1], d = d2;
+    }
+    if (g)
+        for (int k = 0; k < 2; ++k)
+            uv[k] = unwrap(pc, k, uv[k], g[k]);
+    return d;
+}
+
+static void table_guess(const pcurve_ctx *pc, double t, double g[2])
+{
+    double x = (t - pc->t0) / (pc->t1 - pc->t0) * (pc->n - 1);
+    int i = (int)floor(x);
+    i = i < 0 ? 0 : (i > pc->n - 2 ? pc->n - 2 : i);
+    double f = x - i;
+    for (int k = 0; k < 2; ++k)
+        g[k] = (1 - f) * pc->uv[2 * i + k] + f * pc->uv[2 * (i + 1) + k];
+}
+
+/* The function sc_fit_curve approximates. A sample that cannot be inverted within tol becomes
+ * NaN, which makes the fit fail; pcurve_ctx keeps where and by how much for the message. */
+static void pcurve_fn(void *vctx, double t, double *out)
+{
+    pcurve_ctx *pc = vctx;
+    double p[3], g[2];
+    sc_nurbs_curve_eval(pc->c3, t, p);
+    table_guess(pc, t, g);
+    double d = invert_near(pc, p, g, out);
+    int fp = free_param(pc, out);
+    if (fp >= 0)
+        out[fp] = g[fp];
+    if (!(d <= pc->tol)) {
+        if (isnan(pc->fail_t))
+            pc->fail_t = t, pc->fail_d = d;
+        out[0] = out[1] = NAN;
+    }
+}
+
+/* Fills the table; the free parameter of pole samples is interpolated afterwards from the
+ * nearest regular samples on either side, then whole periods are shifted to centre the curve. */
+static sc_status build_table(pcurve_ctx *pc, sc_error *err)
+{
+    int *pole = sc_calloc((size_t)pc->n, sizeof(int));
+    if (!pole)
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "pcurve: out of memory");
+    int last_regular = -1;
+    for (int i = 0; i < pc->n; ++i) {
+        double t = pc->t0 + (pc->t1 - pc->t0) * i / (pc->n - 1), p[3];
+        sc_nurbs_curve_eval(pc->c3, t, p);
+        double *uv = pc->uv + 2 * i;
+        const double *g = i > 0 ? uv - 2 : NULL;
+        double d = invert_near(pc, p, g, uv);
+        if (!(d <= pc->tol)) {
+            free(pole);
+            pc->fail_d = d;
+            return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                                "pcurve: curve is %.3g from the surface at t=%.9g (tolerance %.3g)", d, t,
+                                pc->tol);
+        }
+        int fp = free_param(pc, uv);
+        pole[i] = fp + 1; /* 0: regular, 1: u free, 2: v free */
+        if (fp < 0) {
+            /* Unwrap against the last regular sample: a pole sample's free value is arbitrary. */
+            if (last_regular >= 0)
+                for (int k = 0; k < 2; ++k)
+                    uv[k] = unwrap(pc, k, uv[k], pc->uv[2 * last_regular + k]);
+            last_regular = i;
+        }
+    }
+    for (int i = 0; i < pc->n; ++i) {
+        if (!pole[i])
+            continue;
+        int k = pole[i] - 1, a = i, b = i;
+        while (a >= 0 && pole[a])
+            --a;
+        while (b < pc->n && pole[b])
+            ++b;
+        if (a < 0 && b >= pc->n)
+            break; /* the whole curve sits at a pole: nothing to interpolate from */
+        for (int j = i; j < b; ++j) {
+            if (a < 0)
+                pc->uv[2 * j + k] = pc->uv[2 * b + k];
+            else if (b >= pc->n)
+                pc->uv[2 * j + k] = pc->uv[2 * a + k];
+            else
+                pc->uv[2 * j + k] =
+                    pc->uv[2 * a + k] + (pc->uv[2 * b + k] - pc->uv[2 * a + k]) * (j - a) / (b - a);
+        }
+        i = b - 1;
+    }
+    free(pole);
+    for (int k = 0; k < 2; ++k) {
+        if (!pc->topo.closed[k])
+            continue;
+        double mn = INFINITY, mx = -INFINITY;
+        for (int i = 0; i < pc->n; ++i)
+            mn = fmin(mn, pc->uv[2 * i + k]), mx = fmax(mx, pc->uv[2 * i + k]);
+        double shift =
+            period(pc, k) * nearbyint((0.5 * (pc->lo[k] + pc->hi[k]) - 0.5 * (mn + mx)) / period(pc, k));
+        for (int i = 0; i < pc->n; ++i)
+            pc->uv[2 * i + k] += shift;
+    }
+    return SC_OK;
+}
+
+/* Largest parametric speed sqrt(|Su|^2 + |Sv|^2) over the table: a 2D error e moves the
+ * surface point by at most speed * e. */
+static double max_speed(const pcurve_ctx *pc)
+{
+    double L = 0;
+    for (int i = 0; i < pc->n; ++i) {
+        double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1][3];
+        sc_nurbs_surface_derivs(pc->s, wrap(pc, 0, pc->uv[2 * i]), wrap(pc, 1, pc->uv[2 * i + 1]), 1, D);
+        double su = sqrt(D[1][0][0] * D[1][0][0] + D[1][0][1] * D[1][0][1] + D[1][0][2] * D[1][0][2]);
+        double sv = sqrt(D[0][1][0] * D[0][1][0] + D[0][1][1] * D[0][1][1] + D[0][1][2] * D[0][1][2]);
+        L = fmax(L, hypot(su, sv));
+    }
+    return L;
+}
+
+/* 3D deviation max |S(pcurve(t)) - c3(t)| on n_check uniform parameters. */
+static double deviation_3d(const pcurve_ctx *pc, const sc_nurbs_curve *pcurve, int n_check)
+{
+    double e = 0;
+    for (int i = 0; i < n_check; ++i) {
+        double t = pc->t0 + (pc->t1 - pc->t0) * i / (n_check - 1), p[3], uv[2], q[3];
+        sc_nurbs_curve_eval(pc->c3, t, p);
+        sc_nurbs_curve_eval(pcurve, t, uv);
+        sc_nurbs_surface_eval(pc->s, wrap(pc, 0, uv[0]), wrap(pc, 1, uv[1]), q);
+        e = fmax(e, sqrt((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
+                         (q[2] - p[2]) * (q[2] - p[2])));
+    }
+    return e;
+}
+
+sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, double tol,
+                        sc_nurbs_curve *out2d, double *max_err, sc_error *err)
+{
+    if (out2d)
+        memset(out2d, 0, sizeof *out2d);
+    if (max_err)
+        *max_err = INFINITY;
+    if (!s || !c3 || !out2d)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "pcurve: missing surface, curve or output");
+    if (!(tol > 0) || !isfinite(tol))
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "pcurve: tolerance %g must be positive", tol);
+    if (c3->dim != 3)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "pcurve: model-space curve has dim %d, not 3",
+                            c3->dim);
+    sc_status st = sc_nurbs_surface_validate(s, err);
+    if (st == SC_OK)
+        st = sc_nurbs_curve_validate(c3, err);
+    if (st != SC_OK) {
+        sc_error_prefix(err, "pcurve: ");
+        return st;
+    }
+    pcurve_ctx pc = {.s = s, .c3 = c3, .tol = tol, .fail_t = NAN};
+    sc_surface_detect_topology(s, &pc.topo);
+    sc_nurbs_surface_domain(s, &pc.lo[0], &pc.hi[0], &pc.lo[1], &pc.hi[1]);
+    sc_nurbs_curve_domain(c3, &pc.t0, &pc.t1);
+    long n = (long)TABLE_PER_SPAN * (c3->n_ctrl - c3->degree) + 1;
+    pc.n = (int)(n < TABLE_MIN ? TABLE_MIN : (n > TABLE_MAX ? TABLE_MAX : n));
+    pc.uv = sc_calloc(2 * (size_t)pc.n, sizeof(double));
+    if (!pc.uv)
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "pcurve: out of memory");
+    st = build_table(&pc, err);
+    if (st != SC_OK) {
+        if (max_err)
+            *max_err = pc.fail_d;
+        free(pc.uv);
+        return st;
+    }
+    double speed = max_speed(&pc);
+    if (!(speed > 0)) {
+        free(pc.uv);
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "pcurve: surface has no parametric extent");
+    }
+    /* Half the budget for the 2D fit: the samples themselves may sit up to tol off the surface
+     * only if c3 does, which the refits below then expose. */
+    double tol2 = 0.5 * tol / speed, dev = INFINITY;
+    int max_ctrl = 8 * c3->n_ctrl < 1024 ? 1024 : 8 * c3->n_ctrl;
+    for (int attempt = 0; attempt < MAX_REFITS; ++attempt) {
+        double fit_err;
+        sc_nurbs_curve_free(out2d);
+        st = sc_fit_curve(pcurve_fn, &pc, 2, pc.t0, pc.t1, PCURVE_DEGREE, tol2, max_ctrl, out2d, &fit_err,
+                          err);
+        if (st != SC_OK) {
+            if (!isnan(pc.fail_t))
+                st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                                  "pcurve: curve is %.3g from the surface at t=%.9g (tolerance %.3g)",
+                                  pc.fail_d, pc.fail_t, tol);
+            else
+                sc_error_prefix(err, "pcurve: ");
+            break;
+        }
+        /* Ten times the fit's own sampling density (it fits PCURVE_DEGREE + 2 points per span). */
+        int n_check = 10 * (PCURVE_DEGREE + 2) * out2d->n_ctrl;
+        n_check = n_check < 4 * pc.n ? 4 * pc.n : n_check;
+        dev = deviation_3d(&pc, out2d, n_check);
+        if (dev <= tol)
+            break;
+        tol2 *= fmin(0.5, 0.8 * tol / dev);
+    }
+    if (st == SC_OK && !(dev <= tol))
+        st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                          "pcurve: 3D deviation %.3g > tolerance %.3g after %d refits", dev, tol, MAX_REFITS);
+    if (st != SC_OK && !isnan(pc.fail_t))
+        dev = pc.fail_d;
+    if (st != SC_OK)
+        sc_nurbs_curve_free(out2d);
+    if (max_err)
+        *max_err = dev;
+    free(pc.uv);
+    return st;
+}

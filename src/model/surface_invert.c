@@ -1,0 +1,148 @@
+/* Point inversion (P&T §6.1): Newton's method on f(u,v) = |S(u,v) - P|^2 / 2 with the exact
+ * Hessian (second derivatives from math/nurbs_deriv.h), falling back to damped Gauss–Newton
+ * where the Hessian is not positive definite (far from the surface, saddle regions) or singular
+ * (at a pole dS/du = 0). Every step is line-searched so the distance never grows, which keeps
+ * the iteration inside the basin it started in — what curve continuation needs. */
+#include "model/fit.h"
+
+#include "math/nurbs_deriv.h"
+
+#include <string.h>
+
+#define MAX_NEWTON   64
+#define MAX_HALVINGS 40
+/* Coarse start grid: points per direction, per control point, within bounds. */
+#define GRID_PER_CTRL 4
+#define GRID_MIN      8
+#define GRID_MAX      64
+
+typedef struct domain {
+    double lo[2], hi[2];
+    int closed[2];
+} domain;
+
+/* Into the domain: wrapped by the period across a seam, clamped otherwise. */
+static double to_domain(const domain *dm, int d, double x)
+{
+    double lo = dm->lo[d], hi = dm->hi[d];
+    if (dm->closed[d] && (x < lo || x > hi)) {
+        double per = hi - lo, r = fmod(x - lo, per);
+        x = lo + (r < 0 ? r + per : r);
+    }
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+static double dist_at(const sc_nurbs_surface *s, const double uv[2], const double p[3])
+{
+    double q[3];
+    sc_nurbs_surface_eval(s, uv[0], uv[1], q);
+    return sqrt((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
+                (q[2] - p[2]) * (q[2] - p[2]));
+}
+
+static double dot3(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* Best point of a (g+1) x (g+1) parameter grid. */
+static void grid_start(const sc_nurbs_surface *s, const domain *dm, const double p[3], double uv[2])
+{
+    int gu = GRID_PER_CTRL * s->n_u, gv = GRID_PER_CTRL * s->n_v;
+    gu = gu < GRID_MIN ? GRID_MIN : (gu > GRID_MAX ? GRID_MAX : gu);
+    gv = gv < GRID_MIN ? GRID_MIN : (gv > GRID_MAX ? GRID_MAX : gv);
+    double best = INFINITY;
+    for (int j = 0; j <= gv; ++j)
+        for (int i = 0; i <= gu; ++i) {
+            double c[2] = {dm->lo[0] + (dm->hi[0] - dm->lo[0]) * i / gu,
+                           dm->lo[1] + (dm->hi[1] - dm->lo[1]) * j / gv};
+            double d = dist_at(s, c, p);
+            if (d < best)
+                best = d, uv[0] = c[0], uv[1] = c[1];
+        }
+}
+
+/* Newton step delta solving H delta = -g (returns 2), or the damped Gauss–Newton step when H is
+ * not positive definite (returns 1). Returns 0 when no descent direction exists (zero
+ * Jacobian). */
+static int newton_step(double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1][3], const double p[3],
+                       double delta[2])
+{
+    double r[3] = {D[0][0][0] - p[0], D[0][0][1] - p[1], D[0][0][2] - p[2]};
+    const double *Su = D[1][0], *Sv = D[0][1];
+    double g[2] = {dot3(r, Su), dot3(r, Sv)};
+    double J00 = dot3(Su, Su), J01 = dot3(Su, Sv), J11 = dot3(Sv, Sv);
+    double H00 = J00 + dot3(r, D[2][0]), H01 = J01 + dot3(r, D[1][1]), H11 = J11 + dot3(r, D[0][2]);
+    double det = H00 * H11 - H01 * H01;
+    int newton = H00 > 0 && det > 1e-12 * H00 * H11;
+    if (!newton) {
+        /* J^T J is positive semi-definite; the damping makes it definite at a pole (J00 = 0)
+         * while changing a regular step only at rounding level. */
+        double lambda = 1e-9 * (J00 + J11);
+        if (!(lambda > 0))
+            return 0;
+        H00 = J00 + lambda, H01 = J01, H11 = J11 + lambda;
+        det = H00 * H11 - H01 * H01;
+    }
+    delta[0] = -(H11 * g[0] - H01 * g[1]) / det;
+    delta[1] = -(H00 * g[1] - H01 * g[0]) / det;
+    return isfinite(delta[0]) && isfinite(delta[1]) ? 1 + newton : 0;
+}
+
+sc_status sc_surface_invert_topo(const sc_nurbs_surface *s, const sc_surface_topology *topo,
+                                 const double p[3], const double *guess, double uv[2], double *dist)
+{
+    if (!s || !s->ctrl || !p || !uv || !isfinite(p[0]) || !isfinite(p[1]) || !isfinite(p[2]))
+        return SC_ERR_INVALID;
+    if (guess && (!isfinite(guess[0]) || !isfinite(guess[1])))
+        return SC_ERR_INVALID;
+    domain dm;
+    sc_nurbs_surface_domain(s, &dm.lo[0], &dm.hi[0], &dm.lo[1], &dm.hi[1]);
+    dm.closed[0] = topo->closed[0], dm.closed[1] = topo->closed[1];
+    double cur[2];
+    if (guess)
+        cur[0] = to_domain(&dm, 0, guess[0]), cur[1] = to_domain(&dm, 1, guess[1]);
+    else
+        grid_start(s, &dm, p, cur);
+    double d = dist_at(s, cur, p), p_norm = sqrt(dot3(p, p));
+    for (int it = 0; it < MAX_NEWTON && d > 0; ++it) {
+        double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1][3], delta[2];
+        sc_nurbs_surface_derivs(s, cur[0], cur[1], 2, D);
+        int kind = newton_step(D, p, delta);
+        if (!kind)
+            break;
+        double alpha = 1, next[2], dn = d;
+        int accepted = 0;
+        for (int h = 0; h < MAX_HALVINGS && !accepted; ++h, alpha *= 0.5) {
+            next[0] = to_domain(&dm, 0, cur[0] + alpha * delta[0]);
+            next[1] = to_domain(&dm, 1, cur[1] + alpha * delta[1]);
+            dn = dist_at(s, next, p);
+            /* Near the minimum the distance is flat to second order, so it stops resolving the
+             * foot point at about sqrt(eps); a full Newton step that keeps the distance within
+             * rounding is taken anyway, and converges quadratically. */
+            accepted = dn < d || (h == 0 && kind == 2 && dn <= d + 1e-14 * (d + p_norm));
+        }
+        if (!accepted)
+            break; /* at a (possibly constrained) minimum up to rounding */
+        /* Converged when the step no longer moves the parameters beyond rounding. */
+        int moved = fabs(next[0] - cur[0]) > 1e-15 * (dm.hi[0] - dm.lo[0] + fabs(cur[0])) ||
+                    fabs(next[1] - cur[1]) > 1e-15 * (dm.hi[1] - dm.lo[1] + fabs(cur[1]));
+        cur[0] = next[0], cur[1] = next[1], d = dn;
+        if (!moved)
+            break;
+    }
+    uv[0] = cur[0], uv[1] = cur[1];
+    if (dist)
+        *dist = d;
+    return isfinite(d) ? SC_OK : SC_ERR_INVALID;
+}
+
+sc_status sc_surface_invert(const sc_nurbs_surface *s, const double p[3], const double *guess, double uv[2],
+                            double *dist)
+{
+    if (!s || !s->ctrl)
+        return SC_ERR_INVALID;
+    sc_surface_topology topo;
+    sc_surface_detect_topology(s, &topo);
+    return sc_surface_invert_topo(s, &topo, p, guess, uv, dist);
+}
