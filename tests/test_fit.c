@@ -442,6 +442,148 @@ static void test_pcurve_bad_input(void **state)
     sc_nurbs_surface_free(&cyl);
 }
 
+/* Max distance, over random (u,v) of the base domain, between the fitted offset and the
+ * closed-form offset point ref(u,v). */
+typedef void (*offset_ref_fn)(const sc_nurbs_surface *base, double d, double u, double v, double out[3]);
+
+static double offset_deviation(const sc_nurbs_surface *base, const sc_nurbs_surface *off, double d,
+                               offset_ref_fn ref, uint64_t seed)
+{
+    double u0, u1, v0, v1, a0, a1, b0, b1;
+    sc_nurbs_surface_domain(base, &u0, &u1, &v0, &v1);
+    sc_nurbs_surface_domain(off, &a0, &a1, &b0, &b1);
+    sc_assert_near(a0, u0, 0);
+    sc_assert_near(a1, u1, 0);
+    sc_assert_near(b0, v0, 0);
+    sc_assert_near(b1, v1, 0);
+    sc_rng rng = {seed};
+    double e = 0;
+    for (int k = 0; k < 20000; ++k) {
+        double u = sc_rng_range(&rng, u0, u1), v = sc_rng_range(&rng, v0, v1), want[3], got[3];
+        if (k < 4) /* the corners, where poles and seams sit */
+            u = (k & 1) ? u1 : u0, v = (k & 2) ? v1 : v0;
+        ref(base, d, u, v, want);
+        sc_nurbs_surface_eval(off, u, v, got);
+        e = fmax(e, dist3(want, got));
+    }
+    return e;
+}
+
+/* Plane z = 1 + 0.3x - 0.2y, unit normal (-0.3, 0.2, 1)/|.| (the sense of dS/du x dS/dv
+ * for x growing with u and y with v). */
+static void plane_ref(const sc_nurbs_surface *base, double d, double u, double v, double out[3])
+{
+    const double n[3] = {-0.3, 0.2, 1}, len = sqrt(0.09 + 0.04 + 1);
+    sc_nurbs_surface_eval(base, u, v, out);
+    for (int k = 0; k < 3; ++k)
+        out[k] += d * n[k] / len;
+}
+
+/* Cylinder / sphere about the origin: the offset point is the base point scaled radially
+ * (in xy for the cylinder, in 3D for the sphere) from radius r to r + d. */
+static double ref_radius;
+static void cylinder_ref(const sc_nurbs_surface *base, double d, double u, double v, double out[3])
+{
+    sc_nurbs_surface_eval(base, u, v, out);
+    out[0] *= (ref_radius + d) / ref_radius, out[1] *= (ref_radius + d) / ref_radius;
+}
+static void sphere_ref(const sc_nurbs_surface *base, double d, double u, double v, double out[3])
+{
+    sc_nurbs_surface_eval(base, u, v, out);
+    for (int k = 0; k < 3; ++k)
+        out[k] *= (ref_radius + d) / ref_radius;
+}
+
+/* A polynomial plane patch (degree 2 x 3, uneven knots and control spacing) has a polynomial
+ * offset of the same degrees, which the bicubic fit on the base's breakpoints reproduces to
+ * rounding; a wrong normal or a lost breakpoint would show at once. */
+static void test_offset_plane(void **state)
+{
+    (void)state;
+    sc_nurbs_surface pl, off;
+    assert_int_equal(sc_nurbs_surface_init(&pl, 2, 3, 4, 5), SC_OK);
+    const double ku[] = {0, 0, 0, 0.3, 1, 1, 1}, kv[] = {-1, -1, -1, -1, 0.5, 2, 2, 2, 2};
+    memcpy(pl.knots_u, ku, sizeof ku), memcpy(pl.knots_v, kv, sizeof kv);
+    sc_rng rng = {0x91a4e};
+    for (int j = 0; j < 5; ++j)
+        for (int i = 0; i < 4; ++i) {
+            double *P = pl.ctrl + 3 * (j * 4 + i);
+            P[0] = i + sc_rng_range(&rng, -0.3, 0.3), P[1] = j + sc_rng_range(&rng, -0.3, 0.3);
+            P[2] = 1 + 0.3 * P[0] - 0.2 * P[1];
+        }
+    double e;
+    sc_error err = {0};
+    assert_int_equal(sc_offset_surface_fit(&pl, 0.7, 1e-6, &off, &e, &err), SC_OK);
+    double dev = offset_deviation(&pl, &off, 0.7, plane_ref, 0x91a4f);
+    print_message("plane offset: %d x %d control points, fitter %.3g, independent %.3g\n", off.n_u, off.n_v,
+                  e, dev);
+    if (!(dev <= 1e-12 && e <= 1e-12))
+        fail_msg("seed 0x91a4f: plane offset deviation %.3g (fitter %.3g) is not exact", dev, e);
+    sc_nurbs_surface_free(&off);
+    sc_nurbs_surface_free(&pl);
+}
+
+/* Offsets of the rational cylinder (radius 2 -> 2.5 outwards, 1.5 inwards) meet 1e-6 and of the
+ * sphere (radius 1.5 -> 1.8, through both poles, where dS/du = 0) 1e-5 (a coarser tolerance
+ * only to keep the test fast) against the closed form, with the base's parametrisation kept. */
+static void test_offset_cylinder_sphere(void **state)
+{
+    (void)state;
+    sc_nurbs_surface base, off;
+    double e, dev;
+    sc_error err = {0};
+    make_cylinder(&base, 2, 3);
+    ref_radius = 2;
+    for (int k = 0; k < 2; ++k) {
+        double d = k ? -0.5 : 0.5;
+        assert_int_equal(sc_offset_surface_fit(&base, d, 1e-6, &off, &e, &err), SC_OK);
+        dev = offset_deviation(&base, &off, d, cylinder_ref, 0xcc1 + k);
+        print_message("cylinder offset %g: %d x %d control points, fitter %.3g, independent %.3g\n", d,
+                      off.n_u, off.n_v, e, dev);
+        if (!(dev <= 1e-6 && e <= 1e-6))
+            fail_msg("seed %#x: cylinder offset deviation %.3g (fitter %.3g)", 0xcc1 + k, dev, e);
+        sc_nurbs_surface_free(&off);
+    }
+    sc_nurbs_surface_free(&base);
+    make_sphere(&base, 1.5);
+    ref_radius = 1.5;
+    assert_int_equal(sc_offset_surface_fit(&base, 0.3, 1e-5, &off, &e, &err), SC_OK);
+    dev = offset_deviation(&base, &off, 0.3, sphere_ref, 0x5b4);
+    print_message("sphere offset: %d x %d control points, fitter %.3g, independent %.3g\n", off.n_u, off.n_v,
+                  e, dev);
+    if (!(dev <= 1e-5 && e <= 1e-5))
+        fail_msg("seed 0x5b4: sphere offset deviation %.3g (fitter %.3g)", dev, e);
+    double pole[3];
+    sc_nurbs_surface_eval(&off, 1.3, 2, pole);
+    sc_assert_near(pole[2], 1.8, 1e-5);
+    sc_nurbs_surface_free(&off);
+    sc_nurbs_surface_free(&base);
+}
+
+static void test_offset_bad_input(void **state)
+{
+    (void)state;
+    sc_nurbs_surface base, off;
+    double e;
+    sc_error err = {0};
+    make_cylinder(&base, 2, 3);
+    assert_int_equal(sc_offset_surface_fit(&base, NAN, 1e-6, &off, &e, NULL), SC_ERR_INVALID);
+    assert_int_equal(sc_offset_surface_fit(&base, 1, 0, &off, &e, NULL), SC_ERR_INVALID);
+    assert_int_equal(sc_offset_surface_fit(&base, 1, INFINITY, &off, &e, NULL), SC_ERR_INVALID);
+    /* Impossible tolerance: stops at the control-point limit with an error, no result. */
+    assert_int_equal(sc_offset_surface_fit(&base, 1, 1e-300, &off, &e, &err), SC_ERR_INVALID);
+    assert_true(isfinite(e) && e > 1e-300);
+    assert_null(off.ctrl);
+    /* A surface collapsed to one point has no normal anywhere. */
+    for (int i = 0; i < 18; ++i)
+        base.ctrl[3 * i] = base.ctrl[3 * i + 1] = base.ctrl[3 * i + 2] = 1;
+    assert_int_equal(sc_offset_surface_fit(&base, 1, 1e-6, &off, &e, &err), SC_ERR_INVALID);
+    assert_non_null(strstr(err.message, "normal"));
+    base.ctrl[5] = NAN;
+    assert_int_equal(sc_offset_surface_fit(&base, 1, 1e-6, &off, &e, NULL), SC_ERR_INVALID);
+    sc_nurbs_surface_free(&base);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -454,6 +596,9 @@ int main(void)
         cmocka_unit_test(test_pcurve_circle_on_cylinder),
         cmocka_unit_test(test_pcurve_across_seam),
         cmocka_unit_test(test_pcurve_bad_input),
+        cmocka_unit_test(test_offset_plane),
+        cmocka_unit_test(test_offset_cylinder_sphere),
+        cmocka_unit_test(test_offset_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
