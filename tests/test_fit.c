@@ -407,6 +407,16 @@ static void test_pcurve_across_seam(void **state)
     sc_assert_near(umax - umin, 4, 1e-6); /* exactly one period, continuously */
     sc_nurbs_curve_free(&pc), sc_nurbs_curve_free(&c3);
 
+    /* A line running along the seam itself (a common trim edge of closed faces): every sample
+     * has two valid u, the pcurve must stay on one side (u = 0 or u = 4), not alternate. */
+    const polar_curve seam = {.th0 = 0, .th1 = 0, .z0 = 0.2, .z1 = 2.8, .r = 2};
+    make_polar_curve(&seam, &c3);
+    assert_int_equal(sc_pcurve_fit(&cyl, &c3, 1e-6, &pc, &e, &err), SC_OK);
+    check_pcurve(&cyl, &c3, &pc, 1e-6, 0x5ea4, &umin, &umax);
+    assert_true(umax - umin < 1e-6);
+    assert_true(fabs(umin) < 1e-6 || fabs(umin - 4) < 1e-6);
+    sc_nurbs_curve_free(&pc), sc_nurbs_curve_free(&c3);
+
     /* A meridian from the equator up to the north pole: at the pole u is free and must follow
      * the neighbours (constant), not whatever the inversion returned. */
     const polar_curve mer = {.th0 = 1, .th1 = 1, .z0 = 0, .z1 = TWO_PI / 4, .r = 1.5, .on_sphere = 1};
@@ -570,10 +580,19 @@ static void test_offset_bad_input(void **state)
     assert_int_equal(sc_offset_surface_fit(&base, NAN, 1e-6, &off, &e, NULL), SC_ERR_INVALID);
     assert_int_equal(sc_offset_surface_fit(&base, 1, 0, &off, &e, NULL), SC_ERR_INVALID);
     assert_int_equal(sc_offset_surface_fit(&base, 1, INFINITY, &off, &e, NULL), SC_ERR_INVALID);
-    /* Impossible tolerance: stops at the control-point limit with an error, no result. */
-    assert_int_equal(sc_offset_surface_fit(&base, 1, 1e-300, &off, &e, &err), SC_ERR_INVALID);
-    assert_true(isfinite(e) && e > 1e-300);
-    assert_null(off.ctrl);
+    /* An impossible tolerance (below rounding, on the plane whose offset is otherwise exact)
+     * ends with an error once refining stops helping, and leaves no result. */
+    {
+        sc_nurbs_surface pl;
+        assert_int_equal(sc_nurbs_surface_init(&pl, 1, 1, 2, 2), SC_OK);
+        pl.knots_u[2] = pl.knots_u[3] = pl.knots_v[2] = pl.knots_v[3] = 1;
+        const double P[12] = {0, 0, 0, 1, 0, 0.3, 0, 1, 0.2, 1, 1, 0.5};
+        memcpy(pl.ctrl, P, sizeof P);
+        assert_int_equal(sc_offset_surface_fit(&pl, 1, 1e-300, &off, &e, &err), SC_ERR_INVALID);
+        assert_true(isfinite(e) && e > 1e-300 && e < 1e-12);
+        assert_null(off.ctrl);
+        sc_nurbs_surface_free(&pl);
+    }
     /* A surface collapsed to one point has no normal anywhere. */
     for (int i = 0; i < 18; ++i)
         base.ctrl[3 * i] = base.ctrl[3 * i + 1] = base.ctrl[3 * i + 2] = 1;
