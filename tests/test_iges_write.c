@@ -636,8 +636,10 @@ static void load_sample(const char *name, iges *f)
 
 /* bracket.igs: rational faces, a degree >= 5 face, a face with >= 3 holes, a loop of >= 40
  * curves, an untrimmed face, colours; the plate's arc and the wall's bottom edge are the same 3D
- * curve (evaluated through each face's own surface and pcurve, equal to 1e-12 of the model size),
- * and the wall lies exactly on its cylinder (radius 20 about (100,60), closed form). */
+ * curve (evaluated through each face's own surface and pcurve, equal to 1e-12 of the model size
+ * 100 mm: both are the same rational quadratic, so only rounding separates them), and the wall
+ * and the torus patch lie on their closed-form cylinder and torus (a polynomial approximation
+ * of either would be off by 1e-3 or more). */
 static void test_sample_bracket(void **state)
 {
     (void)state;
@@ -690,6 +692,22 @@ static void test_sample_bracket(void **state)
     assert_true(worst <= 1e-12 * 100);
     for (int i = 0; i < 2; ++i)
         sc_nurbs_surface_free(&s[i]), sc_nurbs_curve_free(&c[i]);
+
+    /* Face 2 lies exactly on its torus: (|(x,y) - (50,-30)| - 25)^2 + z^2 = 8^2. */
+    const entity *torus = NULL;
+    for (int k = 0, seen = 0; k < f.n_ent && !torus; ++k)
+        if (f.ent[k].type == 144 && seen++ == 2)
+            torus = &f.ent[k];
+    assert_non_null(torus);
+    sc_nurbs_surface ts;
+    surface_of(iges_at(&f, par_int(torus, 1), 128), &ts);
+    sc_rng r = {7};
+    for (int k = 0; k < 500; ++k) {
+        double p[3];
+        sc_nurbs_surface_eval(&ts, sc_rng_uniform(&r), sc_rng_uniform(&r), p);
+        sc_assert_near(hypot(hypot(p[0] - 50, p[1] + 30) - 25, p[2]), 8.0, 1e-12 * 100);
+    }
+    sc_nurbs_surface_free(&ts);
     iges_free(&f);
 }
 
