@@ -12,9 +12,10 @@
 /* IGES 5.3 §2.1: 80-column records; columns 1-72 data, 73 the section letter, 74-80 the
  * sequence number. In the parameter section columns 1-64 hold data and 66-72 the pointer back to
  * the directory entry (§2.2.4.5). */
-#define REC_DATA   72
-#define P_DATA     64
-#define MAX_STRING 60
+#define REC_DATA     72
+#define P_DATA       64
+#define MAX_STRING   60
+#define MAX_SEQUENCE 9999999 /* columns 74-80 */
 
 /* Status numbers (§2.2.4.4.9): blank/subordinate/use/hierarchy, two digits each. Curves of a
  * trim loop are physically dependent (01) parametric 2D entities (use 05); the 128 and 142 are
@@ -489,8 +490,15 @@ sc_status sc_iges_write(const sc_model *m, const char *path, const sc_iges_write
     write_colors(&w, m);
     for (int i = 0; i < m->n_faces && !w.nomem; ++i)
         write_face(&w, &m->faces[i]);
-    st = w.nomem ? sc_error_set(err, SC_ERR_NOMEM, path, 0, -1, "out of memory while formatting IGES")
-                 : write_file(&w, path, err);
+    if (w.nomem)
+        st = sc_error_set(err, SC_ERR_NOMEM, path, 0, -1, "out of memory while formatting IGES");
+    else if (w.count[SEC_D] > MAX_SEQUENCE || w.count[SEC_P] > MAX_SEQUENCE)
+        st = sc_error_set(err, SC_ERR_UNSUPPORTED, path, 0, -1,
+                          "model needs %d directory and %d parameter records; IGES sequence numbers "
+                          "have 7 digits",
+                          w.count[SEC_D], w.count[SEC_P]);
+    else
+        st = write_file(&w, path, err);
     for (int s = 0; s < 4; ++s)
         free(w.sec[s].p);
     free(w.colors);

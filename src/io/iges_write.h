@@ -36,7 +36,8 @@ typedef struct sc_iges_write_desc {
 /* Writes the model to `path`. Fails with SC_ERR_INVALID (entity = face index) when a face's
  * surface or trim curves are invalid (sc_nurbs_*_validate), a trim curve is not 2D, a loop is
  * empty, a colour is outside [0,1], or m->unit_mm is none of the IGES units (G14 flags 1..11);
- * with SC_ERR_IO when the file cannot be written; SC_ERR_NOMEM when memory runs out. The whole
+ * with SC_ERR_IO when the file cannot be written; SC_ERR_NOMEM when memory runs out;
+ * SC_ERR_UNSUPPORTED when a section would pass 9 999 999 records (7-digit sequence numbers). The whole
  * file is formatted in memory first: an invalid model or a lack of memory leaves `path` untouched,
  * a failed write removes the partial file. */
 sc_status sc_iges_write(const sc_model *m, const char *path, const sc_iges_write_desc *d, sc_error *err);
