@@ -1,0 +1,107 @@
+/* sc_iges_read: the order of an IGES import. Entities owned by a face, shell or subfigure are
+ * marked first, so that what is left are the independent faces: 186 solids, 514 shells, 510
+ * faces, 144/143 trimmed and bounded surfaces, 408 subfigure instances and surfaces no face
+ * references (untrimmed faces). Curves, points and annotations add no faces. */
+#include "io/iges.h"
+
+#include "io/iges_file.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* Model size before the import, for the default tolerance: the box of the control points and
+ * end points of the B-spline, line and point entities, with their transforms. Entities that
+ * fail to parse are skipped here; the import reports them. */
+static double estimate_size(iges_file *f)
+{
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    sc_error *keep = f->err;
+    f->err = NULL;
+    for (int i = 0; i < f->n_ent; ++i) {
+        int t = f->ent[i].type;
+        if (t != 110 && t != 116 && t != 126 && t != 128)
+            continue;
+        int first = 1, n = 0;
+        if (t == 110)
+            n = 2;
+        else if (t == 116)
+            n = 1;
+        else if (t == 126) {
+            int k, m;
+            if (iges_int(f, i, 1, &k) || iges_int(f, i, 2, &m))
+                continue;
+            first = 7 + (k + m + 2) + (k + 1), n = k + 1;
+        } else {
+            int k1, k2, m1, m2;
+            if (iges_int(f, i, 1, &k1) || iges_int(f, i, 2, &k2) || iges_int(f, i, 3, &m1) ||
+                iges_int(f, i, 4, &m2))
+                continue;
+            long long cnt = (long long)(k1 + 1) * (k2 + 1);
+            if (cnt < 1 || cnt > iges_n_params(f, i))
+                continue;
+            first = 10 + (k1 + m1 + 2) + (k2 + m2 + 2) + (int)cnt, n = (int)cnt;
+        }
+        double m[12];
+        if (n < 1 || iges_entity_matrix(f, i, m) != SC_OK)
+            continue;
+        for (int j = 0; j < n; ++j) {
+            double p[3];
+            if (iges_reals(f, i, first + 3 * j, 3, p) != SC_OK)
+                break;
+            for (int k = 0; k < 3; ++k) {
+                double q = m[4 * k] * p[0] + m[4 * k + 1] * p[1] + m[4 * k + 2] * p[2] + m[4 * k + 3];
+                lo[k] = fmin(lo[k], q), hi[k] = fmax(hi[k], q);
+            }
+        }
+    }
+    f->err = keep;
+    double d = 0;
+    for (int k = 0; k < 3; ++k)
+        if (hi[k] >= lo[k])
+            d += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+    return sqrt(d);
+}
+
+static int independent_face(int type)
+{
+    return type == 186 || type == 514 || type == 510 || type == 144 || type == 143 || type == 408 ||
+           type == 128 || type == 120 || type == 122 || type == 140 || type == 108;
+}
+
+sc_status sc_iges_read(const char *path, const sc_iges_options *opt, sc_model *out, sc_error *err)
+{
+    sc_model_init(out);
+    if (!path)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "sc_iges_read: no path");
+    snprintf(out->source, sizeof out->source, "%s", path);
+    iges_file f;
+    sc_status st = iges_file_open(&f, path, err);
+    if (st != SC_OK)
+        return st;
+    sc_iges_stats stats = {.entities = f.n_ent, .max_deviation_entity = -1};
+    f.stats = opt && opt->stats ? &stats : NULL;
+    double size = estimate_size(&f);
+    f.tol = opt && opt->trim_tolerance > 0 ? opt->trim_tolerance : 1e-6 * (size > 0 ? size : 1.0);
+    stats.tolerance = f.tol;
+    out->unit_mm = f.unit_mm;
+    for (int i = 0; i < f.n_ent; ++i)
+        iges_mark_used(&f, i, 0);
+    for (int i = 0; st == SC_OK && i < f.n_ent; ++i) {
+        int t = f.ent[i].type;
+        if (f.ent[i].used || !independent_face(t))
+            continue;
+        if (t == 186 || t == 514)
+            st = iges_shell_build(&f, i, out);
+        else if (t == 408)
+            st = iges_subfigure_build(&f, i, out);
+        else
+            st = iges_face_build(&f, i, 0, out);
+    }
+    stats.faces = out->n_faces;
+    stats.bridged_gaps = f.n_bridged;
+    if (opt && opt->stats)
+        *opt->stats = stats;
+    iges_file_close(&f);
+    return st;
+}

@@ -1,0 +1,31 @@
+/* IGES 5.3 import (thesis §2.1.3, §3.4: the trimmed NURBS models of ch. 3 come from CAD
+ * exchange files). Reads the entities listed in src/io/README.md into an sc_model: faces with
+ * NURBS surfaces in model space and trim loops in each surface's parameter domain. */
+#ifndef SC_IO_IGES_H
+#define SC_IO_IGES_H
+
+#include "model/model.h"
+
+/* What an import measured; filled when sc_iges_options.stats is set. */
+typedef struct sc_iges_stats {
+    int entities;             /* directory entries */
+    int faces;                /* faces imported */
+    int bridged_gaps;         /* trim-loop gaps above the tolerance closed by a line segment */
+    int checked_curves;       /* trim curves given both in parameter and model space */
+    double max_deviation;     /* worst distance S(pcurve(t)) to the model-space curve (model units) */
+    int max_deviation_entity; /* DE number of the face where max_deviation occurs, -1 if none */
+    double tolerance;         /* trim tolerance used (model units) */
+} sc_iges_stats;
+
+typedef struct sc_iges_options {
+    double trim_tolerance; /* model units; 0 = 1e-6 * model size */
+    sc_iges_stats *stats;  /* optional: measurements of the import (costs extra work) */
+} sc_iges_options;
+
+/* Reads path into out (initialised here; freed by the caller with sc_model_free, also on
+ * failure). opt may be NULL. On failure err names the file, the line (the P record of the
+ * entity's parameter data, or its D record) and the entity (DE number). A file with no face
+ * entities gives a model with 0 faces. Bézier patches are not extracted here. */
+sc_status sc_iges_read(const char *path, const sc_iges_options *opt, sc_model *out, sc_error *err);
+
+#endif

@@ -1,0 +1,380 @@
+/* IGES surface entities as NURBS surfaces (IGES 5.3 §4.9–4.32): 108 plane, 120 surface of
+ * revolution, 122 tabulated cylinder, 128 rational B-spline surface, 140 offset surface and
+ * 190 plane surface, each with the exact map from its IGES parameters to the NURBS ones
+ * (trim curves are written in the IGES parameters, model/model.h wants the NURBS ones).
+ *
+ * Planes have no extent of their own; they are kept as a frame and become a bilinear patch
+ * over the box of their trim curves once those are known (iges_plane_patch). Their IGES
+ * parameters are the coordinates in that frame, so the patch is parametrised by them. */
+#include "io/iges_file.h"
+
+#include "core/alloc.h"
+#include "model/fit.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+int iges_is_surface(int type)
+{
+    return type == 108 || type == 120 || type == 122 || type == 128 || type == 140 || type == 190;
+}
+
+void iges_surface_free(iges_surface *s)
+{
+    sc_nurbs_surface_free(&s->s);
+    iges_curves_free(&s->boundary);
+    memset(s, 0, sizeof *s);
+}
+
+static void transform_vec(const double m[12], double v[3])
+{
+    double x = v[0], y = v[1], z = v[2];
+    v[0] = m[0] * x + m[1] * y + m[2] * z;
+    v[1] = m[4] * x + m[5] * y + m[6] * z;
+    v[2] = m[8] * x + m[9] * y + m[10] * z;
+}
+
+static void transform_point(const double m[12], double p[3])
+{
+    transform_vec(m, p);
+    p[0] += m[3], p[1] += m[7], p[2] += m[11];
+}
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+static void cross3(const double a[3], const double b[3], double out[3])
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* A frame (ex, ey) perpendicular to the unit normal n: ex is the coordinate axis least aligned
+ * with n projected onto the plane, so a plane z = c gets u = x, v = y. */
+static void plane_axes(const double n[3], double ex[3], double ey[3])
+{
+    int k = 0;
+    for (int i = 1; i < 3; ++i)
+        if (fabs(n[i]) < fabs(n[k]))
+            k = i;
+    double e[3] = {0, 0, 0};
+    e[k] = 1;
+    double d = dot3(e, n), l = 0;
+    for (int i = 0; i < 3; ++i)
+        ex[i] = e[i] - d * n[i], l += ex[i] * ex[i];
+    for (int i = 0; i < 3; ++i)
+        ex[i] /= sqrt(l);
+    cross3(n, ex, ey);
+}
+
+sc_status iges_plane_patch(iges_surface *p, double u0, double u1, double v0, double v1)
+{
+    if (!(u1 > u0) || !(v1 > v0))
+        return SC_ERR_INVALID;
+    sc_nurbs_surface_free(&p->s); /* a provisional patch may exist */
+    sc_status st = sc_nurbs_surface_init(&p->s, 1, 1, 2, 2);
+    if (st != SC_OK)
+        return st;
+    const double u[2] = {u0, u1}, v[2] = {v0, v1};
+    for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i)
+            for (int k = 0; k < 3; ++k)
+                p->s.ctrl[3 * (2 * j + i) + k] = p->origin[k] + u[i] * p->ex[k] + v[j] * p->ey[k];
+    p->s.knots_u[0] = p->s.knots_u[1] = u0, p->s.knots_u[2] = p->s.knots_u[3] = u1;
+    p->s.knots_v[0] = p->s.knots_v[1] = v0, p->s.knots_v[2] = p->s.knots_v[3] = v1;
+    p->kind = IGES_SURF_NURBS;
+    return SC_OK;
+}
+
+/* 128 (§4.24): K1, K2, M1, M2, PROP1-5, knots S, T, weights, points (u fastest), U0..V1. */
+static sc_status bspline_surface(iges_file *f, int idx, sc_nurbs_surface *s)
+{
+    int k1, k2, m1, m2, prop[5];
+    sc_status st;
+    if ((st = iges_int(f, idx, 1, &k1)) || (st = iges_int(f, idx, 2, &k2)) ||
+        (st = iges_int(f, idx, 3, &m1)) || (st = iges_int(f, idx, 4, &m2)))
+        return st;
+    for (int i = 0; i < 5; ++i)
+        if ((st = iges_int(f, idx, 5 + i, &prop[i])))
+            return st;
+    long long n = (long long)(k1 + 1) * (k2 + 1);
+    long long need = 9 + (long long)(k1 + m1 + 2) + (k2 + m2 + 2) + 4 * n;
+    if (k1 < 1 || k2 < 1 || m1 < 1 || m2 < 1 || m1 > SC_MAX_DEGREE || m2 > SC_MAX_DEGREE || k1 < m1 ||
+        k2 < m2 || need > iges_n_params(f, idx))
+        return iges_fail(f, idx, SC_ERR_PARSE,
+                         "degrees %d x %d with %d x %d control points do not fit the data (%d values)", m1,
+                         m2, k1 + 1, k2 + 1, iges_n_params(f, idx));
+    if (sc_nurbs_surface_init(s, m1, m2, k1 + 1, k2 + 1) != SC_OK)
+        return iges_fail(f, idx, SC_ERR_NOMEM, "out of memory for %lld control points", n);
+    int p = 10, nu = k1 + m1 + 2, nv = k2 + m2 + 2;
+    if ((st = iges_reals(f, idx, p, nu, s->knots_u)) || (st = iges_reals(f, idx, p + nu, nv, s->knots_v)) ||
+        (st = iges_reals(f, idx, p + nu + nv, (int)n, s->weights)) ||
+        (st = iges_reals(f, idx, p + nu + nv + (int)n, 3 * (int)n, s->ctrl)))
+        return st;
+    if (prop[2] == 1)
+        for (long long i = 0; i < n; ++i)
+            s->weights[i] = 1.0;
+    if (sc_nurbs_surface_validate(s, f->err) != SC_OK)
+        return iges_blame(f, idx, SC_ERR_INVALID);
+    return SC_OK;
+}
+
+/* One curve entity as a single NURBS (generatrix, directrix). */
+static sc_status single_curve(iges_file *f, int idx, int child, int depth, sc_nurbs_curve *c,
+                              iges_param_map *map, const char *role)
+{
+    if (child < 0)
+        return iges_fail(f, idx, SC_ERR_PARSE, "%s pointer is null", role);
+    if (!iges_is_curve(f->ent[child].type))
+        return iges_fail(f, idx, SC_ERR_UNSUPPORTED, "%s is entity %d of type %d, not a curve", role,
+                         2 * child + 1, f->ent[child].type);
+    iges_curves l = {0};
+    sc_status st = iges_curve_build(f, child, depth + 1, &l, map);
+    if (st == SC_OK && l.n != 1)
+        st = iges_fail(f, idx, SC_ERR_UNSUPPORTED,
+                       "%s (entity %d) has %d pieces; only single curves are supported", role, 2 * child + 1,
+                       l.n);
+    if (st == SC_OK) {
+        *c = l.c[0];
+        memset(&l.c[0], 0, sizeof l.c[0]);
+    }
+    iges_curves_free(&l);
+    return st;
+}
+
+/* In the IGES parameters of a surface of revolution the generatrix parameter is u and the
+ * rotation angle (radians) v (§4.18, S(u,v) = rotation of C(u) by v). */
+static sc_status revolution(iges_file *f, int idx, int depth, iges_surface *out)
+{
+    int axis_i, gen_i;
+    double sa, ta;
+    sc_status st;
+    if ((st = iges_ptr(f, idx, 1, &axis_i)) || (st = iges_ptr(f, idx, 2, &gen_i)) ||
+        (st = iges_real(f, idx, 3, &sa)) || (st = iges_real(f, idx, 4, &ta)))
+        return st;
+    if (axis_i < 0 || f->ent[axis_i].type != 110)
+        return iges_fail(f, idx, SC_ERR_PARSE, "axis is not a line (110) entity");
+    if (!(ta > sa) || ta - sa > 2 * IGES_PI + 1e-6)
+        return iges_fail(f, idx, SC_ERR_INVALID,
+                         "rotation angles %g..%g are not an increasing range of at most 2 pi", sa, ta);
+    if (ta - sa > 2 * IGES_PI)
+        ta = sa + 2 * IGES_PI;
+    sc_nurbs_curve axis = {0}, gen = {0}, arc = {0};
+    iges_param_map gmap;
+    st = single_curve(f, idx, axis_i, depth, &axis, NULL, "axis");
+    if (st == SC_OK)
+        st = single_curve(f, idx, gen_i, depth, &gen, &gmap, "generatrix");
+    double a[3], d[3];
+    if (st == SC_OK) {
+        memcpy(a, axis.ctrl, sizeof a);
+        double l = 0;
+        for (int k = 0; k < 3; ++k)
+            d[k] = axis.ctrl[3 + k] - a[k], l += d[k] * d[k];
+        l = sqrt(l);
+        if (!(l > 0))
+            st = iges_fail(f, idx, SC_ERR_INVALID, "axis line has zero length");
+        for (int k = 0; k < 3; ++k)
+            d[k] /= l;
+    }
+    const double o[3] = {0, 0, 0}, x[3] = {1, 0, 0}, y[3] = {0, 1, 0};
+    if (st == SC_OK && iges_arc_nurbs(o, x, y, 1.0, sa, ta, &arc, &out->map_v) != SC_OK)
+        st = iges_fail(f, idx, SC_ERR_NOMEM, "cannot build the rotation arc");
+    if (st == SC_OK && sc_nurbs_surface_init(&out->s, gen.degree, 2, gen.n_ctrl, arc.n_ctrl) != SC_OK)
+        st = iges_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+    if (st == SC_OK) {
+        sc_nurbs_surface *s = &out->s;
+        memcpy(s->knots_u, gen.knots, sizeof(double) * (size_t)(gen.n_ctrl + gen.degree + 1));
+        memcpy(s->knots_v, arc.knots, sizeof(double) * (size_t)(arc.n_ctrl + 3));
+        /* Rotating P about the axis by angle t gives O + cos t r + sin t (d x r); the arc's
+         * control points (with their 1/w scaling) are exactly (cos, sin) pairs, so each
+         * generatrix point sweeps its own exact arc. */
+        for (int i = 0; i < gen.n_ctrl; ++i) {
+            const double *p = gen.ctrl + 3 * i;
+            double rel[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]}, h = dot3(rel, d), ctr[3], r[3], dr[3];
+            for (int k = 0; k < 3; ++k)
+                ctr[k] = a[k] + h * d[k], r[k] = p[k] - ctr[k];
+            cross3(d, r, dr);
+            for (int j = 0; j < arc.n_ctrl; ++j) {
+                double cs = arc.ctrl[3 * j], sn = arc.ctrl[3 * j + 1];
+                double *q = s->ctrl + 3 * ((size_t)j * (size_t)gen.n_ctrl + (size_t)i);
+                for (int k = 0; k < 3; ++k)
+                    q[k] = ctr[k] + cs * r[k] + sn * dr[k];
+                s->weights[(size_t)j * (size_t)gen.n_ctrl + (size_t)i] = gen.weights[i] * arc.weights[j];
+            }
+        }
+        out->map_u = gmap;
+    }
+    sc_nurbs_curve_free(&axis), sc_nurbs_curve_free(&gen), sc_nurbs_curve_free(&arc);
+    return st;
+}
+
+/* 122 (§4.19): S(u,v) = C(u) + v (L - C(u_start)), v in [0,1]. */
+static sc_status tabulated_cylinder(iges_file *f, int idx, int depth, iges_surface *out)
+{
+    int dir_i;
+    double l[3];
+    sc_status st;
+    if ((st = iges_ptr(f, idx, 1, &dir_i)) || (st = iges_reals(f, idx, 2, 3, l)))
+        return st;
+    sc_nurbs_curve c = {0};
+    if ((st = single_curve(f, idx, dir_i, depth, &c, &out->map_u, "directrix")))
+        return st;
+    double t0, t1, c0[3];
+    sc_nurbs_curve_domain(&c, &t0, &t1);
+    sc_nurbs_curve_eval(&c, t0, c0);
+    if (sc_nurbs_surface_init(&out->s, c.degree, 1, c.n_ctrl, 2) != SC_OK) {
+        sc_nurbs_curve_free(&c);
+        return iges_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+    }
+    sc_nurbs_surface *s = &out->s;
+    memcpy(s->knots_u, c.knots, sizeof(double) * (size_t)(c.n_ctrl + c.degree + 1));
+    s->knots_v[0] = s->knots_v[1] = 0.0, s->knots_v[2] = s->knots_v[3] = 1.0;
+    for (int i = 0; i < c.n_ctrl; ++i)
+        for (int j = 0; j < 2; ++j) {
+            for (int k = 0; k < 3; ++k)
+                s->ctrl[3 * (j * c.n_ctrl + i) + k] = c.ctrl[3 * i + k] + j * (l[k] - c0[k]);
+            s->weights[j * c.n_ctrl + i] = c.weights[i];
+        }
+    sc_nurbs_curve_free(&c);
+    return SC_OK;
+}
+
+/* 108 (§4.10): A x + B y + C z = D; form +-1 is bounded by the closed curve PTR. */
+static sc_status plane(iges_file *f, int idx, iges_surface *out)
+{
+    double abcd[4];
+    int bound;
+    sc_status st;
+    if ((st = iges_reals(f, idx, 1, 4, abcd)) || (st = iges_ptr(f, idx, 5, &bound)))
+        return st;
+    double n[3] = {abcd[0], abcd[1], abcd[2]}, l = sqrt(dot3(n, n));
+    if (!(l > 0))
+        return iges_fail(f, idx, SC_ERR_INVALID, "plane with a zero normal");
+    for (int k = 0; k < 3; ++k)
+        n[k] /= l, out->origin[k] = n[k] * abcd[3] / l;
+    plane_axes(n, out->ex, out->ey);
+    out->kind = IGES_SURF_PLANE;
+    if (bound >= 0 && f->ent[idx].form != 0) {
+        if (!iges_is_curve(f->ent[bound].type))
+            return iges_fail(f, idx, SC_ERR_UNSUPPORTED, "bounding entity %d of type %d is not a curve",
+                             2 * bound + 1, f->ent[bound].type);
+        if ((st = iges_curve_build(f, bound, 1, &out->boundary, NULL)))
+            return st;
+    }
+    return SC_OK;
+}
+
+/* 116 point / 123 direction used by 190, with the entity's transform (a direction rotates). */
+static sc_status point_or_dir(iges_file *f, int from, int idx, int type, double p[3])
+{
+    if (idx < 0 || f->ent[idx].type != type)
+        return iges_fail(f, from, SC_ERR_PARSE, "expected a %s (%d) entity",
+                         type == 116 ? "point" : "direction", type);
+    double m[12];
+    sc_status st = iges_reals(f, idx, 1, 3, p);
+    if (st == SC_OK)
+        st = iges_entity_matrix(f, idx, m);
+    if (st == SC_OK)
+        type == 116 ? transform_point(m, p) : transform_vec(m, p);
+    return st;
+}
+
+/* 190 (§4.30): location point, normal, and for form 1 a reference direction (the u axis). */
+static sc_status plane_surface(iges_file *f, int idx, iges_surface *out)
+{
+    int pi, ni, ri = -1;
+    sc_status st;
+    if ((st = iges_ptr(f, idx, 1, &pi)) || (st = iges_ptr(f, idx, 2, &ni)))
+        return st;
+    if (f->ent[idx].form == 1 && (st = iges_ptr(f, idx, 3, &ri)))
+        return st;
+    double n[3], ref[3];
+    if ((st = point_or_dir(f, idx, pi, 116, out->origin)) || (st = point_or_dir(f, idx, ni, 123, n)))
+        return st;
+    double l = sqrt(dot3(n, n));
+    if (!(l > 0))
+        return iges_fail(f, idx, SC_ERR_INVALID, "plane surface with a zero normal");
+    for (int k = 0; k < 3; ++k)
+        n[k] /= l;
+    plane_axes(n, out->ex, out->ey);
+    if (ri >= 0) {
+        if ((st = point_or_dir(f, idx, ri, 123, ref)))
+            return st;
+        double d = dot3(ref, n), len = 0;
+        for (int k = 0; k < 3; ++k)
+            ref[k] -= d * n[k], len += ref[k] * ref[k];
+        if (len > 0) {
+            for (int k = 0; k < 3; ++k)
+                out->ex[k] = ref[k] / sqrt(len);
+            cross3(n, out->ex, out->ey);
+        }
+    }
+    out->kind = IGES_SURF_PLANE;
+    return SC_OK;
+}
+
+/* 140 (§4.22): the base surface offset by D along its normal, fitted within the tolerance. */
+static sc_status offset_surface(iges_file *f, int idx, int depth, iges_surface *out)
+{
+    double dist;
+    int base;
+    sc_status st;
+    if ((st = iges_real(f, idx, 4, &dist)) || (st = iges_ptr(f, idx, 5, &base)))
+        return st;
+    if (base < 0)
+        return iges_fail(f, idx, SC_ERR_PARSE, "offset surface without a base surface");
+    iges_surface b = {0};
+    if ((st = iges_surface_build(f, base, depth + 1, &b)))
+        return st;
+    if (b.kind == IGES_SURF_PLANE) {
+        iges_surface_free(&b);
+        return iges_fail(f, idx, SC_ERR_UNSUPPORTED, "offset of an unbounded plane");
+    }
+    (void)dist, (void)out;
+    iges_surface_free(&b);
+    return iges_fail(f, idx, SC_ERR_UNSUPPORTED,
+                     "offset surface needs sc_offset_surface_fit (not yet available)");
+}
+
+sc_status iges_surface_build(iges_file *f, int idx, int depth, iges_surface *out)
+{
+    memset(out, 0, sizeof *out);
+    if (depth > IGES_MAX_DEPTH)
+        return iges_fail(f, idx, SC_ERR_PARSE, "surface references nested deeper than %d (cycle?)",
+                         IGES_MAX_DEPTH);
+    double m[12];
+    sc_status st = iges_params(f, idx);
+    if (st == SC_OK)
+        st = iges_entity_matrix(f, idx, m);
+    if (st != SC_OK)
+        return st;
+    switch (f->ent[idx].type) {
+    case 128: st = bspline_surface(f, idx, &out->s); break;
+    case 120: st = revolution(f, idx, depth, out); break;
+    case 122: st = tabulated_cylinder(f, idx, depth, out); break;
+    case 108: st = plane(f, idx, out); break;
+    case 190: st = plane_surface(f, idx, out); break;
+    case 140: st = offset_surface(f, idx, depth, out); break;
+    default:
+        return iges_fail(f, idx, SC_ERR_UNSUPPORTED, "entity type %d is not a supported surface",
+                         f->ent[idx].type);
+    }
+    if (st != SC_OK) {
+        iges_surface_free(out);
+        return st;
+    }
+    if (!iges_matrix_is_identity(m)) {
+        if (out->kind == IGES_SURF_PLANE) {
+            transform_point(m, out->origin);
+            transform_vec(m, out->ex);
+            transform_vec(m, out->ey);
+        } else
+            sc_nurbs_surface_transform(&out->s, m);
+        for (int i = 0; i < out->boundary.n; ++i)
+            sc_nurbs_curve_transform(&out->boundary.c[i], m);
+    }
+    return SC_OK;
+}

@@ -1,0 +1,61 @@
+/* sc_model_load: picks the importer by file extension and prepares the model for rendering
+ * (Bézier extraction, thesis §3.4). */
+#include "splinecast/sc_model.h"
+
+#include "core/alloc.h"
+#include "core/error.h"
+#include "io/iges.h"
+#include "model/model.h"
+
+#include <ctype.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int has_ext(const char *path, const char *ext)
+{
+    size_t n = strlen(path), e = strlen(ext);
+    if (n < e)
+        return 0;
+    for (size_t i = 0; i < e; ++i)
+        if (tolower((unsigned char)path[n - e + i]) != ext[i])
+            return 0;
+    return 1;
+}
+
+sc_status sc_model_load(const char *path, const sc_load_desc *desc, sc_model **out, sc_error *err)
+{
+    if (out)
+        *out = NULL;
+    if (!path || !out)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "sc_model_load: path and out are required");
+    if (desc && !(desc->trim_tolerance >= 0))
+        return sc_error_set(err, SC_ERR_INVALID, path, 0, -1, "trim_tolerance must be >= 0");
+    int iges = has_ext(path, ".igs") || has_ext(path, ".iges");
+    if (!iges && (has_ext(path, ".stp") || has_ext(path, ".step")))
+        return sc_error_set(err, SC_ERR_UNSUPPORTED, path, 0, -1, "STEP import not yet available");
+    if (!iges)
+        return sc_error_set(err, SC_ERR_UNSUPPORTED, path, 0, -1,
+                            "unknown model format (expected .igs, .iges, .stp or .step)");
+    sc_model *m = sc_calloc(1, sizeof *m);
+    if (!m)
+        return sc_error_set(err, SC_ERR_NOMEM, path, 0, -1, "out of memory");
+    sc_iges_options opt = {.trim_tolerance = desc ? desc->trim_tolerance : 0.0};
+    sc_status st = sc_iges_read(path, &opt, m, err);
+    if (st == SC_OK)
+        st = sc_model_extract_patches(m, err);
+    if (st != SC_OK) {
+        sc_model_free(m);
+        free(m);
+        return st;
+    }
+    *out = m;
+    return SC_OK;
+}
+
+void sc_model_destroy(sc_model *m)
+{
+    if (!m)
+        return;
+    sc_model_free(m);
+    free(m);
+}
