@@ -5,6 +5,7 @@
  * samples being exactly what gen_samples writes. */
 #include "support/test_util.h"
 
+#include "io/iges.h"
 #include "io/iges_write.h"
 #include "model/model.h"
 
@@ -237,9 +238,9 @@ static void add_random_loop(sc_face *f, sc_rng *r, int n, double cx, double cy, 
     assert_int_equal(sc_face_add_loop(f, &loop), SC_OK);
 }
 
-/* A rational surface with values that stress the number format: tiny, huge, negative zero,
- * non-terminating binary fractions, subnormal. */
-static void make_surface(sc_nurbs_surface *s, sc_rng *r, int du, int dv, int nu, int nv)
+/* A rational surface; `extreme` adds values that stress the number format: magnitudes from
+ * 1e-8 to 1e8, tiny, huge, negative zero, non-terminating binary fractions, subnormal. */
+static void make_surface(sc_nurbs_surface *s, sc_rng *r, int du, int dv, int nu, int nv, int extreme)
 {
     assert_int_equal(sc_nurbs_surface_init(s, du, dv, nu, nv), SC_OK);
     for (int i = 0; i < nu + du + 1; ++i)
@@ -248,22 +249,24 @@ static void make_surface(sc_nurbs_surface *s, sc_rng *r, int du, int dv, int nu,
         s->knots_v[i] = i <= dv ? 0.0 : (i >= nv ? 1e-3 : 1e-3 * (i - dv) / (nv - dv + 0.5));
     for (int k = 0; k < nu * nv; ++k) {
         for (int d = 0; d < 3; ++d)
-            s->ctrl[3 * k + d] = sc_rng_range(r, -1, 1) * pow(10.0, sc_rng_range(r, -8, 8));
+            s->ctrl[3 * k + d] = sc_rng_range(r, -1, 1) * (extreme ? pow(10.0, sc_rng_range(r, -8, 8)) : 100);
         s->weights[k] = sc_rng_range(r, 0.1, 10);
     }
-    s->ctrl[0] = -0.0, s->ctrl[1] = 1e-310, s->ctrl[2] = 0.1, s->ctrl[3] = 1e300, s->ctrl[4] = 123456789.125;
+    if (extreme)
+        s->ctrl[0] = -0.0, s->ctrl[1] = 1e-310, s->ctrl[2] = 0.1, s->ctrl[3] = 1e300,
+        s->ctrl[4] = 123456789.125;
 }
 
 /* Three faces: rational surface with an outer loop stored *second* and two holes (the writer
  * puts the outer first); polynomial untrimmed surface closed in u; a third face sharing the
  * first one's colour. */
-static void make_model(sc_model *m, uint64_t seed)
+static void make_model(sc_model *m, uint64_t seed, int extreme)
 {
     sc_rng r = {seed};
     sc_model_init(m);
     sc_face f;
     memset(&f, 0, sizeof f);
-    make_surface(&f.surface, &r, 3, 2, 6, 4);
+    make_surface(&f.surface, &r, 3, 2, 6, 4, extreme);
     add_random_loop(&f, &r, 3, 0.8, 0.0005, 0.0001, 0);
     add_random_loop(&f, &r, 5, 0.8, 0.0005, 0.0004, 1);
     add_random_loop(&f, &r, 1 + 40, 0.8, 0.0005, 0.0002, 0);
@@ -282,7 +285,7 @@ static void make_model(sc_model *m, uint64_t seed)
     assert_int_equal(sc_model_add_face(m, &f), SC_OK);
 
     memset(&f, 0, sizeof f);
-    make_surface(&f.surface, &r, 1, 1, 2, 2);
+    make_surface(&f.surface, &r, 1, 1, 2, 2, extreme);
     add_random_loop(&f, &r, 2, 0.8, 0.0005, 0.0003, 1);
     f.has_color = 1, f.color[0] = 0.1f, f.color[1] = 0.5f, f.color[2] = 1.0f;
     assert_int_equal(sc_model_add_face(m, &f), SC_OK);
@@ -400,7 +403,7 @@ static void test_structure_and_values(void **state)
     for (uint64_t seed = 1; seed <= 5; ++seed) {
         print_message("seed %llu\n", (unsigned long long)seed);
         sc_model m;
-        make_model(&m, seed);
+        make_model(&m, seed, 1);
         char path[128];
         tmp_path(path, sizeof path, "model.igs");
         sc_error err = {0};
@@ -439,7 +442,7 @@ static void test_global_and_start(void **state)
     snprintf(text, sizeof text, "first\n%s", long_line);
     for (size_t u = 0; u < sizeof units / sizeof units[0]; ++u) {
         sc_model m;
-        make_model(&m, 7);
+        make_model(&m, 7, 1);
         m.unit_mm = units[u].mm;
         char path[128];
         tmp_path(path, sizeof path, "units.igs");
@@ -479,7 +482,7 @@ static void test_rejects(void **state)
     struct stat st;
     for (int kind = 0; kind < 5; ++kind) {
         sc_model m;
-        make_model(&m, 3);
+        make_model(&m, 3, 1);
         sc_face *f = &m.faces[kind == 0 ? 1 : 0];
         switch (kind) {
         case 0: f->surface.ctrl[4] = NAN; break;
@@ -497,7 +500,7 @@ static void test_rejects(void **state)
         sc_model_free(&m);
     }
     sc_model m;
-    make_model(&m, 3);
+    make_model(&m, 3, 1);
     sc_error err = {0};
     assert_int_equal(sc_iges_write(&m, "/nonexistent-dir/x.igs", &FIXED, &err), SC_ERR_IO);
     assert_int_equal(sc_iges_write(NULL, path, NULL, NULL), SC_ERR_INVALID);
@@ -744,6 +747,116 @@ static void test_sample_trimtest_vase(void **state)
     iges_free(&f);
 }
 
+/* ---- round trip through the project's IGES reader ---------------------------------------- */
+
+static double max_abs(const double *v, size_t n)
+{
+    double m = 0;
+    for (size_t i = 0; i < n; ++i)
+        m = fmax(m, fabs(v[i]));
+    return m;
+}
+
+/* a and b agree to 1e-12 relative to the array's magnitude (the writer is bit-exact, so only
+ * a reader that rescales or re-parametrises would get near this bound). */
+static void arrays_near(const double *a, const double *b, size_t n, const char *what)
+{
+    double tol = 1e-12 * fmax(max_abs(a, n), 1e-300);
+    for (size_t i = 0; i < n; ++i)
+        if (!(fabs(a[i] - b[i]) <= tol))
+            fail_msg("%s[%zu]: wrote %.17g, read %.17g (tolerance %.3g)", what, i, a[i], b[i], tol);
+}
+
+static void curves_near(const sc_nurbs_curve *a, const sc_nurbs_curve *b)
+{
+    assert_int_equal(a->degree, b->degree), assert_int_equal(a->n_ctrl, b->n_ctrl);
+    assert_int_equal(b->dim, 2);
+    arrays_near(a->knots, b->knots, (size_t)(a->n_ctrl + a->degree + 1), "curve knots");
+    arrays_near(a->weights, b->weights, (size_t)a->n_ctrl, "curve weights");
+    arrays_near(a->ctrl, b->ctrl, 2 * (size_t)a->n_ctrl, "curve control points");
+}
+
+/* write -> sc_iges_read gives the same faces: surfaces, loops (outer first, then the others in
+ * order), curves and colours, and the unit. */
+static void test_round_trip_reader(void **state)
+{
+    (void)state;
+    for (uint64_t seed = 11; seed <= 15; ++seed) {
+        /* Moderate values only: the reader derives a non-finite tolerance from a 1e300 model
+         * (reported to the iges branch); the extreme values are checked bit-exactly above. */
+        print_message("seed %llu\n", (unsigned long long)seed);
+        sc_model m, back;
+        make_model(&m, seed, 0);
+        m.unit_mm = 25.4;
+        char path[128];
+        tmp_path(path, sizeof path, "round.igs");
+        assert_int_equal(sc_iges_write(&m, path, &FIXED, NULL), SC_OK);
+        sc_error err = {0};
+        sc_status st = sc_iges_read(path, NULL, &back, &err);
+        if (st != SC_OK)
+            fail_msg("sc_iges_read: %s (line %d entity %d)", err.message, err.line, err.entity);
+        assert_int_equal(back.n_faces, m.n_faces);
+        assert_true(back.unit_mm == 25.4);
+        for (int i = 0; i < m.n_faces; ++i) {
+            const sc_face *a = &m.faces[i], *b = &back.faces[i];
+            const sc_nurbs_surface *sa = &a->surface, *sb = &b->surface;
+            assert_int_equal(sa->degree_u, sb->degree_u), assert_int_equal(sa->degree_v, sb->degree_v);
+            assert_int_equal(sa->n_u, sb->n_u), assert_int_equal(sa->n_v, sb->n_v);
+            size_t n = (size_t)sa->n_u * (size_t)sa->n_v;
+            arrays_near(sa->knots_u, sb->knots_u, (size_t)(sa->n_u + sa->degree_u + 1), "knots u");
+            arrays_near(sa->knots_v, sb->knots_v, (size_t)(sa->n_v + sa->degree_v + 1), "knots v");
+            arrays_near(sa->weights, sb->weights, n, "surface weights");
+            arrays_near(sa->ctrl, sb->ctrl, 3 * n, "surface control points");
+            assert_int_equal(b->n_loops, a->n_loops);
+            int outer = 0;
+            while (outer < a->n_loops && !a->loops[outer].outer)
+                ++outer;
+            for (int l = 0; l < a->n_loops; ++l) {
+                const sc_trim_loop *la = &a->loops[l == 0 ? outer : (l - 1 < outer ? l - 1 : l)];
+                const sc_trim_loop *lb = &b->loops[l];
+                assert_int_equal(lb->outer, l == 0);
+                assert_int_equal(lb->n_curves, la->n_curves);
+                for (int c = 0; c < la->n_curves; ++c)
+                    curves_near(&la->curves[c], &lb->curves[c]);
+            }
+            assert_int_equal(b->has_color, a->has_color);
+            if (a->has_color)
+                for (int c = 0; c < 3; ++c)
+                    assert_true(b->color[c] == a->color[c]);
+        }
+        sc_model_free(&back);
+        sc_model_free(&m);
+    }
+}
+
+/* Reading a sample with sc_iges_read and writing it again reproduces its directory and
+ * parameter sections byte for byte: the reader keeps everything the writer put there. */
+static void test_samples_reread(void **state)
+{
+    (void)state;
+    for (size_t i = 0; i < sizeof SAMPLES / sizeof SAMPLES[0]; ++i) {
+        char a[256], b[256];
+        snprintf(a, sizeof a, "samples/%s", SAMPLES[i]);
+        tmp_path(b, sizeof b, SAMPLES[i]);
+        sc_model m;
+        sc_error err = {0};
+        if (sc_iges_read(a, NULL, &m, &err) != SC_OK)
+            fail_msg("sc_iges_read %s: %s", a, err.message);
+        assert_int_equal(sc_iges_write(&m, b, &FIXED, NULL), SC_OK);
+        sc_model_free(&m);
+        iges fa, fb;
+        iges_load(a, &fa);
+        iges_load(b, &fb);
+        assert_int_equal(fa.count[2], fb.count[2]), assert_int_equal(fa.count[3], fb.count[3]);
+        int da = fa.count[0] + fa.count[1], db = fb.count[0] + fb.count[1];
+        for (int k = 0; k < fa.count[2] + fa.count[3]; ++k)
+            if (strcmp(fa.lines[da + k], fb.lines[db + k]) != 0)
+                fail_msg("%s record %d differs after read and write:\n%s%s", a, da + k + 1, fa.lines[da + k],
+                         fb.lines[db + k]);
+        iges_free(&fa), iges_free(&fb);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -753,6 +866,8 @@ int main(void)
         cmocka_unit_test(test_samples_match_generator),
         cmocka_unit_test(test_sample_bracket),
         cmocka_unit_test(test_sample_trimtest_vase),
+        cmocka_unit_test(test_round_trip_reader),
+        cmocka_unit_test(test_samples_reread),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
