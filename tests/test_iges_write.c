@@ -315,6 +315,28 @@ static void tmp_path(char *out, size_t size, const char *name)
 
 static const sc_iges_write_desc FIXED = {.timestamp = "20260101.000000", .author = "test"};
 
+/* An author with a newline and a tab still gives 80-column records (iges_load checks), the
+ * control characters replaced. */
+static void test_string_sanitised(void **state)
+{
+    (void)state;
+    sc_model m;
+    sc_model_init(&m);
+    char path[128];
+    tmp_path(path, sizeof path, "strings.igs");
+    sc_iges_write_desc d = FIXED;
+    d.author = "two\nlines\tand tab";
+    assert_int_equal(sc_iges_write(&m, path, &d, NULL), SC_OK);
+    iges f;
+    iges_load(path, &f);
+    char v[128];
+    global_param(&f, 21, v, sizeof v);
+    assert_string_equal(v, "two?lines?and tab");
+    assert_int_equal(f.n_ent, 0);
+    iges_free(&f);
+    sc_model_free(&m);
+}
+
 /* ---- tests --------------------------------------------------------------------------------- */
 
 /* The record structure holds (checked by iges_load) and the entity graph matches the model:
@@ -863,6 +885,7 @@ int main(void)
         cmocka_unit_test(test_structure_and_values),
         cmocka_unit_test(test_global_and_start),
         cmocka_unit_test(test_rejects),
+        cmocka_unit_test(test_string_sanitised),
         cmocka_unit_test(test_samples_match_generator),
         cmocka_unit_test(test_sample_bracket),
         cmocka_unit_test(test_sample_trimtest_vase),

@@ -137,15 +137,16 @@ static void put_real(writer *w, double v)
     put_token(w, tok);
 }
 
-/* Hollerith string nH...; an empty string is a defaulted parameter. */
+/* Hollerith string nH...; an empty string is a defaulted parameter. Characters outside printable
+ * ASCII become '?', so that a newline in a user string cannot break the 80-column records. */
 static void put_string(writer *w, const char *s)
 {
     char tok[MAX_STRING + 8];
     int n = s ? (int)strnlen(s, MAX_STRING) : 0;
-    if (n == 0)
-        tok[0] = '\0';
-    else
-        snprintf(tok, sizeof tok, "%dH%.*s", n, n, s);
+    int k = n > 0 ? snprintf(tok, sizeof tok, "%dH", n) : 0;
+    for (int i = 0; i < n; ++i)
+        tok[k++] = s[i] >= ' ' && s[i] <= '~' ? s[i] : '?';
+    tok[k] = '\0';
     put_token(w, tok);
 }
 
