@@ -455,7 +455,8 @@ static sc_status write_file(writer *w, const char *path, sc_error *err)
         return sc_error_set(err, SC_ERR_IO, path, 0, -1, "cannot open for writing");
     int ok = 1;
     for (int s = 0; s < 4; ++s)
-        ok &= fwrite(w->sec[s].p, 1, w->sec[s].n, fp) == w->sec[s].n;
+        if (w->sec[s].n > 0) /* an empty model has no D or P records (and no buffer) */
+            ok &= fwrite(w->sec[s].p, 1, w->sec[s].n, fp) == w->sec[s].n;
     char term[REC_DATA + 1], rec[82];
     snprintf(term, sizeof term, "S%07dG%07dD%07dP%07d", w->count[SEC_S], w->count[SEC_G], w->count[SEC_D],
              w->count[SEC_P]);
