@@ -1,0 +1,79 @@
+#version 450
+// Tessellation pass, fragment stage (thesis §3.6.2): the fragment's face-domain (u,v) is
+// classified against the face's trim data (§3.5.3) and its pixel coverage estimated (§3.5.4);
+// the shared shader interface then routes it — covered → G-buffer, partially covered →
+// A-buffer, trimmed → discarded.
+//
+// Compile-time choices (defines from src/render/surface/surface_renderer.c):
+//   SC_TRIM_METHOD  0 kd-tree (ours), 1 SF2009 double-binary, 2 curve list   (Table 3.3)
+//   SC_AA_MODE      0 none, 1 coverage (§3.5.4), 2 supersampled trim classification ss:k
+//   SC_AA_SAMPLES   k for ss:k (k x k samples over the pixel's footprint in the domain)
+// SC_TRIM_WORDS_BINDING is set by the renderer so the trim words do not collide with the patch
+// buffers at bindings 0-2.
+
+#include "common/fragment_interface.glsl"
+#include "trim/hit.glsl"
+#if SC_TRIM_METHOD == 0
+#include "trim/classify_kd.glsl"
+#define SC_TRIM_CLASSIFY sc_trim_kd_classify
+#elif SC_TRIM_METHOD == 1
+#include "trim/classify_double_binary.glsl"
+#define SC_TRIM_CLASSIFY sc_trim_double_binary_classify
+#else
+#include "trim/classify_curve_list.glsl"
+#define SC_TRIM_CLASSIFY sc_trim_curve_list_classify
+#endif
+#include "trim/coverage.glsl"
+
+layout(std430, binding = SC_TRIM_FACES_BINDING) readonly buffer sc_trim_faces_buf { uint sc_trim_face_offset[]; };
+layout(std430, binding = SC_FACE_COLORS_BINDING) readonly buffer sc_face_colors_buf { vec4 sc_face_color[]; };
+uniform sampler2D u_coverage_table;
+
+in vec3 e_position;
+in vec3 e_normal;
+in vec2 e_uv;
+flat in uint e_face;
+flat in uint e_flags;
+
+// Fraction of the pixel covered by the face's kept region.
+float trim_coverage(uint face_offset, vec2 p, mat2 J)
+{
+#if SC_AA_MODE == 2
+    // Shader "MSAA" of Table 3.4: k x k classifications over the pixel footprint p + J * offset.
+    float kept = 0.0;
+    for (int j = 0; j < SC_AA_SAMPLES; ++j)
+        for (int i = 0; i < SC_AA_SAMPLES; ++i) {
+            vec2 o = (vec2(i, j) + 0.5) / float(SC_AA_SAMPLES) - 0.5;
+            kept += SC_TRIM_CLASSIFY(face_offset, p + J * o).inside ? 1.0 : 0.0;
+        }
+    return kept / float(SC_AA_SAMPLES * SC_AA_SAMPLES);
+#else
+    sc_trim_hit hit = SC_TRIM_CLASSIFY(face_offset, p);
+#if SC_AA_MODE == 1
+    return sc_trim_coverage(hit.inside, hit.has_boundary, hit.closest, hit.seg_start, hit.seg_end, p, J,
+                            u_coverage_table);
+#else
+    return hit.inside ? 1.0 : 0.0;
+#endif
+#endif
+}
+
+void main()
+{
+    float coverage = 1.0;
+    mat2 J = mat2(dFdx(e_uv), dFdy(e_uv)); // eq. 3.3; outside the branch: derivatives need uniform flow
+    if ((e_flags & 2u) != 0u) {
+        coverage = trim_coverage(sc_trim_face_offset[e_face], e_uv, J);
+        if (coverage <= 0.0)
+            discard;
+    }
+    sc_position = e_position;
+    sc_normal = e_normal;
+    sc_uv = e_uv;
+    sc_face_id = int(e_face);
+    sc_albedo = sc_face_color[e_face].rgb;
+    // Coverage within float noise of 1 counts as fully covered, so interior fragments keep the
+    // G-buffer path (and early depth) instead of filling the A-buffer.
+    sc_alpha = coverage >= 0.999 ? 1.0 : coverage;
+    submit_fragment();
+}
