@@ -74,8 +74,8 @@ static void bind_patches(const sc_patch_buffer *pb, sc_gpu_buffer *bp, sc_gpu_bu
     assert_int_equal(
         sc_gpu_buffer_create(bp, sizeof(sc_gpu_patch) * (size_t)pb->n_patches, pb->patches, &err), SC_OK);
     assert_int_equal(sc_gpu_buffer_create(bq, 16 * pb->n_points, pb->points, &err), SC_OK);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, bp->id);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, bq->id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, bp->id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, bq->id);
 }
 
 /* Point and both partials from the GLSL evaluator equal the double-precision C Horner within
@@ -103,8 +103,8 @@ static void test_glsl_surface_eval_matches_c(void **state)
     bind_patches(&pb, &bp, &bq);
     assert_int_equal(sc_gpu_buffer_create(&bin, sizeof(float) * 4 * Q, queries, &err), SC_OK);
     assert_int_equal(sc_gpu_buffer_create(&bout, sizeof(float) * 12 * Q, NULL, &err), SC_OK);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, bin.id);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, bout.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, bin.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, bout.id);
     glUseProgram(prog);
     glUniform1ui(glGetUniformLocation(prog, "u_count"), Q);
     glDispatchCompute((Q + 63) / 64, 1, 1);
@@ -184,8 +184,8 @@ static void test_glsl_estimate_matches_c(void **state)
                 sc_estimate_patch(&pb.patches[i], (uint32_t)i, mvp, 256, 256, &td, cpu + n_cpu, CAP - n_cpu);
         const uint32_t draw0[5] = {0, 1, 0, 0, 0};
         sc_gpu_buffer_upload(&bdraw, 0, sizeof draw0, draw0, &err);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, bsub.id);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, bdraw.id);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, bsub.id);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, bdraw.id);
         glUseProgram(prog);
         glUniformMatrix4fv(glGetUniformLocation(prog, "u_mvp"), 1, GL_FALSE, mvp);
         glUniform2f(glGetUniformLocation(prog, "u_viewport"), 256, 256);

@@ -10,9 +10,9 @@ layout(local_size_x = 64) in;
 
 #include "surface/patch.glsl"
 
-layout(std430, binding = 2) buffer sc_sub_buf { sc_subpatch sc_subs[]; };
+layout(std430, binding = SC_SURFACE_BINDING_SUBPATCHES) buffer sc_sub_buf { sc_subpatch sc_subs[]; };
 // DrawArraysIndirectCommand {count, instanceCount, first, baseInstance} + needed total.
-layout(std430, binding = 3) buffer sc_draw_buf {
+layout(std430, binding = SC_SURFACE_BINDING_DRAW) buffer sc_draw_buf {
     uint draw_count;
     uint draw_instances;
     uint draw_first;

@@ -15,7 +15,18 @@ struct sc_subpatch {
     float tess_u, tess_v;
 };
 
-layout(std430, binding = 0) readonly buffer sc_patches_buf { sc_gpu_patch sc_patches[]; };
-layout(std430, binding = 1) readonly buffer sc_points_buf { vec4 sc_patch_points[]; };
+// SSBO bindings of the surface renderer, after the A-buffer's 0..2 (src/render/abuffer.c);
+// mirrored by SC_SURFACE_BINDING_* in src/render/surface/surface_renderer.h.
+#define SC_SURFACE_BINDING_PATCHES 3
+#define SC_SURFACE_BINDING_POINTS 4
+#define SC_SURFACE_BINDING_SUBPATCHES 5
+#define SC_SURFACE_BINDING_DRAW 6
+#define SC_SURFACE_BINDING_TRIM_FACES 8
+#define SC_SURFACE_BINDING_FACE_COLORS 9
+// trim/curve_words.glsl reads the trim words at SC_TRIM_WORDS_BINDING.
+#define SC_TRIM_WORDS_BINDING 7
+
+layout(std430, binding = SC_SURFACE_BINDING_PATCHES) readonly buffer sc_patches_buf { sc_gpu_patch sc_patches[]; };
+layout(std430, binding = SC_SURFACE_BINDING_POINTS) readonly buffer sc_points_buf { vec4 sc_patch_points[]; };
 
 #endif

@@ -8,9 +8,8 @@
 //   SC_TRIM_METHOD  0 kd-tree (ours), 1 SF2009 double-binary, 2 curve list   (Table 3.3)
 //   SC_AA_MODE      0 none, 1 coverage (§3.5.4), 2 supersampled trim classification ss:k
 //   SC_AA_SAMPLES   k for ss:k (k x k samples over the pixel's footprint in the domain)
-// SC_TRIM_WORDS_BINDING is set by the renderer so the trim words do not collide with the patch
-// buffers at bindings 0-2.
 
+#include "surface/patch.glsl"
 #include "common/fragment_interface.glsl"
 #include "trim/hit.glsl"
 #if SC_TRIM_METHOD == 0
@@ -25,8 +24,8 @@
 #endif
 #include "trim/coverage.glsl"
 
-layout(std430, binding = SC_TRIM_FACES_BINDING) readonly buffer sc_trim_faces_buf { uint sc_trim_face_offset[]; };
-layout(std430, binding = SC_FACE_COLORS_BINDING) readonly buffer sc_face_colors_buf { vec4 sc_face_color[]; };
+layout(std430, binding = SC_SURFACE_BINDING_TRIM_FACES) readonly buffer sc_trim_faces_buf { uint sc_trim_face_offset[]; };
+layout(std430, binding = SC_SURFACE_BINDING_FACE_COLORS) readonly buffer sc_face_colors_buf { vec4 sc_face_color[]; };
 uniform sampler2D u_coverage_table;
 
 in vec3 e_position;

@@ -6,7 +6,7 @@ layout(vertices = 1) out;
 
 #include "surface/patch.glsl"
 
-layout(std430, binding = 2) readonly buffer sc_sub_buf { sc_subpatch sc_subs[]; };
+layout(std430, binding = SC_SURFACE_BINDING_SUBPATCHES) readonly buffer sc_sub_buf { sc_subpatch sc_subs[]; };
 
 flat in uint v_sub[];
 flat out uint c_sub[];

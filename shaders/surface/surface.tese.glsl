@@ -7,7 +7,7 @@ layout(quads, equal_spacing, ccw) in;
 #include "surface/patch.glsl"
 #include "common/bezier.glsl"
 
-layout(std430, binding = 2) readonly buffer sc_sub_buf { sc_subpatch sc_subs[]; };
+layout(std430, binding = SC_SURFACE_BINDING_SUBPATCHES) readonly buffer sc_sub_buf { sc_subpatch sc_subs[]; };
 
 uniform mat4 u_mvp;
 uniform mat4 u_model_view;

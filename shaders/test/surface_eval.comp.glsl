@@ -4,8 +4,8 @@
 layout(local_size_x = 64) in;
 #include "surface/patch.glsl"
 #include "common/bezier.glsl"
-layout(std430, binding = 2) readonly buffer queries_buf { vec4 queries[]; }; // patch, u, v, -
-layout(std430, binding = 3) writeonly buffer results_buf { vec4 results[]; }; // 3 per query
+layout(std430, binding = 0) readonly buffer queries_buf { vec4 queries[]; }; // patch, u, v, -
+layout(std430, binding = 1) writeonly buffer results_buf { vec4 results[]; }; // 3 per query
 uniform uint u_count;
 void main()
 {
