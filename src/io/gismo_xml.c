@@ -2,6 +2,7 @@
 
 #include "core/alloc.h"
 #include "core/error.h"
+#include "io/xml_error.h"
 
 #include <libxml/parser.h>
 #include <libxml/tree.h>
@@ -527,16 +528,7 @@ static sc_status parse_with(xmlParserCtxt *ctx, xmlDoc *doc, const char *name, s
 {
     *out = NULL;
     if (!doc) {
-        const xmlError *e = xmlCtxtGetLastError(ctx);
-        char msg[400] = "not well-formed XML";
-        if (e && e->message) {
-            snprintf(msg, sizeof msg, "XML: %s", e->message);
-            size_t n = strlen(msg);
-            while (n && (msg[n - 1] == '\n' || msg[n - 1] == ' '))
-                msg[--n] = '\0';
-        }
-        sc_status st = sc_error_set(err, e && e->domain == XML_FROM_IO ? SC_ERR_IO : SC_ERR_PARSE, name,
-                                    e ? e->line : 0, -1, "%s", msg);
+        sc_status st = sc_xml_parse_error(ctx, name, err);
         xmlFreeParserCtxt(ctx);
         return st;
     }
