@@ -74,8 +74,8 @@ static int int_attr(const xmlNode *n, const char *name, int *v)
 /* Parses the whitespace-separated numbers of an element's text. Non-numbers and non-finite values
  * are errors at their own line (the node's line plus the newlines before the token). `what`
  * names the element and the patch in the message. */
-static sc_status read_numbers(reader *r, const xmlNode *node, int entity, const char *what, double **out,
-                              size_t *count)
+static sc_status read_numbers(reader *r, const xmlNode *node, int entity, const char *what, int tuple,
+                              double **out, size_t *count)
 {
     *out = NULL, *count = 0;
     char *text = (char *)xmlNodeGetContent(node);
@@ -103,8 +103,12 @@ static sc_status read_numbers(reader *r, const xmlNode *node, int entity, const 
             break;
         }
         if (!isfinite(v)) {
-            st = sc_error_set(r->err, SC_ERR_PARSE, r->file, line, entity, "%s: value %zu is not finite (%g)",
-                              what, *count, v);
+            char elem[64] = "";
+            if (tuple > 0)
+                snprintf(elem, sizeof elem, " (control point %zu, component %d)", *count / (size_t)tuple,
+                         (int)(*count % (size_t)tuple));
+            st = sc_error_set(r->err, SC_ERR_PARSE, r->file, line, entity,
+                              "%s: value %zu%s is not finite (%g)", what, *count, elem, v);
             break;
         }
         if (sc_grow((void **)out, &cap, *count + 1, sizeof **out)) {
@@ -126,7 +130,7 @@ static sc_status read_numbers(reader *r, const xmlNode *node, int entity, const 
 static sc_status read_ints(reader *r, const xmlNode *node, const char *what, int **out, size_t *count)
 {
     double *v;
-    sc_status st = read_numbers(r, node, -1, what, &v, count);
+    sc_status st = read_numbers(r, node, -1, what, 0, &v, count);
     if (st != SC_OK)
         return st;
     *out = sc_calloc(*count ? *count : 1, sizeof **out);
@@ -191,7 +195,7 @@ static sc_status read_tensor_basis(reader *r, const xmlNode *basis, int entity, 
         }
         char what[96];
         snprintf(what, sizeof what, "%s: KnotVector %d", who, index);
-        st = read_numbers(r, kv, entity, what, &knots[index], &nk[index]);
+        st = read_numbers(r, kv, entity, what, 0, &knots[index], &nk[index]);
         degree[index] = deg, kv_node[index] = kv;
         ++seen;
     }
@@ -246,7 +250,7 @@ static sc_status read_geometry(reader *r, const xmlNode *g, int rational, int en
     double *v = NULL;
     char what[96];
     snprintf(what, sizeof what, "%s: coefs", who);
-    st = read_numbers(r, coefs, entity, what, &v, &count);
+    st = read_numbers(r, coefs, entity, what, dim, &v, &count);
     if (st == SC_OK && count != npts * (size_t)dim)
         st = sc_error_set(r->err, SC_ERR_PARSE, r->file, line_of(coefs), entity,
                           "%s: coefs has %zu values, the basis needs %d x %d x %d control points x %d = %zu",
@@ -256,7 +260,7 @@ static sc_status read_geometry(reader *r, const xmlNode *g, int rational, int en
     free(v), v = NULL;
     if (st == SC_OK && wnode) {
         snprintf(what, sizeof what, "%s: weights", who);
-        st = read_numbers(r, wnode, entity, what, &v, &count);
+        st = read_numbers(r, wnode, entity, what, 0, &v, &count);
         if (st == SC_OK && count != npts)
             st = sc_error_set(r->err, SC_ERR_PARSE, r->file, line_of(wnode), entity,
                               "%s: %zu weights for %zu control points", who, count, npts);
@@ -515,7 +519,8 @@ static sc_status read_doc(xmlDoc *doc, const char *name, sc_volume_model **out, 
     if (st == SC_OK && r.m->n_patches == 0)
         st = sc_error_set(
             err, SC_ERR_UNSUPPORTED, name, root ? line_of(root) : 0, -1,
-            "no trivariate geometry (TensorBSpline3 or TensorNurbs3) in this file: not a volume");
+            "no trivariate geometry (TensorBSpline3 or TensorNurbs3) in this file: not a volume%s%s",
+            r.m->n_notes ? "; " : "", r.m->n_notes ? strchr(r.m->notes[0], ' ') + 1 : "");
     if (st != SC_OK) {
         sc_volume_model_destroy(*out);
         *out = NULL;
