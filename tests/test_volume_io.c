@@ -678,6 +678,46 @@ static void test_malformed_vtu(void **state)
     free(good);
 }
 
+/* Files older than VTK XML version 2.2 store the vertical edges at corners 2 and 3 swapped (VTK
+ * 9.1 renumbered them); reading one must give those two edges' control points exchanged and
+ * nothing else changed. */
+static void test_vtu_legacy_edges(void **state)
+{
+    (void)state;
+    const int deg[3] = {1, 1, 2}, n[3] = {2, 2, 3};
+    sc_nurbs_volume v;
+    assert_int_equal(sc_nurbs_volume_init(&v, deg, n, 3), SC_OK);
+    for (int d = 0; d < 3; ++d)
+        for (int i = 0; i < n[d] + deg[d] + 1; ++i)
+            v.knots[d][i] = i < n[d] ? 0.0 : 1.0;
+    for (int t = 0; t < 12; ++t)
+        v.ctrl[3 * t] = t % 2, v.ctrl[3 * t + 1] = (t / 2) % 2, v.ctrl[3 * t + 2] = t / 4 + 0.01 * t;
+    sc_volume_model *m, *a, *b;
+    assert_int_equal(sc_volume_model_create(&m, NULL), SC_OK);
+    assert_int_equal(sc_volume_model_add_patch(m, &v, 0, 0, NULL, NULL), SC_OK);
+    sc_nurbs_volume_free(&v);
+    char path[512];
+    tmp_path(path, sizeof path, "legacy.vtu");
+    assert_int_equal(sc_vtu_write(path, m, NULL, NULL), SC_OK);
+    assert_int_equal(sc_vtu_read(path, &a, NULL), SC_OK);
+    size_t len;
+    char *text = slurp(path, &len);
+    char *ver = strstr(text, "version=\"2.2\"");
+    assert_non_null(ver);
+    memcpy(ver, "version=\"1.0\"", 13);
+    write_text(path, text, len);
+    free(text);
+    assert_int_equal(sc_vtu_read(path, &b, NULL), SC_OK);
+    unlink(path);
+    const double *pa = a->patches[0].geom.ctrl, *pb = b->patches[0].geom.ctrl;
+    for (int t = 0; t < 12; ++t) {
+        int swapped = t == 7 ? 6 : (t == 6 ? 7 : t); /* (i,j,k) = (1,1,1) <-> (0,1,1) */
+        for (int d = 0; d < 3; ++d)
+            sc_assert_near(pb[3 * t + d], pa[3 * swapped + d], 0);
+    }
+    sc_volume_model_destroy(m), sc_volume_model_destroy(a), sc_volume_model_destroy(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -687,6 +727,7 @@ int main(void)
         cmocka_unit_test(test_expr_errors),         cmocka_unit_test(test_fit_greville_exact),
         cmocka_unit_test(test_fit_polynomial),      cmocka_unit_test(test_field_reduce),
         cmocka_unit_test(test_malformed_xml),       cmocka_unit_test(test_malformed_vtu),
+        cmocka_unit_test(test_vtu_legacy_edges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

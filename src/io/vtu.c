@@ -313,7 +313,7 @@ sc_status sc_vtu_write(const char *path, const sc_volume_model *m, const sc_vtu_
         offsets[c] = acc;
     }
     fputs("<?xml version=\"1.0\"?>\n"
-          "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+          "<VTKFile type=\"UnstructuredGrid\" version=\"2.2\" byte_order=\"LittleEndian\" "
           "header_type=\"UInt32\">\n"
           " <UnstructuredGrid>\n",
           f);
@@ -346,8 +346,24 @@ sc_status sc_vtu_write(const char *path, const sc_volume_model *m, const sc_vtu_
 typedef struct vreader {
     const char *file;
     sc_error *err;
-    int header64; /* header_type UInt64 */
+    int header64;     /* header_type UInt64 */
+    int legacy_edges; /* file version < 2.2: vertical edges 10 and 11 stored swapped */
 } vreader;
+
+/* VTK 9.1 renumbered the higher-order hexahedron's vertical edges at corners 2 and 3 and marks
+ * files in the new order with version 2.2; its reader swaps the two edges' points in older files,
+ * and so does this one, so that both interpret a file the same way. */
+static int stored_index(const vreader *r, int local, const int deg[3])
+{
+    if (!r->legacy_edges || deg[2] < 2)
+        return local;
+    int e10 = 8 + 4 * (deg[0] - 1) + 4 * (deg[1] - 1) + 2 * (deg[2] - 1), len = deg[2] - 1;
+    if (local >= e10 && local < e10 + len)
+        return local + len;
+    if (local >= e10 + len && local < e10 + 2 * len)
+        return local - len;
+    return local;
+}
 
 static int is_elem(const xmlNode *n, const char *name)
 {
@@ -585,7 +601,7 @@ static sc_status read_cell(vreader *r, const grid *g, size_t c, int line, sc_vol
         for (int j = 0; j < n[1] && st == SC_OK; ++j)
             for (int i = 0; i < n[0] && st == SC_OK; ++i) {
                 size_t t = ((size_t)k * (size_t)n[1] + (size_t)j) * (size_t)n[0] + (size_t)i;
-                int local = sc_vtu_bezier_hex_index(i, j, k, deg);
+                int local = stored_index(r, sc_vtu_bezier_hex_index(i, j, k, deg), deg);
                 double idx = g->conn[begin + (size_t)local];
                 if (!(idx >= 0 && idx < (double)g->np)) {
                     st = sc_error_set(r->err, SC_ERR_PARSE, r->file, line, (int)c,
@@ -627,7 +643,8 @@ static sc_status read_cell(vreader *r, const grid *g, size_t c, int line, sc_vol
             for (int j = 0; j < n[1]; ++j)
                 for (int i = 0; i < n[0]; ++i) {
                     size_t t = ((size_t)k * (size_t)n[1] + (size_t)j) * (size_t)n[0] + (size_t)i;
-                    size_t pi = (size_t)g->conn[begin + (size_t)sc_vtu_bezier_hex_index(i, j, k, deg)];
+                    size_t pi = (size_t)g->conn[begin + (size_t)stored_index(
+                                                            r, sc_vtu_bezier_hex_index(i, j, k, deg), deg)];
                     for (int q = 0; q < comps; ++q, ++total) {
                         double x = fl[fi].vals[pi * (size_t)comps + (size_t)q];
                         f.ctrl[t * (size_t)comps + (size_t)q] = x;
@@ -662,6 +679,12 @@ static sc_status read_grid(vreader *r, xmlDoc *doc, sc_volume_model *m)
         return sc_error_set(r->err, SC_ERR_UNSUPPORTED, r->file, line, -1,
                             "only little-endian VTU data is supported");
     r->header64 = attr_is(root, "header_type", "UInt64");
+    xmlChar *ver = xmlGetProp(root, (const xmlChar *)"version");
+    int major = 0, minor = 0;
+    if (ver && sscanf((const char *)ver, "%d.%d", &major, &minor) < 1)
+        major = 0;
+    xmlFree(ver);
+    r->legacy_edges = major < 2 || (major == 2 && minor < 2);
     if (child(root, "AppendedData"))
         return sc_error_set(r->err, SC_ERR_UNSUPPORTED, r->file, line, -1,
                             "appended VTU data is not supported (write ascii or inline binary)");
