@@ -10,5 +10,6 @@ typedef struct sc_cmd {
 } sc_cmd;
 
 int sc_cmd_info(int argc, char **argv);
+int sc_cmd_volume(int argc, char **argv);
 
 #endif

@@ -6,6 +6,7 @@
 
 static const sc_cmd commands[] = {
     {"info", "model statistics, trim structures, GPU capabilities", sc_cmd_info},
+    {"volume", "volume models (G+Smo XML, VTU): info, add-field", sc_cmd_volume},
 };
 
 static void usage(FILE *f)
