@@ -718,6 +718,53 @@ static void test_vtu_legacy_edges(void **state)
     sc_volume_model_destroy(m), sc_volume_model_destroy(a), sc_volume_model_destroy(b);
 }
 
+/* The committed sample samples/beam_stress.xml: two patches glued by one interface, the field on
+ * both, equal to its defining expression at every Greville point, and continuous across the
+ * interface (both sides interpolate the same face data on the same v,w basis). */
+static void test_sample_beam(void **state)
+{
+    (void)state;
+    sc_volume_model *m = load("samples/beam_stress.xml");
+    assert_int_equal(m->n_patches, 2);
+    assert_int_equal(m->n_interfaces, 1);
+    assert_int_equal(m->n_boundary, 10);
+    int f0 = sc_volume_model_find_field(m, "von_mises", 0),
+        f1 = sc_volume_model_find_field(m, "von_mises", 1);
+    assert_true(f0 >= 0 && f1 >= 0);
+    sc_expr *e;
+    assert_int_equal(sc_expr_parse("sqrt((12*(6.5-x)*(v-0.5))^2 + 3*(1.5*(1-4*(v-0.5)^2))^2)", &e, NULL),
+                     SC_OK);
+    for (int p = 0; p < 2; ++p) {
+        const sc_nurbs_volume *g = &m->patches[p].geom;
+        const sc_nurbs_volume *f = &m->fields[p == 0 ? f0 : f1].f;
+        for (int k = 0; k < g->n[2]; ++k)
+            for (int j = 0; j < g->n[1]; ++j)
+                for (int i = 0; i < g->n[0]; ++i) {
+                    double uvw[3] = {sc_field_greville(g, 0, i), sc_field_greville(g, 1, j),
+                                     sc_field_greville(g, 2, k)};
+                    double xyz[3], val;
+                    sc_nurbs_volume_eval(g, uvw, xyz);
+                    sc_nurbs_volume_eval(f, uvw, &val);
+                    double vars[SC_EXPR_NVARS] = {xyz[0], xyz[1], xyz[2], uvw[0], uvw[1], uvw[2]};
+                    sc_assert_near(val, sc_expr_eval(e, vars), 1e-12 * 40);
+                }
+    }
+    sc_rng rng = {5150};
+    for (int s = 0; s < 200; ++s) {
+        double a[3] = {1.0, sc_rng_uniform(&rng), sc_rng_uniform(&rng)}, b[3] = {0.0, a[1], a[2]};
+        double pa[3], pb[3], va, vb;
+        sc_nurbs_volume_eval(&m->patches[0].geom, a, pa);
+        sc_nurbs_volume_eval(&m->patches[1].geom, b, pb);
+        for (int d = 0; d < 3; ++d)
+            sc_assert_near(pa[d], pb[d], 1e-14);
+        sc_nurbs_volume_eval(&m->fields[f0].f, a, &va);
+        sc_nurbs_volume_eval(&m->fields[f1].f, b, &vb);
+        sc_assert_near(va, vb, 1e-12 * 40);
+    }
+    sc_expr_destroy(e);
+    sc_volume_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -727,7 +774,7 @@ int main(void)
         cmocka_unit_test(test_expr_errors),         cmocka_unit_test(test_fit_greville_exact),
         cmocka_unit_test(test_fit_polynomial),      cmocka_unit_test(test_field_reduce),
         cmocka_unit_test(test_malformed_xml),       cmocka_unit_test(test_malformed_vtu),
-        cmocka_unit_test(test_vtu_legacy_edges),
+        cmocka_unit_test(test_vtu_legacy_edges),    cmocka_unit_test(test_sample_beam),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
