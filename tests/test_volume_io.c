@@ -765,6 +765,96 @@ static void test_sample_beam(void **state)
     sc_volume_model_destroy(m);
 }
 
+/* Random damage (truncation, byte substitution, deleted runs) to real XML and to written VTU
+ * files never crashes, hangs or leaks (ASan runs this too): the reader either succeeds with a
+ * model that validates or fails with a message. Seeded; the seed is printed on failure. */
+static void mutate(char *buf, size_t *len, sc_rng *rng)
+{
+    static const char junk[] = "09-.<>\"=e n/\n";
+    size_t pos = (size_t)(sc_rng_next(rng) % (*len ? *len : 1));
+    switch (sc_rng_next(rng) % 3) {
+    case 0: *len = pos; break;
+    case 1: buf[pos] = junk[sc_rng_next(rng) % (sizeof junk - 1)]; break;
+    default: {
+        size_t run = 1 + (size_t)(sc_rng_next(rng) % 40);
+        if (pos + run > *len)
+            run = *len - pos;
+        memmove(buf + pos, buf + pos + run, *len - pos - run);
+        *len -= run;
+    }
+    }
+    buf[*len] = '\0';
+}
+
+static void check_outcome(sc_status st, sc_volume_model *m, const sc_error *err, uint64_t seed)
+{
+    if (st == SC_OK) {
+        if (!m)
+            fail_msg("seed %llu: success without a model", (unsigned long long)seed);
+        sc_error verr = {0};
+        if (sc_volume_model_validate(m, &verr) != SC_OK)
+            fail_msg("seed %llu: accepted an invalid model: %s", (unsigned long long)seed, verr.message);
+        sc_volume_model_destroy(m);
+    } else {
+        if (m || !err->message[0])
+            fail_msg("seed %llu: failure without a message", (unsigned long long)seed);
+    }
+}
+
+static void test_mutations(void **state)
+{
+    (void)state;
+    const char *dir = sc_test_data_dir();
+    if (!dir)
+        sc_test_skip_no_data();
+    const char *names[] = {"cube.xml", "camembert.xml", "lshape3d_u2p.xml", "four_cubes_bspline.xml"};
+    for (size_t f = 0; f < sizeof names / sizeof names[0]; ++f) {
+        char path[1200];
+        snprintf(path, sizeof path, "%s/volumes/%s", dir, names[f]);
+        size_t n;
+        char *orig = slurp(path, &n), *buf = malloc(n + 1);
+        for (int t = 0; t < 150; ++t) {
+            uint64_t seed = 1000 * f + (uint64_t)t + 1;
+            sc_rng rng = {seed};
+            memcpy(buf, orig, n + 1);
+            size_t len = n;
+            for (int k = 0; k < 1 + t % 3; ++k)
+                mutate(buf, &len, &rng);
+            sc_volume_model *m = NULL;
+            sc_error err = {0};
+            sc_status st = sc_gismo_xml_read_memory(buf, len, names[f], &m, &err);
+            check_outcome(st, m, &err, seed);
+        }
+        free(orig), free(buf);
+    }
+    char text[4096], path[512];
+    snprintf(text, sizeof text, cube_xml, field_ok);
+    sc_volume_model *m;
+    assert_int_equal(sc_gismo_xml_read_memory(text, strlen(text), "ok.xml", &m, NULL), SC_OK);
+    tmp_path(path, sizeof path, "mut.vtu");
+    for (int binary = 0; binary <= 1; ++binary) {
+        assert_int_equal(sc_vtu_write(path, m, &(sc_vtu_desc){.binary = binary}, NULL), SC_OK);
+        size_t n;
+        char *orig = slurp(path, &n), *buf = malloc(n + 1);
+        for (int t = 0; t < 150; ++t) {
+            uint64_t seed = 90000 + 1000 * (uint64_t)binary + (uint64_t)t;
+            sc_rng rng = {seed};
+            memcpy(buf, orig, n + 1);
+            size_t len = n;
+            for (int k = 0; k < 1 + t % 3; ++k)
+                mutate(buf, &len, &rng);
+            write_text(path, buf, len);
+            sc_volume_model *r = NULL;
+            sc_error err = {0};
+            sc_status st = sc_vtu_read(path, &r, &err);
+            check_outcome(st, r, &err, seed);
+        }
+        free(orig), free(buf);
+    }
+    unlink(path);
+    sc_volume_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -775,6 +865,7 @@ int main(void)
         cmocka_unit_test(test_fit_polynomial),      cmocka_unit_test(test_field_reduce),
         cmocka_unit_test(test_malformed_xml),       cmocka_unit_test(test_malformed_vtu),
         cmocka_unit_test(test_vtu_legacy_edges),    cmocka_unit_test(test_sample_beam),
+        cmocka_unit_test(test_mutations),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -402,7 +402,11 @@ static sc_status read_multipatch(reader *r, const xmlNode *mp)
             if (st == SC_OK && range && n != 2)
                 st = sc_error_set(r->err, SC_ERR_PARSE, r->file, line_of(c), -1,
                                   "MultiPatch patches id_range needs two ids, has %zu", n);
-            long lo = range ? v[0] : 0, hi = range ? v[1] : (long)n - 1;
+            long lo = st == SC_OK && range ? v[0] : 0, hi = st == SC_OK && range ? v[1] : (long)n - 1;
+            if (st == SC_OK && hi - lo + 1 > r->m->n_patches)
+                st = sc_error_set(r->err, SC_ERR_PARSE, r->file, line_of(c), -1,
+                                  "MultiPatch lists %ld patch ids, the file has %d volumes", hi - lo + 1,
+                                  r->m->n_patches);
             for (long i = lo; st == SC_OK && i <= hi; ++i) {
                 int id = range ? (int)i : v[i];
                 if (patch_index_of_id(r->m, id) < 0)
@@ -417,6 +421,7 @@ static sc_status read_multipatch(reader *r, const xmlNode *mp)
             /* Interfaces are one record per line (p1 s1 p2 s2 orientation...), the record length
              * varying between G+Smo versions; boundary entries are (patch, side) pairs. */
             int line = line_of(c);
+            int pair[2], npair = 0; /* a boundary pair may be split across lines */
             for (char *s = text; st == SC_OK && s;) {
                 char *nl = strchr(s, '\n');
                 if (nl)
@@ -443,17 +448,17 @@ static sc_status read_multipatch(reader *r, const xmlNode *mp)
                     }
                     int xi = (x > 1000000000L || x < -1000000000L) ? -1 : (int)x;
                     if (!iface) {
-                        vals[k++] = xi;
-                        if (k == 2) {
-                            int pi = patch_index_of_id(r->m, vals[0]);
+                        pair[npair++] = xi;
+                        if (npair == 2) {
+                            int pi = patch_index_of_id(r->m, pair[0]);
                             if (pi < 0)
                                 st = sc_error_set(r->err, SC_ERR_PARSE, r->file, line, -1,
-                                                  "boundary: no patch with id %d", vals[0]);
-                            else if (sc_volume_model_add_boundary(r->m, pi, vals[1], r->err) != SC_OK) {
-                                sc_error_prefix(r->err, "boundary: patch id %d", vals[0]);
+                                                  "boundary: no patch with id %d", pair[0]);
+                            else if (sc_volume_model_add_boundary(r->m, pi, pair[1], r->err) != SC_OK) {
+                                sc_error_prefix(r->err, "boundary: patch id %d", pair[0]);
                                 st = locate(r, line, pi);
                             }
-                            k = 0;
+                            npair = 0;
                         }
                         if (st != SC_OK)
                             break;
@@ -482,7 +487,7 @@ static sc_status read_multipatch(reader *r, const xmlNode *mp)
                         st = locate(r, line, rec.patch[0]);
                     }
                 }
-                if (st == SC_OK && !iface && k == 1 && !nl)
+                if (st == SC_OK && !iface && npair == 1 && !nl)
                     st = sc_error_set(r->err, SC_ERR_PARSE, r->file, line, -1,
                                       "boundary: odd number of values (patch side pairs expected)");
                 if (!nl)

@@ -54,6 +54,13 @@ int sc_vtu_bezier_hex_index(int i, int j, int k, const int degree[3])
     }
 }
 
+/* Integer-valued array entries arrive as doubles; anything out of int range becomes -1 (then
+ * rejected by the range checks) instead of an undefined conversion. */
+static int to_int(double x)
+{
+    return x >= -1e9 && x <= 1e9 ? (int)x : -1;
+}
+
 static int cell_points(const int degree[3])
 {
     return (degree[0] + 1) * (degree[1] + 1) * (degree[2] + 1);
@@ -566,7 +573,7 @@ static sc_status read_cell(vreader *r, const grid *g, size_t c, int line, sc_vol
                            const pfield *fl, int n_fl)
 {
     size_t begin = c ? (size_t)g->offs[c - 1] : 0, end = (size_t)g->offs[c];
-    int type = (int)g->types[c], deg[3] = {1, 1, 1};
+    int type = to_int(g->types[c]), deg[3] = {1, 1, 1};
     if (type != SC_VTK_BEZIER_HEXAHEDRON && type != SC_VTK_HEXAHEDRON)
         return sc_error_set(
             r->err, SC_ERR_UNSUPPORTED, r->file, line, (int)c,
@@ -574,7 +581,7 @@ static sc_status read_cell(vreader *r, const grid *g, size_t c, int line, sc_vol
     if (type == SC_VTK_BEZIER_HEXAHEDRON) {
         if (g->degs) {
             for (int d = 0; d < 3; ++d)
-                deg[d] = (int)g->degs[3 * c + (size_t)d];
+                deg[d] = to_int(g->degs[3 * c + (size_t)d]);
         } else { /* VTK's rule without HigherOrderDegrees: the same degree in all directions */
             int n = (int)lround(cbrt((double)(end - begin)));
             deg[0] = deg[1] = deg[2] = n - 1;
