@@ -213,9 +213,19 @@ static void test_gismo_roundtrip(void **state)
     sc_test_free_list(files, n);
 }
 
+/* max(1, largest |control value|): fields are bounded by their control values (convex hull). */
+static double field_scale(const sc_nurbs_volume *f)
+{
+    double s = 1.0;
+    for (int i = 0; i < f->n[0] * f->n[1] * f->n[2] * f->dim; ++i)
+        s = fmax(s, fabs(f->ctrl[i]));
+    return s;
+}
+
 /* Writes m as VTU and reads it back; every Bézier cell of every patch must reproduce geometry and
- * fields at random points to 1e-12 relative to the model size (extraction and the writer's
- * Euclidean/weight split each cost a few ulps; a wrong point order gives errors of order 1). */
+ * fields at random points to 1e-12 relative to the model size (fields: to their control values) (extraction
+ * and the writer's Euclidean/weight split each cost a few ulps; a wrong point order gives errors of order 1).
+ */
 static void check_vtu_roundtrip(const sc_volume_model *m, int binary, sc_rng *rng)
 {
     char out[512];
@@ -254,7 +264,7 @@ static void check_vtu_roundtrip(const sc_volume_model *m, int binary, sc_rng *rn
                     sc_nurbs_volume_eval(&m->fields[f].f, uvw, a);
                     sc_nurbs_volume_eval(&r->fields[rf].f, t, b);
                     for (int d = 0; d < m->fields[f].f.dim; ++d)
-                        sc_assert_near(a[d], b[d], 1e-12 * fmax(1.0, fabs(a[d])) * 10);
+                        sc_assert_near(a[d], b[d], 1e-12 * field_scale(&m->fields[f].f));
                 }
             }
             sc_bezier_volume_free(&cells[c]);

@@ -209,7 +209,7 @@ static void write_array(FILE *f, const char *name, vtype t, int comps, size_t n,
 {
     fprintf(f, "%s<DataArray type=\"%s\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"%s\">\n", indent,
             vtype_name[t], name, comps, binary ? "binary" : "ascii");
-    size_t total = n * (size_t)comps;
+    size_t total = n * (size_t)comps, per_line = comps == 1 ? 8 : (size_t)comps; /* one tuple a line */
     if (!binary) {
         for (size_t i = 0; i < total; ++i) {
             double v = get(user, i);
@@ -217,9 +217,7 @@ static void write_array(FILE *f, const char *name, vtype t, int comps, size_t n,
                 fprintf(f, "%.17g", v);
             else
                 fprintf(f, "%lld", (long long)v);
-            fputc((i + 1) % (size_t)comps == 0 && (i + 1) % (size_t)(comps * (comps == 1 ? 8 : 1)) == 0 ? '\n'
-                                                                                                        : ' ',
-                  f);
+            fputc((i + 1) % per_line == 0 ? '\n' : ' ', f);
         }
     } else {
         /* VTK's inline binary: base64 of a UInt32 byte count, then base64 of the raw bytes, each
@@ -711,10 +709,9 @@ static sc_status read_grid(vreader *r, xmlDoc *doc, sc_volume_model *m)
         return sc_error_set(r->err, SC_ERR_PARSE, r->file, line, -1, "the grid has no cells: not a volume");
     grid g = {.np = (size_t)np, .nc = (size_t)nc};
     xmlNode *pts = NULL, *cells = child(piece, "Cells");
-    for (xmlNode *c = child(piece, "Points") ? child(piece, "Points")->children : NULL; c && !pts;
-         c = c->next)
-        if (is_elem(c, "DataArray"))
-            pts = c;
+    for (xmlNode *c = child(piece, "Points"), *a = c ? c->children : NULL; a && !pts; a = a->next)
+        if (is_elem(a, "DataArray"))
+            pts = a;
     xmlNode *conn = named_array(cells, "connectivity"), *offs = named_array(cells, "offsets"),
             *types = named_array(cells, "types");
     if (!pts || !conn || !offs || !types)
@@ -750,6 +747,17 @@ static sc_status read_grid(vreader *r, xmlDoc *doc, sc_volume_model *m)
     for (xmlNode *a = pd ? pd->children : NULL; a && st == SC_OK; a = a->next) {
         if (!is_elem(a, "DataArray") || a == wnode)
             continue;
+        /* Arrays wider than a field can be (tensors of other tools' output) are left out. */
+        if (attr_long(a, "NumberOfComponents", 1) > SC_MAX_DIM) {
+            xmlChar *nm = xmlGetProp(a, (const xmlChar *)"Name");
+            sc_status ns =
+                sc_volume_model_add_note(m, "%s:%ld: point data '%s' skipped: more than %d components",
+                                         r->file, xmlGetLineNo(a), nm ? (const char *)nm : "?", SC_MAX_DIM);
+            xmlFree(nm);
+            if (ns != SC_OK)
+                st = sc_error_set(r->err, SC_ERR_NOMEM, r->file, line, -1, "out of memory");
+            continue;
+        }
         pfield *f = &fl[n_fl++];
         f->name = (char *)xmlGetProp(a, (const xmlChar *)"Name");
         if (!f->name || !*f->name)
@@ -757,10 +765,6 @@ static sc_status read_grid(vreader *r, xmlDoc *doc, sc_volume_model *m)
                               "point data array without a Name");
         else
             st = read_array(r, a, g.np, 0, &f->comps, &f->vals);
-        if (st == SC_OK && f->comps > SC_MAX_DIM)
-            st =
-                sc_error_set(r->err, SC_ERR_UNSUPPORTED, r->file, (int)xmlGetLineNo(a), -1,
-                             "point data '%s' has %d components (at most %d)", f->name, f->comps, SC_MAX_DIM);
     }
     for (size_t c = 0; c < g.nc && st == SC_OK; ++c)
         st = read_cell(r, &g, c, (int)xmlGetLineNo(cells), m, fl, n_fl);
