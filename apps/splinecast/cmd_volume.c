@@ -54,23 +54,53 @@ static sc_status load(const char *path, sc_volume_model **m, sc_error *err)
     return err->status = SC_ERR_UNSUPPORTED;
 }
 
-/* Control values bound a NURBS field (convex hull property), so their range is the attribute
- * range a renderer culls cells by (thesis §4.4). */
-static void field_range(const sc_volume_model *m, const char *name, int *dim, int *patches, double *lo,
-                        double *hi)
+typedef struct range {
+    int dim, patches;
+    double lo, hi;   /* control-value bounds: contain every value (convex hull, thesis §4.4) */
+    double slo, shi; /* sampled on a 5^3 grid per Bézier cell: values actually taken */
+} range;
+
+/* Range of a scalar field, or of the magnitude of a vector field. */
+static void field_range(const sc_volume_model *m, const char *name, range *r)
 {
-    *lo = INFINITY, *hi = -INFINITY, *patches = 0, *dim = 0;
+    *r = (range){.lo = INFINITY, .hi = -INFINITY, .slo = INFINITY, .shi = -INFINITY};
     for (int i = 0; i < m->n_fields; ++i) {
         const sc_volume_field *f = &m->fields[i];
         if (strcmp(f->name, name))
             continue;
-        ++*patches, *dim = f->f.dim;
+        ++r->patches, r->dim = f->f.dim;
         sc_nurbs_volume s;
-        if (sc_volume_field_reduce(&f->f, f->f.dim == 1 ? 0 : SC_VOLUME_REDUCE_MAGNITUDE, &s, NULL) != SC_OK)
-            continue;
-        for (int k = 0; k < s.n[0] * s.n[1] * s.n[2]; ++k)
-            *lo = fmin(*lo, s.ctrl[k]), *hi = fmax(*hi, s.ctrl[k]);
-        sc_nurbs_volume_free(&s);
+        if (sc_volume_field_reduce(&f->f, f->f.dim == 1 ? 0 : SC_VOLUME_REDUCE_MAGNITUDE, &s, NULL) ==
+            SC_OK) {
+            for (int k = 0; k < s.n[0] * s.n[1] * s.n[2]; ++k)
+                r->lo = fmin(r->lo, s.ctrl[k]), r->hi = fmax(r->hi, s.ctrl[k]);
+            sc_nurbs_volume_free(&s);
+        }
+        /* Samples at 5 points per knot span and direction, spans included at both ends. */
+        const sc_nurbs_volume *v = &f->f;
+        int idx[3];
+        for (idx[2] = v->degree[2]; idx[2] < v->n[2]; ++idx[2])
+            for (idx[1] = v->degree[1]; idx[1] < v->n[1]; ++idx[1])
+                for (idx[0] = v->degree[0]; idx[0] < v->n[0]; ++idx[0]) {
+                    int empty = 0;
+                    for (int d = 0; d < 3; ++d)
+                        empty |= !(v->knots[d][idx[d] + 1] > v->knots[d][idx[d]]);
+                    if (empty)
+                        continue;
+                    for (int c = 0; c < 125; ++c) {
+                        double uvw[3], val[SC_MAX_DIM], mag = 0;
+                        int t[3] = {c % 5, c / 5 % 5, c / 25};
+                        for (int d = 0; d < 3; ++d) {
+                            double a = v->knots[d][idx[d]], b = v->knots[d][idx[d] + 1];
+                            uvw[d] = a + (b - a) * t[d] / 4.0;
+                        }
+                        sc_nurbs_volume_eval(v, uvw, val);
+                        for (int q = 0; q < v->dim; ++q)
+                            mag += val[q] * val[q];
+                        mag = v->dim == 1 ? val[0] : sqrt(mag);
+                        r->slo = fmin(r->slo, mag), r->shi = fmax(r->shi, mag);
+                    }
+                }
     }
 }
 
@@ -102,16 +132,17 @@ static int info_json(const char *path, const sc_volume_model *m)
     const char *names[256];
     int nn = sc_volume_model_field_names(m, names, 256);
     for (int i = 0; i < nn && i < 256; ++i) {
-        int dim, np;
-        double lo, hi;
-        field_range(m, names[i], &dim, &np, &lo, &hi);
+        range r;
+        field_range(m, names[i], &r);
         cJSON *o = cJSON_CreateObject();
         cJSON_AddStringToObject(o, "name", names[i]);
-        cJSON_AddNumberToObject(o, "components", dim);
-        cJSON_AddNumberToObject(o, "patches", np);
-        cJSON_AddStringToObject(o, "range_of", dim == 1 ? "value" : "magnitude");
-        cJSON_AddNumberToObject(o, "min", lo);
-        cJSON_AddNumberToObject(o, "max", hi);
+        cJSON_AddNumberToObject(o, "components", r.dim);
+        cJSON_AddNumberToObject(o, "patches", r.patches);
+        cJSON_AddStringToObject(o, "range_of", r.dim == 1 ? "value" : "magnitude");
+        cJSON_AddNumberToObject(o, "min", r.slo);
+        cJSON_AddNumberToObject(o, "max", r.shi);
+        cJSON_AddNumberToObject(o, "bound_min", r.lo);
+        cJSON_AddNumberToObject(o, "bound_max", r.hi);
         cJSON_AddItemToArray(fields, o);
     }
     cJSON *notes = cJSON_AddArrayToObject(root, "notes");
@@ -140,12 +171,12 @@ static int info_text(const char *path, const sc_volume_model *m)
     const char *names[256];
     int nn = sc_volume_model_field_names(m, names, 256);
     for (int i = 0; i < nn && i < 256; ++i) {
-        int dim, np;
-        double lo, hi;
-        field_range(m, names[i], &dim, &np, &lo, &hi);
-        printf("field '%s': %d component%s on %d patch%s, %s in [%.9g, %.9g] (control-value bounds)\n",
-               names[i], dim, dim == 1 ? "" : "s", np, np == 1 ? "" : "es", dim == 1 ? "value" : "magnitude",
-               lo, hi);
+        range r;
+        field_range(m, names[i], &r);
+        printf(
+            "field '%s': %d component%s on %d patch%s, %s min %.9g max %.9g (sampled), bounds [%.9g, %.9g]\n",
+            names[i], r.dim, r.dim == 1 ? "" : "s", r.patches, r.patches == 1 ? "" : "es",
+            r.dim == 1 ? "value" : "magnitude", r.slo, r.shi, r.lo, r.hi);
     }
     for (int i = 0; i < m->n_notes; ++i)
         printf("note: %s\n", m->notes[i]);
