@@ -50,6 +50,8 @@ long sc_base64_decode(const char *in, size_t len, unsigned char *out, size_t *us
         if (v < 0 || (pad && c != '='))
             return -1;
         pad += c == '=';
+        if (c == '=' && k < 2) /* padding may only fill the last two places of a quadruple */
+            return -1;
         quad[k++] = v;
         if (k < 4)
             continue;

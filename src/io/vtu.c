@@ -266,11 +266,6 @@ static void write_array(FILE *f, const char *name, vtype t, int comps, size_t n,
     fprintf(f, "%s</DataArray>\n", indent);
 }
 
-typedef struct conn_ctx {
-    const out_arrays *a;
-    const size_t *offsets;
-} conn_ctx;
-
 static double get_dbl(const void *u, size_t i)
 {
     return ((const double *)u)[i];
