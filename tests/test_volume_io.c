@@ -3,6 +3,7 @@
  * clear errors (file, line, patch, element) for malformed input. */
 #include "support/test_util.h"
 
+#include "io/base64.h"
 #include "io/gismo_xml.h"
 #include "io/vtu.h"
 #include "math/bezier.h"
@@ -865,6 +866,41 @@ static void test_mutations(void **state)
     sc_volume_model_destroy(m);
 }
 
+/* Base64 against RFC 4648's test vectors, random round trips of every length 0..64, the
+ * piecewise decoding of separately padded streams (VTK's header + data), and bad input. */
+static void test_base64(void **state)
+{
+    (void)state;
+    static const char *plain[] = {"", "f", "fo", "foo", "foob", "fooba", "foobar"};
+    static const char *coded[] = {"", "Zg==", "Zm8=", "Zm9v", "Zm9vYg==", "Zm9vYmE=", "Zm9vYmFy"};
+    char enc[128];
+    unsigned char dec[128];
+    for (int i = 0; i < 7; ++i) {
+        size_t n = strlen(plain[i]);
+        assert_int_equal(sc_base64_encoded_size(n), strlen(coded[i]));
+        sc_base64_encode((const unsigned char *)plain[i], n, enc);
+        assert_memory_equal(enc, coded[i], strlen(coded[i]));
+        assert_int_equal(sc_base64_decode(coded[i], strlen(coded[i]), dec, NULL), (long)n);
+        assert_memory_equal(dec, plain[i], n);
+    }
+    sc_rng rng = {64};
+    for (size_t n = 0; n <= 64; ++n) {
+        unsigned char raw[64];
+        for (size_t i = 0; i < n; ++i)
+            raw[i] = (unsigned char)sc_rng_next(&rng);
+        sc_base64_encode(raw, n, enc);
+        assert_int_equal(sc_base64_decode(enc, sc_base64_encoded_size(n), dec, NULL), (long)n);
+        assert_memory_equal(dec, raw, n);
+    }
+    size_t used = 0;
+    assert_int_equal(sc_base64_decode("Zg==Zm9v", 8, dec, &used), 1);
+    assert_int_equal(used, 4);
+    assert_int_equal(sc_base64_decode("Zg==Zm9v" + used, 8 - used, dec, NULL), 3);
+    assert_int_equal(sc_base64_decode("Zm9", 3, dec, NULL), -1);
+    assert_int_equal(sc_base64_decode("Z===", 4, dec, NULL), -1);
+    assert_int_equal(sc_base64_decode("Zm*v", 4, dec, NULL), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -875,7 +911,7 @@ int main(void)
         cmocka_unit_test(test_fit_polynomial),      cmocka_unit_test(test_field_reduce),
         cmocka_unit_test(test_malformed_xml),       cmocka_unit_test(test_malformed_vtu),
         cmocka_unit_test(test_vtu_legacy_edges),    cmocka_unit_test(test_sample_beam),
-        cmocka_unit_test(test_mutations),
+        cmocka_unit_test(test_mutations),           cmocka_unit_test(test_base64),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
