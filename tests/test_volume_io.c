@@ -183,7 +183,8 @@ static void add_test_fields(sc_volume_model *m)
             for (int c = 0; c < 3; ++c)
                 vec.ctrl[3 * i + (size_t)c] =
                     m->patches[p].geom.ctrl[3 * i + (size_t)c] * (c + 1) + f.ctrl[i];
-        assert_int_equal(sc_volume_model_add_field(m, "disp", p, &vec, &err), SC_OK);
+        /* A name with every character XML attributes must escape. */
+        assert_int_equal(sc_volume_model_add_field(m, "disp <\"&'> [mm]", p, &vec, &err), SC_OK);
         sc_nurbs_volume_free(&f), sc_nurbs_volume_free(&vec);
     }
     sc_expr_destroy(e);

@@ -3,6 +3,7 @@
 #include "core/alloc.h"
 #include "core/error.h"
 #include "io/xml_error.h"
+#include "io/xml_escape.h"
 
 #include <libxml/parser.h>
 #include <libxml/tree.h>
@@ -656,13 +657,7 @@ static void write_geometry(FILE *f, const sc_nurbs_volume *v, int rational, int 
     fprintf(f, " <Geometry type=\"%s\" id=\"%d\"", rational ? "TensorNurbs3" : "TensorBSpline3", id);
     if (field) {
         fputs(" field=\"", f);
-        for (const char *c = field; *c; ++c)
-            switch (*c) {
-            case '&': fputs("&amp;", f); break;
-            case '<': fputs("&lt;", f); break;
-            case '"': fputs("&quot;", f); break;
-            default: fputc(*c, f);
-            }
+        sc_xml_fputs_escaped(f, field);
         fprintf(f, "\" patch=\"%d\"", patch_id);
     }
     fputs(">\n", f);

@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "io/base64.h"
 #include "io/xml_error.h"
+#include "io/xml_escape.h"
 #include "math/bezier.h"
 
 #include <libxml/parser.h>
@@ -207,8 +208,9 @@ typedef double (*getter)(const void *user, size_t i);
 static void write_array(FILE *f, const char *name, vtype t, int comps, size_t n, getter get, const void *user,
                         int binary, const char *indent)
 {
-    fprintf(f, "%s<DataArray type=\"%s\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"%s\">\n", indent,
-            vtype_name[t], name, comps, binary ? "binary" : "ascii");
+    fprintf(f, "%s<DataArray type=\"%s\" Name=\"", indent, vtype_name[t]);
+    sc_xml_fputs_escaped(f, name);
+    fprintf(f, "\" NumberOfComponents=\"%d\" format=\"%s\">\n", comps, binary ? "binary" : "ascii");
     size_t total = n * (size_t)comps, per_line = comps == 1 ? 8 : (size_t)comps; /* one tuple a line */
     if (!binary) {
         for (size_t i = 0; i < total; ++i) {
