@@ -198,12 +198,12 @@ static void test_gismo_roundtrip(void **state)
     char **files;
     int n = sc_test_list_files("volumes", ".xml", &files);
     if (!n)
-        sc_test_skip_no_data();
+        print_message("SKIP: ../shared/data not found; only the committed sample is checked\n");
     char out[512];
     tmp_path(out, sizeof out, "rt.xml");
-    for (int i = 0; i < n; ++i) {
-        sc_volume_model *a = load(files[i]);
-        if (i % 4 == 0)
+    for (int i = -1; i < n; ++i) { /* -1: the committed sample, available without data */
+        sc_volume_model *a = load(i < 0 ? "samples/beam_stress.xml" : files[i]);
+        if (i >= 0 && i % 4 == 0)
             add_test_fields(a);
         sc_error err = {0};
         assert_int_equal(sc_gismo_xml_write(out, a, &err), SC_OK);
@@ -282,9 +282,14 @@ static void test_vtu_roundtrip(void **state)
     (void)state;
     char **files;
     int n = sc_test_list_files("volumes", ".xml", &files);
-    if (!n)
-        sc_test_skip_no_data();
     sc_rng rng = {20261213};
+    /* The committed sample first (it has a field of its own), so the check runs without data. */
+    sc_volume_model *sample = load("samples/beam_stress.xml");
+    check_vtu_roundtrip(sample, 0, &rng);
+    check_vtu_roundtrip(sample, 1, &rng);
+    sc_volume_model_destroy(sample);
+    if (!n)
+        print_message("SKIP: ../shared/data not found; only the committed sample was checked\n");
     for (int i = 0; i < n; ++i) {
         sc_volume_model *m = load(files[i]);
         add_test_fields(m);
