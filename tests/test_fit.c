@@ -113,6 +113,56 @@ static void test_fit_rational_circle(void **state)
     sc_nurbs_curve_free(&circle);
 }
 
+static void kink_fn(void *ctx, double t, double *out)
+{
+    (void)ctx;
+    out[0] = fabs(t - 0.3), out[1] = t * t;
+}
+
+/* Known breakpoints are kept: |t - 0.3| with a triple knot at 0.3 is exactly piecewise
+ * polynomial (deviation at rounding level, no refinement: 4 + 3 control points); the circle's
+ * C1 joints at t = 1, 2, 3 as double knots need fewer control points than the plain fit. */
+static void test_fit_breaks(void **state)
+{
+    (void)state;
+    sc_nurbs_curve c, plain, circle;
+    double e;
+    sc_error err = {0};
+    const double b1[] = {0.3};
+    const int m1[] = {3};
+    assert_int_equal(sc_fit_curve_breaks(kink_fn, NULL, 2, 0, 1, 3, b1, m1, 1, 1e-9, 100, &c, &e, &err),
+                     SC_OK);
+    assert_true(e <= 1e-13);
+    assert_int_equal(c.n_ctrl, 7);
+    double dev = curve_deviation(&c, kink_fn, NULL, 0, 1, 0xb4ea, 20000);
+    if (!(dev <= 1e-13))
+        fail_msg("seed 0xb4ea: kink deviation %.3g", dev);
+    sc_nurbs_curve_free(&c);
+
+    make_circle(&circle, 1, 0, 1);
+    const double b2[] = {1, 2, 3};
+    const int m2[] = {2, 2, 2};
+    assert_int_equal(
+        sc_fit_curve_breaks(eval_curve_fn, &circle, 3, 0, 4, 3, b2, m2, 3, 1e-6, 2000, &c, &e, &err), SC_OK);
+    assert_int_equal(sc_fit_curve(eval_curve_fn, &circle, 3, 0, 4, 3, 1e-6, 2000, &plain, &e, &err), SC_OK);
+    dev = curve_deviation(&c, eval_curve_fn, &circle, 0, 4, 0xb4eb, 20000);
+    print_message("circle with breakpoints: %d control points (plain fit %d), deviation %.3g\n", c.n_ctrl,
+                  plain.n_ctrl, dev);
+    if (!(dev <= 1e-6))
+        fail_msg("seed 0xb4eb: circle deviation %.3g", dev);
+    assert_true(c.n_ctrl < plain.n_ctrl);
+    sc_nurbs_curve_free(&c), sc_nurbs_curve_free(&plain), sc_nurbs_curve_free(&circle);
+
+    const double bad[] = {0.5, 0.4};
+    const int mb[] = {1, 1}, m0[] = {0};
+    assert_int_equal(sc_fit_curve_breaks(kink_fn, NULL, 2, 0, 1, 3, bad, mb, 2, 1e-6, 100, &c, &e, NULL),
+                     SC_ERR_INVALID);
+    assert_int_equal(sc_fit_curve_breaks(kink_fn, NULL, 2, 0, 1, 3, b1, m0, 1, 1e-6, 100, &c, &e, NULL),
+                     SC_ERR_INVALID);
+    assert_int_equal(sc_fit_curve_breaks(kink_fn, NULL, 2, 0, 1, 3, bad, mb, 1, 1e-6, 4, &c, &e, NULL),
+                     SC_ERR_INVALID);
+}
+
 /* A cubic with 5 control points cannot follow sin over 20 periods to 1e-12: the fitter must say
  * so (SC_ERR_INVALID), report the deviation it reached, and leave no result behind. */
 static void test_fit_impossible(void **state)
@@ -312,11 +362,12 @@ static void make_polar_curve(const polar_curve *pc, sc_nurbs_curve *c3)
     assert_int_equal(sc_fit_curve(polar_fn, (void *)pc, 3, 0, 1, 3, 1e-10, 4000, c3, &e, NULL), SC_OK);
 }
 
-/* Independent check of a pcurve: 3D deviation on random parameters (u wrapped by the period),
+/* Independent check of a pcurve: 3D deviation on random parameters (u wrapped by the period on
+ * the closed surfaces),
  * continuity (no jump between 4000 consecutive samples beyond what the curve's speed allows),
  * and the unwrapped u range. */
 static void check_pcurve(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, const sc_nurbs_curve *pc,
-                         double tol, uint64_t seed, double *u_min, double *u_max)
+                         double tol, uint64_t seed, int closed_u, double *u_min, double *u_max)
 {
     double u0, u1, v0, v1, t0, t1;
     sc_nurbs_surface_domain(s, &u0, &u1, &v0, &v1);
@@ -331,8 +382,10 @@ static void check_pcurve(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, co
         double t = sc_rng_range(&rng, t0, t1), p[3], uv[2], q[3];
         sc_nurbs_curve_eval(c3, t, p);
         sc_nurbs_curve_eval(pc, t, uv);
-        double per = u1 - u0, w = fmod(uv[0] - u0, per);
-        uv[0] = u0 + (w < 0 ? w + per : w);
+        if (closed_u) {
+            double per = u1 - u0, w = fmod(uv[0] - u0, per);
+            uv[0] = u0 + (w < 0 ? w + per : w);
+        }
         sc_nurbs_surface_eval(s, uv[0], uv[1], q);
         e = fmax(e, dist3(p, q));
     }
@@ -365,7 +418,7 @@ static void test_pcurve_circle_on_cylinder(void **state)
     assert_int_equal(sc_pcurve_fit(&cyl, &c3, 1e-6, &pc, &e, &err), SC_OK);
     assert_true(e <= 1e-6);
     double umin, umax;
-    check_pcurve(&cyl, &c3, &pc, 1e-6, 0xc71, &umin, &umax);
+    check_pcurve(&cyl, &c3, &pc, 1e-6, 0xc71, 1, &umin, &umax);
     sc_assert_near(umin, 0, 1e-6);
     sc_assert_near(umax, 4, 1e-6);
     for (int k = 0; k <= 100; ++k) {
@@ -395,7 +448,7 @@ static void test_pcurve_across_seam(void **state)
     const polar_curve helix = {.th0 = -1, .th1 = 1.5, .z0 = 0.5, .z1 = 2.5, .r = 2};
     make_polar_curve(&helix, &c3);
     assert_int_equal(sc_pcurve_fit(&cyl, &c3, 1e-6, &pc, &e, &err), SC_OK);
-    check_pcurve(&cyl, &c3, &pc, 1e-6, 0x5ea1, &umin, &umax);
+    check_pcurve(&cyl, &c3, &pc, 1e-6, 0x5ea1, 1, &umin, &umax);
     assert_true(umin < -1e-3 && umax > 1e-3); /* crosses u = 0 instead of jumping to 4 */
     assert_true(umax - umin < 4);
     sc_nurbs_curve_free(&pc), sc_nurbs_curve_free(&c3);
@@ -403,7 +456,7 @@ static void test_pcurve_across_seam(void **state)
     const polar_curve lat = {.th0 = 2, .th1 = 2 + TWO_PI, .z0 = 0.6, .z1 = 0.6, .r = 1.5, .on_sphere = 1};
     make_polar_curve(&lat, &c3);
     assert_int_equal(sc_pcurve_fit(&sph, &c3, 1e-6, &pc, &e, &err), SC_OK);
-    check_pcurve(&sph, &c3, &pc, 1e-6, 0x5ea2, &umin, &umax);
+    check_pcurve(&sph, &c3, &pc, 1e-6, 0x5ea2, 1, &umin, &umax);
     sc_assert_near(umax - umin, 4, 1e-6); /* exactly one period, continuously */
     sc_nurbs_curve_free(&pc), sc_nurbs_curve_free(&c3);
 
@@ -412,7 +465,7 @@ static void test_pcurve_across_seam(void **state)
     const polar_curve seam = {.th0 = 0, .th1 = 0, .z0 = 0.2, .z1 = 2.8, .r = 2};
     make_polar_curve(&seam, &c3);
     assert_int_equal(sc_pcurve_fit(&cyl, &c3, 1e-6, &pc, &e, &err), SC_OK);
-    check_pcurve(&cyl, &c3, &pc, 1e-6, 0x5ea4, &umin, &umax);
+    check_pcurve(&cyl, &c3, &pc, 1e-6, 0x5ea4, 1, &umin, &umax);
     assert_true(umax - umin < 1e-6);
     assert_true(fabs(umin) < 1e-6 || fabs(umin - 4) < 1e-6);
     sc_nurbs_curve_free(&pc), sc_nurbs_curve_free(&c3);
@@ -422,7 +475,7 @@ static void test_pcurve_across_seam(void **state)
     const polar_curve mer = {.th0 = 1, .th1 = 1, .z0 = 0, .z1 = TWO_PI / 4, .r = 1.5, .on_sphere = 1};
     make_polar_curve(&mer, &c3);
     assert_int_equal(sc_pcurve_fit(&sph, &c3, 1e-6, &pc, &e, &err), SC_OK);
-    check_pcurve(&sph, &c3, &pc, 1e-6, 0x5ea3, &umin, &umax);
+    check_pcurve(&sph, &c3, &pc, 1e-6, 0x5ea3, 1, &umin, &umax);
     assert_true(umax - umin < 1e-6);
     sc_nurbs_curve_free(&pc), sc_nurbs_curve_free(&c3);
     sc_nurbs_surface_free(&cyl), sc_nurbs_surface_free(&sph);
@@ -450,6 +503,62 @@ static void test_pcurve_bad_input(void **state)
     c3.dim = 3;
     sc_nurbs_curve_free(&c3);
     sc_nurbs_surface_free(&cyl);
+}
+
+/* Plane z = 1 + 0.3x - 0.2y as a polynomial patch of degree 2 x 3 with uneven knots and
+ * control spacing (so its parametrisation is not linear); domain [0,1] x [-1,2]. */
+static void make_plane(sc_nurbs_surface *pl)
+{
+    assert_int_equal(sc_nurbs_surface_init(pl, 2, 3, 4, 5), SC_OK);
+    const double ku[] = {0, 0, 0, 0.3, 1, 1, 1}, kv[] = {-1, -1, -1, -1, 0.5, 2, 2, 2, 2};
+    memcpy(pl->knots_u, ku, sizeof ku), memcpy(pl->knots_v, kv, sizeof kv);
+    sc_rng rng = {0x91a4e};
+    for (int j = 0; j < 5; ++j)
+        for (int i = 0; i < 4; ++i) {
+            double *P = pl->ctrl + 3 * (j * 4 + i);
+            P[0] = i + sc_rng_range(&rng, -0.3, 0.3), P[1] = j + sc_rng_range(&rng, -0.3, 0.3);
+            P[2] = 1 + 0.3 * P[0] - 0.2 * P[1];
+        }
+}
+
+/* A polyline on planes. On an affinely parametrised one (a parallelogram) the pcurve is exactly
+ * the polyline in (u,v): with c3's knots kept as triple knots the cubic reproduces it at rounding
+ * level with 4 + 3 * 5 control points, where refining around 5 kinks would cost hundreds. On the
+ * unevenly parametrised plane it also crosses the surface's C1 knot lines; within tol there. */
+static void test_pcurve_polyline(void **state)
+{
+    (void)state;
+    sc_nurbs_surface pl;
+    sc_nurbs_curve c3, pc;
+    make_plane(&pl);
+    const double xy[] = {0.5, 0.5, 2.5, 0.7, 2.0, 3.5, 1.0, 2.0, 0.6, 3.6, 2.4, 3.0, 1.5, 1.0};
+    assert_int_equal(sc_nurbs_curve_init(&c3, 1, 7, 3), SC_OK);
+    c3.knots[0] = 0, c3.knots[8] = 6;
+    for (int i = 0; i < 7; ++i) {
+        c3.knots[i + 1] = i;
+        c3.ctrl[3 * i] = xy[2 * i], c3.ctrl[3 * i + 1] = xy[2 * i + 1];
+        c3.ctrl[3 * i + 2] = 1 + 0.3 * xy[2 * i] - 0.2 * xy[2 * i + 1];
+    }
+    c3.knots[7] = 6;
+    double e, umin, umax;
+    sc_error err = {0};
+    assert_int_equal(sc_pcurve_fit(&pl, &c3, 1e-6, &pc, &e, &err), SC_OK);
+    check_pcurve(&pl, &c3, &pc, 1e-6, 0x9011, 0, &umin, &umax);
+    sc_nurbs_curve_free(&pc);
+    sc_nurbs_surface_free(&pl);
+
+    assert_int_equal(sc_nurbs_surface_init(&pl, 1, 1, 2, 2), SC_OK);
+    pl.knots_u[2] = pl.knots_u[3] = pl.knots_v[2] = pl.knots_v[3] = 1;
+    const double corners[] = {-1, -1, 4, -0.5, -0.5, 4, 4.5, 4.5};
+    for (int i = 0; i < 4; ++i) {
+        pl.ctrl[3 * i] = corners[2 * i], pl.ctrl[3 * i + 1] = corners[2 * i + 1];
+        pl.ctrl[3 * i + 2] = 1 + 0.3 * corners[2 * i] - 0.2 * corners[2 * i + 1];
+    }
+    assert_int_equal(sc_pcurve_fit(&pl, &c3, 1e-6, &pc, &e, &err), SC_OK);
+    check_pcurve(&pl, &c3, &pc, 1e-12, 0x9012, 0, &umin, &umax);
+    assert_int_equal(pc.n_ctrl, 19);
+    sc_nurbs_curve_free(&pc), sc_nurbs_curve_free(&c3);
+    sc_nurbs_surface_free(&pl);
 }
 
 /* Max distance, over random (u,v) of the base domain, between the fitted offset and the
@@ -511,16 +620,7 @@ static void test_offset_plane(void **state)
 {
     (void)state;
     sc_nurbs_surface pl, off;
-    assert_int_equal(sc_nurbs_surface_init(&pl, 2, 3, 4, 5), SC_OK);
-    const double ku[] = {0, 0, 0, 0.3, 1, 1, 1}, kv[] = {-1, -1, -1, -1, 0.5, 2, 2, 2, 2};
-    memcpy(pl.knots_u, ku, sizeof ku), memcpy(pl.knots_v, kv, sizeof kv);
-    sc_rng rng = {0x91a4e};
-    for (int j = 0; j < 5; ++j)
-        for (int i = 0; i < 4; ++i) {
-            double *P = pl.ctrl + 3 * (j * 4 + i);
-            P[0] = i + sc_rng_range(&rng, -0.3, 0.3), P[1] = j + sc_rng_range(&rng, -0.3, 0.3);
-            P[2] = 1 + 0.3 * P[0] - 0.2 * P[1];
-        }
+    make_plane(&pl);
     double e;
     sc_error err = {0};
     assert_int_equal(sc_offset_surface_fit(&pl, 0.7, 1e-6, &off, &e, &err), SC_OK);
@@ -608,12 +708,14 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fit_cos_sin),
         cmocka_unit_test(test_fit_rational_circle),
+        cmocka_unit_test(test_fit_breaks),
         cmocka_unit_test(test_fit_impossible),
         cmocka_unit_test(test_fit_bad_input),
         cmocka_unit_test(test_topology),
         cmocka_unit_test(test_invert_closed_form),
         cmocka_unit_test(test_pcurve_circle_on_cylinder),
         cmocka_unit_test(test_pcurve_across_seam),
+        cmocka_unit_test(test_pcurve_polyline),
         cmocka_unit_test(test_pcurve_bad_input),
         cmocka_unit_test(test_offset_plane),
         cmocka_unit_test(test_offset_cylinder_sphere),

@@ -21,6 +21,13 @@ typedef void (*sc_curve_fn)(void *ctx, double t, double *out);
 sc_status sc_fit_curve(sc_curve_fn f, void *ctx, int dim, double t0, double t1, int degree, double tol,
                        int max_ctrl, sc_nurbs_curve *out, double *max_err, sc_error *err);
 
+/* sc_fit_curve starting from given inner breakpoints breaks_t[0..n_breaks-1] (increasing, inside
+ * (t0,t1)) with multiplicities mult[i] in 1..degree, which the result keeps: a kink of f at a
+ * known parameter then costs no refinement (pcurves of polylines and composite curves). */
+sc_status sc_fit_curve_breaks(sc_curve_fn f, void *ctx, int dim, double t0, double t1, int degree,
+                              const double *breaks_t, const int *mult, int n_breaks, double tol, int max_ctrl,
+                              sc_nurbs_curve *out, double *max_err, sc_error *err);
+
 /* Closest point on the surface to p: Newton iteration from `guess` (or from the best point of
  * a coarse grid when guess is NULL), clamped to the domain (wrapped across a seam). Writes uv and
  * the distance. s must be valid (sc_nurbs_surface_validate); SC_ERR_INVALID for a non-finite p

@@ -78,29 +78,60 @@ static sc_status initial_breaks(const fit_target *tg, double t0, double t1, int 
     return SC_OK;
 }
 
-/* Clamped knot vector from breakpoints bp[0..n_spans]. */
-static void make_knots(const double *bp, int n_spans, int degree, double *knots)
+/* Breakpoints bp[0..n_spans] and the multiplicity of each inner one (mult[0], mult[n_spans]
+ * unused). */
+typedef struct breaks {
+    int n_spans;
+    double *bp;
+    int *mult;
+} breaks;
+
+static int breaks_n_ctrl(const breaks *b, int degree)
+{
+    int n = degree + 1;
+    for (int s = 1; s < b->n_spans; ++s)
+        n += b->mult[s];
+    return n;
+}
+
+static sc_status breaks_alloc(breaks *b, int n_spans)
+{
+    b->n_spans = n_spans;
+    b->bp = sc_calloc((size_t)n_spans + 1, sizeof(double));
+    b->mult = sc_calloc((size_t)n_spans + 1, sizeof(int));
+    return b->bp && b->mult ? SC_OK : SC_ERR_NOMEM;
+}
+
+static void breaks_free(breaks *b)
+{
+    free(b->bp), free(b->mult);
+    memset(b, 0, sizeof *b);
+}
+
+/* Clamped knot vector. */
+static void make_knots(const breaks *b, int degree, double *knots)
 {
     int k = 0;
     for (int i = 0; i <= degree; ++i)
-        knots[k++] = bp[0];
-    for (int s = 1; s < n_spans; ++s)
-        knots[k++] = bp[s];
+        knots[k++] = b->bp[0];
+    for (int s = 1; s < b->n_spans; ++s)
+        for (int m = 0; m < b->mult[s]; ++m)
+            knots[k++] = b->bp[s];
     for (int i = 0; i <= degree; ++i)
-        knots[k++] = bp[n_spans];
+        knots[k++] = b->bp[b->n_spans];
 }
 
 /* Fit parameters: both ends, then FIT_SAMPLES_PER_SPAN midpoints of equal sub-intervals of
  * every span. */
-static int fit_params(const double *bp, int n_spans, int degree, double *t)
+static int fit_params(const breaks *b, int degree, double *t)
 {
     const int per = FIT_SAMPLES_PER_SPAN(degree);
     int k = 0;
-    t[k++] = bp[0];
-    for (int s = 0; s < n_spans; ++s)
+    t[k++] = b->bp[0];
+    for (int s = 0; s < b->n_spans; ++s)
         for (int j = 0; j < per; ++j)
-            t[k++] = bp[s] + (bp[s + 1] - bp[s]) * (j + 0.5) / per;
-    t[k++] = bp[n_spans];
+            t[k++] = b->bp[s] + (b->bp[s + 1] - b->bp[s]) * (j + 0.5) / per;
+    t[k++] = b->bp[b->n_spans];
     return k;
 }
 
@@ -117,32 +148,31 @@ static int by_err_desc(const void *a, const void *b)
     return x->span - y->span; /* ties in span order: deterministic */
 }
 
-/* Buffers of one fit; bp (the breakpoints) survives refinement, the rest is sized per fit. */
+/* Buffers of one fit, sized per fit. */
 typedef struct fit_work {
-    double *bp, *knots, *t, *vals, *ctrl, *weights;
+    double *knots, *t, *vals, *ctrl, *weights;
     span_err *serr;
 } fit_work;
 
-static void work_free_fit(fit_work *w)
+static void work_free(fit_work *w)
 {
     free(w->knots), free(w->t), free(w->vals), free(w->ctrl), free(w->weights), free(w->serr);
-    w->knots = w->t = w->vals = w->ctrl = w->weights = NULL;
-    w->serr = NULL;
+    memset(w, 0, sizeof *w);
 }
 
-static sc_status work_alloc_fit(fit_work *w, int n_spans, int degree, int dim, sc_error *err)
+static sc_status work_alloc(fit_work *w, const breaks *b, int degree, int dim, sc_error *err)
 {
-    work_free_fit(w);
-    size_t n_ctrl = (size_t)n_spans + (size_t)degree;
-    size_t ns = (size_t)n_spans * FIT_SAMPLES_PER_SPAN(degree) + 2;
+    work_free(w);
+    size_t n_ctrl = (size_t)breaks_n_ctrl(b, degree);
+    size_t ns = (size_t)b->n_spans * FIT_SAMPLES_PER_SPAN(degree) + 2;
     w->knots = sc_calloc(n_ctrl + (size_t)degree + 1, sizeof(double));
     w->t = sc_calloc(ns, sizeof(double));
     w->vals = sc_calloc(ns * (size_t)dim, sizeof(double));
     w->ctrl = sc_calloc(n_ctrl * (size_t)dim, sizeof(double));
     w->weights = sc_calloc(n_ctrl, sizeof(double));
-    w->serr = sc_calloc((size_t)n_spans, sizeof(span_err));
+    w->serr = sc_calloc((size_t)b->n_spans, sizeof(span_err));
     if (!w->knots || !w->t || !w->vals || !w->ctrl || !w->weights || !w->serr)
-        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "fit: out of memory for %d spans", n_spans);
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "fit: out of memory for %d spans", b->n_spans);
     for (size_t i = 0; i < n_ctrl; ++i)
         w->weights[i] = 1.0;
     return SC_OK;
@@ -150,12 +180,12 @@ static sc_status work_alloc_fit(fit_work *w, int n_spans, int degree, int dim, s
 
 /* One least-squares fit for the current breakpoints, then the maximal deviation of every span
  * on the dense check sampling. */
-static sc_status fit_once(const fit_target *tg, int degree, int n_spans, fit_work *w, double *max_dev,
+static sc_status fit_once(const fit_target *tg, int degree, const breaks *b, fit_work *w, double *max_dev,
                           sc_error *err)
 {
-    const int dim = tg->dim, n_ctrl = n_spans + degree;
-    make_knots(w->bp, n_spans, degree, w->knots);
-    int ns = fit_params(w->bp, n_spans, degree, w->t);
+    const int dim = tg->dim, n_ctrl = breaks_n_ctrl(b, degree);
+    make_knots(b, degree, w->knots);
+    int ns = fit_params(b, degree, w->t);
     sc_status st = SC_OK;
     for (int k = 0; k < ns && st == SC_OK; ++k)
         st = eval_target(tg, w->t[k], w->vals + (size_t)k * (size_t)dim, err);
@@ -175,10 +205,10 @@ static sc_status fit_once(const fit_target *tg, int degree, int n_spans, fit_wor
                         .weights = w->weights};
     const int n_check = SC_FIT_CHECK_FACTOR * FIT_SAMPLES_PER_SPAN(degree);
     *max_dev = 0;
-    for (int s = 0; s < n_spans; ++s) {
+    for (int s = 0; s < b->n_spans; ++s) {
         double e = 0;
         for (int j = 0; j <= n_check; ++j) {
-            double t = w->bp[s] + (w->bp[s + 1] - w->bp[s]) * j / n_check;
+            double t = b->bp[s] + (b->bp[s + 1] - b->bp[s]) * j / n_check;
             double want[SC_MAX_DIM], got[SC_MAX_DIM];
             st = eval_target(tg, t, want, err);
             if (st != SC_OK)
@@ -192,37 +222,39 @@ static sc_status fit_once(const fit_target *tg, int degree, int n_spans, fit_wor
     return SC_OK;
 }
 
-/* Splits (at the midpoint) the spans that miss tol, worst first, as far as the control-point
- * budget allows, writing the breakpoints to new_bp. Returns the new span count (n_spans when
- * nothing could be split). Spans narrower than min_width are not split: the function is then
- * not approximable at this tolerance (a jump), and splitting forever would not help. */
-static int refine(fit_work *w, int n_spans, int budget, double tol, double min_width, double *new_bp)
+/* Splits (at the midpoint, a simple knot) the spans that miss tol, worst first, as far as the
+ * control-point budget allows, into nb. Returns the number of spans split. Spans narrower than
+ * min_width are not split: the function is then not approximable at this tolerance (a jump),
+ * and splitting forever would not help. */
+static int refine(fit_work *w, const breaks *b, int budget, double tol, double min_width, breaks *nb)
 {
-    qsort(w->serr, (size_t)n_spans, sizeof *w->serr, by_err_desc);
+    qsort(w->serr, (size_t)b->n_spans, sizeof *w->serr, by_err_desc);
     int n_split = 0;
-    for (int k = 0; k < n_spans && n_split < budget && w->serr[k].err > tol; ++k) {
+    for (int k = 0; k < b->n_spans && n_split < budget && w->serr[k].err > tol; ++k) {
         int s = w->serr[k].span;
-        if (w->bp[s + 1] - w->bp[s] > min_width)
+        if (b->bp[s + 1] - b->bp[s] > min_width)
             w->serr[n_split++].span = s;
     }
-    /* The chosen spans are now serr[0..n_split-1].span; re-sort them by position. */
+    if (n_split == 0 || breaks_alloc(nb, b->n_spans + n_split) != SC_OK)
+        return 0;
+    /* The chosen spans are serr[0..n_split-1].span; put them in increasing order. */
     for (int k = 0; k < n_split; ++k)
         w->serr[k].err = -(double)w->serr[k].span;
     qsort(w->serr, (size_t)n_split, sizeof *w->serr, by_err_desc);
     int out = 0, next = 0;
-    for (int s = 0; s < n_spans; ++s) {
-        new_bp[out++] = w->bp[s];
+    for (int s = 0; s < b->n_spans; ++s) {
+        nb->bp[out] = b->bp[s], nb->mult[out] = b->mult[s], ++out;
         if (next < n_split && w->serr[next].span == s) {
-            new_bp[out++] = 0.5 * (w->bp[s] + w->bp[s + 1]);
+            nb->bp[out] = 0.5 * (b->bp[s] + b->bp[s + 1]), nb->mult[out] = 1, ++out;
             ++next;
         }
     }
-    new_bp[out] = w->bp[n_spans];
-    return out;
+    nb->bp[out] = b->bp[b->n_spans];
+    return n_split;
 }
 
-sc_status sc_fit_curve(sc_curve_fn f, void *ctx, int dim, double t0, double t1, int degree, double tol,
-                       int max_ctrl, sc_nurbs_curve *out, double *max_err, sc_error *err)
+static sc_status check_args(sc_curve_fn f, int dim, double t0, double t1, int degree, double tol,
+                            int max_ctrl, sc_nurbs_curve *out, double *max_err, sc_error *err)
 {
     if (out)
         memset(out, 0, sizeof *out);
@@ -240,52 +272,105 @@ sc_status sc_fit_curve(sc_curve_fn f, void *ctx, int dim, double t0, double t1, 
     if (max_ctrl < degree + 1)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "fit: max_ctrl %d below degree + 1 = %d",
                             max_ctrl, degree + 1);
+    return SC_OK;
+}
 
-    const fit_target tg = {f, ctx, dim};
-    const int max_spans = max_ctrl - degree;
+/* The refinement loop from the initial breakpoints b (consumed). */
+static sc_status fit_refine(const fit_target *tg, int degree, double tol, int max_ctrl, breaks *b,
+                            sc_nurbs_curve *out, double *max_err, sc_error *err)
+{
     /* Relative to the interval, below which splitting no longer changes anything in double. */
-    const double min_width = 1e-12 * (t1 - t0);
+    const double min_width = 1e-12 * (b->bp[b->n_spans] - b->bp[0]);
     fit_work w = {0};
-    int n_spans = max_spans < INITIAL_SPANS ? max_spans : INITIAL_SPANS;
-    w.bp = sc_calloc((size_t)n_spans + 1, sizeof(double));
-    if (!w.bp)
-        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "fit: out of memory");
-    sc_status st = initial_breaks(&tg, t0, t1, n_spans, w.bp, err);
-    double best = INFINITY;
-    while (st == SC_OK) {
-        st = work_alloc_fit(&w, n_spans, degree, dim, err);
+    double dev = INFINITY;
+    sc_status st = SC_OK;
+    for (;;) {
+        st = work_alloc(&w, b, degree, tg->dim, err);
         if (st == SC_OK)
-            st = fit_once(&tg, degree, n_spans, &w, &best, err);
-        if (st != SC_OK || best <= tol)
+            st = fit_once(tg, degree, b, &w, &dev, err);
+        if (st != SC_OK || dev <= tol)
             break;
-        double *nbp = sc_calloc(2 * (size_t)n_spans + 1, sizeof(double));
-        if (!nbp) {
-            st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "fit: out of memory");
-            break;
-        }
-        int grown = refine(&w, n_spans, max_spans - n_spans, tol, min_width, nbp);
-        if (grown == n_spans) {
-            free(nbp);
+        breaks nb = {0};
+        int n_ctrl = breaks_n_ctrl(b, degree);
+        if (refine(&w, b, max_ctrl - n_ctrl, tol, min_width, &nb) == 0) {
+            breaks_free(&nb);
             st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
-                              "fit: deviation %.3g > tolerance %.3g with %d control points (limit %d)", best,
-                              tol, n_spans + degree, max_ctrl);
+                              "fit: deviation %.3g > tolerance %.3g with %d control points (limit %d)", dev,
+                              tol, n_ctrl, max_ctrl);
             break;
         }
-        free(w.bp);
-        w.bp = nbp, n_spans = grown;
+        breaks_free(b);
+        *b = nb;
     }
     if (max_err)
-        *max_err = best;
+        *max_err = dev;
     if (st == SC_OK) {
-        st = sc_nurbs_curve_init(out, degree, n_spans + degree, dim);
+        int n_ctrl = breaks_n_ctrl(b, degree);
+        st = sc_nurbs_curve_init(out, degree, n_ctrl, tg->dim);
         if (st == SC_OK) {
-            memcpy(out->knots, w.knots, sizeof(double) * (size_t)(n_spans + 2 * degree + 1));
-            memcpy(out->ctrl, w.ctrl, sizeof(double) * (size_t)(n_spans + degree) * (size_t)dim);
+            memcpy(out->knots, w.knots, sizeof(double) * (size_t)(n_ctrl + degree + 1));
+            memcpy(out->ctrl, w.ctrl, sizeof(double) * (size_t)n_ctrl * (size_t)tg->dim);
         } else {
             sc_error_set(err, st, NULL, 0, -1, "fit: out of memory for the result");
         }
     }
-    free(w.bp);
-    work_free_fit(&w);
+    breaks_free(b);
+    work_free(&w);
     return st;
+}
+
+sc_status sc_fit_curve(sc_curve_fn f, void *ctx, int dim, double t0, double t1, int degree, double tol,
+                       int max_ctrl, sc_nurbs_curve *out, double *max_err, sc_error *err)
+{
+    sc_status st = check_args(f, dim, t0, t1, degree, tol, max_ctrl, out, max_err, err);
+    if (st != SC_OK)
+        return st;
+    const fit_target tg = {f, ctx, dim};
+    int n_spans = max_ctrl - degree < INITIAL_SPANS ? max_ctrl - degree : INITIAL_SPANS;
+    breaks b = {0};
+    if (breaks_alloc(&b, n_spans) != SC_OK) {
+        breaks_free(&b);
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "fit: out of memory");
+    }
+    for (int s = 1; s < n_spans; ++s)
+        b.mult[s] = 1;
+    st = initial_breaks(&tg, t0, t1, n_spans, b.bp, err);
+    if (st != SC_OK) {
+        breaks_free(&b);
+        return st;
+    }
+    return fit_refine(&tg, degree, tol, max_ctrl, &b, out, max_err, err);
+}
+
+sc_status sc_fit_curve_breaks(sc_curve_fn f, void *ctx, int dim, double t0, double t1, int degree,
+                              const double *breaks_t, const int *mult, int n_breaks, double tol, int max_ctrl,
+                              sc_nurbs_curve *out, double *max_err, sc_error *err)
+{
+    sc_status st = check_args(f, dim, t0, t1, degree, tol, max_ctrl, out, max_err, err);
+    if (st != SC_OK)
+        return st;
+    if (n_breaks < 0 || (n_breaks > 0 && (!breaks_t || !mult)))
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "fit: %d breakpoints without data", n_breaks);
+    int n_ctrl = degree + 1;
+    for (int i = 0; i < n_breaks; ++i) {
+        double prev = i > 0 ? breaks_t[i - 1] : t0;
+        if (!(breaks_t[i] > prev && breaks_t[i] < t1) || mult[i] < 1 || mult[i] > degree)
+            return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                                "fit: breakpoint %d (%g, multiplicity %d) not increasing inside (%g, %g)", i,
+                                breaks_t[i], mult[i], t0, t1);
+        n_ctrl += mult[i];
+    }
+    if (n_ctrl > max_ctrl)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                            "fit: breakpoints need %d > max_ctrl %d control points", n_ctrl, max_ctrl);
+    const fit_target tg = {f, ctx, dim};
+    breaks b = {0};
+    if (breaks_alloc(&b, n_breaks + 1) != SC_OK) {
+        breaks_free(&b);
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "fit: out of memory");
+    }
+    b.bp[0] = t0, b.bp[n_breaks + 1] = t1;
+    for (int i = 0; i < n_breaks; ++i)
+        b.bp[i + 1] = breaks_t[i], b.mult[i + 1] = mult[i];
+    return fit_refine(&tg, degree, tol, max_ctrl, &b, out, max_err, err);
 }

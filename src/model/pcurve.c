@@ -221,6 +221,134 @@ static double deviation_3d(const pcurve_ctx *pc, const sc_nurbs_curve *pcurve, i
     return e;
 }
 
+/* Breakpoints of the pcurve: parameters where it is known to be less smooth than a cubic's C2,
+ * with the knot multiplicity that allows the continuity it has there. */
+typedef struct brk_pt {
+    double t;
+    int mult;
+} brk_pt;
+
+typedef struct brk_list {
+    brk_pt *p;
+    size_t n, cap;
+} brk_list;
+
+static int brk_add(brk_list *bl, double t, int cont)
+{
+    /* A cubic is C^(3-m) at a knot of multiplicity m. */
+    int m = PCURVE_DEGREE - (cont < 0 ? 0 : cont);
+    if (m < 1)
+        return 0;
+    if (sc_grow((void **)&bl->p, &bl->cap, bl->n + 1, sizeof *bl->p))
+        return -1;
+    bl->p[bl->n++] = (brk_pt){t, m};
+    return 0;
+}
+
+static int by_t(const void *a, const void *b)
+{
+    const brk_pt *x = a, *y = b;
+    return x->t < y->t ? -1 : (x->t > y->t ? 1 : y->mult - x->mult);
+}
+
+/* Distinct inner knot values of a knot vector with the continuity C^(p-m) the B-spline has
+ * there; calls fn for those below C2 (a cubic follows smoother joints without help). */
+typedef int (*knot_fn)(void *ctx, double k, int cont);
+static int for_rough_knots(const double *knots, int p, int n, knot_fn fn, void *ctx)
+{
+    for (int i = p + 1; i < n; ++i) {
+        if (knots[i] == knots[i - 1] || knots[i] <= knots[p] || knots[i] >= knots[n])
+            continue;
+        int m = 1;
+        while (i + m < n && knots[i + m] == knots[i])
+            ++m;
+        if (p - m < 2 && fn(ctx, knots[i], p - m))
+            return -1;
+    }
+    return 0;
+}
+
+static int add_c3_knot(void *ctx, double k, int cont)
+{
+    return brk_add(ctx, k, cont);
+}
+
+/* Where the pcurve crosses a knot line u = k or v = k of the surface, S is only C^(p-m), and so
+ * is the inverse map the pcurve samples. The crossing is located between table samples and
+ * then bisected on the exact inversion. */
+typedef struct crossing_ctx {
+    pcurve_ctx *pc;
+    brk_list *bl;
+    int dir;
+} crossing_ctx;
+
+static double wrapped_at(pcurve_ctx *pc, double t, int d)
+{
+    double uv[2];
+    pcurve_fn(pc, t, uv);
+    return wrap(pc, d, uv[d]);
+}
+
+static int add_crossings(void *vctx, double k, int cont)
+{
+    crossing_ctx *cc = vctx;
+    pcurve_ctx *pc = cc->pc;
+    const int d = cc->dir;
+    const double dt = (pc->t1 - pc->t0) / (pc->n - 1);
+    for (int i = 0; i + 1 < pc->n; ++i) {
+        double a = wrap(pc, d, pc->uv[2 * i + d]), b = wrap(pc, d, pc->uv[2 * (i + 1) + d]);
+        if (fabs(a - b) > 0.5 * period(pc, d) || !((a - k) * (b - k) < 0))
+            continue; /* no crossing, or the step across the seam */
+        double lo = pc->t0 + dt * i, hi = lo + dt, flo = a - k;
+        for (int it = 0; it < 60 && hi - lo > 1e-15 * (pc->t1 - pc->t0); ++it) {
+            double mid = 0.5 * (lo + hi), fm = wrapped_at(pc, mid, d) - k;
+            if (!isfinite(fm))
+                break;
+            if ((fm < 0) == (flo < 0))
+                lo = mid, flo = fm;
+            else
+                hi = mid;
+        }
+        if (brk_add(cc->bl, 0.5 * (lo + hi), cont))
+            return -1;
+    }
+    return 0;
+}
+
+/* All breakpoints, sorted, merged when closer than a rounding-level distance (keeping the
+ * higher multiplicity), strictly inside the domain. */
+static sc_status collect_breaks(pcurve_ctx *pc, double **t_out, int **m_out, int *n_out, sc_error *err)
+{
+    brk_list bl = {0};
+    int fail = for_rough_knots(pc->c3->knots, pc->c3->degree, pc->c3->n_ctrl, add_c3_knot, &bl);
+    crossing_ctx cu = {pc, &bl, 0}, cv = {pc, &bl, 1};
+    if (!fail)
+        fail = for_rough_knots(pc->s->knots_u, pc->s->degree_u, pc->s->n_u, add_crossings, &cu);
+    if (!fail)
+        fail = for_rough_knots(pc->s->knots_v, pc->s->degree_v, pc->s->n_v, add_crossings, &cv);
+    if (bl.n > 0)
+        qsort(bl.p, bl.n, sizeof *bl.p, by_t);
+    double *t = sc_calloc(bl.n + 1, sizeof(double));
+    int *m = sc_calloc(bl.n + 1, sizeof(int)), n = 0;
+    if (fail || !t || !m) {
+        free(bl.p), free(t), free(m);
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "pcurve: out of memory");
+    }
+    const double eps = 1e-9 * (pc->t1 - pc->t0);
+    for (size_t i = 0; i < bl.n; ++i) {
+        if (!(bl.p[i].t > pc->t0 + eps && bl.p[i].t < pc->t1 - eps))
+            continue;
+        if (n > 0 && bl.p[i].t - t[n - 1] <= eps) {
+            m[n - 1] = m[n - 1] > bl.p[i].mult ? m[n - 1] : bl.p[i].mult;
+            continue;
+        }
+        t[n] = bl.p[i].t, m[n++] = bl.p[i].mult;
+    }
+    free(bl.p);
+    *t_out = t, *m_out = m, *n_out = n;
+    return SC_OK;
+}
+
 sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, double tol,
                         sc_nurbs_curve *out2d, double *max_err, sc_error *err)
 {
@@ -267,11 +395,18 @@ sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, dou
      * only if c3 does, which the refits below then expose. */
     double tol2 = 0.5 * tol / speed, dev = INFINITY;
     int max_ctrl = 8 * c3->n_ctrl < 1024 ? 1024 : 8 * c3->n_ctrl;
+    double *brk = NULL;
+    int *mult = NULL, n_brk = 0;
+    st = collect_breaks(&pc, &brk, &mult, &n_brk, err);
+    if (st != SC_OK) {
+        free(pc.uv);
+        return st;
+    }
     for (int attempt = 0; attempt < MAX_REFITS; ++attempt) {
         double fit_err;
         sc_nurbs_curve_free(out2d);
-        st = sc_fit_curve(pcurve_fn, &pc, 2, pc.t0, pc.t1, PCURVE_DEGREE, tol2, max_ctrl, out2d, &fit_err,
-                          err);
+        st = sc_fit_curve_breaks(pcurve_fn, &pc, 2, pc.t0, pc.t1, PCURVE_DEGREE, brk, mult, n_brk, tol2,
+                                 max_ctrl, out2d, &fit_err, err);
         if (st != SC_OK) {
             if (!isnan(pc.fail_t))
                 st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
@@ -298,6 +433,6 @@ sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, dou
         sc_nurbs_curve_free(out2d);
     if (max_err)
         *max_err = dev;
-    free(pc.uv);
+    free(brk), free(mult), free(pc.uv);
     return st;
 }
