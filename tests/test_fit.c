@@ -666,6 +666,7 @@ static void test_offset_cylinder_sphere(void **state)
     double pole[3];
     sc_nurbs_surface_eval(&off, 1.3, 2, pole);
     sc_assert_near(pole[2], 1.8, 1e-5);
+    sc_assert_near(hypot(pole[0], pole[1]), 0, 1e-5);
     sc_nurbs_surface_free(&off);
     sc_nurbs_surface_free(&base);
 }

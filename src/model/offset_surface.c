@@ -202,6 +202,7 @@ typedef struct round_err {
     double *u, *v; /* per span of du / dv */
     double max;
     int worst_su, worst_sv;
+    int full; /* max is from the full check (else the largest one-directional error) */
 } round_err;
 
 /* Max deviation over span s of a fitted curve (one row or column) against the offset along it. */
@@ -222,7 +223,7 @@ static sc_status line_errors(const offset_ctx *oc, const dir_knots *dk, const sc
     return SC_OK;
 }
 
-static sc_status fit_round(const offset_ctx *oc, const dir_knots *du, const dir_knots *dv,
+static sc_status fit_round(const offset_ctx *oc, const dir_knots *du, const dir_knots *dv, double tol,
                            sc_nurbs_surface *fit, round_err *re, sc_error *err)
 {
     round_buf rb = {0};
@@ -286,9 +287,21 @@ static sc_status fit_round(const offset_ctx *oc, const dir_knots *du, const dir_
         sc_fit_lsq_solve(&rb.lv, 3, rb.col_in, rb.col_out);
         st = line_errors(oc, dv, &col, 0, rb.us[a], re->v, err);
     }
-    /* The full check, CHECK_PER_SAMPLE times denser than the fit grid in each direction. */
+    /* The full check, CHECK_PER_SAMPLE times denser than the fit grid in each direction. It is
+     * the expensive part, so it is skipped while a one-directional fit already misses tol / 2
+     * (that direction is refined anyway); re->max is then that lower estimate (re->full = 0). */
     const int cu = CHECK_PER_SAMPLE * SAMPLES_PER_SPAN(qu), cv = CHECK_PER_SAMPLE * SAMPLES_PER_SPAN(qv);
-    re->max = 0, re->worst_su = re->worst_sv = 0;
+    re->max = 0, re->worst_su = re->worst_sv = 0, re->full = 1;
+    for (int k = 0; k < du->n_spans; ++k)
+        re->max = fmax(re->max, re->u[k]);
+    for (int k = 0; k < dv->n_spans; ++k)
+        re->max = fmax(re->max, re->v[k]);
+    if (re->max > 0.5 * tol) {
+        re->full = 0;
+        round_free(&rb);
+        return st;
+    }
+    re->max = 0;
     for (int sv = 0; sv < dv->n_spans && st == SC_OK; ++sv)
         for (int su = 0; su < du->n_spans && st == SC_OK; ++su)
             for (int j = 0; j <= cv && st == SC_OK; ++j)
@@ -353,14 +366,14 @@ sc_status sc_offset_surface_fit(const sc_nurbs_surface *base, double d, double t
             st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "offset: out of memory");
             break;
         }
-        st = fit_round(&oc, &du, &dv, out, &re, err);
+        st = fit_round(&oc, &du, &dv, tol, out, &re, err);
         if (st == SC_OK)
             dev = re.max;
-        int split = 0;
-        if (st == SC_OK && dev > tol) {
+        int done = st == SC_OK && re.full && dev <= tol, split = 0;
+        if (st == SC_OK && !done) {
             /* The tensor-product error is about the sum of the two one-directional ones. */
             split = dir_refine(&du, re.u, 0.5 * tol) + dir_refine(&dv, re.v, 0.5 * tol);
-            if (split == 0) {
+            if (split == 0 && re.full) {
                 /* Both directions look fine alone, the mix is not: refine the worst cell. */
                 memset(re.u, 0, sizeof(double) * (size_t)du.n_spans);
                 memset(re.v, 0, sizeof(double) * (size_t)dv.n_spans);
@@ -369,7 +382,7 @@ sc_status sc_offset_surface_fit(const sc_nurbs_surface *base, double d, double t
             }
         }
         free(re.u), free(re.v);
-        if (st != SC_OK || dev <= tol)
+        if (st != SC_OK || done)
             break;
         sc_nurbs_surface_free(out);
         stalled = dev < 0.9 * best ? 0 : stalled + 1;
