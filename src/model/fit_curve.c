@@ -51,7 +51,7 @@ static double dist_n(const double *a, const double *b, int dim)
 static sc_status initial_breaks(const fit_target *tg, double t0, double t1, int n_spans, double *bp,
                                 sc_error *err)
 {
-    double len[CHORD_SAMPLES + 1], prev[SC_MAX_DIM], cur[SC_MAX_DIM];
+    double len[CHORD_SAMPLES + 1], prev[SC_MAX_DIM] = {0}, cur[SC_MAX_DIM] = {0};
     sc_status st = eval_target(tg, t0, prev, err);
     len[0] = 0;
     for (int k = 1; k <= CHORD_SAMPLES && st == SC_OK; ++k) {

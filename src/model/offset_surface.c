@@ -116,17 +116,29 @@ static double dir_check_param(const dir_knots *dk, int s, int j, int n_check)
     return dk->bp[s] + (dk->bp[s + 1] - dk->bp[s]) * j / n_check;
 }
 
-/* Splits every span whose error exceeds thresh at its midpoint, within the control-point
- * limit. Returns the number of spans split. */
+/* Pieces a span with error e should be cut into to get below thresh, assuming the smooth-case
+ * rate e ~ h^(q+1) (a kink converges slower and just takes more rounds); at least 2 (halving)
+ * and at most MAX_PIECES, so one bad estimate cannot explode the knot count. */
+#define MAX_PIECES 8
+static int pieces(double e, double thresh, int q)
+{
+    double k = ceil(pow(e / thresh, 1.0 / (q + 1)));
+    return !(k >= 2) ? 2 : (k > MAX_PIECES ? MAX_PIECES : (int)k);
+}
+
+/* Splits every span whose error exceeds thresh into equal pieces, within the control-point
+ * limit. Returns the number of knots inserted. Predicting the pieces instead of halving saves
+ * rounds, and each round costs a full evaluation of the offset on the grid. */
 static int dir_refine(dir_knots *dk, const double *span_err, double thresh)
 {
-    int room = MAX_CTRL_PER_DIR - dir_n_ctrl(dk), n_split = 0;
+    int room = MAX_CTRL_PER_DIR - dir_n_ctrl(dk), n_new = 0;
     for (int s = 0; s < dk->n_spans; ++s)
-        n_split += span_err[s] > thresh;
-    if (n_split == 0 || room <= 0)
+        if (span_err[s] > thresh)
+            n_new += pieces(span_err[s], thresh, dk->q) - 1;
+    if (n_new == 0 || room <= 0)
         return 0;
-    double *bp = sc_calloc((size_t)(dk->n_spans + n_split) + 1, sizeof(double));
-    int *mult = sc_calloc((size_t)(dk->n_spans + n_split) + 1, sizeof(int));
+    double *bp = sc_calloc((size_t)(dk->n_spans + n_new) + 1, sizeof(double));
+    int *mult = sc_calloc((size_t)(dk->n_spans + n_new) + 1, sizeof(int));
     if (!bp || !mult) {
         free(bp), free(mult);
         return 0;
@@ -134,10 +146,11 @@ static int dir_refine(dir_knots *dk, const double *span_err, double thresh)
     int k = 0, done = 0;
     for (int s = 0; s < dk->n_spans; ++s) {
         bp[k] = dk->bp[s], mult[k] = dk->mult[s], ++k;
-        if (span_err[s] > thresh && done < room) {
-            bp[k] = 0.5 * (dk->bp[s] + dk->bp[s + 1]), mult[k] = 1, ++k;
-            ++done;
-        }
+        if (!(span_err[s] > thresh))
+            continue;
+        int np = pieces(span_err[s], thresh, dk->q);
+        for (int j = 1; j < np && done < room; ++j, ++done)
+            bp[k] = dk->bp[s] + (dk->bp[s + 1] - dk->bp[s]) * j / np, mult[k] = 1, ++k;
     }
     bp[k] = dk->bp[dk->n_spans];
     free(dk->bp), free(dk->mult);
