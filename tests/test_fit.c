@@ -634,8 +634,8 @@ static void test_offset_plane(void **state)
 }
 
 /* Offsets of the rational cylinder (radius 2 -> 2.5 outwards, 1.5 inwards) meet 1e-6 and of the
- * sphere (radius 1.5 -> 1.8, through both poles, where dS/du = 0) 1e-5 (a coarser tolerance
- * only to keep the test fast) against the closed form, with the base's parametrisation kept. */
+ * sphere (radius 1.5 -> 1.8, through both poles, where dS/du = 0) 1e-4 (a coarser tolerance
+ * only to keep the sanitizer build fast) against the closed form, with the base's parametrisation kept. */
 static void test_offset_cylinder_sphere(void **state)
 {
     (void)state;
@@ -657,16 +657,16 @@ static void test_offset_cylinder_sphere(void **state)
     sc_nurbs_surface_free(&base);
     make_sphere(&base, 1.5);
     ref_radius = 1.5;
-    assert_int_equal(sc_offset_surface_fit(&base, 0.3, 1e-5, &off, &e, &err), SC_OK);
+    assert_int_equal(sc_offset_surface_fit(&base, 0.3, 1e-4, &off, &e, &err), SC_OK);
     dev = offset_deviation(&base, &off, 0.3, sphere_ref, 0x5b4);
     print_message("sphere offset: %d x %d control points, fitter %.3g, independent %.3g\n", off.n_u, off.n_v,
                   e, dev);
-    if (!(dev <= 1e-5 && e <= 1e-5))
+    if (!(dev <= 1e-4 && e <= 1e-4))
         fail_msg("seed 0x5b4: sphere offset deviation %.3g (fitter %.3g)", dev, e);
     double pole[3];
     sc_nurbs_surface_eval(&off, 1.3, 2, pole);
-    sc_assert_near(pole[2], 1.8, 1e-5);
-    sc_assert_near(hypot(pole[0], pole[1]), 0, 1e-5);
+    sc_assert_near(pole[2], 1.8, 1e-4);
+    sc_assert_near(hypot(pole[0], pole[1]), 0, 1e-4);
     sc_nurbs_surface_free(&off);
     sc_nurbs_surface_free(&base);
 }

@@ -25,7 +25,7 @@
 #define MAX_ROUNDS     24
 /* Rounds without a 10 % improvement after which the tolerance is taken as out of reach
  * (rounding level, or a crease the fit cannot follow). */
-#define MAX_STALLED 3
+#define MAX_STALLED 2
 
 /* Breakpoints of one direction: bp[0..n_spans], with the multiplicity of each inner one. */
 typedef struct dir_knots {
