@@ -51,12 +51,15 @@ sc_status sc_surface_invert_topo(const sc_nurbs_surface *s, const sc_surface_top
                                  const double p[3], const double *guess, double uv[2], double *dist);
 
 /* Parameter-space trim curve of a model-space curve c3 (dim 3) lying on surface s: point
- * inversion along the curve, continuation from the previous parameter, then sc_fit_curve within
- * tol (model units, measured as the 3D distance between S(pcurve(t)) and c3(t)). Handles seams
+ * inversion along the curve, continuation from the previous parameter, then sc_fit_curve_breaks
+ * (breakpoints at c3's knots below C2 and where the curve crosses the surface's knot lines below
+ * C2) within tol (model units, measured as the 3D distance between S(pcurve(t)) and c3(t)). Handles seams
  * of closed surfaces by unwrapping consecutive parameters, so the result is continuous and may
  * leave the domain by less than one period across a seam (shifted by whole periods so that its
  * parameter range is as centred in the domain as possible; a consumer that needs the domain
- * wraps u or v modulo the period, or splits the curve at the seam). At a pole the free
+ * wraps u or v modulo the period, or splits the curve at the seam). A curve running along the
+ * seam itself gets the side (u0 or u1) the first inversion found; a loop builder that needs
+ * the other one shifts it by one period. At a pole the free
  * parameter is interpolated from the neighbouring samples. The pcurve is cubic, parametrised
  * over c3's domain. SC_ERR_INVALID when c3 is farther than tol from s, or tol cannot be met. */
 sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, double tol,
@@ -66,7 +69,8 @@ sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, dou
  * domain, within tol (model units). N = dS/du x dS/dv normalised (IGES 140's sense; flip d for
  * a reversed face); where it vanishes (a pole) the normal of a neighbouring point is used.
  * Bicubic (or of the base degree if higher), knots refined from the base's breakpoints.
- * max_err is measured on a grid 4x denser per direction than the fit samples. */
+ * max_err is measured on a grid 4x denser per direction than the fit samples (on failure it
+ * may be the largest error of the one-directional row/column fits, a lower estimate). */
 sc_status sc_offset_surface_fit(const sc_nurbs_surface *base, double d, double tol, sc_nurbs_surface *out,
                                 double *max_err, sc_error *err);
 
