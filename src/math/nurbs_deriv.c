@@ -14,6 +14,7 @@ void sc_nurbs_basis_derivs(int span, double t, int degree, const double *knots, 
                            double ders[SC_NURBS_MAX_DERIV + 1][SC_MAX_DEGREE + 1])
 {
     const int p = degree;
+    n = n < 0 ? 0 : (n > SC_NURBS_MAX_DERIV ? SC_NURBS_MAX_DERIV : n);
     /* ndu: basis functions (upper triangle) and knot differences (lower triangle), P&T A2.3. */
     double ndu[SC_MAX_DEGREE + 1][SC_MAX_DEGREE + 1];
     double left[SC_MAX_DEGREE + 1], right[SC_MAX_DEGREE + 1], a[2][SC_MAX_DEGREE + 1];
@@ -76,6 +77,7 @@ void sc_nurbs_curve_derivs(const sc_nurbs_curve *c, double t, int order, double 
     /* Homogeneous derivatives: A^(k) = sum N^(k) w P, w^(k) = sum N^(k) w. */
     double A[SC_NURBS_MAX_DERIV + 1][SC_MAX_DIM], W[SC_NURBS_MAX_DERIV + 1];
     const int dim = c->dim, p = c->degree;
+    order = order < 0 ? 0 : (order > SC_NURBS_MAX_DERIV ? SC_NURBS_MAX_DERIV : order);
     t = clampd(t, c->knots[p], c->knots[c->n_ctrl]);
     int span = sc_nurbs_find_span(p, c->n_ctrl, c->knots, t);
     sc_nurbs_basis_derivs(span, t, p, c->knots, order, nd);
@@ -105,6 +107,7 @@ void sc_nurbs_surface_derivs(const sc_nurbs_surface *s, double u, double v, int 
     double A[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1][3],
         W[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1];
     const int pu = s->degree_u, pv = s->degree_v;
+    order = order < 0 ? 0 : (order > SC_NURBS_MAX_DERIV ? SC_NURBS_MAX_DERIV : order);
     u = clampd(u, s->knots_u[pu], s->knots_u[s->n_u]);
     v = clampd(v, s->knots_v[pv], s->knots_v[s->n_v]);
     int su = sc_nurbs_find_span(pu, s->n_u, s->knots_u, u);

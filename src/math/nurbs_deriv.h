@@ -9,7 +9,7 @@
 
 #include "math/nurbs.h"
 
-/* Highest derivative order these functions compute. */
+/* Highest derivative order these functions compute (larger requests are clamped to it). */
 #define SC_NURBS_MAX_DERIV 2
 
 /* ders[k][j] = k-th derivative of N_{span-degree+j}^degree at t, k = 0..n (n <= SC_NURBS_MAX_DERIV);
