@@ -25,7 +25,7 @@
 #define MAX_ROUNDS     24
 /* Rounds without a 10 % improvement after which the tolerance is taken as out of reach
  * (rounding level, or a crease the fit cannot follow). */
-#define MAX_STALLED 3
+#define MAX_STALLED 2
 
 /* Breakpoints of one direction: bp[0..n_spans], with the multiplicity of each inner one. */
 typedef struct dir_knots {
@@ -116,17 +116,29 @@ static double dir_check_param(const dir_knots *dk, int s, int j, int n_check)
     return dk->bp[s] + (dk->bp[s + 1] - dk->bp[s]) * j / n_check;
 }
 
-/* Splits every span whose error exceeds thresh at its midpoint, within the control-point
- * limit. Returns the number of spans split. */
+/* Pieces a span with error e should be cut into to get below thresh, assuming the smooth-case
+ * rate e ~ h^(q+1) (a kink converges slower and just takes more rounds); at least 2 (halving)
+ * and at most MAX_PIECES, so one bad estimate cannot explode the knot count. */
+#define MAX_PIECES 8
+static int pieces(double e, double thresh, int q)
+{
+    double k = ceil(pow(e / thresh, 1.0 / (q + 1)));
+    return !(k >= 2) ? 2 : (k > MAX_PIECES ? MAX_PIECES : (int)k);
+}
+
+/* Splits every span whose error exceeds thresh into equal pieces, within the control-point
+ * limit. Returns the number of knots inserted. Predicting the pieces instead of halving saves
+ * rounds, and each round costs a full evaluation of the offset on the grid. */
 static int dir_refine(dir_knots *dk, const double *span_err, double thresh)
 {
-    int room = MAX_CTRL_PER_DIR - dir_n_ctrl(dk), n_split = 0;
+    int room = MAX_CTRL_PER_DIR - dir_n_ctrl(dk), n_new = 0;
     for (int s = 0; s < dk->n_spans; ++s)
-        n_split += span_err[s] > thresh;
-    if (n_split == 0 || room <= 0)
+        if (span_err[s] > thresh)
+            n_new += pieces(span_err[s], thresh, dk->q) - 1;
+    if (n_new == 0 || room <= 0)
         return 0;
-    double *bp = sc_calloc((size_t)(dk->n_spans + n_split) + 1, sizeof(double));
-    int *mult = sc_calloc((size_t)(dk->n_spans + n_split) + 1, sizeof(int));
+    double *bp = sc_calloc((size_t)(dk->n_spans + n_new) + 1, sizeof(double));
+    int *mult = sc_calloc((size_t)(dk->n_spans + n_new) + 1, sizeof(int));
     if (!bp || !mult) {
         free(bp), free(mult);
         return 0;
@@ -134,10 +146,11 @@ static int dir_refine(dir_knots *dk, const double *span_err, double thresh)
     int k = 0, done = 0;
     for (int s = 0; s < dk->n_spans; ++s) {
         bp[k] = dk->bp[s], mult[k] = dk->mult[s], ++k;
-        if (span_err[s] > thresh && done < room) {
-            bp[k] = 0.5 * (dk->bp[s] + dk->bp[s + 1]), mult[k] = 1, ++k;
-            ++done;
-        }
+        if (!(span_err[s] > thresh))
+            continue;
+        int np = pieces(span_err[s], thresh, dk->q);
+        for (int j = 1; j < np && done < room; ++j, ++done)
+            bp[k] = dk->bp[s] + (dk->bp[s + 1] - dk->bp[s]) * j / np, mult[k] = 1, ++k;
     }
     bp[k] = dk->bp[dk->n_spans];
     free(dk->bp), free(dk->mult);
@@ -202,6 +215,7 @@ typedef struct round_err {
     double *u, *v; /* per span of du / dv */
     double max;
     int worst_su, worst_sv;
+    int full; /* max is from the full check (else the largest one-directional error) */
 } round_err;
 
 /* Max deviation over span s of a fitted curve (one row or column) against the offset along it. */
@@ -222,7 +236,7 @@ static sc_status line_errors(const offset_ctx *oc, const dir_knots *dk, const sc
     return SC_OK;
 }
 
-static sc_status fit_round(const offset_ctx *oc, const dir_knots *du, const dir_knots *dv,
+static sc_status fit_round(const offset_ctx *oc, const dir_knots *du, const dir_knots *dv, double tol,
                            sc_nurbs_surface *fit, round_err *re, sc_error *err)
 {
     round_buf rb = {0};
@@ -286,9 +300,21 @@ static sc_status fit_round(const offset_ctx *oc, const dir_knots *du, const dir_
         sc_fit_lsq_solve(&rb.lv, 3, rb.col_in, rb.col_out);
         st = line_errors(oc, dv, &col, 0, rb.us[a], re->v, err);
     }
-    /* The full check, CHECK_PER_SAMPLE times denser than the fit grid in each direction. */
+    /* The full check, CHECK_PER_SAMPLE times denser than the fit grid in each direction. It is
+     * the expensive part, so it is skipped while a one-directional fit already misses tol / 2
+     * (that direction is refined anyway); re->max is then that lower estimate (re->full = 0). */
     const int cu = CHECK_PER_SAMPLE * SAMPLES_PER_SPAN(qu), cv = CHECK_PER_SAMPLE * SAMPLES_PER_SPAN(qv);
-    re->max = 0, re->worst_su = re->worst_sv = 0;
+    re->max = 0, re->worst_su = re->worst_sv = 0, re->full = 1;
+    for (int k = 0; k < du->n_spans; ++k)
+        re->max = fmax(re->max, re->u[k]);
+    for (int k = 0; k < dv->n_spans; ++k)
+        re->max = fmax(re->max, re->v[k]);
+    if (re->max > 0.5 * tol) {
+        re->full = 0;
+        round_free(&rb);
+        return st;
+    }
+    re->max = 0;
     for (int sv = 0; sv < dv->n_spans && st == SC_OK; ++sv)
         for (int su = 0; su < du->n_spans && st == SC_OK; ++su)
             for (int j = 0; j <= cv && st == SC_OK; ++j)
@@ -353,14 +379,14 @@ sc_status sc_offset_surface_fit(const sc_nurbs_surface *base, double d, double t
             st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "offset: out of memory");
             break;
         }
-        st = fit_round(&oc, &du, &dv, out, &re, err);
+        st = fit_round(&oc, &du, &dv, tol, out, &re, err);
         if (st == SC_OK)
             dev = re.max;
-        int split = 0;
-        if (st == SC_OK && dev > tol) {
+        int done = st == SC_OK && re.full && dev <= tol, split = 0;
+        if (st == SC_OK && !done) {
             /* The tensor-product error is about the sum of the two one-directional ones. */
             split = dir_refine(&du, re.u, 0.5 * tol) + dir_refine(&dv, re.v, 0.5 * tol);
-            if (split == 0) {
+            if (split == 0 && re.full) {
                 /* Both directions look fine alone, the mix is not: refine the worst cell. */
                 memset(re.u, 0, sizeof(double) * (size_t)du.n_spans);
                 memset(re.v, 0, sizeof(double) * (size_t)dv.n_spans);
@@ -369,7 +395,7 @@ sc_status sc_offset_surface_fit(const sc_nurbs_surface *base, double d, double t
             }
         }
         free(re.u), free(re.v);
-        if (st != SC_OK || dev <= tol)
+        if (st != SC_OK || done)
             break;
         sc_nurbs_surface_free(out);
         stalled = dev < 0.9 * best ? 0 : stalled + 1;
