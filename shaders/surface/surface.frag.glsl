@@ -27,6 +27,7 @@
 layout(std430, binding = SC_SURFACE_BINDING_TRIM_FACES) readonly buffer sc_trim_faces_buf { uint sc_trim_face_offset[]; };
 layout(std430, binding = SC_SURFACE_BINDING_FACE_COLORS) readonly buffer sc_face_colors_buf { vec4 sc_face_color[]; };
 uniform sampler2D u_coverage_table;
+uniform int u_object_id;
 
 in vec3 e_position;
 in vec3 e_normal;
@@ -70,6 +71,7 @@ void main()
     sc_normal = e_normal;
     sc_uv = e_uv;
     sc_face_id = int(e_face);
+    sc_object_id = u_object_id;
     sc_albedo = sc_face_color[e_face].rgb;
     // Coverage within float noise of 1 counts as fully covered, so interior fragments keep the
     // G-buffer path (and early depth) instead of filling the A-buffer.
