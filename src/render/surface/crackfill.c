@@ -40,7 +40,15 @@ int sc_crackfill(const float *depth, int width, int height, const sc_crackfill_d
                     depth_out[i] = (float)fmax(0.5 * (da + db) - tol, 1e-30);
                 }
             }
-            filled += source[i] >= 0;
         }
+    /* A neighbour that is itself a crack holds no surface to copy: such fills are dropped (the
+     * GPU pass copies in parallel and must not read a pixel another thread writes). */
+    for (int i = 0; i < width * height; ++i)
+        if (source[i] >= 0 && source[source[i]] >= 0) {
+            source[i] = -1;
+            depth_out[i] = depth[i];
+        }
+    for (int i = 0; i < width * height; ++i)
+        filled += source[i] >= 0;
     return filled;
 }

@@ -9,7 +9,8 @@
  * markedly farther. The fill copies the attributes of the nearer neighbour of the best pair and
  * takes the pair's mean depth, moved towards the viewer by the model's object-space tolerance so
  * that A-buffer fragments of the same geometry (adjacent trimmed patches) do not also draw over
- * it. Only one-pixel gaps are detected — the 3x3 kernel's reach. */
+ * it. Only one-pixel gaps are detected — the 3x3 kernel's reach. A crack whose chosen neighbour
+ * is itself a crack is left unfilled. */
 #ifndef SC_RENDER_SURFACE_CRACKFILL_H
 #define SC_RENDER_SURFACE_CRACKFILL_H
 
