@@ -68,7 +68,7 @@ void main()
         crack_depth[i] = fill;
     } else if (u_stage == 1) {
         int s = crack_source[i];
-        if (s >= 0 && crack_source[s] >= 0)
+        if (s >= 0 && crack_source[s] != -1) // detected as a crack (dropped or not)
             crack_source[i] = -2; // dropped: its source is a crack too
     } else {
         int s = crack_source[i];

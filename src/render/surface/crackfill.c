@@ -43,8 +43,11 @@ int sc_crackfill(const float *depth, int width, int height, const sc_crackfill_d
         }
     /* A neighbour that is itself a crack holds no surface to copy: such fills are dropped (the
      * GPU pass copies in parallel and must not read a pixel another thread writes). */
+    for (int i = 0; i < width * height; ++i) /* -2 marks a drop; -1 tests stay order-independent */
+        if (source[i] >= 0 && source[source[i]] != -1)
+            source[i] = -2;
     for (int i = 0; i < width * height; ++i)
-        if (source[i] >= 0 && source[source[i]] >= 0) {
+        if (source[i] == -2) {
             source[i] = -1;
             depth_out[i] = depth[i];
         }
