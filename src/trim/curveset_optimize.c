@@ -1,0 +1,333 @@
+#include "trim/curveset_optimize.h"
+
+#include "core/alloc.h"
+#include "core/error.h"
+#include "trim/heap.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define C_SET 1.0
+#define C_KD 1.0
+#define C_BIN_STEP 5.0
+/* The greedy stops after this many accepted splits per initial set: a guard against
+ * pathological inputs, far above what the cost model asks for on CAD data. */
+#define MAX_SPLITS_PER_SET 16
+
+static double box_area(sc_box2 b)
+{
+    double w = b.max.x - b.min.x, h = b.max.y - b.min.y;
+    return (w > 0 && h > 0) ? w * h : 0;
+}
+
+static double overlap_area(sc_box2 a, sc_box2 b)
+{
+    double w = fmin(a.max.x, b.max.x) - fmax(a.min.x, b.min.x);
+    double h = fmin(a.max.y, b.max.y) - fmax(a.min.y, b.min.y);
+    return (w > 0 && h > 0) ? w * h : 0;
+}
+
+static double c_eval(int degree) { return 2.0 * (3.0 * (degree + 1) + 1.0); }
+static double c_bin(int n) { return C_BIN_STEP * (1.0 + floor(log2((double)(n > 0 ? n : 1)))); }
+
+/* The part of a set's cost that depends only on the set: its box, its curve count and the
+ * area-weighted evaluation cost of its curves. */
+typedef struct part {
+    sc_box2 box;
+    int n;
+    double eval_area; /* sum_k area(curve box k) * C_eval(degree_k) */
+} part;
+
+static double own_cost(const part *p)
+{
+    double a = box_area(p->box);
+    return C_SET + c_bin(p->n) + (a > 0 ? p->eval_area / a : 0);
+}
+
+static void part_add(part *p, sc_box2 b, int degree)
+{
+    sc_box2_add(&p->box, b.min);
+    sc_box2_add(&p->box, b.max);
+    p->n++;
+    p->eval_area += box_area(b) * c_eval(degree);
+}
+
+static part set_part(const sc_trim_segment *segs, const sc_trim_curve_set *s, int lo, int hi)
+{
+    part p = {sc_box2_empty(), 0, 0};
+    for (int k = lo; k < hi; ++k)
+        part_add(&p, segs[s->seg[k]].box, segs[s->seg[k]].curve.degree);
+    return p;
+}
+
+/* Cost a set has alone (C_kd + P_bin C_bin + P_eval C_eval) and the overlap term between two. */
+static double self_cost(const part *p, double area)
+{
+    return C_KD + (box_area(p->box) * (C_SET + c_bin(p->n)) + p->eval_area) / area;
+}
+
+double sc_trim_curve_sets_cost(const sc_trim_segment *segs, const sc_trim_curve_sets *sets, sc_box2 domain)
+{
+    double area = fmax(box_area(domain), 1e-300), total = 0;
+    for (int i = 0; i < sets->n; ++i) {
+        part pi = set_part(segs, &sets->sets[i], 0, sets->sets[i].n);
+        total += self_cost(&pi, area);
+        for (int j = 0; j < sets->n; ++j) {
+            if (j == i)
+                continue;
+            part pj = set_part(segs, &sets->sets[j], 0, sets->sets[j].n);
+            total += overlap_area(pi.box, pj.box) / area * own_cost(&pj);
+        }
+    }
+    return total;
+}
+
+/* Everything of set i that enters the total cost: its own terms and the overlap terms in both
+ * directions with every other live set. */
+static double set_total(const part *pi, int i, const part *parts, const int *live, int n, double area)
+{
+    double c = self_cost(pi, area), oi = own_cost(pi);
+    for (int j = 0; j < n; ++j) {
+        if (j == i || !live[j])
+            continue;
+        double a = overlap_area(pi->box, parts[j].box) / area;
+        if (a > 0)
+            c += a * (own_cost(&parts[j]) + oi);
+    }
+    return c;
+}
+
+static double overlap_cost(int i, const part *parts, const int *live, int n, double area)
+{
+    double c = 0;
+    for (int j = 0; j < n; ++j)
+        if (j != i && live[j])
+            c += overlap_area(parts[i].box, parts[j].box) / area * own_cost(&parts[j]);
+    return c;
+}
+
+static sc_vec2 eval_point(const sc_trim_segment *s, double t)
+{
+    double q[2];
+    sc_bezier_horner(s->curve.pw, s->curve.degree, 2, t, q);
+    return sc_v2(q[0], q[1]);
+}
+
+/* Parameter where the monotone segment reaches `value` in axis `axis` (bisection). */
+static double param_at(const sc_trim_segment *s, int axis, double value)
+{
+    int dir = axis ? s->dir_v : s->dir_u;
+    double lo = 0, hi = 1;
+    for (int it = 0; it < 60; ++it) {
+        double m = 0.5 * (lo + hi);
+        sc_vec2 q = eval_point(s, m);
+        double x = axis ? q.y : q.x;
+        if ((x < value) == (dir > 0))
+            lo = m;
+        else
+            hi = m;
+    }
+    return 0.5 * (lo + hi);
+}
+
+typedef struct candidate {
+    double cost;
+    int k;      /* split before curve k (index split) or inside curve k */
+    double t;   /* < 0: index split; else parameter inside segment seg[k] */
+} candidate;
+
+/* Cost of set i after splitting it as c describes. */
+static double split_cost(const sc_trim_segment *segs, const sc_trim_curve_set *s, int i, candidate c,
+                         const part *parts, const int *live, int n, double area)
+{
+    part l, r;
+    if (c.t < 0) {
+        l = set_part(segs, s, 0, c.k);
+        r = set_part(segs, s, c.k, s->n);
+    } else {
+        const sc_trim_segment *g = &segs[s->seg[c.k]];
+        sc_vec2 q = eval_point(g, c.t);
+        sc_box2 b0 = sc_box2_empty(), b1 = sc_box2_empty();
+        sc_box2_add(&b0, g->p0), sc_box2_add(&b0, q);
+        sc_box2_add(&b1, q), sc_box2_add(&b1, g->p1);
+        /* In increasing-v order the piece nearer p0 comes first iff v grows with t. */
+        int first_is_b0 = g->dir_v != 0 ? g->dir_v > 0 : g->dir_u > 0;
+        l = set_part(segs, s, 0, c.k);
+        r = set_part(segs, s, c.k + 1, s->n);
+        part_add(&l, first_is_b0 ? b0 : b1, g->curve.degree);
+        part_add(&r, first_is_b0 ? b1 : b0, g->curve.degree);
+    }
+    /* l and r are separated by the split point of a monotone staircase: their boxes meet in a
+     * corner only, so they have no overlap term with each other. */
+    return set_total(&l, i, parts, live, n, area) + set_total(&r, i, parts, live, n, area);
+}
+
+static void consider(candidate *best, candidate c) {
+    if (c.cost < best->cost)
+        *best = c;
+}
+
+/* Splits segment index `g` at t; the left piece replaces it, the right piece is appended. */
+static sc_status split_segment(sc_trim_segment **segs, int *n_segs, size_t *cap, int g, double t, int *right_index,
+                               sc_error *err)
+{
+    if (sc_grow((void **)segs, cap, (size_t)*n_segs + 1, sizeof(sc_trim_segment)) != 0)
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "curve set optimisation: out of memory");
+    sc_trim_segment *s = &(*segs)[g];
+    sc_bezier_curve l, r;
+    sc_status st = sc_bezier_curve_split(&s->curve, t, &l, &r);
+    if (st != SC_OK)
+        return sc_error_set(err, st, NULL, 0, -1, "curve set optimisation: Bezier split failed");
+    sc_trim_segment right = *s;
+    sc_bezier_curve_free(&s->curve);
+    s->curve = l;
+    right.curve = r;
+    /* End points from the shared control point, so both pieces meet exactly. */
+    const double *q = l.pw + 3 * l.degree;
+    s->p1 = right.p0 = sc_v2(q[0] / q[2], q[1] / q[2]);
+    s->box = sc_box2_empty(), sc_box2_add(&s->box, s->p0), sc_box2_add(&s->box, s->p1);
+    right.box = sc_box2_empty(), sc_box2_add(&right.box, right.p0), sc_box2_add(&right.box, right.p1);
+    *right_index = *n_segs;
+    (*segs)[(*n_segs)++] = right;
+    return SC_OK;
+}
+
+static sc_status push_set(sc_heap *h, int i, const part *parts, const int *live, int n, double area, int *stamp)
+{
+    ++stamp[i];
+    return sc_heap_push(h, (sc_heap_entry){overlap_cost(i, parts, live, n, area), i, stamp[i]});
+}
+
+/* Which curve of s has `value` strictly inside its range in axis; -1 if none. */
+static int curve_containing(const sc_trim_segment *segs, const sc_trim_curve_set *s, int axis, double value)
+{
+    for (int k = 0; k < s->n; ++k) {
+        sc_box2 b = segs[s->seg[k]].box;
+        double lo = axis ? b.min.y : b.min.x, hi = axis ? b.max.y : b.max.x;
+        if (lo < value && value < hi)
+            return k;
+    }
+    return -1;
+}
+
+sc_status sc_trim_curve_sets_optimize(sc_trim_segment **segs, int *n_segs, size_t *cap, sc_trim_curve_sets *sets,
+                                      sc_box2 domain, sc_trim_optimize_stats *stats, sc_error *err)
+{
+    const double area = fmax(box_area(domain), 1e-300);
+    const int n0 = sets->n, max_sets = n0 + MAX_SPLITS_PER_SET * n0;
+    /* Every accepted split kills one set and adds two, so there are at most 2*max_sets ids. */
+    const size_t cap_ids = (size_t)(2 * max_sets + 2);
+    part *parts = sc_calloc(cap_ids, sizeof(part));
+    int *live = sc_calloc(cap_ids, sizeof(int)), *stamp = sc_calloc(cap_ids, sizeof(int));
+    int *tmp = NULL;
+    sc_heap heap = {0};
+    sc_status st = SC_OK;
+    int splits = 0, curve_splits = 0;
+    if (stats) {
+        stats->sets_before = n0;
+        stats->cost_before = sc_trim_curve_sets_cost(*segs, sets, domain);
+    }
+    if (!parts || !live || !stamp)
+        st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "curve set optimisation: out of memory");
+    for (int i = 0; st == SC_OK && i < sets->n; ++i) {
+        parts[i] = set_part(*segs, &sets->sets[i], 0, sets->sets[i].n);
+        live[i] = 1;
+    }
+    for (int i = 0; st == SC_OK && i < sets->n; ++i)
+        st = push_set(&heap, i, parts, live, sets->n, area, stamp);
+    sc_heap_entry e;
+    while (st == SC_OK && sets->n + 2 <= max_sets && sc_heap_pop(&heap, &e)) {
+        int i = e.id, n = sets->n;
+        if (!live[i] || e.stamp != stamp[i])
+            continue;
+        if (e.key <= 0)
+            break; /* the most expensive overlap is none: nothing left to gain */
+        const sc_trim_curve_set *s = &sets->sets[i];
+        double old = set_total(&parts[i], i, parts, live, n, area);
+        /* Relative margin: a split must save more than round-off. */
+        candidate best = {old * (1 - 1e-9), -1, -1};
+        for (int k = 1; k < s->n; ++k)
+            consider(&best, (candidate){split_cost(*segs, s, i, (candidate){0, k, -1}, parts, live, n, area), k, -1});
+        for (int j = 0; j < n; ++j) {
+            if (j == i || !live[j] || overlap_area(parts[i].box, parts[j].box) <= 0)
+                continue;
+            const double bounds[4][2] = {{0, parts[j].box.min.x}, {0, parts[j].box.max.x},
+                                         {1, parts[j].box.min.y}, {1, parts[j].box.max.y}};
+            for (int b = 0; b < 4; ++b) {
+                int axis = (int)bounds[b][0], k = curve_containing(*segs, s, axis, bounds[b][1]);
+                if (k < 0)
+                    continue;
+                double t = param_at(&(*segs)[s->seg[k]], axis, bounds[b][1]);
+                if (t < 1e-6 || t > 1 - 1e-6)
+                    continue; /* a sliver piece: the index split next to it does the same */
+                candidate c = {0, k, t};
+                c.cost = split_cost(*segs, s, i, c, parts, live, n, area);
+                consider(&best, c);
+            }
+        }
+        if (best.k < 0)
+            continue;
+        /* Apply: the halves in increasing-v order become two new sets, set i dies. */
+        sc_trim_curve_set old_set = *s;
+        free(tmp);
+        tmp = sc_calloc((size_t)old_set.n + 2, sizeof(int));
+        if (!tmp) {
+            st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "curve set optimisation: out of memory");
+            break;
+        }
+        int nl, nr;
+        if (best.t < 0) {
+            memcpy(tmp, old_set.seg, (size_t)old_set.n * sizeof(int));
+            nl = best.k, nr = old_set.n - best.k;
+        } else {
+            int g = old_set.seg[best.k], rg = -1;
+            const sc_trim_segment *gs = &(*segs)[g];
+            int first_is_left = gs->dir_v != 0 ? gs->dir_v > 0 : gs->dir_u > 0;
+            if ((st = split_segment(segs, n_segs, cap, g, best.t, &rg, err)) != SC_OK)
+                break;
+            memcpy(tmp, old_set.seg, (size_t)best.k * sizeof(int));
+            tmp[best.k] = first_is_left ? g : rg;
+            tmp[best.k + 1] = first_is_left ? rg : g;
+            memcpy(tmp + best.k + 2, old_set.seg + best.k + 1, (size_t)(old_set.n - best.k - 1) * sizeof(int));
+            nl = best.k + 1, nr = old_set.n - best.k;
+            ++curve_splits;
+        }
+        if ((st = sc_trim_curve_sets_append(sets, &old_set, *segs, tmp, nl, err)) != SC_OK ||
+            (st = sc_trim_curve_sets_append(sets, &old_set, *segs, tmp + nl, nr, err)) != SC_OK)
+            break;
+        free(old_set.seg);
+        sets->sets[i].seg = NULL;
+        sets->sets[i].n = 0;
+        live[i] = 0;
+        for (int k = n; k < n + 2; ++k) {
+            parts[k] = set_part(*segs, &sets->sets[k], 0, sets->sets[k].n);
+            live[k] = 1;
+        }
+        ++splits;
+        /* The new sets and every set that overlapped the old one have new overlap costs. */
+        for (int j = 0; j < sets->n && st == SC_OK; ++j)
+            if (live[j] && (j >= n || overlap_area(old_set.box, parts[j].box) > 0))
+                st = push_set(&heap, j, parts, live, sets->n, area, stamp);
+    }
+    /* Compact: drop the dead sets, keep the order of the live ones. */
+    int m = 0;
+    for (int i = 0; i < sets->n; ++i) {
+        if (sets->sets[i].seg == NULL)
+            continue; /* a split set (live sets always own an array) */
+        sets->sets[m++] = sets->sets[i];
+    }
+    sets->n = m;
+    if (stats) {
+        stats->sets_after = sets->n;
+        stats->splits = splits;
+        stats->curve_splits = curve_splits;
+        stats->cost_after = sc_trim_curve_sets_cost(*segs, sets, domain);
+    }
+    free(tmp);
+    free(parts);
+    free(live);
+    free(stamp);
+    sc_heap_free(&heap);
+    return st;
+}

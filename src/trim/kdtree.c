@@ -1,0 +1,157 @@
+#include "trim/kdtree.h"
+
+#include "core/alloc.h"
+#include "core/error.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* SAH costs in memory accesses (words, docs/trim-layout.md): descending an inner node reads
+ * its 2 words; a listed set costs at least its header and one 5-word curve record. Deeper than
+ * MAX_DEPTH is never worth it for trim domains and bounds the recursion. */
+#define SAH_TRAVERSE 2.0
+#define SAH_SET 6.0
+#define MAX_DEPTH 24
+
+int sc_trim_kd_relation(const sc_trim_curve_set *s, sc_box2 cell)
+{
+    sc_box2 b = s->box;
+    if (s->dir_v == 0) {
+        /* Horizontal sets are never crossed; they are listed only where they pass through the
+         * cell, for the closest boundary point. */
+        int inside = b.min.y >= cell.min.y && b.min.y < cell.max.y && b.max.x >= cell.min.x && b.min.x < cell.max.x;
+        return inside ? SC_TRIM_KD_LIST : SC_TRIM_KD_IGNORE;
+    }
+    /* Crossed only when v0 <= p.v < v1 and the curve is right of p (curve u > p.u). */
+    if (b.max.y <= cell.min.y || b.min.y >= cell.max.y || b.max.x <= cell.min.x)
+        return SC_TRIM_KD_IGNORE;
+    if (b.min.x >= cell.max.x)
+        return (b.min.y <= cell.min.y && b.max.y >= cell.max.y) ? SC_TRIM_KD_FLIP : SC_TRIM_KD_LIST;
+    return SC_TRIM_KD_LIST;
+}
+
+static double area(sc_box2 b) { return (b.max.x - b.min.x) * (b.max.y - b.min.y); }
+
+static sc_box2 half(sc_box2 c, int axis, double x, int upper)
+{
+    double *lo = axis ? &c.min.y : &c.min.x, *hi = axis ? &c.max.y : &c.max.x;
+    *(upper ? lo : hi) = x;
+    return c;
+}
+
+typedef struct builder {
+    const sc_trim_curve_sets *sets;
+    sc_trim_kdtree *t;
+    sc_error *err;
+} builder;
+
+static int count_list(const builder *bd, const int *list, int n, sc_box2 cell)
+{
+    int c = 0;
+    for (int i = 0; i < n; ++i)
+        c += sc_trim_kd_relation(&bd->sets->sets[list[i]], cell) == SC_TRIM_KD_LIST;
+    return c;
+}
+
+static sc_status new_node(builder *bd, int *index)
+{
+    sc_trim_kdtree *t = bd->t;
+    if (sc_grow((void **)&t->nodes, &t->cap_nodes, (size_t)t->n_nodes + 1, sizeof(sc_trim_kd_node)) != 0)
+        return sc_error_set(bd->err, SC_ERR_NOMEM, NULL, 0, -1, "kd-tree: out of memory");
+    *index = t->n_nodes++;
+    memset(&t->nodes[*index], 0, sizeof(sc_trim_kd_node));
+    return SC_OK;
+}
+
+/* list: the LIST sets of `cell` (only they can be LIST or FLIP in a sub-cell: IGNORE and FLIP
+ * are inherited by every sub-cell). */
+static sc_status build(builder *bd, int node, sc_box2 cell, const int *list, int n, int parity, int depth)
+{
+    sc_trim_kdtree *t = bd->t;
+    double best = n * SAH_SET, best_x = 0;
+    int best_axis = -1;
+    for (int i = 0; i < n && depth < MAX_DEPTH; ++i) {
+        sc_box2 b = bd->sets->sets[list[i]].box;
+        const double cand[4] = {b.min.x, b.max.x, b.min.y, b.max.y};
+        for (int c = 0; c < 4; ++c) {
+            int axis = c / 2;
+            double lo = axis ? cell.min.y : cell.min.x, hi = axis ? cell.max.y : cell.max.x, x = cand[c];
+            if (!(lo < x && x < hi))
+                continue;
+            sc_box2 c0 = half(cell, axis, x, 0), c1 = half(cell, axis, x, 1);
+            double cost = SAH_TRAVERSE + (area(c0) * count_list(bd, list, n, c0) + area(c1) * count_list(bd, list, n, c1)) /
+                                             area(cell) * SAH_SET;
+            if (cost < best)
+                best = cost, best_axis = axis, best_x = x;
+        }
+    }
+    if (depth > t->depth)
+        t->depth = depth;
+    if (best_axis < 0) {
+        if (sc_grow((void **)&t->items, &t->cap_items, (size_t)t->n_items + (size_t)n, sizeof(int)) != 0)
+            return sc_error_set(bd->err, SC_ERR_NOMEM, NULL, 0, -1, "kd-tree: out of memory");
+        sc_trim_kd_node *nd = &t->nodes[node];
+        nd->axis = -1;
+        nd->parity = parity;
+        nd->first = t->n_items;
+        nd->count = n;
+        memcpy(t->items + t->n_items, list, (size_t)n * sizeof(int));
+        t->n_items += n;
+        t->n_leaves++;
+        t->n_empty_leaves += n == 0;
+        return SC_OK;
+    }
+    int *sub = sc_calloc((size_t)n + 1, sizeof(int));
+    if (!sub)
+        return sc_error_set(bd->err, SC_ERR_NOMEM, NULL, 0, -1, "kd-tree: out of memory");
+    sc_status st = SC_OK;
+    t->nodes[node].axis = best_axis;
+    t->nodes[node].split = best_x;
+    for (int side = 0; side < 2 && st == SC_OK; ++side) {
+        sc_box2 cc = half(cell, best_axis, best_x, side);
+        int m = 0, par = parity, child = 0;
+        for (int i = 0; i < n; ++i) {
+            int r = sc_trim_kd_relation(&bd->sets->sets[list[i]], cc);
+            if (r == SC_TRIM_KD_FLIP)
+                par ^= 1;
+            else if (r == SC_TRIM_KD_LIST)
+                sub[m++] = list[i];
+        }
+        if ((st = new_node(bd, &child)) == SC_OK) {
+            t->nodes[node].child[side] = child;
+            st = build(bd, child, cc, sub, m, par, depth + 1);
+        }
+    }
+    free(sub);
+    return st;
+}
+
+sc_status sc_trim_kdtree_build(const sc_trim_curve_sets *sets, sc_box2 root, sc_trim_kdtree *out, sc_error *err)
+{
+    memset(out, 0, sizeof *out);
+    builder bd = {sets, out, err};
+    int *list = sc_calloc((size_t)sets->n + 1, sizeof(int));
+    int root_node = 0, n = 0, parity = 0;
+    sc_status st = list ? new_node(&bd, &root_node)
+                        : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "kd-tree: out of memory");
+    for (int i = 0; st == SC_OK && i < sets->n; ++i) {
+        int r = sc_trim_kd_relation(&sets->sets[i], root);
+        if (r == SC_TRIM_KD_FLIP)
+            parity ^= 1;
+        else if (r == SC_TRIM_KD_LIST)
+            list[n++] = i;
+    }
+    if (st == SC_OK)
+        st = build(&bd, root_node, root, list, n, parity, 0);
+    free(list);
+    if (st != SC_OK)
+        sc_trim_kdtree_free(out);
+    return st;
+}
+
+void sc_trim_kdtree_free(sc_trim_kdtree *t)
+{
+    free(t->nodes);
+    free(t->items);
+    memset(t, 0, sizeof *t);
+}
