@@ -1,0 +1,87 @@
+/* SC_TRIM_CURVE_LIST, the plain baseline of thesis Table 3.3: every bi-monotonic segment of the
+ * face in one list (bounds + curve record), tested one after the other with the crossing rule of
+ * segment.h. No partition at all, so it is what the kd-tree and the double-binary partition are
+ * measured against. Layout: docs/trim-layout-baselines.md. */
+#include "trim/curve_words.h"
+#include "trim/methods.h"
+
+#include "core/error.h"
+
+#include <math.h>
+
+/* Payload words before the first segment: count, eps. Each segment: 4 bound words + record. */
+#define LIST_HEAD_WORDS  2u
+#define LIST_BOUND_WORDS 4u
+
+static sc_status fail(sc_trim_buffer *b, size_t base, const sc_face *face, sc_error *err)
+{
+    b->n_words = base; /* leave the buffer as it was */
+    if (err) {
+        err->entity = face ? face->entity : -1;
+        sc_error_prefix(err, "curve-list face");
+    }
+    return err ? err->status : SC_ERR_INVALID;
+}
+
+sc_status sc_trim_curve_list_serialize(const sc_trim_segment *segs, int n, const sc_face *face,
+                                       const sc_trim_build_desc *d, sc_trim_buffer *b, sc_error *err)
+{
+    size_t base = b->n_words;
+    sc_box2 box = sc_box2_empty();
+    for (int i = 0; i < n; ++i)
+        sc_box2_add(&box, segs[i].box.min), sc_box2_add(&box, segs[i].box.max);
+    sc_trim_face_map map = sc_trim_face_map_from_box(box);
+    sc_error local = {0};
+    sc_error *e = err ? err : &local;
+    if (sc_trim_face_header_write(b, SC_TRIM_CURVE_LIST, n > 0 ? 0u : SC_TRIM_FACE_UNTRIMMED, &map, e) !=
+        SC_OK)
+        return fail(b, base, face, err);
+    if (n == 0)
+        return SC_OK;
+    uint32_t *head = sc_trim_buffer_grow(b, LIST_HEAD_WORDS, e);
+    if (!head)
+        return fail(b, base, face, err);
+    head[0] = (uint32_t)n;
+    head[1] = sc_trim_float_bits(sc_trim_curve_words_eps(d));
+    for (int i = 0; i < n; ++i) {
+        size_t at = b->n_words;
+        uint32_t off;
+        if (!sc_trim_buffer_grow(b, LIST_BOUND_WORDS, e) ||
+            sc_trim_curve_words_write(&segs[i], &map, b, base, &off, e) != SC_OK)
+            return fail(b, base, face, err);
+        /* Bounds from the stored record's own end points, so that the v-range test and the
+         * bisection see the same numbers. */
+        float first[2], last[2];
+        sc_trim_curve_words_ends(b->words + at + LIST_BOUND_WORDS, first, last);
+        uint32_t *w = b->words + at;
+        w[0] = sc_trim_float_bits(fminf(first[0], last[0]));
+        w[1] = sc_trim_float_bits(fmaxf(first[0], last[0]));
+        w[2] = sc_trim_float_bits(first[1]);
+        w[3] = sc_trim_float_bits(last[1]);
+    }
+    return SC_OK;
+}
+
+sc_trim_hit sc_trim_curve_list_classify(const uint32_t *words, uint32_t face_offset, sc_vec2 pd)
+{
+    sc_trim_face_header h = sc_trim_face_header_read(words, face_offset);
+    if (h.flags & SC_TRIM_FACE_UNTRIMMED)
+        return (sc_trim_hit){.inside = 1};
+    float p[2], unit[2] = {1.0f / h.map.scale[0], 1.0f / h.map.scale[1]};
+    sc_trim_word_point(&h.map, pd, p);
+    const uint32_t *w = words + face_offset + h.root;
+    uint32_t n = w[0];
+    float eps = sc_trim_bits_float(w[1]);
+    sc_trim_word_hit hit = {0};
+    int parity = 0;
+    const uint32_t *s = w + LIST_HEAD_WORDS;
+    for (uint32_t i = 0; i < n; ++i) {
+        const uint32_t *rec = s + LIST_BOUND_WORDS;
+        /* half-open v-range [vmin, vmax): shared end points count once, horizontals never */
+        if (sc_trim_bits_float(s[2]) <= p[1] && p[1] < sc_trim_bits_float(s[3]))
+            parity ^= sc_trim_curve_words_crosses(rec, p, eps, &hit);
+        sc_trim_curve_words_offer(rec, p, unit, eps, &hit);
+        s = rec + SC_TRIM_CURVE_WORDS(rec[0]);
+    }
+    return sc_trim_word_hit_finish(&hit, &h.map, p, unit, parity);
+}

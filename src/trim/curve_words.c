@@ -1,0 +1,163 @@
+#include "trim/curve_words.h"
+
+#include "core/error.h"
+
+#include <math.h>
+
+sc_status sc_trim_curve_words_write(const sc_trim_segment *s, const sc_trim_face_map *m, sc_trim_buffer *b,
+                                    size_t base, uint32_t *offset, sc_error *err)
+{
+    int n = s->curve.degree;
+    if (n < 1 || n > SC_MAX_DEGREE || s->curve.dim != 2)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "trim segment of degree %d, dim %d", n,
+                            s->curve.dim);
+    size_t at = b->n_words;
+    uint32_t *w = sc_trim_buffer_grow(b, SC_TRIM_CURVE_WORDS(n), err);
+    if (!w)
+        return SC_ERR_NOMEM;
+    /* Reversing a decreasing curve keeps it the same point set; the record then always runs
+     * upwards in v (dir_v == 0 curves are stored as they come). */
+    int rev = s->dir_v < 0;
+    w[0] = (uint32_t)n;
+    for (int i = 0; i <= n; ++i) {
+        const double *q = s->curve.pw + 3 * (rev ? n - i : i);
+        double wt = q[2];
+        sc_vec2 e = sc_trim_face_map_apply_d(m, sc_v2(q[0] / wt, q[1] / wt));
+        float f[3] = {(float)(e.x * wt), (float)(e.y * wt), (float)wt};
+        if (!(f[2] > 0) || !isfinite(f[0]) || !isfinite(f[1]) || !isfinite(f[2])) {
+            b->n_words = at;
+            return sc_error_set(
+                err, SC_ERR_INVALID, NULL, 0, -1,
+                "trim segment (loop %d, curve %d): control point %d is not finite or has weight <= 0",
+                s->loop, s->curve_index, i);
+        }
+        for (int k = 0; k < 3; ++k)
+            w[1 + 3 * i + k] = sc_trim_float_bits(f[k]);
+    }
+    *offset = (uint32_t)(at - base);
+    return SC_OK;
+}
+
+void sc_trim_word_point(const sc_trim_face_map *m, sc_vec2 p, float out[2])
+{
+    sc_vec2 n = sc_trim_face_map_apply_d(m, p);
+    out[0] = (float)n.x, out[1] = (float)n.y;
+}
+
+static float rec_float(const uint32_t *rec, int i)
+{
+    return sc_trim_bits_float(rec[1 + i]);
+}
+
+void sc_trim_curve_words_eval(const uint32_t *rec, float t, float out[2])
+{
+    /* Horner in Bernstein basis: sum C(n,i) t^i s^(n-i) P_i with the binomial updated on the fly
+     * and s factored out term by term, reading the control points once, in order. */
+    int n = (int)rec[0];
+    float s = 1.0f - t, tn = 1.0f, binom = 1.0f, acc[3];
+    for (int k = 0; k < 3; ++k)
+        acc[k] = rec_float(rec, k) * s;
+    for (int i = 1; i < n; ++i) {
+        tn *= t;
+        binom *= (float)(n - i + 1) / (float)i;
+        for (int k = 0; k < 3; ++k)
+            acc[k] = (acc[k] + tn * binom * rec_float(rec, 3 * i + k)) * s;
+    }
+    for (int k = 0; k < 3; ++k)
+        acc[k] += tn * t * rec_float(rec, 3 * n + k);
+    out[0] = acc[0] / acc[2];
+    out[1] = acc[1] / acc[2];
+}
+
+void sc_trim_curve_words_ends(const uint32_t *rec, float first[2], float last[2])
+{
+    int n = (int)rec[0];
+    first[0] = rec_float(rec, 0) / rec_float(rec, 2);
+    first[1] = rec_float(rec, 1) / rec_float(rec, 2);
+    last[0] = rec_float(rec, 3 * n) / rec_float(rec, 3 * n + 2);
+    last[1] = rec_float(rec, 3 * n + 1) / rec_float(rec, 3 * n + 2);
+}
+
+int sc_trim_curve_words_crosses(const uint32_t *rec, const float p[2], float eps, sc_trim_word_hit *hit)
+{
+    float a[2], b[2], ta = 0.0f, tb = 1.0f;
+    sc_trim_curve_words_ends(rec, a, b);
+    for (int it = 0;; ++it) {
+        float umin = fminf(a[0], b[0]), umax = fmaxf(a[0], b[0]);
+        if (p[0] < umin)
+            return 1;
+        if (p[0] >= umax)
+            return 0;
+        if ((umax - umin < eps && b[1] - a[1] < eps) || it == SC_TRIM_CURVE_MAX_STEPS)
+            /* p is left of the upward chord a -> b exactly when the ray crosses it */
+            return (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]) > 0.0f;
+        float tm = 0.5f * (ta + tb), m[2];
+        sc_trim_curve_words_eval(rec, tm, m);
+        ++hit->evals;
+        if (p[1] < m[1])
+            tb = tm, b[0] = m[0], b[1] = m[1];
+        else
+            ta = tm, a[0] = m[0], a[1] = m[1];
+    }
+}
+
+/* Distances in face units: normalised differences times unit[]. */
+static float chord_dist(const float p[2], const float a[2], const float b[2], const float unit[2])
+{
+    float abx = (b[0] - a[0]) * unit[0], aby = (b[1] - a[1]) * unit[1];
+    float apx = (p[0] - a[0]) * unit[0], apy = (p[1] - a[1]) * unit[1];
+    float l2 = abx * abx + aby * aby;
+    float t = l2 > 0.0f ? fminf(fmaxf((apx * abx + apy * aby) / l2, 0.0f), 1.0f) : 0.0f;
+    return hypotf(apx - t * abx, apy - t * aby);
+}
+
+static float box_dist(const float p[2], const float a[2], const float b[2], const float unit[2])
+{
+    float dx = fmaxf(fmaxf(fminf(a[0], b[0]) - p[0], p[0] - fmaxf(a[0], b[0])), 0.0f) * unit[0];
+    float dy = fmaxf(fmaxf(fminf(a[1], b[1]) - p[1], p[1] - fmaxf(a[1], b[1])), 0.0f) * unit[1];
+    return hypotf(dx, dy);
+}
+
+void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const float unit[2], float eps,
+                               sc_trim_word_hit *hit)
+{
+    float a[2], b[2], ta = 0.0f, tb = 1.0f;
+    sc_trim_curve_words_ends(rec, a, b);
+    if (hit->has && box_dist(p, a, b, unit) >= hit->dist)
+        return;
+    float d = chord_dist(p, a, b, unit);
+    for (int it = 0; it < SC_TRIM_CURVE_MAX_STEPS; ++it) {
+        float len = hypotf((b[0] - a[0]) * unit[0], (b[1] - a[1]) * unit[1]);
+        if (len <= 0.5f * d || (fabsf(b[0] - a[0]) < eps && fabsf(b[1] - a[1]) < eps))
+            break;
+        float tm = 0.5f * (ta + tb), m[2];
+        sc_trim_curve_words_eval(rec, tm, m);
+        ++hit->evals;
+        float dl = chord_dist(p, a, m, unit), dr = chord_dist(p, m, b, unit);
+        if (dl <= dr)
+            tb = tm, b[0] = m[0], b[1] = m[1], d = dl;
+        else
+            ta = tm, a[0] = m[0], a[1] = m[1], d = dr;
+    }
+    if (hit->has && d >= hit->dist)
+        return;
+    hit->has = 1, hit->dist = d;
+    hit->a[0] = a[0], hit->a[1] = a[1], hit->b[0] = b[0], hit->b[1] = b[1];
+}
+
+sc_trim_hit sc_trim_word_hit_finish(const sc_trim_word_hit *h, const sc_trim_face_map *m, const float p[2],
+                                    const float unit[2], int inside)
+{
+    sc_trim_hit r = {0};
+    r.inside = inside;
+    r.curve_evals = h->evals;
+    if (!h->has)
+        return r;
+    float da = hypotf((h->a[0] - p[0]) * unit[0], (h->a[1] - p[1]) * unit[1]);
+    float db = hypotf((h->b[0] - p[0]) * unit[0], (h->b[1] - p[1]) * unit[1]);
+    r.has_boundary = 1;
+    r.seg_start = sc_trim_face_map_inverse(m, h->a[0], h->a[1]);
+    r.seg_end = sc_trim_face_map_inverse(m, h->b[0], h->b[1]);
+    r.closest = da <= db ? r.seg_start : r.seg_end;
+    return r;
+}

@@ -1,0 +1,74 @@
+/* Serialised bi-monotonic segment curves and the word-level curve bisection of [123], shared by
+ * the two baseline methods of thesis Table 3.3 (double_binary.c, curve_list.c) and mirrored by
+ * shaders/trim/curve_words.glsl. Layout in docs/trim-layout-baselines.md ("Curve record").
+ *
+ * A curve record is the segment's rational Bézier curve in the face's normalised domain, as
+ * float homogeneous control points, oriented so that v does not decrease from the first to the
+ * last control point: then "the half of [ta,tb] whose v-range holds p.v" is the lower half
+ * exactly when p.v < v(tm), in C and GLSL alike. All arithmetic here is float, like the GPU's.
+ *
+ * Hits: besides the even-odd answer a classification reports the nearest boundary piece it
+ * knows (sc_trim_hit). A record whose box is nearer to p than the current hit's piece is
+ * narrowed towards p — keep the half whose chord is nearer — until its chord is at most half its
+ * distance to p; its chord is then a tangent approximation whose error is second order in a
+ * length bounded by the distance, which is what the linear edge model of the coverage
+ * estimation (§3.5.4, trim/coverage.h) needs. Distances are measured in the face's own units
+ * (the normalisation is anisotropic), through the map's scale. */
+#ifndef SC_TRIM_CURVE_WORDS_H
+#define SC_TRIM_CURVE_WORDS_H
+
+#include "trim/face_header.h"
+
+#include <stdint.h>
+
+/* Words of a curve record of the given degree: [0] degree, then (degree+1) x (w*u, w*v, w). */
+#define SC_TRIM_CURVE_WORDS(degree) (1u + 3u * ((uint32_t)(degree) + 1u))
+/* Bisection steps after which float t no longer changes; the loops stop there at the latest. */
+#define SC_TRIM_CURVE_MAX_STEPS 40
+
+/* Bisection stop size in normalised units stored with a face: the build desc's eps or 1e-7. */
+static inline float sc_trim_curve_words_eps(const sc_trim_build_desc *d)
+{
+    return (float)(d && d->eps > 0 ? d->eps : 1e-7);
+}
+
+/* The nearest piece found so far, in normalised float coordinates (what the classifiers carry
+ * while they search; sc_trim_word_hit_finish turns it into an sc_trim_hit). */
+typedef struct sc_trim_word_hit {
+    int has;
+    float dist;       /* chord distance of the piece to p, in face units */
+    float a[2], b[2]; /* piece end points, v non-decreasing */
+    int evals;
+} sc_trim_word_hit;
+
+/* The classified point in normalised float coordinates: mapped in double and rounded once, so a
+ * domain far from the origin (u in [100, 100.01]) keeps the float precision of the normalised
+ * box instead of that of the raw coordinate. Equals the float map of face_header.h up to one
+ * rounding for float inputs (what the GLSL classifiers receive). */
+void sc_trim_word_point(const sc_trim_face_map *m, sc_vec2 p, float out[2]);
+
+/* Appends the record of s, mapped by m, to b; *offset receives its word offset relative to
+ * `base` (the face record's first word). Fails with SC_ERR_INVALID for a non-finite or
+ * non-positive mapped weight, SC_ERR_NOMEM when the buffer cannot grow. */
+sc_status sc_trim_curve_words_write(const sc_trim_segment *s, const sc_trim_face_map *m, sc_trim_buffer *b,
+                                    size_t base, uint32_t *offset, sc_error *err);
+
+/* Point at t (Horner in Bernstein basis, Fig. 2.2) and the record's end points. */
+void sc_trim_curve_words_eval(const uint32_t *rec, float t, float out[2]);
+void sc_trim_curve_words_ends(const uint32_t *rec, float first[2], float last[2]);
+
+/* Does the +u ray from p cross the record's curve, given v(first) <= p.v < v(last)? Box first,
+ * then bisection in t keeping the half whose v-range holds p.v until p leaves the box in u or the
+ * box is below eps (then the side of the chord decides). */
+int sc_trim_curve_words_crosses(const uint32_t *rec, const float p[2], float eps, sc_trim_word_hit *hit);
+
+/* Offers the record to the hit: narrows it towards p as described above when its box is nearer
+ * than the hit's piece. unit[2] = 1/scale of the face map (face units per normalised unit). */
+void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const float unit[2], float eps,
+                               sc_trim_word_hit *hit);
+
+/* The sc_trim_hit in the face's own coordinates (closest = the piece's end point nearer to p). */
+sc_trim_hit sc_trim_word_hit_finish(const sc_trim_word_hit *h, const sc_trim_face_map *m, const float p[2],
+                                    const float unit[2], int inside);
+
+#endif

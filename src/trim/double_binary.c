@@ -1,0 +1,245 @@
+/* SC_TRIM_DOUBLE_BINARY, the SF2009 partition of [123] (Schollmeyer & Fröhlich 2009), baseline
+ * of thesis Table 3.3: the domain is cut into v-slabs at every segment end point's v; inside a
+ * slab every segment that spans it is monotone and no two intersect, so they have one
+ * left-to-right order. A point is classified by a binary search over the slabs in v, then a
+ * binary search over the slab's segments in u for the first segment right of p; the segment
+ * whose in-slab u-range holds p.u is decided by the curve bisection. The parity of the number of
+ * segments right of p is the answer. Its weakness, which motivates the kd-tree of §3.5.2
+ * (Fig. 3.3b), is visible in the size: a long segment is listed in every slab it spans.
+ * Layout: docs/trim-layout-baselines.md. */
+#include "trim/curve_words.h"
+#include "trim/methods.h"
+
+#include "core/alloc.h"
+#include "core/error.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DB_HEAD_WORDS  2u /* n_v, eps */
+#define DB_ENTRY_WORDS 3u /* umin, umax, record offset */
+/* In-slab u-bounds come from float bisection on the stored curve; this pad (~8 float ulps at 1)
+ * keeps them conservative, so a point outside them is certainly on that side of the curve. */
+#define DB_BOUND_PAD 1e-6f
+
+typedef struct db_entry {
+    float umin, umax;
+    uint32_t rec; /* offset of the record in the scratch buffer */
+} db_entry;
+
+static int cmp_float(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
+/* Left-to-right order inside a slab: non-intersecting monotone curves that both span the slab
+ * keep their order at both slab boundaries, hence in the sum of their in-slab u-bounds. */
+static int cmp_entry(const void *a, const void *b)
+{
+    const db_entry *x = a, *y = b;
+    float kx = x->umin + x->umax, ky = y->umin + y->umax;
+    return (kx > ky) - (kx < ky);
+}
+
+/* Parameter bracket of the crossing of height v on a record (v non-decreasing in t): returns t
+ * with v(t) <= v when `below`, else with v(t) >= v, as close as float bisection gets. */
+static float t_at_v(const uint32_t *rec, float v, int below)
+{
+    float lo = 0.0f, hi = 1.0f, q[2];
+    for (int it = 0; it < SC_TRIM_CURVE_MAX_STEPS; ++it) {
+        float tm = 0.5f * (lo + hi);
+        sc_trim_curve_words_eval(rec, tm, q);
+        if (q[1] <= v)
+            lo = tm;
+        else
+            hi = tm;
+    }
+    return below ? lo : hi;
+}
+
+static sc_status fail(sc_trim_buffer *b, size_t base, const sc_face *face, sc_error *err)
+{
+    b->n_words = base;
+    if (err) {
+        err->entity = face ? face->entity : -1;
+        sc_error_prefix(err, "double-binary face");
+    }
+    return err ? err->status : SC_ERR_INVALID;
+}
+
+sc_status sc_trim_double_binary_serialize(const sc_trim_segment *segs, int n, const sc_face *face,
+                                          const sc_trim_build_desc *d, sc_trim_buffer *b, sc_error *err)
+{
+    size_t base = b->n_words;
+    sc_error local = {0};
+    sc_error *e = err ? err : &local;
+    sc_box2 box = sc_box2_empty();
+    for (int i = 0; i < n; ++i)
+        sc_box2_add(&box, segs[i].box.min), sc_box2_add(&box, segs[i].box.max);
+    sc_trim_face_map map = sc_trim_face_map_from_box(box);
+    if (sc_trim_face_header_write(b, SC_TRIM_DOUBLE_BINARY, n > 0 ? 0u : SC_TRIM_FACE_UNTRIMMED, &map, e) !=
+        SC_OK)
+        return fail(b, base, face, err);
+    if (n == 0)
+        return SC_OK;
+
+    /* Records go to a scratch buffer first: the slab tables in front of them need their count
+     * and offsets. Horizontal segments never cross a +u ray and span no slab: not stored. */
+    sc_trim_buffer recs = {.method = SC_TRIM_DOUBLE_BINARY};
+    uint32_t *rec_off = sc_calloc((size_t)n, sizeof *rec_off);
+    float *vs = sc_calloc((size_t)n * 2, sizeof *vs);
+    db_entry *ent = NULL;
+    size_t n_ent = 0, cap_ent = 0;
+    sc_status st = SC_OK;
+    int n_rec = 0, n_v = 0;
+    if (!rec_off || !vs) {
+        st = sc_error_set(e, SC_ERR_NOMEM, NULL, 0, -1, "%d segments", n);
+        goto done;
+    }
+    for (int i = 0; i < n; ++i) {
+        if (segs[i].dir_v == 0)
+            continue;
+        uint32_t off;
+        if ((st = sc_trim_curve_words_write(&segs[i], &map, &recs, 0, &off, e)) != SC_OK)
+            goto done;
+        float first[2], last[2];
+        sc_trim_curve_words_ends(recs.words + off, first, last);
+        if (!(first[1] < last[1])) { /* horizontal after rounding to float */
+            recs.n_words = off;
+            continue;
+        }
+        rec_off[n_rec++] = off;
+        vs[n_v++] = first[1], vs[n_v++] = last[1];
+    }
+    qsort(vs, (size_t)n_v, sizeof *vs, cmp_float);
+    int u = 0;
+    for (int i = 0; i < n_v; ++i)
+        if (u == 0 || vs[i] != vs[u - 1])
+            vs[u++] = vs[i];
+    n_v = u;
+
+    /* Slab k = [vs[k], vs[k+1]) lists every record spanning it; start[k] indexes ent. */
+    uint32_t *start = sc_calloc((size_t)n_v + 1, sizeof *start);
+    if (!start) {
+        st = sc_error_set(e, SC_ERR_NOMEM, NULL, 0, -1, "%d slabs", n_v);
+        goto done;
+    }
+    for (int k = 0; k + 1 < n_v; ++k) {
+        start[k] = (uint32_t)n_ent;
+        for (int r = 0; r < n_rec; ++r) {
+            const uint32_t *rec = recs.words + rec_off[r];
+            float first[2], last[2];
+            sc_trim_curve_words_ends(rec, first, last);
+            if (!(first[1] <= vs[k] && vs[k + 1] <= last[1]))
+                continue;
+            if (sc_grow((void **)&ent, &cap_ent, n_ent + 1, sizeof *ent) != 0) {
+                free(start);
+                st = sc_error_set(e, SC_ERR_NOMEM, NULL, 0, -1, "%zu slab entries", n_ent + 1);
+                goto done;
+            }
+            float t0 = first[1] == vs[k] ? 0.0f : t_at_v(rec, vs[k], 1);
+            float t1 = last[1] == vs[k + 1] ? 1.0f : t_at_v(rec, vs[k + 1], 0);
+            float q0[2], q1[2];
+            sc_trim_curve_words_eval(rec, t0, q0);
+            sc_trim_curve_words_eval(rec, t1, q1);
+            ent[n_ent++] = (db_entry){fminf(q0[0], q1[0]) - DB_BOUND_PAD, fmaxf(q0[0], q1[0]) + DB_BOUND_PAD,
+                                      rec_off[r]};
+        }
+        qsort(ent + start[k], n_ent - start[k], sizeof *ent, cmp_entry);
+    }
+    start[n_v > 0 ? n_v - 1 : 0] = (uint32_t)n_ent;
+
+    size_t head = DB_HEAD_WORDS + 2 * (size_t)n_v + DB_ENTRY_WORDS * n_ent;
+    uint32_t *w = sc_trim_buffer_grow(b, head + recs.n_words, e);
+    if (!w) {
+        free(start);
+        st = SC_ERR_NOMEM;
+        goto done;
+    }
+    uint32_t rec_base = (uint32_t)(b->n_words - recs.n_words - base);
+    w[0] = (uint32_t)n_v;
+    w[1] = sc_trim_float_bits(sc_trim_curve_words_eps(d));
+    for (int k = 0; k < n_v; ++k) {
+        w[DB_HEAD_WORDS + k] = sc_trim_float_bits(vs[k]);
+        w[DB_HEAD_WORDS + n_v + k] = start[k];
+    }
+    uint32_t *we = w + DB_HEAD_WORDS + 2 * n_v;
+    for (size_t i = 0; i < n_ent; ++i) {
+        we[DB_ENTRY_WORDS * i] = sc_trim_float_bits(ent[i].umin);
+        we[DB_ENTRY_WORDS * i + 1] = sc_trim_float_bits(ent[i].umax);
+        we[DB_ENTRY_WORDS * i + 2] = rec_base + ent[i].rec;
+    }
+    if (recs.n_words)
+        memcpy(we + DB_ENTRY_WORDS * n_ent, recs.words, recs.n_words * sizeof(uint32_t));
+    free(start);
+done:
+    free(rec_off);
+    free(vs);
+    free(ent);
+    free(recs.words);
+    return st == SC_OK ? SC_OK : fail(b, base, face, err);
+}
+
+/* First index in [0, cnt) of the slab's entries whose curve is right of p (cnt if none). The
+ * search is valid because the entries are in left-to-right order (see cmp_entry). */
+static uint32_t first_right(const uint32_t *face, const uint32_t *ent, uint32_t cnt, const float p[2],
+                            float eps, sc_trim_word_hit *hit)
+{
+    uint32_t lo = 0, hi = cnt;
+    while (lo < hi) {
+        uint32_t m = (lo + hi) / 2;
+        const uint32_t *e = ent + DB_ENTRY_WORDS * m;
+        int right;
+        if (p[0] < sc_trim_bits_float(e[0]))
+            right = 1;
+        else if (p[0] >= sc_trim_bits_float(e[1]))
+            right = 0;
+        else
+            right = sc_trim_curve_words_crosses(face + e[2], p, eps, hit);
+        if (right)
+            hi = m;
+        else
+            lo = m + 1;
+    }
+    return lo;
+}
+
+sc_trim_hit sc_trim_double_binary_classify(const uint32_t *words, uint32_t face_offset, sc_vec2 pd)
+{
+    sc_trim_face_header h = sc_trim_face_header_read(words, face_offset);
+    if (h.flags & SC_TRIM_FACE_UNTRIMMED)
+        return (sc_trim_hit){.inside = 1};
+    float p[2], unit[2] = {1.0f / h.map.scale[0], 1.0f / h.map.scale[1]};
+    sc_trim_word_point(&h.map, pd, p);
+    const uint32_t *face = words + face_offset, *w = face + h.root;
+    uint32_t n_v = w[0];
+    float eps = sc_trim_bits_float(w[1]);
+    const uint32_t *vs = w + DB_HEAD_WORDS, *start = vs + n_v, *ent = start + n_v;
+    sc_trim_word_hit hit = {0};
+    if (n_v < 2)
+        return sc_trim_word_hit_finish(&hit, &h.map, p, unit, 0);
+    /* Slab k with vs[k] <= p.v < vs[k+1]; outside all slabs no ray crosses anything, but the
+     * nearest slab still gives the coverage its boundary piece. */
+    int in_range = sc_trim_bits_float(vs[0]) <= p[1] && p[1] < sc_trim_bits_float(vs[n_v - 1]);
+    uint32_t lo = 0, hi = n_v - 1;
+    while (hi - lo > 1) {
+        uint32_t m = (lo + hi) / 2;
+        if (p[1] < sc_trim_bits_float(vs[m]))
+            hi = m;
+        else
+            lo = m;
+    }
+    const uint32_t *se = ent + DB_ENTRY_WORDS * start[lo];
+    uint32_t cnt = start[lo + 1] - start[lo];
+    float q[2] = {p[0], fminf(fmaxf(p[1], sc_trim_bits_float(vs[lo])),
+                              nextafterf(sc_trim_bits_float(vs[lo + 1]), -INFINITY))};
+    uint32_t k = first_right(face, se, cnt, in_range ? p : q, eps, &hit);
+    /* The curves just left and right of p in its slab are the candidates for its nearest piece. */
+    if (k > 0)
+        sc_trim_curve_words_offer(face + se[DB_ENTRY_WORDS * (k - 1) + 2], p, unit, eps, &hit);
+    if (k < cnt)
+        sc_trim_curve_words_offer(face + se[DB_ENTRY_WORDS * k + 2], p, unit, eps, &hit);
+    return sc_trim_word_hit_finish(&hit, &h.map, p, unit, in_range ? (int)((cnt - k) & 1u) : 0);
+}
