@@ -233,8 +233,8 @@ sc_trim_hit sc_trim_double_binary_classify(const uint32_t *words, uint32_t face_
     }
     const uint32_t *se = ent + DB_ENTRY_WORDS * start[lo];
     uint32_t cnt = start[lo + 1] - start[lo];
-    float q[2] = {p[0], fminf(fmaxf(p[1], sc_trim_bits_float(vs[lo])),
-                              nextafterf(sc_trim_bits_float(vs[lo + 1]), -INFINITY))};
+    /* outside: search at the slab's mid-height, which only positions the hit candidates */
+    float q[2] = {p[0], 0.5f * (sc_trim_bits_float(vs[lo]) + sc_trim_bits_float(vs[lo + 1]))};
     uint32_t k = first_right(face, se, cnt, in_range ? p : q, eps, &hit);
     /* The curves just left and right of p in its slab are the candidates for its nearest piece. */
     if (k > 0)

@@ -1,0 +1,38 @@
+// SC_TRIM_CURVE_LIST, the plain baseline of thesis Table 3.3 — GLSL mirror of
+// src/trim/curve_list.c: every bi-monotonic segment of the face in one list (bounds + curve
+// record), tested one after the other with the crossing rule of segment.h.
+// Layout: docs/trim-layout-baselines.md.
+#ifndef SC_TRIM_CLASSIFY_CURVE_LIST_GLSL
+#define SC_TRIM_CLASSIFY_CURVE_LIST_GLSL
+
+#include "trim/curve_words.glsl"
+
+// Payload words before the first segment: count, eps. Each segment: 4 bound words + record.
+#define SC_TRIM_LIST_HEAD_WORDS 2u
+#define SC_TRIM_LIST_BOUND_WORDS 4u
+
+// Classifies p, given in the face's own (u,v), of the face record at word `face`.
+sc_trim_hit sc_trim_curve_list_classify(uint face, vec2 pd)
+{
+    sc_trim_face_header h = sc_trim_face_header_read(face);
+    sc_trim_word_hit hit = sc_trim_word_hit(false, 0.0, vec2(0.0), vec2(0.0), 0);
+    if ((h.flags & SC_TRIM_FACE_UNTRIMMED) != 0u)
+        return sc_trim_hit(true, false, vec2(0.0), vec2(0.0), vec2(0.0), 0);
+    vec2 p = pd * h.scale + h.offset, unit = 1.0 / h.scale;
+    uint w = face + h.root;
+    uint n = SC_TRIM_WORD(w);
+    float eps = sc_trim_word_float(w + 1u);
+    bool parity = false;
+    uint s = w + SC_TRIM_LIST_HEAD_WORDS;
+    for (uint i = 0u; i < n; ++i) {
+        uint rec = s + SC_TRIM_LIST_BOUND_WORDS;
+        // half-open v-range [vmin, vmax): shared end points count once, horizontals never
+        if (sc_trim_word_float(s + 2u) <= p.y && p.y < sc_trim_word_float(s + 3u))
+            parity = parity != sc_trim_curve_words_crosses(rec, p, eps, hit);
+        sc_trim_curve_words_offer(rec, p, unit, eps, hit);
+        s = rec + sc_trim_curve_words_size(rec);
+    }
+    return sc_trim_word_hit_finish(hit, h, p, unit, parity);
+}
+
+#endif

@@ -1,0 +1,180 @@
+// Serialised bi-monotonic segment curves and the word-level curve bisection of [123] — GLSL
+// mirror of src/trim/curve_words.c (same function names, same comments); layout in
+// docs/trim-layout-baselines.md ("Curve record"). The includer may define SC_TRIM_WORD(i) to
+// read its own buffer; otherwise the words are one std430 uint SSBO at SC_TRIM_WORDS_BINDING.
+#ifndef SC_TRIM_CURVE_WORDS_GLSL
+#define SC_TRIM_CURVE_WORDS_GLSL
+
+#include "trim/hit.glsl"
+
+#ifndef SC_TRIM_WORD
+#ifndef SC_TRIM_WORDS_BINDING
+#define SC_TRIM_WORDS_BINDING 0
+#endif
+layout(std430, binding = SC_TRIM_WORDS_BINDING) readonly buffer sc_trim_words_block {
+    uint sc_trim_words[];
+};
+#define SC_TRIM_WORD(i) sc_trim_words[i]
+#endif
+
+// Bisection steps after which float t no longer changes; the loops stop there at the latest.
+#define SC_TRIM_CURVE_MAX_STEPS 40
+#define SC_TRIM_FACE_UNTRIMMED 1u
+
+float sc_trim_word_float(uint i) { return uintBitsToFloat(SC_TRIM_WORD(i)); }
+
+// The nearest piece found so far, in normalised coordinates.
+struct sc_trim_word_hit {
+    bool has;
+    float dist; // chord distance of the piece to p, in face units
+    vec2 a, b;  // piece end points, v non-decreasing
+    int evals;
+};
+
+// Face header (src/trim/face_header.h): normalisation map and payload offset.
+struct sc_trim_face_header {
+    uint flags;
+    vec2 scale, offset;
+    uint root;
+};
+
+sc_trim_face_header sc_trim_face_header_read(uint face)
+{
+    sc_trim_face_header h;
+    h.flags = (SC_TRIM_WORD(face) >> 8) & 0xffu;
+    h.scale = vec2(sc_trim_word_float(face + 1u), sc_trim_word_float(face + 3u));
+    h.offset = vec2(sc_trim_word_float(face + 2u), sc_trim_word_float(face + 4u));
+    h.root = SC_TRIM_WORD(face + 5u);
+    return h;
+}
+
+vec3 sc_trim_curve_words_ctrl(uint rec, uint i)
+{
+    uint k = rec + 1u + 3u * i;
+    return vec3(sc_trim_word_float(k), sc_trim_word_float(k + 1u), sc_trim_word_float(k + 2u));
+}
+
+// Words of a curve record of degree n: [0] degree, then (n+1) x (w*u, w*v, w).
+uint sc_trim_curve_words_size(uint rec) { return 1u + 3u * (SC_TRIM_WORD(rec) + 1u); }
+
+vec2 sc_trim_curve_words_eval(uint rec, float t)
+{
+    // Horner in Bernstein basis: sum C(n,i) t^i s^(n-i) P_i with the binomial updated on the
+    // fly and s factored out term by term, reading the control points once, in order.
+    int n = int(SC_TRIM_WORD(rec));
+    float s = 1.0 - t, tn = 1.0, binom = 1.0;
+    vec3 acc = sc_trim_curve_words_ctrl(rec, 0u) * s;
+    for (int i = 1; i < n; ++i) {
+        tn *= t;
+        binom *= float(n - i + 1) / float(i);
+        acc = (acc + tn * binom * sc_trim_curve_words_ctrl(rec, uint(i))) * s;
+    }
+    acc += tn * t * sc_trim_curve_words_ctrl(rec, uint(n));
+    return acc.xy / acc.z;
+}
+
+void sc_trim_curve_words_ends(uint rec, out vec2 first, out vec2 last)
+{
+    vec3 p0 = sc_trim_curve_words_ctrl(rec, 0u), pn = sc_trim_curve_words_ctrl(rec, SC_TRIM_WORD(rec));
+    first = p0.xy / p0.z;
+    last = pn.xy / pn.z;
+}
+
+// Does the +u ray from p cross the record's curve, given v(first) <= p.v < v(last)? Box first,
+// then bisection in t keeping the half whose v-range holds p.v until p leaves the box in u or
+// the box is below eps (then the side of the chord decides).
+bool sc_trim_curve_words_crosses(uint rec, vec2 p, float eps, inout sc_trim_word_hit hit)
+{
+    vec2 a, b;
+    float ta = 0.0, tb = 1.0;
+    sc_trim_curve_words_ends(rec, a, b);
+    for (int it = 0;; ++it) {
+        float umin = min(a.x, b.x), umax = max(a.x, b.x);
+        if (p.x < umin)
+            return true;
+        if (p.x >= umax)
+            return false;
+        if ((umax - umin < eps && b.y - a.y < eps) || it == SC_TRIM_CURVE_MAX_STEPS)
+            // p is left of the upward chord a -> b exactly when the ray crosses it
+            return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) > 0.0;
+        float tm = 0.5 * (ta + tb);
+        vec2 m = sc_trim_curve_words_eval(rec, tm);
+        ++hit.evals;
+        if (p.y < m.y) {
+            tb = tm;
+            b = m;
+        } else {
+            ta = tm;
+            a = m;
+        }
+    }
+}
+
+// Distances in face units: normalised differences times unit.
+float sc_trim_chord_dist(vec2 p, vec2 a, vec2 b, vec2 unit)
+{
+    vec2 ab = (b - a) * unit, ap = (p - a) * unit;
+    float l2 = dot(ab, ab);
+    float t = l2 > 0.0 ? clamp(dot(ap, ab) / l2, 0.0, 1.0) : 0.0;
+    return length(ap - t * ab);
+}
+
+float sc_trim_box_dist(vec2 p, vec2 a, vec2 b, vec2 unit)
+{
+    vec2 d = max(max(min(a, b) - p, p - max(a, b)), vec2(0.0)) * unit;
+    return length(d);
+}
+
+// Offers the record to the hit: when its box is nearer than the hit's piece, it is narrowed
+// towards p (keep the half whose chord is nearer) until its chord is at most half its distance
+// to p. unit = 1/scale of the face map (face units per normalised unit).
+void sc_trim_curve_words_offer(uint rec, vec2 p, vec2 unit, float eps, inout sc_trim_word_hit hit)
+{
+    vec2 a, b;
+    float ta = 0.0, tb = 1.0;
+    sc_trim_curve_words_ends(rec, a, b);
+    if (hit.has && sc_trim_box_dist(p, a, b, unit) >= hit.dist)
+        return;
+    float d = sc_trim_chord_dist(p, a, b, unit);
+    for (int it = 0; it < SC_TRIM_CURVE_MAX_STEPS; ++it) {
+        float len = length((b - a) * unit);
+        if (len <= 0.5 * d || (abs(b.x - a.x) < eps && abs(b.y - a.y) < eps))
+            break;
+        float tm = 0.5 * (ta + tb);
+        vec2 m = sc_trim_curve_words_eval(rec, tm);
+        ++hit.evals;
+        float dl = sc_trim_chord_dist(p, a, m, unit), dr = sc_trim_chord_dist(p, m, b, unit);
+        if (dl <= dr) {
+            tb = tm;
+            b = m;
+            d = dl;
+        } else {
+            ta = tm;
+            a = m;
+            d = dr;
+        }
+    }
+    if (hit.has && d >= hit.dist)
+        return;
+    hit.has = true;
+    hit.dist = d;
+    hit.a = a;
+    hit.b = b;
+}
+
+// The sc_trim_hit in the face's own coordinates (closest = the piece's end point nearer to p).
+sc_trim_hit sc_trim_word_hit_finish(sc_trim_word_hit h, sc_trim_face_header fh, vec2 p, vec2 unit, bool inside)
+{
+    sc_trim_hit r;
+    r.inside = inside;
+    r.has_boundary = h.has;
+    r.curve_evals = h.evals;
+    r.seg_start = (h.a - fh.offset) / fh.scale;
+    r.seg_end = (h.b - fh.offset) / fh.scale;
+    r.closest = length((h.a - p) * unit) <= length((h.b - p) * unit) ? r.seg_start : r.seg_end;
+    if (!h.has)
+        r.closest = r.seg_start = r.seg_end = vec2(0.0);
+    return r;
+}
+
+#endif
