@@ -17,8 +17,8 @@
 #include <string.h>
 
 #define PI       3.14159265358979323846
-#define N_FACES  5
-#define N_POINTS 4000 /* per face: half uniform over the box, half close to a curve */
+#define N_FACES  7    /* the last two are lenses */
+#define N_POINTS 3000 /* per face: half uniform over the box, half close to a curve */
 
 typedef struct face_map {
     double su, sv, ou, ov;
@@ -116,6 +116,22 @@ static void build_face(sc_face *f, sc_rng *rng)
     add_loop(f, wavy, M, 0);
 }
 
+/* A lens alone: a monotone rational arc closed by its chord. Both share both end points, so
+ * they span the one slab of the double-binary partition with equal u-bounds; only their
+ * interior tells which is left (sorting by the bounds alone got this wrong). */
+static void build_lens(sc_face *f, sc_rng *rng)
+{
+    memset(f, 0, sizeof *f);
+    f->entity = -1;
+    double a = sc_rng_range(rng, 0.1, 1.4), bulge = exp(sc_rng_range(rng, log(1e-3), log(0.3)));
+    sc_vec2 l0 = {0, 0}, l1 = {cos(a), sin(a)};
+    sc_vec2 lm = sc_v2_add(sc_v2_scale(l1, 0.5), sc_v2_scale(sc_v2(sin(a), -cos(a)), bulge * 0.4));
+    sc_nurbs_curve *lens = calloc(2, sizeof *lens);
+    make_curve(&lens[0], 2, 3, (sc_vec2[]){l0, lm, l1}, (double[]){1, exp(sc_rng_range(rng, -1, 1)), 1});
+    make_curve(&lens[1], 1, 2, (sc_vec2[]){l1, l0}, (double[]){1, 1});
+    add_loop(f, lens, 2, 1);
+}
+
 typedef struct method_run {
     const char *name;
     sc_status (*serialize)(const sc_trim_segment *, int, const sc_face *, const sc_trim_build_desc *,
@@ -139,7 +155,10 @@ static void test_agree_with_reference(void **state)
     sc_rng rng = {seed};
     int total_segments = 0;
     for (int fi = 0; fi < N_FACES; ++fi) {
-        build_face(&faces[fi], &rng);
+        if (fi < N_FACES - 2)
+            build_face(&faces[fi], &rng);
+        else
+            build_lens(&faces[fi], &rng);
         sc_error err = {0};
         assert_int_equal(sc_trim_reference_build(&faces[fi], &refs[fi], &err), SC_OK);
         sc_trim_segment *segs = NULL;

@@ -10,6 +10,7 @@
 #include "support/test_util.h"
 
 #include "trim/coverage.h"
+#include "trim/methods.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -329,11 +330,44 @@ typedef struct err_stats {
     int n, worst_seed;
 } err_stats;
 
-/* For each edge kind: many edges x Jacobians x pixels whose footprint straddles the edge. */
-static void run_kind(edge_kind kind, int n_pixels, err_stats *st, const sc_coverage_table *table)
+/* Where the hit comes from: the test's own bisection, the curve-list and double-binary
+ * classifiers on their serialised words, and segment.c's sc_trim_segment_crosses (the kd
+ * method's per-curve step, whose hit keeps the last bisection box). */
+enum { SRC_OWN, SRC_CURVE_LIST, SRC_DOUBLE_BINARY, SRC_SEGMENT, SRC_COUNT };
+static const char *const src_names[SRC_COUNT] = {"own bisection", "curve-list", "double-binary",
+                                                 "segment_crosses"};
+
+static void stats_add(err_stats *st, double err, int seed)
 {
-    memset(st, 0, sizeof *st);
-    for (int trial = 0; st->n < n_pixels; ++trial) {
+    st->sum += err, st->n++;
+    if (err > st->max)
+        st->max = err, st->worst_seed = seed;
+}
+
+/* The loop as a face of rational quadratic NURBS curves, for the library's segment builder. */
+static void edge_face(const edge *de, sc_face *f)
+{
+    memset(f, 0, sizeof *f);
+    f->entity = -1;
+    sc_nurbs_curve *c = calloc((size_t)de->n, sizeof *c);
+    assert_non_null(c);
+    for (int i = 0; i < de->n; ++i) {
+        assert_int_equal(sc_nurbs_curve_init(&c[i], 2, 3, 2), SC_OK);
+        for (int k = 0; k < 6; ++k)
+            c[i].knots[k] = k < 3 ? 0 : 1;
+        for (int k = 0; k < 3; ++k)
+            c[i].ctrl[2 * k] = de->el[i].P[k].x, c[i].ctrl[2 * k + 1] = de->el[i].P[k].y,
+                          c[i].weights[k] = de->el[i].w[k];
+    }
+    sc_trim_loop loop = {.n_curves = de->n, .curves = c, .outer = 1};
+    assert_int_equal(sc_face_add_loop(f, &loop), SC_OK);
+}
+
+/* For each edge kind: many edges x Jacobians x pixels whose footprint straddles the edge. */
+static void run_kind(edge_kind kind, int n_pixels, err_stats st[SRC_COUNT], const sc_coverage_table *table)
+{
+    memset(st, 0, SRC_COUNT * sizeof *st);
+    for (int trial = 0; st[SRC_OWN].n < n_pixels; ++trial) {
         int seed = 1000 * (int)kind + trial + 1;
         sc_rng rng = {0x9E3779B97F4A7C15ull ^ (uint64_t)seed * 0x100000001B3ull};
         edge e;
@@ -348,6 +382,16 @@ static void run_kind(edge_kind kind, int n_pixels, err_stats *st, const sc_cover
             de.el[i] = map_rquad(J, o, &e.el[i]);
         piece pcs[6 * 5];
         int np = split_pieces(de.el, de.n, pcs);
+        sc_face face;
+        edge_face(&de, &face);
+        sc_trim_segment *segs = NULL;
+        int nseg = 0;
+        sc_error err = {0};
+        if (sc_trim_segments_build(&face, &segs, &nseg, &err) != SC_OK)
+            fail_msg("seed %d: %s", seed, err.message);
+        sc_trim_buffer bufs[2] = {{.method = SC_TRIM_CURVE_LIST}, {.method = SC_TRIM_DOUBLE_BINARY}};
+        assert_int_equal(sc_trim_curve_list_serialize(segs, nseg, &face, NULL, &bufs[0], &err), SC_OK);
+        assert_int_equal(sc_trim_double_binary_serialize(segs, nseg, &face, NULL, &bufs[1], &err), SC_OK);
         for (int k = 0; k < 8; ++k) {
             /* pixel centre within 1.2 px of a random point of the tested edge */
             int el = (int)(sc_rng_uniform(&rng) * e.n_test);
@@ -376,11 +420,20 @@ static void run_kind(edge_kind kind, int n_pixels, err_stats *st, const sc_cover
             hit.inside = parity;
             if (hit.inside != edge_inside(&de, p))
                 fail_msg("seed %d: bisection parity %d disagrees with exact classification", seed, parity);
-            double est = sc_trim_coverage(&hit, p, J, table), err = fabs(est - truth);
-            st->sum += err, st->n++;
-            if (err > st->max)
-                st->max = err, st->worst_seed = seed;
+            stats_add(&st[SRC_OWN], fabs(sc_trim_coverage(&hit, p, J, table) - truth), seed);
+            sc_trim_hit hl = sc_trim_curve_list_classify(bufs[0].words, 0, p);
+            sc_trim_hit hd = sc_trim_double_binary_classify(bufs[1].words, 0, p);
+            sc_trim_hit hs = {0};
+            for (int i = 0; i < nseg; ++i)
+                hs.inside ^= sc_trim_segment_crosses(&segs[i], p, 1e-7 * dom_size, &hs);
+            stats_add(&st[SRC_CURVE_LIST], fabs(sc_trim_coverage(&hl, p, J, table) - truth), seed);
+            stats_add(&st[SRC_DOUBLE_BINARY], fabs(sc_trim_coverage(&hd, p, J, table) - truth), seed);
+            stats_add(&st[SRC_SEGMENT], fabs(sc_trim_coverage(&hs, p, J, table) - truth), seed);
         }
+        free(bufs[0].words);
+        free(bufs[1].words);
+        sc_trim_segments_free(segs, nseg);
+        sc_face_free(&face);
     }
 }
 
@@ -391,20 +444,27 @@ static void test_coverage_vs_supersampling(void **state)
     (void)state;
     sc_coverage_table table;
     assert_int_equal(sc_coverage_table_init(&table, NULL, NULL), SC_OK);
-    double sum = 0, max = 0;
-    int n = 0;
+    err_stats all[SRC_COUNT] = {{0}};
     for (int k = 0; k < EDGE_KINDS; ++k) {
-        err_stats st;
-        run_kind((edge_kind)k, 3000, &st, &table);
-        print_message("coverage %-18s: %d pixels, mean |err| %.4f, max |err| %.4f (seed %d)\n", edge_names[k],
-                      st.n, st.sum / st.n, st.max, st.worst_seed);
-        sum += st.sum, n += st.n, max = fmax(max, st.max);
+        err_stats st[SRC_COUNT];
+        run_kind((edge_kind)k, 3000, st, &table);
+        for (int s = 0; s < SRC_COUNT; ++s) {
+            print_message("coverage %-18s hits %-15s: %d pixels, mean |err| %.4f, max |err| %.4f (seed %d)\n",
+                          edge_names[k], src_names[s], st[s].n, st[s].sum / st[s].n, st[s].max,
+                          st[s].worst_seed);
+            all[s].sum += st[s].sum, all[s].n += st[s].n, all[s].max = fmax(all[s].max, st[s].max);
+        }
     }
-    print_message("coverage all kinds        : %d pixels, mean |err| %.4f, max |err| %.4f\n", n, sum / n,
-                  max);
+    for (int s = 0; s < SRC_COUNT; ++s)
+        print_message("coverage all kinds         hits %-15s: %d pixels, mean |err| %.4f, max |err| %.4f\n",
+                      src_names[s], all[s].n, all[s].sum / all[s].n, all[s].max);
     sc_coverage_table_free(&table);
-    assert_true(sum / n <= 0.03);
-    assert_true(max <= 0.15);
+    /* Asserted for the hits of the test's own bisection and of the curve-list classifier,
+     * which follow the hit rule of docs/trim-layout-baselines.md; the others are reported. */
+    for (int s = SRC_OWN; s <= SRC_CURVE_LIST; ++s) {
+        assert_true(all[s].sum / all[s].n <= 0.03);
+        assert_true(all[s].max <= 0.15);
+    }
 }
 
 /* The closed-form half-plane area equals a 512x512 midpoint count of the unit pixel (error of

@@ -25,6 +25,7 @@
 
 typedef struct db_entry {
     float umin, umax;
+    float key;    /* u at the slab's mid-height (build only) */
     uint32_t rec; /* offset of the record in the scratch buffer */
 } db_entry;
 
@@ -34,13 +35,13 @@ static int cmp_float(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Left-to-right order inside a slab: non-intersecting monotone curves that both span the slab
- * keep their order at both slab boundaries, hence in the sum of their in-slab u-bounds. */
+/* Left-to-right order inside a slab: non-intersecting curves that both span the slab keep one
+ * order at every height inside it, so u at mid-height sorts them. (The u-bounds alone do not:
+ * two curves sharing both end points — an arc and its chord — have equal bounds.) */
 static int cmp_entry(const void *a, const void *b)
 {
     const db_entry *x = a, *y = b;
-    float kx = x->umin + x->umax, ky = y->umin + y->umax;
-    return (kx > ky) - (kx < ky);
+    return (x->key > y->key) - (x->key < y->key);
 }
 
 /* Parameter bracket of the crossing of height v on a record (v non-decreasing in t): returns t
@@ -141,11 +142,12 @@ sc_status sc_trim_double_binary_serialize(const sc_trim_segment *segs, int n, co
             }
             float t0 = first[1] == vs[k] ? 0.0f : t_at_v(rec, vs[k], 1);
             float t1 = last[1] == vs[k + 1] ? 1.0f : t_at_v(rec, vs[k + 1], 0);
-            float q0[2], q1[2];
+            float q0[2], q1[2], qm[2];
             sc_trim_curve_words_eval(rec, t0, q0);
             sc_trim_curve_words_eval(rec, t1, q1);
+            sc_trim_curve_words_eval(rec, t_at_v(rec, 0.5f * (vs[k] + vs[k + 1]), 1), qm);
             ent[n_ent++] = (db_entry){fminf(q0[0], q1[0]) - DB_BOUND_PAD, fmaxf(q0[0], q1[0]) + DB_BOUND_PAD,
-                                      rec_off[r]};
+                                      qm[0], rec_off[r]};
         }
         qsort(ent + start[k], n_ent - start[k], sizeof *ent, cmp_entry);
     }
