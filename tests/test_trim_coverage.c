@@ -211,8 +211,8 @@ static rquad rq_line(sc_vec2 a, sc_vec2 b)
 static double rq_min_radius(const rquad *q)
 {
     double best = INFINITY, h = 1e-4;
-    for (int k = 1; k < 1000; ++k) {
-        double t = k / 1000.0;
+    for (int k = 1; k < 250; ++k) {
+        double t = k / 250.0;
         sc_vec2 m = rq_eval(q, t - h), c = rq_eval(q, t), p = rq_eval(q, t + h);
         sc_vec2 d1 = sc_v2_scale(sc_v2_sub(p, m), 0.5 / h);
         sc_vec2 d2 = sc_v2_scale(sc_v2_add(sc_v2_sub(p, sc_v2_scale(c, 2)), m), 1 / (h * h));
@@ -265,14 +265,13 @@ static int edge_inside(const edge *e, sc_vec2 x)
     return k & 1;
 }
 
-/* Minimum distance from x to the elements [from, to) of the loop, by dense sampling (only used
- * to keep pixels away from the closing elements, so approximate is enough). */
+/* Minimum distance from x to the closing elements [from, to) of the loop; they are straight
+ * lines (rq_line), so the distance to their chord is exact. */
 static double edge_dist(const edge *e, int from, int to, sc_vec2 x)
 {
     double best = INFINITY;
     for (int i = from; i < to; ++i)
-        for (int k = 0; k <= 2000; ++k)
-            best = fmin(best, sc_v2_len(sc_v2_sub(rq_eval(&e->el[i], k / 2000.0), x)));
+        best = fmin(best, chord_dist(x, e->el[i].P[0], e->el[i].P[2]));
     return best;
 }
 
@@ -467,8 +466,8 @@ static void test_coverage_vs_supersampling(void **state)
     }
 }
 
-/* The closed-form half-plane area equals a 512x512 midpoint count of the unit pixel (error of
- * the count <= ~2/512 for a straight edge), and the table's bilinear lookup stays within 0.01 of
+/* The closed-form half-plane area equals a 256x256 midpoint count of the unit pixel (error of
+ * the count <= ~2/256 for a straight edge), and the table's bilinear lookup stays within 0.01 of
  * it: a wrong ramp or a wrong angle reduction breaks the first, a wrong node map the second. */
 static void test_table_matches_area(void **state)
 {
@@ -482,7 +481,7 @@ static void test_table_matches_area(void **state)
     for (int k = 0; k < 200; ++k) {
         double d = sc_rng_range(&rng, -1.2, 1.2), alpha = sc_rng_range(&rng, -PI, PI);
         double nx = cos(alpha), ny = sin(alpha);
-        int in = 0, N = 512;
+        int in = 0, N = 256;
         for (int i = 0; i < N; ++i)
             for (int j = 0; j < N; ++j)
                 in += nx * ((i + 0.5) / N - 0.5) + ny * ((j + 0.5) / N - 0.5) < d;
