@@ -270,6 +270,9 @@ static void test_empty_and_invalid(void **state)
                              .dir_v = 1};
         assert_int_equal(ser[r](&s, 1, NULL, NULL, &b, &err), SC_ERR_INVALID);
         assert_int_equal(b.n_words, before);
+        assert_non_null(strstr(err.message, "not finite"));
+        assert_int_equal(ser[r](&s, 1, NULL, NULL, &b, NULL), SC_ERR_INVALID); /* no error record */
+        assert_int_equal(b.n_words, before);
         free(b.words);
     }
 }

@@ -34,6 +34,33 @@ uint sc_trim_db_first_right(uint face, uint ent, uint cnt, vec2 p, float eps, in
     return lo;
 }
 
+// First entry whose in-slab bounds' midpoint is right of u: where p would sit in the slab's
+// order, from the bounds alone (used only to pick hit candidates).
+uint sc_trim_db_position_by_bounds(uint ent, uint cnt, float u)
+{
+    uint lo = 0u, hi = cnt;
+    while (lo < hi) {
+        uint m = (lo + hi) / 2u;
+        uint e = ent + SC_TRIM_DB_ENTRY_WORDS * m;
+        if (u < 0.5 * (sc_trim_word_float(e) + sc_trim_word_float(e + 1u)))
+            hi = m;
+        else
+            lo = m + 1u;
+    }
+    return lo;
+}
+
+// The curves just left and right of position k of a slab are the candidates for p's nearest
+// piece.
+void sc_trim_db_offer_around(uint face, uint ent, uint cnt, uint k, vec2 p, vec2 unit, float eps,
+                             inout sc_trim_word_hit hit)
+{
+    if (k > 0u)
+        sc_trim_curve_words_offer(face + SC_TRIM_WORD(ent + SC_TRIM_DB_ENTRY_WORDS * (k - 1u) + 2u), p, unit, eps, hit);
+    if (k < cnt)
+        sc_trim_curve_words_offer(face + SC_TRIM_WORD(ent + SC_TRIM_DB_ENTRY_WORDS * k + 2u), p, unit, eps, hit);
+}
+
 // Classifies p, given in the face's own (u,v), of the face record at word `face`.
 sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd)
 {
@@ -61,14 +88,20 @@ sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd)
     }
     uint se = ent + SC_TRIM_DB_ENTRY_WORDS * SC_TRIM_WORD(start + lo);
     uint cnt = SC_TRIM_WORD(start + lo + 1u) - SC_TRIM_WORD(start + lo);
-    // outside: search at the slab's mid-height, which only positions the hit candidates
-    vec2 q = vec2(p.x, 0.5 * (sc_trim_word_float(vs + lo) + sc_trim_word_float(vs + lo + 1u)));
-    uint k = sc_trim_db_first_right(face, se, cnt, in_range ? p : q, eps, hit);
-    // The curves just left and right of p in its slab are the candidates for its nearest piece.
-    if (k > 0u)
-        sc_trim_curve_words_offer(face + SC_TRIM_WORD(se + SC_TRIM_DB_ENTRY_WORDS * (k - 1u) + 2u), p, unit, eps, hit);
-    if (k < cnt)
-        sc_trim_curve_words_offer(face + SC_TRIM_WORD(se + SC_TRIM_DB_ENTRY_WORDS * k + 2u), p, unit, eps, hit);
+    uint k = in_range ? sc_trim_db_first_right(face, se, cnt, p, eps, hit) : sc_trim_db_position_by_bounds(se, cnt, p.x);
+    sc_trim_db_offer_around(face, se, cnt, k, p, unit, eps, hit);
+    // The nearest boundary point (in pixels, under an anisotropic Jacobian) may lie in the slab
+    // beyond the nearer slab boundary: offer its curves around p as well.
+    if (in_range) {
+        float below = p.y - sc_trim_word_float(vs + lo), above = sc_trim_word_float(vs + lo + 1u) - p.y;
+        bool has_j = below < above ? lo > 0u : lo + 2u < n_v;
+        uint j = below < above ? lo - 1u : lo + 1u;
+        if (has_j) {
+            uint sj = ent + SC_TRIM_DB_ENTRY_WORDS * SC_TRIM_WORD(start + j);
+            uint cj = SC_TRIM_WORD(start + j + 1u) - SC_TRIM_WORD(start + j);
+            sc_trim_db_offer_around(face, sj, cj, sc_trim_db_position_by_bounds(sj, cj, p.x), p, unit, eps, hit);
+        }
+    }
     return sc_trim_word_hit_finish(hit, h, p, unit, in_range && ((cnt - k) & 1u) != 0u);
 }
 

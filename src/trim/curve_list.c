@@ -13,16 +13,6 @@
 #define LIST_HEAD_WORDS  2u
 #define LIST_BOUND_WORDS 4u
 
-static sc_status fail(sc_trim_buffer *b, size_t base, const sc_face *face, sc_error *err)
-{
-    b->n_words = base; /* leave the buffer as it was */
-    if (err) {
-        err->entity = face ? face->entity : -1;
-        sc_error_prefix(err, "curve-list face");
-    }
-    return err ? err->status : SC_ERR_INVALID;
-}
-
 sc_status sc_trim_curve_list_serialize(const sc_trim_segment *segs, int n, const sc_face *face,
                                        const sc_trim_build_desc *d, sc_trim_buffer *b, sc_error *err)
 {
@@ -35,12 +25,12 @@ sc_status sc_trim_curve_list_serialize(const sc_trim_segment *segs, int n, const
     sc_error *e = err ? err : &local;
     if (sc_trim_face_header_write(b, SC_TRIM_CURVE_LIST, n > 0 ? 0u : SC_TRIM_FACE_UNTRIMMED, &map, e) !=
         SC_OK)
-        return fail(b, base, face, err);
+        return sc_trim_words_rollback(b, base, face, e, "curve-list");
     if (n == 0)
         return SC_OK;
     uint32_t *head = sc_trim_buffer_grow(b, LIST_HEAD_WORDS, e);
     if (!head)
-        return fail(b, base, face, err);
+        return sc_trim_words_rollback(b, base, face, e, "curve-list");
     head[0] = (uint32_t)n;
     head[1] = sc_trim_float_bits(sc_trim_curve_words_eps(d));
     for (int i = 0; i < n; ++i) {
@@ -48,7 +38,7 @@ sc_status sc_trim_curve_list_serialize(const sc_trim_segment *segs, int n, const
         uint32_t off;
         if (!sc_trim_buffer_grow(b, LIST_BOUND_WORDS, e) ||
             sc_trim_curve_words_write(&segs[i], &map, b, base, &off, e) != SC_OK)
-            return fail(b, base, face, err);
+            return sc_trim_words_rollback(b, base, face, e, "curve-list");
         /* Bounds from the stored record's own end points, so that the v-range test and the
          * bisection see the same numbers. */
         float first[2], last[2];

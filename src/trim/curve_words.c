@@ -44,6 +44,15 @@ void sc_trim_word_point(const sc_trim_face_map *m, sc_vec2 p, float out[2])
     out[0] = (float)n.x, out[1] = (float)n.y;
 }
 
+sc_status sc_trim_words_rollback(sc_trim_buffer *b, size_t base, const sc_face *face, sc_error *e,
+                                 const char *method)
+{
+    b->n_words = base;
+    e->entity = face ? face->entity : -1;
+    sc_error_prefix(e, "%s face", method);
+    return e->status;
+}
+
 static float rec_float(const uint32_t *rec, int i)
 {
     return sc_trim_bits_float(rec[1 + i]);

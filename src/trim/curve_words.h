@@ -53,6 +53,11 @@ void sc_trim_word_point(const sc_trim_face_map *m, sc_vec2 p, float out[2]);
 sc_status sc_trim_curve_words_write(const sc_trim_segment *s, const sc_trim_face_map *m, sc_trim_buffer *b,
                                     size_t base, uint32_t *offset, sc_error *err);
 
+/* A failed serialisation leaves the buffer as it was: truncates it back to `base`, names the
+ * method and the face entity in e and returns e->status. */
+sc_status sc_trim_words_rollback(sc_trim_buffer *b, size_t base, const sc_face *face, sc_error *e,
+                                 const char *method);
+
 /* Point at t (Horner in Bernstein basis, Fig. 2.2) and the record's end points. */
 void sc_trim_curve_words_eval(const uint32_t *rec, float t, float out[2]);
 void sc_trim_curve_words_ends(const uint32_t *rec, float first[2], float last[2]);

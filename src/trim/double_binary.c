@@ -60,16 +60,6 @@ static float t_at_v(const uint32_t *rec, float v, int below)
     return below ? lo : hi;
 }
 
-static sc_status fail(sc_trim_buffer *b, size_t base, const sc_face *face, sc_error *err)
-{
-    b->n_words = base;
-    if (err) {
-        err->entity = face ? face->entity : -1;
-        sc_error_prefix(err, "double-binary face");
-    }
-    return err ? err->status : SC_ERR_INVALID;
-}
-
 sc_status sc_trim_double_binary_serialize(const sc_trim_segment *segs, int n, const sc_face *face,
                                           const sc_trim_build_desc *d, sc_trim_buffer *b, sc_error *err)
 {
@@ -82,7 +72,7 @@ sc_status sc_trim_double_binary_serialize(const sc_trim_segment *segs, int n, co
     sc_trim_face_map map = sc_trim_face_map_from_box(box);
     if (sc_trim_face_header_write(b, SC_TRIM_DOUBLE_BINARY, n > 0 ? 0u : SC_TRIM_FACE_UNTRIMMED, &map, e) !=
         SC_OK)
-        return fail(b, base, face, err);
+        return sc_trim_words_rollback(b, base, face, e, "double-binary");
     if (n == 0)
         return SC_OK;
 
@@ -181,7 +171,7 @@ done:
     free(vs);
     free(ent);
     free(recs.words);
-    return st == SC_OK ? SC_OK : fail(b, base, face, err);
+    return st == SC_OK ? SC_OK : sc_trim_words_rollback(b, base, face, e, "double-binary");
 }
 
 /* First index in [0, cnt) of the slab's entries whose curve is right of p (cnt if none). The
@@ -206,6 +196,33 @@ static uint32_t first_right(const uint32_t *face, const uint32_t *ent, uint32_t 
             lo = m + 1;
     }
     return lo;
+}
+
+/* First entry whose in-slab bounds' midpoint is right of u: where p would sit in the slab's
+ * order, from the bounds alone (used only to pick hit candidates). */
+static uint32_t position_by_bounds(const uint32_t *ent, uint32_t cnt, float u)
+{
+    uint32_t lo = 0, hi = cnt;
+    while (lo < hi) {
+        uint32_t m = (lo + hi) / 2;
+        const uint32_t *e = ent + DB_ENTRY_WORDS * m;
+        if (u < 0.5f * (sc_trim_bits_float(e[0]) + sc_trim_bits_float(e[1])))
+            hi = m;
+        else
+            lo = m + 1;
+    }
+    return lo;
+}
+
+/* The curves just left and right of position k of a slab are the candidates for p's nearest
+ * piece. */
+static void offer_around(const uint32_t *face, const uint32_t *ent, uint32_t cnt, uint32_t k,
+                         const float p[2], const float unit[2], float eps, sc_trim_word_hit *hit)
+{
+    if (k > 0)
+        sc_trim_curve_words_offer(face + ent[DB_ENTRY_WORDS * (k - 1) + 2], p, unit, eps, hit);
+    if (k < cnt)
+        sc_trim_curve_words_offer(face + ent[DB_ENTRY_WORDS * k + 2], p, unit, eps, hit);
 }
 
 sc_trim_hit sc_trim_double_binary_classify(const uint32_t *words, uint32_t face_offset, sc_vec2 pd)
@@ -235,13 +252,19 @@ sc_trim_hit sc_trim_double_binary_classify(const uint32_t *words, uint32_t face_
     }
     const uint32_t *se = ent + DB_ENTRY_WORDS * start[lo];
     uint32_t cnt = start[lo + 1] - start[lo];
-    /* outside: search at the slab's mid-height, which only positions the hit candidates */
-    float q[2] = {p[0], 0.5f * (sc_trim_bits_float(vs[lo]) + sc_trim_bits_float(vs[lo + 1]))};
-    uint32_t k = first_right(face, se, cnt, in_range ? p : q, eps, &hit);
-    /* The curves just left and right of p in its slab are the candidates for its nearest piece. */
-    if (k > 0)
-        sc_trim_curve_words_offer(face + se[DB_ENTRY_WORDS * (k - 1) + 2], p, unit, eps, &hit);
-    if (k < cnt)
-        sc_trim_curve_words_offer(face + se[DB_ENTRY_WORDS * k + 2], p, unit, eps, &hit);
+    uint32_t k = in_range ? first_right(face, se, cnt, p, eps, &hit) : position_by_bounds(se, cnt, p[0]);
+    offer_around(face, se, cnt, k, p, unit, eps, &hit);
+    /* The nearest boundary point (in pixels, under an anisotropic Jacobian) may lie in the slab
+     * beyond the nearer slab boundary: offer its curves around p as well. */
+    if (in_range) {
+        float below = p[1] - sc_trim_bits_float(vs[lo]), above = sc_trim_bits_float(vs[lo + 1]) - p[1];
+        int has_j = below < above ? lo > 0 : lo + 2 < n_v;
+        uint32_t j = below < above ? lo - 1 : lo + 1;
+        if (has_j) {
+            const uint32_t *sj = ent + DB_ENTRY_WORDS * start[j];
+            uint32_t cj = start[j + 1] - start[j];
+            offer_around(face, sj, cj, position_by_bounds(sj, cj, p[0]), p, unit, eps, &hit);
+        }
+    }
     return sc_trim_word_hit_finish(&hit, &h.map, p, unit, in_range ? (int)((cnt - k) & 1u) : 0);
 }
