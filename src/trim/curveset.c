@@ -52,8 +52,8 @@ static int same_run(const sc_trim_segment *a, const sc_trim_segment *b, double t
 
 /* Emits the run ring[start .. start+len) (cyclic) as one set, reordered to increasing v
  * (increasing u for horizontal runs). */
-static sc_status emit_run(sc_trim_curve_sets *sets, const sc_trim_segment *segs, const int *ring, int m, int start,
-                          int len, int *tmp, sc_error *err)
+static sc_status emit_run(sc_trim_curve_sets *sets, const sc_trim_segment *segs, const int *ring, int m,
+                          int start, int len, int *tmp, sc_error *err)
 {
     const sc_trim_segment *s0 = &segs[ring[start]];
     int reverse = s0->dir_v != 0 ? s0->dir_v < 0 : s0->dir_u < 0;

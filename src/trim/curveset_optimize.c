@@ -8,8 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define C_SET 1.0
-#define C_KD 1.0
+#define C_SET      1.0
+#define C_KD       1.0
 #define C_BIN_STEP 5.0
 /* The greedy stops after this many accepted splits per initial set: a guard against
  * pathological inputs, far above what the cost model asks for on CAD data. */
@@ -28,8 +28,14 @@ static double overlap_area(sc_box2 a, sc_box2 b)
     return (w > 0 && h > 0) ? w * h : 0;
 }
 
-static double c_eval(int degree) { return 2.0 * (3.0 * (degree + 1) + 1.0); }
-static double c_bin(int n) { return C_BIN_STEP * (1.0 + floor(log2((double)(n > 0 ? n : 1)))); }
+static double c_eval(int degree)
+{
+    return 2.0 * (3.0 * (degree + 1) + 1.0);
+}
+static double c_bin(int n)
+{
+    return C_BIN_STEP * (1.0 + floor(log2((double)(n > 0 ? n : 1))));
+}
 
 /* The part of a set's cost that depends only on the set: its box, its curve count and the
  * area-weighted evaluation cost of its curves. */
@@ -133,8 +139,8 @@ static double param_at(const sc_trim_segment *s, int axis, double value)
 
 typedef struct candidate {
     double cost;
-    int k;      /* split before curve k (index split) or inside curve k */
-    double t;   /* < 0: index split; else parameter inside segment seg[k] */
+    int k;    /* split before curve k (index split) or inside curve k */
+    double t; /* < 0: index split; else parameter inside segment seg[k] */
 } candidate;
 
 /* Cost of set i after splitting it as c describes. */
@@ -163,14 +169,15 @@ static double split_cost(const sc_trim_segment *segs, const sc_trim_curve_set *s
     return set_total(&l, i, parts, live, n, area) + set_total(&r, i, parts, live, n, area);
 }
 
-static void consider(candidate *best, candidate c) {
+static void consider(candidate *best, candidate c)
+{
     if (c.cost < best->cost)
         *best = c;
 }
 
 /* Splits segment index `g` at t; the left piece replaces it, the right piece is appended. */
-static sc_status split_segment(sc_trim_segment **segs, int *n_segs, size_t *cap, int g, double t, int *right_index,
-                               sc_error *err)
+static sc_status split_segment(sc_trim_segment **segs, int *n_segs, size_t *cap, int g, double t,
+                               int *right_index, sc_error *err)
 {
     if (sc_grow((void **)segs, cap, (size_t)*n_segs + 1, sizeof(sc_trim_segment)) != 0)
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "curve set optimisation: out of memory");
@@ -193,7 +200,8 @@ static sc_status split_segment(sc_trim_segment **segs, int *n_segs, size_t *cap,
     return SC_OK;
 }
 
-static sc_status push_set(sc_heap *h, int i, const part *parts, const int *live, int n, double area, int *stamp)
+static sc_status push_set(sc_heap *h, int i, const part *parts, const int *live, int n, double area,
+                          int *stamp)
 {
     ++stamp[i];
     return sc_heap_push(h, (sc_heap_entry){overlap_cost(i, parts, live, n, area), i, stamp[i]});
@@ -211,8 +219,9 @@ static int curve_containing(const sc_trim_segment *segs, const sc_trim_curve_set
     return -1;
 }
 
-sc_status sc_trim_curve_sets_optimize(sc_trim_segment **segs, int *n_segs, size_t *cap, sc_trim_curve_sets *sets,
-                                      sc_box2 domain, sc_trim_optimize_stats *stats, sc_error *err)
+sc_status sc_trim_curve_sets_optimize(sc_trim_segment **segs, int *n_segs, size_t *cap,
+                                      sc_trim_curve_sets *sets, sc_box2 domain, sc_trim_optimize_stats *stats,
+                                      sc_error *err)
 {
     const double area = fmax(box_area(domain), 1e-300);
     const int n0 = sets->n, max_sets = n0 + MAX_SPLITS_PER_SET * n0;
@@ -248,12 +257,15 @@ sc_status sc_trim_curve_sets_optimize(sc_trim_segment **segs, int *n_segs, size_
         /* Relative margin: a split must save more than round-off. */
         candidate best = {old * (1 - 1e-9), -1, -1};
         for (int k = 1; k < s->n; ++k)
-            consider(&best, (candidate){split_cost(*segs, s, i, (candidate){0, k, -1}, parts, live, n, area), k, -1});
+            consider(&best, (candidate){split_cost(*segs, s, i, (candidate){0, k, -1}, parts, live, n, area),
+                                        k, -1});
         for (int j = 0; j < n; ++j) {
             if (j == i || !live[j] || overlap_area(parts[i].box, parts[j].box) <= 0)
                 continue;
-            const double bounds[4][2] = {{0, parts[j].box.min.x}, {0, parts[j].box.max.x},
-                                         {1, parts[j].box.min.y}, {1, parts[j].box.max.y}};
+            const double bounds[4][2] = {{0, parts[j].box.min.x},
+                                         {0, parts[j].box.max.x},
+                                         {1, parts[j].box.min.y},
+                                         {1, parts[j].box.max.y}};
             for (int b = 0; b < 4; ++b) {
                 int axis = (int)bounds[b][0], k = curve_containing(*segs, s, axis, bounds[b][1]);
                 if (k < 0)
@@ -289,7 +301,8 @@ sc_status sc_trim_curve_sets_optimize(sc_trim_segment **segs, int *n_segs, size_
             memcpy(tmp, old_set.seg, (size_t)best.k * sizeof(int));
             tmp[best.k] = first_is_left ? g : rg;
             tmp[best.k + 1] = first_is_left ? rg : g;
-            memcpy(tmp + best.k + 2, old_set.seg + best.k + 1, (size_t)(old_set.n - best.k - 1) * sizeof(int));
+            memcpy(tmp + best.k + 2, old_set.seg + best.k + 1,
+                   (size_t)(old_set.n - best.k - 1) * sizeof(int));
             nl = best.k + 1, nr = old_set.n - best.k;
             ++curve_splits;
         }

@@ -29,7 +29,7 @@
 
 typedef struct sc_trim_optimize_stats {
     int sets_before, sets_after;
-    int splits, curve_splits; /* accepted splits; of those, splits inside a curve */
+    int splits, curve_splits;       /* accepted splits; of those, splits inside a curve */
     double cost_before, cost_after; /* total of eq. 3.2 */
 } sc_trim_optimize_stats;
 
@@ -38,7 +38,8 @@ double sc_trim_curve_sets_cost(const sc_trim_segment *segs, const sc_trim_curve_
 
 /* Optimises sets in place. Splitting inside a curve appends segments to *segs (growable, *cap
  * elements allocated) and frees the replaced control points. stats may be NULL. */
-sc_status sc_trim_curve_sets_optimize(sc_trim_segment **segs, int *n_segs, size_t *cap, sc_trim_curve_sets *sets,
-                                      sc_box2 domain, sc_trim_optimize_stats *stats, sc_error *err);
+sc_status sc_trim_curve_sets_optimize(sc_trim_segment **segs, int *n_segs, size_t *cap,
+                                      sc_trim_curve_sets *sets, sc_box2 domain, sc_trim_optimize_stats *stats,
+                                      sc_error *err);
 
 #endif

@@ -29,8 +29,8 @@ sc_trim_face_map sc_trim_face_map_from_box(sc_box2 box)
 
 void sc_trim_face_map_apply(const sc_trim_face_map *m, sc_vec2 p, float out[2])
 {
-    out[0] = (float)p.x * m->scale[0] + m->offset[0];
-    out[1] = (float)p.y * m->scale[1] + m->offset[1];
+    out[0] = (float)(p.x * m->scale[0] + m->offset[0]);
+    out[1] = (float)(p.y * m->scale[1] + m->offset[1]);
 }
 
 sc_vec2 sc_trim_face_map_apply_d(const sc_trim_face_map *m, sc_vec2 p)

@@ -51,8 +51,9 @@ static inline float sc_trim_bits_float(uint32_t w)
 /* Map taking box to [0,1]^2; an axis of zero (or non-finite) extent gets scale 1 so that a
  * degenerate box never divides by zero. */
 sc_trim_face_map sc_trim_face_map_from_box(sc_box2 box);
-/* Forward map in float arithmetic (what the classifiers compute) and its inverse in double
- * (to report sc_trim_hit points in the face's own coordinates). */
+/* The C classifiers' float input: the stored map applied in double to the double point, rounded
+ * once (a GPU fragment already holds (u,v) in float and maps in float). The inverse reports
+ * sc_trim_hit points in the face's own coordinates. */
 void sc_trim_face_map_apply(const sc_trim_face_map *m, sc_vec2 p, float out[2]);
 sc_vec2 sc_trim_face_map_inverse(const sc_trim_face_map *m, double nu, double nv);
 /* Double-precision forward map with the stored float coefficients, used by the serialisers so

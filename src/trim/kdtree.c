@@ -10,8 +10,8 @@
  * its 2 words; a listed set costs at least its header and one 5-word curve record. Deeper than
  * MAX_DEPTH is never worth it for trim domains and bounds the recursion. */
 #define SAH_TRAVERSE 2.0
-#define SAH_SET 6.0
-#define MAX_DEPTH 24
+#define SAH_SET      6.0
+#define MAX_DEPTH    24
 
 int sc_trim_kd_relation(const sc_trim_curve_set *s, sc_box2 cell)
 {
@@ -19,7 +19,8 @@ int sc_trim_kd_relation(const sc_trim_curve_set *s, sc_box2 cell)
     if (s->dir_v == 0) {
         /* Horizontal sets are never crossed; they are listed only where they pass through the
          * cell, for the closest boundary point. */
-        int inside = b.min.y >= cell.min.y && b.min.y < cell.max.y && b.max.x >= cell.min.x && b.min.x < cell.max.x;
+        int inside =
+            b.min.y >= cell.min.y && b.min.y < cell.max.y && b.max.x >= cell.min.x && b.min.x < cell.max.x;
         return inside ? SC_TRIM_KD_LIST : SC_TRIM_KD_IGNORE;
     }
     /* Crossed only when v0 <= p.v < v1 and the curve is right of p (curve u > p.u). */
@@ -30,7 +31,10 @@ int sc_trim_kd_relation(const sc_trim_curve_set *s, sc_box2 cell)
     return SC_TRIM_KD_LIST;
 }
 
-static double area(sc_box2 b) { return (b.max.x - b.min.x) * (b.max.y - b.min.y); }
+static double area(sc_box2 b)
+{
+    return (b.max.x - b.min.x) * (b.max.y - b.min.y);
+}
 
 static sc_box2 half(sc_box2 c, int axis, double x, int upper)
 {
@@ -79,8 +83,9 @@ static sc_status build(builder *bd, int node, sc_box2 cell, const int *list, int
             if (!(lo < x && x < hi))
                 continue;
             sc_box2 c0 = half(cell, axis, x, 0), c1 = half(cell, axis, x, 1);
-            double cost = SAH_TRAVERSE + (area(c0) * count_list(bd, list, n, c0) + area(c1) * count_list(bd, list, n, c1)) /
-                                             area(cell) * SAH_SET;
+            double cost = SAH_TRAVERSE +
+                          (area(c0) * count_list(bd, list, n, c0) + area(c1) * count_list(bd, list, n, c1)) /
+                              area(cell) * SAH_SET;
             if (cost < best)
                 best = cost, best_axis = axis, best_x = x;
         }
@@ -126,7 +131,8 @@ static sc_status build(builder *bd, int node, sc_box2 cell, const int *list, int
     return st;
 }
 
-sc_status sc_trim_kdtree_build(const sc_trim_curve_sets *sets, sc_box2 root, sc_trim_kdtree *out, sc_error *err)
+sc_status sc_trim_kdtree_build(const sc_trim_curve_sets *sets, sc_box2 root, sc_trim_kdtree *out,
+                               sc_error *err)
 {
     memset(out, 0, sizeof *out);
     builder bd = {sets, out, err};

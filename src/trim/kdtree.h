@@ -21,10 +21,10 @@
 enum { SC_TRIM_KD_IGNORE = 0, SC_TRIM_KD_FLIP = 1, SC_TRIM_KD_LIST = 2 };
 
 typedef struct sc_trim_kd_node {
-    int axis;        /* 0 split in u, 1 split in v, -1 leaf */
-    double split;    /* inner node: points with p[axis] < split go to child[0] */
-    int child[2];    /* inner node: node indices */
-    int parity;      /* leaf: crossings of the folded FLIP sets, mod 2 */
+    int axis;         /* 0 split in u, 1 split in v, -1 leaf */
+    double split;     /* inner node: points with p[axis] < split go to child[0] */
+    int child[2];     /* inner node: node indices */
+    int parity;       /* leaf: crossings of the folded FLIP sets, mod 2 */
     int first, count; /* leaf: its sets are items[first .. first+count) */
 } sc_trim_kd_node;
 
@@ -41,7 +41,8 @@ typedef struct sc_trim_kdtree {
 
 int sc_trim_kd_relation(const sc_trim_curve_set *s, sc_box2 cell);
 /* Builds the tree over all sets; the root cell is `root` (normally [0,1]^2). */
-sc_status sc_trim_kdtree_build(const sc_trim_curve_sets *sets, sc_box2 root, sc_trim_kdtree *out, sc_error *err);
+sc_status sc_trim_kdtree_build(const sc_trim_curve_sets *sets, sc_box2 root, sc_trim_kdtree *out,
+                               sc_error *err);
 void sc_trim_kdtree_free(sc_trim_kdtree *t);
 
 #endif

@@ -9,7 +9,7 @@
 
 /* Subdivision stops at this fraction of the domain size: far below the 1e-6 band the tests
  * exclude around the curves, far above double round-off. */
-#define REF_TINY 1e-12
+#define REF_TINY      1e-12
 #define REF_MAX_DEPTH 56
 
 sc_status sc_trim_reference_build(const sc_face *face, sc_trim_reference *ref, sc_error *err)
@@ -31,7 +31,8 @@ sc_status sc_trim_reference_build(const sc_face *face, sc_trim_reference *ref, s
                     sc_bezier_curve_free(&bz[i]);
                 free(bz);
                 sc_trim_reference_free(ref);
-                return sc_error_set(err, st, NULL, 0, face->entity, "reference: loop %d curve %d failed", l, ci);
+                return sc_error_set(err, st, NULL, 0, face->entity, "reference: loop %d curve %d failed", l,
+                                    ci);
             }
             for (int i = 0; i < nb; ++i) {
                 for (int k = 0; k <= bz[i].degree; ++k) {
@@ -64,7 +65,10 @@ static sc_box2 hull_box(const double *pw, int degree)
     return b;
 }
 
-static sc_vec2 ctrl(const double *pw, int k) { return sc_v2(pw[3 * k] / pw[3 * k + 2], pw[3 * k + 1] / pw[3 * k + 2]); }
+static sc_vec2 ctrl(const double *pw, int k)
+{
+    return sc_v2(pw[3 * k] / pw[3 * k + 2], pw[3 * k + 1] / pw[3 * k + 2]);
+}
 
 static int crossings(const double *pw, int degree, sc_vec2 p, double tiny, int depth)
 {
@@ -106,7 +110,8 @@ static void nearest(const double *pw, int degree, sc_vec2 p, double tiny, int de
     sc_box2 b = hull_box(pw, degree);
     if (box_distance(b, p) >= *best)
         return;
-    *best = fmin(*best, fmin(sc_v2_len(sc_v2_sub(ctrl(pw, 0), p)), sc_v2_len(sc_v2_sub(ctrl(pw, degree), p))));
+    *best =
+        fmin(*best, fmin(sc_v2_len(sc_v2_sub(ctrl(pw, 0), p)), sc_v2_len(sc_v2_sub(ctrl(pw, degree), p))));
     if ((b.max.x - b.min.x < tiny && b.max.y - b.min.y < tiny) || depth >= REF_MAX_DEPTH)
         return;
     double left[3 * (SC_MAX_DEGREE + 1)], right[3 * (SC_MAX_DEGREE + 1)];

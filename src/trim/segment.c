@@ -15,7 +15,7 @@
  * pure round-off. Dropping never opens the loop: pieces come from de Casteljau splits, which
  * share their end control point exactly. */
 #define ROOT_MERGE_T 1e-9
-#define MAX_ROOTS (2 * SC_BERNSTEIN_MAX_DEGREE + 2)
+#define MAX_ROOTS    (2 * SC_BERNSTEIN_MAX_DEGREE + 2)
 
 static double bernstein_value(const double *c, int m, double t)
 {
@@ -27,15 +27,18 @@ static double bernstein_value(const double *c, int m, double t)
     return tmp[0];
 }
 
-static int sign_tol(double x, double tol) { return x > tol ? 1 : (x < -tol ? -1 : 0); }
+static int sign_tol(double x, double tol)
+{
+    return x > tol ? 1 : (x < -tol ? -1 : 0);
+}
 
 /* Roots of odd multiplicity (sign changes) of the polynomial c on [a,b] (c is its Bernstein form
  * on that interval). Variation diminishing: no sign change in the coefficients means no root;
  * exactly one with opposite end signs means exactly one, found by bisection; otherwise
  * subdivide. Near-zero coefficients (|c| <= tol) count as zero so that round-off on a constant
  * component cannot invent extrema. */
-static void find_sign_changes(const double *c, int m, double a, double b, double tol, int depth, double *roots,
-                              int *n)
+static void find_sign_changes(const double *c, int m, double a, double b, double tol, int depth,
+                              double *roots, int *n)
 {
     int changes = 0, last = 0;
     for (int i = 0; i <= m; ++i) {
@@ -108,7 +111,10 @@ static int interior_extrema(const sc_bezier_curve *c, double *roots)
     return k;
 }
 
-static int sgn(double x) { return (x > 0) - (x < 0); }
+static int sgn(double x)
+{
+    return (x > 0) - (x < 0);
+}
 
 static sc_vec2 end_point(const sc_bezier_curve *c, int last)
 {
@@ -196,7 +202,8 @@ sc_status sc_trim_segments_build(const sc_face *face, sc_trim_segment **out, int
             sc_bezier_curve *bz = NULL;
             int nb = 0;
             if (st == SC_OK && (st = sc_nurbs_curve_to_bezier(c, &bz, &nb)) != SC_OK)
-                sc_error_set(err, st, NULL, 0, face->entity, "loop %d curve %d: Bezier extraction failed", l, ci);
+                sc_error_set(err, st, NULL, 0, face->entity, "loop %d curve %d: Bezier extraction failed", l,
+                             ci);
             for (int i = 0; i < nb; ++i) {
                 if (st == SC_OK)
                     st = split_monotone(&bz[i], l, ci, &segs, &n, &cap, err);
