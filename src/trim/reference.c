@@ -112,7 +112,11 @@ static void nearest(const double *pw, int degree, sc_vec2 p, double tiny, int de
         return;
     *best =
         fmin(*best, fmin(sc_v2_len(sc_v2_sub(ctrl(pw, 0), p)), sc_v2_len(sc_v2_sub(ctrl(pw, degree), p))));
-    if ((b.max.x - b.min.x < tiny && b.max.y - b.min.y < tiny) || depth >= REF_MAX_DEPTH)
+    /* A piece smaller than 1e-4 of the best distance bounds it to 1e-4 relative: enough to
+     * tell a 1e-6 band, and it keeps the number of live pieces per level small (an absolute
+     * stop would keep ~sqrt(distance/size) pieces alive). */
+    double ext = fmax(b.max.x - b.min.x, b.max.y - b.min.y);
+    if (ext < fmax(tiny, 1e-4 * *best) || depth >= REF_MAX_DEPTH)
         return;
     double left[3 * (SC_MAX_DEGREE + 1)], right[3 * (SC_MAX_DEGREE + 1)];
     sc_bernstein_split(pw, degree, 3, 0.5, left, right);

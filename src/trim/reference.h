@@ -22,8 +22,8 @@ sc_status sc_trim_reference_build(const sc_face *face, sc_trim_reference *ref, s
 void sc_trim_reference_free(sc_trim_reference *ref);
 /* 1 inside (odd number of +u ray crossings), 0 outside. */
 int sc_trim_reference_classify(const sc_trim_reference *ref, sc_vec2 p);
-/* Distance from p to the nearest trim curve, by branch and bound over subdivided hull boxes;
- * accurate to about 1e-10 of the domain size. */
+/* Distance from p to the nearest trim curve, by branch and bound over subdivided hull boxes:
+ * an upper bound within 1e-4 relative (or 1e-10 of the domain size) of the true distance. */
 double sc_trim_reference_distance(const sc_trim_reference *ref, sc_vec2 p);
 
 #endif

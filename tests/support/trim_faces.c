@@ -73,12 +73,12 @@ void sc_test_star_loop(sc_rng *rng, sc_vec2 c, double r, int n, int reversed, sc
     add_loop(face, curves, n);
 }
 
-void sc_test_many_curves_loop(sc_rng *rng, sc_vec2 c, double r, int n, sc_face *face)
+void sc_test_many_curves_loop(sc_rng *rng, sc_vec2 c, double r, int n, double noise, sc_face *face)
 {
     sc_vec2 *v = calloc((size_t)n, sizeof(sc_vec2));
     sc_nurbs_curve *curves = calloc((size_t)n, sizeof(sc_nurbs_curve));
     for (int i = 0; i < n; ++i) {
-        double t = TWO_PI * i / n, rr = r * (1 + sc_rng_range(rng, -0.02, 0.02));
+        double t = TWO_PI * i / n, rr = r * (1 + sc_rng_range(rng, -noise, noise));
         v[i] = sc_v2(c.x + rr * cos(t), c.y + rr * sin(t));
     }
     for (int i = 0; i < n; ++i) {
@@ -90,8 +90,8 @@ void sc_test_many_curves_loop(sc_rng *rng, sc_vec2 c, double r, int n, sc_face *
         for (int j = 0; j < 4; ++j) {
             sc_vec2 q = sc_v2_add(a, sc_v2_scale(sc_v2_sub(b, a), j / 3.0));
             if (j == 1 || j == 2)
-                q = sc_v2_add(q, sc_v2(sc_rng_range(rng, -0.3, 0.3) * (b.y - a.y),
-                                       sc_rng_range(rng, -0.3, 0.3) * (a.x - b.x)));
+                q = sc_v2_add(
+                    q, sc_v2_scale(sc_v2(b.y - a.y, a.x - b.x), sc_rng_range(rng, -10 * noise, 10 * noise)));
             k->ctrl[2 * j] = q.x, k->ctrl[2 * j + 1] = q.y;
             k->weights[j] = (j == 1 || j == 2) ? sc_rng_range(rng, 0.5, 2.0) : 1.0;
         }

@@ -1,0 +1,145 @@
+/* The kd method end to end (thesis §3.5.1–3.5.3): random faces -> segments -> curve sets ->
+ * optimisation -> kd-tree -> words -> Algorithm 3.1, compared point by point with the
+ * brute-force even-odd reference (trim/reference.h), which shares no code with it beyond the
+ * Bézier extraction. Property: for every sample point farther than 1e-6 of the domain size from
+ * every trim curve the two agree -- zero disagreements (float storage puts the kd method's
+ * boundary within ~1e-7 of the true one, so the band is 10x that). Also: when the search
+ * reports a boundary point, that point is on a trim curve (within 1e-6 of the domain size).
+ * All faces go into one buffer, so record offsets other than 0 are exercised. */
+#include "support/test_util.h"
+#include "support/trim_faces.h"
+
+#include "trim/face_header.h"
+#include "trim/kd_serialize.h"
+#include "trim/methods.h"
+#include "trim/reference.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define POINTS  10000
+#define N_FACES 7
+
+/* Face kinds: 0 star + 4 holes, 1 a wobbly loop of many short curves + circles, 2 like 0 far
+ * from the origin and 4x larger, 3 a smooth loop of many short curves + a star hole,
+ * (noise 0: rational cubics on the chords of a 400-gon, like a fitted intersection curve),
+ * 4 random outer loop with random holes. */
+static void make_face(int kind, sc_rng *rng, sc_face *f)
+{
+    memset(f, 0, sizeof *f);
+    f->entity = -1;
+    if (kind == 0 || kind == 2) {
+        sc_vec2 c = kind == 0 ? sc_v2(0.5, 0.5) : sc_v2(100.5, -49.5);
+        double s = kind == 0 ? 1.0 : 4.0;
+        sc_test_star_loop(rng, c, 0.45 * s, 8, 0, f);
+        const double off[4][2] = {{-1, -1}, {1, -1}, {-1, 1}, {1, 1}};
+        for (int i = 0; i < 4; ++i)
+            sc_test_star_loop(rng, sc_v2(c.x + 0.15 * s * off[i][0], c.y + 0.15 * s * off[i][1]), 0.08 * s,
+                              3 + i, i & 1, f);
+    } else if (kind == 1) {
+        sc_test_many_curves_loop(rng, sc_v2(0.5, 0.5), 0.4, 300, 0.02, f);
+        sc_test_circle_loop(sc_v2(0.45, 0.5), 0.12, 0, 0, f);
+        sc_test_circle_loop(sc_v2(0.72, 0.5), 0.06, 1, 1, f);
+        sc_test_circle_loop(sc_v2(0.5, 0.25), 0.05, 1, 0, f);
+    } else if (kind == 3) {
+        sc_test_many_curves_loop(rng, sc_v2(0.5, 0.5), 0.4, 400, 0.0, f);
+        sc_test_star_loop(rng, sc_v2(0.55, 0.45), 0.15, 6, 1, f);
+    } else {
+        sc_test_star_loop(rng, sc_v2(0.5, 0.5), 0.45, 3 + (int)(sc_rng_next(rng) % 10),
+                          (int)(sc_rng_next(rng) & 1), f);
+        int holes = 1 + (int)(sc_rng_next(rng) % 6);
+        for (int i = 0; i < holes; ++i) {
+            double a = sc_rng_range(rng, 0, 6.283185307179586), r = sc_rng_range(rng, 0, 0.2);
+            sc_test_star_loop(rng, sc_v2(0.5 + r * cos(a), 0.5 + r * sin(a)), sc_rng_range(rng, 0.02, 0.1),
+                              3 + (int)(sc_rng_next(rng) % 5), (int)(sc_rng_next(rng) & 1), f);
+        }
+    }
+}
+
+static void test_kd_matches_reference(void **state)
+{
+    (void)state;
+    const uint64_t seed = 0x5eed2026;
+    sc_rng rng = {seed};
+    sc_face faces[N_FACES];
+    uint32_t offset[N_FACES];
+    sc_trim_kd_stats stats[N_FACES];
+    sc_box2 boxes[N_FACES];
+    sc_trim_buffer b = {.method = SC_TRIM_KD};
+    for (int i = 0; i < N_FACES; ++i) {
+        make_face(i < 4 ? i : 4, &rng, &faces[i]);
+        sc_trim_segment *segs = NULL;
+        int n = 0;
+        sc_error err = {0};
+        assert_int_equal(sc_trim_segments_build(&faces[i], &segs, &n, &err), SC_OK);
+        boxes[i] = sc_box2_empty();
+        for (int k = 0; k < n; ++k)
+            sc_box2_add(&boxes[i], segs[k].box.min), sc_box2_add(&boxes[i], segs[k].box.max);
+        offset[i] = (uint32_t)b.n_words;
+        if (sc_trim_kd_serialize_stats(segs, n, &faces[i], &(sc_trim_build_desc){0}, &b, &stats[i], &err) !=
+            SC_OK)
+            fail_msg("face %d: %s", i, err.message);
+        assert_int_equal(stats[i].words, b.n_words - offset[i]);
+        sc_trim_segments_free(segs, n);
+    }
+    long total_disagree = 0;
+    for (int i = 0; i < N_FACES; ++i) {
+        sc_trim_reference ref;
+        assert_int_equal(sc_trim_reference_build(&faces[i], &ref, NULL), SC_OK);
+        sc_box2 bx = boxes[i];
+        double w = bx.max.x - bx.min.x, h = bx.max.y - bx.min.y, size = hypot(w, h);
+        int checked = 0, band = 0, disagree = 0, inside = 0, no_boundary = 0, bad_closest = 0;
+        long evals = 0;
+        for (int k = 0; k < POINTS; ++k) {
+            sc_vec2 p = sc_v2(bx.min.x + sc_rng_range(&rng, -0.05, 1.05) * w,
+                              bx.min.y + sc_rng_range(&rng, -0.05, 1.05) * h);
+            if (sc_trim_reference_distance(&ref, p) < 1e-6 * size) {
+                ++band;
+                continue;
+            }
+            int want = sc_trim_reference_classify(&ref, p);
+            sc_trim_hit hit = sc_trim_kd_classify(b.words, offset[i], p);
+            ++checked;
+            inside += want;
+            evals += hit.curve_evals;
+            if (hit.inside != want) {
+                if (disagree < 5)
+                    print_message("seed %llx face %d: p=(%.17g, %.17g) kd %d reference %d (distance %.3g)\n",
+                                  (unsigned long long)seed, i, p.x, p.y, hit.inside, want,
+                                  sc_trim_reference_distance(&ref, p) / size);
+                ++disagree;
+            }
+            if (!hit.has_boundary)
+                ++no_boundary;
+            else if (sc_trim_reference_distance(&ref, hit.closest) > 1e-6 * size)
+                ++bad_closest;
+        }
+        const sc_trim_kd_stats *s = &stats[i];
+        print_message(
+            "face %d: %d loops, %d segments; curve sets %d -> %d (%d curve splits, cost %.2f -> %.2f); "
+            "kd %d nodes (%d leaves, %d empty, depth %d); %zu bytes\n",
+            i, faces[i].n_loops, s->segments, s->sets_before, s->sets_after, s->curve_splits, s->cost_before,
+            s->cost_after, s->kd_nodes, s->kd_leaves, s->kd_empty_leaves, s->kd_depth, s->words * 4);
+        print_message("  %d points checked (%d inside), %d in the 1e-6 band skipped, %d disagreements, "
+                      "%d decided without a curve, %.3f curve evaluations per point, %d bad closest points\n",
+                      checked, inside, band, disagree, no_boundary, (double)evals / checked, bad_closest);
+        assert_true(checked > POINTS * 9 / 10);
+        assert_true(inside > checked / 10 && inside < checked * 9 / 10); /* the faces are really trimmed */
+        assert_int_equal(bad_closest, 0);
+        total_disagree += disagree;
+        sc_trim_reference_free(&ref);
+    }
+    assert_int_equal(total_disagree, 0);
+    for (int i = 0; i < N_FACES; ++i)
+        sc_face_free(&faces[i]);
+    free(b.words);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_kd_matches_reference),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
