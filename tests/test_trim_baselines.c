@@ -7,6 +7,7 @@
  * offsets are exercised too. The hits they report must lie on the boundary (checked against the
  * reference distance), since the coverage estimation builds its edge line from them. */
 #include "support/test_util.h"
+#include "support/trim_faces.h"
 
 #include "trim/methods.h"
 #include "trim/reference.h"
@@ -277,11 +278,90 @@ static void test_empty_and_invalid(void **state)
     }
 }
 
+/* The same agreement through the sc_trim_buffer API (partition.c dispatch, face offsets of a
+ * multi-face buffer) on the shared test faces of support/trim_faces.h: curves of degree up to 5
+ * with repeated knots, clockwise and counter-clockwise loops, 300-curve wobbly loops, exact
+ * circles, a domain far from the origin. Prints the partition bytes of all three methods
+ * (the memory column of Table 3.3). */
+static void test_buffer_api(void **state)
+{
+    (void)state;
+    const uint64_t seed = 0xdb2009;
+    sc_rng rng = {seed};
+    enum { N = 4, PTS = 2500 };
+    sc_face faces[N];
+    for (int i = 0; i < N; ++i) {
+        sc_face *f = &faces[i];
+        memset(f, 0, sizeof *f);
+        f->entity = 100 + i;
+        if (i == 0) {
+            sc_test_star_loop(&rng, sc_v2(0.5, 0.5), 0.45, 9, 0, f);
+            sc_test_star_loop(&rng, sc_v2(0.38, 0.5), 0.08, 5, 1, f);
+            sc_test_star_loop(&rng, sc_v2(0.62, 0.5), 0.08, 4, 0, f);
+        } else if (i == 1) {
+            sc_test_many_curves_loop(&rng, sc_v2(0.5, 0.5), 0.4, 300, 0.02, f);
+            sc_test_circle_loop(sc_v2(0.45, 0.5), 0.1, 0, 0, f);
+            sc_test_circle_loop(sc_v2(0.7, 0.5), 0.05, 1, 1, f);
+        } else if (i == 2) {
+            sc_test_many_curves_loop(&rng, sc_v2(250.0, -80.0), 3.0, 400, 0.0, f);
+            sc_test_star_loop(&rng, sc_v2(250.5, -80.2), 1.0, 6, 1, f);
+        } else {
+            sc_test_circle_loop(sc_v2(0.5, 0.5), 0.3, 1, 0, f);
+        }
+    }
+    sc_trim_buffer b[SC_TRIM_METHOD_COUNT];
+    sc_trim_reference refs[N];
+    for (int m = 0; m < SC_TRIM_METHOD_COUNT; ++m) {
+        assert_int_equal(sc_trim_buffer_init(&b[m], (sc_trim_method)m), SC_OK);
+        for (int i = 0; i < N; ++i) {
+            sc_error err = {0};
+            int idx = -1;
+            if (sc_trim_buffer_add_face(&b[m], &faces[i], NULL, &idx, &err) != SC_OK)
+                fail_msg("%s face %d: %s", sc_trim_method_name((sc_trim_method)m), i, err.message);
+            assert_int_equal(idx, i);
+        }
+    }
+    int disagree[SC_TRIM_METHOD_COUNT] = {0}, tested = 0;
+    for (int i = 0; i < N; ++i) {
+        assert_int_equal(sc_trim_reference_build(&faces[i], &refs[i], NULL), SC_OK);
+        const sc_trim_reference *ref = &refs[i];
+        for (int k = 0; k < PTS; ++k) {
+            const sc_bezier_curve *bz = &ref->pieces[(int)(sc_rng_uniform(&rng) * ref->n_pieces)];
+            double q[2], a = sc_rng_range(&rng, 0, 2 * PI),
+                         r = ref->size * pow(10.0, sc_rng_range(&rng, -5.5, -0.5));
+            sc_bezier_horner(bz->pw, bz->degree, 2, sc_rng_uniform(&rng), q);
+            sc_vec2 p = sc_v2(q[0] + r * cos(a), q[1] + r * sin(a));
+            int truth = sc_trim_reference_classify(ref, p);
+            ++tested;
+            for (int m = SC_TRIM_DOUBLE_BINARY; m <= SC_TRIM_CURVE_LIST; ++m)
+                if (sc_trim_classify(&b[m], i, p).inside != truth &&
+                    sc_trim_reference_distance(ref, p) > 1e-6 * ref->size && disagree[m]++ < 5)
+                    print_message("%s: seed %llu face %d point (%.9g, %.9g): want %d\n",
+                                  sc_trim_method_name((sc_trim_method)m), (unsigned long long)seed, i, p.x,
+                                  p.y, truth);
+        }
+    }
+    print_message("buffer API: %d faces, %d points near curves\n", N, tested);
+    for (int m = 0; m < SC_TRIM_METHOD_COUNT; ++m)
+        print_message("  %-14s %8zu bytes%s\n", sc_trim_method_name((sc_trim_method)m),
+                      sc_trim_buffer_bytes(&b[m]),
+                      m == SC_TRIM_KD ? " (kd: for comparison, tested in test_trim_kd)" : "");
+    for (int m = SC_TRIM_DOUBLE_BINARY; m <= SC_TRIM_CURVE_LIST; ++m)
+        assert_int_equal(disagree[m], 0);
+    for (int m = 0; m < SC_TRIM_METHOD_COUNT; ++m)
+        sc_trim_buffer_free(&b[m]);
+    for (int i = 0; i < N; ++i) {
+        sc_trim_reference_free(&refs[i]);
+        sc_face_free(&faces[i]);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_agree_with_reference),
         cmocka_unit_test(test_empty_and_invalid),
+        cmocka_unit_test(test_buffer_api),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
