@@ -100,7 +100,8 @@ static sc_status build(builder *bd, int node, sc_box2 cell, const int *list, int
         nd->parity = parity;
         nd->first = t->n_items;
         nd->count = n;
-        memcpy(t->items + t->n_items, list, (size_t)n * sizeof(int));
+        if (n > 0) /* items is still NULL while every leaf so far was empty */
+            memcpy(t->items + t->n_items, list, (size_t)n * sizeof(int));
         t->n_items += n;
         t->n_leaves++;
         t->n_empty_leaves += n == 0;
