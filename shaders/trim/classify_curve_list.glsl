@@ -18,16 +18,16 @@ sc_trim_hit sc_trim_curve_list_classify(uint face, vec2 pd)
     sc_trim_word_hit hit = sc_trim_word_hit(false, 0.0, vec2(0.0), vec2(0.0), 0);
     if ((h.flags & SC_TRIM_FACE_UNTRIMMED) != 0u)
         return sc_trim_hit(true, false, vec2(0.0), vec2(0.0), vec2(0.0), 0);
-    vec2 p = pd * h.scale + h.offset, unit = 1.0 / h.scale;
+    vec2 p = sc_trim_face_map_apply(h, pd), unit = 1.0 / h.scale;
     uint w = face + h.root;
     uint n = SC_TRIM_WORD(w);
-    float eps = sc_trim_word_float(w + 1u);
+    float eps = sc_trim_bits_float(w + 1u);
     bool parity = false;
     uint s = w + SC_TRIM_LIST_HEAD_WORDS;
     for (uint i = 0u; i < n; ++i) {
         uint rec = s + SC_TRIM_LIST_BOUND_WORDS;
         // half-open v-range [vmin, vmax): shared end points count once, horizontals never
-        if (sc_trim_word_float(s + 2u) <= p.y && p.y < sc_trim_word_float(s + 3u))
+        if (sc_trim_bits_float(s + 2u) <= p.y && p.y < sc_trim_bits_float(s + 3u))
             parity = parity != sc_trim_curve_words_crosses(rec, p, eps, hit);
         sc_trim_curve_words_offer(rec, p, unit, eps, hit);
         s = rec + sc_trim_curve_words_size(rec);

@@ -20,9 +20,9 @@ uint sc_trim_db_first_right(uint face, uint ent, uint cnt, vec2 p, float eps, in
         uint m = (lo + hi) / 2u;
         uint e = ent + SC_TRIM_DB_ENTRY_WORDS * m;
         bool right;
-        if (p.x < sc_trim_word_float(e))
+        if (p.x < sc_trim_bits_float(e))
             right = true;
-        else if (p.x >= sc_trim_word_float(e + 1u))
+        else if (p.x >= sc_trim_bits_float(e + 1u))
             right = false;
         else
             right = sc_trim_curve_words_crosses(face + SC_TRIM_WORD(e + 2u), p, eps, hit);
@@ -42,7 +42,7 @@ uint sc_trim_db_position_by_bounds(uint ent, uint cnt, float u)
     while (lo < hi) {
         uint m = (lo + hi) / 2u;
         uint e = ent + SC_TRIM_DB_ENTRY_WORDS * m;
-        if (u < 0.5 * (sc_trim_word_float(e) + sc_trim_word_float(e + 1u)))
+        if (u < 0.5 * (sc_trim_bits_float(e) + sc_trim_bits_float(e + 1u)))
             hi = m;
         else
             lo = m + 1u;
@@ -68,20 +68,20 @@ sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd)
     sc_trim_word_hit hit = sc_trim_word_hit(false, 0.0, vec2(0.0), vec2(0.0), 0);
     if ((h.flags & SC_TRIM_FACE_UNTRIMMED) != 0u)
         return sc_trim_hit(true, false, vec2(0.0), vec2(0.0), vec2(0.0), 0);
-    vec2 p = pd * h.scale + h.offset, unit = 1.0 / h.scale;
+    vec2 p = sc_trim_face_map_apply(h, pd), unit = 1.0 / h.scale;
     uint w = face + h.root;
     uint n_v = SC_TRIM_WORD(w);
-    float eps = sc_trim_word_float(w + 1u);
+    float eps = sc_trim_bits_float(w + 1u);
     uint vs = w + SC_TRIM_DB_HEAD_WORDS, start = vs + n_v, ent = start + n_v;
     if (n_v < 2u)
         return sc_trim_word_hit_finish(hit, h, p, unit, false);
     // Slab k with vs[k] <= p.v < vs[k+1]; outside all slabs no ray crosses anything, but the
     // nearest slab still gives the coverage its boundary piece.
-    bool in_range = sc_trim_word_float(vs) <= p.y && p.y < sc_trim_word_float(vs + n_v - 1u);
+    bool in_range = sc_trim_bits_float(vs) <= p.y && p.y < sc_trim_bits_float(vs + n_v - 1u);
     uint lo = 0u, hi = n_v - 1u;
     while (hi - lo > 1u) {
         uint m = (lo + hi) / 2u;
-        if (p.y < sc_trim_word_float(vs + m))
+        if (p.y < sc_trim_bits_float(vs + m))
             hi = m;
         else
             lo = m;
@@ -93,7 +93,7 @@ sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd)
     // The nearest boundary point (in pixels, under an anisotropic Jacobian) may lie in the slab
     // beyond the nearer slab boundary: offer its curves around p as well.
     if (in_range) {
-        float below = p.y - sc_trim_word_float(vs + lo), above = sc_trim_word_float(vs + lo + 1u) - p.y;
+        float below = p.y - sc_trim_bits_float(vs + lo), above = sc_trim_bits_float(vs + lo + 1u) - p.y;
         bool has_j = below < above ? lo > 0u : lo + 2u < n_v;
         uint j = below < above ? lo - 1u : lo + 1u;
         if (has_j) {

@@ -1,27 +1,15 @@
 // Serialised bi-monotonic segment curves and the word-level curve bisection of [123] — GLSL
 // mirror of src/trim/curve_words.c (same function names, same comments); layout in
-// docs/trim-layout-baselines.md ("Curve record"). The includer may define SC_TRIM_WORD(i) to
-// read its own buffer; otherwise the words are one std430 uint SSBO at SC_TRIM_WORDS_BINDING.
+// docs/trim-layout-baselines.md ("Curve record"). Words are read through SC_TRIM_WORD(i) of
+// trim/face_header.glsl.
 #ifndef SC_TRIM_CURVE_WORDS_GLSL
 #define SC_TRIM_CURVE_WORDS_GLSL
 
+#include "trim/face_header.glsl"
 #include "trim/hit.glsl"
-
-#ifndef SC_TRIM_WORD
-#ifndef SC_TRIM_WORDS_BINDING
-#define SC_TRIM_WORDS_BINDING 0
-#endif
-layout(std430, binding = SC_TRIM_WORDS_BINDING) readonly buffer sc_trim_words_block {
-    uint sc_trim_words[];
-};
-#define SC_TRIM_WORD(i) sc_trim_words[i]
-#endif
 
 // Bisection steps after which float t no longer changes; the loops stop there at the latest.
 #define SC_TRIM_CURVE_MAX_STEPS 40
-#define SC_TRIM_FACE_UNTRIMMED 1u
-
-float sc_trim_word_float(uint i) { return uintBitsToFloat(SC_TRIM_WORD(i)); }
 
 // The nearest piece found so far, in normalised coordinates.
 struct sc_trim_word_hit {
@@ -31,27 +19,10 @@ struct sc_trim_word_hit {
     int evals;
 };
 
-// Face header (src/trim/face_header.h): normalisation map and payload offset.
-struct sc_trim_face_header {
-    uint flags;
-    vec2 scale, offset;
-    uint root;
-};
-
-sc_trim_face_header sc_trim_face_header_read(uint face)
-{
-    sc_trim_face_header h;
-    h.flags = (SC_TRIM_WORD(face) >> 8) & 0xffu;
-    h.scale = vec2(sc_trim_word_float(face + 1u), sc_trim_word_float(face + 3u));
-    h.offset = vec2(sc_trim_word_float(face + 2u), sc_trim_word_float(face + 4u));
-    h.root = SC_TRIM_WORD(face + 5u);
-    return h;
-}
-
 vec3 sc_trim_curve_words_ctrl(uint rec, uint i)
 {
     uint k = rec + 1u + 3u * i;
-    return vec3(sc_trim_word_float(k), sc_trim_word_float(k + 1u), sc_trim_word_float(k + 2u));
+    return vec3(sc_trim_bits_float(k), sc_trim_bits_float(k + 1u), sc_trim_bits_float(k + 2u));
 }
 
 // Words of a curve record of degree n: [0] degree, then (n+1) x (w*u, w*v, w).
@@ -169,8 +140,8 @@ sc_trim_hit sc_trim_word_hit_finish(sc_trim_word_hit h, sc_trim_face_header fh, 
     r.inside = inside;
     r.has_boundary = h.has;
     r.curve_evals = h.evals;
-    r.seg_start = (h.a - fh.offset) / fh.scale;
-    r.seg_end = (h.b - fh.offset) / fh.scale;
+    r.seg_start = sc_trim_face_map_inverse(fh, h.a);
+    r.seg_end = sc_trim_face_map_inverse(fh, h.b);
     r.closest = length((h.a - p) * unit) <= length((h.b - p) * unit) ? r.seg_start : r.seg_end;
     if (!h.has)
         r.closest = r.seg_start = r.seg_end = vec2(0.0);
