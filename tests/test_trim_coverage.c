@@ -329,11 +329,12 @@ typedef struct err_stats {
     int n, worst_seed;
 } err_stats;
 
-/* Where the hit comes from: the test's own bisection, the curve-list and double-binary
- * classifiers on their serialised words, and segment.c's sc_trim_segment_crosses (the kd
- * method's per-curve step, whose hit keeps the last bisection box). */
-enum { SRC_OWN, SRC_CURVE_LIST, SRC_DOUBLE_BINARY, SRC_SEGMENT, SRC_COUNT };
-static const char *const src_names[SRC_COUNT] = {"own bisection", "curve-list", "double-binary",
+/* Where the hit comes from: the test's own bisection, the curve-list, double-binary and kd
+ * classifiers on their serialised words, and segment.c's sc_trim_segment_crosses. The kd and
+ * segment.c hits keep the last bisection box instead of narrowing the nearest piece towards p
+ * (docs/trim-layout-baselines.md, "Hit"); their errors are reported, not asserted. */
+enum { SRC_OWN, SRC_CURVE_LIST, SRC_DOUBLE_BINARY, SRC_KD, SRC_SEGMENT, SRC_COUNT };
+static const char *const src_names[SRC_COUNT] = {"own bisection", "curve-list", "double-binary", "kd",
                                                  "segment_crosses"};
 
 static void stats_add(err_stats *st, double err, int seed)
@@ -388,9 +389,11 @@ static void run_kind(edge_kind kind, int n_pixels, err_stats st[SRC_COUNT], cons
         sc_error err = {0};
         if (sc_trim_segments_build(&face, &segs, &nseg, &err) != SC_OK)
             fail_msg("seed %d: %s", seed, err.message);
-        sc_trim_buffer bufs[2] = {{.method = SC_TRIM_CURVE_LIST}, {.method = SC_TRIM_DOUBLE_BINARY}};
+        sc_trim_buffer bufs[3] = {
+            {.method = SC_TRIM_CURVE_LIST}, {.method = SC_TRIM_DOUBLE_BINARY}, {.method = SC_TRIM_KD}};
         assert_int_equal(sc_trim_curve_list_serialize(segs, nseg, &face, NULL, &bufs[0], &err), SC_OK);
         assert_int_equal(sc_trim_double_binary_serialize(segs, nseg, &face, NULL, &bufs[1], &err), SC_OK);
+        assert_int_equal(sc_trim_kd_serialize(segs, nseg, &face, NULL, &bufs[2], &err), SC_OK);
         for (int k = 0; k < 8; ++k) {
             /* pixel centre within 1.2 px of a random point of the tested edge */
             int el = (int)(sc_rng_uniform(&rng) * e.n_test);
@@ -422,15 +425,18 @@ static void run_kind(edge_kind kind, int n_pixels, err_stats st[SRC_COUNT], cons
             stats_add(&st[SRC_OWN], fabs(sc_trim_coverage(&hit, p, J, table) - truth), seed);
             sc_trim_hit hl = sc_trim_curve_list_classify(bufs[0].words, 0, p);
             sc_trim_hit hd = sc_trim_double_binary_classify(bufs[1].words, 0, p);
+            sc_trim_hit hk = sc_trim_kd_classify(bufs[2].words, 0, p);
             sc_trim_hit hs = {0};
             for (int i = 0; i < nseg; ++i)
                 hs.inside ^= sc_trim_segment_crosses(&segs[i], p, 1e-7 * dom_size, &hs);
             stats_add(&st[SRC_CURVE_LIST], fabs(sc_trim_coverage(&hl, p, J, table) - truth), seed);
             stats_add(&st[SRC_DOUBLE_BINARY], fabs(sc_trim_coverage(&hd, p, J, table) - truth), seed);
+            stats_add(&st[SRC_KD], fabs(sc_trim_coverage(&hk, p, J, table) - truth), seed);
             stats_add(&st[SRC_SEGMENT], fabs(sc_trim_coverage(&hs, p, J, table) - truth), seed);
         }
         free(bufs[0].words);
         free(bufs[1].words);
+        free(bufs[2].words);
         sc_trim_segments_free(segs, nseg);
         sc_face_free(&face);
     }
