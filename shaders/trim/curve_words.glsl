@@ -26,13 +26,13 @@ vec3 sc_trim_curve_words_ctrl(uint rec, uint i)
 }
 
 // Words of a curve record of degree n: [0] degree, then (n+1) x (w*u, w*v, w).
-uint sc_trim_curve_words_size(uint rec) { return 1u + 3u * (SC_TRIM_WORD(rec) + 1u); }
+uint sc_trim_curve_words_size(uint rec) { return 1u + 3u * ((SC_TRIM_WORD(rec) & 0xffu) + 1u); }
 
 vec2 sc_trim_curve_words_eval(uint rec, float t)
 {
     // Horner in Bernstein basis: sum C(n,i) t^i s^(n-i) P_i with the binomial updated on the
     // fly and s factored out term by term, reading the control points once, in order.
-    int n = int(SC_TRIM_WORD(rec));
+    int n = int(SC_TRIM_WORD(rec) & 0xffu);
     float s = 1.0 - t, tn = 1.0, binom = 1.0;
     vec3 acc = sc_trim_curve_words_ctrl(rec, 0u) * s;
     for (int i = 1; i < n; ++i) {
@@ -46,7 +46,7 @@ vec2 sc_trim_curve_words_eval(uint rec, float t)
 
 void sc_trim_curve_words_ends(uint rec, out vec2 first, out vec2 last)
 {
-    vec3 p0 = sc_trim_curve_words_ctrl(rec, 0u), pn = sc_trim_curve_words_ctrl(rec, SC_TRIM_WORD(rec));
+    vec3 p0 = sc_trim_curve_words_ctrl(rec, 0u), pn = sc_trim_curve_words_ctrl(rec, SC_TRIM_WORD(rec) & 0xffu);
     first = p0.xy / p0.z;
     last = pn.xy / pn.z;
 }

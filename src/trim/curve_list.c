@@ -71,7 +71,7 @@ sc_trim_hit sc_trim_curve_list_classify(const uint32_t *words, uint32_t face_off
         if (sc_trim_bits_float(s[2]) <= p[1] && p[1] < sc_trim_bits_float(s[3]))
             parity ^= sc_trim_curve_words_crosses(rec, p, eps, &hit);
         sc_trim_curve_words_offer(rec, p, unit, eps, &hit);
-        s = rec + SC_TRIM_CURVE_WORDS(rec[0]);
+        s = rec + SC_TRIM_CURVE_WORDS(rec[0] & 0xffu);
     }
     return sc_trim_word_hit_finish(&hit, &h.map, p, unit, parity);
 }

@@ -62,7 +62,7 @@ void sc_trim_curve_words_eval(const uint32_t *rec, float t, float out[2])
 {
     /* Horner in Bernstein basis: sum C(n,i) t^i s^(n-i) P_i with the binomial updated on the fly
      * and s factored out term by term, reading the control points once, in order. */
-    int n = (int)rec[0];
+    int n = (int)(rec[0] & 0xffu);
     float s = 1.0f - t, tn = 1.0f, binom = 1.0f, acc[3];
     for (int k = 0; k < 3; ++k)
         acc[k] = rec_float(rec, k) * s;
@@ -80,7 +80,7 @@ void sc_trim_curve_words_eval(const uint32_t *rec, float t, float out[2])
 
 void sc_trim_curve_words_ends(const uint32_t *rec, float first[2], float last[2])
 {
-    int n = (int)rec[0];
+    int n = (int)(rec[0] & 0xffu);
     first[0] = rec_float(rec, 0) / rec_float(rec, 2);
     first[1] = rec_float(rec, 1) / rec_float(rec, 2);
     last[0] = rec_float(rec, 3 * n) / rec_float(rec, 3 * n + 2);

@@ -21,7 +21,9 @@
 
 #include <stdint.h>
 
-/* Words of a curve record of the given degree: [0] degree, then (degree+1) x (w*u, w*v, w). */
+/* Words of a curve record of the given degree: [0] degree (bits 0-7; the readers mask them, so
+ * the kd method's curve records, which use the same layout with flags above, can be offered
+ * too), then (degree+1) x (w*u, w*v, w). */
 #define SC_TRIM_CURVE_WORDS(degree) (1u + 3u * ((uint32_t)(degree) + 1u))
 /* Bisection steps after which float t no longer changes; the loops stop there at the latest. */
 #define SC_TRIM_CURVE_MAX_STEPS 40
