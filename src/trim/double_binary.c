@@ -44,6 +44,17 @@ static int cmp_entry(const void *a, const void *b)
     return (x->key > y->key) - (x->key < y->key);
 }
 
+typedef struct db_rec {
+    float lower, upper; /* v of the record's end points */
+    uint32_t off;       /* in the scratch buffer */
+} db_rec;
+
+static int cmp_rec_lower(const void *a, const void *b)
+{
+    float x = ((const db_rec *)a)->lower, y = ((const db_rec *)b)->lower;
+    return (x > y) - (x < y);
+}
+
 /* Parameter bracket of the crossing of height v on a record (v non-decreasing in t): returns t
  * with v(t) <= v when `below`, else with v(t) >= v, as close as float bisection gets. */
 static float t_at_v(const uint32_t *rec, float v, int below)
@@ -111,36 +122,54 @@ sc_status sc_trim_double_binary_serialize(const sc_trim_segment *segs, int n, co
             vs[u++] = vs[i];
     n_v = u;
 
-    /* Slab k = [vs[k], vs[k+1]) lists every record spanning it; start[k] indexes ent. */
+    /* Slab k = [vs[k], vs[k+1]) lists every record spanning it; start[k] indexes ent. A sweep
+     * upwards keeps the records that span the current slab in `active` (added in order of their
+     * lower end, dropped once their upper end is passed), so the build is O(E + n log n). */
     uint32_t *start = sc_calloc((size_t)n_v + 1, sizeof *start);
-    if (!start) {
+    db_rec *order = sc_calloc((size_t)n_rec + 1, sizeof *order),
+           *active = sc_calloc((size_t)n_rec + 1, sizeof *active);
+    if (!start || !order || !active) {
+        free(start), free(order), free(active);
         st = sc_error_set(e, SC_ERR_NOMEM, NULL, 0, -1, "%d slabs", n_v);
         goto done;
     }
+    for (int r = 0; r < n_rec; ++r) {
+        float first[2], last[2];
+        sc_trim_curve_words_ends(recs.words + rec_off[r], first, last);
+        order[r] = (db_rec){first[1], last[1], rec_off[r]};
+    }
+    qsort(order, (size_t)n_rec, sizeof *order, cmp_rec_lower);
+    int n_act = 0, next = 0;
     for (int k = 0; k + 1 < n_v; ++k) {
         start[k] = (uint32_t)n_ent;
-        for (int r = 0; r < n_rec; ++r) {
-            const uint32_t *rec = recs.words + rec_off[r];
-            float first[2], last[2];
-            sc_trim_curve_words_ends(rec, first, last);
-            if (!(first[1] <= vs[k] && vs[k + 1] <= last[1]))
-                continue;
+        for (; next < n_rec && order[next].lower <= vs[k]; ++next)
+            active[n_act++] = order[next];
+        int kept = 0;
+        for (int a = 0; a < n_act; ++a) {
+            db_rec r = active[a];
+            const uint32_t *rec = recs.words + r.off;
+            if (r.upper <= vs[k])
+                continue; /* ended below this slab: gone for good */
+            active[kept++] = r;
             if (sc_grow((void **)&ent, &cap_ent, n_ent + 1, sizeof *ent) != 0) {
-                free(start);
+                free(start), free(order), free(active);
                 st = sc_error_set(e, SC_ERR_NOMEM, NULL, 0, -1, "%zu slab entries", n_ent + 1);
                 goto done;
             }
-            float t0 = first[1] == vs[k] ? 0.0f : t_at_v(rec, vs[k], 1);
-            float t1 = last[1] == vs[k + 1] ? 1.0f : t_at_v(rec, vs[k + 1], 0);
+            /* vs holds every end point, so a record alive at vs[k] spans the whole slab */
+            float t0 = r.lower == vs[k] ? 0.0f : t_at_v(rec, vs[k], 1);
+            float t1 = r.upper == vs[k + 1] ? 1.0f : t_at_v(rec, vs[k + 1], 0);
             float q0[2], q1[2], qm[2];
             sc_trim_curve_words_eval(rec, t0, q0);
             sc_trim_curve_words_eval(rec, t1, q1);
             sc_trim_curve_words_eval(rec, t_at_v(rec, 0.5f * (vs[k] + vs[k + 1]), 1), qm);
             ent[n_ent++] = (db_entry){fminf(q0[0], q1[0]) - DB_BOUND_PAD, fmaxf(q0[0], q1[0]) + DB_BOUND_PAD,
-                                      qm[0], rec_off[r]};
+                                      qm[0], r.off};
         }
+        n_act = kept;
         qsort(ent + start[k], n_ent - start[k], sizeof *ent, cmp_entry);
     }
+    free(order), free(active);
     start[n_v > 0 ? n_v - 1 : 0] = (uint32_t)n_ent;
 
     size_t head = DB_HEAD_WORDS + 2 * (size_t)n_v + DB_ENTRY_WORDS * n_ent;
