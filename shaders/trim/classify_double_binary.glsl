@@ -1,0 +1,108 @@
+// SC_TRIM_DOUBLE_BINARY, the SF2009 partition of [123] — GLSL mirror of
+// src/trim/double_binary.c: binary search over the v-slabs, then over the slab's segments in u
+// for the first segment right of p; the segment whose in-slab u-range holds p.u is decided by
+// the curve bisection; the parity of the segments right of p is the answer.
+// Layout: docs/trim-layout-baselines.md.
+#ifndef SC_TRIM_CLASSIFY_DOUBLE_BINARY_GLSL
+#define SC_TRIM_CLASSIFY_DOUBLE_BINARY_GLSL
+
+#include "trim/curve_words.glsl"
+
+#define SC_TRIM_DB_HEAD_WORDS 2u  // n_v, eps
+#define SC_TRIM_DB_ENTRY_WORDS 3u // umin, umax, record offset
+
+// First index in [0, cnt) of the slab's entries whose curve is right of p (cnt if none). The
+// search is valid because the entries are in left-to-right order (see cmp_entry in the C file).
+uint sc_trim_db_first_right(uint face, uint ent, uint cnt, vec2 p, float eps, inout sc_trim_word_hit hit)
+{
+    uint lo = 0u, hi = cnt;
+    while (lo < hi) {
+        uint m = (lo + hi) / 2u;
+        uint e = ent + SC_TRIM_DB_ENTRY_WORDS * m;
+        bool right;
+        if (p.x < sc_trim_bits_float(e))
+            right = true;
+        else if (p.x >= sc_trim_bits_float(e + 1u))
+            right = false;
+        else
+            right = sc_trim_curve_words_crosses(face + SC_TRIM_WORD(e + 2u), p, eps, hit);
+        if (right)
+            hi = m;
+        else
+            lo = m + 1u;
+    }
+    return lo;
+}
+
+// First entry whose in-slab bounds' midpoint is right of u: where p would sit in the slab's
+// order, from the bounds alone (used only to pick hit candidates).
+uint sc_trim_db_position_by_bounds(uint ent, uint cnt, float u)
+{
+    uint lo = 0u, hi = cnt;
+    while (lo < hi) {
+        uint m = (lo + hi) / 2u;
+        uint e = ent + SC_TRIM_DB_ENTRY_WORDS * m;
+        if (u < 0.5 * (sc_trim_bits_float(e) + sc_trim_bits_float(e + 1u)))
+            hi = m;
+        else
+            lo = m + 1u;
+    }
+    return lo;
+}
+
+// The curves just left and right of position k of a slab are the candidates for p's nearest
+// piece.
+void sc_trim_db_offer_around(uint face, uint ent, uint cnt, uint k, vec2 p, vec2 unit, float eps,
+                             inout sc_trim_word_hit hit)
+{
+    if (k > 0u)
+        sc_trim_curve_words_offer(face + SC_TRIM_WORD(ent + SC_TRIM_DB_ENTRY_WORDS * (k - 1u) + 2u), p, unit, eps, hit);
+    if (k < cnt)
+        sc_trim_curve_words_offer(face + SC_TRIM_WORD(ent + SC_TRIM_DB_ENTRY_WORDS * k + 2u), p, unit, eps, hit);
+}
+
+// Classifies p, given in the face's own (u,v), of the face record at word `face`.
+sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd)
+{
+    sc_trim_face_header h = sc_trim_face_header_read(face);
+    sc_trim_word_hit hit = sc_trim_word_hit(false, 0.0, vec2(0.0), vec2(0.0), 0);
+    if ((h.flags & SC_TRIM_FACE_UNTRIMMED) != 0u)
+        return sc_trim_hit(true, false, vec2(0.0), vec2(0.0), vec2(0.0), 0);
+    vec2 p = sc_trim_face_map_apply(h, pd), unit = 1.0 / h.scale;
+    uint w = face + h.root;
+    uint n_v = SC_TRIM_WORD(w);
+    float eps = sc_trim_bits_float(w + 1u);
+    uint vs = w + SC_TRIM_DB_HEAD_WORDS, start = vs + n_v, ent = start + n_v;
+    if (n_v < 2u)
+        return sc_trim_word_hit_finish(hit, h, p, unit, false);
+    // Slab k with vs[k] <= p.v < vs[k+1]; outside all slabs no ray crosses anything, but the
+    // nearest slab still gives the coverage its boundary piece.
+    bool in_range = sc_trim_bits_float(vs) <= p.y && p.y < sc_trim_bits_float(vs + n_v - 1u);
+    uint lo = 0u, hi = n_v - 1u;
+    while (hi - lo > 1u) {
+        uint m = (lo + hi) / 2u;
+        if (p.y < sc_trim_bits_float(vs + m))
+            hi = m;
+        else
+            lo = m;
+    }
+    uint se = ent + SC_TRIM_DB_ENTRY_WORDS * SC_TRIM_WORD(start + lo);
+    uint cnt = SC_TRIM_WORD(start + lo + 1u) - SC_TRIM_WORD(start + lo);
+    uint k = in_range ? sc_trim_db_first_right(face, se, cnt, p, eps, hit) : sc_trim_db_position_by_bounds(se, cnt, p.x);
+    sc_trim_db_offer_around(face, se, cnt, k, p, unit, eps, hit);
+    // The nearest boundary point (in pixels, under an anisotropic Jacobian) may lie in the slab
+    // beyond the nearer slab boundary: offer its curves around p as well.
+    if (in_range) {
+        float below = p.y - sc_trim_bits_float(vs + lo), above = sc_trim_bits_float(vs + lo + 1u) - p.y;
+        bool has_j = below < above ? lo > 0u : lo + 2u < n_v;
+        uint j = below < above ? lo - 1u : lo + 1u;
+        if (has_j) {
+            uint sj = ent + SC_TRIM_DB_ENTRY_WORDS * SC_TRIM_WORD(start + j);
+            uint cj = SC_TRIM_WORD(start + j + 1u) - SC_TRIM_WORD(start + j);
+            sc_trim_db_offer_around(face, sj, cj, sc_trim_db_position_by_bounds(sj, cj, p.x), p, unit, eps, hit);
+        }
+    }
+    return sc_trim_word_hit_finish(hit, h, p, unit, in_range && ((cnt - k) & 1u) != 0u);
+}
+
+#endif
