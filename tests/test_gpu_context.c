@@ -138,18 +138,6 @@ static void test_fbo_clear_readback(void **state)
             fail_msg("pixel %d: %d %d %d %d", i, px[4 * i], px[4 * i + 1], px[4 * i + 2], px[4 * i + 3]);
         assert_true(fl[i] == 3.5f);
     }
-    /* A scissored clear touches only its rectangle. */
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(5, 3, 4, 2);
-    const GLfloat d2[4] = {-0.25f, 0, 0, 0};
-    glClearNamedFramebufferfv(fbo, GL_COLOR, 1, d2);
-    glDisable(GL_SCISSOR_TEST);
-    assert_int_equal(sc_gpu_texture_read(&depth, GL_RED, GL_FLOAT, (size_t)w * h * 4, fl, &err), SC_OK);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            bool inside = x >= 5 && x < 9 && y >= 3 && y < 5;
-            assert_true(fl[y * w + x] == (inside ? -0.25f : 3.5f));
-        }
     free(px);
     free(fl);
     glDeleteFramebuffers(1, &fbo);

@@ -18,7 +18,7 @@ static const sc_embedded_shader files[] = {
                   "#include \"common/b.glsl\"\n"
                   "layout(local_size_x = 1) in;\n"
                   "layout(std430, binding = 0) buffer Out { int v[]; };\n"
-                  "@extra_functions@\n"
+                  "@extra_functions@ // a comment may mention @unknown@ freely\n"
                   "void main() {\n"
                   "    v[0] = fa();\n"
                   "    v[1] = fb();\n"
@@ -94,8 +94,10 @@ static void test_includes_and_placeholders(void **state)
     assert_int_equal(count(src.text, "marker-a"), 1);
     assert_int_equal(count(src.text, "marker-c"), 1);
     assert_int_equal(count(src.text, "int fb()"), 1);
-    assert_int_equal(count(src.text, "@"), 0);
-    assert_int_equal(src.file_count, 5); /* main, a, b, c, @extra_functions@ */
+    assert_int_equal(count(src.text, "@value@"), 0);
+    assert_int_equal(count(src.text, "@extra_functions@"), 0);
+    assert_int_equal(count(src.text, "@unknown@"), 1); /* in a comment: copied, not an error */
+    assert_int_equal(src.file_count, 5);               /* main, a, b, c, @extra_functions@ */
     assert_string_equal(src.files[0], "main.glsl");
     assert_string_equal(src.files[4], "@extra_functions@");
     sc_shader_source_free(&src);

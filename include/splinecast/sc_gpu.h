@@ -46,7 +46,8 @@ typedef struct sc_gpu_desc {
 
 /* A-buffer insertion variants the probe can select (thesis §5.6). */
 typedef enum sc_abuffer_insert {
-    SC_ABUFFER_INSERT_CRITICAL_SECTION = 0, /* per-pixel spin lock, 32-bit atomics ("CS") */
+    SC_ABUFFER_INSERT_CRITICAL_SECTION = 0, /* sorted insertion under a per-pixel lock ("CS") */
+    SC_ABUFFER_INSERT_POST_SORT,            /* unsorted push, sorted when composited ("PostSort") */
     SC_ABUFFER_INSERT_LOCK_FREE             /* 64-bit atomic depth|index insertion ("LF") */
 } sc_abuffer_insert;
 

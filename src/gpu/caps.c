@@ -29,7 +29,12 @@ static void copy_string(char *dst, size_t size, GLenum name)
 
 const char *sc_abuffer_insert_name(sc_abuffer_insert v)
 {
-    return v == SC_ABUFFER_INSERT_LOCK_FREE ? "lock-free" : "critical-section";
+    switch (v) {
+    case SC_ABUFFER_INSERT_CRITICAL_SECTION: return "critical-section";
+    case SC_ABUFFER_INSERT_POST_SORT: return "post-sort";
+    case SC_ABUFFER_INSERT_LOCK_FREE: return "lock-free";
+    }
+    return "unknown";
 }
 
 void sc_gpu_caps_probe(sc_gpu_caps *caps, const char *platform)

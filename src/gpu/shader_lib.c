@@ -143,13 +143,17 @@ static sc_status splice_block(composer *c, const char *at, size_t n, const char 
     return st;
 }
 
-/* Copies line [s, e) of file id with its @name@ placeholders replaced, ending it. */
+/* Copies line [s, e) of file id with its @name@ placeholders replaced, ending it. Text after
+ * a // comment is copied verbatim, so comments may mention placeholders. */
 static sc_status splice_line(composer *c, int id, int line, const char *s, const char *e)
 {
     sc_status st = SC_OK;
+    const char *code_end = s;
+    while (code_end < e && !(code_end[0] == '/' && code_end + 1 < e && code_end[1] == '/'))
+        ++code_end;
     while (st == SC_OK) {
-        const char *a = memchr(s, '@', (size_t)(e - s));
-        const char *b = a ? memchr(a + 1, '@', (size_t)(e - a - 1)) : NULL;
+        const char *a = memchr(s, '@', (size_t)(code_end - s));
+        const char *b = a ? memchr(a + 1, '@', (size_t)(code_end - a - 1)) : NULL;
         if (!b)
             break;
         for (const char *p = a + 1; p < b; ++p)

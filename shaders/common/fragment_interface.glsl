@@ -1,0 +1,62 @@
+// The shared shader interface (thesis §5.5.1.2, Figs. 5.5 and 5.6): every renderer's fragment
+// stage fills these variables, material code (spliced in at the placeholders) may change them, and
+// submit_fragment() routes the result — opaque fragments to the G-buffer outputs (layout in
+// src/render/gbuffer.h), transparent or partially covered ones (sc_alpha < 1) to the A-buffer.
+//
+// SC_MATERIAL_TRANSPARENT 0 compiles the A-buffer path out: materials that never change alpha
+// keep early depth testing and pay nothing for transparency.
+
+#ifndef SC_MATERIAL_TRANSPARENT
+#define SC_MATERIAL_TRANSPARENT 1
+#endif
+
+vec3 sc_position = vec3(0.0, 0.0, -1.0); // eye space
+vec3 sc_normal = vec3(0.0, 0.0, 1.0);    // eye space, any length and orientation (submit makes it face the eye)
+vec3 sc_albedo = vec3(0.8);  // linear
+float sc_roughness = 0.5;
+float sc_metalness = 0.0;
+float sc_alpha = 1.0;      // opacity times pixel coverage
+int sc_object_id = 0;
+int sc_face_id = 0;
+vec2 sc_uv = vec2(0.0);    // surface parameters
+
+layout(location = 0) out float sc_out_depth;
+layout(location = 1) out vec4 sc_out_normal;
+layout(location = 2) out vec4 sc_out_albedo;
+layout(location = 3) out vec2 sc_out_material;
+layout(location = 4) out ivec2 sc_out_ids;
+layout(location = 5) out vec2 sc_out_uv;
+
+#if SC_MATERIAL_TRANSPARENT
+#include "common/abuffer.glsl"
+#endif
+
+void submit_fragment()
+{
+    vec3 n = normalize(sc_normal);
+    if (dot(n, sc_position) > 0.0)
+        n = -n; // two-sided: CAD and mesh data rarely agree on orientation
+#if SC_MATERIAL_TRANSPARENT
+    if (sc_alpha < 1.0) {
+        if (sc_alpha > 0.0) {
+            sc_fragment_record rec;
+            rec.depth = -sc_position.z;
+            rec.next = 0u;
+            rec.albedo_alpha = packUnorm4x8(vec4(sc_albedo, sc_alpha));
+            rec.normal = packSnorm2x16(sc_oct_encode(n));
+            rec.material = packUnorm4x8(vec4(sc_roughness, sc_metalness, 0.0, 0.0));
+            rec.object_id = sc_object_id;
+            rec.face_id = sc_face_id;
+            rec.uv = packHalf2x16(sc_uv);
+            sc_abuffer_insert(ivec2(gl_FragCoord.xy), rec);
+        }
+        discard;
+    }
+#endif
+    sc_out_depth = -sc_position.z;
+    sc_out_normal = vec4(n, 0.0);
+    sc_out_albedo = vec4(sc_albedo, 1.0);
+    sc_out_material = vec2(sc_roughness, sc_metalness);
+    sc_out_ids = ivec2(sc_object_id, sc_face_id);
+    sc_out_uv = sc_uv;
+}

@@ -1,0 +1,54 @@
+// Physically plausible shading (thesis §5.4: PBR): Lambert diffuse + GGX specular with Smith
+// height-correlated visibility and Schlick Fresnel, under a headlight and two lights fixed to the
+// camera rig (key from the upper left, fill from the right), all in eye space. Intensities are
+// irradiance / pi, so a white Lambert surface facing the headlight reflects 0.6 + ambient.
+
+const float SC_PI = 3.14159265358979;
+const int SC_LIGHT_COUNT = 3;
+const vec3 SC_LIGHT_DIR[SC_LIGHT_COUNT] = vec3[](vec3(0.0, 0.0, 1.0), vec3(-0.4851, 0.7276, 0.4851),
+                                                  vec3(0.8321, -0.2774, 0.4807));
+const float SC_LIGHT_INTENSITY[SC_LIGHT_COUNT] = float[](0.6, 0.45, 0.2);
+const float SC_AMBIENT = 0.06;
+
+float sc_ggx_d(float n_h, float a2)
+{
+    float d = n_h * n_h * (a2 - 1.0) + 1.0;
+    return a2 / (SC_PI * d * d);
+}
+
+float sc_smith_v(float n_v, float n_l, float a2)
+{
+    float gv = n_l * sqrt(n_v * n_v * (1.0 - a2) + a2);
+    float gl = n_v * sqrt(n_l * n_l * (1.0 - a2) + a2);
+    return 0.5 / max(gv + gl, 1e-7);
+}
+
+// p: eye-space position, n: unit normal facing the viewer. Returns linear radiance.
+vec3 sc_shade(vec3 p, vec3 n, vec3 albedo, float roughness, float metalness)
+{
+    vec3 v = normalize(-p);
+    float n_v = max(dot(n, v), 1e-4);
+    float a = max(roughness * roughness, 2e-3);
+    float a2 = a * a;
+    vec3 f0 = mix(vec3(0.04), albedo, metalness);
+    vec3 diffuse = (1.0 - metalness) * albedo / SC_PI;
+    vec3 color = SC_AMBIENT * albedo;
+    for (int i = 0; i < SC_LIGHT_COUNT; ++i) {
+        vec3 l = SC_LIGHT_DIR[i];
+        float n_l = dot(n, l);
+        if (n_l <= 0.0)
+            continue;
+        vec3 h = normalize(l + v);
+        vec3 f = f0 + (1.0 - f0) * pow(1.0 - max(dot(v, h), 0.0), 5.0);
+        vec3 spec = f * sc_ggx_d(max(dot(n, h), 0.0), a2) * sc_smith_v(n_v, n_l, a2);
+        color += ((1.0 - f) * diffuse + spec) * (SC_PI * SC_LIGHT_INTENSITY[i]) * n_l;
+    }
+    return color;
+}
+
+// Linear -> sRGB transfer (IEC 61966-2-1).
+vec3 sc_srgb_encode(vec3 c)
+{
+    c = clamp(c, 0.0, 1.0);
+    return mix(12.92 * c, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}

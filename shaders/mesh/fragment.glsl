@@ -1,0 +1,25 @@
+#version 450 core
+// Triangle mesh, fragment stage, on the shared shader interface (thesis Fig. 5.5): map the
+// rasterisation output, apply the material, submit. The normal is the exact face normal of
+// triangle gl_PrimitiveID (STL carries no usable vertex normals).
+#include "common/fragment_interface.glsl"
+#include "mesh/buffers.glsl"
+
+uniform int sc_mesh_object_id;
+in vec3 v_eye_position;
+
+@material_uniforms@
+@material_methods@
+
+void main()
+{
+    uint t = uint(gl_PrimitiveID);
+    vec3 a = sc_mesh_eye_vertex(3u * t), b = sc_mesh_eye_vertex(3u * t + 1u), c = sc_mesh_eye_vertex(3u * t + 2u);
+    vec3 n = cross(b - a, c - a);
+    sc_position = v_eye_position;
+    sc_normal = dot(n, n) > 0.0 ? n : vec3(0.0, 0.0, 1.0); // degenerate: face the viewer
+    sc_object_id = sc_mesh_object_id;
+    sc_face_id = gl_PrimitiveID;
+    @invoke_material@
+    submit_fragment();
+}

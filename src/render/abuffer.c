@@ -1,0 +1,125 @@
+#include "render/abuffer.h"
+
+#include "core/error.h"
+
+#include <stdio.h>
+#include <string.h>
+
+enum { BINDING_PIXELS = 0, BINDING_NODES = 1, BINDING_COUNTERS = 2 };
+enum { C_ALLOCATED, C_LOCK_TIMEOUTS, C_CAPACITY, C_TRUNCATED, C_WIDTH, C_HEIGHT, C_COUNT };
+
+static sc_status alloc_nodes(sc_abuffer *ab, size_t capacity, sc_error *err)
+{
+    sc_gpu_buffer_destroy(&ab->nodes);
+    sc_status st = sc_gpu_buffer_create(&ab->nodes, capacity * SC_ABUFFER_RECORD_BYTES, NULL, err);
+    if (st != SC_OK) {
+        sc_error_prefix(err, "A-buffer pool of %zu fragments", capacity);
+        return st;
+    }
+    ab->capacity = capacity;
+    return SC_OK;
+}
+
+sc_status sc_abuffer_create(sc_abuffer *ab, const sc_abuffer_desc *desc, const sc_gpu_caps *caps,
+                            sc_error *err)
+{
+    memset(ab, 0, sizeof *ab);
+    if (desc->width <= 0 || desc->height <= 0 || desc->width > 16384 || desc->height > 16384)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "A-buffer size %d x %d", desc->width,
+                            desc->height);
+    if (desc->insert == SC_ABUFFER_INSERT_LOCK_FREE)
+        return sc_error_set(err, SC_ERR_UNSUPPORTED, NULL, 0, -1,
+                            "lock-free A-buffer insertion is not implemented yet (use critical-section)");
+    size_t pixels = (size_t)desc->width * (size_t)desc->height;
+    /* Node indices are stored +1 in 32 bits, and the pool must fit one SSBO binding. */
+    size_t hard = caps && caps->max_ssbo_size > 0 ? (size_t)caps->max_ssbo_size / SC_ABUFFER_RECORD_BYTES
+                                                  : ((size_t)1 << 27) / SC_ABUFFER_RECORD_BYTES;
+    if (hard > UINT32_MAX - 1)
+        hard = UINT32_MAX - 1;
+    ab->max_capacity = desc->max_budget && desc->max_budget < hard ? desc->max_budget : hard;
+    size_t budget = desc->budget ? desc->budget : 4 * pixels;
+    if (budget > ab->max_capacity)
+        budget = ab->max_capacity;
+    ab->width = desc->width, ab->height = desc->height, ab->insert = desc->insert;
+    sc_status st = sc_gpu_buffer_create(&ab->pixels, pixels * 8, NULL, err);
+    if (st == SC_OK)
+        st = sc_gpu_buffer_create(&ab->counters, C_COUNT * sizeof(uint32_t), NULL, err);
+    if (st == SC_OK)
+        st = alloc_nodes(ab, budget, err);
+    if (st != SC_OK)
+        sc_abuffer_destroy(ab);
+    return st;
+}
+
+void sc_abuffer_destroy(sc_abuffer *ab)
+{
+    if (!ab)
+        return;
+    sc_gpu_buffer_destroy(&ab->pixels);
+    sc_gpu_buffer_destroy(&ab->nodes);
+    sc_gpu_buffer_destroy(&ab->counters);
+    memset(ab, 0, sizeof *ab);
+}
+
+sc_status sc_abuffer_clear(sc_abuffer *ab, sc_error *err)
+{
+    sc_gpu_buffer_fill_u32(&ab->pixels, 0);
+    const uint32_t counters[C_COUNT] = {
+        0, 0, (uint32_t)ab->capacity, 0, (uint32_t)ab->width, (uint32_t)ab->height};
+    return sc_gpu_buffer_upload(&ab->counters, 0, sizeof counters, counters, err);
+}
+
+void sc_abuffer_bind(const sc_abuffer *ab)
+{
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_PIXELS, ab->pixels.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_NODES, ab->nodes.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_COUNTERS, ab->counters.id);
+}
+
+void sc_abuffer_defines(const sc_abuffer *ab, sc_shader_define out[SC_ABUFFER_DEFINE_COUNT])
+{
+    static const char *const variant[] = {"SC_ABUFFER_INSERT_CRITICAL_SECTION", "SC_ABUFFER_INSERT_POST_SORT",
+                                          "SC_ABUFFER_INSERT_LOCK_FREE"};
+    static const char *const binding[] = {"0", "1", "2"};
+    out[0] = (sc_shader_define){"SC_ABUFFER_BINDING_PIXELS", binding[BINDING_PIXELS]};
+    out[1] = (sc_shader_define){"SC_ABUFFER_BINDING_NODES", binding[BINDING_NODES]};
+    out[2] = (sc_shader_define){"SC_ABUFFER_BINDING_COUNTERS", binding[BINDING_COUNTERS]};
+    out[3] = (sc_shader_define){"SC_ABUFFER_INSERT", variant[ab->insert]};
+}
+
+sc_status sc_abuffer_resolve(sc_abuffer *ab, bool *rerender, sc_error *err)
+{
+    *rerender = false;
+    uint32_t c[C_COUNT];
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    sc_status st = sc_gpu_buffer_read(&ab->counters, 0, sizeof c, c, err);
+    if (st != SC_OK)
+        return st;
+    if (c[C_LOCK_TIMEOUTS])
+        return sc_error_set(err, SC_ERR_GPU, NULL, 0, -1,
+                            "%u A-buffer insertions timed out waiting for a pixel lock", c[C_LOCK_TIMEOUTS]);
+    ab->last_needed = c[C_ALLOCATED];
+    if (c[C_ALLOCATED] <= ab->capacity)
+        return SC_OK;
+    /* allocated counts every attempt, also those past the end: exactly what this frame needs.
+     * (A counter that wrapped past 2^32 would need > 128 GB of records; the budget check below
+     * refuses long before.) */
+    size_t need = c[C_ALLOCATED];
+    if (need > ab->max_capacity)
+        return sc_error_set(err, SC_ERR_BUDGET, NULL, 0, -1,
+                            "the frame needs %zu A-buffer fragments, the budget allows %zu", need,
+                            ab->max_capacity);
+    st = alloc_nodes(ab, need, err);
+    if (st != SC_OK)
+        return st;
+    ab->grow_count++;
+    *rerender = true;
+    return SC_OK;
+}
+
+sc_status sc_abuffer_read_truncated(sc_abuffer *ab, sc_error *err)
+{
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    return sc_gpu_buffer_read(&ab->counters, C_TRUNCATED * sizeof(uint32_t), sizeof ab->last_truncated,
+                              &ab->last_truncated, err);
+}

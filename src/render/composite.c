@@ -1,0 +1,67 @@
+#include "render/composite.h"
+
+#include "core/error.h"
+#include "gpu/gl_error.h"
+
+#include <string.h>
+
+sc_status sc_composite_create(sc_composite *c, const sc_abuffer *ab, sc_error *err)
+{
+    memset(c, 0, sizeof *c);
+    sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT];
+    sc_abuffer_defines(ab, defines);
+    sc_status st = sc_shader_program_create(
+        &(sc_program_desc){.vertex = "render/fullscreen.glsl",
+                           .fragment = "render/composite.glsl",
+                           .compose = {.defines = defines, .define_count = SC_ABUFFER_DEFINE_COUNT}},
+        &c->program, err);
+    if (st != SC_OK)
+        return st;
+    glCreateVertexArrays(1, &c->vao);
+    return SC_OK;
+}
+
+void sc_composite_destroy(sc_composite *c)
+{
+    if (!c)
+        return;
+    if (c->program)
+        glDeleteProgram(c->program);
+    if (c->vao)
+        glDeleteVertexArrays(1, &c->vao);
+    memset(c, 0, sizeof *c);
+}
+
+/* Inverse of the perspective matrix of sc_mat4_perspective (closed form: it has five entries). */
+static sc_mat4 inverse_perspective(sc_mat4 p)
+{
+    sc_mat4 r = {{0}};
+    r.m[0] = 1.0f / p.m[0];
+    r.m[5] = 1.0f / p.m[5];
+    r.m[11] = 1.0f / p.m[14];
+    r.m[14] = -1.0f;
+    r.m[15] = p.m[10] / p.m[14];
+    return r;
+}
+
+sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc_abuffer *ab,
+                           const sc_camera *camera, sc_shading shading, const float background[3],
+                           sc_error *err)
+{
+    /* The geometry pass wrote the A-buffer with SSBO stores and the G-buffer as render targets. */
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
+    glUseProgram(c->program);
+    sc_mat4 inv = inverse_perspective(camera->projection);
+    glUniformMatrix4fv(glGetUniformLocation(c->program, "sc_inverse_projection"), 1, GL_FALSE, inv.m);
+    glUniform2f(glGetUniformLocation(c->program, "sc_viewport"), (float)gb->width, (float)gb->height);
+    glUniform3fv(glGetUniformLocation(c->program, "sc_background"), 1, background);
+    glUniform1i(glGetUniformLocation(c->program, "sc_unlit"), shading == SC_SHADING_UNLIT);
+    sc_gbuffer_bind_textures(gb, 0);
+    sc_abuffer_bind(ab);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glBindVertexArray(c->vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    return sc_gl_check("composite", err);
+}

@@ -1,0 +1,28 @@
+/* Shade-composite pass (thesis §5.5.4): shades the G-buffer and blends the A-buffer fragments in
+ * front of it, front to back (shaders/render/composite.glsl), into an RGBA8 sRGB-encoded target. */
+#ifndef SC_RENDER_COMPOSITE_H
+#define SC_RENDER_COMPOSITE_H
+
+#include "render/abuffer.h"
+#include "render/camera.h"
+#include "render/gbuffer.h"
+
+typedef enum sc_shading {
+    SC_SHADING_PBR = 0, /* Lambert + GGX, headlight and two rig lights (shaders/common/shading.glsl) */
+    SC_SHADING_UNLIT    /* colour = albedo: for analytic tests and buffer inspection */
+} sc_shading;
+
+typedef struct sc_composite {
+    GLuint program;
+    GLuint vao; /* empty: the full-screen triangle has no attributes */
+} sc_composite;
+
+/* The program is compiled for the A-buffer's insertion variant. */
+sc_status sc_composite_create(sc_composite *c, const sc_abuffer *ab, sc_error *err);
+void sc_composite_destroy(sc_composite *c);
+/* Draws into the bound framebuffer (viewport = G-buffer size). background is linear RGB. */
+sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc_abuffer *ab,
+                           const sc_camera *camera, sc_shading shading, const float background[3],
+                           sc_error *err);
+
+#endif

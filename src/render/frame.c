@@ -1,0 +1,223 @@
+#include "render/frame.h"
+
+#include "core/alloc.h"
+#include "core/error.h"
+#include "gpu/gl_error.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct geometry {
+    sc_geometry_draw_fn draw;
+    void *renderer;
+} geometry;
+
+struct sc_frame {
+    sc_gpu_context *gpu;
+    sc_frame_desc desc;
+    sc_camera camera;
+    sc_gbuffer gbuffer;
+    sc_abuffer abuffer;
+    sc_composite composite;
+    sc_fxaa fxaa;
+    sc_pipeline *pipeline;
+    geometry *geometries;
+    size_t geometry_count, geometry_capacity;
+    sc_gpu_texture color, final; /* composite output, FXAA output */
+    GLuint color_fbo, final_fbo;
+    const sc_gpu_texture *output; /* what the last frame ended in */
+};
+
+static sc_status pass_clear(void *user, bool *restart, sc_error *err)
+{
+    (void)restart;
+    sc_frame *f = user;
+    sc_gbuffer_clear(&f->gbuffer);
+    return sc_abuffer_clear(&f->abuffer, err);
+}
+
+static sc_status pass_geometry(void *user, bool *restart, sc_error *err)
+{
+    (void)restart;
+    sc_frame *f = user;
+    sc_gbuffer_bind(&f->gbuffer);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    sc_abuffer_bind(&f->abuffer);
+    for (size_t i = 0; i < f->geometry_count; ++i) {
+        sc_status st = f->geometries[i].draw(f->geometries[i].renderer, f, err);
+        if (st != SC_OK)
+            return st;
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    return sc_gl_check("geometry pass", err);
+}
+
+static sc_status pass_abuffer(void *user, bool *restart, sc_error *err)
+{
+    sc_frame *f = user;
+    return sc_abuffer_resolve(&f->abuffer, restart, err);
+}
+
+static sc_status pass_composite(void *user, bool *restart, sc_error *err)
+{
+    (void)restart;
+    sc_frame *f = user;
+    glBindFramebuffer(GL_FRAMEBUFFER, f->color_fbo);
+    glViewport(0, 0, f->desc.width, f->desc.height);
+    sc_status st = sc_composite_run(&f->composite, &f->gbuffer, &f->abuffer, &f->camera, f->desc.shading,
+                                    f->desc.background, err);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (st == SC_OK && f->abuffer.insert == SC_ABUFFER_INSERT_POST_SORT)
+        st = sc_abuffer_read_truncated(&f->abuffer, err);
+    f->output = &f->color;
+    return st;
+}
+
+static sc_status pass_fxaa(void *user, bool *restart, sc_error *err)
+{
+    (void)restart;
+    sc_frame *f = user;
+    glBindFramebuffer(GL_FRAMEBUFFER, f->final_fbo);
+    glViewport(0, 0, f->desc.width, f->desc.height);
+    sc_status st = sc_fxaa_run(&f->fxaa, &f->color, err);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    f->output = &f->final;
+    return st;
+}
+
+static sc_status target(sc_gpu_texture *tex, GLuint *fbo, int w, int h, sc_error *err)
+{
+    sc_status st = sc_gpu_texture_create(tex, w, h, GL_RGBA8, err);
+    if (st != SC_OK)
+        return st;
+    glCreateFramebuffers(1, fbo);
+    glNamedFramebufferTexture(*fbo, GL_COLOR_ATTACHMENT0, tex->id, 0);
+    if (glCheckNamedFramebufferStatus(*fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        return sc_error_set(err, SC_ERR_GPU, NULL, 0, -1, "colour target incomplete");
+    return SC_OK;
+}
+
+sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_frame **out, sc_error *err)
+{
+    *out = NULL;
+    if (!gpu || !desc || desc->width <= 0 || desc->height <= 0)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "a frame needs a GPU context and a size");
+    sc_frame *f = sc_calloc(1, sizeof *f);
+    if (!f)
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a frame");
+    f->gpu = gpu;
+    f->desc = *desc;
+    if (!f->desc.max_restarts)
+        f->desc.max_restarts = 2;
+    f->camera = sc_camera_look_at(sc_v3(0, 0, 1), sc_v3(0, 0, 0), sc_v3(0, 1, 0), 1.0,
+                                  (double)desc->width / desc->height, 0.1, 100);
+    sc_abuffer_desc ad = {.width = desc->width,
+                          .height = desc->height,
+                          .budget = desc->abuffer_budget,
+                          .max_budget = desc->abuffer_max_budget,
+                          .insert = desc->insert};
+    sc_status st = sc_gbuffer_create(&f->gbuffer, desc->width, desc->height, err);
+    if (st == SC_OK)
+        st = sc_abuffer_create(&f->abuffer, &ad, sc_gpu_context_caps(gpu), err);
+    if (st == SC_OK)
+        st = sc_composite_create(&f->composite, &f->abuffer, err);
+    if (st == SC_OK)
+        st = sc_fxaa_create(&f->fxaa, err);
+    if (st == SC_OK)
+        st = target(&f->color, &f->color_fbo, desc->width, desc->height, err);
+    if (st == SC_OK)
+        st = target(&f->final, &f->final_fbo, desc->width, desc->height, err);
+    if (st == SC_OK)
+        st = sc_pipeline_create(f->desc.max_restarts, &f->pipeline, err);
+    const sc_pass_desc passes[] = {
+        {"clear", pass_clear, f, false},       {"geometry", pass_geometry, f, false},
+        {"abuffer", pass_abuffer, f, false},   {"composite", pass_composite, f, false},
+        {"fxaa", pass_fxaa, f, desc->no_fxaa},
+    };
+    for (size_t i = 0; st == SC_OK && i < sizeof passes / sizeof passes[0]; ++i)
+        st = sc_pipeline_add(f->pipeline, &passes[i], err);
+    if (st != SC_OK) {
+        sc_frame_destroy(f);
+        return st;
+    }
+    *out = f;
+    return SC_OK;
+}
+
+void sc_frame_destroy(sc_frame *f)
+{
+    if (!f)
+        return;
+    sc_pipeline_destroy(f->pipeline);
+    if (f->color_fbo)
+        glDeleteFramebuffers(1, &f->color_fbo);
+    if (f->final_fbo)
+        glDeleteFramebuffers(1, &f->final_fbo);
+    sc_gpu_texture_destroy(&f->color);
+    sc_gpu_texture_destroy(&f->final);
+    sc_fxaa_destroy(&f->fxaa);
+    sc_composite_destroy(&f->composite);
+    sc_abuffer_destroy(&f->abuffer);
+    sc_gbuffer_destroy(&f->gbuffer);
+    free(f->geometries);
+    free(f);
+}
+
+sc_status sc_frame_add_geometry(sc_frame *f, sc_geometry_draw_fn draw, void *renderer, sc_error *err)
+{
+    if (!draw)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "geometry without a draw function");
+    if (sc_grow((void **)&f->geometries, &f->geometry_capacity, f->geometry_count + 1, sizeof(geometry)))
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory adding geometry");
+    f->geometries[f->geometry_count++] = (geometry){draw, renderer};
+    return SC_OK;
+}
+
+void sc_frame_set_camera(sc_frame *f, const sc_camera *camera)
+{
+    f->camera = *camera;
+}
+const sc_camera *sc_frame_camera(const sc_frame *f)
+{
+    return &f->camera;
+}
+void sc_frame_set_shading(sc_frame *f, sc_shading shading)
+{
+    f->desc.shading = shading;
+}
+
+sc_status sc_frame_render(sc_frame *f, sc_error *err)
+{
+    f->output = NULL;
+    return sc_pipeline_run(f->pipeline, err);
+}
+
+sc_status sc_frame_read_color(const sc_frame *f, uint8_t *rgba, size_t size, sc_error *err)
+{
+    if (!f->output)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                            "no composited frame to read (composite disabled?)");
+    return sc_gpu_texture_read(f->output, GL_RGBA, GL_UNSIGNED_BYTE, size, rgba, err);
+}
+
+void sc_frame_shader_defines(const sc_frame *f, sc_shader_define out[SC_ABUFFER_DEFINE_COUNT])
+{
+    sc_abuffer_defines(&f->abuffer, out);
+}
+
+sc_pipeline *sc_frame_pipeline(sc_frame *f)
+{
+    return f->pipeline;
+}
+const sc_gbuffer *sc_frame_gbuffer(const sc_frame *f)
+{
+    return &f->gbuffer;
+}
+const sc_abuffer *sc_frame_abuffer(const sc_frame *f)
+{
+    return &f->abuffer;
+}

@@ -1,0 +1,54 @@
+/* One frame (DESIGN.md "Data flow of one frame"): the G-buffer, the A-buffer, the geometry
+ * renderers and the pass pipeline
+ *     clear -> geometry -> abuffer (overflow check: grow + restart) -> composite -> fxaa
+ * with per-pass GPU timings. Renderers register a draw callback and compile their programs with
+ * sc_frame_shader_defines so that they write the A-buffer variant this frame uses. */
+#ifndef SC_RENDER_FRAME_H
+#define SC_RENDER_FRAME_H
+
+#include "render/abuffer.h"
+#include "render/camera.h"
+#include "render/composite.h"
+#include "render/fxaa.h"
+#include "render/gbuffer.h"
+#include "render/pass.h"
+#include "splinecast/sc_gpu.h"
+
+#include <stdint.h>
+
+typedef struct sc_frame_desc {
+    int width, height;         /* pixels, required */
+    size_t abuffer_budget;     /* initial A-buffer pool in fragments; default 4 per pixel */
+    size_t abuffer_max_budget; /* growth limit; default what one SSBO holds */
+    sc_abuffer_insert insert;  /* default critical section */
+    bool no_fxaa;              /* start with the FXAA pass disabled */
+    sc_shading shading;        /* default PBR */
+    float background[3];       /* linear RGB; default black */
+    int max_restarts;          /* overflow re-renders per frame; default 2 */
+} sc_frame_desc;
+
+typedef struct sc_frame sc_frame;
+
+/* Draws the renderer's geometry into the bound G-buffer (depth test on) and A-buffer. */
+typedef sc_status (*sc_geometry_draw_fn)(void *renderer, const sc_frame *frame, sc_error *err);
+
+sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_frame **frame, sc_error *err);
+void sc_frame_destroy(sc_frame *frame);
+/* Adds a renderer drawn in the geometry pass (in the order added). The frame does not own it. */
+sc_status sc_frame_add_geometry(sc_frame *frame, sc_geometry_draw_fn draw, void *renderer, sc_error *err);
+void sc_frame_set_camera(sc_frame *frame, const sc_camera *camera);
+const sc_camera *sc_frame_camera(const sc_frame *frame);
+/* Renders one frame through the enabled passes. */
+sc_status sc_frame_render(sc_frame *frame, sc_error *err);
+/* The final image (after the last enabled of composite / fxaa) as RGBA8, rows bottom-up. */
+sc_status sc_frame_read_color(const sc_frame *frame, uint8_t *rgba, size_t size, sc_error *err);
+
+/* Defines for renderer programs: the A-buffer bindings and insertion variant. */
+void sc_frame_shader_defines(const sc_frame *frame, sc_shader_define out[SC_ABUFFER_DEFINE_COUNT]);
+
+sc_pipeline *sc_frame_pipeline(sc_frame *frame);
+const sc_gbuffer *sc_frame_gbuffer(const sc_frame *frame);
+const sc_abuffer *sc_frame_abuffer(const sc_frame *frame);
+void sc_frame_set_shading(sc_frame *frame, sc_shading shading);
+
+#endif

@@ -1,0 +1,32 @@
+#include "render/material.h"
+
+sc_material sc_material_default(void)
+{
+    return (sc_material){{0.6f, 0.6f, 0.6f}, 1.0f, 0.5f, 0.0f};
+}
+
+bool sc_material_transparent(const sc_material *m)
+{
+    return m->alpha < 1.0f;
+}
+
+void sc_material_placeholders(sc_shader_define out[SC_MATERIAL_PLACEHOLDER_COUNT])
+{
+    out[0] = (sc_shader_define){"material_uniforms", "uniform vec4 sc_material_albedo_alpha;\n"
+                                                     "uniform vec2 sc_material_roughness_metalness;\n"};
+    out[1] = (sc_shader_define){"material_methods", "void sc_material_constant()\n"
+                                                    "{\n"
+                                                    "    sc_albedo = sc_material_albedo_alpha.rgb;\n"
+                                                    "    sc_alpha *= sc_material_albedo_alpha.a;\n"
+                                                    "    sc_roughness = sc_material_roughness_metalness.x;\n"
+                                                    "    sc_metalness = sc_material_roughness_metalness.y;\n"
+                                                    "}\n"};
+    out[2] = (sc_shader_define){"invoke_material", "sc_material_constant();"};
+}
+
+void sc_material_apply(const sc_material *m, GLuint program)
+{
+    glUniform4f(glGetUniformLocation(program, "sc_material_albedo_alpha"), m->albedo[0], m->albedo[1],
+                m->albedo[2], m->alpha);
+    glUniform2f(glGetUniformLocation(program, "sc_material_roughness_metalness"), m->roughness, m->metalness);
+}

@@ -1,0 +1,109 @@
+#include "render/mesh/mesh_renderer.h"
+
+#include "core/alloc.h"
+#include "core/error.h"
+#include "gpu/gl_error.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+enum { BINDING_POSITIONS = 3, BINDING_INDICES = 4 }; /* after the A-buffer's 0..2 */
+
+struct sc_mesh_renderer {
+    sc_mesh_renderer_desc desc;
+    size_t triangles;
+    sc_gpu_buffer positions, indices;
+    GLuint program, vao;
+};
+
+static bool all_zero(const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; ++i)
+        if (b[i])
+            return false;
+    return true;
+}
+
+sc_status sc_mesh_renderer_create(const sc_frame *frame, const sc_mesh *mesh,
+                                  const sc_mesh_renderer_desc *desc, sc_mesh_renderer **out, sc_error *err)
+{
+    *out = NULL;
+    if (!mesh->triangle_count || !mesh->vertex_count)
+        return sc_error_set(err, SC_ERR_INVALID, mesh->source, 0, -1, "empty mesh");
+    if (3 * mesh->triangle_count > INT32_MAX)
+        return sc_error_set(err, SC_ERR_UNSUPPORTED, mesh->source, 0, -1,
+                            "%zu triangles exceed one draw call", mesh->triangle_count);
+    sc_status st = sc_mesh_validate(mesh, err);
+    if (st != SC_OK)
+        return st;
+    sc_mesh_renderer *r = sc_calloc(1, sizeof *r);
+    if (!r)
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a mesh renderer");
+    r->desc = desc ? *desc : (sc_mesh_renderer_desc){0};
+    if (all_zero(&r->desc.material, sizeof r->desc.material))
+        r->desc.material = sc_material_default();
+    if (all_zero(&r->desc.model, sizeof r->desc.model))
+        r->desc.model = sc_mat4_identity();
+    r->triangles = mesh->triangle_count;
+    st = sc_gpu_buffer_create(&r->positions, 3 * mesh->vertex_count * sizeof(float), mesh->positions, err);
+    if (st == SC_OK)
+        st = sc_gpu_buffer_create(&r->indices, 3 * mesh->triangle_count * sizeof(uint32_t), mesh->indices,
+                                  err);
+    if (st == SC_OK) {
+        sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT + 3];
+        sc_frame_shader_defines(frame, defines);
+        defines[SC_ABUFFER_DEFINE_COUNT] = (sc_shader_define){"SC_MESH_BINDING_POSITIONS", "3"};
+        defines[SC_ABUFFER_DEFINE_COUNT + 1] = (sc_shader_define){"SC_MESH_BINDING_INDICES", "4"};
+        defines[SC_ABUFFER_DEFINE_COUNT + 2] = (sc_shader_define){
+            "SC_MATERIAL_TRANSPARENT", sc_material_transparent(&r->desc.material) ? "1" : "0"};
+        sc_shader_define placeholders[SC_MATERIAL_PLACEHOLDER_COUNT];
+        sc_material_placeholders(placeholders);
+        st = sc_shader_program_create(
+            &(sc_program_desc){.vertex = "mesh/vertex.glsl",
+                               .fragment = "mesh/fragment.glsl",
+                               .compose = {.defines = defines,
+                                           .define_count = SC_ABUFFER_DEFINE_COUNT + 3,
+                                           .placeholders = placeholders,
+                                           .placeholder_count = SC_MATERIAL_PLACEHOLDER_COUNT}},
+            &r->program, err);
+    }
+    if (st != SC_OK) {
+        sc_mesh_renderer_destroy(r);
+        return st;
+    }
+    glCreateVertexArrays(1, &r->vao);
+    *out = r;
+    return SC_OK;
+}
+
+void sc_mesh_renderer_destroy(sc_mesh_renderer *r)
+{
+    if (!r)
+        return;
+    sc_gpu_buffer_destroy(&r->positions);
+    sc_gpu_buffer_destroy(&r->indices);
+    if (r->program)
+        glDeleteProgram(r->program);
+    if (r->vao)
+        glDeleteVertexArrays(1, &r->vao);
+    free(r);
+}
+
+sc_status sc_mesh_renderer_draw(void *renderer, const sc_frame *frame, sc_error *err)
+{
+    sc_mesh_renderer *r = renderer;
+    const sc_camera *cam = sc_frame_camera(frame);
+    sc_mat4 model_view = sc_mat4_mul(cam->view, r->desc.model);
+    glUseProgram(r->program);
+    glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_model_view"), 1, GL_FALSE, model_view.m);
+    glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_projection"), 1, GL_FALSE, cam->projection.m);
+    glUniform1i(glGetUniformLocation(r->program, "sc_mesh_object_id"), r->desc.object_id);
+    sc_material_apply(&r->desc.material, r->program);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_POSITIONS, r->positions.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_INDICES, r->indices.id);
+    glBindVertexArray(r->vao);
+    glDrawArrays(GL_TRIANGLES, 0, (GLsizei)(3 * r->triangles));
+    glBindVertexArray(0);
+    return sc_gl_check("mesh draw", err);
+}

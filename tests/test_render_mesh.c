@@ -1,0 +1,449 @@
+/* The frame framework end to end with the triangle-mesh renderer (src/render), at 128 x 128 or
+ * smaller on llvmpipe:
+ *  - G-buffer linear depth and normal of a tilted plane equal the ray/plane intersection at
+ *    every covered pixel centre;
+ *  - face ids equal the triangle that contains the pixel centre (C point-in-triangle test);
+ *  - transparent layers over an opaque one composite to the closed-form front-to-back blend, in
+ *    any draw order and with both insertion variants;
+ *  - a tiny A-buffer budget grows and re-renders to the image of a large budget, byte-exact;
+ *  - FXAA changes only pixels next to a geometric edge;
+ *  - a real STL model renders without GL errors at depths inside its bounding sphere. */
+#include "support/test_gpu.h"
+#include "support/test_util.h"
+
+#include "io/stl.h"
+#include "render/frame.h"
+#include "render/mesh/mesh_renderer.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { W = 128, H = 128 };
+
+static void quad(sc_mesh *m, const float corners[12])
+{
+    assert_int_equal(sc_mesh_init(m, 4, 2, NULL), SC_OK);
+    memcpy(m->positions, corners, 12 * sizeof(float));
+    const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+    memcpy(m->indices, idx, sizeof idx);
+}
+
+/* Camera at the origin looking down -z: eye space = world space. */
+static sc_camera eye_camera(int w, int h)
+{
+    return sc_camera_look_at(sc_v3(0, 0, 0), sc_v3(0, 0, -1), sc_v3(0, 1, 0),
+                             1.0471975511965976 /* 60 degrees */, (double)w / h, 0.1, 100.0);
+}
+
+/* Eye-space direction (z = -1) of the ray through the centre of pixel (x, y). */
+static sc_vec3 pixel_ray(const sc_camera *c, int x, int y, int w, int h)
+{
+    double nx = 2.0 * (x + 0.5) / w - 1.0, ny = 2.0 * (y + 0.5) / h - 1.0;
+    return sc_v3(nx / c->projection.m[0], ny / c->projection.m[5], -1.0);
+}
+
+typedef struct scene {
+    sc_frame *frame;
+    sc_mesh meshes[4];
+    sc_mesh_renderer *renderers[4];
+    int count;
+} scene;
+
+static void scene_begin(scene *s, sc_gpu_context *gpu, const sc_frame_desc *desc)
+{
+    memset(s, 0, sizeof *s);
+    sc_error err = {0};
+    if (sc_frame_create(gpu, desc, &s->frame, &err) != SC_OK)
+        fail_msg("frame: %s", err.message);
+    sc_camera cam = eye_camera(desc->width, desc->height);
+    sc_frame_set_camera(s->frame, &cam);
+}
+
+static void scene_add(scene *s, const float corners[12], sc_material mat, int object_id)
+{
+    sc_error err = {0};
+    quad(&s->meshes[s->count], corners);
+    if (sc_mesh_renderer_create(s->frame, &s->meshes[s->count],
+                                &(sc_mesh_renderer_desc){.material = mat, .object_id = object_id},
+                                &s->renderers[s->count], &err) != SC_OK)
+        fail_msg("%s:%d: %s", err.file, err.line, err.message);
+    assert_int_equal(sc_frame_add_geometry(s->frame, sc_mesh_renderer_draw, s->renderers[s->count], &err),
+                     SC_OK);
+    s->count++;
+}
+
+static void scene_render(scene *s, uint8_t *rgba, int w, int h)
+{
+    sc_error err = {0};
+    if (sc_frame_render(s->frame, &err) != SC_OK)
+        fail_msg("render: %s", err.message);
+    if (rgba)
+        assert_int_equal(sc_frame_read_color(s->frame, rgba, (size_t)w * h * 4, &err), SC_OK);
+}
+
+static void scene_end(scene *s)
+{
+    for (int i = 0; i < s->count; ++i) {
+        sc_mesh_renderer_destroy(s->renderers[i]);
+        sc_mesh_free(&s->meshes[i]);
+    }
+    sc_frame_destroy(s->frame);
+}
+
+static sc_material flat(float r, float g, float b, float a)
+{
+    return (sc_material){{r, g, b}, a, 0.5f, 0.0f};
+}
+
+/* Plane z = -2.5 + 0.5 x (a tilted quad): every covered pixel's depth is the ray parameter
+ * 2.5 / (1 + 0.5 d.x) (ray d with d.z = -1), its normal (-0.5, 0, 1)/|.|. Float interpolation of
+ * the eye position is good to ~1e-6 relative; 1e-4 leaves margin, and a depth that was
+ * window-space z, or unprojected at the wrong pixel offset (half a pixel moves depth by ~5e-3),
+ * fails. The normal is stored as RGBA16F (11-bit mantissa): 2e-3. */
+static void test_gbuffer_depth_and_normal(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    scene s;
+    scene_begin(&s, gpu, &(sc_frame_desc){.width = W, .height = H});
+    const float tilted[12] = {-1, -1, -3, 1, -1, -2, 1, 1, -2, -1, 1, -3};
+    scene_add(&s, tilted, flat(0.6f, 0.6f, 0.6f, 1), 3);
+    scene_render(&s, NULL, W, H);
+    const sc_gbuffer *gb = sc_frame_gbuffer(s.frame);
+    float *depth = malloc(W * H * sizeof(float));
+    float *normal = malloc(W * H * 3 * sizeof(float));
+    int *ids = malloc(W * H * 2 * sizeof(int));
+    sc_error err = {0};
+    assert_int_equal(sc_gbuffer_read(gb, SC_GBUFFER_DEPTH, depth, W * H * sizeof(float), &err), SC_OK);
+    assert_int_equal(sc_gbuffer_read(gb, SC_GBUFFER_NORMAL, normal, W * H * 3 * sizeof(float), &err), SC_OK);
+    assert_int_equal(sc_gbuffer_read(gb, SC_GBUFFER_IDS, ids, W * H * 2 * sizeof(int), &err), SC_OK);
+    const sc_camera *cam = sc_frame_camera(s.frame);
+    const double nl = sqrt(1.25);
+    int covered = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            int i = y * W + x;
+            if (ids[2 * i] != 3)
+                continue;
+            ++covered;
+            sc_vec3 d = pixel_ray(cam, x, y, W, H);
+            double t = 2.5 / (1.0 + 0.5 * d.x);
+            if (fabs(depth[i] - t) > 1e-4)
+                fail_msg("pixel (%d, %d): depth %.7f, ray/plane %.7f", x, y, depth[i], t);
+            sc_assert_near(normal[3 * i], -0.5 / nl, 2e-3);
+            sc_assert_near(normal[3 * i + 1], 0.0, 2e-3);
+            sc_assert_near(normal[3 * i + 2], 1.0 / nl, 2e-3);
+        }
+    /* The quad spans about half the 60-degree view: a large part of the image. */
+    assert_true(covered > W * H / 8);
+    free(depth), free(normal), free(ids);
+    scene_end(&s);
+    sc_test_gpu_assert_clean(gpu);
+}
+
+static double edge(double ax, double ay, double bx, double by, double px, double py)
+{
+    return ((bx - ax) * (py - ay) - (by - ay) * (px - ax)) / hypot(bx - ax, by - ay);
+}
+
+/* Signed distance (pixels) of p from triangle abc: > 0 inside. */
+static double inside_distance(const double *a, const double *b, const double *c, double px, double py)
+{
+    double s = edge(a[0], a[1], b[0], b[1], c[0], c[1]) > 0 ? 1 : -1;
+    double e0 = s * edge(a[0], a[1], b[0], b[1], px, py), e1 = s * edge(b[0], b[1], c[0], c[1], px, py),
+           e2 = s * edge(c[0], c[1], a[0], a[1], px, py);
+    return fmin(e0, fmin(e1, e2));
+}
+
+/* Face id = gl_PrimitiveID = the triangle containing the pixel centre; pixels outside both
+ * carry (-1, -1) and depth 0. Pixels within 0.01 px of an edge are skipped: which triangle owns
+ * them is the rasteriser's tie rule, not ours. */
+static void test_face_ids(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    scene s;
+    scene_begin(&s, gpu, &(sc_frame_desc){.width = W, .height = H});
+    const float q[12] = {-0.9f, -0.7f, -2.2f, 0.8f, -0.8f, -2.0f, 0.7f, 0.9f, -1.8f, -0.8f, 0.6f, -2.1f};
+    scene_add(&s, q, flat(0.6f, 0.6f, 0.6f, 1), 7);
+    scene_render(&s, NULL, W, H);
+    int *ids = malloc(W * H * 2 * sizeof(int));
+    float *depth = malloc(W * H * sizeof(float));
+    sc_error err = {0};
+    assert_int_equal(sc_gbuffer_read(sc_frame_gbuffer(s.frame), SC_GBUFFER_IDS, ids, W * H * 8, &err), SC_OK);
+    assert_int_equal(sc_gbuffer_read(sc_frame_gbuffer(s.frame), SC_GBUFFER_DEPTH, depth, W * H * 4, &err),
+                     SC_OK);
+    const sc_camera *cam = sc_frame_camera(s.frame);
+    double px[4][2];
+    for (int k = 0; k < 4; ++k) {
+        sc_vec3 ndc = sc_mat4_transform_point(cam->projection, sc_v3(q[3 * k], q[3 * k + 1], q[3 * k + 2]));
+        px[k][0] = (ndc.x + 1) * 0.5 * W, px[k][1] = (ndc.y + 1) * 0.5 * H;
+    }
+    int counted[2] = {0, 0};
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            double d0 = inside_distance(px[0], px[1], px[2], x + 0.5, y + 0.5);
+            double d1 = inside_distance(px[0], px[2], px[3], x + 0.5, y + 0.5);
+            int i = y * W + x;
+            if (d0 > 0.01 || d1 > 0.01) {
+                int want = d0 > 0.01 ? 0 : 1;
+                if (ids[2 * i] != 7 || ids[2 * i + 1] != want)
+                    fail_msg("pixel (%d, %d): ids (%d, %d), want (7, %d)", x, y, ids[2 * i], ids[2 * i + 1],
+                             want);
+                counted[want]++;
+            } else if (d0 < -0.01 && d1 < -0.01) {
+                assert_int_equal(ids[2 * i], -1);
+                assert_int_equal(ids[2 * i + 1], -1);
+                assert_true(depth[i] == 0.0f);
+            }
+        }
+    assert_true(counted[0] > 500 && counted[1] > 500);
+    free(ids), free(depth);
+    scene_end(&s);
+    sc_test_gpu_assert_clean(gpu);
+}
+
+static double srgb(double c)
+{
+    c = fmin(fmax(c, 0.0), 1.0);
+    return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+}
+
+/* Expected 8-bit value of a linear colour channel. */
+static int byte_of(double linear)
+{
+    return (int)lround(srgb(linear) * 255.0);
+}
+
+static void expect_pixel(const uint8_t *img, int x, int y, const double rgb[3], const char *what)
+{
+    const uint8_t *p = img + 4 * (y * W + x);
+    for (int c = 0; c < 3; ++c)
+        if (abs(p[c] - byte_of(rgb[c])) > 1)
+            fail_msg("%s at (%d, %d): got %d %d %d, want %d %d %d", what, x, y, p[0], p[1], p[2],
+                     byte_of(rgb[0]), byte_of(rgb[1]), byte_of(rgb[2]));
+}
+
+/* Three layers, unlit: opaque Co at z=-3 (large), T2 (alpha 0.6) at z=-2.5 over the left and
+ * centre, T1 (alpha 0.4) at z=-2 over the centre and right. All colours and alphas are k/255 so
+ * the A-buffer's 8-bit packing is exact. Front to back (eq. 5.1):
+ *   centre = a1 C1 + (1-a1) (a2 C2 + (1-a2) Co).
+ * Tolerance 1 in 8 bits (the final rounding). A back-to-front or unsorted blend differs by tens. */
+static void render_layers(sc_gpu_context *gpu, sc_abuffer_insert insert, bool reversed, uint8_t *img)
+{
+    scene s;
+    scene_begin(&s, gpu,
+                &(sc_frame_desc){.width = W,
+                                 .height = H,
+                                 .insert = insert,
+                                 .no_fxaa = true,
+                                 .shading = SC_SHADING_UNLIT,
+                                 .background = {0.0f, 0.0f, 0.2f}});
+    const float opaque[12] = {-1.5f, -1.5f, -3, 1.5f, -1.5f, -3, 1.5f, 1.5f, -3, -1.5f, 1.5f, -3};
+    const float t2[12] = {-1.2f, -0.5f, -2.5f, 0.3f, -0.5f, -2.5f, 0.3f, 0.5f, -2.5f, -1.2f, 0.5f, -2.5f};
+    const float t1[12] = {-0.2f, -0.3f, -2, 1.0f, -0.3f, -2, 1.0f, 0.3f, -2, -0.2f, 0.3f, -2};
+    if (!reversed) {
+        scene_add(&s, opaque, flat(0.2f, 0.4f, 0.6f, 1), 1);
+        scene_add(&s, t2, flat(0.0f, 0.8f, 0.2f, 0.6f), 2);
+        scene_add(&s, t1, flat(1.0f, 0.2f, 0.0f, 0.4f), 3);
+    } else {
+        scene_add(&s, t1, flat(1.0f, 0.2f, 0.0f, 0.4f), 3);
+        scene_add(&s, t2, flat(0.0f, 0.8f, 0.2f, 0.6f), 2);
+        scene_add(&s, opaque, flat(0.2f, 0.4f, 0.6f, 1), 1);
+    }
+    scene_render(&s, img, W, H);
+    scene_end(&s);
+}
+
+static void test_transparency_blend(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    uint8_t *a = malloc(W * H * 4), *b = malloc(W * H * 4), *c = malloc(W * H * 4);
+    render_layers(gpu, SC_ABUFFER_INSERT_CRITICAL_SECTION, false, a);
+    const double co[3] = {0.2, 0.4, 0.6}, c1[3] = {1.0, 0.2, 0.0}, c2[3] = {0.0, 0.8, 0.2};
+    const double a1 = 0.4, a2 = 0.6;
+    double centre[3], left[3], right[3], bg[3] = {0, 0, 0.2};
+    for (int k = 0; k < 3; ++k) {
+        centre[k] = a1 * c1[k] + (1 - a1) * (a2 * c2[k] + (1 - a2) * co[k]);
+        left[k] = a2 * c2[k] + (1 - a2) * co[k];
+        right[k] = a1 * c1[k] + (1 - a1) * co[k];
+    }
+    /* Pixel centres: x = 64 is at ndc 0.0078 (eye x = 0.0078 * 0.577 * depth), inside T1 and
+     * T2; x = 20 inside T2 only; x = 110 inside T1 only; corner (2, 2) outside all. */
+    expect_pixel(a, 64, 64, centre, "T1 over T2 over opaque");
+    expect_pixel(a, 20, 64, left, "T2 over opaque");
+    expect_pixel(a, 110, 64, right, "T1 over opaque");
+    expect_pixel(a, 64, 110, co, "opaque");
+    expect_pixel(a, 1, 1, bg, "background");
+    /* Order independence: drawing front to back gives the same bytes; so does post-sort. */
+    render_layers(gpu, SC_ABUFFER_INSERT_CRITICAL_SECTION, true, b);
+    assert_memory_equal(a, b, W * H * 4);
+    render_layers(gpu, SC_ABUFFER_INSERT_POST_SORT, true, c);
+    assert_memory_equal(a, c, W * H * 4);
+    free(a), free(b), free(c);
+    sc_test_gpu_assert_clean(gpu);
+}
+
+/* Three transparent full-view layers need exactly 3 fragments per pixel (each pixel centre lies
+ * in exactly one triangle of each quad). With a budget of 100 the first pass overflows; the
+ * frame must grow the pool to exactly what was needed, re-render once, and produce the same bytes
+ * as with a budget that never overflowed. A budget limit below the need is SC_ERR_BUDGET. */
+static void render_overflow(sc_gpu_context *gpu, sc_abuffer_insert insert, size_t budget, size_t max_budget,
+                            uint8_t *img, sc_status expect, int *grows, unsigned *needed)
+{
+    enum { S = 64 };
+    scene s;
+    scene_begin(&s, gpu,
+                &(sc_frame_desc){.width = S,
+                                 .height = S,
+                                 .insert = insert,
+                                 .abuffer_budget = budget,
+                                 .abuffer_max_budget = max_budget,
+                                 .shading = SC_SHADING_PBR});
+    for (int k = 0; k < 3; ++k) {
+        float z = -2.0f - 0.5f * (float)k, e = 3.0f;
+        const float q[12] = {-e, -e, z, e, -e, z + 0.3f, e, e, z + 0.3f, -e, e, z};
+        scene_add(&s, q, flat(0.3f * (float)k, 0.5f, 1.0f - 0.3f * (float)k, 0.5f), 10 + k);
+    }
+    sc_error err = {0};
+    sc_status st = sc_frame_render(s.frame, &err);
+    assert_int_equal(st, expect);
+    if (st == SC_OK) {
+        assert_int_equal(sc_frame_read_color(s.frame, img, S * S * 4, &err), SC_OK);
+        *grows = sc_frame_abuffer(s.frame)->grow_count;
+        *needed = sc_frame_abuffer(s.frame)->last_needed;
+        assert_int_equal(sc_pipeline_restarts(sc_frame_pipeline(s.frame)), *grows);
+        assert_true(sc_frame_abuffer(s.frame)->capacity >= *needed);
+    } else {
+        assert_non_null(strstr(err.message, "budget"));
+    }
+    scene_end(&s);
+}
+
+static void test_abuffer_overflow_regrows(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    uint8_t small[64 * 64 * 4], large[64 * 64 * 4];
+    for (int v = 0; v < 2; ++v) {
+        sc_abuffer_insert insert = v ? SC_ABUFFER_INSERT_POST_SORT : SC_ABUFFER_INSERT_CRITICAL_SECTION;
+        int grows = -1;
+        unsigned needed = 0;
+        render_overflow(gpu, insert, 100, 0, small, SC_OK, &grows, &needed);
+        assert_int_equal(grows, 1);
+        assert_int_equal(needed, 3 * 64 * 64);
+        render_overflow(gpu, insert, 1 << 16, 0, large, SC_OK, &grows, &needed);
+        assert_int_equal(grows, 0);
+        assert_int_equal(needed, 3 * 64 * 64);
+        assert_memory_equal(small, large, sizeof small);
+        render_overflow(gpu, insert, 100, 5000, small, SC_ERR_BUDGET, &grows, &needed);
+    }
+    sc_test_gpu_assert_clean(gpu);
+}
+
+/* FXAA leaves a pixel alone unless its 4-neighbourhood has contrast; in an unlit scene of flat
+ * colours contrast exists only across object boundaries. So every pixel FXAA changed must have
+ * a 4-neighbour with different ids — and it must change some (the triangle's slanted edges). */
+static void test_fxaa_touches_only_edges(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    scene s;
+    scene_begin(&s, gpu,
+                &(sc_frame_desc){.width = W,
+                                 .height = H,
+                                 .no_fxaa = true,
+                                 .shading = SC_SHADING_UNLIT,
+                                 .background = {0.05f, 0.05f, 0.05f}});
+    const float tri[12] = {-0.9f, -0.8f, -2, 0.85f, -0.3f, -2, 0.1f, 0.9f, -2, 0.1f, 0.9f, -2};
+    scene_add(&s, tri, flat(1.0f, 0.9f, 0.7f, 1), 5);
+    uint8_t *plain = malloc(W * H * 4), *aa = malloc(W * H * 4);
+    int *ids = malloc(W * H * 8);
+    scene_render(&s, plain, W, H);
+    sc_error err = {0};
+    assert_int_equal(sc_gbuffer_read(sc_frame_gbuffer(s.frame), SC_GBUFFER_IDS, ids, W * H * 8, &err), SC_OK);
+    assert_int_equal(sc_pipeline_set_enabled(sc_frame_pipeline(s.frame), "fxaa", true, &err), SC_OK);
+    scene_render(&s, aa, W, H);
+    int changed = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            int i = y * W + x;
+            if (!memcmp(plain + 4 * i, aa + 4 * i, 4))
+                continue;
+            ++changed;
+            bool edge = false;
+            const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+            for (int k = 0; k < 4; ++k) {
+                int nx = x + dx[k], ny = y + dy[k];
+                if (nx >= 0 && nx < W && ny >= 0 && ny < H && ids[2 * (ny * W + nx)] != ids[2 * i])
+                    edge = true;
+            }
+            if (!edge)
+                fail_msg("FXAA changed pixel (%d, %d) away from any edge", x, y);
+        }
+    assert_true(changed > 50);
+    /* Timings were collected for every enabled pass. */
+    sc_pipeline *p = sc_frame_pipeline(s.frame);
+    for (int i = 0; i < sc_pipeline_pass_count(p); ++i)
+        assert_true(sc_pipeline_pass_ms(p, i) >= 0.0);
+    free(plain), free(aa), free(ids);
+    scene_end(&s);
+    sc_test_gpu_assert_clean(gpu);
+}
+
+/* A real mesh (shape.stl from the corpus), framed by its bounding sphere: it covers a good part
+ * of the image and every covered depth lies within the sphere's depth range. */
+static void test_real_mesh(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    if (!sc_test_data_dir())
+        sc_test_skip_no_data();
+    char path[1100];
+    snprintf(path, sizeof path, "%s/meshes/shape.stl", sc_test_data_dir());
+    sc_mesh mesh;
+    sc_error err = {0};
+    if (sc_stl_read(path, &mesh, &err) != SC_OK)
+        fail_msg("%s: %s", path, err.message);
+    sc_box3 box = sc_box3_empty();
+    for (size_t i = 0; i < mesh.vertex_count; ++i)
+        sc_box3_add(&box, sc_v3(mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]));
+    sc_vec3 centre = sc_v3_scale(sc_v3_add(box.min, box.max), 0.5);
+    double r = 0.5 * sc_box3_diag(box), dist = 3 * r;
+    sc_frame *frame = NULL;
+    assert_int_equal(sc_frame_create(gpu, &(sc_frame_desc){.width = W, .height = H}, &frame, &err), SC_OK);
+    sc_camera cam = sc_camera_look_at(sc_v3_add(centre, sc_v3(0.3 * dist, 0.5 * dist, dist)), centre,
+                                      sc_v3(0, 1, 0), 0.7, 1.0, 0.1 * r, 10 * r);
+    sc_frame_set_camera(frame, &cam);
+    sc_mesh_renderer *mr = NULL;
+    if (sc_mesh_renderer_create(frame, &mesh, &(sc_mesh_renderer_desc){.object_id = 1}, &mr, &err) != SC_OK)
+        fail_msg("%s:%d: %s", err.file, err.line, err.message);
+    assert_int_equal(sc_frame_add_geometry(frame, sc_mesh_renderer_draw, mr, &err), SC_OK);
+    assert_int_equal(sc_frame_render(frame, &err), SC_OK);
+    float *depth = malloc(W * H * 4);
+    int *ids = malloc(W * H * 8);
+    assert_int_equal(sc_gbuffer_read(sc_frame_gbuffer(frame), SC_GBUFFER_DEPTH, depth, W * H * 4, &err),
+                     SC_OK);
+    assert_int_equal(sc_gbuffer_read(sc_frame_gbuffer(frame), SC_GBUFFER_IDS, ids, W * H * 8, &err), SC_OK);
+    double eye_dist = sc_v3_len(sc_v3(0.3 * dist, 0.5 * dist, dist));
+    int covered = 0;
+    for (int i = 0; i < W * H; ++i)
+        if (ids[2 * i] == 1) {
+            ++covered;
+            assert_true(ids[2 * i + 1] >= 0 && (size_t)ids[2 * i + 1] < mesh.triangle_count);
+            /* linear depth <= distance along the ray <= eye_dist + r, and >= eye_dist - r */
+            assert_true(depth[i] >= eye_dist - r - 1e-3 * r && depth[i] <= eye_dist + r);
+        }
+    assert_true(covered > W * H / 20);
+    free(depth), free(ids);
+    sc_mesh_renderer_destroy(mr);
+    sc_frame_destroy(frame);
+    sc_mesh_free(&mesh);
+    sc_test_gpu_assert_clean(gpu);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_gbuffer_depth_and_normal), cmocka_unit_test(test_face_ids),
+        cmocka_unit_test(test_transparency_blend),       cmocka_unit_test(test_abuffer_overflow_regrows),
+        cmocka_unit_test(test_fxaa_touches_only_edges),  cmocka_unit_test(test_real_mesh),
+    };
+    return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
+}
