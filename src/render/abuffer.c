@@ -5,7 +5,12 @@
 #include <stdio.h>
 #include <string.h>
 
-enum { BINDING_PIXELS = 0, BINDING_NODES = 1, BINDING_COUNTERS = 2 };
+/* SSBO bindings; the shaders get them as defines (sc_abuffer_defines). */
+#define BINDING_PIXELS   0
+#define BINDING_NODES    1
+#define BINDING_COUNTERS 2
+#define STR_(x)          #x
+#define STR(x)           STR_(x)
 enum { C_ALLOCATED, C_LOCK_TIMEOUTS, C_CAPACITY, C_TRUNCATED, C_WIDTH, C_HEIGHT, C_COUNT };
 
 static sc_status alloc_nodes(sc_abuffer *ab, size_t capacity, sc_error *err)
@@ -80,10 +85,9 @@ void sc_abuffer_defines(const sc_abuffer *ab, sc_shader_define out[SC_ABUFFER_DE
 {
     static const char *const variant[] = {"SC_ABUFFER_INSERT_CRITICAL_SECTION", "SC_ABUFFER_INSERT_POST_SORT",
                                           "SC_ABUFFER_INSERT_LOCK_FREE"};
-    static const char *const binding[] = {"0", "1", "2"};
-    out[0] = (sc_shader_define){"SC_ABUFFER_BINDING_PIXELS", binding[BINDING_PIXELS]};
-    out[1] = (sc_shader_define){"SC_ABUFFER_BINDING_NODES", binding[BINDING_NODES]};
-    out[2] = (sc_shader_define){"SC_ABUFFER_BINDING_COUNTERS", binding[BINDING_COUNTERS]};
+    out[0] = (sc_shader_define){"SC_ABUFFER_BINDING_PIXELS", STR(BINDING_PIXELS)};
+    out[1] = (sc_shader_define){"SC_ABUFFER_BINDING_NODES", STR(BINDING_NODES)};
+    out[2] = (sc_shader_define){"SC_ABUFFER_BINDING_COUNTERS", STR(BINDING_COUNTERS)};
     out[3] = (sc_shader_define){"SC_ABUFFER_INSERT", variant[ab->insert]};
 }
 

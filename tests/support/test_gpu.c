@@ -1,10 +1,28 @@
+/* _GNU_SOURCE for dl_iterate_phdr and RTLD_NODELETE (test support only, never the library). */
+#define _GNU_SOURCE
 #include "test_gpu.h"
 
 #include "test_util.h"
 
+#include <dlfcn.h>
+#include <link.h>
 #include <stdio.h>
+#include <string.h>
 
 static char creation_error[1024];
+
+/* Mesa's DRI driver keeps a few global allocations that it frees only through globals of its
+ * own; eglTerminate unloads the driver, its .bss disappears, and LeakSanitizer then reports those
+ * blocks as leaks from "<unknown module>" although nothing of ours is lost. Pinning the loaded
+ * driver (RTLD_NOLOAD | RTLD_NODELETE) keeps it mapped until exit, so LeakSanitizer sees the
+ * driver's roots — and still reports every real leak of the library. */
+static int pin_driver(struct dl_phdr_info *info, size_t size, void *data)
+{
+    (void)size, (void)data;
+    if (info->dlpi_name && (strstr(info->dlpi_name, "_dri.so") || strstr(info->dlpi_name, "libgallium")))
+        dlopen(info->dlpi_name, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+    return 0;
+}
 
 int sc_test_gpu_setup(void **state)
 {
@@ -14,6 +32,7 @@ int sc_test_gpu_setup(void **state)
         sc_error_format(&err, creation_error, sizeof creation_error);
         fprintf(stderr, "no GL 4.5 context: %s\n", creation_error);
     }
+    dl_iterate_phdr(pin_driver, NULL);
     *state = gpu;
     return 0;
 }

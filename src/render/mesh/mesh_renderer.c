@@ -7,7 +7,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { BINDING_POSITIONS = 3, BINDING_INDICES = 4 }; /* after the A-buffer's 0..2 */
+/* SSBO bindings after the A-buffer's 0..2; the shaders get them as defines. */
+#define BINDING_POSITIONS 3
+#define BINDING_INDICES   4
+#define STR_(x)           #x
+#define STR(x)            STR_(x)
 
 struct sc_mesh_renderer {
     sc_mesh_renderer_desc desc;
@@ -53,8 +57,10 @@ sc_status sc_mesh_renderer_create(const sc_frame *frame, const sc_mesh *mesh,
     if (st == SC_OK) {
         sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT + 3];
         sc_frame_shader_defines(frame, defines);
-        defines[SC_ABUFFER_DEFINE_COUNT] = (sc_shader_define){"SC_MESH_BINDING_POSITIONS", "3"};
-        defines[SC_ABUFFER_DEFINE_COUNT + 1] = (sc_shader_define){"SC_MESH_BINDING_INDICES", "4"};
+        defines[SC_ABUFFER_DEFINE_COUNT] =
+            (sc_shader_define){"SC_MESH_BINDING_POSITIONS", STR(BINDING_POSITIONS)};
+        defines[SC_ABUFFER_DEFINE_COUNT + 1] =
+            (sc_shader_define){"SC_MESH_BINDING_INDICES", STR(BINDING_INDICES)};
         defines[SC_ABUFFER_DEFINE_COUNT + 2] = (sc_shader_define){
             "SC_MATERIAL_TRANSPARENT", sc_material_transparent(&r->desc.material) ? "1" : "0"};
         sc_shader_define placeholders[SC_MATERIAL_PLACEHOLDER_COUNT];
