@@ -204,13 +204,37 @@ static void test_device_platform_clear_failure(void **state)
     sc_test_gpu_assert_clean(gpu);
 }
 
+/* A window context either works (a display is there) or fails with SC_ERR_GPU naming GLFW;
+ * without a window system it must not crash. The group's context is current again afterwards. */
+static void test_window_mode_clear_failure(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    sc_error err = {0};
+    sc_gpu_context *win = NULL;
+    sc_status st =
+        sc_gpu_context_create(&(sc_gpu_desc){.mode = SC_GPU_WINDOW, .width = 64, .height = 64}, &win, &err);
+    if (st == SC_OK) {
+        assert_string_equal(sc_gpu_context_caps(win)->platform, "glfw");
+        sc_gpu_context_destroy(win);
+    } else {
+        assert_int_equal(st, SC_ERR_GPU);
+        assert_null(win);
+        assert_non_null(strstr(err.message, "glfw"));
+    }
+    assert_int_equal(sc_gpu_context_make_current(gpu, &err), SC_OK);
+    sc_test_gpu_assert_clean(gpu);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_caps_sane),          cmocka_unit_test(test_compute_fills_ssbo),
-        cmocka_unit_test(test_fbo_clear_readback), cmocka_unit_test(test_debug_errors_collected),
+        cmocka_unit_test(test_caps_sane),
+        cmocka_unit_test(test_compute_fills_ssbo),
+        cmocka_unit_test(test_fbo_clear_readback),
+        cmocka_unit_test(test_debug_errors_collected),
         cmocka_unit_test(test_buffer_validation),
         cmocka_unit_test(test_device_platform_clear_failure),
+        cmocka_unit_test(test_window_mode_clear_failure),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
 }

@@ -13,9 +13,12 @@
 
 #include "io/stl.h"
 #include "render/frame.h"
+#include "render/gbuffer_save.h"
 #include "render/mesh/mesh_renderer.h"
+#include "render/shading.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -136,6 +139,23 @@ static void test_gbuffer_depth_and_normal(void **state)
         }
     /* The quad spans about half the 60-degree view: a large part of the image. */
     assert_true(covered > W * H / 8);
+    /* --buffers: the saved PFM holds exactly the read-back depth, rows bottom-up as PFM wants. */
+    const char *pfm = "build/test_render_mesh_depth.pfm";
+    assert_int_equal(sc_gbuffer_save(gb, SC_GBUFFER_DEPTH, pfm, &err), SC_OK);
+    FILE *f = fopen(pfm, "rb");
+    assert_non_null(f);
+    int fw = 0, fh = 0;
+    float scale = 0;
+    assert_int_equal(fscanf(f, "Pf %d %d %f", &fw, &fh, &scale), 3);
+    fgetc(f);
+    float *back = malloc(W * H * sizeof(float));
+    assert_int_equal(fread(back, sizeof(float), W * H, f), W * H);
+    fclose(f);
+    assert_memory_equal(back, depth, W * H * sizeof(float));
+    remove(pfm);
+    free(back);
+    assert_int_equal(sc_gbuffer_save(gb, SC_GBUFFER_IDS, "build/test_render_mesh_ids.png", &err), SC_OK);
+    remove("build/test_render_mesh_ids.png");
     free(depth), free(normal), free(ids);
     scene_end(&s);
     sc_test_gpu_assert_clean(gpu);
@@ -388,6 +408,56 @@ static void test_fxaa_touches_only_edges(void **state)
     sc_test_gpu_assert_clean(gpu);
 }
 
+/* Lit shading against the C reference (src/render/shading.c) evaluated at the analytic point and
+ * normal of the tilted plane z = -2.5 + 0.5 x: checks the GLSL BRDF, the uploaded light rig
+ * (halving only the ambient term already fails) and the per-pixel view direction. (The distance
+ * along the ray does not enter: all lights are directional.) Material values are k/255, exact in
+ * the 8-bit G-buffer channels; the 16-bit float normal and float arithmetic move the result by
+ * < 1 in 8 bits, so 2 is the tolerance. */
+static void test_lit_shading_matches_reference(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    scene s;
+    scene_begin(&s, gpu, &(sc_frame_desc){.width = W, .height = H, .no_fxaa = true});
+    const float tilted[12] = {-1, -1, -3, 1, -1, -2, 1, 1, -2, -1, 1, -3};
+    scene_add(&s, tilted, (sc_material){{0.8f, 0.6f, 0.2f}, 1.0f, 0.4f, 0.2f}, 4);
+    uint8_t *img = malloc(W * H * 4);
+    int *ids = malloc(W * H * 8);
+    scene_render(&s, img, W, H);
+    sc_error err = {0};
+    assert_int_equal(sc_gbuffer_read(sc_frame_gbuffer(s.frame), SC_GBUFFER_IDS, ids, W * H * 8, &err), SC_OK);
+    const sc_camera *cam = sc_frame_camera(s.frame);
+    const sc_light_rig rig = sc_light_rig_default();
+    const sc_vec3 n = sc_v3_norm(sc_v3(-0.5, 0, 1));
+    int checked = 0, worst = 0;
+    for (int y = 1; y < H - 1; ++y)
+        for (int x = 1; x < W - 1; ++x) {
+            bool interior = true;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    interior = interior && ids[2 * ((y + dy) * W + x + dx)] == 4;
+            if (!interior)
+                continue;
+            sc_vec3 d = pixel_ray(cam, x, y, W, H);
+            sc_vec3 p = sc_v3_scale(d, 2.5 / (1.0 + 0.5 * d.x));
+            sc_vec3 c = sc_shade(&rig, p, n, sc_v3(0.8, 0.6, 0.2), 0.4, 0.2);
+            const double want[3] = {c.x, c.y, c.z};
+            for (int k = 0; k < 3; ++k) {
+                int diff = abs(img[4 * (y * W + x) + k] - (int)lround(sc_srgb_encode(want[k]) * 255.0));
+                worst = diff > worst ? diff : worst;
+                if (diff > 2)
+                    fail_msg("pixel (%d, %d) channel %d: %d, reference %.2f", x, y, k,
+                             img[4 * (y * W + x) + k], sc_srgb_encode(want[k]) * 255.0);
+            }
+            ++checked;
+        }
+    print_message("lit shading: %d pixels, largest difference %d / 255\n", checked, worst);
+    assert_true(checked > W * H / 8);
+    free(img), free(ids);
+    scene_end(&s);
+    sc_test_gpu_assert_clean(gpu);
+}
+
 /* A real mesh (shape.stl from the corpus), framed by its bounding sphere: it covers a good part
  * of the image and every covered depth lies within the sphere's depth range. */
 static void test_real_mesh(void **state)
@@ -441,9 +511,13 @@ static void test_real_mesh(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_gbuffer_depth_and_normal), cmocka_unit_test(test_face_ids),
-        cmocka_unit_test(test_transparency_blend),       cmocka_unit_test(test_abuffer_overflow_regrows),
-        cmocka_unit_test(test_fxaa_touches_only_edges),  cmocka_unit_test(test_real_mesh),
+        cmocka_unit_test(test_gbuffer_depth_and_normal),
+        cmocka_unit_test(test_face_ids),
+        cmocka_unit_test(test_transparency_blend),
+        cmocka_unit_test(test_abuffer_overflow_regrows),
+        cmocka_unit_test(test_fxaa_touches_only_edges),
+        cmocka_unit_test(test_lit_shading_matches_reference),
+        cmocka_unit_test(test_real_mesh),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
 }

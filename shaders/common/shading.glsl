@@ -1,14 +1,14 @@
 // Physically plausible shading (thesis §5.4: PBR): Lambert diffuse + GGX specular with Smith
-// height-correlated visibility and Schlick Fresnel, under a headlight and two lights fixed to the
-// camera rig (key from the upper left, fill from the right), all in eye space. Intensities are
-// irradiance / pi, so a white Lambert surface facing the headlight reflects 0.6 + ambient.
+// height-correlated visibility and Schlick Fresnel, under a light rig fixed to the camera, in eye
+// space. C reference: src/render/shading.c (same names, same formulas).
 
 const float SC_PI = 3.14159265358979;
-const int SC_LIGHT_COUNT = 3;
-const vec3 SC_LIGHT_DIR[SC_LIGHT_COUNT] = vec3[](vec3(0.0, 0.0, 1.0), vec3(-0.4851, 0.7276, 0.4851),
-                                                  vec3(0.8321, -0.2774, 0.4807));
-const float SC_LIGHT_INTENSITY[SC_LIGHT_COUNT] = float[](0.6, 0.45, 0.2);
-const float SC_AMBIENT = 0.06;
+#define SC_LIGHT_COUNT 3
+// The light rig comes from C (sc_light_rig in src/render/shading.h): eye-space unit directions
+// towards the lights and intensities (irradiance / pi).
+uniform vec3 sc_light_direction[SC_LIGHT_COUNT];
+uniform float sc_light_intensity[SC_LIGHT_COUNT];
+uniform float sc_light_ambient;
 
 float sc_ggx_d(float n_h, float a2)
 {
@@ -32,16 +32,16 @@ vec3 sc_shade(vec3 p, vec3 n, vec3 albedo, float roughness, float metalness)
     float a2 = a * a;
     vec3 f0 = mix(vec3(0.04), albedo, metalness);
     vec3 diffuse = (1.0 - metalness) * albedo / SC_PI;
-    vec3 color = SC_AMBIENT * albedo;
+    vec3 color = sc_light_ambient * albedo;
     for (int i = 0; i < SC_LIGHT_COUNT; ++i) {
-        vec3 l = SC_LIGHT_DIR[i];
+        vec3 l = sc_light_direction[i];
         float n_l = dot(n, l);
         if (n_l <= 0.0)
             continue;
         vec3 h = normalize(l + v);
         vec3 f = f0 + (1.0 - f0) * pow(1.0 - max(dot(v, h), 0.0), 5.0);
         vec3 spec = f * sc_ggx_d(max(dot(n, h), 0.0), a2) * sc_smith_v(n_v, n_l, a2);
-        color += ((1.0 - f) * diffuse + spec) * (SC_PI * SC_LIGHT_INTENSITY[i]) * n_l;
+        color += ((1.0 - f) * diffuse + spec) * (SC_PI * sc_light_intensity[i]) * n_l;
     }
     return color;
 }

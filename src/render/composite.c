@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "gpu/gl_error.h"
+#include "render/shading.h"
 
 #include <string.h>
 
@@ -56,6 +57,15 @@ sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc
     glUniform2f(glGetUniformLocation(c->program, "sc_viewport"), (float)gb->width, (float)gb->height);
     glUniform3fv(glGetUniformLocation(c->program, "sc_background"), 1, background);
     glUniform1i(glGetUniformLocation(c->program, "sc_unlit"), shading == SC_SHADING_UNLIT);
+    const sc_light_rig rig = sc_light_rig_default();
+    float dir[3 * SC_LIGHT_COUNT], intensity[SC_LIGHT_COUNT];
+    for (int i = 0; i < SC_LIGHT_COUNT; ++i) {
+        dir[3 * i] = (float)rig.direction[i].x, dir[3 * i + 1] = (float)rig.direction[i].y;
+        dir[3 * i + 2] = (float)rig.direction[i].z, intensity[i] = (float)rig.intensity[i];
+    }
+    glUniform3fv(glGetUniformLocation(c->program, "sc_light_direction"), SC_LIGHT_COUNT, dir);
+    glUniform1fv(glGetUniformLocation(c->program, "sc_light_intensity"), SC_LIGHT_COUNT, intensity);
+    glUniform1f(glGetUniformLocation(c->program, "sc_light_ambient"), (float)rig.ambient);
     sc_gbuffer_bind_textures(gb, 0);
     sc_abuffer_bind(ab);
     glDisable(GL_DEPTH_TEST);
