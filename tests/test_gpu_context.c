@@ -204,6 +204,27 @@ static void test_device_platform_clear_failure(void **state)
     sc_test_gpu_assert_clean(gpu);
 }
 
+/* Two headless contexts share EGL's one display: destroying the second must leave the first
+ * usable (an eglTerminate in destroy would take the shared display with it). */
+static void test_second_context_leaves_first_alive(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    sc_error err = {0};
+    sc_gpu_context *other = NULL;
+    assert_int_equal(sc_gpu_context_create(&(sc_gpu_desc){0}, &other, &err), SC_OK);
+    sc_gpu_context_destroy(other);
+    assert_int_equal(sc_gpu_context_make_current(gpu, &err), SC_OK);
+    sc_gpu_buffer buf;
+    assert_int_equal(sc_gpu_buffer_create(&buf, 64, NULL, &err), SC_OK);
+    sc_gpu_buffer_fill_u32(&buf, 0xdeadbeefu);
+    unsigned v[16];
+    assert_int_equal(sc_gpu_buffer_read(&buf, 0, sizeof v, v, &err), SC_OK);
+    for (int i = 0; i < 16; ++i)
+        assert_int_equal(v[i], 0xdeadbeefu);
+    sc_gpu_buffer_destroy(&buf);
+    sc_test_gpu_assert_clean(gpu);
+}
+
 /* A window context either works (a display is there) or fails with SC_ERR_GPU naming GLFW;
  * without a window system it must not crash. The group's context is current again afterwards. */
 static void test_window_mode_clear_failure(void **state)
@@ -235,6 +256,7 @@ int main(void)
         cmocka_unit_test(test_buffer_validation),
         cmocka_unit_test(test_device_platform_clear_failure),
         cmocka_unit_test(test_window_mode_clear_failure),
+        cmocka_unit_test(test_second_context_leaves_first_alive),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
 }

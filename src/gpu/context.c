@@ -1,6 +1,11 @@
 /* One GL 4.5 core context, made either headless through EGL (Mesa surfaceless or an EGL device,
  * rendering only into FBOs, no pbuffer) or in a GLFW window. Both paths end in the same
- * finish_context(): version check, debug output, capability probe. */
+ * finish_context(): version check, debug output, capability probe.
+ *
+ * EGL hands out one display per platform and device, shared by every context of the process,
+ * and eglTerminate would pull it from under the others (EGL_KHR_display_reference, which would
+ * count references, is not in Mesa 22.3). So displays are initialised when first needed and
+ * left to EGL's own teardown at exit; a context destroys only itself. */
 #include "gpu/caps.h"
 
 #include "core/alloc.h"
@@ -83,7 +88,9 @@ static sc_status finish_context(sc_gpu_context *ctx, const char *platform, sc_er
 static EGLDeviceEXT find_hardware_device(void)
 {
     const char *client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-    if (!has_word(client, "EGL_EXT_device_enumeration") && !has_word(client, "EGL_EXT_device_base"))
+    /* libepoxy aborts on a call to a missing entry point: check before calling. */
+    if (!has_word(client, "EGL_EXT_device_base") &&
+        !(has_word(client, "EGL_EXT_device_enumeration") && has_word(client, "EGL_EXT_device_query")))
         return NULL;
     EGLDeviceEXT devices[16];
     EGLint count = 0;
@@ -108,12 +115,10 @@ static sc_status try_egl_display(sc_gpu_context *ctx, EGLDisplay display, const 
     const char *ext = eglQueryString(display, EGL_EXTENSIONS);
     if (!has_word(ext, "EGL_KHR_surfaceless_context")) {
         log_attempt(log, platform, "no EGL_KHR_surfaceless_context");
-        eglTerminate(display);
         return SC_ERR_GPU;
     }
     if (!eglBindAPI(EGL_OPENGL_API)) {
         log_attempt(log, platform, "no desktop OpenGL API");
-        eglTerminate(display);
         return SC_ERR_GPU;
     }
     /* Rendering goes to FBOs only, so any OpenGL-renderable config will do; EGL_SURFACE_TYPE 0
@@ -125,7 +130,6 @@ static sc_status try_egl_display(sc_gpu_context *ctx, EGLDisplay display, const 
         config = EGL_NO_CONFIG_KHR;
     else if (!eglChooseConfig(display, config_attribs, &config, 1, &nconfig) || nconfig < 1) {
         log_attempt(log, platform, "no OpenGL config");
-        eglTerminate(display);
         return SC_ERR_GPU;
     }
     const EGLint ctx_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
@@ -142,13 +146,11 @@ static sc_status try_egl_display(sc_gpu_context *ctx, EGLDisplay display, const 
         char what[96];
         snprintf(what, sizeof what, "no OpenGL 4.5 core context (EGL error 0x%04x)", (unsigned)eglGetError());
         log_attempt(log, platform, what);
-        eglTerminate(display);
         return SC_ERR_GPU;
     }
     if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, egl)) {
         log_attempt(log, platform, "context cannot be made current");
         eglDestroyContext(display, egl);
-        eglTerminate(display);
         return SC_ERR_GPU;
     }
     ctx->display = display;
@@ -159,10 +161,12 @@ static sc_status try_egl_display(sc_gpu_context *ctx, EGLDisplay display, const 
 static sc_status create_headless(sc_gpu_context *ctx, sc_gpu_platform platform, sc_error *err)
 {
     const char *client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-    if (!client)
-        return sc_error_set(err, SC_ERR_GPU, NULL, 0, -1, "EGL has no client extensions (EGL 1.5 needed)");
+    if (!client || !has_word(client, "EGL_EXT_platform_base"))
+        return sc_error_set(err, SC_ERR_GPU, NULL, 0, -1,
+                            "EGL lacks client extensions (EGL_EXT_platform_base)");
     attempt_log log = {""};
     EGLDeviceEXT device = platform == SC_GPU_PLATFORM_SURFACELESS ? NULL : find_hardware_device();
+    bool has_device_platform = has_word(client, "EGL_EXT_platform_device");
     bool surfaceless = has_word(client, "EGL_MESA_platform_surfaceless");
     /* Order: the hardware device first, then Mesa surfaceless (llvmpipe on machines without GPU). */
     for (int step = 0; step < 2; ++step) {
@@ -171,7 +175,7 @@ static sc_status create_headless(sc_gpu_context *ctx, sc_gpu_platform platform, 
         if (step == 0) {
             if (platform == SC_GPU_PLATFORM_SURFACELESS)
                 continue;
-            if (!device) {
+            if (!device || !has_device_platform) {
                 log_attempt(&log, name, "no hardware EGL device");
                 continue;
             }
@@ -249,7 +253,7 @@ void sc_gpu_context_destroy(sc_gpu_context *ctx)
         eglMakeCurrent(ctx->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         if (ctx->egl != EGL_NO_CONTEXT)
             eglDestroyContext(ctx->display, ctx->egl);
-        eglTerminate(ctx->display);
+        eglReleaseThread();
     }
     free(ctx);
 }
