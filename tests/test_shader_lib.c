@@ -10,6 +10,7 @@
 
 #include <epoxy/gl.h>
 
+#include <stdio.h>
 #include <string.h>
 
 static const sc_embedded_shader files[] = {
@@ -167,6 +168,23 @@ static void test_compose_errors(void **state)
     assert_string_equal(err.file, "placeholder.glsl");
     assert_int_equal(err.line, 3);
     assert_non_null(strstr(err.message, "@body@"));
+
+    /* A chain of 40 nested includes stops at the depth limit with the including line named. */
+    sc_embedded_shader chain[42];
+    char names[41][32], sources[41][64];
+    for (int i = 0; i <= 40; ++i) {
+        snprintf(names[i], sizeof names[i], "chain/%d.glsl", i);
+        if (i == 0)
+            snprintf(sources[i], sizeof sources[i], "#version 450 core\n#include \"chain/1.glsl\"\n");
+        else
+            snprintf(sources[i], sizeof sources[i], "// %d\n#include \"chain/%d.glsl\"\n", i, i + 1);
+        chain[i] = (sc_embedded_shader){names[i], sources[i]};
+    }
+    chain[41] = (sc_embedded_shader){NULL, NULL};
+    sc_shader_compose_desc deep = {.files = chain};
+    assert_int_equal(sc_shader_compose("chain/0.glsl", &deep, &src, &err), SC_ERR_PARSE);
+    assert_non_null(strstr(err.message, "deeper"));
+    assert_int_equal(err.line, 2);
 
     assert_int_equal(sc_shader_compose("noversion.glsl", &cd, &src, &err), SC_ERR_PARSE);
     assert_int_equal(err.line, 1);

@@ -66,6 +66,10 @@ void sc_gbuffer_destroy(sc_gbuffer *gb)
 
 void sc_gbuffer_clear(sc_gbuffer *gb)
 {
+    /* Clears obey scissor and write masks; a renderer may have left either set. */
+    glDisable(GL_SCISSOR_TEST);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDepthMask(GL_TRUE);
     const GLfloat zero[4] = {0, 0, 0, 0};
     const GLint no_id[4] = {-1, -1, 0, 0};
     for (int i = 0; i < SC_GBUFFER_CHANNELS; ++i)
