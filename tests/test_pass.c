@@ -51,7 +51,10 @@ static void test_pipeline_order_restart_errors(void **state)
 
     assert_int_equal(sc_pipeline_run(p, &err), SC_OK);
     assert_string_equal(t.log, "ab");
-    assert_true(sc_pipeline_pass_ms(p, 0) >= 0 && sc_pipeline_pass_ms(p, 1) >= 0);
+    /* Intervals, not timestamps: not a performance bound, a unit check (an absolute GPU clock
+     * read as an interval is ~1e6 ms and more). */
+    for (int i = 0; i < 2; ++i)
+        assert_true(sc_pipeline_pass_ms(p, i) >= 0 && sc_pipeline_pass_ms(p, i) < 60e3);
     assert_true(sc_pipeline_pass_ms(p, 2) < 0); /* disabled: not measured */
 
     assert_int_equal(sc_pipeline_set_enabled(p, "c", true, &err), SC_OK);

@@ -112,6 +112,12 @@ static void test_gbuffer_depth_and_normal(void **state)
     const float tilted[12] = {-1, -1, -3, 1, -1, -2, 1, 1, -2, -1, 1, -3};
     scene_add(&s, tilted, flat(0.6f, 0.6f, 0.6f, 1), 3);
     scene_render(&s, NULL, W, H);
+    /* The first frame of the context: its pass times are intervals, not clock readings (a unit
+     * check, not a performance bound; GL_TIME_ELAPSED on llvmpipe returned 2.6e12 ns here). */
+    sc_pipeline *pipe = sc_frame_pipeline(s.frame);
+    for (int i = 0; i < sc_pipeline_pass_count(pipe); ++i)
+        if (sc_pipeline_pass_enabled(pipe, i))
+            assert_true(sc_pipeline_pass_ms(pipe, i) >= 0 && sc_pipeline_pass_ms(pipe, i) < 60e3);
     const sc_gbuffer *gb = sc_frame_gbuffer(s.frame);
     float *depth = malloc(W * H * sizeof(float));
     float *normal = malloc(W * H * 3 * sizeof(float));

@@ -7,9 +7,13 @@
 
 #include <stdlib.h>
 
+/* Each slot is a pair of GL_TIMESTAMP queries (glQueryCounter) rather than one GL_TIME_ELAPSED
+ * query: on llvmpipe 22.3 an elapsed-time query around a pass that only clears came back as an
+ * absolute time (2.6e12 ns) in the first frame, while timestamps bracket any command stream.
+ * Timestamps also nest, so passes may time their own sub-steps. */
 struct sc_gpu_timer {
     int slots;
-    GLuint *queries;
+    GLuint *queries; /* 2 per slot: begin, end */
     bool *pending;
 };
 
@@ -20,7 +24,7 @@ sc_status sc_gpu_timer_create(int slots, sc_gpu_timer **out, sc_error *err)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "timer needs at least one slot");
     sc_gpu_timer *t = sc_calloc(1, sizeof *t);
     if (t) {
-        t->queries = sc_calloc((size_t)slots, sizeof *t->queries);
+        t->queries = sc_calloc(2 * (size_t)slots, sizeof *t->queries);
         t->pending = sc_calloc((size_t)slots, sizeof *t->pending);
     }
     if (!t || !t->queries || !t->pending) {
@@ -28,7 +32,7 @@ sc_status sc_gpu_timer_create(int slots, sc_gpu_timer **out, sc_error *err)
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for GPU timers");
     }
     t->slots = slots;
-    glCreateQueries(GL_TIME_ELAPSED, slots, t->queries);
+    glCreateQueries(GL_TIMESTAMP, 2 * slots, t->queries);
     *out = t;
     return SC_OK;
 }
@@ -38,7 +42,7 @@ void sc_gpu_timer_destroy(sc_gpu_timer *t)
     if (!t)
         return;
     if (t->queries && t->slots)
-        glDeleteQueries(t->slots, t->queries);
+        glDeleteQueries(2 * t->slots, t->queries);
     free(t->queries);
     free(t->pending);
     free(t);
@@ -47,13 +51,13 @@ void sc_gpu_timer_destroy(sc_gpu_timer *t)
 void sc_gpu_timer_begin(sc_gpu_timer *t, int slot)
 {
     if (t && slot >= 0 && slot < t->slots)
-        glBeginQuery(GL_TIME_ELAPSED, t->queries[slot]);
+        glQueryCounter(t->queries[2 * slot], GL_TIMESTAMP);
 }
 
 void sc_gpu_timer_end(sc_gpu_timer *t, int slot)
 {
     if (t && slot >= 0 && slot < t->slots) {
-        glEndQuery(GL_TIME_ELAPSED);
+        glQueryCounter(t->queries[2 * slot + 1], GL_TIMESTAMP);
         t->pending[slot] = true;
     }
 }
@@ -62,8 +66,9 @@ double sc_gpu_timer_ms(sc_gpu_timer *t, int slot)
 {
     if (!t || slot < 0 || slot >= t->slots || !t->pending[slot])
         return -1.0;
-    GLuint64 ns = 0;
-    glGetQueryObjectui64v(t->queries[slot], GL_QUERY_RESULT, &ns);
+    GLuint64 begin = 0, end = 0;
+    glGetQueryObjectui64v(t->queries[2 * slot], GL_QUERY_RESULT, &begin);
+    glGetQueryObjectui64v(t->queries[2 * slot + 1], GL_QUERY_RESULT, &end);
     t->pending[slot] = false;
-    return (double)ns * 1e-6;
+    return end >= begin ? (double)(end - begin) * 1e-6 : 0.0;
 }

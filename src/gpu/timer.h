@@ -1,5 +1,6 @@
-/* GPU timer queries (GL_TIME_ELAPSED), one per pass slot. Results are read after the frame, so a
- * slot must not be begun twice before its result was read. Non-nesting, as GL requires. */
+/* GPU timers, one slot per pass: begin/end record GPU timestamps (see timer.c for why not
+ * GL_TIME_ELAPSED). Results are read after the frame; a slot begun again before its result was
+ * read measures the new interval. Slots may nest. */
 #ifndef SC_GPU_TIMER_H
 #define SC_GPU_TIMER_H
 
