@@ -30,8 +30,9 @@ static void test_caps_sane(void **state)
     assert_true(c->max_compute_work_group_invocations >= 1024);
     assert_true(c->max_texture_size >= 16384);
     assert_true(c->max_draw_buffers >= 8);
-    assert_int_equal(c->abuffer_insert,
-                     c->int64_atomics ? SC_ABUFFER_INSERT_LOCK_FREE : SC_ABUFFER_INSERT_CRITICAL_SECTION);
+    /* Lock-free needs int64 atomics and is not implemented: the active variant is the critical
+     * section whatever the hardware offers. */
+    assert_int_equal(c->abuffer_insert, SC_ABUFFER_INSERT_CRITICAL_SECTION);
     /* The JSON form carries the same values. */
     char *json = sc_gpu_caps_to_json(c);
     assert_non_null(json);

@@ -70,7 +70,7 @@ typedef struct sc_gpu_caps {
     bool int64_atomics;               /* GL_NV_shader_atomic_int64: 64-bit SSBO atomics */
     bool conservative_raster;         /* NV or INTEL conservative rasterisation */
     char conservative_raster_ext[48]; /* the extension used, "" if none */
-    sc_abuffer_insert abuffer_insert; /* active A-buffer insertion variant */
+    sc_abuffer_insert abuffer_insert; /* active A-buffer insertion variant (a frame's default) */
     bool light_grid_conservative;     /* light grid uses conservative raster (§5.5.3) */
 } sc_gpu_caps;
 

@@ -75,8 +75,9 @@ void sc_gpu_caps_probe(sc_gpu_caps *caps, const char *platform)
             caps->conservative_raster = true;
             snprintf(caps->conservative_raster_ext, sizeof caps->conservative_raster_ext, "%s", cr[i]);
         }
-    caps->abuffer_insert =
-        caps->int64_atomics ? SC_ABUFFER_INSERT_LOCK_FREE : SC_ABUFFER_INSERT_CRITICAL_SECTION;
+    /* Lock-free insertion (int64_atomics) is not implemented yet, so the critical section is
+     * what runs everywhere; the caps report the variant that is really active. */
+    caps->abuffer_insert = SC_ABUFFER_INSERT_CRITICAL_SECTION;
     caps->light_grid_conservative = caps->conservative_raster;
 }
 
@@ -109,7 +110,8 @@ void sc_gpu_caps_print(const sc_gpu_caps *caps, FILE *out)
     fprintf(out, "conservative raster: %s%s%s\n", yes_no(caps->conservative_raster),
             caps->conservative_raster ? " " : "", caps->conservative_raster_ext);
     fprintf(out, "active variants:\n");
-    fprintf(out, "  A-buffer insertion: %s\n", sc_abuffer_insert_name(caps->abuffer_insert));
+    fprintf(out, "  A-buffer insertion: %s%s\n", sc_abuffer_insert_name(caps->abuffer_insert),
+            caps->int64_atomics ? " (lock-free possible, not implemented yet)" : "");
     fprintf(out, "  light grid:         %s\n",
             caps->light_grid_conservative ? "conservative rasterisation" : "fallback (§5.5.3)");
 }
