@@ -365,21 +365,20 @@ static void test_abuffer_overflow_regrows(void **state)
     sc_test_gpu_assert_clean(gpu);
 }
 
-/* FXAA leaves a pixel alone unless its 4-neighbourhood has contrast; in an unlit scene of flat
- * colours contrast exists only across object boundaries. So every pixel FXAA changed must have
- * a 4-neighbour with different ids — and it must change some (the triangle's slanted edges). */
+/* FXAA leaves a pixel alone unless its 4-neighbourhood has contrast. In this lit scene the colour
+ * varies smoothly inside the tilted triangle (view-dependent specular, a few 1/255 steps between
+ * neighbours, below the contrast threshold) and jumps only across its boundary. So every pixel
+ * FXAA changed must have a 4-neighbour with different ids, and it must change some (the slanted
+ * edges). A filter without the threshold would also move the interior pixels of the gradient. */
 static void test_fxaa_touches_only_edges(void **state)
 {
     sc_gpu_context *gpu = sc_test_gpu(state);
     scene s;
-    scene_begin(&s, gpu,
-                &(sc_frame_desc){.width = W,
-                                 .height = H,
-                                 .no_fxaa = true,
-                                 .shading = SC_SHADING_UNLIT,
-                                 .background = {0.05f, 0.05f, 0.05f}});
-    const float tri[12] = {-0.9f, -0.8f, -2, 0.85f, -0.3f, -2, 0.1f, 0.9f, -2, 0.1f, 0.9f, -2};
-    scene_add(&s, tri, flat(1.0f, 0.9f, 0.7f, 1), 5);
+    scene_begin(
+        &s, gpu,
+        &(sc_frame_desc){.width = W, .height = H, .no_fxaa = true, .background = {0.05f, 0.05f, 0.05f}});
+    const float tri[12] = {-0.9f, -0.8f, -2.4f, 0.85f, -0.3f, -1.8f, 0.1f, 0.9f, -2.1f, 0.1f, 0.9f, -2.1f};
+    scene_add(&s, tri, (sc_material){{1.0f, 0.9f, 0.7f}, 1.0f, 0.3f, 0.5f}, 5);
     uint8_t *plain = malloc(W * H * 4), *aa = malloc(W * H * 4);
     int *ids = malloc(W * H * 8);
     scene_render(&s, plain, W, H);
@@ -387,10 +386,12 @@ static void test_fxaa_touches_only_edges(void **state)
     assert_int_equal(sc_gbuffer_read(sc_frame_gbuffer(s.frame), SC_GBUFFER_IDS, ids, W * H * 8, &err), SC_OK);
     assert_int_equal(sc_pipeline_set_enabled(sc_frame_pipeline(s.frame), "fxaa", true, &err), SC_OK);
     scene_render(&s, aa, W, H);
-    int changed = 0;
+    int changed = 0, gradient = 0;
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
             int i = y * W + x;
+            if (ids[2 * i] == 5 && x > 0 && memcmp(plain + 4 * i, plain + 4 * (i - 1), 4))
+                ++gradient; /* interior variation exists, so the threshold is exercised */
             if (!memcmp(plain + 4 * i, aa + 4 * i, 4))
                 continue;
             ++changed;
@@ -405,6 +406,7 @@ static void test_fxaa_touches_only_edges(void **state)
                 fail_msg("FXAA changed pixel (%d, %d) away from any edge", x, y);
         }
     assert_true(changed > 50);
+    assert_true(gradient > 200);
     /* Timings were collected for every enabled pass. */
     sc_pipeline *p = sc_frame_pipeline(s.frame);
     for (int i = 0; i < sc_pipeline_pass_count(p); ++i)
