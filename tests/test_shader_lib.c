@@ -63,6 +63,65 @@ static const sc_embedded_shader files[] = {
     {"noversion.glsl", "layout(local_size_x = 1) in;\nvoid main() { }\n"},
     {NULL, NULL}};
 
+static const sc_embedded_shader stages[] = {
+    {"st/v.glsl",
+     "#version 450 core\nlayout(location = 0) in vec2 p;\nvoid main() { gl_Position = vec4(p, 0, 1); }\n"},
+    {"st/tc.glsl", "#version 450 core\n"
+                   "layout(vertices = 3) out;\n"
+                   "void main() {\n"
+                   "    gl_out[gl_InvocationID].gl_Position = gl_in[gl_InvocationID].gl_Position;\n"
+                   "    gl_TessLevelOuter[0] = gl_TessLevelOuter[1] = gl_TessLevelOuter[2] = 4.0;\n"
+                   "    gl_TessLevelInner[0] = 4.0;\n"
+                   "}\n"},
+    {"st/te.glsl",
+     "#version 450 core\n"
+     "layout(triangles) in;\n"
+     "void main() {\n"
+     "    gl_Position = gl_TessCoord.x * gl_in[0].gl_Position + gl_TessCoord.y * gl_in[1].gl_Position +\n"
+     "                  gl_TessCoord.z * gl_in[2].gl_Position;\n"
+     "}\n"},
+    {"st/g.glsl", "#version 450 core\n"
+                  "layout(triangles) in;\n"
+                  "layout(triangle_strip, max_vertices = 3) out;\n"
+                  "void main() {\n"
+                  "    for (int i = 0; i < 3; ++i) { gl_Position = gl_in[i].gl_Position; EmitVertex(); }\n"
+                  "    @geometry_extra@\n"
+                  "}\n"},
+    {"st/f.glsl", "#version 450 core\nout vec4 c;\nvoid main() { c = vec4(1); }\n"},
+    {NULL, NULL}};
+
+/* Every stage kind compiles and links through the composer; an error in the geometry stage
+ * (spliced through a placeholder on line 6) names that stage, file and line. */
+static void test_all_stages(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    sc_error err = {0};
+    sc_shader_define extra = {"geometry_extra", "EndPrimitive();"};
+    sc_program_desc d = {.vertex = "st/v.glsl",
+                         .tess_control = "st/tc.glsl",
+                         .tess_eval = "st/te.glsl",
+                         .geometry = "st/g.glsl",
+                         .fragment = "st/f.glsl",
+                         .compose = {.files = stages, .placeholders = &extra, .placeholder_count = 1}};
+    GLuint prog = 0;
+    if (sc_shader_program_create(&d, &prog, &err) != SC_OK)
+        fail_msg("%s:%d: %s", err.file, err.line, err.message);
+    GLint n = 0;
+    glGetProgramiv(prog, GL_ATTACHED_SHADERS, &n);
+    assert_int_equal(n, 0); /* shaders are detached and deleted once linked */
+    glDeleteProgram(prog);
+    extra.value = "EndPrimitive(q);";
+    assert_int_equal(sc_shader_program_create(&d, &prog, &err), SC_ERR_GPU);
+    assert_string_equal(err.file, "st/g.glsl");
+    assert_int_equal(err.line, 6);
+    assert_non_null(strstr(err.message, "geometry shader"));
+    sc_gpu_context_take_errors(gpu, NULL);
+    /* Compute together with graphics stages is refused before compiling anything. */
+    d.compute = "st/v.glsl";
+    assert_int_equal(sc_shader_program_create(&d, &prog, &err), SC_ERR_INVALID);
+    sc_test_gpu_assert_clean(gpu);
+}
+
 static int count(const char *hay, const char *needle)
 {
     int n = 0;
@@ -231,6 +290,7 @@ int main(void)
         cmocka_unit_test(test_errors_point_at_original_line),
         cmocka_unit_test(test_compose_errors),
         cmocka_unit_test(test_map_log_formats),
+        cmocka_unit_test(test_all_stages),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
 }
