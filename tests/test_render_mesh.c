@@ -101,9 +101,9 @@ static sc_material flat(float r, float g, float b, float a)
 
 /* Plane z = -2.5 + 0.5 x (a tilted quad): every covered pixel's depth is the ray parameter
  * 2.5 / (1 + 0.5 d.x) (ray d with d.z = -1), its normal (-0.5, 0, 1)/|.|. Float interpolation of
- * the eye position is good to ~1e-6 relative; 1e-4 leaves margin, and a depth that was
- * window-space z, or unprojected at the wrong pixel offset (half a pixel moves depth by ~5e-3),
- * fails. The normal is stored as RGBA16F (11-bit mantissa): 2e-3. */
+ * the eye position is good to ~1e-6 relative (measured: 5e-7 absolute); 1e-5 leaves margin, and
+ * a depth that was window-space z, or evaluated half a pixel off (~5e-3 here), fails. The normal
+ * is stored as RGBA16F (11-bit mantissa, measured error 6e-4): 2e-3. */
 static void test_gbuffer_depth_and_normal(void **state)
 {
     sc_gpu_context *gpu = sc_test_gpu(state);
@@ -129,6 +129,7 @@ static void test_gbuffer_depth_and_normal(void **state)
     const sc_camera *cam = sc_frame_camera(s.frame);
     const double nl = sqrt(1.25);
     int covered = 0;
+    double worst_depth = 0, worst_normal = 0;
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
             int i = y * W + x;
@@ -137,12 +138,17 @@ static void test_gbuffer_depth_and_normal(void **state)
             ++covered;
             sc_vec3 d = pixel_ray(cam, x, y, W, H);
             double t = 2.5 / (1.0 + 0.5 * d.x);
-            if (fabs(depth[i] - t) > 1e-4)
+            worst_depth = fmax(worst_depth, fabs(depth[i] - t));
+            worst_normal =
+                fmax(worst_normal, fabs(normal[3 * i] + 0.5 / nl) + fabs(normal[3 * i + 2] - 1.0 / nl));
+            if (fabs(depth[i] - t) > 1e-5)
                 fail_msg("pixel (%d, %d): depth %.7f, ray/plane %.7f", x, y, depth[i], t);
             sc_assert_near(normal[3 * i], -0.5 / nl, 2e-3);
             sc_assert_near(normal[3 * i + 1], 0.0, 2e-3);
             sc_assert_near(normal[3 * i + 2], 1.0 / nl, 2e-3);
         }
+    print_message("depth: %d pixels, largest error %.2g; normal: largest error %.2g\n", covered, worst_depth,
+                  worst_normal);
     /* The quad spans about half the 60-degree view: a large part of the image. */
     assert_true(covered > W * H / 8);
     /* --buffers: the saved PFM holds exactly the read-back depth, rows bottom-up as PFM wants. */
