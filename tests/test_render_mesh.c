@@ -35,15 +35,25 @@ static void quad(sc_mesh *m, const float corners[12])
 /* Camera at the origin looking down -z: eye space = world space. */
 static sc_camera eye_camera(int w, int h)
 {
-    return sc_camera_look_at(sc_v3(0, 0, 0), sc_v3(0, 0, -1), sc_v3(0, 1, 0),
-                             1.0471975511965976 /* 60 degrees */, (double)w / h, 0.1, 100.0);
+    return (sc_camera){.eye = sc_v3(0, 0, 0),
+                       .target = sc_v3(0, 0, -1),
+                       .up = sc_v3(0, 1, 0),
+                       .fov_y_deg = 60,
+                       .near_plane = 0.1,
+                       .far_plane = 100,
+                       .width = w,
+                       .height = h};
 }
 
-/* Eye-space direction (z = -1) of the ray through the centre of pixel (x, y). */
-static sc_vec3 pixel_ray(const sc_camera *c, int x, int y, int w, int h)
+/* tan(30 degrees): half the vertical field of view of eye_camera. */
+static const double TAN_HALF_FOV = 0.57735026918962576;
+
+/* Eye-space direction (z = -1) of the ray through the centre of pixel (x, y), GL row order
+ * (y = 0 at the bottom), for a camera like eye_camera. */
+static sc_vec3 pixel_ray(int x, int y, int w, int h)
 {
     double nx = 2.0 * (x + 0.5) / w - 1.0, ny = 2.0 * (y + 0.5) / h - 1.0;
-    return sc_v3(nx / c->projection.m[0], ny / c->projection.m[5], -1.0);
+    return sc_v3(nx * TAN_HALF_FOV * w / h, ny * TAN_HALF_FOV, -1.0);
 }
 
 typedef struct scene {
@@ -126,7 +136,6 @@ static void test_gbuffer_depth_and_normal(void **state)
     assert_int_equal(sc_gbuffer_read(gb, SC_GBUFFER_DEPTH, depth, W * H * sizeof(float), &err), SC_OK);
     assert_int_equal(sc_gbuffer_read(gb, SC_GBUFFER_NORMAL, normal, W * H * 3 * sizeof(float), &err), SC_OK);
     assert_int_equal(sc_gbuffer_read(gb, SC_GBUFFER_IDS, ids, W * H * 2 * sizeof(int), &err), SC_OK);
-    const sc_camera *cam = sc_frame_camera(s.frame);
     const double nl = sqrt(1.25);
     int covered = 0;
     double worst_depth = 0, worst_normal = 0;
@@ -136,7 +145,7 @@ static void test_gbuffer_depth_and_normal(void **state)
             if (ids[2 * i] != 3)
                 continue;
             ++covered;
-            sc_vec3 d = pixel_ray(cam, x, y, W, H);
+            sc_vec3 d = pixel_ray(x, y, W, H);
             double t = 2.5 / (1.0 + 0.5 * d.x);
             worst_depth = fmax(worst_depth, fabs(depth[i] - t));
             worst_normal =
@@ -204,11 +213,12 @@ static void test_face_ids(void **state)
     assert_int_equal(sc_gbuffer_read(sc_frame_gbuffer(s.frame), SC_GBUFFER_IDS, ids, W * H * 8, &err), SC_OK);
     assert_int_equal(sc_gbuffer_read(sc_frame_gbuffer(s.frame), SC_GBUFFER_DEPTH, depth, W * H * 4, &err),
                      SC_OK);
-    const sc_camera *cam = sc_frame_camera(s.frame);
+    /* Pinhole projection of the corners (eye space = world space), in GL pixel rows. */
     double px[4][2];
     for (int k = 0; k < 4; ++k) {
-        sc_vec3 ndc = sc_mat4_transform_point(cam->projection, sc_v3(q[3 * k], q[3 * k + 1], q[3 * k + 2]));
-        px[k][0] = (ndc.x + 1) * 0.5 * W, px[k][1] = (ndc.y + 1) * 0.5 * H;
+        double z = -q[3 * k + 2];
+        px[k][0] = (q[3 * k] / (z * TAN_HALF_FOV) + 1) * 0.5 * W;
+        px[k][1] = (q[3 * k + 1] / (z * TAN_HALF_FOV) + 1) * 0.5 * H;
     }
     int counted[2] = {0, 0};
     for (int y = 0; y < H; ++y)
@@ -440,7 +450,6 @@ static void test_lit_shading_matches_reference(void **state)
     scene_render(&s, img, W, H);
     sc_error err = {0};
     assert_int_equal(sc_gbuffer_read(sc_frame_gbuffer(s.frame), SC_GBUFFER_IDS, ids, W * H * 8, &err), SC_OK);
-    const sc_camera *cam = sc_frame_camera(s.frame);
     const sc_light_rig rig = sc_light_rig_default();
     const sc_vec3 n = sc_v3_norm(sc_v3(-0.5, 0, 1));
     int checked = 0, worst = 0;
@@ -452,7 +461,7 @@ static void test_lit_shading_matches_reference(void **state)
                     interior = interior && ids[2 * ((y + dy) * W + x + dx)] == 4;
             if (!interior)
                 continue;
-            sc_vec3 d = pixel_ray(cam, x, y, W, H);
+            sc_vec3 d = pixel_ray(x, y, W, H);
             sc_vec3 p = sc_v3_scale(d, 2.5 / (1.0 + 0.5 * d.x));
             sc_vec3 c = sc_shade(&rig, p, n, sc_v3(0.8, 0.6, 0.2), 0.4, 0.2);
             const double want[3] = {c.x, c.y, c.z};
@@ -492,8 +501,14 @@ static void test_real_mesh(void **state)
     double r = 0.5 * sc_box3_diag(box), dist = 3 * r;
     sc_frame *frame = NULL;
     assert_int_equal(sc_frame_create(gpu, &(sc_frame_desc){.width = W, .height = H}, &frame, &err), SC_OK);
-    sc_camera cam = sc_camera_look_at(sc_v3_add(centre, sc_v3(0.3 * dist, 0.5 * dist, dist)), centre,
-                                      sc_v3(0, 1, 0), 0.7, 1.0, 0.1 * r, 10 * r);
+    sc_camera cam = {.eye = sc_v3_add(centre, sc_v3(0.3 * dist, 0.5 * dist, dist)),
+                     .target = centre,
+                     .up = sc_v3(0, 1, 0),
+                     .fov_y_deg = 40,
+                     .near_plane = 0.1 * r,
+                     .far_plane = 10 * r,
+                     .width = W,
+                     .height = H};
     sc_frame_set_camera(frame, &cam);
     sc_mesh_renderer *mr = NULL;
     if (sc_mesh_renderer_create(frame, &mesh, &(sc_mesh_renderer_desc){.object_id = 1}, &mr, &err) != SC_OK)

@@ -33,16 +33,20 @@ void sc_composite_destroy(sc_composite *c)
     memset(c, 0, sizeof *c);
 }
 
-/* Inverse of the perspective matrix of sc_mat4_perspective (closed form: it has five entries). */
-static sc_mat4 inverse_perspective(sc_mat4 p)
+/* Inverse of the camera's perspective projection, column-major for GL. The projection has five
+ * entries (row-major a, b, c, d at [0], [5], [10], [11], -1 at [14]), so the inverse is closed-form:
+ * x/a, y/b, z_eye = -w, w_eye = (z + c w) / d. */
+static void inverse_projection(const sc_camera *camera, float inv[16])
 {
-    sc_mat4 r = {{0}};
-    r.m[0] = 1.0f / p.m[0];
-    r.m[5] = 1.0f / p.m[5];
-    r.m[11] = 1.0f / p.m[14];
-    r.m[14] = -1.0f;
-    r.m[15] = p.m[10] / p.m[14];
-    return r;
+    double p[16];
+    sc_camera_projection_matrix(camera, p);
+    for (int i = 0; i < 16; ++i)
+        inv[i] = 0.0f;
+    inv[0] = (float)(1.0 / p[0]);
+    inv[5] = (float)(1.0 / p[5]);
+    inv[11] = (float)(1.0 / p[11]); /* column 2, row 3 */
+    inv[14] = -1.0f;                /* column 3, row 2 */
+    inv[15] = (float)(p[10] / p[11]);
 }
 
 sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc_abuffer *ab,
@@ -52,8 +56,9 @@ sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc
     /* The geometry pass wrote the A-buffer with SSBO stores and the G-buffer as render targets. */
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
     glUseProgram(c->program);
-    sc_mat4 inv = inverse_perspective(camera->projection);
-    glUniformMatrix4fv(glGetUniformLocation(c->program, "sc_inverse_projection"), 1, GL_FALSE, inv.m);
+    float inv[16];
+    inverse_projection(camera, inv);
+    glUniformMatrix4fv(glGetUniformLocation(c->program, "sc_inverse_projection"), 1, GL_FALSE, inv);
     glUniform2f(glGetUniformLocation(c->program, "sc_viewport"), (float)gb->width, (float)gb->height);
     glUniform3fv(glGetUniformLocation(c->program, "sc_background"), 1, background);
     glUniform1i(glGetUniformLocation(c->program, "sc_unlit"), shading == SC_SHADING_UNLIT);

@@ -113,8 +113,15 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
     f->desc = *desc;
     if (!f->desc.max_restarts)
         f->desc.max_restarts = 2;
-    f->camera = sc_camera_look_at(sc_v3(0, 0, 1), sc_v3(0, 0, 0), sc_v3(0, 1, 0), 1.0,
-                                  (double)desc->width / desc->height, 0.1, 100);
+    /* Until the caller sets one: at (0, 0, 1) looking at the origin. */
+    f->camera = (sc_camera){.eye = sc_v3(0, 0, 1),
+                            .target = sc_v3(0, 0, 0),
+                            .up = sc_v3(0, 1, 0),
+                            .fov_y_deg = 60,
+                            .near_plane = 0.1,
+                            .far_plane = 100,
+                            .width = desc->width,
+                            .height = desc->height};
     sc_abuffer_desc ad = {.width = desc->width,
                           .height = desc->height,
                           .budget = desc->abuffer_budget,

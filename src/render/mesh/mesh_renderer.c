@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "gpu/gl_error.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -16,6 +17,7 @@
 struct sc_mesh_renderer {
     sc_mesh_renderer_desc desc;
     size_t triangles;
+    double origin[3]; /* uploaded positions are relative to this */
     sc_gpu_buffer positions, indices;
     GLuint program, vao;
 };
@@ -47,10 +49,23 @@ sc_status sc_mesh_renderer_create(const sc_frame *frame, const sc_mesh *mesh,
     r->desc = desc ? *desc : (sc_mesh_renderer_desc){0};
     if (all_zero(&r->desc.material, sizeof r->desc.material))
         r->desc.material = sc_material_default();
-    if (all_zero(&r->desc.model, sizeof r->desc.model))
-        r->desc.model = sc_mat4_identity();
     r->triangles = mesh->triangle_count;
-    st = sc_gpu_buffer_create(&r->positions, 3 * mesh->vertex_count * sizeof(float), mesh->positions, err);
+    float *local = sc_calloc(3 * mesh->vertex_count, sizeof(float));
+    if (!local) {
+        sc_mesh_renderer_destroy(r);
+        return sc_error_set(err, SC_ERR_NOMEM, mesh->source, 0, -1, "out of memory uploading the mesh");
+    }
+    for (int k = 0; k < 3; ++k) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t i = 0; i < mesh->vertex_count; ++i)
+            lo = fmin(lo, mesh->positions[3 * i + (size_t)k]),
+            hi = fmax(hi, mesh->positions[3 * i + (size_t)k]);
+        r->origin[k] = 0.5 * (lo + hi);
+        for (size_t i = 0; i < mesh->vertex_count; ++i)
+            local[3 * i + (size_t)k] = (float)(mesh->positions[3 * i + (size_t)k] - r->origin[k]);
+    }
+    st = sc_gpu_buffer_create(&r->positions, 3 * mesh->vertex_count * sizeof(float), local, err);
+    free(local);
     if (st == SC_OK)
         st = sc_gpu_buffer_create(&r->indices, 3 * mesh->triangle_count * sizeof(uint32_t), mesh->indices,
                                   err);
@@ -100,10 +115,11 @@ sc_status sc_mesh_renderer_draw(void *renderer, const sc_frame *frame, sc_error 
 {
     sc_mesh_renderer *r = renderer;
     const sc_camera *cam = sc_frame_camera(frame);
-    sc_mat4 model_view = sc_mat4_mul(cam->view, r->desc.model);
+    float model_view[16], mvp[16];
+    sc_camera_gl_matrices(cam, r->origin, model_view, mvp);
     glUseProgram(r->program);
-    glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_model_view"), 1, GL_FALSE, model_view.m);
-    glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_projection"), 1, GL_FALSE, cam->projection.m);
+    glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_model_view"), 1, GL_FALSE, model_view);
+    glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_mvp"), 1, GL_FALSE, mvp);
     glUniform1i(glGetUniformLocation(r->program, "sc_mesh_object_id"), r->desc.object_id);
     sc_material_apply(&r->desc.material, r->program);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_POSITIONS, r->positions.id);

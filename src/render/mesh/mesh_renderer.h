@@ -1,6 +1,8 @@
 /* Triangle-mesh renderer: the simplest geometry on the shared shader interface. Vertex pulling
  * from SSBOs (positions, indices), exact flat face normals from gl_PrimitiveID, face id =
- * triangle index, one constant material per mesh; transparent materials go to the A-buffer. */
+ * triangle index, one constant material per mesh; transparent materials go to the A-buffer.
+ * Positions are uploaded recentred on the mesh's bounding-box centre (DESIGN.md: GPU data in
+ * float, recentred per object). */
 #ifndef SC_RENDER_MESH_MESH_RENDERER_H
 #define SC_RENDER_MESH_MESH_RENDERER_H
 
@@ -10,7 +12,6 @@
 
 typedef struct sc_mesh_renderer_desc {
     sc_material material; /* all zero = sc_material_default() */
-    sc_mat4 model;        /* model -> world; all zero = identity */
     int object_id;        /* written to the G-/A-buffer ids */
 } sc_mesh_renderer_desc;
 
