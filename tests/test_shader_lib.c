@@ -10,6 +10,7 @@
 
 #include <epoxy/gl.h>
 
+#include <stdio.h>
 #include <string.h>
 
 static const sc_embedded_shader files[] = {
@@ -18,7 +19,7 @@ static const sc_embedded_shader files[] = {
                   "#include \"common/b.glsl\"\n"
                   "layout(local_size_x = 1) in;\n"
                   "layout(std430, binding = 0) buffer Out { int v[]; };\n"
-                  "@extra_functions@\n"
+                  "@extra_functions@ // a comment may mention @unknown@ freely\n"
                   "void main() {\n"
                   "    v[0] = fa();\n"
                   "    v[1] = fb();\n"
@@ -62,6 +63,65 @@ static const sc_embedded_shader files[] = {
     {"noversion.glsl", "layout(local_size_x = 1) in;\nvoid main() { }\n"},
     {NULL, NULL}};
 
+static const sc_embedded_shader stages[] = {
+    {"st/v.glsl",
+     "#version 450 core\nlayout(location = 0) in vec2 p;\nvoid main() { gl_Position = vec4(p, 0, 1); }\n"},
+    {"st/tc.glsl", "#version 450 core\n"
+                   "layout(vertices = 3) out;\n"
+                   "void main() {\n"
+                   "    gl_out[gl_InvocationID].gl_Position = gl_in[gl_InvocationID].gl_Position;\n"
+                   "    gl_TessLevelOuter[0] = gl_TessLevelOuter[1] = gl_TessLevelOuter[2] = 4.0;\n"
+                   "    gl_TessLevelInner[0] = 4.0;\n"
+                   "}\n"},
+    {"st/te.glsl",
+     "#version 450 core\n"
+     "layout(triangles) in;\n"
+     "void main() {\n"
+     "    gl_Position = gl_TessCoord.x * gl_in[0].gl_Position + gl_TessCoord.y * gl_in[1].gl_Position +\n"
+     "                  gl_TessCoord.z * gl_in[2].gl_Position;\n"
+     "}\n"},
+    {"st/g.glsl", "#version 450 core\n"
+                  "layout(triangles) in;\n"
+                  "layout(triangle_strip, max_vertices = 3) out;\n"
+                  "void main() {\n"
+                  "    for (int i = 0; i < 3; ++i) { gl_Position = gl_in[i].gl_Position; EmitVertex(); }\n"
+                  "    @geometry_extra@\n"
+                  "}\n"},
+    {"st/f.glsl", "#version 450 core\nout vec4 c;\nvoid main() { c = vec4(1); }\n"},
+    {NULL, NULL}};
+
+/* Every stage kind compiles and links through the composer; an error in the geometry stage
+ * (spliced through a placeholder on line 6) names that stage, file and line. */
+static void test_all_stages(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    sc_error err = {0};
+    sc_shader_define extra = {"geometry_extra", "EndPrimitive();"};
+    sc_program_desc d = {.vertex = "st/v.glsl",
+                         .tess_control = "st/tc.glsl",
+                         .tess_eval = "st/te.glsl",
+                         .geometry = "st/g.glsl",
+                         .fragment = "st/f.glsl",
+                         .compose = {.files = stages, .placeholders = &extra, .placeholder_count = 1}};
+    GLuint prog = 0;
+    if (sc_shader_program_create(&d, &prog, &err) != SC_OK)
+        fail_msg("%s:%d: %s", err.file, err.line, err.message);
+    GLint n = 0;
+    glGetProgramiv(prog, GL_ATTACHED_SHADERS, &n);
+    assert_int_equal(n, 0); /* shaders are detached and deleted once linked */
+    glDeleteProgram(prog);
+    extra.value = "EndPrimitive(q);";
+    assert_int_equal(sc_shader_program_create(&d, &prog, &err), SC_ERR_GPU);
+    assert_string_equal(err.file, "st/g.glsl");
+    assert_int_equal(err.line, 6);
+    assert_non_null(strstr(err.message, "geometry shader"));
+    sc_gpu_context_take_errors(gpu, NULL);
+    /* Compute together with graphics stages is refused before compiling anything. */
+    d.compute = "st/v.glsl";
+    assert_int_equal(sc_shader_program_create(&d, &prog, &err), SC_ERR_INVALID);
+    sc_test_gpu_assert_clean(gpu);
+}
+
 static int count(const char *hay, const char *needle)
 {
     int n = 0;
@@ -94,8 +154,10 @@ static void test_includes_and_placeholders(void **state)
     assert_int_equal(count(src.text, "marker-a"), 1);
     assert_int_equal(count(src.text, "marker-c"), 1);
     assert_int_equal(count(src.text, "int fb()"), 1);
-    assert_int_equal(count(src.text, "@"), 0);
-    assert_int_equal(src.file_count, 5); /* main, a, b, c, @extra_functions@ */
+    assert_int_equal(count(src.text, "@value@"), 0);
+    assert_int_equal(count(src.text, "@extra_functions@"), 0);
+    assert_int_equal(count(src.text, "@unknown@"), 1); /* in a comment: copied, not an error */
+    assert_int_equal(src.file_count, 5);               /* main, a, b, c, @extra_functions@ */
     assert_string_equal(src.files[0], "main.glsl");
     assert_string_equal(src.files[4], "@extra_functions@");
     sc_shader_source_free(&src);
@@ -166,6 +228,23 @@ static void test_compose_errors(void **state)
     assert_int_equal(err.line, 3);
     assert_non_null(strstr(err.message, "@body@"));
 
+    /* A chain of 40 nested includes stops at the depth limit with the including line named. */
+    sc_embedded_shader chain[42];
+    char names[41][32], sources[41][64];
+    for (int i = 0; i <= 40; ++i) {
+        snprintf(names[i], sizeof names[i], "chain/%d.glsl", i);
+        if (i == 0)
+            snprintf(sources[i], sizeof sources[i], "#version 450 core\n#include \"chain/1.glsl\"\n");
+        else
+            snprintf(sources[i], sizeof sources[i], "// %d\n#include \"chain/%d.glsl\"\n", i, i + 1);
+        chain[i] = (sc_embedded_shader){names[i], sources[i]};
+    }
+    chain[41] = (sc_embedded_shader){NULL, NULL};
+    sc_shader_compose_desc deep = {.files = chain};
+    assert_int_equal(sc_shader_compose("chain/0.glsl", &deep, &src, &err), SC_ERR_PARSE);
+    assert_non_null(strstr(err.message, "deeper"));
+    assert_int_equal(err.line, 2);
+
     assert_int_equal(sc_shader_compose("noversion.glsl", &cd, &src, &err), SC_ERR_PARSE);
     assert_int_equal(err.line, 1);
     assert_int_equal(sc_shader_compose("absent.glsl", &cd, &src, &err), SC_ERR_IO);
@@ -211,6 +290,7 @@ int main(void)
         cmocka_unit_test(test_errors_point_at_original_line),
         cmocka_unit_test(test_compose_errors),
         cmocka_unit_test(test_map_log_formats),
+        cmocka_unit_test(test_all_stages),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
 }

@@ -1,0 +1,82 @@
+#include "render/composite.h"
+
+#include "core/error.h"
+#include "gpu/gl_error.h"
+#include "render/shading.h"
+
+#include <string.h>
+
+sc_status sc_composite_create(sc_composite *c, const sc_abuffer *ab, sc_error *err)
+{
+    memset(c, 0, sizeof *c);
+    sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT];
+    sc_abuffer_defines(ab, defines);
+    sc_status st = sc_shader_program_create(
+        &(sc_program_desc){.vertex = "render/fullscreen.glsl",
+                           .fragment = "render/composite.glsl",
+                           .compose = {.defines = defines, .define_count = SC_ABUFFER_DEFINE_COUNT}},
+        &c->program, err);
+    if (st != SC_OK)
+        return st;
+    glCreateVertexArrays(1, &c->vao);
+    return SC_OK;
+}
+
+void sc_composite_destroy(sc_composite *c)
+{
+    if (!c)
+        return;
+    if (c->program)
+        glDeleteProgram(c->program);
+    if (c->vao)
+        glDeleteVertexArrays(1, &c->vao);
+    memset(c, 0, sizeof *c);
+}
+
+/* Inverse of the camera's perspective projection, column-major for GL. The projection has five
+ * entries (row-major a, b, c, d at [0], [5], [10], [11], -1 at [14]), so the inverse is closed-form:
+ * x/a, y/b, z_eye = -w, w_eye = (z + c w) / d. */
+static void inverse_projection(const sc_camera *camera, float inv[16])
+{
+    double p[16];
+    sc_camera_projection_matrix(camera, p);
+    for (int i = 0; i < 16; ++i)
+        inv[i] = 0.0f;
+    inv[0] = (float)(1.0 / p[0]);
+    inv[5] = (float)(1.0 / p[5]);
+    inv[11] = (float)(1.0 / p[11]); /* column 2, row 3 */
+    inv[14] = -1.0f;                /* column 3, row 2 */
+    inv[15] = (float)(p[10] / p[11]);
+}
+
+sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc_abuffer *ab,
+                           const sc_camera *camera, sc_shading shading, const float background[3],
+                           sc_error *err)
+{
+    /* The geometry pass wrote the A-buffer with SSBO stores and the G-buffer as render targets. */
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
+    glUseProgram(c->program);
+    float inv[16];
+    inverse_projection(camera, inv);
+    glUniformMatrix4fv(glGetUniformLocation(c->program, "sc_inverse_projection"), 1, GL_FALSE, inv);
+    glUniform2f(glGetUniformLocation(c->program, "sc_viewport"), (float)gb->width, (float)gb->height);
+    glUniform3fv(glGetUniformLocation(c->program, "sc_background"), 1, background);
+    glUniform1i(glGetUniformLocation(c->program, "sc_unlit"), shading == SC_SHADING_UNLIT);
+    const sc_light_rig rig = sc_light_rig_default();
+    float dir[3 * SC_LIGHT_COUNT], intensity[SC_LIGHT_COUNT];
+    for (int i = 0; i < SC_LIGHT_COUNT; ++i) {
+        dir[3 * i] = (float)rig.direction[i].x, dir[3 * i + 1] = (float)rig.direction[i].y;
+        dir[3 * i + 2] = (float)rig.direction[i].z, intensity[i] = (float)rig.intensity[i];
+    }
+    glUniform3fv(glGetUniformLocation(c->program, "sc_light_direction"), SC_LIGHT_COUNT, dir);
+    glUniform1fv(glGetUniformLocation(c->program, "sc_light_intensity"), SC_LIGHT_COUNT, intensity);
+    glUniform1f(glGetUniformLocation(c->program, "sc_light_ambient"), (float)rig.ambient);
+    sc_gbuffer_bind_textures(gb, 0);
+    sc_abuffer_bind(ab);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glBindVertexArray(c->vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    return sc_gl_check("composite", err);
+}

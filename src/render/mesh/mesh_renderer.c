@@ -1,0 +1,131 @@
+#include "render/mesh/mesh_renderer.h"
+
+#include "core/alloc.h"
+#include "core/error.h"
+#include "gpu/gl_error.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* SSBO bindings after the A-buffer's 0..2; the shaders get them as defines. */
+#define BINDING_POSITIONS 3
+#define BINDING_INDICES   4
+#define STR_(x)           #x
+#define STR(x)            STR_(x)
+
+struct sc_mesh_renderer {
+    sc_mesh_renderer_desc desc;
+    size_t triangles;
+    double origin[3]; /* uploaded positions are relative to this */
+    sc_gpu_buffer positions, indices;
+    GLuint program, vao;
+};
+
+static bool all_zero(const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; ++i)
+        if (b[i])
+            return false;
+    return true;
+}
+
+sc_status sc_mesh_renderer_create(const sc_frame *frame, const sc_mesh *mesh,
+                                  const sc_mesh_renderer_desc *desc, sc_mesh_renderer **out, sc_error *err)
+{
+    *out = NULL;
+    if (!mesh->triangle_count || !mesh->vertex_count)
+        return sc_error_set(err, SC_ERR_INVALID, mesh->source, 0, -1, "empty mesh");
+    if (3 * mesh->triangle_count > INT32_MAX)
+        return sc_error_set(err, SC_ERR_UNSUPPORTED, mesh->source, 0, -1,
+                            "%zu triangles exceed one draw call", mesh->triangle_count);
+    sc_status st = sc_mesh_validate(mesh, err);
+    if (st != SC_OK)
+        return st;
+    sc_mesh_renderer *r = sc_calloc(1, sizeof *r);
+    if (!r)
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a mesh renderer");
+    r->desc = desc ? *desc : (sc_mesh_renderer_desc){0};
+    if (all_zero(&r->desc.material, sizeof r->desc.material))
+        r->desc.material = sc_material_default();
+    r->triangles = mesh->triangle_count;
+    float *local = sc_calloc(3 * mesh->vertex_count, sizeof(float));
+    if (!local) {
+        sc_mesh_renderer_destroy(r);
+        return sc_error_set(err, SC_ERR_NOMEM, mesh->source, 0, -1, "out of memory uploading the mesh");
+    }
+    for (int k = 0; k < 3; ++k) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t i = 0; i < mesh->vertex_count; ++i)
+            lo = fmin(lo, mesh->positions[3 * i + (size_t)k]),
+            hi = fmax(hi, mesh->positions[3 * i + (size_t)k]);
+        r->origin[k] = 0.5 * (lo + hi);
+        for (size_t i = 0; i < mesh->vertex_count; ++i)
+            local[3 * i + (size_t)k] = (float)(mesh->positions[3 * i + (size_t)k] - r->origin[k]);
+    }
+    st = sc_gpu_buffer_create(&r->positions, 3 * mesh->vertex_count * sizeof(float), local, err);
+    free(local);
+    if (st == SC_OK)
+        st = sc_gpu_buffer_create(&r->indices, 3 * mesh->triangle_count * sizeof(uint32_t), mesh->indices,
+                                  err);
+    if (st == SC_OK) {
+        sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT + 3];
+        sc_frame_shader_defines(frame, defines);
+        defines[SC_ABUFFER_DEFINE_COUNT] =
+            (sc_shader_define){"SC_MESH_BINDING_POSITIONS", STR(BINDING_POSITIONS)};
+        defines[SC_ABUFFER_DEFINE_COUNT + 1] =
+            (sc_shader_define){"SC_MESH_BINDING_INDICES", STR(BINDING_INDICES)};
+        defines[SC_ABUFFER_DEFINE_COUNT + 2] = (sc_shader_define){
+            "SC_MATERIAL_TRANSPARENT", sc_material_transparent(&r->desc.material) ? "1" : "0"};
+        sc_shader_define placeholders[SC_MATERIAL_PLACEHOLDER_COUNT];
+        sc_material_placeholders(placeholders);
+        st = sc_shader_program_create(
+            &(sc_program_desc){.vertex = "mesh/vertex.glsl",
+                               .fragment = "mesh/fragment.glsl",
+                               .compose = {.defines = defines,
+                                           .define_count = SC_ABUFFER_DEFINE_COUNT + 3,
+                                           .placeholders = placeholders,
+                                           .placeholder_count = SC_MATERIAL_PLACEHOLDER_COUNT}},
+            &r->program, err);
+    }
+    if (st != SC_OK) {
+        sc_mesh_renderer_destroy(r);
+        return st;
+    }
+    glCreateVertexArrays(1, &r->vao);
+    *out = r;
+    return SC_OK;
+}
+
+void sc_mesh_renderer_destroy(sc_mesh_renderer *r)
+{
+    if (!r)
+        return;
+    sc_gpu_buffer_destroy(&r->positions);
+    sc_gpu_buffer_destroy(&r->indices);
+    if (r->program)
+        glDeleteProgram(r->program);
+    if (r->vao)
+        glDeleteVertexArrays(1, &r->vao);
+    free(r);
+}
+
+sc_status sc_mesh_renderer_draw(void *renderer, const sc_frame *frame, sc_error *err)
+{
+    sc_mesh_renderer *r = renderer;
+    const sc_camera *cam = sc_frame_camera(frame);
+    float model_view[16], mvp[16];
+    sc_camera_gl_matrices(cam, r->origin, model_view, mvp);
+    glUseProgram(r->program);
+    glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_model_view"), 1, GL_FALSE, model_view);
+    glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_mvp"), 1, GL_FALSE, mvp);
+    glUniform1i(glGetUniformLocation(r->program, "sc_mesh_object_id"), r->desc.object_id);
+    sc_material_apply(&r->desc.material, r->program);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_POSITIONS, r->positions.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_INDICES, r->indices.id);
+    glBindVertexArray(r->vao);
+    glDrawArrays(GL_TRIANGLES, 0, (GLsizei)(3 * r->triangles));
+    glBindVertexArray(0);
+    return sc_gl_check("mesh draw", err);
+}
