@@ -216,6 +216,8 @@ static void matrices(float mv[16], float mvp[16])
     sc_camera_gl_matrices(&cam, origin, mv, mvp);
 }
 
+static const char *const alloc_name[] = {"interleaved", "global"};
+
 typedef struct ctx {
     sc_pass1 *p1;
     sc_pass2 *p2;
@@ -366,29 +368,33 @@ static void test_lists_match_reference(void **state)
     for (uint32_t f = s.faces; f-- > 0;)
         if (f % 5 != 2)
             faces[nf++] = f;
-    sc_ilist_host gpu, ref;
-    sc_ilist_stats st;
-    gpu_lists(&c, mesh, faces, nf, &(sc_ilist_desc){W, H, 8, 8, 4, 0, 0}, SC_ILIST_SORT_AUTO, &gpu, &st,
-              NULL);
-    assert_sorted(&gpu);
     float mv[16], mvp[16];
     matrices(mv, mvp);
+    sc_ilist_host ref;
     unsigned char *near_edge = NULL;
     CHECK(sc_ilist_ref_build(&md, faces, nf, mv, mvp, W, H, 0.01, &ref, &near_edge, &err_));
-    int compared = compare_with_reference(&gpu, &ref, near_edge, seed);
-    /* The comparison must cover most of the image, and the scene must really overlap. */
-    assert_true(compared > W * H * 8 / 10);
     uint32_t longest = 0;
     for (int p = 0; p < W * H; ++p)
         if (ref.offsets[p + 1] - ref.offsets[p] > longest)
             longest = ref.offsets[p + 1] - ref.offsets[p];
-    print_message("%u fragments, longest list %u, %u pages (budget), overhead %.1f%%\n",
-                  (unsigned)st.fragments, longest, st.pages_needed, 100 * st.overhead);
-    assert_true(longest >= 8);
-    assert_int_equal(st.fragments, gpu.offsets[W * H]);
-    assert_int_equal(st.dropped, 0);
+    assert_true(longest >= 8); /* the scene must really overlap */
+    for (int a = 0; a < 2; ++a) {
+        sc_ilist_host gpu;
+        sc_ilist_stats st;
+        gpu_lists(&c, mesh, faces, nf, &(sc_ilist_desc){W, H, 8, 8, 4, 0, 0, (sc_ilist_alloc)a},
+                  SC_ILIST_SORT_AUTO, &gpu, &st, NULL);
+        assert_sorted(&gpu);
+        print_message("%s allocation: ", alloc_name[a]);
+        int compared = compare_with_reference(&gpu, &ref, near_edge, seed);
+        /* The comparison must cover most of the image. */
+        assert_true(compared > W * H * 8 / 10);
+        print_message("%u fragments, longest list %u, %u pages, overhead %.1f%%\n", (unsigned)st.fragments,
+                      longest, st.pages_needed, 100 * st.overhead);
+        assert_int_equal(st.fragments, gpu.offsets[W * H]);
+        assert_int_equal(st.dropped, 0);
+        sc_ilist_host_free(&gpu);
+    }
     free(near_edge);
-    sc_ilist_host_free(&gpu);
     sc_ilist_host_free(&ref);
     sc_hull_mesh_destroy(mesh);
     scene_free(&s);
@@ -435,36 +441,48 @@ static void test_overflow_grows_to_identical_lists(void **state)
     int rb = -1, rs = -1;
     gpu_lists(&c, mesh, faces, nf, &(sc_ilist_desc){W, H, 16, 16, 4, 400000, 0}, SC_ILIST_SORT_AUTO, &big,
               &sb, &rb);
-    gpu_lists(&c, mesh, faces, nf, &(sc_ilist_desc){W, H, 16, 16, 4, 1, 0}, SC_ILIST_SORT_AUTO, &small, &ss,
-              &rs);
-    print_message(
-        "budget 1 page: %d re-run, grown to %u pages for %llu fragments (large budget: %d re-runs)\n", rs,
-        ss.pages_needed, (unsigned long long)ss.fragments, rb);
-    assert_int_equal(rb, 0);
-    assert_int_equal(rs, 1);
-    assert_int_equal(ss.dropped, 0);
-    assert_int_equal(ss.fragments, sb.fragments);
-    assert_int_equal(ss.pages_needed, sb.pages_needed);
-    assert_same_lists(&small, &big);
+    for (int a = 0; a < 2; ++a) {
+        gpu_lists(&c, mesh, faces, nf, &(sc_ilist_desc){W, H, 16, 16, 4, 1, 0, (sc_ilist_alloc)a},
+                  SC_ILIST_SORT_AUTO, &small, &ss, &rs);
+        print_message(
+            "%s, budget 1 page: %d re-run(s), grown to %u pages for %llu fragments (large budget: %d "
+            "re-runs)\n",
+            alloc_name[a], rs, ss.pages_needed, (unsigned long long)ss.fragments, rb);
+        assert_int_equal(rb, 0);
+        assert_true(rs >= 1);
+        if (a == SC_ILIST_ALLOC_INTERLEAVED) {
+            assert_int_equal(rs, 1); /* the need is exact */
+            assert_int_equal(ss.pages_needed, sb.pages_needed);
+        }
+        assert_int_equal(ss.dropped, 0);
+        assert_int_equal(ss.fragments, sb.fragments);
+        assert_same_lists(&small, &big);
+        sc_ilist_host_free(&small);
+    }
 
     /* One overflowing pass by hand: what was kept plus what was dropped is everything. */
     float mv[16], mvp[16];
     matrices(mv, mvp);
     sc_ilist *list = NULL;
-    CHECK(sc_ilist_create(&(sc_ilist_desc){W, H, 16, 16, 4, 100, 0}, &list, &err_));
-    sc_ilist_clear(list);
-    CHECK(sc_pass1_draw(c.p1, mesh, faces, nf, mv, mvp, list, &err_));
-    sc_ilist_host part;
-    CHECK(sc_ilist_read(list, &part, &err_));
     sc_ilist_stats st;
-    bool overflowed = false;
-    CHECK(sc_ilist_finish(list, &st, &overflowed, &err_));
-    assert_true(overflowed);
-    assert_true(st.dropped > 0);
-    assert_int_equal(part.offsets[W * H] + st.dropped, sb.fragments);
-    assert_int_equal(sc_ilist_budget(list), sb.pages_needed);
-    sc_ilist_host_free(&part);
-    sc_ilist_destroy(list);
+    for (int a = 0; a < 2; ++a) {
+        CHECK(sc_ilist_create(&(sc_ilist_desc){W, H, 16, 16, 4, 100, 0, (sc_ilist_alloc)a}, &list, &err_));
+        sc_ilist_clear(list);
+        CHECK(sc_pass1_draw(c.p1, mesh, faces, nf, mv, mvp, list, &err_));
+        sc_ilist_host part;
+        CHECK(sc_ilist_read(list, &part, &err_));
+        bool overflowed = false;
+        CHECK(sc_ilist_finish(list, &st, &overflowed, &err_));
+        assert_true(overflowed);
+        assert_true(st.dropped > 0);
+        assert_int_equal(part.offsets[W * H] + st.dropped, sb.fragments);
+        assert_true(part.offsets[W * H] <= 100 * 4);
+        assert_true(sc_ilist_budget(list) >= st.pages_needed);
+        if (a == SC_ILIST_ALLOC_INTERLEAVED)
+            assert_int_equal(sc_ilist_budget(list), sb.pages_needed);
+        sc_ilist_host_free(&part);
+        sc_ilist_destroy(list);
+    }
 
     /* The growth limit is reported, never a truncated list. */
     CHECK(sc_ilist_create(&(sc_ilist_desc){W, H, 16, 16, 4, 1, 50}, &list, &err_));
@@ -474,7 +492,6 @@ static void test_overflow_grows_to_identical_lists(void **state)
     sc_ilist_destroy(list);
 
     sc_ilist_host_free(&big);
-    sc_ilist_host_free(&small);
     sc_hull_mesh_destroy(mesh);
     scene_free(&s);
     free_passes(&c);
@@ -592,8 +609,9 @@ static void test_sort_benchmark(void **state)
 }
 
 /* Fig. 4.8a: memory overhead (allocated / used - 1) over allocation grid and page size. The
- * lists do not depend on either; used <= touched pages * P < used + G * P (each counter leaves at
- * most one partial page); needed >= touched; a single counter wastes less than one page. */
+ * lists do not depend on either, nor on the allocation method; used <= touched pages * P <
+ * used + G * P (each counter leaves at most one partial page); needed >= touched (global: needed =
+ * touched + lost); a single counter wastes less than one page besides lost ones. */
 static void test_memory_overhead(void **state)
 {
     ctx c = make_passes(state);
@@ -608,36 +626,41 @@ static void test_memory_overhead(void **state)
     print_message("overhead (allocated/used - 1) of %dx%d lists, grid (rows, with pixels per counter) x page "
                   "size (columns):\n",
                   W, H);
-    print_message("grid   px/ctr");
+    print_message("allocation  grid   px/ctr");
     for (int j = 0; j < 5; ++j)
         print_message("  P=%-5d", pages[j]);
     print_message("\n");
-    for (int i = 0; i < 6; ++i) {
-        print_message("%2dx%-2d %6.1f", grids[i], grids[i], (double)(W * H) / (grids[i] * grids[i]));
-        for (int j = 0; j < 5; ++j) {
-            sc_ilist_host h;
-            sc_ilist_stats st;
-            int reruns;
-            gpu_lists(&c, mesh, faces, nf, &(sc_ilist_desc){W, H, grids[i], grids[i], pages[j], 0, 0},
-                      SC_ILIST_SORT_AUTO, &h, &st, &reruns);
-            uint64_t G = (uint64_t)grids[i] * grids[i], P = (uint64_t)pages[j];
-            assert_int_equal(st.fragments, h.offsets[W * H]);
-            assert_true(st.allocated_entries >= st.fragments);
-            assert_true((uint64_t)st.pages_touched * P >= st.fragments);
-            assert_true((uint64_t)st.pages_touched * P < st.fragments + G * P);
-            assert_true(st.pages_needed >= st.pages_touched);
-            if (G == 1)
-                assert_true(st.allocated_entries - st.fragments < P);
-            print_message("  %6.1f%%", 100 * st.overhead);
-            if (!first.offsets) {
-                first = h;
-            } else {
-                assert_same_lists(&h, &first);
-                sc_ilist_host_free(&h);
+    for (int a = 0; a < 2; ++a)
+        for (int i = 0; i < 6; ++i) {
+            print_message("%-11s %2dx%-2d %7.1f", alloc_name[a], grids[i], grids[i],
+                          (double)(W * H) / (grids[i] * grids[i]));
+            for (int j = 0; j < 5; ++j) {
+                sc_ilist_host h;
+                sc_ilist_stats st;
+                int reruns;
+                gpu_lists(&c, mesh, faces, nf,
+                          &(sc_ilist_desc){W, H, grids[i], grids[i], pages[j], 0, 0, (sc_ilist_alloc)a},
+                          SC_ILIST_SORT_AUTO, &h, &st, &reruns);
+                uint64_t G = (uint64_t)grids[i] * grids[i], P = (uint64_t)pages[j];
+                assert_int_equal(st.fragments, h.offsets[W * H]);
+                assert_true(st.allocated_entries >= st.fragments);
+                assert_true((uint64_t)st.pages_touched * P >= st.fragments);
+                assert_true((uint64_t)st.pages_touched * P < st.fragments + G * P);
+                assert_true(st.pages_needed >= st.pages_touched);
+                if (a == SC_ILIST_ALLOC_GLOBAL)
+                    assert_int_equal(st.pages_needed, st.pages_touched + st.pages_lost);
+                if (G == 1) /* one counter wastes less than a page, plus the pages it lost to races */
+                    assert_true(st.allocated_entries - st.fragments < P * (1 + (uint64_t)st.pages_lost));
+                print_message("  %6.1f%%", 100 * st.overhead);
+                if (!first.offsets) {
+                    first = h;
+                } else {
+                    assert_same_lists(&h, &first);
+                    sc_ilist_host_free(&h);
+                }
             }
+            print_message("\n");
         }
-        print_message("\n");
-    }
     sc_ilist_host_free(&first);
     sc_hull_mesh_destroy(mesh);
     scene_free(&s);

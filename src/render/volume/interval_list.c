@@ -11,6 +11,7 @@
 
 struct sc_ilist {
     int width, height, grid_x, grid_y, page_size;
+    sc_ilist_alloc alloc;
     uint32_t budget, max_pages;
     sc_gpu_buffer entries, heads, counts, grid, overflow;
 };
@@ -36,8 +37,9 @@ static sc_status alloc_entries(sc_ilist *l, uint32_t pages, sc_error *err)
 sc_status sc_ilist_create(const sc_ilist_desc *d, sc_ilist **out, sc_error *err)
 {
     *out = NULL;
+    int max_page = d->alloc == SC_ILIST_ALLOC_GLOBAL ? SC_ILIST_GLOBAL_MAX_PAGE_SIZE : 4096;
     if (d->width <= 0 || d->height <= 0 || d->grid_x < 0 || d->grid_y < 0 || d->page_size < 0 ||
-        d->page_size > 4096)
+        d->page_size > max_page || (unsigned)d->alloc > SC_ILIST_ALLOC_GLOBAL)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
                             "interval list %dx%d, grid %dx%d, page size %d is invalid", d->width, d->height,
                             d->grid_x, d->grid_y, d->page_size);
@@ -54,12 +56,15 @@ sc_status sc_ilist_create(const sc_ilist_desc *d, sc_ilist **out, sc_error *err)
     if (l->grid_y > l->height)
         l->grid_y = l->height;
     l->page_size = d->page_size ? d->page_size : 4;
+    l->alloc = d->alloc;
     /* Entry indices are 32-bit with SC_ILIST_END reserved, and one buffer must fit an SSBO. */
     GLint64 max_ssbo = 0;
     glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_ssbo);
     uint64_t limit = (uint64_t)max_ssbo / page_bytes(l);
     if (limit > (uint64_t)(SC_ILIST_END - 1) / (uint64_t)l->page_size)
         limit = (uint64_t)(SC_ILIST_END - 1) / (uint64_t)l->page_size;
+    if (l->alloc == SC_ILIST_ALLOC_GLOBAL && limit > SC_ILIST_GLOBAL_MAX_PAGES)
+        limit = SC_ILIST_GLOBAL_MAX_PAGES; /* the page id shares a word with the fill count */
     l->max_pages = d->max_pages && d->max_pages < limit ? d->max_pages : (uint32_t)limit;
     size_t pixels = (size_t)l->width * (size_t)l->height;
     uint64_t budget = d->budget_pages ? d->budget_pages : pixels;
@@ -133,28 +138,20 @@ void sc_ilist_bind(const sc_ilist *l, unsigned program)
     glProgramUniform1ui(program, glGetUniformLocation(program, "ilist_page_size"), (GLuint)l->page_size);
     glProgramUniform1ui(program, glGetUniformLocation(program, "ilist_capacity"), l->budget);
     glProgramUniform1ui(program, glGetUniformLocation(program, "ilist_width"), (GLuint)l->width);
+    glProgramUniform1ui(program, glGetUniformLocation(program, "ilist_alloc"), (GLuint)l->alloc);
 }
 
-sc_status sc_ilist_finish(sc_ilist *l, sc_ilist_stats *s, bool *overflowed, sc_error *err)
+/* Interleaved pages: counter g's requests fill pages g, g+G, g+2G, ...; its last one is
+ * ((n-1)/P) G + g, so the need is exact. */
+static sc_status interleaved_stats(sc_ilist *l, sc_ilist_stats *s, sc_error *err)
 {
-    memset(s, 0, sizeof *s);
-    *overflowed = false;
     size_t G = (size_t)l->grid_x * (size_t)l->grid_y;
     uint32_t *n = sc_calloc(G, sizeof *n);
-    uint32_t dropped = 0;
     if (!n)
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory reading allocation counters");
-    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
     sc_status st = sc_gpu_buffer_read(&l->grid, 0, G * sizeof *n, n, err);
-    if (st == SC_OK)
-        st = sc_gpu_buffer_read(&l->overflow, 0, sizeof dropped, &dropped, err);
-    if (st != SC_OK) {
-        free(n);
-        return st;
-    }
-    /* Counter g's requests fill pages g, g+G, g+2G, ...: its last one is ((n-1)/P) G + g. */
     uint64_t needed = 0, touched = 0, used = 0, P = (uint64_t)l->page_size;
-    for (size_t g = 0; g < G; ++g) {
+    for (size_t g = 0; st == SC_OK && g < G; ++g) {
         if (!n[g])
             continue;
         used += n[g];
@@ -165,17 +162,55 @@ sc_status sc_ilist_finish(sc_ilist *l, sc_ilist_stats *s, bool *overflowed, sc_e
     }
     free(n);
     s->fragments = used;
-    s->dropped = dropped;
     s->pages_touched = touched > UINT32_MAX ? UINT32_MAX : (uint32_t)touched;
     s->pages_needed = needed > UINT32_MAX ? UINT32_MAX : (uint32_t)needed;
+    return st;
+}
+
+/* Global page counter: the pages handed out are the need; requests = stored + dropped. */
+static sc_status global_stats(sc_ilist *l, const uint32_t ov[3], sc_ilist_stats *s, sc_error *err)
+{
+    size_t pixels = (size_t)l->width * (size_t)l->height;
+    uint32_t *c = sc_calloc(pixels, sizeof *c);
+    if (!c)
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory reading list counts");
+    sc_status st = sc_gpu_buffer_read(&l->counts, 0, pixels * sizeof *c, c, err);
+    uint64_t used = ov[0];
+    for (size_t p = 0; st == SC_OK && p < pixels; ++p)
+        used += c[p];
+    free(c);
+    s->fragments = used;
+    s->pages_needed = ov[1];
+    s->pages_lost = ov[2];
+    s->pages_touched = ov[1] - ov[2];
+    return st;
+}
+
+sc_status sc_ilist_finish(sc_ilist *l, sc_ilist_stats *s, bool *overflowed, sc_error *err)
+{
+    memset(s, 0, sizeof *s);
+    *overflowed = false;
+    uint32_t ov[3] = {0, 0, 0};
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    sc_status st = sc_gpu_buffer_read(&l->overflow, 0, sizeof ov, ov, err);
+    if (st == SC_OK)
+        st = l->alloc == SC_ILIST_ALLOC_GLOBAL ? global_stats(l, ov, s, err) : interleaved_stats(l, s, err);
+    if (st != SC_OK)
+        return st;
+    uint64_t P = (uint64_t)l->page_size, needed = s->pages_needed;
+    s->dropped = ov[0];
     s->allocated_entries = needed * P;
-    s->overhead = used ? (double)s->allocated_entries / (double)used - 1.0 : 0.0;
-    if (dropped) {
+    s->overhead = s->fragments ? (double)s->allocated_entries / (double)s->fragments - 1.0 : 0.0;
+    if (s->dropped) {
         *overflowed = true;
-        if (needed > l->max_pages)
+        if (s->pages_needed > l->max_pages)
             return sc_error_set(err, SC_ERR_BUDGET, NULL, 0, -1,
-                                "interval lists need %llu pages of %d entries, more than the limit of %u",
-                                (unsigned long long)needed, l->page_size, l->max_pages);
+                                "interval lists need %u pages of %d entries, more than the limit of %u",
+                                s->pages_needed, l->page_size, l->max_pages);
+        if (l->alloc == SC_ILIST_ALLOC_GLOBAL)
+            needed += needed / 16 + (uint64_t)l->grid_x * (uint64_t)l->grid_y;
+        if (needed > l->max_pages)
+            needed = l->max_pages; /* the margin may be cut, the need itself fits */
         st = alloc_entries(l, (uint32_t)needed, err);
     }
     s->bytes = l->entries.size + l->heads.size + l->counts.size + l->grid.size + l->overflow.size;

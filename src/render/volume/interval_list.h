@@ -9,7 +9,8 @@
  * below the highest used page is the memory overhead of Fig. 4.8a. The budget is a page count; a
  * fragment whose page lies beyond it is dropped and counted, sc_ilist_finish reports how many
  * pages were needed (exactly: the counters count every request), and the caller grows the budget
- * and re-renders — a list is never silently truncated. */
+ * and re-renders — a list is never silently truncated. SC_ILIST_ALLOC_GLOBAL replaces the
+ * interleaving by a global page counter (see sc_ilist_alloc). */
 #ifndef SC_RENDER_VOLUME_INTERVAL_LIST_H
 #define SC_RENDER_VOLUME_INTERVAL_LIST_H
 
@@ -34,12 +35,27 @@ enum {
     SC_ILIST_BIND_OVERFLOW
 };
 
+/* How a counter of the allocation grid gets its next page. */
+typedef enum sc_ilist_alloc {
+    /* Thesis Fig. 4.7: counter g's k-th page is page k G + g; wait-free and deterministic, memory
+     * overhead grows when counters serve few pixels. */
+    SC_ILIST_ALLOC_INTERLEAVED = 0,
+    /* A global page counter hands out the next free page (compare-and-swap on the counter's
+     * current page); overhead at most one partial page per counter plus pages lost to races.
+     * Page size <= 1023, at most 2^22 - 2 pages. */
+    SC_ILIST_ALLOC_GLOBAL
+} sc_ilist_alloc;
+
+#define SC_ILIST_GLOBAL_MAX_PAGE_SIZE 1023
+#define SC_ILIST_GLOBAL_MAX_PAGES     4194302u
+
 typedef struct sc_ilist_desc {
     int width, height;     /* pixels, > 0 */
     int grid_x, grid_y;    /* allocation grid in counters; 0 = 64 (thesis Fig. 4.8), clamped to the image */
     int page_size;         /* entries per page, > 0; 0 = 4 */
     uint32_t budget_pages; /* initial budget; 0 = one page per pixel */
     uint32_t max_pages;    /* growth limit; 0 = whatever the largest SSBO allows */
+    sc_ilist_alloc alloc;  /* page allocation; 0 = interleaved (thesis) */
 } sc_ilist_desc;
 
 /* One entry as the host sees it. */
@@ -59,12 +75,13 @@ typedef struct sc_ilist_host {
 } sc_ilist_host;
 
 /* Memory use of one pass (Fig. 4.8a): allocated = every entry up to the highest page any counter
- * reached, used = entries written. */
+ * reached (interleaved) or every page handed out (global), used = entries written. */
 typedef struct sc_ilist_stats {
     uint64_t fragments;         /* entries requested (= written when nothing overflowed) */
     uint64_t dropped;           /* overflow counter read back: fragments beyond the budget */
     uint32_t pages_needed;      /* budget that holds every request */
     uint32_t pages_touched;     /* pages holding at least one entry */
+    uint32_t pages_lost;        /* global allocation: pages taken but lost to a race */
     uint64_t allocated_entries; /* pages_needed * page_size */
     double overhead;            /* allocated / used - 1 */
     size_t bytes;               /* GPU memory of the structure at its current budget */
@@ -79,8 +96,9 @@ void sc_ilist_clear(sc_ilist *list);
 /* Binds the buffers and sets the ilist_* uniforms of `program` (which includes interval_list.glsl). */
 void sc_ilist_bind(const sc_ilist *list, unsigned program);
 /* After a pass: reads the counters back and fills stats. *overflowed tells whether any fragment
- * was dropped; then the budget has been grown to stats->pages_needed (SC_ERR_BUDGET if that
- * exceeds max_pages) and the caller must clear and render again. */
+ * was dropped; then the budget has been grown to stats->pages_needed (global allocation: plus
+ * 1/16 and one page per counter, since races make the need vary between runs; SC_ERR_BUDGET if
+ * that exceeds max_pages) and the caller must clear and render again. */
 sc_status sc_ilist_finish(sc_ilist *list, sc_ilist_stats *stats, bool *overflowed, sc_error *err);
 /* Current budget in pages. */
 uint32_t sc_ilist_budget(const sc_ilist *list);

@@ -34,9 +34,10 @@ sc_status sc_pass1_draw(sc_pass1 *pass, const sc_hull_mesh *mesh, const uint32_t
                         const float model_view[16], const float mvp[16], sc_ilist *list, sc_error *err);
 
 /* A whole pass: clear, draw, read the counters; on overflow the budget grows to what was needed
- * and the pass runs again (at most three times: the second run always fits, as the fragment
- * count per pixel does not change between runs). stats describe the final run; *reruns counts
- * the repeats (may be NULL). */
+ * and the pass runs again, at most three times. With interleaved allocation the second run always
+ * fits (the fragment count per pixel, hence per counter, does not change between runs); with the
+ * global page counter races vary the need, which the growth margin covers. stats describe the
+ * final run; *reruns counts the repeats (may be NULL). */
 sc_status sc_pass1_build(sc_pass1 *pass, const sc_hull_mesh *mesh, const uint32_t *faces, uint32_t face_count,
                          const float model_view[16], const float mvp[16], sc_ilist *list,
                          sc_ilist_stats *stats, int *reruns, sc_error *err);
