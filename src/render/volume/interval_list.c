@@ -212,6 +212,7 @@ sc_status sc_ilist_finish(sc_ilist *l, sc_ilist_stats *s, bool *overflowed, sc_e
         if (needed > l->max_pages)
             needed = l->max_pages; /* the margin may be cut, the need itself fits */
         st = alloc_entries(l, (uint32_t)needed, err);
+        sc_ilist_clear(l); /* the dropped lists point into the old buffer */
     }
     s->bytes = l->entries.size + l->heads.size + l->counts.size + l->grid.size + l->overflow.size;
     return st;

@@ -98,7 +98,7 @@ void sc_ilist_bind(const sc_ilist *list, unsigned program);
 /* After a pass: reads the counters back and fills stats. *overflowed tells whether any fragment
  * was dropped; then the budget has been grown to stats->pages_needed (global allocation: plus
  * 1/16 and one page per counter, since races make the need vary between runs; SC_ERR_BUDGET if
- * that exceeds max_pages) and the caller must clear and render again. */
+ * that exceeds max_pages), the lists are empty and the caller must render again. */
 sc_status sc_ilist_finish(sc_ilist *list, sc_ilist_stats *stats, bool *overflowed, sc_error *err);
 /* Current budget in pages. */
 uint32_t sc_ilist_budget(const sc_ilist *list);
