@@ -388,8 +388,10 @@ static void test_lists_match_reference(void **state)
         int compared = compare_with_reference(&gpu, &ref, near_edge, seed);
         /* The comparison must cover most of the image. */
         assert_true(compared > W * H * 8 / 10);
-        print_message("%u fragments, longest list %u, %u pages, overhead %.1f%%\n", (unsigned)st.fragments,
-                      longest, st.pages_needed, 100 * st.overhead);
+        print_message("%u fragments, longest list %u, %u pages = %llu entries allocated, overhead %.1f%%, "
+                      "%.2f MiB on the GPU\n",
+                      (unsigned)st.fragments, longest, st.pages_needed,
+                      (unsigned long long)st.allocated_entries, 100 * st.overhead, st.bytes / 1048576.0);
         assert_int_equal(st.fragments, gpu.offsets[W * H]);
         assert_int_equal(st.dropped, 0);
         sc_ilist_host_free(&gpu);
