@@ -17,8 +17,9 @@ layout(std430, binding = 0) buffer IlistEntries { uint ilist_entry[]; };
 layout(std430, binding = 1) buffer IlistHeads { uint ilist_head[]; };
 layout(std430, binding = 2) buffer IlistCounts { uint ilist_count[]; };
 layout(std430, binding = 3) buffer IlistGrid { uint ilist_grid_counter[]; };
-// [0] fragments dropped because their page lies beyond the budget; with ILIST_ALLOC_GLOBAL also
-// [1] the global page counter and [2] pages lost to allocation races.
+// [0] fragments dropped because their page lies beyond the budget; with global allocation also
+// [1] the global page counter and [2] pages lost to allocation races. The grid buffer has 2G
+// words: G counters, then (global allocation) G parked pages.
 layout(std430, binding = 4) buffer IlistOverflow { uint ilist_overflow[]; };
 
 #define ILIST_FILL_BITS 10u
@@ -47,13 +48,15 @@ uint ilist_take_interleaved(uint g)
 }
 
 // Global allocation: counter g holds (page + 1) << ILIST_FILL_BITS | fill of its current page.
-// A fragment claims a slot by compare-and-swap; when the page is full it takes a new page from
-// the global counter and installs it. A lost race keeps the taken page for the next try, and a
-// page still held when a slot frees up elsewhere is lost (counted). Lock-free: a failed swap means
-// another fragment succeeded. Pages beyond the budget are installed too, so the global counter
-// ends at the pages needed; their fragments are dropped.
+// A fragment claims a slot by compare-and-swap; when the page is full it takes a new page (a page
+// parked at counter g, else one from the global counter) and installs it. A lost race keeps the
+// page for the next try; if a slot frees up meanwhile, the page is parked in word G + g (page + 1)
+// for the counter's next page request, and only when that word is taken is it lost (counted).
+// Lock-free: a failed swap means another fragment succeeded. Pages beyond the budget are
+// installed too, so the global counter ends at the pages needed; their fragments are dropped.
 uint ilist_take_global(uint g)
 {
+    uint park = ilist_grid.x * ilist_grid.y + g;
     uint spare = ILIST_END;
     for (;;) {
         uint s = atomicOr(ilist_grid_counter[g], 0u);
@@ -67,6 +70,8 @@ uint ilist_take_global(uint g)
             }
         } else {
             if (spare == ILIST_END)
+                spare = atomicExchange(ilist_grid_counter[park], 0u) - 1u; // 0 - 1 = ILIST_END
+            if (spare == ILIST_END)
                 spare = atomicAdd(ilist_overflow[1], 1u);
             if (spare >= ILIST_GLOBAL_PAGES)
                 return ILIST_END; // unrepresentable: the host reports the need as over budget
@@ -77,7 +82,7 @@ uint ilist_take_global(uint g)
             }
         }
         if (done) {
-            if (spare != ILIST_END)
+            if (spare != ILIST_END && atomicCompSwap(ilist_grid_counter[park], 0u, spare + 1u) != 0u)
                 atomicAdd(ilist_overflow[2], 1u);
             return e / ilist_page_size >= ilist_capacity ? ILIST_END : e;
         }

@@ -80,9 +80,10 @@ sc_status sc_ilist_create(const sc_ilist_desc *d, sc_ilist **out, sc_error *err)
         st = sc_gpu_buffer_create(&l->heads, pixels * sizeof(uint32_t), NULL, err);
     if (st == SC_OK)
         st = sc_gpu_buffer_create(&l->counts, pixels * sizeof(uint32_t), NULL, err);
+    /* G allocation counters, then G parked pages (global allocation) */
     if (st == SC_OK)
-        st = sc_gpu_buffer_create(&l->grid, (size_t)l->grid_x * (size_t)l->grid_y * sizeof(uint32_t), NULL,
-                                  err);
+        st = sc_gpu_buffer_create(&l->grid, 2 * (size_t)l->grid_x * (size_t)l->grid_y * sizeof(uint32_t),
+                                  NULL, err);
     if (st == SC_OK)
         st = sc_gpu_buffer_create(&l->overflow, 4 * sizeof(uint32_t), NULL, err);
     if (st != SC_OK) {
@@ -146,7 +147,7 @@ void sc_ilist_bind(const sc_ilist *l, unsigned program)
 static sc_status interleaved_stats(sc_ilist *l, sc_ilist_stats *s, sc_error *err)
 {
     size_t G = (size_t)l->grid_x * (size_t)l->grid_y;
-    uint32_t *n = sc_calloc(G, sizeof *n);
+    uint32_t *n = sc_calloc(G, sizeof *n); /* the first G words: request counts */
     if (!n)
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory reading allocation counters");
     sc_status st = sc_gpu_buffer_read(&l->grid, 0, G * sizeof *n, n, err);
@@ -167,22 +168,27 @@ static sc_status interleaved_stats(sc_ilist *l, sc_ilist_stats *s, sc_error *err
     return st;
 }
 
-/* Global page counter: the pages handed out are the need; requests = stored + dropped. */
+/* Global page counter: the pages handed out are the need; requests = stored + dropped; pages
+ * still parked at the end of the pass count as lost. */
 static sc_status global_stats(sc_ilist *l, const uint32_t ov[3], sc_ilist_stats *s, sc_error *err)
 {
-    size_t pixels = (size_t)l->width * (size_t)l->height;
-    uint32_t *c = sc_calloc(pixels, sizeof *c);
+    size_t pixels = (size_t)l->width * (size_t)l->height, G = (size_t)l->grid_x * (size_t)l->grid_y;
+    uint32_t *c = sc_calloc(pixels + G, sizeof *c);
     if (!c)
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory reading list counts");
     sc_status st = sc_gpu_buffer_read(&l->counts, 0, pixels * sizeof *c, c, err);
-    uint64_t used = ov[0];
+    if (st == SC_OK)
+        st = sc_gpu_buffer_read(&l->grid, G * sizeof *c, G * sizeof *c, c + pixels, err);
+    uint64_t used = ov[0], lost = ov[2];
     for (size_t p = 0; st == SC_OK && p < pixels; ++p)
         used += c[p];
+    for (size_t g = 0; st == SC_OK && g < G; ++g)
+        lost += c[pixels + g] != 0;
     free(c);
     s->fragments = used;
     s->pages_needed = ov[1];
-    s->pages_lost = ov[2];
-    s->pages_touched = ov[1] - ov[2];
+    s->pages_lost = lost > ov[1] ? ov[1] : (uint32_t)lost;
+    s->pages_touched = ov[1] - s->pages_lost;
     return st;
 }
 

@@ -41,7 +41,8 @@ typedef enum sc_ilist_alloc {
      * overhead grows when counters serve few pixels. */
     SC_ILIST_ALLOC_INTERLEAVED = 0,
     /* A global page counter hands out the next free page (compare-and-swap on the counter's
-     * current page); overhead at most one partial page per counter plus pages lost to races.
+     * current page, a page that lost a race is parked for the counter's next request); overhead
+     * at most one partial page per counter plus pages lost to races.
      * Page size <= 1023, at most 2^22 - 2 pages. */
     SC_ILIST_ALLOC_GLOBAL
 } sc_ilist_alloc;
@@ -81,7 +82,7 @@ typedef struct sc_ilist_stats {
     uint64_t dropped;           /* overflow counter read back: fragments beyond the budget */
     uint32_t pages_needed;      /* budget that holds every request */
     uint32_t pages_touched;     /* pages holding at least one entry */
-    uint32_t pages_lost;        /* global allocation: pages taken but lost to a race */
+    uint32_t pages_lost;        /* global allocation: pages taken but never used (races) */
     uint64_t allocated_entries; /* pages_needed * page_size */
     double overhead;            /* allocated / used - 1 */
     size_t bytes;               /* GPU memory of the structure at its current budget */
