@@ -29,7 +29,8 @@ void sc_pass1_destroy(sc_pass1 *pass);
 
 /* Appends the fragments of `faces` (ids present in the mesh; SC_ERR_INVALID otherwise) to the
  * lists as they are, without clearing: several draws may fill one frame. model_view and mvp are
- * column-major (sc_camera_gl_matrices); the viewport is the list's size. */
+ * column-major (sc_camera_gl_matrices); the viewport is the list's size. Leaves depth test and
+ * face culling disabled and the default framebuffer bound. */
 sc_status sc_pass1_draw(sc_pass1 *pass, const sc_hull_mesh *mesh, const uint32_t *faces, uint32_t face_count,
                         const float model_view[16], const float mvp[16], sc_ilist *list, sc_error *err);
 
