@@ -2,7 +2,7 @@
  * found and filled from a neighbour, silhouettes and real depth steps are left alone. */
 #include "support/test_util.h"
 
-#include "render/surface/crackfill.h"
+#include "render/crackfill.h"
 
 #include <stdlib.h>
 #include <string.h>

@@ -426,7 +426,8 @@ static void test_fxaa_touches_only_edges(void **state)
     /* Timings were collected for every enabled pass. */
     sc_pipeline *p = sc_frame_pipeline(s.frame);
     for (int i = 0; i < sc_pipeline_pass_count(p); ++i)
-        assert_true(sc_pipeline_pass_ms(p, i) >= 0.0);
+        if (sc_pipeline_pass_enabled(p, i))
+            assert_true(sc_pipeline_pass_ms(p, i) >= 0.0);
     free(plain), free(aa), free(ids);
     scene_end(&s);
     sc_test_gpu_assert_clean(gpu);

@@ -20,6 +20,7 @@ struct sc_frame {
     sc_abuffer abuffer;
     sc_composite composite;
     sc_fxaa fxaa;
+    sc_crackfill_gpu crackfill;
     sc_pipeline *pipeline;
     geometry *geometries;
     size_t geometry_count, geometry_capacity;
@@ -60,6 +61,14 @@ static sc_status pass_abuffer(void *user, bool *restart, sc_error *err)
 {
     sc_frame *f = user;
     return sc_abuffer_resolve(&f->abuffer, restart, err);
+}
+
+static sc_status pass_crackfill(void *user, bool *restart, sc_error *err)
+{
+    (void)restart;
+    sc_frame *f = user;
+    sc_crackfill_desc d = {.tolerance = f->desc.crack_tolerance};
+    return sc_crackfill_gpu_run(&f->crackfill, &f->gbuffer, &d, err);
 }
 
 static sc_status pass_composite(void *user, bool *restart, sc_error *err)
@@ -134,6 +143,8 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
         st = sc_composite_create(&f->composite, &f->abuffer, err);
     if (st == SC_OK)
         st = sc_fxaa_create(&f->fxaa, err);
+    if (st == SC_OK && desc->crack_fill)
+        st = sc_crackfill_gpu_create(&f->crackfill, desc->width, desc->height, err);
     if (st == SC_OK)
         st = target(&f->color, &f->color_fbo, desc->width, desc->height, err);
     if (st == SC_OK)
@@ -142,7 +153,8 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
         st = sc_pipeline_create(f->desc.max_restarts, &f->pipeline, err);
     const sc_pass_desc passes[] = {
         {"clear", pass_clear, f, false},       {"geometry", pass_geometry, f, false},
-        {"abuffer", pass_abuffer, f, false},   {"composite", pass_composite, f, false},
+        {"abuffer", pass_abuffer, f, false},   {"crackfill", pass_crackfill, f, !desc->crack_fill},
+        {"composite", pass_composite, f, false},
         {"fxaa", pass_fxaa, f, desc->no_fxaa},
     };
     for (size_t i = 0; st == SC_OK && i < sizeof passes / sizeof passes[0]; ++i)
@@ -167,6 +179,7 @@ void sc_frame_destroy(sc_frame *f)
     sc_gpu_texture_destroy(&f->color);
     sc_gpu_texture_destroy(&f->final);
     sc_fxaa_destroy(&f->fxaa);
+    sc_crackfill_gpu_destroy(&f->crackfill);
     sc_composite_destroy(&f->composite);
     sc_abuffer_destroy(&f->abuffer);
     sc_gbuffer_destroy(&f->gbuffer);
@@ -188,6 +201,11 @@ void sc_frame_set_camera(sc_frame *f, const sc_camera *camera)
 {
     f->camera = *camera;
 }
+unsigned sc_frame_cracks_filled(const sc_frame *f)
+{
+    return f->desc.crack_fill ? f->crackfill.last_filled : 0;
+}
+
 const sc_camera *sc_frame_camera(const sc_frame *f)
 {
     return &f->camera;

@@ -9,6 +9,7 @@
 #include "render/abuffer.h"
 #include "render/camera.h"
 #include "render/composite.h"
+#include "render/crackfill.h"
 #include "render/fxaa.h"
 #include "render/gbuffer.h"
 #include "render/pass.h"
@@ -25,6 +26,8 @@ typedef struct sc_frame_desc {
     sc_shading shading;        /* default PBR */
     float background[3];       /* linear RGB; default black */
     int max_restarts;          /* overflow re-renders per frame; default 2 */
+    bool crack_fill;           /* 2.5D crack detection + 3x3 fill on the G-buffer (thesis §3.6.3) */
+    double crack_tolerance;    /* object-space tolerance the fill is moved closer by, model units */
 } sc_frame_desc;
 
 typedef struct sc_frame sc_frame;
@@ -47,6 +50,8 @@ sc_status sc_frame_read_color(const sc_frame *frame, uint8_t *rgba, size_t size,
 void sc_frame_shader_defines(const sc_frame *frame, sc_shader_define out[SC_ABUFFER_DEFINE_COUNT]);
 
 sc_pipeline *sc_frame_pipeline(sc_frame *frame);
+/* Pixels the crack fill filled in the last frame (0 when it is disabled). */
+unsigned sc_frame_cracks_filled(const sc_frame *frame);
 const sc_gbuffer *sc_frame_gbuffer(const sc_frame *frame);
 const sc_abuffer *sc_frame_abuffer(const sc_frame *frame);
 void sc_frame_set_shading(sc_frame *frame, sc_shading shading);

@@ -1,5 +1,5 @@
 /* 2.5D crack detection and 3x3 image-space fill after Claux et al. [30], as the compositing
- * pass of thesis §3.6.3 uses it; C reference of shaders/surface/crackfill.comp.glsl.
+ * pass of thesis §3.6.3 uses it; C reference of shaders/render/crackfill.comp.glsl.
  *
  * Trimmed B-rep models are not watertight (§2.1.3): between two faces that share an edge, a
  * pixel may see through a gap narrower than a pixel to the background or to a far surface. In
@@ -11,8 +11,8 @@
  * that A-buffer fragments of the same geometry (adjacent trimmed patches) do not also draw over
  * it. Only one-pixel gaps are detected — the 3x3 kernel's reach. A crack whose chosen neighbour
  * is itself a crack is left unfilled. */
-#ifndef SC_RENDER_SURFACE_CRACKFILL_H
-#define SC_RENDER_SURFACE_CRACKFILL_H
+#ifndef SC_RENDER_CRACKFILL_H
+#define SC_RENDER_CRACKFILL_H
 
 typedef struct sc_crackfill_desc {
     double similar;   /* |d_a - d_b| <= similar * d: neighbours on one surface (default 0.02) */
@@ -26,5 +26,22 @@ typedef struct sc_crackfill_desc {
  * of filled pixels. depth_out must not alias depth. */
 int sc_crackfill(const float *depth, int width, int height, const sc_crackfill_desc *d, float *depth_out,
                  int *source);
+
+/* The GPU pass (shaders/render/crackfill.comp.glsl) on a G-buffer, in place: detection on the
+ * depth channel, then every channel of a crack pixel is copied from its source pixel and its
+ * depth set to the fill depth. */
+#include "render/gbuffer.h"
+
+typedef struct sc_crackfill_gpu {
+    GLuint program;
+    int width, height;
+    sc_gpu_buffer source, depth, count;
+    unsigned last_filled; /* pixels filled in the last run */
+} sc_crackfill_gpu;
+
+sc_status sc_crackfill_gpu_create(sc_crackfill_gpu *c, int width, int height, sc_error *err);
+void sc_crackfill_gpu_destroy(sc_crackfill_gpu *c);
+sc_status sc_crackfill_gpu_run(sc_crackfill_gpu *c, const sc_gbuffer *gb, const sc_crackfill_desc *d,
+                               sc_error *err);
 
 #endif

@@ -1,4 +1,4 @@
-#include "render/surface/crackfill.h"
+#include "render/crackfill.h"
 
 #include <math.h>
 

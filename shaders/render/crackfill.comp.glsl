@@ -1,6 +1,6 @@
 #version 450
 // 2.5D crack detection and 3x3 image-space fill after Claux et al. [30] (thesis §3.6.3) on the
-// G-buffer; GLSL mirror of src/render/surface/crackfill.c. Three dispatches, selected by
+// G-buffer; GLSL mirror of src/render/crackfill.c. Three dispatches, selected by
 // u_stage, because a fill must not read a pixel that another invocation is filling:
 //   0 detect: per pixel the neighbour to copy from (or -1) and the fill depth
 //   1 drop:   fills whose source is itself a crack are dropped
