@@ -22,7 +22,9 @@
 #define N_FACES 7
 
 /* Face kinds: 0 star + 4 holes, 1 a wobbly loop of many short curves + circles, 2 like 0 far
- * from the origin and 4x larger, 3 a smooth loop of many short curves + a star hole,
+ * from the origin (u ~ 12345: the float offset of the face map is rounded by ~2e-4 of the
+ * domain, so the data is not exactly on [0,1]^2) and 4x larger,
+ * 3 a smooth loop of many short curves + a star hole
  * (noise 0: rational cubics on the chords of a 400-gon, like a fitted intersection curve),
  * 4 random outer loop with random holes. */
 static void make_face(int kind, sc_rng *rng, sc_face *f)
@@ -30,7 +32,7 @@ static void make_face(int kind, sc_rng *rng, sc_face *f)
     memset(f, 0, sizeof *f);
     f->entity = -1;
     if (kind == 0 || kind == 2) {
-        sc_vec2 c = kind == 0 ? sc_v2(0.5, 0.5) : sc_v2(100.5, -49.5);
+        sc_vec2 c = kind == 0 ? sc_v2(0.5, 0.5) : sc_v2(12345.678, -49.5);
         double s = kind == 0 ? 1.0 : 4.0;
         sc_test_star_loop(rng, c, 0.45 * s, 8, 0, f);
         const double off[4][2] = {{-1, -1}, {1, -1}, {-1, 1}, {1, 1}};

@@ -8,6 +8,7 @@
 #include "trim/face_header.glsl"
 #include "trim/hit.glsl"
 
+#define SC_TRIM_KD_HEAD_WORDS 6u      // payload head: eps, root node offset, root cell umin, vmin, umax, vmax
 #define SC_TRIM_KD_LEAF 2u           // node tag in bits 0-1; 0/1 are the split axes
 #define SC_TRIM_KD_SET_RECORD 5u     // words per curve in a set: umin, vmin, umax, vmax, curve
 #define SC_TRIM_KD_SET_FALLING 1u    // set kind (bits 28-31 of its header): u falls as v grows
@@ -198,10 +199,11 @@ sc_trim_hit sc_trim_kd_classify(uint face_offset, vec2 pt)
         return outh;
     }
     vec2 p = sc_trim_face_map_apply(fh, pt);
-    // Outside the trim curves' box every closed loop is crossed an even number of times.
-    if (!(p.x >= 0.0 && p.x < 1.0 && p.y >= 0.0 && p.y < 1.0))
-        return outh;
     uint pay = face_offset + fh.root;
+    // Outside the trim curves' box every closed loop is crossed an even number of times.
+    if (!(p.x >= sc_trim_kd_word_f(pay + 2u) && p.x < sc_trim_kd_word_f(pay + 4u) &&
+          p.y >= sc_trim_kd_word_f(pay + 3u) && p.y < sc_trim_kd_word_f(pay + 5u)))
+        return outh;
     float eps = sc_trim_kd_word_f(pay);
     uint leaf = sc_trim_kd_find_leaf(face_offset, face_offset + SC_TRIM_WORD(pay + 1u), p);
     uint count = SC_TRIM_WORD(leaf) >> 3;

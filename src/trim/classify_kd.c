@@ -204,10 +204,11 @@ sc_trim_hit sc_trim_kd_classify(const uint32_t *words, uint32_t face_offset, sc_
     }
     float p[2];
     sc_trim_face_map_apply(&fh.map, pt, p);
-    /* Outside the trim curves' box every closed loop is crossed an even number of times. */
-    if (!(p[0] >= 0.0f && p[0] < 1.0f && p[1] >= 0.0f && p[1] < 1.0f))
-        return out;
     const uint32_t pay = face_offset + fh.root;
+    /* Outside the trim curves' box every closed loop is crossed an even number of times. */
+    if (!(p[0] >= sc_trim_kd_word_f(words, pay + 2) && p[0] < sc_trim_kd_word_f(words, pay + 4) &&
+          p[1] >= sc_trim_kd_word_f(words, pay + 3) && p[1] < sc_trim_kd_word_f(words, pay + 5)))
+        return out;
     float eps = sc_trim_kd_word_f(words, pay);
     uint32_t leaf = sc_trim_kd_find_leaf(words, face_offset, face_offset + words[pay + 1], p);
     uint32_t count = words[leaf] >> 3;

@@ -138,9 +138,17 @@ sc_status sc_trim_kd_serialize_stats(const sc_trim_segment *segs, int n, const s
         st = sc_trim_curve_sets_build(ns, nn, CONNECT_TOL, &sets, err);
     if (st == SC_OK)
         st = sc_trim_curve_sets_optimize(&ns, &nn, &cap, &sets, unit, &os, err);
+    /* The root cell is the box of the rounded data, not [0,1]^2: the float map's offset is
+     * itself rounded, so for a domain far from the origin the data can sit slightly off the
+     * unit square, and the classifier must reject exactly what lies outside the data. */
+    sc_box2 root = {{0, 0}, {0, 0}};
     if (st == SC_OK) {
         round_to_float(ns, nn, &sets);
-        st = sc_trim_kdtree_build(&sets, unit, &tree, err);
+        if (nn > 0)
+            root = sc_box2_empty();
+        for (int i = 0; i < nn; ++i)
+            sc_box2_add(&root, ns[i].box.min), sc_box2_add(&root, ns[i].box.max);
+        st = sc_trim_kdtree_build(&sets, root, &tree, err);
     }
     if (st == SC_OK) {
         L.node_off = sc_calloc((size_t)tree.n_nodes, sizeof(uint32_t));
@@ -151,7 +159,7 @@ sc_status sc_trim_kd_serialize_stats(const sc_trim_segment *segs, int n, const s
     }
     if (st == SC_OK) {
         /* Sizes first (offsets are relative to the face header), then one pass of writes. */
-        uint64_t at = SC_TRIM_FACE_HEADER_WORDS + 2;
+        uint64_t at = SC_TRIM_FACE_HEADER_WORDS + SC_TRIM_KD_HEAD_WORDS;
         at = place_nodes(&tree, 0, (uint32_t)at, L.node_off);
         for (int i = 0; i < sets.n; ++i) {
             L.set_off[i] = (uint32_t)at;
@@ -176,6 +184,10 @@ sc_status sc_trim_kd_serialize_stats(const sc_trim_segment *segs, int n, const s
         double eps = (d && d->eps > 0) ? d->eps : 1e-7;
         w[SC_TRIM_FACE_HEADER_WORDS] = sc_trim_float_bits((float)eps);
         w[SC_TRIM_FACE_HEADER_WORDS + 1] = L.node_off[0];
+        w[SC_TRIM_FACE_HEADER_WORDS + 2] = sc_trim_float_bits((float)root.min.x);
+        w[SC_TRIM_FACE_HEADER_WORDS + 3] = sc_trim_float_bits((float)root.min.y);
+        w[SC_TRIM_FACE_HEADER_WORDS + 4] = sc_trim_float_bits((float)root.max.x);
+        w[SC_TRIM_FACE_HEADER_WORDS + 5] = sc_trim_float_bits((float)root.max.y);
         for (int i = 0; i < tree.n_nodes; ++i) {
             const sc_trim_kd_node *nd = &tree.nodes[i];
             uint32_t *o = w + L.node_off[i];

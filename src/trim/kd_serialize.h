@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 /* Word layout constants shared by kd_serialize.c and classify_kd.c (and classify_kd.glsl). */
+#define SC_TRIM_KD_HEAD_WORDS     6u /* payload head: eps, root node, root cell umin, vmin, umax, vmax */
 #define SC_TRIM_KD_LEAF           2u /* node tag in bits 0-1; 0/1 are the split axes */
 #define SC_TRIM_KD_SET_RECORD     5u /* words per curve in a set: umin, vmin, umax, vmax, curve */
 #define SC_TRIM_KD_SET_FALLING    1u /* set kind (bits 28-31 of its header): u falls as v grows */

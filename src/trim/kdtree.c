@@ -74,7 +74,7 @@ static sc_status build(builder *bd, int node, sc_box2 cell, const int *list, int
     sc_trim_kdtree *t = bd->t;
     double best = n * SAH_SET, best_x = 0;
     int best_axis = -1;
-    for (int i = 0; i < n && depth < MAX_DEPTH; ++i) {
+    for (int i = 0; i < n && depth < MAX_DEPTH && area(cell) > 0; ++i) {
         sc_box2 b = bd->sets->sets[list[i]].box;
         const double cand[4] = {b.min.x, b.max.x, b.min.y, b.max.y};
         for (int c = 0; c < 4; ++c) {
