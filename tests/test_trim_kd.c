@@ -138,10 +138,73 @@ static void test_kd_matches_reference(void **state)
     free(b.words);
 }
 
+static sc_nurbs_curve line(double x0, double y0, double x1, double y1)
+{
+    sc_nurbs_curve c;
+    assert_int_equal(sc_nurbs_curve_init(&c, 1, 2, 2), SC_OK);
+    c.knots[0] = c.knots[1] = 0, c.knots[2] = c.knots[3] = 1;
+    c.ctrl[0] = x0, c.ctrl[1] = y0, c.ctrl[2] = x1, c.ctrl[3] = y1;
+    return c;
+}
+
+/* Degenerate loops must neither crash nor invent inside regions: a point-sized curve, a
+ * zero-area loop of two horizontal lines (its data box has no area: everything is outside), an
+ * empty loop, and a square whose top and bottom are horizontal sets (never crossed, but they
+ * report closest boundary points). */
+static void test_degenerate_faces(void **state)
+{
+    (void)state;
+    for (int kind = 0; kind < 4; ++kind) {
+        sc_face f = {0};
+        f.entity = -1;
+        int nc = kind == 0 ? 1 : kind == 1 ? 2 : kind == 2 ? 0 : 4;
+        sc_nurbs_curve *c = calloc((size_t)nc + 1, sizeof *c);
+        if (kind == 0)
+            c[0] = line(0.3, 0.3, 0.3, 0.3);
+        if (kind == 1)
+            c[0] = line(0.2, 0.5, 0.8, 0.5), c[1] = line(0.8, 0.5, 0.2, 0.5);
+        if (kind == 3) {
+            c[0] = line(0.2, 0.2, 0.8, 0.2), c[1] = line(0.8, 0.2, 0.8, 0.8);
+            c[2] = line(0.8, 0.8, 0.2, 0.8), c[3] = line(0.2, 0.8, 0.2, 0.2);
+        }
+        sc_trim_loop loop = {.n_curves = nc, .curves = c};
+        assert_int_equal(sc_face_add_loop(&f, &loop), SC_OK);
+        sc_trim_segment *segs = NULL;
+        int n = 0;
+        assert_int_equal(sc_trim_segments_build(&f, &segs, &n, NULL), SC_OK);
+        sc_trim_buffer b = {.method = SC_TRIM_KD};
+        assert_int_equal(sc_trim_kd_serialize(segs, n, &f, NULL, &b, NULL), SC_OK);
+        sc_trim_reference ref;
+        assert_int_equal(sc_trim_reference_build(&f, &ref, NULL), SC_OK);
+        sc_rng rng = {(uint64_t)kind + 1};
+        int inside = 0, boundary = 0;
+        for (int k = 0; k < 2000; ++k) {
+            sc_vec2 p = sc_v2(sc_rng_uniform(&rng), sc_rng_uniform(&rng));
+            if (ref.n_pieces > 0 && sc_trim_reference_distance(&ref, p) < 1e-6)
+                continue;
+            sc_trim_hit h = sc_trim_kd_classify(b.words, 0, p);
+            assert_int_equal(h.inside, sc_trim_reference_classify(&ref, p));
+            inside += h.inside;
+            boundary += h.has_boundary;
+        }
+        if (kind == 3)
+            assert_true(inside > 0); /* the square: about 36 % inside */
+        else
+            assert_int_equal(inside, 0);
+        if (kind == 3)
+            assert_true(boundary > 0);
+        sc_trim_reference_free(&ref);
+        sc_trim_segments_free(segs, n);
+        free(b.words);
+        sc_face_free(&f);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_kd_matches_reference),
+        cmocka_unit_test(test_degenerate_faces),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
