@@ -76,30 +76,31 @@ static double self_cost(const part *p, double area)
 double sc_trim_curve_sets_cost(const sc_trim_segment *segs, const sc_trim_curve_sets *sets, sc_box2 domain)
 {
     double area = fmax(box_area(domain), 1e-300), total = 0;
+    part *parts = sc_calloc((size_t)sets->n + 1, sizeof(part));
+    if (!parts)
+        return NAN; /* only a report value; the optimisation itself does not depend on it */
+    for (int i = 0; i < sets->n; ++i)
+        parts[i] = set_part(segs, &sets->sets[i], 0, sets->sets[i].n);
     for (int i = 0; i < sets->n; ++i) {
-        part pi = set_part(segs, &sets->sets[i], 0, sets->sets[i].n);
-        total += self_cost(&pi, area);
-        for (int j = 0; j < sets->n; ++j) {
-            if (j == i)
-                continue;
-            part pj = set_part(segs, &sets->sets[j], 0, sets->sets[j].n);
-            total += overlap_area(pi.box, pj.box) / area * own_cost(&pj);
-        }
+        total += self_cost(&parts[i], area);
+        for (int j = 0; j < sets->n; ++j)
+            if (j != i)
+                total += overlap_area(parts[i].box, parts[j].box) / area * own_cost(&parts[j]);
     }
+    free(parts);
     return total;
 }
 
-/* Everything of set i that enters the total cost: its own terms and the overlap terms in both
- * directions with every other live set. */
-static double set_total(const part *pi, int i, const part *parts, const int *live, int n, double area)
+/* Everything of a set that enters the total cost: its own terms and the overlap terms in both
+ * directions with its neighbours nb[0..nnb) (the live sets overlapping the set being split;
+ * its parts can overlap no others). */
+static double set_total(const part *pi, const part *parts, const int *nb, int nnb, double area)
 {
     double c = self_cost(pi, area), oi = own_cost(pi);
-    for (int j = 0; j < n; ++j) {
-        if (j == i || !live[j])
-            continue;
-        double a = overlap_area(pi->box, parts[j].box) / area;
+    for (int k = 0; k < nnb; ++k) {
+        double a = overlap_area(pi->box, parts[nb[k]].box) / area;
         if (a > 0)
-            c += a * (own_cost(&parts[j]) + oi);
+            c += a * (own_cost(&parts[nb[k]]) + oi);
     }
     return c;
 }
@@ -144,8 +145,8 @@ typedef struct candidate {
 } candidate;
 
 /* Cost of set i after splitting it as c describes. */
-static double split_cost(const sc_trim_segment *segs, const sc_trim_curve_set *s, int i, candidate c,
-                         const part *parts, const int *live, int n, double area)
+static double split_cost(const sc_trim_segment *segs, const sc_trim_curve_set *s, candidate c,
+                         const part *parts, const int *nb, int nnb, double area)
 {
     part l, r;
     if (c.t < 0) {
@@ -166,7 +167,7 @@ static double split_cost(const sc_trim_segment *segs, const sc_trim_curve_set *s
     }
     /* l and r are separated by the split point of a monotone staircase: their boxes meet in a
      * corner only, so they have no overlap term with each other. */
-    return set_total(&l, i, parts, live, n, area) + set_total(&r, i, parts, live, n, area);
+    return set_total(&l, parts, nb, nnb, area) + set_total(&r, parts, nb, nnb, area);
 }
 
 static void consider(candidate *best, candidate c)
@@ -229,6 +230,7 @@ sc_status sc_trim_curve_sets_optimize(sc_trim_segment **segs, int *n_segs, size_
     const size_t cap_ids = (size_t)(2 * max_sets + 2);
     part *parts = sc_calloc(cap_ids, sizeof(part));
     int *live = sc_calloc(cap_ids, sizeof(int)), *stamp = sc_calloc(cap_ids, sizeof(int));
+    int *nb = sc_calloc(cap_ids, sizeof(int));
     int *tmp = NULL;
     sc_heap heap = {0};
     sc_status st = SC_OK;
@@ -237,7 +239,7 @@ sc_status sc_trim_curve_sets_optimize(sc_trim_segment **segs, int *n_segs, size_
         stats->sets_before = n0;
         stats->cost_before = sc_trim_curve_sets_cost(*segs, sets, domain);
     }
-    if (!parts || !live || !stamp)
+    if (!parts || !live || !stamp || !nb)
         st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "curve set optimisation: out of memory");
     for (int i = 0; st == SC_OK && i < sets->n; ++i) {
         parts[i] = set_part(*segs, &sets->sets[i], 0, sets->sets[i].n);
@@ -253,19 +255,19 @@ sc_status sc_trim_curve_sets_optimize(sc_trim_segment **segs, int *n_segs, size_
         if (e.key <= 0)
             break; /* the most expensive overlap is none: nothing left to gain */
         const sc_trim_curve_set *s = &sets->sets[i];
-        double old = set_total(&parts[i], i, parts, live, n, area);
+        int nnb = 0;
+        for (int j = 0; j < n; ++j)
+            if (j != i && live[j] && overlap_area(parts[i].box, parts[j].box) > 0)
+                nb[nnb++] = j;
+        double old = set_total(&parts[i], parts, nb, nnb, area);
         /* Relative margin: a split must save more than round-off. */
         candidate best = {old * (1 - 1e-9), -1, -1};
         for (int k = 1; k < s->n; ++k)
-            consider(&best, (candidate){split_cost(*segs, s, i, (candidate){0, k, -1}, parts, live, n, area),
-                                        k, -1});
-        for (int j = 0; j < n; ++j) {
-            if (j == i || !live[j] || overlap_area(parts[i].box, parts[j].box) <= 0)
-                continue;
-            const double bounds[4][2] = {{0, parts[j].box.min.x},
-                                         {0, parts[j].box.max.x},
-                                         {1, parts[j].box.min.y},
-                                         {1, parts[j].box.max.y}};
+            consider(&best,
+                     (candidate){split_cost(*segs, s, (candidate){0, k, -1}, parts, nb, nnb, area), k, -1});
+        for (int q = 0; q < nnb; ++q) {
+            const sc_box2 ob = parts[nb[q]].box;
+            const double bounds[4][2] = {{0, ob.min.x}, {0, ob.max.x}, {1, ob.min.y}, {1, ob.max.y}};
             for (int b = 0; b < 4; ++b) {
                 int axis = (int)bounds[b][0], k = curve_containing(*segs, s, axis, bounds[b][1]);
                 if (k < 0)
@@ -274,7 +276,7 @@ sc_status sc_trim_curve_sets_optimize(sc_trim_segment **segs, int *n_segs, size_
                 if (t < 1e-6 || t > 1 - 1e-6)
                     continue; /* a sliver piece: the index split next to it does the same */
                 candidate c = {0, k, t};
-                c.cost = split_cost(*segs, s, i, c, parts, live, n, area);
+                c.cost = split_cost(*segs, s, c, parts, nb, nnb, area);
                 consider(&best, c);
             }
         }
@@ -341,6 +343,7 @@ sc_status sc_trim_curve_sets_optimize(sc_trim_segment **segs, int *n_segs, size_
     free(parts);
     free(live);
     free(stamp);
+    free(nb);
     sc_heap_free(&heap);
     return st;
 }

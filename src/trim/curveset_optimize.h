@@ -33,7 +33,7 @@ typedef struct sc_trim_optimize_stats {
     double cost_before, cost_after; /* total of eq. 3.2 */
 } sc_trim_optimize_stats;
 
-/* Total cost (eq. 3.2) of the sets over `domain`. */
+/* Total cost (eq. 3.2) of the sets over `domain` (NaN if memory for it runs out). */
 double sc_trim_curve_sets_cost(const sc_trim_segment *segs, const sc_trim_curve_sets *sets, sc_box2 domain);
 
 /* Optimises sets in place. Splitting inside a curve appends segments to *segs (growable, *cap
