@@ -12,10 +12,19 @@
 #define REF_TINY      1e-12
 #define REF_MAX_DEPTH 56
 
+static sc_box2 hull_box(const double *pw, int degree)
+{
+    sc_box2 b = sc_box2_empty();
+    for (int k = 0; k <= degree; ++k)
+        sc_box2_add(&b, sc_v2(pw[3 * k] / pw[3 * k + 2], pw[3 * k + 1] / pw[3 * k + 2]));
+    return b;
+}
+
 sc_status sc_trim_reference_build(const sc_face *face, sc_trim_reference *ref, sc_error *err)
 {
     ref->n_pieces = 0;
     ref->pieces = NULL;
+    ref->hulls = NULL;
     size_t cap = 0;
     sc_box2 box = sc_box2_empty();
     for (int l = 0; l < face->n_loops; ++l) {
@@ -44,6 +53,13 @@ sc_status sc_trim_reference_build(const sc_face *face, sc_trim_reference *ref, s
             free(bz);
         }
     }
+    ref->hulls = sc_calloc((size_t)ref->n_pieces + 1, sizeof(sc_box2));
+    if (!ref->hulls) {
+        sc_trim_reference_free(ref);
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, face->entity, "reference: out of memory");
+    }
+    for (int i = 0; i < ref->n_pieces; ++i)
+        ref->hulls[i] = hull_box(ref->pieces[i].pw, ref->pieces[i].degree);
     ref->size = sc_box2_is_empty(box) ? 1.0 : fmax(sc_v2_len(sc_v2_sub(box.max, box.min)), 1e-300);
     return SC_OK;
 }
@@ -53,16 +69,10 @@ void sc_trim_reference_free(sc_trim_reference *ref)
     for (int i = 0; i < ref->n_pieces; ++i)
         sc_bezier_curve_free(&ref->pieces[i]);
     free(ref->pieces);
+    free(ref->hulls);
     ref->pieces = NULL;
+    ref->hulls = NULL;
     ref->n_pieces = 0;
-}
-
-static sc_box2 hull_box(const double *pw, int degree)
-{
-    sc_box2 b = sc_box2_empty();
-    for (int k = 0; k <= degree; ++k)
-        sc_box2_add(&b, sc_v2(pw[3 * k] / pw[3 * k + 2], pw[3 * k + 1] / pw[3 * k + 2]));
-    return b;
 }
 
 static sc_vec2 ctrl(const double *pw, int k)
@@ -98,42 +108,45 @@ int sc_trim_reference_classify(const sc_trim_reference *ref, sc_vec2 p)
     return n & 1;
 }
 
-static double box_distance(sc_box2 b, sc_vec2 p)
+/* Squared distances throughout the branch and bound (no square roots in the inner loop). */
+static double box_distance2(sc_box2 b, sc_vec2 p)
 {
     double dx = fmax(fmax(b.min.x - p.x, p.x - b.max.x), 0);
     double dy = fmax(fmax(b.min.y - p.y, p.y - b.max.y), 0);
-    return hypot(dx, dy);
+    return dx * dx + dy * dy;
 }
 
-static void nearest(const double *pw, int degree, sc_vec2 p, double tiny, int depth, double *best)
+static double dist2(sc_vec2 a, sc_vec2 p)
 {
-    sc_box2 b = hull_box(pw, degree);
-    if (box_distance(b, p) >= *best)
+    return (a.x - p.x) * (a.x - p.x) + (a.y - p.y) * (a.y - p.y);
+}
+
+static void nearest(const double *pw, int degree, sc_box2 b, sc_vec2 p, double tiny, int depth, double *best2)
+{
+    if (box_distance2(b, p) >= *best2)
         return;
-    *best =
-        fmin(*best, fmin(sc_v2_len(sc_v2_sub(ctrl(pw, 0), p)), sc_v2_len(sc_v2_sub(ctrl(pw, degree), p))));
-    /* A piece smaller than 1e-4 of the best distance bounds it to 1e-4 relative: enough to
+    *best2 = fmin(*best2, fmin(dist2(ctrl(pw, 0), p), dist2(ctrl(pw, degree), p)));
+    /* A piece smaller than 1e-3 of the best distance bounds it to 1e-3 relative: enough to
      * tell a 1e-6 band, and it keeps the number of live pieces per level small (an absolute
      * stop would keep ~sqrt(distance/size) pieces alive). */
     double ext = fmax(b.max.x - b.min.x, b.max.y - b.min.y);
-    if (ext < fmax(tiny, 1e-4 * *best) || depth >= REF_MAX_DEPTH)
+    if (ext * ext < fmax(tiny * tiny, 1e-6 * *best2) || depth >= REF_MAX_DEPTH)
         return;
     double left[3 * (SC_MAX_DEGREE + 1)], right[3 * (SC_MAX_DEGREE + 1)];
     sc_bernstein_split(pw, degree, 3, 0.5, left, right);
-    nearest(left, degree, p, tiny, depth + 1, best);
-    nearest(right, degree, p, tiny, depth + 1, best);
+    nearest(left, degree, hull_box(left, degree), p, tiny, depth + 1, best2);
+    nearest(right, degree, hull_box(right, degree), p, tiny, depth + 1, best2);
 }
 
 double sc_trim_reference_distance(const sc_trim_reference *ref, sc_vec2 p)
 {
-    double best = INFINITY;
+    double best2 = INFINITY;
     /* End points first give a finite bound, so that most pieces are pruned by their box. */
     for (int i = 0; i < ref->n_pieces; ++i) {
         const sc_bezier_curve *c = &ref->pieces[i];
-        best = fmin(best, fmin(sc_v2_len(sc_v2_sub(ctrl(c->pw, 0), p)),
-                               sc_v2_len(sc_v2_sub(ctrl(c->pw, c->degree), p))));
+        best2 = fmin(best2, fmin(dist2(ctrl(c->pw, 0), p), dist2(ctrl(c->pw, c->degree), p)));
     }
     for (int i = 0; i < ref->n_pieces; ++i)
-        nearest(ref->pieces[i].pw, ref->pieces[i].degree, p, 1e-10 * ref->size, 0, &best);
-    return best;
+        nearest(ref->pieces[i].pw, ref->pieces[i].degree, ref->hulls[i], p, 1e-10 * ref->size, 0, &best2);
+    return sqrt(best2);
 }

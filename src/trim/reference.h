@@ -15,6 +15,7 @@
 typedef struct sc_trim_reference {
     int n_pieces;
     sc_bezier_curve *pieces; /* every Bézier piece of every trim curve, homogeneous dim 2 */
+    sc_box2 *hulls;          /* box of each piece's Euclidean control points */
     double size;             /* diagonal of the control points' box: the domain size */
 } sc_trim_reference;
 
@@ -23,7 +24,7 @@ void sc_trim_reference_free(sc_trim_reference *ref);
 /* 1 inside (odd number of +u ray crossings), 0 outside. */
 int sc_trim_reference_classify(const sc_trim_reference *ref, sc_vec2 p);
 /* Distance from p to the nearest trim curve, by branch and bound over subdivided hull boxes:
- * an upper bound within 1e-4 relative (or 1e-10 of the domain size) of the true distance. */
+ * an upper bound within 1e-3 relative (or 1e-10 of the domain size) of the true distance. */
 double sc_trim_reference_distance(const sc_trim_reference *ref, sc_vec2 p);
 
 #endif
