@@ -104,21 +104,27 @@ static void test_monotone_split(void **state)
 }
 
 /* Crossing of the +u ray with a dense polyline of the segment (independent of the bisection):
- * half-open v rule on each polyline edge. */
-static int polyline_crosses(const sc_trim_segment *s, sc_vec2 p, double *dist)
+ * half-open v rule on each polyline edge; *dist = distance to the nearest polyline vertex. */
+enum { POLY = 4000 };
+static void polyline(const sc_trim_segment *s, sc_vec2 *pts)
 {
-    enum { N = 4000 };
+    pts[0] = s->p0;
+    for (int k = 1; k < POLY; ++k)
+        pts[k] = seg_point(s, (double)k / POLY);
+    pts[POLY] = s->p1;
+}
+
+static int polyline_crosses(const sc_vec2 *pts, sc_vec2 p, double *dist)
+{
     int c = 0;
-    sc_vec2 a = s->p0;
-    *dist = sc_v2_len(sc_v2_sub(a, p));
-    for (int k = 1; k <= N; ++k) {
-        sc_vec2 b = k == N ? s->p1 : seg_point(s, (double)k / N);
+    *dist = sc_v2_len(sc_v2_sub(pts[0], p));
+    for (int k = 1; k <= POLY; ++k) {
+        sc_vec2 a = pts[k - 1], b = pts[k];
         if ((a.y <= p.y) != (b.y <= p.y)) {
             double u = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
             c += u > p.x;
         }
         *dist = fmin(*dist, sc_v2_len(sc_v2_sub(b, p)));
-        a = b;
     }
     return c & 1;
 }
@@ -129,6 +135,7 @@ static void test_crosses(void **state)
     const uint64_t seed = 777;
     sc_rng rng = {seed};
     int checked = 0, evals = 0;
+    sc_vec2 *pts = calloc(POLY + 1, sizeof(sc_vec2));
     for (int trial = 0; trial < 40; ++trial) {
         sc_face face = {0};
         face.entity = -1;
@@ -141,11 +148,12 @@ static void test_crosses(void **state)
         assert_int_equal(sc_trim_segments_build(&face, &segs, &n, NULL), SC_OK);
         for (int i = 0; i < n; ++i) {
             const sc_trim_segment *s = &segs[i];
+            polyline(s, pts);
             for (int k = 0; k < 100; ++k) {
                 sc_vec2 p = sc_v2(sc_rng_range(&rng, s->box.min.x - 0.05, s->box.max.x + 0.05),
                                   sc_rng_range(&rng, s->box.min.y - 0.05, s->box.max.y + 0.05));
                 double d;
-                int ref = polyline_crosses(s, p, &d);
+                int ref = polyline_crosses(pts, p, &d);
                 /* The polyline is within ~1e-7 of the curve (4000 chords of a unit-size curve);
                  * farther than 1e-5 both must agree. */
                 if (d < 1e-5)
@@ -158,7 +166,7 @@ static void test_crosses(void **state)
                 if (hit.has_boundary) {
                     /* closest is one of the curve points the bisection evaluated. */
                     double dd;
-                    polyline_crosses(s, hit.closest, &dd);
+                    polyline_crosses(pts, hit.closest, &dd);
                     if (!(dd < 1e-3))
                         fail_msg("closest (%g,%g) is %g from the curve; p=(%g,%g) seg box [%g,%g]x[%g,%g] "
                                  "evals %d",
@@ -172,6 +180,7 @@ static void test_crosses(void **state)
         sc_trim_segments_free(segs, n);
         sc_face_free(&face);
     }
+    free(pts);
     print_message("crosses: %d points agree with the polyline, %.2f curve evaluations per point\n", checked,
                   (double)evals / checked);
     assert_true(checked > 1000);
