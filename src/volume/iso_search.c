@@ -1,0 +1,151 @@
+/* Adaptive isosurface sampling with bisection (thesis §4.6.5, eq. 4.9–4.15) and the equidistant
+ * baseline (Fig. 4.15). */
+#include "volume/iso_search.h"
+
+#include "volume/hermite.h"
+
+#include <math.h>
+#include <string.h>
+
+typedef struct iso_sample {
+    double t, f, df; /* f = Psi - rho0 and df/dt */
+    double uvw[3];
+    int valid; /* converged inside the cell (with slack) */
+} iso_sample;
+
+typedef struct iso_ctx {
+    const sc_volume_cell *cell;
+    const sc_ray_frame *fr;
+    double iso, eps;
+    sc_iso_stats *stats;
+} iso_ctx;
+
+static void iso_eval(const iso_ctx *c, double t, const double guess[3], iso_sample *s)
+{
+    sc_point_eval pe;
+    /* Slack 1e-6 in parameters: segment ends come from face hits accurate to ~1e-10. */
+    const sc_point_eval_desc pd = {.eps = c->eps, .inside_tol = 1e-6};
+    s->t = t, s->valid = 0;
+    memcpy(s->uvw, guess, sizeof s->uvw);
+    const int ok = sc_volume_point_eval(&c->cell->geom, c->fr, t, guess, &pd, &pe);
+    if (c->stats)
+        ++c->stats->point_evals, c->stats->newton += pe.iterations;
+    if (!ok || !pe.inside)
+        return;
+    double grad[3], dudt[3];
+    const double psi = sc_volume_cell_attr(c->cell, pe.uvw, grad);
+    if (!sc_volume_param_velocity(pe.jac, c->fr->d, dudt))
+        return;
+    memcpy(s->uvw, pe.uvw, sizeof s->uvw);
+    s->f = psi - c->iso;
+    s->df = dudt[0] * grad[0] + dudt[1] * grad[1] + dudt[2] * grad[2]; /* eq. 4.12 */
+    s->valid = 1;
+}
+
+int sc_volume_iso_normal(const sc_volume_cell *cell, const double uvw[3], const double d[3], double n[3])
+{
+    double x[3], jac[9], grad[3], jt[9];
+    sc_bezier_volume_eval(&cell->geom, uvw, x, jac);
+    sc_volume_cell_attr(cell, uvw, grad);
+    for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k)
+            jt[3 * r + k] = jac[3 * k + r];
+    /* grad_u = J^T grad_x  =>  grad_x = J^-T grad_u. */
+    if (!sc_volume_solve3(jt, grad, n))
+        return 0;
+    const double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(len > 0))
+        return 0;
+    const double s = (n[0] * d[0] + n[1] * d[1] + n[2] * d[2]) > 0 ? -1 / len : 1 / len;
+    n[0] *= s, n[1] *= s, n[2] *= s;
+    return 1;
+}
+
+/* Bisection of a bracketed crossing down to eps_t, then the regula-falsi point of the last
+ * bracket; one point evaluation per halving. */
+static void bisect(const iso_ctx *c, iso_sample lo, iso_sample hi, double eps_t, sc_iso_hit *hit)
+{
+    for (int it = 0; it < 64 && hi.t - lo.t > eps_t; ++it) {
+        iso_sample m;
+        iso_eval(c, 0.5 * (lo.t + hi.t), lo.uvw, &m);
+        if (!m.valid)
+            break;
+        if ((m.f > 0) == (lo.f > 0))
+            lo = m;
+        else
+            hi = m;
+    }
+    const double lam = lo.f / (lo.f - hi.f);
+    hit->t = lo.t + lam * (hi.t - lo.t);
+    for (int k = 0; k < 3; ++k)
+        hit->uvw[k] = lo.uvw[k] + lam * (hi.uvw[k] - lo.uvw[k]);
+    hit->value = c->iso;
+    if (!sc_volume_iso_normal(c->cell, hit->uvw, c->fr->d, hit->normal))
+        hit->normal[0] = -c->fr->d[0], hit->normal[1] = -c->fr->d[1], hit->normal[2] = -c->fr->d[2];
+}
+
+/* Shared loop: adaptive (step from eq. 4.10) when equidistant == 0, else fixed steps. */
+static int search(const sc_volume_cell *cell, const sc_ray_frame *fr, const sc_ray_segment *seg, double iso,
+                  const sc_iso_desc *desc, int equidistant, sc_iso_hit *hits, int max_hits,
+                  sc_iso_stats *stats)
+{
+    const iso_ctx c = {cell, fr, iso, 1e-11 * (cell->size > 0 ? cell->size : 1), stats};
+    const double t_min = desc->t_min;
+    const double t_max = desc->t_max > 0 ? desc->t_max : cell->size / (2.0 * cell->degree_max);
+    const double step = desc->step > 0 ? desc->step : t_min;
+    const double eps_t = desc->eps_t > 0 ? desc->eps_t : 1e-3 * t_min;
+    const int max_samples = desc->max_samples > 0 ? desc->max_samples : 4096;
+    if (!(t_min > 0))
+        return 0;
+    iso_sample a, b;
+    iso_eval(&c, seg->t0, seg->uvw0, &a);
+    if (!a.valid) {
+        const double centre[3] = {0.5, 0.5, 0.5};
+        iso_eval(&c, seg->t0, centre, &a);
+        if (!a.valid)
+            return 0;
+    }
+    int n = 0, used = 1;
+    while (used < max_samples && a.t < seg->t1 && n < max_hits) {
+        double dt = step;
+        if (!equidistant) {
+            const double delta = a.df != 0 ? -a.f / a.df : -1;             /* eq. 4.11 */
+            dt = delta >= 0 && delta < t_max ? fmax(t_min, delta) : t_max; /* eq. 4.10 */
+        }
+        iso_eval(&c, fmin(a.t + dt, seg->t1), a.uvw, &b);
+        ++used;
+        if (!b.valid)
+            break; /* left the cell: the segment ends here */
+        if (!equidistant && !desc->no_extremum && (a.f > 0) == (b.f > 0) && used < max_samples) {
+            double s;
+            if (sc_hermite_sign_extremum(a.f, a.df, b.f, b.df, b.t - a.t, &s) && s > 0.5 * t_min) {
+                iso_sample e;
+                iso_eval(&c, a.t + s, a.uvw, &e);
+                ++used;
+                if (e.valid)
+                    b = e;
+            }
+        }
+        if ((a.f > 0) != (b.f > 0)) {
+            bisect(&c, a, b, eps_t, &hits[n]);
+            hits[n].cell = seg->cell;
+            ++n;
+        }
+        a = b;
+    }
+    return n;
+}
+
+int sc_volume_iso_search(const sc_volume_cell *cell, const sc_ray_frame *fr, const sc_ray_segment *seg,
+                         double iso, const sc_iso_desc *desc, sc_iso_hit *hits, int max_hits,
+                         sc_iso_stats *stats)
+{
+    return search(cell, fr, seg, iso, desc, 0, hits, max_hits, stats);
+}
+
+int sc_volume_iso_search_equidistant(const sc_volume_cell *cell, const sc_ray_frame *fr,
+                                     const sc_ray_segment *seg, double iso, const sc_iso_desc *desc,
+                                     sc_iso_hit *hits, int max_hits, sc_iso_stats *stats)
+{
+    return search(cell, fr, seg, iso, desc, 1, hits, max_hits, stats);
+}

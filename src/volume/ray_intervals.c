@@ -1,0 +1,30 @@
+/* Ray-interval list of one ray: culled hull intersections, sorted (thesis §4.6.1–4.6.2). */
+#include "volume/ray_intervals.h"
+
+int sc_volume_ray_intervals(const sc_volume_cells *cells, const sc_volume_faces *faces,
+                            const sc_volume_hull *hulls, const sc_ray_frame *fr, const double *iso, int n_iso,
+                            sc_face_interval *out, int max_out, int *total)
+{
+    int n = 0, all = 0;
+    for (int f = 0; f < faces->n_faces; ++f) {
+        int vis = n_iso == 0;
+        for (int k = 0; k < n_iso && !vis; ++k)
+            vis = sc_volume_face_visible(faces, cells, f, iso[k]);
+        sc_face_interval iv = {.face = f};
+        if (!vis || !sc_volume_hull_ray(&hulls[f], fr->o, fr->d, &iv.t0, &iv.t1, iv.uv0, iv.uv1) || iv.t1 < 0)
+            continue;
+        ++all;
+        if (n >= max_out)
+            continue;
+        /* Insertion: the lists are short (Bubblesort in §4.6.2 for the same reason). */
+        int at = n++;
+        while (at > 0 && out[at - 1].t0 > iv.t0) {
+            out[at] = out[at - 1];
+            --at;
+        }
+        out[at] = iv;
+    }
+    if (total)
+        *total = all;
+    return n;
+}

@@ -1,0 +1,55 @@
+/* Whole-ray C reference of pass 3 (thesis §4.6, Fig. 4.3): given a ray's sorted interval list,
+ * find face hits interval by interval, classify the segments between hits (§4.6.4) and search
+ * the segments of candidate cells for isosurfaces (§4.6.5), front to back with early termination:
+ * hits are final once the next interval starts behind them, and the ray stops at the first
+ * opaque isosurface. Semi-transparent isosurfaces in front of it are returned in depth order. */
+#ifndef SC_VOLUME_RAYCAST_CPU_H
+#define SC_VOLUME_RAYCAST_CPU_H
+
+#include "volume/iso_search.h"
+
+#define SC_RAYCAST_MAX_FACE_HITS 64
+#define SC_RAYCAST_MAX_LAYERS    16
+
+typedef enum sc_face_method {
+    SC_FACE_ROOT_ISOLATION = 0, /* §4.6.3 */
+    SC_FACE_TWO_HITS            /* the common heuristic, Fig. 4.12 */
+} sc_face_method;
+
+typedef enum sc_iso_method {
+    SC_ISO_ADAPTIVE = 0, /* eq. 4.9–4.15 */
+    SC_ISO_EQUIDISTANT   /* Fig. 4.15 baseline */
+} sc_iso_method;
+
+typedef struct sc_iso_layer {
+    double value;
+    int opaque; /* 1: the ray stops here; 0: semi-transparent, collected */
+} sc_iso_layer;
+
+typedef struct sc_raycast_desc {
+    double pixel; /* pixel footprint in world units: t_min and the ray-face offset */
+    const sc_iso_layer *layers;
+    int n_layers;
+    sc_face_method face_method;
+    sc_iso_method iso_method;
+    double equidistant_step; /* SC_ISO_EQUIDISTANT: the step; 0 = pixel */
+    double t_max;            /* 0 = S / 2n per cell */
+} sc_raycast_desc;
+
+typedef struct sc_raycast_result {
+    int hit;                                       /* an opaque isosurface was found */
+    sc_iso_hit opaque;                             /* the first one (cell and layer value set) */
+    sc_iso_hit transparent[SC_RAYCAST_MAX_LAYERS]; /* in front of it, ascending t */
+    int n_transparent;
+    double boundary_t; /* first entry into the model through an outer face, INFINITY if none */
+    int n_face_hits;
+    long point_evals;     /* face sampling + segment tests + isosurface search */
+    long iso_point_evals; /* the isosurface search's share */
+} sc_raycast_result;
+
+/* intervals: ascending t0 (sc_volume_ray_intervals). Returns res->hit. */
+int sc_volume_raycast_cpu(const sc_volume_cells *cells, const sc_volume_faces *faces, const sc_ray_frame *fr,
+                          const sc_face_interval *intervals, int n_intervals, const sc_raycast_desc *desc,
+                          sc_raycast_result *res);
+
+#endif
