@@ -75,9 +75,9 @@ static void sample_at(const sc_volume_cells *cells, const double o[3], const dou
 }
 
 /* Bisects a crossing between located samples (lo, flo) and hi to 1e-9 of the model size. */
-static int bisect(const sc_volume_cells *cells, const double o[3], const double d[3], double iso, double diag,
-                  double lo, double flo, int c_lo, const double uvw_lo[3], double hi, double *t_hit,
-                  int *cell_hit)
+static void bisect(const sc_volume_cells *cells, const double o[3], const double d[3], double iso,
+                   double diag, double lo, double flo, int c_lo, const double uvw_lo[3], double hi,
+                   double *t_hit, int *cell_hit)
 {
     double u_lo[3];
     memcpy(u_lo, uvw_lo, sizeof u_lo);
@@ -93,12 +93,15 @@ static int bisect(const sc_volume_cells *cells, const double o[3], const double 
     }
     *t_hit = 0.5 * (lo + hi);
     *cell_hit = c_lo;
-    return 1;
 }
 
-int sc_volume_iso_reference(const sc_volume_cells *cells, const double o[3], const double d[3], double iso,
-                            const sc_iso_reference_desc *desc, double *t_hit, int *cell_hit)
+int sc_volume_iso_reference_all(const sc_volume_cells *cells, const double o[3], const double d[3],
+                                double iso, const sc_iso_reference_desc *desc, double *t_hits, int *cell_hits,
+                                int max_hits)
 {
+    int found = 0;
+    if (max_hits <= 0)
+        return 0;
     const double diag = sc_box3_diag(cells->aabb);
     const double step = desc && desc->step > 0 ? desc->step : diag / 4000;
     double t0 = desc ? desc->t_start : 0, t1 = desc ? desc->t_end : 0;
@@ -151,9 +154,12 @@ int sc_volume_iso_reference(const sc_volume_cells *cells, const double o[3], con
         pts[np++] = cur;
         for (int k = 0; k < np; ++k) {
             const sample *q = &pts[k];
-            if (q->in && prev_in && (q->v - iso > 0) != (prev_f > 0))
-                return bisect(cells, o, d, iso, diag, prev_t, prev_f, prev_cell, prev_uvw, q->t, t_hit,
-                              cell_hit);
+            if (q->in && prev_in && (q->v - iso > 0) != (prev_f > 0)) {
+                bisect(cells, o, d, iso, diag, prev_t, prev_f, prev_cell, prev_uvw, q->t, &t_hits[found],
+                       &cell_hits[found]);
+                if (++found == max_hits)
+                    return found;
+            }
             prev_in = q->in, prev_t = q->t;
             if (q->in) {
                 prev_f = q->v - iso, prev_cell = q->cell;
@@ -163,5 +169,11 @@ int sc_volume_iso_reference(const sc_volume_cells *cells, const double o[3], con
             }
         }
     }
-    return 0;
+    return found;
+}
+
+int sc_volume_iso_reference(const sc_volume_cells *cells, const double o[3], const double d[3], double iso,
+                            const sc_iso_reference_desc *desc, double *t_hit, int *cell_hit)
+{
+    return sc_volume_iso_reference_all(cells, o, d, iso, desc, t_hit, cell_hit, 1);
 }

@@ -24,4 +24,9 @@ int sc_volume_reference_locate(const sc_volume_cells *cells, const double x[3], 
 int sc_volume_iso_reference(const sc_volume_cells *cells, const double o[3], const double d[3], double iso,
                             const sc_iso_reference_desc *desc, double *t_hit, int *cell_hit);
 
+/* All crossings in ascending order (at most max_hits); returns their number. */
+int sc_volume_iso_reference_all(const sc_volume_cells *cells, const double o[3], const double d[3],
+                                double iso, const sc_iso_reference_desc *desc, double *t_hits, int *cell_hits,
+                                int max_hits);
+
 #endif

@@ -93,7 +93,7 @@ static int search(const sc_volume_cell *cell, const sc_ray_frame *fr, const sc_r
     const double t_min = desc->t_min;
     const double t_max = desc->t_max > 0 ? desc->t_max : cell->size / (2.0 * cell->degree_max);
     const double step = desc->step > 0 ? desc->step : t_min;
-    const double eps_t = desc->eps_t > 0 ? desc->eps_t : 1e-3 * t_min;
+    const double eps_t = desc->eps_t > 0 ? desc->eps_t : 1e-2 * t_min;
     const int max_samples = desc->max_samples > 0 ? desc->max_samples : 4096;
     if (!(t_min > 0))
         return 0;

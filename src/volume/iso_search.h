@@ -18,7 +18,8 @@ typedef struct sc_iso_desc {
     double t_min;    /* one pixel footprint in world units (> 0) */
     double t_max;    /* 0 = S / 2n of the cell */
     double step;     /* equidistant sampling only: the step; 0 = t_min */
-    double eps_t;    /* bisection stops below this bracket width; 0 = 1e-3 t_min */
+    double eps_t;    /* bisection stops below this bracket width; 0 = 1e-2 t_min (a hundredth
+                        of a pixel in depth, invisible) */
     int max_samples; /* 0 = 4096 */
     int no_extremum; /* 1 disables the cubic extremum test (adaptive only) */
 } sc_iso_desc;
