@@ -3,6 +3,7 @@
  * clear errors (file, line, patch, element) for malformed input. */
 #include "support/test_util.h"
 
+#include "io/base64.h"
 #include "io/gismo_xml.h"
 #include "io/vtu.h"
 #include "math/bezier.h"
@@ -182,7 +183,8 @@ static void add_test_fields(sc_volume_model *m)
             for (int c = 0; c < 3; ++c)
                 vec.ctrl[3 * i + (size_t)c] =
                     m->patches[p].geom.ctrl[3 * i + (size_t)c] * (c + 1) + f.ctrl[i];
-        assert_int_equal(sc_volume_model_add_field(m, "disp", p, &vec, &err), SC_OK);
+        /* A name with every character XML attributes must escape. */
+        assert_int_equal(sc_volume_model_add_field(m, "disp <\"&'> [mm]", p, &vec, &err), SC_OK);
         sc_nurbs_volume_free(&f), sc_nurbs_volume_free(&vec);
     }
     sc_expr_destroy(e);
@@ -196,12 +198,12 @@ static void test_gismo_roundtrip(void **state)
     char **files;
     int n = sc_test_list_files("volumes", ".xml", &files);
     if (!n)
-        sc_test_skip_no_data();
+        print_message("SKIP: ../shared/data not found; only the committed sample is checked\n");
     char out[512];
     tmp_path(out, sizeof out, "rt.xml");
-    for (int i = 0; i < n; ++i) {
-        sc_volume_model *a = load(files[i]);
-        if (i % 4 == 0)
+    for (int i = -1; i < n; ++i) { /* -1: the committed sample, available without data */
+        sc_volume_model *a = load(i < 0 ? "samples/beam_stress.xml" : files[i]);
+        if (i >= 0 && i % 4 == 0)
             add_test_fields(a);
         sc_error err = {0};
         assert_int_equal(sc_gismo_xml_write(out, a, &err), SC_OK);
@@ -213,9 +215,19 @@ static void test_gismo_roundtrip(void **state)
     sc_test_free_list(files, n);
 }
 
+/* max(1, largest |control value|): fields are bounded by their control values (convex hull). */
+static double field_scale(const sc_nurbs_volume *f)
+{
+    double s = 1.0;
+    for (int i = 0; i < f->n[0] * f->n[1] * f->n[2] * f->dim; ++i)
+        s = fmax(s, fabs(f->ctrl[i]));
+    return s;
+}
+
 /* Writes m as VTU and reads it back; every Bézier cell of every patch must reproduce geometry and
- * fields at random points to 1e-12 relative to the model size (extraction and the writer's
- * Euclidean/weight split each cost a few ulps; a wrong point order gives errors of order 1). */
+ * fields at random points to 1e-12 relative to the model size (fields: to their control values) (extraction
+ * and the writer's Euclidean/weight split each cost a few ulps; a wrong point order gives errors of order 1).
+ */
 static void check_vtu_roundtrip(const sc_volume_model *m, int binary, sc_rng *rng)
 {
     char out[512];
@@ -254,7 +266,7 @@ static void check_vtu_roundtrip(const sc_volume_model *m, int binary, sc_rng *rn
                     sc_nurbs_volume_eval(&m->fields[f].f, uvw, a);
                     sc_nurbs_volume_eval(&r->fields[rf].f, t, b);
                     for (int d = 0; d < m->fields[f].f.dim; ++d)
-                        sc_assert_near(a[d], b[d], 1e-12 * fmax(1.0, fabs(a[d])) * 10);
+                        sc_assert_near(a[d], b[d], 1e-12 * field_scale(&m->fields[f].f));
                 }
             }
             sc_bezier_volume_free(&cells[c]);
@@ -270,9 +282,14 @@ static void test_vtu_roundtrip(void **state)
     (void)state;
     char **files;
     int n = sc_test_list_files("volumes", ".xml", &files);
-    if (!n)
-        sc_test_skip_no_data();
     sc_rng rng = {20261213};
+    /* The committed sample first (it has a field of its own), so the check runs without data. */
+    sc_volume_model *sample = load("samples/beam_stress.xml");
+    check_vtu_roundtrip(sample, 0, &rng);
+    check_vtu_roundtrip(sample, 1, &rng);
+    sc_volume_model_destroy(sample);
+    if (!n)
+        print_message("SKIP: ../shared/data not found; only the committed sample was checked\n");
     for (int i = 0; i < n; ++i) {
         sc_volume_model *m = load(files[i]);
         add_test_fields(m);
@@ -678,6 +695,218 @@ static void test_malformed_vtu(void **state)
     free(good);
 }
 
+/* Files older than VTK XML version 2.2 store the vertical edges at corners 2 and 3 swapped (VTK
+ * 9.1 renumbered them); reading one must give those two edges' control points exchanged and
+ * nothing else changed. */
+static void test_vtu_legacy_edges(void **state)
+{
+    (void)state;
+    const int deg[3] = {1, 1, 2}, n[3] = {2, 2, 3};
+    sc_nurbs_volume v;
+    assert_int_equal(sc_nurbs_volume_init(&v, deg, n, 3), SC_OK);
+    for (int d = 0; d < 3; ++d)
+        for (int i = 0; i < n[d] + deg[d] + 1; ++i)
+            v.knots[d][i] = i < n[d] ? 0.0 : 1.0;
+    for (int t = 0; t < 12; ++t)
+        v.ctrl[3 * t] = t % 2, v.ctrl[3 * t + 1] = (t / 2) % 2, v.ctrl[3 * t + 2] = t / 4 + 0.01 * t;
+    sc_volume_model *m, *a, *b;
+    assert_int_equal(sc_volume_model_create(&m, NULL), SC_OK);
+    assert_int_equal(sc_volume_model_add_patch(m, &v, 0, 0, NULL, NULL), SC_OK);
+    sc_nurbs_volume_free(&v);
+    char path[512];
+    tmp_path(path, sizeof path, "legacy.vtu");
+    assert_int_equal(sc_vtu_write(path, m, NULL, NULL), SC_OK);
+    assert_int_equal(sc_vtu_read(path, &a, NULL), SC_OK);
+    size_t len;
+    char *text = slurp(path, &len);
+    char *ver = strstr(text, "version=\"2.2\"");
+    assert_non_null(ver);
+    memcpy(ver, "version=\"1.0\"", 13);
+    write_text(path, text, len);
+    free(text);
+    assert_int_equal(sc_vtu_read(path, &b, NULL), SC_OK);
+    unlink(path);
+    const double *pa = a->patches[0].geom.ctrl, *pb = b->patches[0].geom.ctrl;
+    for (int t = 0; t < 12; ++t) {
+        int swapped = t == 7 ? 6 : (t == 6 ? 7 : t); /* (i,j,k) = (1,1,1) <-> (0,1,1) */
+        for (int d = 0; d < 3; ++d)
+            sc_assert_near(pb[3 * t + d], pa[3 * swapped + d], 0);
+    }
+    sc_volume_model_destroy(m), sc_volume_model_destroy(a), sc_volume_model_destroy(b);
+}
+
+/* The committed sample samples/beam_stress.xml: two patches glued by one interface, the field on
+ * both, equal to its defining expression at every Greville point, and continuous across the
+ * interface (both sides interpolate the same face data on the same v,w basis). */
+static void test_sample_beam(void **state)
+{
+    (void)state;
+    sc_volume_model *m = load("samples/beam_stress.xml");
+    assert_int_equal(m->n_patches, 2);
+    assert_int_equal(m->n_interfaces, 1);
+    assert_int_equal(m->n_boundary, 10);
+    int f0 = sc_volume_model_find_field(m, "von_mises", 0),
+        f1 = sc_volume_model_find_field(m, "von_mises", 1);
+    assert_true(f0 >= 0 && f1 >= 0);
+    sc_expr *e;
+    assert_int_equal(sc_expr_parse("sqrt((12*(6.5-x)*(v-0.5))^2 + 3*(1.5*(1-4*(v-0.5)^2))^2)", &e, NULL),
+                     SC_OK);
+    for (int p = 0; p < 2; ++p) {
+        const sc_nurbs_volume *g = &m->patches[p].geom;
+        const sc_nurbs_volume *f = &m->fields[p == 0 ? f0 : f1].f;
+        for (int k = 0; k < g->n[2]; ++k)
+            for (int j = 0; j < g->n[1]; ++j)
+                for (int i = 0; i < g->n[0]; ++i) {
+                    double uvw[3] = {sc_field_greville(g, 0, i), sc_field_greville(g, 1, j),
+                                     sc_field_greville(g, 2, k)};
+                    double xyz[3], val;
+                    sc_nurbs_volume_eval(g, uvw, xyz);
+                    sc_nurbs_volume_eval(f, uvw, &val);
+                    double vars[SC_EXPR_NVARS] = {xyz[0], xyz[1], xyz[2], uvw[0], uvw[1], uvw[2]};
+                    sc_assert_near(val, sc_expr_eval(e, vars), 1e-12 * 40);
+                }
+    }
+    sc_rng rng = {5150};
+    for (int s = 0; s < 200; ++s) {
+        double a[3] = {1.0, sc_rng_uniform(&rng), sc_rng_uniform(&rng)}, b[3] = {0.0, a[1], a[2]};
+        double pa[3], pb[3], va, vb;
+        sc_nurbs_volume_eval(&m->patches[0].geom, a, pa);
+        sc_nurbs_volume_eval(&m->patches[1].geom, b, pb);
+        for (int d = 0; d < 3; ++d)
+            sc_assert_near(pa[d], pb[d], 1e-14);
+        sc_nurbs_volume_eval(&m->fields[f0].f, a, &va);
+        sc_nurbs_volume_eval(&m->fields[f1].f, b, &vb);
+        sc_assert_near(va, vb, 1e-12 * 40);
+    }
+    sc_expr_destroy(e);
+    sc_volume_model_destroy(m);
+}
+
+/* Random damage (truncation, byte substitution, deleted runs) to real XML and to written VTU
+ * files never crashes, hangs or leaks (ASan runs this too): the reader either succeeds with a
+ * model that validates or fails with a message. Seeded; the seed is printed on failure. */
+static void mutate(char *buf, size_t *len, sc_rng *rng)
+{
+    static const char junk[] = "09-.<>\"=e n/\n";
+    size_t pos = (size_t)(sc_rng_next(rng) % (*len ? *len : 1));
+    switch (sc_rng_next(rng) % 3) {
+    case 0: *len = pos; break;
+    case 1: buf[pos] = junk[sc_rng_next(rng) % (sizeof junk - 1)]; break;
+    default: {
+        size_t run = 1 + (size_t)(sc_rng_next(rng) % 40);
+        if (pos + run > *len)
+            run = *len - pos;
+        memmove(buf + pos, buf + pos + run, *len - pos - run);
+        *len -= run;
+    }
+    }
+    buf[*len] = '\0';
+}
+
+static void check_outcome(sc_status st, sc_volume_model *m, const sc_error *err, uint64_t seed)
+{
+    if (st == SC_OK) {
+        if (!m)
+            fail_msg("seed %llu: success without a model", (unsigned long long)seed);
+        sc_error verr = {0};
+        if (sc_volume_model_validate(m, &verr) != SC_OK)
+            fail_msg("seed %llu: accepted an invalid model: %s", (unsigned long long)seed, verr.message);
+        sc_volume_model_destroy(m);
+    } else {
+        if (m || !err->message[0])
+            fail_msg("seed %llu: failure without a message", (unsigned long long)seed);
+    }
+}
+
+static void test_mutations(void **state)
+{
+    (void)state;
+    const char *dir = sc_test_data_dir();
+    if (!dir)
+        sc_test_skip_no_data();
+    const char *names[] = {"cube.xml", "camembert.xml", "lshape3d_u2p.xml", "four_cubes_bspline.xml"};
+    for (size_t f = 0; f < sizeof names / sizeof names[0]; ++f) {
+        char path[1200];
+        snprintf(path, sizeof path, "%s/volumes/%s", dir, names[f]);
+        size_t n;
+        char *orig = slurp(path, &n), *buf = malloc(n + 1);
+        for (int t = 0; t < 150; ++t) {
+            uint64_t seed = 1000 * f + (uint64_t)t + 1;
+            sc_rng rng = {seed};
+            memcpy(buf, orig, n + 1);
+            size_t len = n;
+            for (int k = 0; k < 1 + t % 3; ++k)
+                mutate(buf, &len, &rng);
+            sc_volume_model *m = NULL;
+            sc_error err = {0};
+            sc_status st = sc_gismo_xml_read_memory(buf, len, names[f], &m, &err);
+            check_outcome(st, m, &err, seed);
+        }
+        free(orig), free(buf);
+    }
+    char text[4096], path[512];
+    snprintf(text, sizeof text, cube_xml, field_ok);
+    sc_volume_model *m;
+    assert_int_equal(sc_gismo_xml_read_memory(text, strlen(text), "ok.xml", &m, NULL), SC_OK);
+    tmp_path(path, sizeof path, "mut.vtu");
+    for (int binary = 0; binary <= 1; ++binary) {
+        assert_int_equal(sc_vtu_write(path, m, &(sc_vtu_desc){.binary = binary}, NULL), SC_OK);
+        size_t n;
+        char *orig = slurp(path, &n), *buf = malloc(n + 1);
+        for (int t = 0; t < 150; ++t) {
+            uint64_t seed = 90000 + 1000 * (uint64_t)binary + (uint64_t)t;
+            sc_rng rng = {seed};
+            memcpy(buf, orig, n + 1);
+            size_t len = n;
+            for (int k = 0; k < 1 + t % 3; ++k)
+                mutate(buf, &len, &rng);
+            write_text(path, buf, len);
+            sc_volume_model *r = NULL;
+            sc_error err = {0};
+            sc_status st = sc_vtu_read(path, &r, &err);
+            check_outcome(st, r, &err, seed);
+        }
+        free(orig), free(buf);
+    }
+    unlink(path);
+    sc_volume_model_destroy(m);
+}
+
+/* Base64 against RFC 4648's test vectors, random round trips of every length 0..64, the
+ * piecewise decoding of separately padded streams (VTK's header + data), and bad input. */
+static void test_base64(void **state)
+{
+    (void)state;
+    static const char *plain[] = {"", "f", "fo", "foo", "foob", "fooba", "foobar"};
+    static const char *coded[] = {"", "Zg==", "Zm8=", "Zm9v", "Zm9vYg==", "Zm9vYmE=", "Zm9vYmFy"};
+    char enc[128];
+    unsigned char dec[128];
+    for (int i = 0; i < 7; ++i) {
+        size_t n = strlen(plain[i]);
+        assert_int_equal(sc_base64_encoded_size(n), strlen(coded[i]));
+        sc_base64_encode((const unsigned char *)plain[i], n, enc);
+        assert_memory_equal(enc, coded[i], strlen(coded[i]));
+        assert_int_equal(sc_base64_decode(coded[i], strlen(coded[i]), dec, NULL), (long)n);
+        assert_memory_equal(dec, plain[i], n);
+    }
+    sc_rng rng = {64};
+    for (size_t n = 0; n <= 64; ++n) {
+        unsigned char raw[64];
+        for (size_t i = 0; i < n; ++i)
+            raw[i] = (unsigned char)sc_rng_next(&rng);
+        sc_base64_encode(raw, n, enc);
+        assert_int_equal(sc_base64_decode(enc, sc_base64_encoded_size(n), dec, NULL), (long)n);
+        assert_memory_equal(dec, raw, n);
+    }
+    size_t used = 0;
+    assert_int_equal(sc_base64_decode("Zg==Zm9v", 8, dec, &used), 1);
+    assert_int_equal(used, 4);
+    assert_int_equal(sc_base64_decode("Zg==Zm9v" + used, 8 - used, dec, NULL), 3);
+    assert_int_equal(sc_base64_decode("Zm9", 3, dec, NULL), -1);
+    assert_int_equal(sc_base64_decode("Z===", 4, dec, NULL), -1);
+    assert_int_equal(sc_base64_decode("Zm*v", 4, dec, NULL), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -687,6 +916,8 @@ int main(void)
         cmocka_unit_test(test_expr_errors),         cmocka_unit_test(test_fit_greville_exact),
         cmocka_unit_test(test_fit_polynomial),      cmocka_unit_test(test_field_reduce),
         cmocka_unit_test(test_malformed_xml),       cmocka_unit_test(test_malformed_vtu),
+        cmocka_unit_test(test_vtu_legacy_edges),    cmocka_unit_test(test_sample_beam),
+        cmocka_unit_test(test_mutations),           cmocka_unit_test(test_base64),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

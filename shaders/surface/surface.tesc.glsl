@@ -1,12 +1,12 @@
+#version 450
 // Tessellation pass, control stage: the factors estimated per sub-patch (eq. 3.8) become the
 // inner levels; the outer levels use the same values so that the sub-patches of one patch meet
 // without T-junctions (they share tess_u/tess_v by construction).
-#version 450
 layout(vertices = 1) out;
 
 #include "surface/patch.glsl"
 
-layout(std430, binding = 2) readonly buffer sc_sub_buf { sc_subpatch sc_subs[]; };
+layout(std430, binding = SC_SURFACE_BINDING_SUBPATCHES) readonly buffer sc_sub_buf { sc_subpatch sc_subs[]; };
 
 flat in uint v_sub[];
 flat out uint c_sub[];

@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "io/base64.h"
 #include "io/xml_error.h"
+#include "io/xml_escape.h"
 #include "math/bezier.h"
 
 #include <libxml/parser.h>
@@ -52,6 +53,13 @@ int sc_vtu_bezier_hex_index(int i, int j, int k, const int degree[3])
         return offset + (i - 1) + (p - 1) * ((j - 1) + (q - 1) * (k - 1));
     }
     }
+}
+
+/* Integer-valued array entries arrive as doubles; anything out of int range becomes -1 (then
+ * rejected by the range checks) instead of an undefined conversion. */
+static int to_int(double x)
+{
+    return x >= -1e9 && x <= 1e9 ? (int)x : -1;
 }
 
 static int cell_points(const int degree[3])
@@ -200,9 +208,10 @@ typedef double (*getter)(const void *user, size_t i);
 static void write_array(FILE *f, const char *name, vtype t, int comps, size_t n, getter get, const void *user,
                         int binary, const char *indent)
 {
-    fprintf(f, "%s<DataArray type=\"%s\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"%s\">\n", indent,
-            vtype_name[t], name, comps, binary ? "binary" : "ascii");
-    size_t total = n * (size_t)comps;
+    fprintf(f, "%s<DataArray type=\"%s\" Name=\"", indent, vtype_name[t]);
+    sc_xml_fputs_escaped(f, name);
+    fprintf(f, "\" NumberOfComponents=\"%d\" format=\"%s\">\n", comps, binary ? "binary" : "ascii");
+    size_t total = n * (size_t)comps, per_line = comps == 1 ? 8 : (size_t)comps; /* one tuple a line */
     if (!binary) {
         for (size_t i = 0; i < total; ++i) {
             double v = get(user, i);
@@ -210,9 +219,7 @@ static void write_array(FILE *f, const char *name, vtype t, int comps, size_t n,
                 fprintf(f, "%.17g", v);
             else
                 fprintf(f, "%lld", (long long)v);
-            fputc((i + 1) % (size_t)comps == 0 && (i + 1) % (size_t)(comps * (comps == 1 ? 8 : 1)) == 0 ? '\n'
-                                                                                                        : ' ',
-                  f);
+            fputc((i + 1) % per_line == 0 ? '\n' : ' ', f);
         }
     } else {
         /* VTK's inline binary: base64 of a UInt32 byte count, then base64 of the raw bytes, each
@@ -261,11 +268,6 @@ static void write_array(FILE *f, const char *name, vtype t, int comps, size_t n,
     fprintf(f, "%s</DataArray>\n", indent);
 }
 
-typedef struct conn_ctx {
-    const out_arrays *a;
-    const size_t *offsets;
-} conn_ctx;
-
 static double get_dbl(const void *u, size_t i)
 {
     return ((const double *)u)[i];
@@ -313,7 +315,7 @@ sc_status sc_vtu_write(const char *path, const sc_volume_model *m, const sc_vtu_
         offsets[c] = acc;
     }
     fputs("<?xml version=\"1.0\"?>\n"
-          "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+          "<VTKFile type=\"UnstructuredGrid\" version=\"2.2\" byte_order=\"LittleEndian\" "
           "header_type=\"UInt32\">\n"
           " <UnstructuredGrid>\n",
           f);
@@ -346,8 +348,24 @@ sc_status sc_vtu_write(const char *path, const sc_volume_model *m, const sc_vtu_
 typedef struct vreader {
     const char *file;
     sc_error *err;
-    int header64; /* header_type UInt64 */
+    int header64;     /* header_type UInt64 */
+    int legacy_edges; /* file version < 2.2: vertical edges 10 and 11 stored swapped */
 } vreader;
+
+/* VTK 9.1 renumbered the higher-order hexahedron's vertical edges at corners 2 and 3 and marks
+ * files in the new order with version 2.2; its reader swaps the two edges' points in older files,
+ * and so does this one, so that both interpret a file the same way. */
+static int stored_index(const vreader *r, int local, const int deg[3])
+{
+    if (!r->legacy_edges || deg[2] < 2)
+        return local;
+    int e10 = 8 + 4 * (deg[0] - 1) + 4 * (deg[1] - 1) + 2 * (deg[2] - 1), len = deg[2] - 1;
+    if (local >= e10 && local < e10 + len)
+        return local + len;
+    if (local >= e10 + len && local < e10 + 2 * len)
+        return local - len;
+    return local;
+}
 
 static int is_elem(const xmlNode *n, const char *name)
 {
@@ -550,7 +568,7 @@ static sc_status read_cell(vreader *r, const grid *g, size_t c, int line, sc_vol
                            const pfield *fl, int n_fl)
 {
     size_t begin = c ? (size_t)g->offs[c - 1] : 0, end = (size_t)g->offs[c];
-    int type = (int)g->types[c], deg[3] = {1, 1, 1};
+    int type = to_int(g->types[c]), deg[3] = {1, 1, 1};
     if (type != SC_VTK_BEZIER_HEXAHEDRON && type != SC_VTK_HEXAHEDRON)
         return sc_error_set(
             r->err, SC_ERR_UNSUPPORTED, r->file, line, (int)c,
@@ -558,7 +576,7 @@ static sc_status read_cell(vreader *r, const grid *g, size_t c, int line, sc_vol
     if (type == SC_VTK_BEZIER_HEXAHEDRON) {
         if (g->degs) {
             for (int d = 0; d < 3; ++d)
-                deg[d] = (int)g->degs[3 * c + (size_t)d];
+                deg[d] = to_int(g->degs[3 * c + (size_t)d]);
         } else { /* VTK's rule without HigherOrderDegrees: the same degree in all directions */
             int n = (int)lround(cbrt((double)(end - begin)));
             deg[0] = deg[1] = deg[2] = n - 1;
@@ -585,7 +603,7 @@ static sc_status read_cell(vreader *r, const grid *g, size_t c, int line, sc_vol
         for (int j = 0; j < n[1] && st == SC_OK; ++j)
             for (int i = 0; i < n[0] && st == SC_OK; ++i) {
                 size_t t = ((size_t)k * (size_t)n[1] + (size_t)j) * (size_t)n[0] + (size_t)i;
-                int local = sc_vtu_bezier_hex_index(i, j, k, deg);
+                int local = stored_index(r, sc_vtu_bezier_hex_index(i, j, k, deg), deg);
                 double idx = g->conn[begin + (size_t)local];
                 if (!(idx >= 0 && idx < (double)g->np)) {
                     st = sc_error_set(r->err, SC_ERR_PARSE, r->file, line, (int)c,
@@ -627,7 +645,8 @@ static sc_status read_cell(vreader *r, const grid *g, size_t c, int line, sc_vol
             for (int j = 0; j < n[1]; ++j)
                 for (int i = 0; i < n[0]; ++i) {
                     size_t t = ((size_t)k * (size_t)n[1] + (size_t)j) * (size_t)n[0] + (size_t)i;
-                    size_t pi = (size_t)g->conn[begin + (size_t)sc_vtu_bezier_hex_index(i, j, k, deg)];
+                    size_t pi = (size_t)g->conn[begin + (size_t)stored_index(
+                                                            r, sc_vtu_bezier_hex_index(i, j, k, deg), deg)];
                     for (int q = 0; q < comps; ++q, ++total) {
                         double x = fl[fi].vals[pi * (size_t)comps + (size_t)q];
                         f.ctrl[t * (size_t)comps + (size_t)q] = x;
@@ -662,6 +681,12 @@ static sc_status read_grid(vreader *r, xmlDoc *doc, sc_volume_model *m)
         return sc_error_set(r->err, SC_ERR_UNSUPPORTED, r->file, line, -1,
                             "only little-endian VTU data is supported");
     r->header64 = attr_is(root, "header_type", "UInt64");
+    xmlChar *ver = xmlGetProp(root, (const xmlChar *)"version");
+    int major = 0, minor = 0;
+    if (ver && sscanf((const char *)ver, "%d.%d", &major, &minor) < 1)
+        major = 0;
+    xmlFree(ver);
+    r->legacy_edges = major < 2 || (major == 2 && minor < 2);
     if (child(root, "AppendedData"))
         return sc_error_set(r->err, SC_ERR_UNSUPPORTED, r->file, line, -1,
                             "appended VTU data is not supported (write ascii or inline binary)");
@@ -681,10 +706,9 @@ static sc_status read_grid(vreader *r, xmlDoc *doc, sc_volume_model *m)
         return sc_error_set(r->err, SC_ERR_PARSE, r->file, line, -1, "the grid has no cells: not a volume");
     grid g = {.np = (size_t)np, .nc = (size_t)nc};
     xmlNode *pts = NULL, *cells = child(piece, "Cells");
-    for (xmlNode *c = child(piece, "Points") ? child(piece, "Points")->children : NULL; c && !pts;
-         c = c->next)
-        if (is_elem(c, "DataArray"))
-            pts = c;
+    for (xmlNode *c = child(piece, "Points"), *a = c ? c->children : NULL; a && !pts; a = a->next)
+        if (is_elem(a, "DataArray"))
+            pts = a;
     xmlNode *conn = named_array(cells, "connectivity"), *offs = named_array(cells, "offsets"),
             *types = named_array(cells, "types");
     if (!pts || !conn || !offs || !types)
@@ -720,6 +744,17 @@ static sc_status read_grid(vreader *r, xmlDoc *doc, sc_volume_model *m)
     for (xmlNode *a = pd ? pd->children : NULL; a && st == SC_OK; a = a->next) {
         if (!is_elem(a, "DataArray") || a == wnode)
             continue;
+        /* Arrays wider than a field can be (tensors of other tools' output) are left out. */
+        if (attr_long(a, "NumberOfComponents", 1) > SC_MAX_DIM) {
+            xmlChar *nm = xmlGetProp(a, (const xmlChar *)"Name");
+            sc_status ns =
+                sc_volume_model_add_note(m, "%s:%ld: point data '%s' skipped: more than %d components",
+                                         r->file, xmlGetLineNo(a), nm ? (const char *)nm : "?", SC_MAX_DIM);
+            xmlFree(nm);
+            if (ns != SC_OK)
+                st = sc_error_set(r->err, SC_ERR_NOMEM, r->file, line, -1, "out of memory");
+            continue;
+        }
         pfield *f = &fl[n_fl++];
         f->name = (char *)xmlGetProp(a, (const xmlChar *)"Name");
         if (!f->name || !*f->name)
@@ -727,10 +762,6 @@ static sc_status read_grid(vreader *r, xmlDoc *doc, sc_volume_model *m)
                               "point data array without a Name");
         else
             st = read_array(r, a, g.np, 0, &f->comps, &f->vals);
-        if (st == SC_OK && f->comps > SC_MAX_DIM)
-            st =
-                sc_error_set(r->err, SC_ERR_UNSUPPORTED, r->file, (int)xmlGetLineNo(a), -1,
-                             "point data '%s' has %d components (at most %d)", f->name, f->comps, SC_MAX_DIM);
     }
     for (size_t c = 0; c < g.nc && st == SC_OK; ++c)
         st = read_cell(r, &g, c, (int)xmlGetLineNo(cells), m, fl, n_fl);
