@@ -460,13 +460,78 @@ static void test_adaptive_vs_equidistant(void **state)
     scene_free(&s);
 }
 
+/* Closed form through the whole pipeline: an unwarped box split 2x2x2 with the field x (exact:
+ * Greville control values) has the plane x = rho0 as its isosurface. Every face is planar, so
+ * every hull is a thin prism and every non-grazing ray takes the flat-hull path of §4.6.3; culling
+ * leaves only outer faces and the transition faces of the cells the plane cuts. The driver's depth
+ * must be the ray–plane intersection (to 1e-9) wherever that point is inside the box, and there
+ * must be no hit otherwise. A semi-transparent layer at rho0 - 0.25 in front of it is reported
+ * in front, and one behind it (rho0 + 0.25) is dropped. */
+static void test_box_plane_closed_form(void **state)
+{
+    (void)state;
+    const uint64_t seed = 2718;
+    sc_rng rng = {seed};
+    sc_nurbs_volume g, f;
+    const int deg[3] = {2, 2, 2}, spans[3] = {2, 2, 2};
+    const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    assert_true(gen_box_volume(&g, deg, spans, lo, hi, 0, NULL, NULL));
+    assert_true(gen_field_at_ctrl(&g, coord_x, NULL, &f));
+    sc_volume_cells *cs = build_cells(&g, &f, 1);
+    sc_volume_faces *fs = NULL;
+    sc_volume_hull *hulls = NULL;
+    assert_int_equal(sc_volume_faces_build(cs, NULL, &fs, NULL), SC_OK);
+    assert_int_equal(sc_volume_hulls_build(fs, &hulls, NULL), SC_OK);
+    const double iso = 0.3;
+    const sc_iso_layer layers[3] = {{iso - 0.25, 0}, {iso, 1}, {iso + 0.25, 0}};
+    const double isos[3] = {iso - 0.25, iso, iso + 0.25};
+    const sc_raycast_desc desc = {.pixel = 1e-3, .layers = layers, .n_layers = 3};
+    int hits = 0, with_front = 0;
+    for (int r = 0; r < 300; ++r) {
+        /* From the -x side towards a random point of the box, so the ray meets x = 0.05 first. */
+        const double target[3] = {sc_rng_uniform(&rng), sc_rng_uniform(&rng), sc_rng_uniform(&rng)};
+        const double o[3] = {-1.5, sc_rng_range(&rng, -1, 2), sc_rng_range(&rng, -1, 2)};
+        const double d[3] = {target[0] - o[0], target[1] - o[1], target[2] - o[2]};
+        sc_ray_frame fr;
+        sc_volume_ray_frame(o, d, &fr);
+        sc_face_interval iv[128];
+        const int n = sc_volume_ray_intervals(cs, fs, hulls, &fr, isos, 3, iv, 128, NULL);
+        sc_raycast_result res;
+        sc_volume_raycast_cpu(cs, fs, &fr, iv, n, &desc, &res);
+        const double t = (iso - fr.o[0]) / fr.d[0];
+        const double y = fr.o[1] + t * fr.d[1], z = fr.o[2] + t * fr.d[2];
+        const int inside = y > 1e-6 && y < 1 - 1e-6 && z > 1e-6 && z < 1 - 1e-6;
+        const int edge = !inside && y > -1e-6 && y < 1 + 1e-6 && z > -1e-6 && z < 1 + 1e-6;
+        if (edge)
+            continue; /* the plane meets the ray on the box's boundary: either answer is right */
+        if (res.hit != inside)
+            fail_msg("seed %llu ray %d: hit %d, closed form %d (y %g z %g)", (unsigned long long)seed, r,
+                     res.hit, inside, y, z);
+        if (!inside)
+            continue;
+        ++hits;
+        sc_assert_near(res.opaque.t, t, 1e-9);
+        sc_assert_near(res.opaque.normal[0], -1, 1e-9);
+        for (int k = 0; k < res.n_transparent; ++k) {
+            assert_true(res.transparent[k].t < res.opaque.t);
+            sc_assert_near(res.transparent[k].value, iso - 0.25, 0);
+            sc_assert_near(res.transparent[k].t, (iso - 0.25 - fr.o[0]) / fr.d[0], 1e-9);
+        }
+        with_front += res.n_transparent == 1;
+    }
+    print_message("box plane: %d rays hit, %d with the semi-transparent layer in front\n", hits, with_front);
+    assert_true(hits >= 100 && with_front >= hits / 2);
+    sc_volume_hulls_free(hulls, fs->n_faces);
+    sc_volume_faces_destroy(fs), sc_volume_cells_destroy(cs);
+    sc_nurbs_volume_free(&g), sc_nurbs_volume_free(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_newton_inverse),
-        cmocka_unit_test(test_root_isolation_curved_face),
-        cmocka_unit_test(test_iso_vs_reference),
-        cmocka_unit_test(test_adaptive_vs_equidistant),
+        cmocka_unit_test(test_newton_inverse),        cmocka_unit_test(test_root_isolation_curved_face),
+        cmocka_unit_test(test_iso_vs_reference),      cmocka_unit_test(test_adaptive_vs_equidistant),
+        cmocka_unit_test(test_box_plane_closed_form),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

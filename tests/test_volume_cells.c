@@ -410,13 +410,55 @@ static void test_bins_cover_culling(void **state)
     sc_nurbs_volume_free(&g), sc_nurbs_volume_free(&f);
 }
 
+/* From a volume model: a 3-vector field reduced to its y component gives cells whose attribute
+ * equals the geometry's y (the field's control values are the control points); a field missing
+ * on a patch is an error naming that patch. */
+static void test_cells_from_model(void **state)
+{
+    (void)state;
+    sc_rng rng = {5};
+    const int deg[3] = {2, 2, 2}, spans[3] = {2, 1, 1};
+    const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, lo2[3] = {1, 0, 0}, hi2[3] = {2, 1, 1};
+    sc_nurbs_volume g, g2, vec;
+    assert_true(gen_box_volume(&g, deg, spans, lo, hi, 0, warp, NULL));
+    assert_true(gen_box_volume(&g2, deg, spans, lo2, hi2, 0, warp, NULL));
+    assert_int_equal(sc_nurbs_volume_init(&vec, g.degree, g.n, 3), SC_OK);
+    for (int d = 0; d < 3; ++d)
+        memcpy(vec.knots[d], g.knots[d], sizeof(double) * (size_t)(g.n[d] + g.degree[d] + 1));
+    memcpy(vec.ctrl, g.ctrl, sizeof(double) * 3 * (size_t)(g.n[0] * g.n[1] * g.n[2]));
+    sc_volume_model *m = NULL;
+    assert_int_equal(sc_volume_model_create(&m, NULL), SC_OK);
+    assert_int_equal(sc_volume_model_add_patch(m, &g, -1, 0, NULL, NULL), SC_OK);
+    assert_int_equal(sc_volume_model_add_field(m, "pos", 0, &vec, NULL), SC_OK);
+    sc_volume_cells *cs = NULL;
+    sc_error err = {0};
+    assert_int_equal(sc_volume_cells_from_model(m, "pos", 1, &cs, &err), SC_OK);
+    assert_int_equal(cs->n_cells, 2);
+    for (int c = 0; c < cs->n_cells; ++c)
+        for (int s = 0; s < 50; ++s) {
+            const double uvw[3] = {sc_rng_uniform(&rng), sc_rng_uniform(&rng), sc_rng_uniform(&rng)};
+            double p[3];
+            sc_bezier_volume_eval(&cs->cells[c].geom, uvw, p, NULL);
+            sc_assert_near(sc_volume_cell_attr(&cs->cells[c], uvw, NULL), p[1], 1e-12);
+        }
+    sc_volume_cells_destroy(cs);
+    cs = NULL;
+    assert_int_equal(sc_volume_model_add_patch(m, &g2, -1, 0, NULL, NULL), SC_OK);
+    assert_int_equal(sc_volume_cells_from_model(m, "pos", 1, &cs, &err), SC_ERR_INVALID);
+    assert_null(cs);
+    assert_int_equal(err.entity, 1);
+    assert_non_null(strstr(err.message, "no field 'pos'"));
+    sc_volume_model_destroy(m);
+    sc_nurbs_volume_free(&g), sc_nurbs_volume_free(&g2), sc_nurbs_volume_free(&vec);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bounds_contain_field),  cmocka_unit_test(test_split_cube_adjacency),
         cmocka_unit_test(test_cross_patch_adjacency), cmocka_unit_test(test_cylinder_degenerate),
         cmocka_unit_test(test_hulls_contain_faces),   cmocka_unit_test(test_hull_errors),
-        cmocka_unit_test(test_bins_cover_culling),
+        cmocka_unit_test(test_bins_cover_culling),    cmocka_unit_test(test_cells_from_model),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
