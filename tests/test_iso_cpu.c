@@ -526,12 +526,71 @@ static void test_box_plane_closed_form(void **state)
     sc_nurbs_volume_free(&g), sc_nurbs_volume_free(&f);
 }
 
+/* Fig. 4.12 as an image artifact, on the same rays. The isosurface x = 0.7 lies in the second
+ * hump only, x = 0.5 in the empty valley between the humps (no isosurface is visible there).
+ * With root isolation the driver agrees with the reference on every ray. With the
+ * two-intersection heuristic one segment runs from the first entry to the last exit, through the
+ * valley: the search is right only where its steps happen to jump the valley (often here: the
+ * field is linear, so eq. 4.11 lands on x = 0.7 directly, and t_max = S/2n is large because the
+ * control net spans z in [-2, 4]); elsewhere it stops in the valley and loses the isosurface.
+ * Asserted: root isolation right on all 80, the heuristic wrong on some. */
+static void test_two_hit_artifact(void **state)
+{
+    (void)state;
+    const double A = 3.0;
+    sc_nurbs_volume g, f;
+    assert_true(gen_curved_tricubic(&g, A));
+    assert_true(gen_field_at_ctrl(&g, coord_x, NULL, &f));
+    sc_volume_cells *cs = build_cells(&g, &f, 1);
+    sc_volume_faces *fs = NULL;
+    sc_volume_hull *hulls = NULL;
+    assert_int_equal(sc_volume_faces_build(cs, NULL, &fs, NULL), SC_OK);
+    assert_int_equal(sc_volume_hulls_build(fs, &hulls, NULL), SC_OK);
+    int iso_ok = 0, two_ok = 0, ref_hits[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+        const double iso = k ? 0.5 : 0.7;
+        const sc_iso_layer layer = {iso, 1};
+        for (int r = 0; r < 40; ++r) {
+            const double h = 0.04 + 0.004 * r, dy = -0.03 + 0.0015 * r;
+            const double o[3] = {-0.5, -0.5 + dy, 1 + h}, dir[3] = {1, 1 + 0.3 * dy, 0};
+            sc_ray_frame fr;
+            sc_volume_ray_frame(o, dir, &fr);
+            double t_ref;
+            int cell;
+            const int ref = sc_volume_iso_reference(cs, fr.o, fr.d, iso, NULL, &t_ref, &cell);
+            ref_hits[k] += ref;
+            sc_face_interval iv[16];
+            const int n = sc_volume_ray_intervals(cs, fs, hulls, &fr, &iso, 1, iv, 16, NULL);
+            for (int m = 0; m < 2; ++m) {
+                const sc_raycast_desc desc = {.pixel = 1e-3,
+                                              .layers = &layer,
+                                              .n_layers = 1,
+                                              .face_method = m ? SC_FACE_TWO_HITS : SC_FACE_ROOT_ISOLATION};
+                sc_raycast_result res;
+                sc_volume_raycast_cpu(cs, fs, &fr, iv, n, &desc, &res);
+                const int ok = res.hit == ref && (!ref || fabs(res.opaque.t - t_ref) <= 1e-6);
+                *(m ? &two_ok : &iso_ok) += ok;
+            }
+        }
+    }
+    print_message("Fig. 4.12 isosurfaces x = 0.7 / 0.5: reference hits on %d / %d of 40 rays each; right "
+                  "with root isolation on %d/80 rays, with the two-hit heuristic on %d/80\n",
+                  ref_hits[0], ref_hits[1], iso_ok, two_ok);
+    assert_int_equal(ref_hits[0], 40);
+    assert_int_equal(ref_hits[1], 0);
+    assert_int_equal(iso_ok, 80);
+    assert_true(two_ok < iso_ok);
+    sc_volume_hulls_free(hulls, fs->n_faces);
+    sc_volume_faces_destroy(fs), sc_volume_cells_destroy(cs);
+    sc_nurbs_volume_free(&g), sc_nurbs_volume_free(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_newton_inverse),        cmocka_unit_test(test_root_isolation_curved_face),
         cmocka_unit_test(test_iso_vs_reference),      cmocka_unit_test(test_adaptive_vs_equidistant),
-        cmocka_unit_test(test_box_plane_closed_form),
+        cmocka_unit_test(test_box_plane_closed_form), cmocka_unit_test(test_two_hit_artifact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
