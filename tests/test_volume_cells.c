@@ -143,6 +143,7 @@ static void check_neighbor_maps(const sc_volume_cells *cs, const sc_volume_faces
         const sc_volume_face *f = &fs->faces[i];
         if (f->neighbor < 0)
             continue;
+        assert_true(f->neighbor_sym >= 0 && f->neighbor_sym < 8);
         for (int s = 0; s < 10; ++s) {
             double uv[2] = {sc_rng_uniform(rng), sc_rng_uniform(rng)}, uvw[3], nb[3], p[3], q[3];
             sc_volume_face_to_cell(f->side, uv, uvw);

@@ -90,8 +90,13 @@ static int same_net(const sc_bezier_surface *f, const sc_bezier_surface *g, doub
     return -1;
 }
 
+/* Sweep direction for the candidate search: oblique, so that models aligned with an axis plane
+ * (all faces at one x) do not collapse the sweep window onto every face. */
+static const double sweep_dir[3] = {0.5377, 0.6229, 0.5682};
+
 typedef struct cand {
     double key[3]; /* centroid of the Euclidean control points: invariant under the symmetries */
+    double sweep;  /* key . sweep_dir */
     int cell, side;
     sc_bezier_surface surf;
     int match; /* index into the candidate array, -1 if none */
@@ -100,7 +105,7 @@ typedef struct cand {
 static int by_key(const void *a, const void *b)
 {
     const cand *x = a, *y = b;
-    return (x->key[0] > y->key[0]) - (x->key[0] < y->key[0]);
+    return (x->sweep > y->sweep) - (x->sweep < y->sweep);
 }
 
 static int by_owner(const void *a, const void *b)
@@ -147,12 +152,14 @@ sc_status sc_volume_faces_build(const sc_volume_cells *cells, const sc_volume_fa
             for (int i = 0; i < np; ++i)
                 for (int d = 0; d < 3; ++d)
                     k->key[d] += k->surf.pw[4 * i + d] / k->surf.pw[4 * i + 3] / np;
+            k->sweep = k->key[0] * sweep_dir[0] + k->key[1] * sweep_dir[1] + k->key[2] * sweep_dir[2];
             ++n;
         }
-    /* Sweep in centroid x: matching nets have centroids within tol in every coordinate. */
+    /* Matching nets have centroids within tol in every coordinate, so their sweep keys differ by
+     * at most tol x the 1-norm of sweep_dir (< 2). */
     qsort(cs, n, sizeof *cs, by_key);
     for (size_t i = 0; i < n; ++i) {
-        for (size_t j = i + 1; j < n && cs[j].key[0] - cs[i].key[0] <= tol && cs[i].match < 0; ++j) {
+        for (size_t j = i + 1; j < n && cs[j].sweep - cs[i].sweep <= 2 * tol && cs[i].match < 0; ++j) {
             if (cs[j].match >= 0 || (cs[j].cell == cs[i].cell && cs[j].side == cs[i].side) ||
                 !near3(cs[i].key, cs[j].key, tol) || same_net(&cs[i].surf, &cs[j].surf, tol) < 0)
                 continue;
@@ -179,9 +186,13 @@ sc_status sc_volume_faces_build(const sc_volume_cells *cells, const sc_volume_fa
             const int sym = same_net(&k->surf, &o->surf, tol);
             res->faces[res->n_faces++] = (sc_volume_face){k->cell, k->side, o->cell, o->side, sym, k->surf};
             ++res->n_transition;
-        } else {
-            sc_bezier_surface_free(&cs[i].surf);
         }
+    }
+    /* The other copies of transition nets go only now: same_net above needs both. */
+    for (size_t i = 0; i < n; ++i) {
+        const cand *k = &cs[i], *o = k->match >= 0 ? &cs[k->match] : NULL;
+        if (o && !(k->cell < o->cell || (k->cell == o->cell && k->side < o->side)))
+            sc_bezier_surface_free(&cs[i].surf);
     }
     free(cs);
     qsort(res->faces, (size_t)res->n_faces, sizeof *res->faces, by_owner);
