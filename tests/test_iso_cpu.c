@@ -585,12 +585,73 @@ static void test_two_hit_artifact(void **state)
     sc_nurbs_volume_free(&g), sc_nurbs_volume_free(&f);
 }
 
+/* Segment classification (§4.6.4): consistent neighbouring hits decide without a point
+ * evaluation; when the hit after a segment names another cell than the hit before it (a missed
+ * or culled face in between), the midpoint test picks the candidate that holds the midpoint, and
+ * a segment whose candidates are both outside stays outside. Box [0,1]^3 split in two along x,
+ * ray along +x. */
+static void test_segment_classification(void **state)
+{
+    (void)state;
+    sc_nurbs_volume g, f;
+    const int deg[3] = {2, 2, 2}, spans[3] = {2, 1, 1};
+    const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    assert_true(gen_box_volume(&g, deg, spans, lo, hi, 0, NULL, NULL));
+    assert_true(gen_field_at_ctrl(&g, coord_x, NULL, &f));
+    sc_volume_cells *cs = build_cells(&g, &f, 1);
+    sc_volume_faces *fs = NULL;
+    assert_int_equal(sc_volume_faces_build(cs, NULL, &fs, NULL), SC_OK);
+    int entry = -1, mid = -1, exit_face = -1;
+    for (int i = 0; i < fs->n_faces; ++i) {
+        const sc_volume_face *fc = &fs->faces[i];
+        entry = fc->cell == 0 && fc->side == 0 ? i : entry;
+        mid = fc->neighbor >= 0 ? i : mid;
+        exit_face = fc->cell == 1 && fc->side == 1 ? i : exit_face;
+    }
+    assert_true(entry >= 0 && mid >= 0 && exit_face >= 0);
+    const double o[3] = {-1, 0.3, 0.6}, d[3] = {1, 0, 0};
+    sc_ray_frame fr;
+    sc_volume_ray_frame(o, d, &fr);
+    /* t = 1 + x along this ray. */
+    const sc_face_hit in0 = {
+        .t = 1.0, .face = entry, .uvw = {0, 0.3, 0.6}, .entering = 1, .cell_before = -1, .cell_after = 0};
+    const sc_face_hit tr = {
+        .t = 1.5, .face = mid, .uvw = {1, 0.3, 0.6}, .entering = 0, .cell_before = 0, .cell_after = 1};
+    const sc_face_hit out1 = {
+        .t = 2.0, .face = exit_face, .uvw = {1, 0.3, 0.6}, .entering = 0, .cell_before = 1, .cell_after = -1};
+    sc_ray_segment seg;
+    long evals = 0;
+    assert_true(sc_volume_ray_segment(cs, fs, &fr, &in0, &tr, &seg, &evals));
+    assert_int_equal(seg.cell, 0);
+    assert_true(sc_volume_ray_segment(cs, fs, &fr, &tr, &out1, &seg, &evals));
+    assert_int_equal(seg.cell, 1);
+    sc_assert_near(seg.uvw0[0], 0, 1e-12); /* the neighbour's parameters of the transition hit */
+    assert_int_equal(evals, 0);
+    /* The transition hit is missed: entry (cell 0) is followed by a hit leaving cell 1. */
+    sc_face_hit late = out1, early = in0;
+    late.t = 1.8; /* midpoint x = 0.4: cell 0 */
+    assert_true(sc_volume_ray_segment(cs, fs, &fr, &in0, &late, &seg, &evals));
+    assert_int_equal(seg.cell, 0);
+    early.t = 1.2; /* midpoint x = 0.6: cell 1 */
+    assert_true(sc_volume_ray_segment(cs, fs, &fr, &early, &out1, &seg, &evals));
+    assert_int_equal(seg.cell, 1);
+    assert_true(evals >= 2);
+    /* Outside after the exit, and a zero-length segment, are not inside any cell. */
+    sc_face_hit after = in0;
+    after.t = 3.0, after.cell_before = -1;
+    assert_false(sc_volume_ray_segment(cs, fs, &fr, &out1, &after, &seg, NULL));
+    assert_false(sc_volume_ray_segment(cs, fs, &fr, &tr, &tr, &seg, NULL));
+    sc_volume_faces_destroy(fs), sc_volume_cells_destroy(cs);
+    sc_nurbs_volume_free(&g), sc_nurbs_volume_free(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_newton_inverse),        cmocka_unit_test(test_root_isolation_curved_face),
-        cmocka_unit_test(test_iso_vs_reference),      cmocka_unit_test(test_adaptive_vs_equidistant),
-        cmocka_unit_test(test_box_plane_closed_form), cmocka_unit_test(test_two_hit_artifact),
+        cmocka_unit_test(test_newton_inverse),         cmocka_unit_test(test_root_isolation_curved_face),
+        cmocka_unit_test(test_iso_vs_reference),       cmocka_unit_test(test_adaptive_vs_equidistant),
+        cmocka_unit_test(test_box_plane_closed_form),  cmocka_unit_test(test_two_hit_artifact),
+        cmocka_unit_test(test_segment_classification),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
