@@ -453,6 +453,49 @@ static void test_cells_from_model(void **state)
     sc_nurbs_volume_free(&g), sc_nurbs_volume_free(&g2), sc_nurbs_volume_free(&vec);
 }
 
+/* Hostile nets never crash preprocessing: random (self-intersecting) control nets, a volume
+ * collapsed to a point (every face degenerate) and one collapsed to a line segment. Faces, hulls
+ * and bins either succeed or return SC_ERR_INVALID; collapsed faces are counted as degenerate. */
+static void test_hostile_nets(void **state)
+{
+    (void)state;
+    const uint64_t seed = 99991;
+    sc_rng rng = {seed};
+    for (int r = 0; r < 60; ++r) {
+        const int deg[3] = {1 + (int)(sc_rng_next(&rng) % 3), 1 + (int)(sc_rng_next(&rng) % 3),
+                            1 + (int)(sc_rng_next(&rng) % 3)};
+        const int spans[3] = {1 + (int)(sc_rng_next(&rng) % 2), 1, 1};
+        const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+        sc_nurbs_volume g, f;
+        assert_true(gen_box_volume(&g, deg, spans, lo, hi, 0, NULL, NULL));
+        const int np = g.n[0] * g.n[1] * g.n[2], kind = r % 3;
+        for (int i = 0; i < np; ++i) {
+            for (int d = 0; d < 3; ++d)
+                g.ctrl[3 * i + d] = kind == 0 ? sc_rng_range(&rng, -1, 1) : kind == 1 ? 0.25 : 0;
+            if (kind == 2)
+                g.ctrl[3 * i] = sc_rng_uniform(&rng); /* all on the x axis */
+            g.weights[i] = sc_rng_range(&rng, 0.2, 3);
+        }
+        assert_true(gen_field_at_ctrl(&g, zero_field, NULL, &f));
+        sc_volume_cells *cs = NULL;
+        assert_int_equal(sc_volume_cells_build(&g, &f, 1, &cs, NULL), SC_OK);
+        sc_volume_faces *fs = NULL;
+        assert_int_equal(sc_volume_faces_build(cs, NULL, &fs, NULL), SC_OK);
+        if (kind != 0)
+            assert_int_equal(fs->n_degenerate, 6 * cs->n_cells);
+        sc_volume_hull *hulls = NULL;
+        sc_error err = {0};
+        const sc_status st = sc_volume_hulls_build(fs, &hulls, &err);
+        if (st != SC_OK && st != SC_ERR_INVALID)
+            fail_msg("seed %llu net %d: hulls returned %s", (unsigned long long)seed, r, sc_status_name(st));
+        sc_volume_hulls_free(hulls, st == SC_OK ? fs->n_faces : 0);
+        sc_volume_bins *b = NULL;
+        assert_int_equal(sc_volume_bins_build(cs, fs, 4, &b, NULL), SC_OK);
+        sc_volume_bins_destroy(b), sc_volume_faces_destroy(fs), sc_volume_cells_destroy(cs);
+        sc_nurbs_volume_free(&g), sc_nurbs_volume_free(&f);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -460,6 +503,7 @@ int main(void)
         cmocka_unit_test(test_cross_patch_adjacency), cmocka_unit_test(test_cylinder_degenerate),
         cmocka_unit_test(test_hulls_contain_faces),   cmocka_unit_test(test_hull_errors),
         cmocka_unit_test(test_bins_cover_culling),    cmocka_unit_test(test_cells_from_model),
+        cmocka_unit_test(test_hostile_nets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

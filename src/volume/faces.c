@@ -3,6 +3,7 @@
 
 #include "core/alloc.h"
 #include "core/error.h"
+#include "math/bbox.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -39,9 +40,21 @@ static int near3(const double a[3], const double b[3], double tol)
 }
 
 /* Collapsed to an edge or a point: every row along u (or every row along v) is one point, so
- * the surface has no area (§4.8). A single collapsed edge keeps the face. */
+ * the surface has no area (§4.8); or all control points on one line (no area either, and no 3D
+ * hull). A single collapsed edge keeps the face. */
 static int degenerate(const sc_bezier_surface *s, double tol)
 {
+    const int n = (s->degree_u + 1) * (s->degree_v + 1);
+    sc_vec3 pts[(SC_MAX_DEGREE + 1) * (SC_MAX_DEGREE + 1)];
+    for (int i = 0; i < n; ++i)
+        pts[i] = sc_v3(s->pw[4 * i] / s->pw[4 * i + 3], s->pw[4 * i + 1] / s->pw[4 * i + 3],
+                       s->pw[4 * i + 2] / s->pw[4 * i + 3]);
+    const sc_obb box = sc_obb_fit(pts, n);
+    int thin = 0;
+    for (int a = 0; a < 3; ++a)
+        thin += box.half[a] <= tol;
+    if (thin >= 2)
+        return 1;
     for (int dir = 0; dir < 2; ++dir) {
         const int n_along = dir == 0 ? s->degree_u + 1 : s->degree_v + 1;
         const int n_rows = dir == 0 ? s->degree_v + 1 : s->degree_u + 1;
