@@ -15,7 +15,6 @@ typedef struct sample {
 } sample;
 
 typedef struct face_ctx {
-    const sc_volume_cells *cells;
     const sc_volume_face *face;
     const sc_bezier_volume *geom;
     const sc_ray_frame *fr;
@@ -160,8 +159,7 @@ static void init_ctx(face_ctx *c, const sc_volume_cells *cells, const sc_volume_
 {
     const sc_volume_face *f = &faces->faces[iv->face];
     const sc_volume_cell *cell = &cells->cells[f->cell];
-    *c = (face_ctx){.cells = cells,
-                    .face = f,
+    *c = (face_ctx){.face = f,
                     .geom = &cell->geom,
                     .fr = fr,
                     .face_index = iv->face,

@@ -91,8 +91,8 @@ int sc_volume_raycast_cpu(const sc_volume_cells *cells, const sc_volume_faces *f
 {
     memset(res, 0, sizeof *res);
     res->boundary_t = INFINITY;
-    static ray_state zero;
-    ray_state s = zero;
+    ray_state s;
+    memset(&s, 0, sizeof s);
     const sc_ray_face_desc fdesc = {.pixel = desc->pixel};
     for (int i = 0; i < n_intervals; ++i) {
         /* Hits in front of this interval's entry are final (face hits lie inside their hull). */

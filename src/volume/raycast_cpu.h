@@ -8,6 +8,8 @@
 
 #include "volume/iso_search.h"
 
+/* Fixed per-ray budgets, as the GPU version has: face hits kept while a ray is processed, and
+ * semi-transparent isosurface hits returned (further ones are dropped). */
 #define SC_RAYCAST_MAX_FACE_HITS 64
 #define SC_RAYCAST_MAX_LAYERS    16
 
