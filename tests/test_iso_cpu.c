@@ -280,7 +280,7 @@ static void random_ray(const scene *s, sc_rng *rng, sc_ray_frame *fr)
 
 typedef struct run_stats {
     int agree, both_hit, rays;
-    long iso_evals, total_evals;
+    long iso_evals, total_evals, bisect_evals;
     int normal_ok, normal_n;
 } run_stats;
 
@@ -404,6 +404,7 @@ static void run_all_crossings(const scene *s, const sc_ray_frame *rays, double r
         sc_raycast_result res;
         sc_volume_raycast_cpu(s->cells, s->faces, &rays[r], iv, n, &desc, &res);
         out->iso_evals += res.iso_point_evals, out->total_evals += res.point_evals;
+        out->bisect_evals += res.iso_bisect_evals;
         int agree = res.n_transparent == nref[r];
         for (int k = 0; agree && k < nref[r]; ++k)
             agree = fabs(res.transparent[k].t - ref[r][k]) <= 1e-3 * s->diag;
@@ -417,7 +418,8 @@ static void run_all_crossings(const scene *s, const sc_ray_frame *rays, double r
  * largest of pixel x 2^k (k = 6 .. 0) whose agreement with the reference (all crossings) is at
  * least the adaptive search's, i.e. equal or better accuracy (SC_ALL=1 prints every step).
  * Counted: point evaluations of the isosurface search only (face sampling is the same for both),
- * bisection included. Measured on this scene: adaptive 0.43 x equidistant (8-px step); wave
+ * bisection included. Measured on this scene: adaptive 0.43 x equidistant (8-px step), of which
+ * sampling alone 0.28 x (bisection is half of the adaptive count: ~9.5 halvings per crossing); wave
  * numbers 20 and 30 gave 0.67 x (bisection to 1e-3 px; a 16-px step suffices there, as the
  * degree-2 basis low-passes the field). The brief's target of 0.3 x is NOT reached; asserted is 0.5 x, which
  * fails if the step rule degenerates (always t_min: > 2 x; always t_max: accuracy drops, the chosen
@@ -443,19 +445,22 @@ static void test_adaptive_vs_equidistant(void **state)
     }
     run_stats ad, eq = {0};
     run_all_crossings(&s, rays, ref, nref, SC_ISO_ADAPTIVE, 0, &ad);
-    print_message("seed %llu: %d crossings on %d rays; adaptive: %d/%d rays agree, %ld point evaluations\n",
-                  (unsigned long long)seed, total, N_RAYS, ad.agree, N_RAYS, ad.iso_evals);
+    print_message("seed %llu: %d crossings on %d rays; adaptive: %d/%d rays agree, %ld point evaluations "
+                  "(%ld in bisection)\n",
+                  (unsigned long long)seed, total, N_RAYS, ad.agree, N_RAYS, ad.iso_evals, ad.bisect_evals);
     double chosen = 0;
     for (int k = 6; k >= 0 && chosen == 0; --k) {
         const double step = s.pixel * (double)(1 << k);
         run_all_crossings(&s, rays, ref, nref, SC_ISO_EQUIDISTANT, step, &eq);
-        print_message("equidistant step %2d px: %d/%d agree, %ld point evaluations\n", 1 << k, eq.agree,
-                      N_RAYS, eq.iso_evals);
+        print_message("equidistant step %2d px: %d/%d agree, %ld point evaluations (%ld in bisection)\n",
+                      1 << k, eq.agree, N_RAYS, eq.iso_evals, eq.bisect_evals);
         if (eq.agree >= ad.agree && !getenv("SC_ALL"))
             chosen = step;
     }
     assert_true(chosen > 0);
-    print_message("ratio adaptive / equidistant = %.3f\n", (double)ad.iso_evals / (double)eq.iso_evals);
+    print_message("ratio adaptive / equidistant = %.3f (sampling without bisection: %.3f)\n",
+                  (double)ad.iso_evals / (double)eq.iso_evals,
+                  (double)(ad.iso_evals - ad.bisect_evals) / (double)(eq.iso_evals - eq.bisect_evals));
     assert_true((double)ad.iso_evals <= 0.5 * (double)eq.iso_evals);
     scene_free(&s);
 }

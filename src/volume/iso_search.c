@@ -68,6 +68,8 @@ static void bisect(const iso_ctx *c, iso_sample lo, iso_sample hi, double eps_t,
     for (int it = 0; it < 64 && hi.t - lo.t > eps_t; ++it) {
         iso_sample m;
         iso_eval(c, 0.5 * (lo.t + hi.t), lo.uvw, &m);
+        if (c->stats)
+            ++c->stats->bisect_evals;
         if (!m.valid)
             break;
         if ((m.f > 0) == (lo.f > 0))

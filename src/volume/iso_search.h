@@ -33,8 +33,9 @@ typedef struct sc_iso_hit {
 } sc_iso_hit;
 
 typedef struct sc_iso_stats {
-    long point_evals; /* samples + bisection steps, each one Newton point evaluation */
-    long newton;      /* Newton iterations inside them */
+    long point_evals;  /* samples + bisection steps, each one Newton point evaluation */
+    long bisect_evals; /* the bisection's share of point_evals */
+    long newton;       /* Newton iterations inside them */
 } sc_iso_stats;
 
 /* Crossings of isovalue iso in the segment, ascending; returns their number (<= max_hits).

@@ -65,6 +65,7 @@ static int process(const sc_volume_cells *cells, const sc_volume_faces *faces, c
                               ? sc_volume_iso_search_equidistant(cell, fr, &seg, iso, &idesc, hits, max, &st)
                               : sc_volume_iso_search(cell, fr, &seg, iso, &idesc, hits, max, &st);
             res->point_evals += st.point_evals, res->iso_point_evals += st.point_evals;
+            res->iso_bisect_evals += st.bisect_evals;
             for (int k = 0; k < n; ++k) {
                 if (desc->layers[l].opaque) {
                     if (hits[k].t < best)

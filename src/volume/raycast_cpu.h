@@ -45,8 +45,9 @@ typedef struct sc_raycast_result {
     int n_transparent;
     double boundary_t; /* first entry into the model through an outer face, INFINITY if none */
     int n_face_hits;
-    long point_evals;     /* face sampling + segment tests + isosurface search */
-    long iso_point_evals; /* the isosurface search's share */
+    long point_evals;      /* face sampling + segment tests + isosurface search */
+    long iso_point_evals;  /* the isosurface search's share */
+    long iso_bisect_evals; /* of which bisection */
 } sc_raycast_result;
 
 /* intervals: ascending t0 (sc_volume_ray_intervals). Returns res->hit. */
