@@ -12,14 +12,17 @@
 #include "surface/patch.glsl"
 #include "common/fragment_interface.glsl"
 #include "trim/hit.glsl"
-#if SC_TRIM_METHOD == 0
+// All three classifiers are included unconditionally: the composer pulls each file in once per
+// stage, so an #include inside an inactive #if would swallow a file that a later include needs.
+// The unused ones cost nothing after dead-code elimination.
 #include "trim/classify_kd.glsl"
+#include "trim/classify_double_binary.glsl"
+#include "trim/classify_curve_list.glsl"
+#if SC_TRIM_METHOD == 0
 #define SC_TRIM_CLASSIFY sc_trim_kd_classify
 #elif SC_TRIM_METHOD == 1
-#include "trim/classify_double_binary.glsl"
 #define SC_TRIM_CLASSIFY sc_trim_double_binary_classify
 #else
-#include "trim/classify_curve_list.glsl"
 #define SC_TRIM_CLASSIFY sc_trim_curve_list_classify
 #endif
 #include "trim/coverage.glsl"

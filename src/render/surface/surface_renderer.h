@@ -1,0 +1,60 @@
+/* The trimmed-NURBS surface renderer (thesis ch. 3, §3.6) as a geometry of the frame pipeline:
+ *
+ *   estimation  compute pass: OBB screen area per patch, tessellation factors (eq. 3.6–3.8),
+ *               split into sub-patches where the level exceeds GL_MAX_TESS_GEN_LEVEL (§3.6.1);
+ *               the sub-patch list is an indirect draw, grown and re-run when it overflows
+ *   tessellation Horner evaluation per tessellated vertex; per fragment trimming (Alg. 3.1) and
+ *               coverage (§3.5.4); covered → G-buffer, partial → A-buffer, trimmed → discarded
+ * The compositing pass (crack filling, §3.6.3) belongs to the frame (render/surface/crackfill).
+ *
+ * The model's patches, trim partitions (src/trim/partition.h) and the prefiltered coverage table
+ * are uploaded once at creation. */
+#ifndef SC_RENDER_SURFACE_SURFACE_RENDERER_H
+#define SC_RENDER_SURFACE_SURFACE_RENDERER_H
+
+#include "model/model.h"
+#include "render/frame.h"
+#include "trim/partition.h"
+
+#include <stddef.h>
+
+typedef enum sc_aa_mode {
+    SC_AA_NONE = 0,   /* binary trimming at the pixel centre */
+    SC_AA_COVERAGE,   /* coverage estimation of §3.5.4 (default) */
+    SC_AA_FXAA,       /* binary trimming, FXAA post pass */
+    SC_AA_SUPERSAMPLE /* k x k trim classifications per pixel (the thesis's shader MSAA) */
+} sc_aa_mode;
+
+typedef struct sc_surface_renderer_desc {
+    sc_trim_method trim;       /* default SC_TRIM_KD */
+    sc_aa_mode aa;             /* default SC_AA_COVERAGE (0 is NONE: set it explicitly) */
+    int aa_samples;            /* k for SC_AA_SUPERSAMPLE, 2..8 */
+    int single_pass;           /* 1: no pre-tessellation, factors clamped (Fig. 3.9 comparison) */
+    double pixels_per_segment; /* tessellation target, default 4 */
+    size_t subpatch_budget;    /* initial sub-patch list capacity; grown on overflow */
+    int object_id;             /* written to the G-/A-buffer ids */
+} sc_surface_renderer_desc;
+
+/* What the last draw did (for --json and the benchmarks). */
+typedef struct sc_surface_stats {
+    int patches;
+    unsigned subpatches; /* drawn in the last frame */
+    int subpatch_grows;  /* times the sub-patch list overflowed and was grown */
+    double estimate_ms, tessellate_ms;
+    size_t trim_bytes, patch_bytes;
+} sc_surface_stats;
+
+typedef struct sc_surface_renderer sc_surface_renderer;
+
+/* The model must have its patches extracted (sc_model_extract_patches; sc_model_load does it). */
+sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *model,
+                                     const sc_surface_renderer_desc *desc, sc_surface_renderer **out,
+                                     sc_error *err);
+void sc_surface_renderer_destroy(sc_surface_renderer *r);
+/* An sc_geometry_draw_fn: pass it with the renderer to sc_frame_add_geometry. */
+sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_error *err);
+const sc_surface_stats *sc_surface_renderer_stats(const sc_surface_renderer *r);
+/* Centre subtracted from all positions (model coordinates of the GPU origin). */
+void sc_surface_renderer_origin(const sc_surface_renderer *r, double origin[3]);
+
+#endif
