@@ -57,6 +57,7 @@ file(GLOB SC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/splinecast/*
 add_executable(splinecast_cli ${SC_APP_SOURCES})
 set_target_properties(splinecast_cli PROPERTIES OUTPUT_NAME splinecast)
 target_link_libraries(splinecast_cli PRIVATE splinecast)
+target_compile_definitions(splinecast_cli PRIVATE SC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Sample generator (writes samples/*.igs with the project's own IGES writer).
 if(EXISTS ${CMAKE_SOURCE_DIR}/samples/gen_samples.c)

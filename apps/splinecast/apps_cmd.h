@@ -13,5 +13,7 @@ int sc_cmd_info(int argc, char **argv);
 /* info --gpu [--json]: GPU capabilities (cmd_info_gpu.c); argv[0] is "info". */
 int sc_cmd_info_gpu(int argc, char **argv);
 int sc_cmd_volume(int argc, char **argv);
+int sc_cmd_render(int argc, char **argv);
+int sc_cmd_demo(int argc, char **argv);
 
 #endif

@@ -6,6 +6,8 @@
 
 static const sc_cmd commands[] = {
     {"info", "model statistics, trim structures, GPU capabilities", sc_cmd_info},
+    {"render", "render a trimmed NURBS model (IGES) to PNG", sc_cmd_render},
+    {"demo", "render the bundled sample to out/demo.png", sc_cmd_demo},
     {"volume", "volume models (G+Smo XML, VTU): info, add-field", sc_cmd_volume},
 };
 
