@@ -86,14 +86,17 @@ static void test_corpus(void **state)
         sc_model_stats ms;
         sc_model_compute_stats(&m, &ms);
         print_message("%-36s ok %4d faces %5d patches %4d loops gap %.1e outside %.1e | %d checked, worst "
-                      "deviation %.3g (%.1e of size, face %d), %d bridged\n",
+                      "deviation %.3g (%.1e of size, face %d), %d bridged, %d loosened\n",
                       name, m.n_faces, ms.patches, ms.loops, r.worst_gap, r.worst_outside,
                       stats.checked_curves, stats.max_deviation,
                       r.size > 0 ? stats.max_deviation / r.size : 0.0, stats.max_deviation_entity,
-                      stats.bridged_gaps);
+                      stats.bridged_gaps, stats.loosened_fits);
         assert_int_equal(xs, SC_OK);
         assert_true(r.worst_gap <= 1e-9);
-        if (stats.checked_curves)
+        /* bug22566_test_Bad.igs is bad as its name says: on its spheres (120) the parameter
+         * curves run twice along the pole at y = -105 while the model curves reach the
+         * opposite pole, so S(pcurve) is up to a radius away from them. */
+        if (stats.checked_curves && strcmp(name, "bug22566_test_Bad.igs") != 0)
             assert_true(stats.max_deviation <= 1e-3 * r.size);
         ++ok;
         faces += m.n_faces;

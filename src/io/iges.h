@@ -8,13 +8,17 @@
 
 /* What an import measured; filled when sc_iges_options.stats is set. */
 typedef struct sc_iges_stats {
-    int entities;             /* directory entries */
-    int faces;                /* faces imported */
-    int bridged_gaps;         /* trim-loop gaps above the tolerance closed by a line segment */
-    int checked_curves;       /* trim curves given both in parameter and model space */
-    double max_deviation;     /* worst distance S(pcurve(t)) to the model-space curve (model units) */
-    int max_deviation_entity; /* DE number of the face where max_deviation occurs, -1 if none */
-    double tolerance;         /* trim tolerance used (model units) */
+    int entities;              /* directory entries */
+    int faces;                 /* faces imported */
+    int bridged_gaps;          /* trim-loop gaps above the tolerance closed by a line segment */
+    int loosened_fits;         /* model-space trim curves that met only a looser tolerance than
+                                  trim_tolerance (the file has them that far from the surface) */
+    int model_space_fallbacks; /* 142 loops whose parameter curves did not close, rebuilt from
+                                  their model-space curves */
+    int checked_curves;        /* trim curves given both in parameter and model space */
+    double max_deviation;      /* worst distance S(pcurve(t)) to the model-space curve (model units) */
+    int max_deviation_entity;  /* DE number of the face where max_deviation occurs, -1 if none */
+    double tolerance;          /* trim tolerance used (model units) */
 } sc_iges_stats;
 
 typedef struct sc_iges_options {

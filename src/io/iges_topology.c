@@ -29,6 +29,7 @@ typedef struct face_ctx {
     int idx; /* face entity, for messages */
     iges_surface *surf;
     double tol_uv;
+    int model_space; /* build 142 loops from their model-space curves */
 } face_ctx;
 
 /* --- parameter-space curves -------------------------------------------------------------- */
@@ -165,10 +166,18 @@ static sc_status pcurve_from_3d(face_ctx *fc, int curve_idx, const sc_nurbs_curv
             plane_coords(fc->surf, c3->ctrl + 3 * i, out->ctrl + 2 * i);
         return SC_OK;
     }
-    double max_err;
-    if (sc_pcurve_fit(&fc->surf->s, c3, fc->f->tol, out, &max_err, fc->f->err) != SC_OK)
-        return iges_blame(fc->f, curve_idx, SC_ERR_INVALID);
-    return SC_OK;
+    /* Exported model-space curves are often only near the surface (to the exporter's own
+     * tolerance, which can exceed ours): the tolerance is loosened in steps up to 1e-2 of the
+     * model size (6-digit exports) before the curve is rejected. */
+    double max_err, tol = fc->f->tol;
+    for (int step = 0; step < 5; ++step, tol *= 10) {
+        if (sc_pcurve_fit(&fc->surf->s, c3, tol, out, &max_err, fc->f->err) == SC_OK) {
+            if (step > 0 && fc->f->stats)
+                fc->f->stats->loosened_fits++;
+            return SC_OK;
+        }
+    }
+    return iges_blame(fc->f, curve_idx, SC_ERR_INVALID);
 }
 
 /* Appends model-space curve entity idx as parameter-space pieces. */
@@ -291,31 +300,146 @@ static void free_curve_array(sc_nurbs_curve *c, int n)
     free(c);
 }
 
-/* Orients and closes the loop (see the file comment) and adds it to the face. l is consumed. */
+static double surface_dist(face_ctx *fc, const double a[2], const double b[2])
+{
+    double p[3], q[3];
+    sc_nurbs_surface_eval(&fc->surf->s, a[0], a[1], p);
+    sc_nurbs_surface_eval(&fc->surf->s, b[0], b[1], q);
+    return hypot(hypot(p[0] - q[0], p[1] - q[1]), p[2] - q[2]);
+}
+
+static void shift_curve(sc_nurbs_curve *c, int k, double d)
+{
+    for (int i = 0; i < c->n_ctrl; ++i)
+        c->ctrl[2 * i + k] += d;
+}
+
+/* Whether the straight parameter-space bridge a-b is degenerate in model space (it runs along
+ * a pole, e.g. the apex of a cone): then closing the loop with it is exact. */
+static int bridge_is_degenerate(face_ctx *fc, const double a[2], const double b[2])
+{
+    for (int k = 1; k <= 8; ++k) {
+        double m[2] = {a[0] + (b[0] - a[0]) * k / 8, a[1] + (b[1] - a[1]) * k / 8};
+        if (surface_dist(fc, a, m) > 10 * fc->f->tol)
+            return 0;
+    }
+    return 1;
+}
+
+/* Whether the surface's opposite boundaries in direction k meet (a seam), to 100 times the
+ * tolerance: exporters write "2 pi" as 6.28318, which leaves a sliver no loop goes around. */
+static int nearly_closed(face_ctx *fc, int k)
+{
+    double u0, u1, v0, v1;
+    sc_nurbs_surface_domain(&fc->surf->s, &u0, &u1, &v0, &v1);
+    for (int i = 0; i <= 8; ++i) {
+        double a[2], b[2];
+        if (k == 0)
+            a[0] = u0, b[0] = u1, a[1] = b[1] = v0 + (v1 - v0) * i / 8;
+        else
+            a[1] = v0, b[1] = v1, a[0] = b[0] = u0 + (u1 - u0) * i / 8;
+        if (surface_dist(fc, a, b) > 100 * fc->f->tol)
+            return 0;
+    }
+    return 1;
+}
+
+/* A loop on a closed surface that crosses the seam reaches beyond the domain (by less than a
+ * period, it is centred). Its copy shifted by one period covers the part of the face beyond
+ * the seam; under the even-odd rule the two together classify every domain point as the face
+ * does. (Splitting the curves at the seam would keep them inside the domain; the copy is
+ * exact and needs no root finding.) */
+static sc_status seam_copy(face_ctx *fc, const sc_trim_loop *loop, const double period[2], sc_trim_loop *copy)
+{
+    double lo[2], hi[2], box[2][2] = {{INFINITY, -INFINITY}, {INFINITY, -INFINITY}};
+    sc_nurbs_surface_domain(&fc->surf->s, &lo[0], &hi[0], &lo[1], &hi[1]);
+    for (int i = 0; i < loop->n_curves; ++i)
+        for (int j = 0; j < loop->curves[i].n_ctrl; ++j)
+            for (int k = 0; k < 2; ++k) {
+                double x = loop->curves[i].ctrl[2 * j + k];
+                box[k][0] = fmin(box[k][0], x), box[k][1] = fmax(box[k][1], x);
+            }
+    double shift[2] = {0, 0};
+    int any = 0;
+    for (int k = 0; k < 2; ++k) {
+        if (!(period[k] > 0))
+            continue;
+        if (box[k][1] > hi[k] + fc->tol_uv)
+            shift[k] = -period[k], any = 1;
+        else if (box[k][0] < lo[k] - fc->tol_uv)
+            shift[k] = period[k], any = 1;
+    }
+    if (!any)
+        return SC_OK;
+    copy->outer = loop->outer;
+    copy->curves = sc_calloc((size_t)loop->n_curves, sizeof *copy->curves);
+    if (!copy->curves)
+        return SC_ERR_NOMEM;
+    for (int i = 0; i < loop->n_curves; ++i) {
+        if (sc_nurbs_curve_copy(&copy->curves[i], &loop->curves[i]) != SC_OK)
+            return SC_ERR_NOMEM;
+        copy->n_curves++;
+        for (int k = 0; k < 2; ++k)
+            shift_curve(&copy->curves[i], k, shift[k]);
+    }
+    return SC_OK;
+}
+
+/* Orients and closes the loop (see the file comment) and adds it to the face. l is consumed.
+ * Orientation is decided in model space, where poles and seams do not separate points that
+ * belong together; then curves on a closed surface are moved by whole periods so that each
+ * starts where the previous one ended. */
 static sc_status finish_loop(face_ctx *fc, iges_curves *l, int outer, sc_face *face)
 {
     int n = l->n;
     if (n == 0)
         return SC_OK;
-    /* Orientation: the first curve points towards the second; each next one starts where the
-     * previous ended. */
+    double u0, u1, v0, v1;
+    sc_nurbs_surface_domain(&fc->surf->s, &u0, &u1, &v0, &v1);
+    double diag = hypot(u1 - u0, v1 - v0), period[2] = {0, 0};
+    if (fc->surf->kind != IGES_SURF_PLANE)
+        for (int k = 0; k < 2; ++k)
+            period[k] = nearly_closed(fc, k) ? (k ? v1 - v0 : u1 - u0) : 0;
     if (n > 1) {
         double a0[2], b0[2], a1[2], b1[2];
         curve_ends(&l->c[0], a0, b0);
         curve_ends(&l->c[1], a1, b1);
-        if (fmin(dist2(a0, a1), dist2(a0, b1)) < fmin(dist2(b0, a1), dist2(b0, b1)))
+        double keep = fmin(surface_dist(fc, b0, a1), surface_dist(fc, b0, b1));
+        double flip = fmin(surface_dist(fc, a0, a1), surface_dist(fc, a0, b1));
+        if (flip < keep)
             iges_curve_reverse(&l->c[0]);
-        for (int i = 1; i < n; ++i) {
-            double pa[2], pb[2], ca[2], cb[2];
-            curve_ends(&l->c[i - 1], pa, pb);
-            curve_ends(&l->c[i], ca, cb);
-            if (dist2(pb, cb) < dist2(pb, ca))
-                iges_curve_reverse(&l->c[i]);
-        }
     }
-    double u0, u1, v0, v1;
-    sc_nurbs_surface_domain(&fc->surf->s, &u0, &u1, &v0, &v1);
-    double diag = hypot(u1 - u0, v1 - v0);
+    for (int i = 1; i < n; ++i) {
+        double pa[2], pb[2], ca[2], cb[2];
+        curve_ends(&l->c[i - 1], pa, pb);
+        curve_ends(&l->c[i], ca, cb);
+        if (surface_dist(fc, pb, cb) < surface_dist(fc, pb, ca)) {
+            iges_curve_reverse(&l->c[i]);
+            memcpy(ca, cb, sizeof ca);
+        }
+        /* Across a pole the loop runs along the degenerate edge: no period applies there. */
+        if (dist2(pb, ca) <= fc->tol_uv || bridge_is_degenerate(fc, pb, ca))
+            continue;
+        for (int k = 0; k < 2; ++k)
+            if (period[k] > 0)
+                shift_curve(&l->c[i], k, -period[k] * round((ca[k] - pb[k]) / period[k]));
+    }
+    /* The loop as a whole goes where its box is centred in the domain. */
+    if (period[0] > 0 || period[1] > 0) {
+        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY},
+               mid[2] = {0.5 * (u0 + u1), 0.5 * (v0 + v1)};
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < l->c[i].n_ctrl; ++j)
+                for (int k = 0; k < 2; ++k)
+                    lo[k] = fmin(lo[k], l->c[i].ctrl[2 * j + k]),
+                    hi[k] = fmax(hi[k], l->c[i].ctrl[2 * j + k]);
+        for (int k = 0; k < 2; ++k)
+            if (period[k] > 0) {
+                double d = -period[k] * round((0.5 * (lo[k] + hi[k]) - mid[k]) / period[k]);
+                for (int i = 0; i < n && d != 0; ++i)
+                    shift_curve(&l->c[i], k, d);
+            }
+    }
     /* Gaps first, so that nothing is moved when the loop is rejected. */
     int bridges = 0;
     for (int i = 0; i < n; ++i) {
@@ -323,10 +447,11 @@ static sc_status finish_loop(face_ctx *fc, iges_curves *l, int outer, sc_face *f
         curve_ends(&l->c[i], a, b);
         curve_ends(&l->c[(i + 1) % n], na, nb);
         double gap = dist2(b, na);
-        if (gap > IGES_MAX_GAP_FRACTION * diag)
+        if (gap > IGES_MAX_GAP_FRACTION * diag && !bridge_is_degenerate(fc, b, na))
             return iges_fail(fc->f, fc->idx, SC_ERR_INVALID,
-                             "trim loop not closed: gap %g after curve %d of %d (domain diagonal %g)", gap,
-                             i + 1, n, diag);
+                             "trim loop not closed: gap %g (model space %g) after curve %d of %d (domain "
+                             "diagonal %g)",
+                             gap, surface_dist(fc, b, na), i + 1, n, diag);
         bridges += gap > fc->tol_uv;
     }
     sc_trim_loop loop = {0};
@@ -355,15 +480,23 @@ static sc_status finish_loop(face_ctx *fc, iges_curves *l, int outer, sc_face *f
         } else
             fc->f->n_bridged++;
     }
-    if (sc_face_add_loop(face, &loop) != SC_OK) {
+    sc_trim_loop copy = {0};
+    sc_status st = seam_copy(fc, &loop, period, &copy);
+    if (st == SC_OK && sc_face_add_loop(face, &loop) != SC_OK)
+        st = SC_ERR_NOMEM;
+    if (st == SC_OK && copy.n_curves && sc_face_add_loop(face, &copy) != SC_OK)
+        st = SC_ERR_NOMEM;
+    if (st != SC_OK) {
         free_curve_array(loop.curves, loop.n_curves);
-        return iges_fail(fc->f, fc->idx, SC_ERR_NOMEM, "out of memory");
+        free_curve_array(copy.curves, copy.n_curves);
+        return iges_fail(fc->f, fc->idx, st, "out of memory");
     }
     return SC_OK;
 }
 
 /* 142 (§4.20 CURVE ON A PARAMETRIC SURFACE): CRTN, SPTR, BPTR, CPTR, PREF. The parameter
- * curve is used whenever present (exact in the surface's parameters); else the model curve. */
+ * curve is used when present (exact in the surface's parameters), the model curve otherwise
+ * or when fc->model_space asks for it (the parameter curves did not form a loop). */
 static sc_status curve_on_surface(face_ctx *fc, int idx, iges_curves *loop)
 {
     iges_file *f = fc->f;
@@ -374,12 +507,12 @@ static sc_status curve_on_surface(face_ctx *fc, int idx, iges_curves *loop)
     sc_status st;
     if ((st = iges_ptr(f, idx, 3, &bptr)) || (st = iges_ptr(f, idx, 4, &cptr)))
         return st;
-    if (bptr >= 0) {
+    if (bptr >= 0 && !(fc->model_space && cptr >= 0)) {
         int first = loop->n;
-        sc_status st2 = add_pcurve(fc, bptr, 0, loop);
-        if (st2 == SC_OK)
+        st = add_pcurve(fc, bptr, 0, loop);
+        if (st == SC_OK)
             check_deviation(fc, loop, first, cptr);
-        return st2;
+        return st;
     }
     if (cptr >= 0)
         return add_3d_curve(fc, cptr, 0, loop);
@@ -564,10 +697,25 @@ typedef sc_status (*loop_fn)(face_ctx *, int, iges_curves *);
 static sc_status add_loop(face_ctx *fc, loop_fn fn, int loop_idx, int outer, sc_face *face)
 {
     iges_curves l = {0};
+    sc_iges_stats before = fc->f->stats ? *fc->f->stats : (sc_iges_stats){0};
     sc_status st = fn(fc, loop_idx, &l);
     if (st == SC_OK)
         st = finish_loop(fc, &l, outer, face);
     iges_curves_free(&l);
+    if (st == SC_ERR_INVALID && fc->f->stats)
+        *fc->f->stats = before; /* the checks of curves that are not used */
+    /* Parameter curves that do not close although the model curves do (seen in exports
+     * whose pcurves run along a pole twice): the loop is rebuilt from the model curves. */
+    if (st == SC_ERR_INVALID && fn == curve_on_surface && !fc->model_space) {
+        fc->model_space = 1;
+        st = fn(fc, loop_idx, &l);
+        if (st == SC_OK)
+            st = finish_loop(fc, &l, outer, face);
+        iges_curves_free(&l);
+        fc->model_space = 0;
+        if (st == SC_OK && fc->f->stats)
+            fc->f->stats->model_space_fallbacks++;
+    }
     return st;
 }
 
@@ -583,7 +731,7 @@ static sc_status face_surface(iges_file *f, int idx, int i, iges_surface *s, fac
                          si < 0 ? 0 : 2 * si + 1, si < 0 ? " (null)" : "");
     if ((st = iges_surface_build(f, si, 1, s)))
         return st;
-    *fc = (face_ctx){f, idx, s, 0};
+    *fc = (face_ctx){f, idx, s, 0, 0};
     if ((st = provisional_plane(fc)))
         return st;
     fc->tol_uv = uv_tolerance(s, f->tol);
@@ -649,7 +797,7 @@ sc_status iges_face_build(iges_file *f, int idx, int reversed, sc_model *m)
     } else if (iges_is_surface(type)) {
         if ((st = iges_surface_build(f, idx, 0, &surf)))
             goto done;
-        fc = (face_ctx){f, idx, &surf, 0};
+        fc = (face_ctx){f, idx, &surf, 0, 0};
         if (surf.kind == IGES_SURF_PLANE) {
             if (surf.boundary.n == 0) {
                 st = SC_OK; /* an unbounded plane has no extent to draw */
