@@ -29,7 +29,8 @@ static double estimate_size(iges_file *f)
             n = 1;
         else if (t == 126) {
             int k, m;
-            if (iges_int(f, i, 1, &k) || iges_int(f, i, 2, &m))
+            if (iges_int(f, i, 1, &k) || iges_int(f, i, 2, &m) || k < 1 || m < 1 || m > SC_MAX_DEGREE ||
+                k > iges_n_params(f, i))
                 continue;
             first = 7 + (k + m + 2) + (k + 1), n = k + 1;
         } else {
@@ -37,8 +38,12 @@ static double estimate_size(iges_file *f)
             if (iges_int(f, i, 1, &k1) || iges_int(f, i, 2, &k2) || iges_int(f, i, 3, &m1) ||
                 iges_int(f, i, 4, &m2))
                 continue;
+            int np = iges_n_params(f, i);
+            if (k1 < 1 || k2 < 1 || m1 < 1 || m2 < 1 || k1 > np || k2 > np || m1 > SC_MAX_DEGREE ||
+                m2 > SC_MAX_DEGREE)
+                continue;
             long long cnt = (long long)(k1 + 1) * (k2 + 1);
-            if (cnt < 1 || cnt > iges_n_params(f, i))
+            if (cnt > np)
                 continue;
             first = 10 + (k1 + m1 + 2) + (k2 + m2 + 2) + (int)cnt, n = (int)cnt;
         }

@@ -354,8 +354,8 @@ static sc_status rational_bspline(iges_file *f, int idx, sc_nurbs_curve *c)
     for (int i = 0; i < 4; ++i)
         if ((st = iges_int(f, idx, 3 + i, &prop[i])))
             return st;
-    long long need = 6 + (long long)(k + m + 2) + 4LL * (k + 1);
-    if (k < 1 || m < 1 || m > SC_MAX_DEGREE || k < m || need > iges_n_params(f, idx))
+    int np = iges_n_params(f, idx);
+    if (k < 1 || m < 1 || m > SC_MAX_DEGREE || k < m || k > np || 6 + (k + m + 2) + 4LL * (k + 1) > np)
         return iges_fail(f, idx, SC_ERR_PARSE,
                          "degree %d with %d control points does not fit the data (%d values)", m, k + 1,
                          iges_n_params(f, idx));

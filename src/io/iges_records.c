@@ -312,7 +312,8 @@ static sc_status parse_global(iges_file *f, const char *g, size_t n, int line)
         }
         if (i < n && g[i] == f->rdelim && which == 1)
             return SC_OK; /* only the delimiters: nothing else to read */
-        if (i >= n || g[i] != f->pdelim)
+        /* The spec puts the new delimiter after "1Hc"; some writers put a comma there. */
+        if (i >= n || (g[i] != f->pdelim && !(which == 0 && g[i] == ',')))
             return sc_error_set(f->err, SC_ERR_PARSE, f->path, line, -1,
                                 "global section: parameter %d is not a delimiter definition", which + 1);
         ++i;
@@ -404,7 +405,7 @@ sc_status iges_file_open(iges_file *f, const char *path, sc_error *err)
     }
     if (count[1] == 0 || count[2] == 0 || count[3] == 0) {
         free(rb.rec);
-        return sc_error_set(err, SC_ERR_PARSE, path, rb.n, -1,
+        return sc_error_set(err, SC_ERR_PARSE, path, rb.n > 0 ? rb.n : 1, -1,
                             "not an IGES file or truncated: missing %s section (records S:%d G:%d D:%d P:%d)",
                             count[1] == 0   ? "global"
                             : count[2] == 0 ? "directory"

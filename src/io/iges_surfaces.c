@@ -100,10 +100,11 @@ static sc_status bspline_surface(iges_file *f, int idx, sc_nurbs_surface *s)
     for (int i = 0; i < 5; ++i)
         if ((st = iges_int(f, idx, 5 + i, &prop[i])))
             return st;
-    long long n = (long long)(k1 + 1) * (k2 + 1);
-    long long need = 9 + (long long)(k1 + m1 + 2) + (k2 + m2 + 2) + 4 * n;
+    int np = iges_n_params(f, idx);
+    /* Counts are bounded by the data before any product is formed (no overflow). */
+    long long n = k1 >= 0 && k2 >= 0 && k1 <= np && k2 <= np ? (long long)(k1 + 1) * (k2 + 1) : 0;
     if (k1 < 1 || k2 < 1 || m1 < 1 || m2 < 1 || m1 > SC_MAX_DEGREE || m2 > SC_MAX_DEGREE || k1 < m1 ||
-        k2 < m2 || need > iges_n_params(f, idx))
+        k2 < m2 || k1 > np || k2 > np || 9 + (long long)(k1 + m1 + 2) + (k2 + m2 + 2) + 4 * n > np)
         return iges_fail(f, idx, SC_ERR_PARSE,
                          "degrees %d x %d with %d x %d control points do not fit the data (%d values)", m1,
                          m2, k1 + 1, k2 + 1, iges_n_params(f, idx));

@@ -1,0 +1,506 @@
+/* IGES import on small hand-written files: each test writes an IGES file (the sections are
+ * generated from entity lists, so pointers and line counts are right unless a test breaks them
+ * on purpose) and checks the imported geometry against closed forms, or checks that broken
+ * input is rejected with the file, line and entity named. */
+#include "support/test_util.h"
+
+#include "io/iges.h"
+#include "io/iges_file.h"
+#include "model/model.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* --- writing IGES files --------------------------------------------------------------------- */
+
+typedef struct ent {
+    int type;
+    const char *params; /* full parameter data "type,...;"; pointers are DE numbers 2k+1 */
+    int form;
+    int transform; /* DE number of a 124, 0 = none */
+    int color;
+} ent;
+
+typedef struct text {
+    char *s;
+    size_t n, cap;
+} text;
+
+static void put(text *t, const char *s, size_t n)
+{
+    if (t->n + n + 1 > t->cap) {
+        t->cap = 2 * (t->n + n + 1);
+        t->s = realloc(t->s, t->cap);
+    }
+    memcpy(t->s + t->n, s, n);
+    t->n += n;
+    t->s[t->n] = '\0';
+}
+
+/* One record: data padded to `width` columns, then the section letter and sequence number. */
+static void record(text *t, const char *data, size_t len, size_t width, char sec, int seq, const char *eol)
+{
+    char line[96];
+    memset(line, ' ', 80);
+    memcpy(line, data, len);
+    (void)width;
+    snprintf(line + 72, 9, "%c%7d", sec, seq);
+    put(t, line, 80);
+    put(t, eol, strlen(eol));
+}
+
+static const char *default_global =
+    "1H,,1H;,4Htest,8Htest.igs,3Hgen,3Hgen,32,38,6,308,15,4Htest,1.0,2,2HMM,1,"
+    "1.0,15H20261213.000000,1E-6,100.0,4Hauth,4Horgn,11,0,15H20261213.000000;";
+
+/* The whole file text; eol "\n", "\r\n" or "" (one 80-column stream). */
+static char *iges_text(const ent *e, int n, const char *global, const char *eol)
+{
+    text t = {0};
+    record(&t, "splinecast test", 15, 72, 'S', 1, eol);
+    size_t gl = strlen(global);
+    int g = 0;
+    for (size_t i = 0; i < gl; i += 72)
+        record(&t, global + i, gl - i < 72 ? gl - i : 72, 72, 'G', ++g, eol);
+    int pline = 1;
+    int *start = calloc((size_t)n, sizeof(int)), *count = calloc((size_t)n, sizeof(int));
+    for (int k = 0; k < n; ++k) {
+        size_t len = strlen(e[k].params);
+        start[k] = pline;
+        count[k] = (int)((len + 63) / 64);
+        pline += count[k];
+    }
+    for (int k = 0; k < n; ++k) {
+        char d[200];
+        snprintf(d, sizeof d, "%8d%8d%8d%8d%8d%8d%8d%8d%8s", e[k].type, start[k], 0, 0, 0, 0, e[k].transform,
+                 0, "00000000");
+        record(&t, d, 72, 72, 'D', 2 * k + 1, eol);
+        snprintf(d, sizeof d, "%8d%8d%8d%8d%8d%8s%8s%8s%8d", e[k].type, 0, e[k].color, count[k], e[k].form,
+                 "", "", "", 0);
+        record(&t, d, 72, 72, 'D', 2 * k + 2, eol);
+    }
+    int seq = 0;
+    for (int k = 0; k < n; ++k) {
+        size_t len = strlen(e[k].params);
+        for (size_t i = 0; i < len; i += 64) {
+            char p[80];
+            memset(p, ' ', 72);
+            memcpy(p, e[k].params + i, len - i < 64 ? len - i : 64);
+            snprintf(p + 64, 9, "%8d", 2 * k + 1);
+            record(&t, p, 72, 72, 'P', ++seq, eol);
+        }
+    }
+    char tt[80];
+    snprintf(tt, sizeof tt, "S%7dG%7dD%7dP%7d", 1, g, 2 * n, seq);
+    record(&t, tt, strlen(tt), 72, 'T', 1, eol);
+    free(start), free(count);
+    return t.s;
+}
+
+static char tmp_path[64];
+
+static const char *write_tmp(const char *s, size_t n)
+{
+    snprintf(tmp_path, sizeof tmp_path, "/tmp/sc_test_iges_XXXXXX");
+    int fd = mkstemp(tmp_path);
+    assert_true(fd >= 0);
+    assert_int_equal(write(fd, s, n), (ssize_t)n);
+    close(fd);
+    return tmp_path;
+}
+
+static sc_status read_entities(const ent *e, int n, const char *eol, sc_model *m, sc_error *err,
+                               sc_iges_stats *st)
+{
+    char *s = iges_text(e, n, default_global, eol);
+    const char *path = write_tmp(s, strlen(s));
+    free(s);
+    sc_status r = sc_iges_read(path, &(sc_iges_options){.stats = st}, m, err);
+    remove(path);
+    return r;
+}
+
+/* --- geometry ------------------------------------------------------------------------------- */
+
+/* The rational arc of iges_arc_nurbs evaluated at the mapped angle is exactly the point at
+ * that angle (closed form cos, sin): a wrong map (e.g. linear in the angle) is off by up to
+ * 3 % of the radius, a wrong weight leaves the circle. */
+static void test_arc_parameter_map(void **state)
+{
+    (void)state;
+    sc_rng rng = {7};
+    const double c[3] = {1, 2, 3}, ex[3] = {1, 0, 0}, ey[3] = {0, 1, 0};
+    for (int k = 0; k < 20; ++k) {
+        double a0 = sc_rng_range(&rng, -4, 4), a1 = a0 + sc_rng_range(&rng, 0.1, 2 * IGES_PI);
+        sc_nurbs_curve arc;
+        iges_param_map map;
+        assert_int_equal(iges_arc_nurbs(c, ex, ey, 2.5, a0, a1, &arc, &map), SC_OK);
+        for (int j = 0; j <= 50; ++j) {
+            double a = a0 + (a1 - a0) * j / 50, p[3];
+            sc_nurbs_curve_eval(&arc, iges_map_apply(&map, a), p);
+            sc_assert_near(p[0], 1 + 2.5 * cos(a), 1e-12);
+            sc_assert_near(p[1], 2 + 2.5 * sin(a), 1e-12);
+            sc_assert_near(p[2], 3, 1e-15);
+        }
+        sc_nurbs_curve_free(&arc);
+    }
+}
+
+/* A 120 cylinder (axis z, generatrix x = 2, z in [0,3]) trimmed by a 144 whose outer loop is
+ * given in the IGES parameters (t, angle) with a diagonal edge: every point of the surface is
+ * at radius 2, and every point S(pcurve) of the diagonal edge satisfies the IGES line
+ * angle = 0.5 + 2 t (closed form through atan2), which fails if the angle were not mapped to the
+ * rational parametrisation (error up to ~0.05 rad) or mapped without the fit. */
+static void test_revolution_face(void **state)
+{
+    (void)state;
+    const ent e[] = {
+        {110, "110,0.,0.,0.,0.,0.,1.;"},        /* 1 axis */
+        {110, "110,2.,0.,0.,2.,0.,3.;"},        /* 3 generatrix */
+        {120, "120,1,3,0.,6.283185307179586;"}, /* 5 */
+        {110, "110,0.2,0.9,0.,0.8,2.1,0.;"},    /* 7 diagonal: angle = 0.5 + 2 t */
+        {110, "110,0.8,2.1,0.,0.8,3.0,0.;"},    /* 9 */
+        {110, "110,0.8,3.0,0.,0.2,3.0,0.;"},    /* 11 */
+        {110, "110,0.2,3.0,0.,0.2,0.9,0.;"},    /* 13 */
+        {102, "102,4,7,9,11,13;"},              /* 15 */
+        {142, "142,1,5,15,0,1;"},               /* 17 */
+        {144, "144,5,1,0,17;"},                 /* 19 */
+    };
+    sc_model m;
+    sc_error err = {0};
+    assert_int_equal(read_entities(e, 10, "\n", &m, &err, NULL), SC_OK);
+    assert_int_equal(m.n_faces, 1);
+    const sc_face *f = &m.faces[0];
+    assert_int_equal(f->entity, 19);
+    assert_int_equal(f->n_loops, 1);
+    assert_int_equal(f->loops[0].n_curves, 4);
+    sc_rng rng = {11};
+    double u0, u1, v0, v1;
+    sc_nurbs_surface_domain(&f->surface, &u0, &u1, &v0, &v1);
+    sc_assert_near(v1 - v0, 2 * IGES_PI, 1e-12);
+    for (int k = 0; k < 200; ++k) {
+        double p[3];
+        sc_nurbs_surface_eval(&f->surface, sc_rng_range(&rng, u0, u1), sc_rng_range(&rng, v0, v1), p);
+        sc_assert_near(hypot(p[0], p[1]), 2.0, 1e-12);
+        assert_true(p[2] >= -1e-12 && p[2] <= 3 + 1e-12);
+    }
+    /* The tolerance is 1e-6 of the model size (about 5.4): the fit meets it in the NURBS
+     * parameters, which map to the angle with a derivative near 1. */
+    double worst = 0;
+    for (int c = 0; c < 4; ++c) {
+        const sc_nurbs_curve *pc = &f->loops[0].curves[c];
+        double t0, t1;
+        sc_nurbs_curve_domain(pc, &t0, &t1);
+        for (int k = 0; k <= 64; ++k) {
+            double uv[2], p[3];
+            sc_nurbs_curve_eval(pc, t0 + (t1 - t0) * k / 64, uv);
+            sc_nurbs_surface_eval(&f->surface, uv[0], uv[1], p);
+            double t = p[2] / 3, a = atan2(p[1], p[0]);
+            a += a < 0 ? 2 * IGES_PI : 0;
+            /* distance to the IGES loop: the nearest of its 4 edges in (t, angle) */
+            double d = fabs(a - (0.5 + 2 * t)) / sqrt(5.0);
+            d = fmin(d, fabs(t - 0.8));
+            d = fmin(d, fabs(a - 3.0));
+            d = fmin(d, fabs(t - 0.2));
+            worst = fmax(worst, d);
+        }
+    }
+    assert_true(worst < 1e-5);
+    sc_model_free(&m);
+}
+
+/* A bilinear 128 patch trimmed by a 144 loop given both as parameter curves and model curves:
+ * the pcurves arrive unchanged in the NURBS domain (same parametrisation), a 126 with
+ * V0 = 0, V1 = 0.5 is cut to its first half (without the cut the loop would not close), and
+ * S(pcurve) matches the model curves. */
+static void test_bspline_trimmed_face(void **state)
+{
+    (void)state;
+    const ent e[] = {
+        {128, "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,0.,4.,2.,"
+              "1.,0.,1.,0.,1.;"}, /* 1: S(u,v) = (4u, 2v, uv) */
+        /* 3: pcurve (0.1,0.1)-(1.7,0.1) on [0,1], used only on [0,0.5]: (0.1,0.1)-(0.9,0.1) */
+        {126, "126,1,1,1,0,1,0,0.,0.,1.,1.,1.,1.,0.1,0.1,0.,1.7,0.1,0.,0.,0.5,0.,0.,1.;"},
+        {110, "110,0.9,0.1,0.,0.9,0.8,0.;"},     /* 5 */
+        {110, "110,0.9,0.8,0.,0.1,0.8,0.;"},     /* 7 */
+        {110, "110,0.1,0.8,0.,0.1,0.1,0.;"},     /* 9 */
+        {102, "102,4,3,5,7,9;"},                 /* 11 */
+        {110, "110,0.4,0.2,0.01,3.6,0.2,0.09;"}, /* 13: S(0.1..0.9, 0.1) */
+        {110, "110,3.6,0.2,0.09,3.6,1.6,0.72;"}, /* 15 */
+        {110, "110,3.6,1.6,0.72,0.4,1.6,0.08;"}, /* 17 */
+        {110, "110,0.4,1.6,0.08,0.4,0.2,0.01;"}, /* 19 */
+        {102, "102,4,13,15,17,19;"},             /* 21 */
+        {142, "142,0,1,11,21,1;"},               /* 23 */
+        {144, "144,1,1,0,23;"},                  /* 25 */
+    };
+    sc_model m;
+    sc_error err = {0};
+    sc_iges_stats st = {0};
+    assert_int_equal(read_entities(e, 13, "\n", &m, &err, &st), SC_OK);
+    assert_int_equal(m.n_faces, 1);
+    const sc_face *f = &m.faces[0];
+    assert_int_equal(f->n_loops, 1);
+    assert_int_equal(f->loops[0].n_curves, 4);
+    const sc_nurbs_curve *c0 = &f->loops[0].curves[0];
+    double t0, t1, a[2], b[2];
+    sc_nurbs_curve_domain(c0, &t0, &t1);
+    sc_nurbs_curve_eval(c0, t0, a);
+    sc_nurbs_curve_eval(c0, t1, b);
+    sc_assert_near(a[0], 0.1, 1e-14);
+    sc_assert_near(a[1], 0.1, 1e-14);
+    sc_assert_near(b[0], 0.9, 1e-14);
+    sc_assert_near(b[1], 0.1, 1e-14);
+    sc_assert_near(t1, 0.5, 1e-14);
+    /* The iso-lines of a bilinear patch are straight, so the model lines lie on S exactly and
+     * the measured deviation is rounding only. */
+    assert_int_equal(st.checked_curves, 4);
+    assert_true(st.max_deviation < 1e-12);
+    sc_model_free(&m);
+}
+
+/* Curves and points only: a model with 0 faces, not an error. */
+static void test_curves_only(void **state)
+{
+    (void)state;
+    const ent e[] = {
+        {100, "100,0.,0.,0.,1.,0.,0.,1.;"},
+        {110, "110,0.,0.,0.,1.,1.,1.;"},
+        {116, "116,1.,2.,3.;"},
+    };
+    sc_model m;
+    sc_error err = {0};
+    assert_int_equal(read_entities(e, 3, "\n", &m, &err, NULL), SC_OK);
+    assert_int_equal(m.n_faces, 0);
+    sc_model_free(&m);
+}
+
+/* --- records -------------------------------------------------------------------------------- */
+
+/* The same file with LF, CRLF and no line ends at all imports to identical control points. */
+static void test_line_ends(void **state)
+{
+    (void)state;
+    const ent e[] = {{128,
+                      "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,"
+                      "0.,4.,2.,1.,0.,1.,0.,1.;"}};
+    const char *eols[3] = {"\n", "\r\n", ""};
+    double ref[12];
+    for (int k = 0; k < 3; ++k) {
+        sc_model m;
+        sc_error err = {0};
+        assert_int_equal(read_entities(e, 1, eols[k], &m, &err, NULL), SC_OK);
+        assert_int_equal(m.n_faces, 1);
+        if (k == 0)
+            memcpy(ref, m.faces[0].surface.ctrl, sizeof ref);
+        else
+            assert_memory_equal(ref, m.faces[0].surface.ctrl, sizeof ref);
+        sc_assert_near(ref[9], 4.0, 0);
+        sc_assert_near(ref[10], 2.0, 0);
+        sc_assert_near(ref[11], 1.0, 0);
+        sc_model_free(&m);
+    }
+}
+
+/* Hollerith strings holding the delimiters, non-default delimiters, D exponents, blanks inside
+ * numbers and a comment after the record delimiter: the parameters after each are read right. */
+static void test_hollerith_and_numbers(void **state)
+{
+    (void)state;
+    /* Parameter delimiter '/', record delimiter '#'; the file name holds both and ','. */
+    const char *global = "1H//1H#/4Htest/9Ha/b#c,d;e/3Hgen/3Hgen/32/38/6/308/15/4Htest/1.0/1/2HIN/1/1.0/"
+                         "15H20261213.000000/1E-6/100.0/4Hauth/4Horgn/11/0/15H20261213.000000#";
+    const ent e[] = {
+        {406, "406/2/1/7Hx/y#z,w/3H a #comment with / and # and 4H"},
+        {116, "116/1.5D0/ -2.5 d-1 /3.E+1# trailing words"},
+    };
+    char *s = iges_text(e, 2, global, "\n");
+    const char *path = write_tmp(s, strlen(s));
+    free(s);
+    iges_file f;
+    sc_error err = {0};
+    if (iges_file_open(&f, path, &err) != SC_OK)
+        fail_msg("%s:%d: %s", err.file, err.line, err.message);
+    sc_assert_near(f.unit_mm, 25.4, 0);
+    assert_int_equal(f.n_ent, 2);
+    assert_int_equal(iges_n_params(&f, 0), 4);
+    int v;
+    assert_int_equal(iges_int(&f, 0, 2, &v), SC_OK);
+    assert_int_equal(v, 1);
+    double p[3];
+    assert_int_equal(iges_reals(&f, 1, 1, 3, p), SC_OK);
+    sc_assert_near(p[0], 1.5, 0);
+    sc_assert_near(p[1], -0.25, 0);
+    sc_assert_near(p[2], 30.0, 0);
+    /* A Hollerith string is not a number. */
+    assert_int_equal(iges_real(&f, 0, 3, &p[0]), SC_ERR_PARSE);
+    assert_non_null(strstr(err.message, "entity 1 (type 406)"));
+    iges_file_close(&f);
+    sc_model m;
+    assert_int_equal(sc_iges_read(path, NULL, &m, &err), SC_OK);
+    sc_assert_near(m.unit_mm, 25.4, 0);
+    sc_model_free(&m);
+    remove(path);
+}
+
+/* 124 on a surface and a 408 instance (scale 2, move (10,0,0)) of a 308 holding it: the
+ * instance's face is 2 * T(p) + (10,0,0) for each control point p. */
+static void test_transform_and_subfigure(void **state)
+{
+    (void)state;
+    const ent e[] = {
+        {124, "124,0.,-1.,0.,1.,1.,0.,0.,0.,0.,0.,1.,0.;"}, /* 1: rotate 90 deg about z, move x+1 */
+        {128,
+         "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,0.,4.,2.,"
+         "1.,0.,1.,0.,1.;",
+         0, 1},                       /* 3 */
+        {308, "308,0,4Hpart,1,3;"},   /* 5 */
+        {408, "408,5,10.,0.,0.,2.;"}, /* 7 */
+    };
+    sc_model m;
+    sc_error err = {0};
+    assert_int_equal(read_entities(e, 4, "\n", &m, &err, NULL), SC_OK);
+    assert_int_equal(m.n_faces, 1); /* the 128 belongs to the subfigure: not imported alone */
+    const double raw[4][3] = {{0, 0, 0}, {4, 0, 0}, {0, 2, 0}, {4, 2, 1}};
+    for (int i = 0; i < 4; ++i) {
+        double x = 1 - raw[i][1], y = raw[i][0], z = raw[i][2];
+        sc_assert_near(m.faces[0].surface.ctrl[3 * i], 2 * x + 10, 1e-14);
+        sc_assert_near(m.faces[0].surface.ctrl[3 * i + 1], 2 * y, 1e-14);
+        sc_assert_near(m.faces[0].surface.ctrl[3 * i + 2], 2 * z, 1e-14);
+    }
+    sc_model_free(&m);
+}
+
+/* --- bad input ------------------------------------------------------------------------------ */
+
+static void expect_error(const ent *e, int n, int entity, const char *needle)
+{
+    sc_model m;
+    sc_error err = {0};
+    sc_status st = read_entities(e, n, "\n", &m, &err, NULL);
+    sc_model_free(&m);
+    if (st != SC_ERR_PARSE || err.entity != entity || err.line <= 0 || !strstr(err.message, needle) ||
+        !strstr(err.file, "sc_test_iges_"))
+        fail_msg("expected parse error at entity %d containing '%s', got %d: %s:%d: %s (entity %d)", entity,
+                 needle, st, err.file, err.line, err.message, err.entity);
+}
+
+static void test_bad_pointers_and_cycles(void **state)
+{
+    (void)state;
+    const ent dangling[] = {{144, "144,999,1,0,0;"}};
+    expect_error(dangling, 1, 1, "pointer 999");
+    const ent even[] = {{110, "110,0.,0.,0.,1.,0.,0.;"},
+                        {102, "102,1,2;"},
+                        {142, "142,0,0,0,3,2;"},
+                        {128,
+                         "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,"
+                         "2.,0.,4.,2.,1.,0.,1.,0.,1.;"},
+                        {144, "144,7,1,0,5;"}};
+    expect_error(even, 5, 3, "pointer 2");
+    /* A composite curve containing itself, and a transform referring to itself. */
+    const ent self_curve[] = {
+        {128, "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,0.,4.,2.,"
+              "1.,0.,1.,0.,1.;"},
+        {102, "102,1,3;"},
+        {142, "142,0,1,3,0,1;"},
+        {144, "144,1,1,0,5;"}};
+    expect_error(self_curve, 4, 3, "cycle");
+    const ent self_transform[] = {{124, "124,1.,0.,0.,0.,0.,1.,0.,0.,0.,0.,1.,0.;", 0, 1},
+                                  {128,
+                                   "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,"
+                                   "0.,0.,2.,0.,4.,2.,1.,0.,1.,0.,1.;",
+                                   0, 1}};
+    expect_error(self_transform, 2, 1, "cycle");
+    /* Absurd counts must not allocate or read past the data. */
+    const ent huge[] = {{126, "126,2000000000,3,0,0,1,0,0.,1.;"}};
+    sc_model m;
+    sc_error err = {0};
+    assert_int_equal(read_entities(huge, 1, "\n", &m, &err, NULL), SC_OK); /* a lone curve is not read */
+    sc_model_free(&m);
+    const ent huge_face[] = {{128, "128,2000000000,3,3,3,0,0,1,0,0,0.,1.;"}};
+    expect_error(huge_face, 1, 1, "do not fit");
+    const ent knots[] = {{128,
+                          "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,0.5,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,"
+                          "2.,0.,4.,2.,1.,0.,1.,0.,1.;"}};
+    read_entities(knots, 1, "\n", &m, &err, NULL);
+    sc_model_free(&m);
+    assert_int_equal(err.status, SC_ERR_INVALID);
+    assert_int_equal(err.entity, 1);
+    assert_non_null(strstr(err.message, "decrease"));
+}
+
+/* Truncating the text anywhere and flipping bytes gives OK or an error with a message and a
+ * place; the header-level errors name the line. */
+static void test_truncated_and_flipped(void **state)
+{
+    (void)state;
+    const ent e[] = {
+        {110, "110,0.,0.,0.,0.,0.,1.;"},
+        {110, "110,2.,0.,0.,2.,0.,3.;"},
+        {120, "120,1,3,0.,3.14159265358979;"},
+        {110, "110,0.2,0.5,0.,0.8,0.5,0.;"},
+        {110, "110,0.8,0.5,0.,0.8,3.0,0.;"},
+        {110, "110,0.8,3.0,0.,0.2,3.0,0.;"},
+        {110, "110,0.2,3.0,0.,0.2,0.5,0.;"},
+        {102, "102,4,7,9,11,13;"},
+        {142, "142,1,5,15,0,1;"},
+        {144, "144,5,1,0,17;"},
+    };
+    char *s = iges_text(e, 10, default_global, "\n");
+    size_t n = strlen(s);
+    const uint64_t seed = 99;
+    sc_rng rng = {seed};
+    int errors = 0;
+    for (int k = 0; k < 300; ++k) {
+        char *b = malloc(n);
+        memcpy(b, s, n);
+        size_t len = n;
+        if (k % 2)
+            len = (size_t)(sc_rng_uniform(&rng) * (double)n);
+        else
+            b[sc_rng_next(&rng) % n] ^= (char)(1 << (sc_rng_next(&rng) % 7));
+        const char *path = write_tmp(b, len);
+        free(b);
+        sc_model m;
+        sc_error err = {0};
+        sc_status st = sc_iges_read(path, NULL, &m, &err);
+        remove(path);
+        sc_model_free(&m);
+        if (st != SC_OK) {
+            ++errors;
+            if (!err.message[0] || (err.line <= 0 && err.entity < 0))
+                fail_msg("case %d (seed %llu): error %d without place: '%s'", k, (unsigned long long)seed, st,
+                         err.message);
+        }
+    }
+    assert_true(errors > 100); /* most truncations break the file */
+    /* A cut inside the directory section: the D records come in pairs. */
+    char *cut = strstr(s, "     120");
+    assert_non_null(cut);
+    const char *path = write_tmp(s, (size_t)(cut - s) + 81);
+    sc_model m;
+    sc_error err = {0};
+    assert_int_equal(sc_iges_read(path, NULL, &m, &err), SC_ERR_PARSE);
+    assert_true(err.line > 0);
+    sc_model_free(&m);
+    remove(path);
+    free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_arc_parameter_map),
+        cmocka_unit_test(test_revolution_face),
+        cmocka_unit_test(test_bspline_trimmed_face),
+        cmocka_unit_test(test_curves_only),
+        cmocka_unit_test(test_line_ends),
+        cmocka_unit_test(test_hollerith_and_numbers),
+        cmocka_unit_test(test_transform_and_subfigure),
+        cmocka_unit_test(test_bad_pointers_and_cycles),
+        cmocka_unit_test(test_truncated_and_flipped),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
