@@ -93,10 +93,13 @@ static void test_corpus(void **state)
                       stats.bridged_gaps, stats.loosened_fits);
         assert_int_equal(xs, SC_OK);
         assert_true(r.worst_gap <= 1e-9);
-        /* bug22566_test_Bad.igs is bad as its name says: on its spheres (120) the parameter
-         * curves run twice along the pole at y = -105 while the model curves reach the
-         * opposite pole, so S(pcurve) is up to a radius away from them. */
-        if (stats.checked_curves && strcmp(name, "bug22566_test_Bad.igs") != 0)
+        /* Two files are inconsistent on purpose (they are OCC bug reports):
+         * bug22566_test_Bad.igs: on its spheres (120) the parameter curves run twice along the
+         * pole at y = -105 while the model curves reach the opposite pole; bad_header.igs: its
+         * "model-space" curves are the unit square, not curves on the surface (and its directory
+         * claims 20 parameter lines for a 7-line entity). */
+        int inconsistent = !strcmp(name, "bug22566_test_Bad.igs") || !strcmp(name, "bad_header.igs");
+        if (stats.checked_curves && !inconsistent)
             assert_true(stats.max_deviation <= 1e-3 * r.size);
         ++ok;
         faces += m.n_faces;

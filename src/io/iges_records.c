@@ -458,7 +458,11 @@ sc_status iges_params(iges_file *f, int idx)
     iges_entity *e = &f->ent[idx];
     if (e->parsed)
         return SC_OK;
-    if (e->p_line < 1 || e->p_count < 1 || e->p_line > f->n_p || e->p_count > f->n_p - e->p_line + 1)
+    /* A line count running past the P section is clamped: the data ends at its record
+     * delimiter anyway, and writers get the count wrong (bad_header.igs). */
+    if (e->p_line >= 1 && e->p_line <= f->n_p && e->p_count > f->n_p - e->p_line + 1)
+        e->p_count = f->n_p - e->p_line + 1;
+    if (e->p_line < 1 || e->p_count < 1 || e->p_line > f->n_p)
         return sc_error_set(f->err, SC_ERR_PARSE, f->path, e->d_line, 2 * idx + 1,
                             "entity %d (type %d): parameter lines %d..%d outside the P section (1..%d)",
                             2 * idx + 1, e->type, e->p_line, e->p_line + e->p_count - 1, f->n_p);
