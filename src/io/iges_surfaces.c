@@ -334,10 +334,16 @@ static sc_status offset_surface(iges_file *f, int idx, int depth, iges_surface *
         iges_surface_free(&b);
         return iges_fail(f, idx, SC_ERR_UNSUPPORTED, "offset of an unbounded plane");
     }
-    (void)dist, (void)out;
+    /* Same domain as the base, so the base's parameter maps hold for the trim curves. The
+     * fit is tried at the trim tolerance and, for hard bases, at up to 100 times it. */
+    double max_err, tol = f->tol;
+    st = SC_ERR_INVALID;
+    for (int step = 0; step < 3 && st != SC_OK; ++step, tol *= 10)
+        st = sc_offset_surface_fit(&b.s, dist, tol, &out->s, &max_err, f->err);
+    out->map_u = b.map_u;
+    out->map_v = b.map_v;
     iges_surface_free(&b);
-    return iges_fail(f, idx, SC_ERR_UNSUPPORTED,
-                     "offset surface needs sc_offset_surface_fit (not yet available)");
+    return st == SC_OK ? SC_OK : iges_blame(f, idx, st);
 }
 
 sc_status iges_surface_build(iges_file *f, int idx, int depth, iges_surface *out)
