@@ -7,6 +7,7 @@
 #include "io/iges.h"
 #include "io/iges_file.h"
 #include "model/model.h"
+#include "splinecast/sc_model.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -372,6 +373,37 @@ static void test_transform_and_subfigure(void **state)
     sc_model_free(&m);
 }
 
+/* sc_model_load dispatches by extension and extracts Bézier patches: the bilinear patch is one
+ * patch; STEP is refused as unsupported; destroy accepts NULL. */
+static void test_model_load(void **state)
+{
+    (void)state;
+    const ent e[] = {{128,
+                      "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,"
+                      "0.,4.,2.,1.,0.,1.,0.,1.;"}};
+    char *s = iges_text(e, 1, default_global, "\n");
+    char path[64];
+    snprintf(path, sizeof path, "/tmp/sc_test_iges_%d.IGS", (int)getpid());
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    fputs(s, fp);
+    fclose(fp);
+    free(s);
+    sc_model *m = NULL;
+    sc_error err = {0};
+    assert_int_equal(sc_model_load(path, &(sc_load_desc){.trim_tolerance = 1e-7}, &m, &err), SC_OK);
+    assert_int_equal(m->n_faces, 1);
+    assert_int_equal(m->faces[0].n_patches, 1);
+    sc_model_destroy(m);
+    remove(path);
+    assert_int_equal(sc_model_load("part.step", NULL, &m, &err), SC_ERR_UNSUPPORTED);
+    assert_null(m);
+    assert_non_null(strstr(err.message, "STEP import not yet available"));
+    assert_int_equal(sc_model_load("/nonexistent/x.igs", NULL, &m, &err), SC_ERR_IO);
+    assert_string_equal(err.file, "/nonexistent/x.igs");
+    sc_model_destroy(NULL);
+}
+
 /* --- bad input ------------------------------------------------------------------------------ */
 
 static void expect_error(const ent *e, int n, int entity, const char *needle)
@@ -499,6 +531,7 @@ int main(void)
         cmocka_unit_test(test_line_ends),
         cmocka_unit_test(test_hollerith_and_numbers),
         cmocka_unit_test(test_transform_and_subfigure),
+        cmocka_unit_test(test_model_load),
         cmocka_unit_test(test_bad_pointers_and_cycles),
         cmocka_unit_test(test_truncated_and_flipped),
     };
