@@ -13,5 +13,9 @@ int sc_cmd_info(int argc, char **argv);
 /* info --gpu [--json]: GPU capabilities (cmd_info_gpu.c); argv[0] is "info". */
 int sc_cmd_info_gpu(int argc, char **argv);
 int sc_cmd_volume(int argc, char **argv);
+/* bench BENCHMARK ...: dispatches on argv[1] (cmd_bench.c) to the benchmarks below. */
+int sc_cmd_bench(int argc, char **argv);
+/* bench trim [--grid N] [--append FILE] [FILES...] (cmd_bench_trim.c); argv[0] is "trim". */
+int sc_cmd_bench_trim(int argc, char **argv);
 
 #endif

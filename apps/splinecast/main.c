@@ -6,6 +6,7 @@
 
 static const sc_cmd commands[] = {
     {"info", "model statistics, trim structures, GPU capabilities", sc_cmd_info},
+    {"bench", "benchmarks of the thesis's tables: trim", sc_cmd_bench},
     {"volume", "volume models (G+Smo XML, VTU): info, add-field", sc_cmd_volume},
 };
 

@@ -251,5 +251,12 @@ sc_status sc_trim_kd_serialize_stats(const sc_trim_segment *segs, int n, const s
 sc_status sc_trim_kd_serialize(const sc_trim_segment *segs, int n, const sc_face *face,
                                const sc_trim_build_desc *d, sc_trim_buffer *b, sc_error *err)
 {
-    return sc_trim_kd_serialize_stats(segs, n, face, d, b, NULL, err);
+    sc_trim_kd_stats ks = {0};
+    sc_status st = sc_trim_kd_serialize_stats(segs, n, face, d, b, &ks, err);
+    if (st == SC_OK) {
+        b->stats.curve_sets += ks.sets_after;
+        b->stats.kd_nodes += ks.kd_nodes;
+        b->stats.kd_leaves += ks.kd_leaves;
+    }
+    return st;
 }

@@ -60,6 +60,7 @@ sc_status sc_trim_buffer_add_face(sc_trim_buffer *b, const sc_face *face, const 
     const size_t start = b->n_words;
     const sc_trim_build_desc defaults = {0};
     sc_status st;
+    int n_segments = 0;
     if (face->n_loops == 0) {
         const sc_trim_face_map identity = {{1, 1}, {0, 0}};
         st = sc_trim_face_header_write(b, b->method, SC_TRIM_FACE_UNTRIMMED, &identity, err);
@@ -69,6 +70,7 @@ sc_status sc_trim_buffer_add_face(sc_trim_buffer *b, const sc_face *face, const 
         st = sc_trim_segments_build(face, &segs, &n, err);
         if (st == SC_OK)
             st = methods[b->method].serialize(segs, n, face, desc ? desc : &defaults, b, err);
+        n_segments = n;
         sc_trim_segments_free(segs, n);
     }
     if (st != SC_OK) {
@@ -77,6 +79,8 @@ sc_status sc_trim_buffer_add_face(sc_trim_buffer *b, const sc_face *face, const 
             err->entity = face->entity;
         return st;
     }
+    if (face->n_loops > 0)
+        b->stats.segments += n_segments;
     b->face_offset[b->n_faces] = (uint32_t)start;
     if (face_index)
         *face_index = b->n_faces;

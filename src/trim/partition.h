@@ -32,12 +32,20 @@ typedef struct sc_trim_build_desc {
     double eps;
 } sc_trim_build_desc;
 
+/* Totals over the faces added so far (what `splinecast info` and the benchmarks report). */
+typedef struct sc_trim_stats {
+    int segments;   /* bi-monotonic segments the method was given (segment.h), every method */
+    int curve_sets; /* kd: curve sets after the optimisation of §3.5.2 */
+    int kd_nodes, kd_leaves;
+} sc_trim_stats;
+
 typedef struct sc_trim_buffer {
     sc_trim_method method;
     uint32_t *words;
     size_t n_words, cap_words;
     int n_faces, cap_faces;
     uint32_t *face_offset; /* word offset of each face's header record */
+    sc_trim_stats stats;   /* filled by the serialisers */
 } sc_trim_buffer;
 
 sc_status sc_trim_buffer_init(sc_trim_buffer *b, sc_trim_method method);

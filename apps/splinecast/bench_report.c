@@ -1,0 +1,60 @@
+#include "bench_report.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+/* The CPU model as /proc/cpuinfo names it ("model name"), or "unknown CPU". */
+static void cpu_model(char *out, size_t cap)
+{
+    snprintf(out, cap, "unknown CPU");
+    FILE *f = fopen("/proc/cpuinfo", "r");
+    if (!f)
+        return;
+    char line[512];
+    while (fgets(line, sizeof line, f)) {
+        const char *colon = strchr(line, ':');
+        if (strncmp(line, "model name", 10) || !colon)
+            continue;
+        colon += 1 + (colon[1] == ' ');
+        snprintf(out, cap, "%.*s", (int)strcspn(colon, "\n"), colon);
+        break;
+    }
+    fclose(f);
+}
+
+int sc_bench_append(const char *path, const char *title, const char *table, int argc, char **argv)
+{
+    FILE *probe = fopen(path, "r");
+    int exists = probe != NULL;
+    if (probe)
+        fclose(probe);
+    FILE *f = fopen(path, "a");
+    if (!f) {
+        fprintf(stderr, "splinecast bench: cannot append to %s\n", path);
+        return -1;
+    }
+    if (!exists)
+        fprintf(f, "# Splinecast benchmark results\n\n"
+                   "Appended by `splinecast bench ... --append bench/RESULTS.md` (`make bench`). Each entry\n"
+                   "names the machine, date and command; compare ratios within one entry, absolute times\n"
+                   "only between entries of the same machine.\n");
+    char cpu[256], date[64];
+    cpu_model(cpu, sizeof cpu);
+    time_t now = time(NULL);
+    struct tm tm;
+    gmtime_r(&now, &tm);
+    strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", &tm);
+    fprintf(f, "\n## %s\n\n- machine: %s, %ld cores\n- date: %s\n- command: `splinecast bench", title, cpu,
+            sysconf(_SC_NPROCESSORS_ONLN), date);
+    for (int i = 0; i < argc; ++i)
+        fprintf(f, " %s", argv[i]);
+    fprintf(f, "`\n\n%s", table);
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad) {
+        fprintf(stderr, "splinecast bench: writing %s failed\n", path);
+        return -1;
+    }
+    return 0;
+}

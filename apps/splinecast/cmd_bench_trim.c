@@ -1,0 +1,248 @@
+/* splinecast bench trim — thesis Table 3.3: for every face of every model, the face's domain is
+ * classified on an N x N grid (the thesis's "full-screen quad per domain", one sample per pixel
+ * centre) with each trimming method; partition size and classification time are reported
+ * relative to SF2009 [123] (the double-binary method = 100 %). The methods take turns face by
+ * face on the same points, so a change in machine load hits all three alike. */
+#include "apps_cmd.h"
+#include "bench_report.h"
+#include "cli_util.h"
+
+#include "model/model.h"
+#include "splinecast/sc_model.h"
+#include "trim/partition.h"
+
+#include <dirent.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#define DEFAULT_DIR  "../shared/data/iges"
+#define DEFAULT_GRID 64
+
+typedef struct method_total {
+    size_t bytes;
+    double build_s, classify_s;
+    long long points, evals;
+} method_total;
+
+typedef struct trim_bench {
+    int grid;
+    int models, failed, faces, trimmed_faces;
+    long long trim_curves;
+    long long disagreements; /* grid points where a baseline differs from the kd method */
+    method_total m[SC_TRIM_METHOD_COUNT];
+} trim_bench;
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: splinecast bench trim [--grid N] [--append FILE] [FILES...]\n\n"
+            "Classifies an N x N grid (default %d) over every face's domain with the kd, SF2009\n"
+            "double-binary and curve-list methods and prints the rows of thesis Table 3.3. Without\n"
+            "FILES, every .igs/.iges in %s. --append FILE also appends the table,\n"
+            "machine, date and command to FILE (e.g. bench/RESULTS.md).\n",
+            DEFAULT_GRID, DEFAULT_DIR);
+}
+
+/* Builds all three partitions of the model (timed), then classifies each trimmed face's grid
+ * with each method in turn. A model a method cannot preprocess is left out of every total. */
+static void bench_model(const sc_model *model, trim_bench *tb)
+{
+    sc_trim_buffer buf[SC_TRIM_METHOD_COUNT];
+    double build_s[SC_TRIM_METHOD_COUNT];
+    int ok = 1;
+    for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k) {
+        sc_trim_buffer_init(&buf[k], (sc_trim_method)k);
+        double t0 = sc_cli_now();
+        for (int f = 0; f < model->n_faces && ok; ++f) {
+            sc_error err = {0};
+            if (sc_trim_buffer_add_face(&buf[k], &model->faces[f], NULL, NULL, &err) != SC_OK) {
+                fprintf(stderr, "splinecast bench trim: %s face %d (entity %d), %s: %s; model left out\n",
+                        model->source, f, model->faces[f].entity, sc_trim_method_name((sc_trim_method)k),
+                        err.message);
+                ok = 0;
+            }
+        }
+        build_s[k] = sc_cli_now() - t0;
+    }
+    const int n = tb->grid;
+    unsigned char *ref = ok ? malloc((size_t)n * (size_t)n) : NULL;
+    if (!ref) {
+        if (ok)
+            fprintf(stderr, "splinecast bench trim: out of memory\n");
+        for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k)
+            sc_trim_buffer_free(&buf[k]);
+        tb->failed++;
+        return;
+    }
+    tb->models++;
+    for (int f = 0; f < model->n_faces; ++f) {
+        const sc_face *face = &model->faces[f];
+        tb->faces++;
+        if (face->n_loops == 0)
+            continue; /* nothing to classify: every method answers "inside" from the header */
+        tb->trimmed_faces++;
+        for (int l = 0; l < face->n_loops; ++l)
+            tb->trim_curves += face->loops[l].n_curves;
+        double u0, u1, v0, v1;
+        sc_nurbs_surface_domain(&face->surface, &u0, &u1, &v0, &v1);
+        for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k) {
+            long long evals = 0;
+            double t0 = sc_cli_now();
+            for (int j = 0; j < n; ++j)
+                for (int i = 0; i < n; ++i) {
+                    sc_vec2 p = sc_v2(u0 + (u1 - u0) * (i + 0.5) / n, v0 + (v1 - v0) * (j + 0.5) / n);
+                    sc_trim_hit h = sc_trim_classify(&buf[k], f, p);
+                    evals += h.curve_evals;
+                    if (k == SC_TRIM_KD)
+                        ref[j * n + i] = (unsigned char)h.inside;
+                    else
+                        tb->disagreements += ref[j * n + i] != (unsigned char)h.inside;
+                }
+            tb->m[k].classify_s += sc_cli_now() - t0;
+            tb->m[k].points += (long long)n * n;
+            tb->m[k].evals += evals;
+        }
+    }
+    free(ref);
+    for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k) {
+        tb->m[k].build_s += build_s[k];
+        tb->m[k].bytes += sc_trim_buffer_bytes(&buf[k]);
+        sc_trim_buffer_free(&buf[k]);
+    }
+}
+
+static int bench_file(const char *path, trim_bench *tb)
+{
+    sc_model *m = NULL;
+    sc_error err = {0};
+    if (sc_model_load(path, NULL, &m, &err) != SC_OK) {
+        char msg[1024];
+        sc_error_format(&err, msg, sizeof msg);
+        fprintf(stderr, "splinecast bench trim: %s (skipped)\n", msg);
+        tb->failed++;
+        return 0;
+    }
+    bench_model(m, tb);
+    sc_model_destroy(m);
+    return 1;
+}
+
+static int has_iges_ext(const char *name)
+{
+    size_t n = strlen(name);
+    return (n > 4 && !strcasecmp(name + n - 4, ".igs")) || (n > 5 && !strcasecmp(name + n - 5, ".iges"));
+}
+
+static int cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* Every IGES file of dir in name order (so that runs are comparable); -1 if dir is unreadable. */
+static int bench_dir(const char *dir, trim_bench *tb)
+{
+    DIR *d = opendir(dir);
+    if (!d)
+        return -1;
+    char **names = NULL;
+    int n = 0, cap = 0;
+    for (struct dirent *e; (e = readdir(d));) {
+        if (!has_iges_ext(e->d_name))
+            continue;
+        if (n == cap) {
+            cap = cap ? 2 * cap : 64;
+            char **grown = realloc(names, sizeof *names * (size_t)cap);
+            if (!grown)
+                break;
+            names = grown;
+        }
+        size_t len = strlen(dir) + strlen(e->d_name) + 2;
+        if (!(names[n] = malloc(len)))
+            break;
+        snprintf(names[n++], len, "%s/%s", dir, e->d_name);
+    }
+    closedir(d);
+    qsort(names, (size_t)n, sizeof *names, cmp_str);
+    for (int i = 0; i < n; ++i) {
+        bench_file(names[i], tb);
+        free(names[i]);
+    }
+    free(names);
+    return n;
+}
+
+/* The table as Markdown (printed and appended alike). */
+static void format_table(const trim_bench *tb, char *out, size_t cap)
+{
+    const method_total *sf = &tb->m[SC_TRIM_DOUBLE_BINARY];
+    size_t at = 0;
+#define EMIT(...) at += (size_t)snprintf(out + at, at < cap ? cap - at : 0, __VA_ARGS__)
+    EMIT(
+        "%d models (%d not imported or not preprocessed), %d faces, %d trimmed, %lld trim curves; %dx%d grid "
+        "per trimmed face = %lld points per method; %lld baseline points differ from kd\n\n",
+        tb->models, tb->failed, tb->faces, tb->trimmed_faces, tb->trim_curves, tb->grid, tb->grid,
+        tb->m[0].points, tb->disagreements);
+    EMIT("| method | partition bytes | size vs SF2009 | build s | classify s | time vs SF2009 | bytes / trim "
+         "curve "
+         "| curve evals / point |\n|---|---:|---:|---:|---:|---:|---:|---:|\n");
+    for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k) {
+        const method_total *m = &tb->m[k];
+        EMIT("| %s | %zu | %.1f %% | %.3f | %.3f | %.1f %% | %.1f | %.3f |\n",
+             sc_trim_method_name((sc_trim_method)k), m->bytes,
+             sf->bytes ? 100.0 * (double)m->bytes / (double)sf->bytes : 0.0, m->build_s, m->classify_s,
+             sf->classify_s > 0 ? 100.0 * m->classify_s / sf->classify_s : 0.0,
+             tb->trim_curves ? (double)m->bytes / (double)tb->trim_curves : 0.0,
+             m->points ? (double)m->evals / (double)m->points : 0.0);
+    }
+#undef EMIT
+}
+
+int sc_cmd_bench_trim(int argc, char **argv)
+{
+    trim_bench tb = {.grid = DEFAULT_GRID};
+    const char *append = NULL;
+    int first_file = argc;
+    for (int i = 1; i < argc; ++i) {
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            usage(stdout);
+            return 0;
+        } else if (!strcmp(argv[i], "--grid") && i + 1 < argc) {
+            char *end;
+            long g = strtol(argv[++i], &end, 10);
+            if (*end || g < 1 || g > 4096) {
+                fprintf(stderr, "splinecast bench trim: --grid wants 1..4096, got '%s'\n", argv[i]);
+                return 2;
+            }
+            tb.grid = (int)g;
+        } else if (!strcmp(argv[i], "--append") && i + 1 < argc) {
+            append = argv[++i];
+        } else if (argv[i][0] == '-') {
+            fprintf(stderr, "splinecast bench trim: unknown option '%s'\n", argv[i]);
+            usage(stderr);
+            return 2;
+        } else {
+            first_file = i;
+            break;
+        }
+    }
+    if (first_file == argc) {
+        if (bench_dir(DEFAULT_DIR, &tb) < 0) {
+            fprintf(stderr, "splinecast bench trim: cannot read %s (give FILES)\n", DEFAULT_DIR);
+            return 1;
+        }
+    } else
+        for (int i = first_file; i < argc; ++i)
+            bench_file(argv[i], &tb);
+    if (tb.models == 0) {
+        fprintf(stderr, "splinecast bench trim: no model could be benchmarked\n");
+        return 1;
+    }
+    static char table[8192];
+    format_table(&tb, table, sizeof table);
+    fputs(table, stdout);
+    if (append && sc_bench_append(append, "bench trim (thesis Table 3.3)", table, argc, argv) != 0)
+        return 1;
+    return 0;
+}
