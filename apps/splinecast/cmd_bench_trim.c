@@ -218,6 +218,9 @@ int sc_cmd_bench_trim(int argc, char **argv)
             tb.grid = (int)g;
         } else if (!strcmp(argv[i], "--append") && i + 1 < argc) {
             append = argv[++i];
+        } else if (!strcmp(argv[i], "--grid") || !strcmp(argv[i], "--append")) {
+            fprintf(stderr, "splinecast bench trim: %s needs a value\n", argv[i]);
+            return 2;
         } else if (argv[i][0] == '-') {
             fprintf(stderr, "splinecast bench trim: unknown option '%s'\n", argv[i]);
             usage(stderr);
