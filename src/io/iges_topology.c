@@ -314,16 +314,21 @@ static void shift_curve(sc_nurbs_curve *c, int k, double d)
         c->ctrl[2 * i + k] += d;
 }
 
-/* Whether the straight parameter-space bridge a-b is degenerate in model space (it runs along
- * a pole, e.g. the apex of a cone): then closing the loop with it is exact. */
-static int bridge_is_degenerate(face_ctx *fc, const double a[2], const double b[2])
+/* How far the straight parameter-space bridge a-b strays from S(a) in model space: zero when
+ * it runs along a pole (e.g. the apex of a cone), where closing the loop with it is exact. */
+static double bridge_extent(face_ctx *fc, const double a[2], const double b[2])
 {
+    double e = 0;
     for (int k = 1; k <= 8; ++k) {
         double m[2] = {a[0] + (b[0] - a[0]) * k / 8, a[1] + (b[1] - a[1]) * k / 8};
-        if (surface_dist(fc, a, m) > 10 * fc->f->tol)
-            return 0;
+        e = fmax(e, surface_dist(fc, a, m));
     }
-    return 1;
+    return e;
+}
+
+static int bridge_is_degenerate(face_ctx *fc, const double a[2], const double b[2])
+{
+    return bridge_extent(fc, a, b) <= 10 * fc->f->tol;
 }
 
 /* Whether the surface's opposite boundaries in direction k meet (a seam), to 100 times the
@@ -424,6 +429,37 @@ static sc_status finish_loop(face_ctx *fc, iges_curves *l, int outer, sc_face *f
             if (period[k] > 0)
                 shift_curve(&l->c[i], k, -period[k] * round((ca[k] - pb[k]) / period[k]));
     }
+    /* A loop that comes back whole periods off winds around the surface; on a surface with a
+     * pole (a cone's apex) the face boundary then runs along the pole: the curves after the
+     * first junction that lies on a pole move by those periods and the pole is bridged. */
+    int winding_pole = -1; /* junction bridged along a (near) pole */
+    for (int k = 0; k < 2 && n > 1; ++k) {
+        if (!(period[k] > 0))
+            continue;
+        double a0[2], b0[2], al[2], bl[2];
+        curve_ends(&l->c[0], a0, b0);
+        curve_ends(&l->c[n - 1], al, bl);
+        double off = bl[k] - a0[k], m = round(off / period[k]);
+        if (m == 0 || fabs(off - m * period[k]) > IGES_MAX_GAP_FRACTION * diag)
+            continue;
+        /* The junction nearest to a pole; exports round apexes off the axis (6-digit data),
+         * so "near" is up to the loosest fit tolerance, 1e4 times the trim tolerance. */
+        int best = -1;
+        double best_e = 1e4 * fc->f->tol;
+        for (int j = 1; j < n; ++j) {
+            double q[2], qe[2], cand[2];
+            curve_ends(&l->c[j - 1], qe, q);
+            memcpy(cand, q, sizeof cand);
+            cand[k] -= m * period[k];
+            double e = bridge_extent(fc, q, cand);
+            if (e <= best_e)
+                best = j, best_e = e;
+        }
+        for (int i = best; best > 0 && i < n; ++i)
+            shift_curve(&l->c[i], k, -m * period[k]);
+        if (best > 0)
+            winding_pole = best;
+    }
     /* The loop as a whole goes where its box is centred in the domain. */
     if (period[0] > 0 || period[1] > 0) {
         double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY},
@@ -447,7 +483,7 @@ static sc_status finish_loop(face_ctx *fc, iges_curves *l, int outer, sc_face *f
         curve_ends(&l->c[i], a, b);
         curve_ends(&l->c[(i + 1) % n], na, nb);
         double gap = dist2(b, na);
-        if (gap > IGES_MAX_GAP_FRACTION * diag && !bridge_is_degenerate(fc, b, na))
+        if (gap > IGES_MAX_GAP_FRACTION * diag && i + 1 != winding_pole && !bridge_is_degenerate(fc, b, na))
             return iges_fail(fc->f, fc->idx, SC_ERR_INVALID,
                              "trim loop not closed: gap %g (model space %g) after curve %d of %d (domain "
                              "diagonal %g)",
