@@ -404,6 +404,35 @@ static void test_model_load(void **state)
     sc_model_destroy(NULL);
 }
 
+/* Colour from a 314 (percentages) through a negative DE colour field, and from a colour
+ * number (2 = red). */
+static void test_colour(void **state)
+{
+    (void)state;
+    const ent e[] = {
+        {314, "314,50.,25.,100.;"},
+        {128,
+         "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,0.,4.,2.,"
+         "1.,0.,1.,0.,1.;",
+         0, 0, -1},
+        {128,
+         "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,0.,4.,2.,"
+         "1.,0.,1.,0.,1.;",
+         0, 0, 2},
+    };
+    sc_model m;
+    sc_error err = {0};
+    assert_int_equal(read_entities(e, 3, "\n", &m, &err, NULL), SC_OK);
+    assert_int_equal(m.n_faces, 2);
+    assert_true(m.faces[0].has_color && m.faces[1].has_color);
+    sc_assert_near(m.faces[0].color[0], 0.5, 1e-7);
+    sc_assert_near(m.faces[0].color[1], 0.25, 1e-7);
+    sc_assert_near(m.faces[0].color[2], 1.0, 1e-7);
+    sc_assert_near(m.faces[1].color[0], 1.0, 0);
+    sc_assert_near(m.faces[1].color[1], 0.0, 0);
+    sc_model_free(&m);
+}
+
 /* --- bad input ------------------------------------------------------------------------------ */
 
 static void expect_error(const ent *e, int n, int entity, const char *needle)
@@ -532,6 +561,7 @@ int main(void)
         cmocka_unit_test(test_hollerith_and_numbers),
         cmocka_unit_test(test_transform_and_subfigure),
         cmocka_unit_test(test_model_load),
+        cmocka_unit_test(test_colour),
         cmocka_unit_test(test_bad_pointers_and_cycles),
         cmocka_unit_test(test_truncated_and_flipped),
     };

@@ -862,7 +862,12 @@ sc_status iges_face_build(iges_file *f, int idx, int reversed, sc_model *m)
     if (st == SC_OK) {
         face.surface = surf.s;
         memset(&surf.s, 0, sizeof surf.s);
+        /* The face entity's colour, else its surface's (exporters put it on either). */
+        int si = -1;
         face.has_color = iges_entity_color(f, idx, face.color);
+        if (!face.has_color && (type == 144 || type == 510 || type == 143) &&
+            iges_ptr(f, idx, type == 143 ? 2 : 1, &si) == SC_OK && si >= 0)
+            face.has_color = iges_entity_color(f, si, face.color);
         if (sc_model_add_face(m, &face) != SC_OK)
             st = iges_fail(f, idx, SC_ERR_NOMEM, "out of memory");
     }
@@ -898,8 +903,21 @@ static sc_status shell(iges_file *f, int idx, int reversed, sc_model *m)
     return SC_OK;
 }
 
+/* Faces first..m->n_faces-1 without a colour of their own take entity idx's (shell, solid). */
+static void inherit_color(iges_file *f, int idx, sc_model *m, int first)
+{
+    float rgb[3];
+    if (!iges_entity_color(f, idx, rgb))
+        return;
+    for (int i = first; i < m->n_faces; ++i)
+        if (!m->faces[i].has_color) {
+            m->faces[i].has_color = 1;
+            memcpy(m->faces[i].color, rgb, sizeof rgb);
+        }
+}
+
 /* 186 (§4.149 MANIFOLD SOLID B-REP): SHELL, SOF, N, then VOID shell and orientation pairs. */
-sc_status iges_shell_build(iges_file *f, int idx, sc_model *m)
+static sc_status solid_or_shell(iges_file *f, int idx, sc_model *m)
 {
     if (f->ent[idx].type == 514)
         return shell(f, idx, 0, m);
@@ -923,8 +941,17 @@ sc_status iges_shell_build(iges_file *f, int idx, sc_model *m)
     return SC_OK;
 }
 
+sc_status iges_shell_build(iges_file *f, int idx, sc_model *m)
+{
+    int first = m->n_faces;
+    sc_status st = solid_or_shell(f, idx, m);
+    if (st == SC_OK)
+        inherit_color(f, idx, m, first);
+    return st;
+}
+
 /* Pointer parameters through which an entity owns other entities that are then not imported
- * on their own: first parameter index and count (count < 0: count is parameter -count). */
+ * on their own (marked used, recursively). */
 void iges_mark_used(iges_file *f, int idx, int depth)
 {
     if (depth > IGES_MAX_DEPTH || iges_params(f, idx) != SC_OK)
