@@ -1,6 +1,8 @@
 /* IGES directory entries (IGES 5.3 §2.2.4.4): two 80-column D records per entity, twenty
  * 8-column integer fields. Only the fields the importer uses are kept: type, parameter pointer
- * and line count, transform pointer, colour, status and form. */
+ * and line count, transform pointer, colour and form. The status field is checked to be a
+ * number but not used: which entities are owned by others follows from the references
+ * (iges_mark_used), which files get right more often than the subordinate flags. */
 #include "io/iges_file.h"
 
 #include "core/alloc.h"
@@ -72,10 +74,6 @@ sc_status iges_directory_parse(iges_file *f, const char *d, int n_d, int d_seq0)
         e->type = v[0];
         e->p_line = v[1];
         e->transform = v[6];
-        int status = v[8] < 0 ? 0 : v[8];
-        e->blank = status / 1000000;
-        e->subordinate = (status / 10000) % 100;
-        e->use = (status / 100) % 100;
         e->color = v[12];
         e->p_count = v[13];
         e->form = v[14];

@@ -31,15 +31,12 @@ typedef struct iges_token {
 
 typedef struct iges_entity {
     int type, form;
-    int d_line;      /* record (line) number in the file of the first D record */
-    int p_line;      /* P sequence number of the first parameter line (the DE pointer) */
-    int p_count;     /* number of P lines */
-    int transform;   /* raw DE pointer to a 124 entity, 0 = none */
-    int color;       /* raw colour field: > 0 colour number, < 0 pointer to a 314 */
-    int subordinate; /* status digits 3-4: 00 independent, 01 physically dependent, ... */
-    int use;         /* status digits 5-6: 05 = parameter-space (2D) geometry */
-    int blank;       /* status digits 1-2: 01 = blanked */
-    int parsed;      /* parameters tokenised */
+    int d_line;    /* record (line) number in the file of the first D record */
+    int p_line;    /* P sequence number of the first parameter line (the DE pointer) */
+    int p_count;   /* number of P lines */
+    int transform; /* raw DE pointer to a 124 entity, 0 = none */
+    int color;     /* raw colour field: > 0 colour number, < 0 pointer to a 314 */
+    int parsed;    /* parameters tokenised */
     size_t first_tok;
     int n_tok;
     int used; /* referenced by a face or a subfigure: not imported on its own */
