@@ -27,8 +27,8 @@ typedef struct sc_iges_options {
 } sc_iges_options;
 
 /* Reads path into out (initialised here; freed by the caller with sc_model_free, also on
- * failure). opt may be NULL. On failure err names the file, the line (the P record of the
- * entity's parameter data, or its D record) and the entity (DE number). A file with no face
+ * failure). opt may be NULL. On failure err names the file, the line (the file line of the
+ * entity's first P record, or of its D record) and the entity (DE number). A file with no face
  * entities gives a model with 0 faces. Bézier patches are not extracted here. */
 sc_status sc_iges_read(const char *path, const sc_iges_options *opt, sc_model *out, sc_error *err);
 
