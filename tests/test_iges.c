@@ -277,6 +277,71 @@ static void test_curves_only(void **state)
     sc_model_free(&m);
 }
 
+/* Opens a generated file for the internal curve converters. */
+static void open_entities(const ent *e, int n, iges_file *f, sc_error *err)
+{
+    char *s = iges_text(e, n, default_global, "\n");
+    const char *path = write_tmp(s, strlen(s));
+    free(s);
+    if (iges_file_open(f, path, err) != SC_OK)
+        fail_msg("%s:%d: %s", err->file, err->line, err->message);
+    f->tol = 1e-9;
+    remove(path);
+}
+
+/* 112 cubic segments become Bézier pieces with the IGES breakpoints as knots: the NURBS at t
+ * equals the power form A + B s + C s^2 + D s^3 (s = t - T(i)) of the file, a closed form. A
+ * 104 ellipse arc and a hyperbola arc lie on their conic (residual ~0) and end at the file's
+ * end points. */
+static void test_spline_and_conic_curves(void **state)
+{
+    (void)state;
+    const ent e[] = {
+        /* two segments on [0,2] and [2,3]; x = 1 + t - s^2 ..., continuous at t = 2 */
+        {112, "112,3,2,3,2,0.,2.,3.,1.,1.,-1.,0.5,0.,2.,0.,-1.,3.,0.,0.,1.,"
+              "3.,-1.,2.,0.,-4.,2.,0.,0.,11.,0.,3.,0.;"},
+        {104, "104,1.,0.,4.,0.,0.,-4.,2.5,2.,0.,0.,1.;"}, /* ellipse x^2 + 4y^2 = 4, z = 2.5 */
+        {104, "104,1.,0.,-1.,0.,0.,-1.,0.,1.,0.,2.,1.7320508075688772;", 2}, /* x^2 - y^2 = 1 */
+    };
+    iges_file f;
+    sc_error err = {0};
+    open_entities(e, 3, &f, &err);
+    iges_curves l = {0};
+    assert_int_equal(iges_curve_build(&f, 0, 0, &l, NULL), SC_OK);
+    assert_int_equal(l.n, 1);
+    const double seg[2][12] = {{1, 1, -1, 0.5, 0, 2, 0, -1, 3, 0, 0, 1},
+                               {3, -1, 2, 0, -4, 2, 0, 0, 11, 0, 3, 0}};
+    const double brk[3] = {0, 2, 3};
+    for (int k = 0; k <= 60; ++k) {
+        double t = 3.0 * k / 60, p[3];
+        int i = t < 2 ? 0 : 1;
+        double sl = t - brk[i];
+        sc_nurbs_curve_eval(&l.c[0], t, p);
+        for (int d = 0; d < 3; ++d) {
+            const double *a = seg[i] + 4 * d;
+            sc_assert_near(p[d], a[0] + sl * (a[1] + sl * (a[2] + sl * a[3])), 1e-12);
+        }
+    }
+    iges_curves_free(&l);
+    for (int c = 1; c <= 2; ++c) {
+        assert_int_equal(iges_curve_build(&f, c, 0, &l, NULL), SC_OK);
+        const sc_nurbs_curve *cv = &l.c[l.n - 1];
+        double t0, t1, p[3];
+        sc_nurbs_curve_domain(cv, &t0, &t1);
+        for (int k = 0; k <= 40; ++k) {
+            sc_nurbs_curve_eval(cv, t0 + (t1 - t0) * k / 40, p);
+            double r = c == 1 ? p[0] * p[0] + 4 * p[1] * p[1] - 4 : p[0] * p[0] - p[1] * p[1] - 1;
+            sc_assert_near(r, 0.0, 1e-12);
+            sc_assert_near(p[2], c == 1 ? 2.5 : 0.0, 1e-15);
+        }
+        sc_nurbs_curve_eval(cv, t1, p);
+        sc_assert_near(p[0], c == 1 ? 0.0 : 2.0, 1e-12);
+        sc_assert_near(p[1], c == 1 ? 1.0 : sqrt(3.0), 1e-12);
+    }
+    iges_curves_free(&l);
+    iges_file_close(&f);
+}
+
 /* --- records -------------------------------------------------------------------------------- */
 
 /* The same file with LF, CRLF and no line ends at all imports to identical control points. */
@@ -557,6 +622,7 @@ int main(void)
         cmocka_unit_test(test_revolution_face),
         cmocka_unit_test(test_bspline_trimmed_face),
         cmocka_unit_test(test_curves_only),
+        cmocka_unit_test(test_spline_and_conic_curves),
         cmocka_unit_test(test_line_ends),
         cmocka_unit_test(test_hollerith_and_numbers),
         cmocka_unit_test(test_transform_and_subfigure),
