@@ -46,7 +46,8 @@ typedef struct sc_gpu_desc {
 
 /* A-buffer insertion variants the probe can select (thesis §5.6). */
 typedef enum sc_abuffer_insert {
-    SC_ABUFFER_INSERT_CRITICAL_SECTION = 0, /* per-pixel spin lock, 32-bit atomics ("CS") */
+    SC_ABUFFER_INSERT_CRITICAL_SECTION = 0, /* sorted insertion under a per-pixel lock ("CS") */
+    SC_ABUFFER_INSERT_POST_SORT,            /* unsorted push, sorted when composited ("PostSort") */
     SC_ABUFFER_INSERT_LOCK_FREE             /* 64-bit atomic depth|index insertion ("LF") */
 } sc_abuffer_insert;
 
@@ -69,7 +70,7 @@ typedef struct sc_gpu_caps {
     bool int64_atomics;               /* GL_NV_shader_atomic_int64: 64-bit SSBO atomics */
     bool conservative_raster;         /* NV or INTEL conservative rasterisation */
     char conservative_raster_ext[48]; /* the extension used, "" if none */
-    sc_abuffer_insert abuffer_insert; /* active A-buffer insertion variant */
+    sc_abuffer_insert abuffer_insert; /* active A-buffer insertion variant (a frame's default) */
     bool light_grid_conservative;     /* light grid uses conservative raster (§5.5.3) */
 } sc_gpu_caps;
 

@@ -314,16 +314,21 @@ static void shift_curve(sc_nurbs_curve *c, int k, double d)
         c->ctrl[2 * i + k] += d;
 }
 
-/* Whether the straight parameter-space bridge a-b is degenerate in model space (it runs along
- * a pole, e.g. the apex of a cone): then closing the loop with it is exact. */
-static int bridge_is_degenerate(face_ctx *fc, const double a[2], const double b[2])
+/* How far the straight parameter-space bridge a-b strays from S(a) in model space: zero when
+ * it runs along a pole (e.g. the apex of a cone), where closing the loop with it is exact. */
+static double bridge_extent(face_ctx *fc, const double a[2], const double b[2])
 {
+    double e = 0;
     for (int k = 1; k <= 8; ++k) {
         double m[2] = {a[0] + (b[0] - a[0]) * k / 8, a[1] + (b[1] - a[1]) * k / 8};
-        if (surface_dist(fc, a, m) > 10 * fc->f->tol)
-            return 0;
+        e = fmax(e, surface_dist(fc, a, m));
     }
-    return 1;
+    return e;
+}
+
+static int bridge_is_degenerate(face_ctx *fc, const double a[2], const double b[2])
+{
+    return bridge_extent(fc, a, b) <= 10 * fc->f->tol;
 }
 
 /* Whether the surface's opposite boundaries in direction k meet (a seam), to 100 times the
@@ -424,6 +429,37 @@ static sc_status finish_loop(face_ctx *fc, iges_curves *l, int outer, sc_face *f
             if (period[k] > 0)
                 shift_curve(&l->c[i], k, -period[k] * round((ca[k] - pb[k]) / period[k]));
     }
+    /* A loop that comes back whole periods off winds around the surface; on a surface with a
+     * pole (a cone's apex) the face boundary then runs along the pole: the curves after the
+     * first junction that lies on a pole move by those periods and the pole is bridged. */
+    int winding_pole = -1; /* junction bridged along a (near) pole */
+    for (int k = 0; k < 2 && n > 1; ++k) {
+        if (!(period[k] > 0))
+            continue;
+        double a0[2], b0[2], al[2], bl[2];
+        curve_ends(&l->c[0], a0, b0);
+        curve_ends(&l->c[n - 1], al, bl);
+        double off = bl[k] - a0[k], m = round(off / period[k]);
+        if (m == 0 || fabs(off - m * period[k]) > IGES_MAX_GAP_FRACTION * diag)
+            continue;
+        /* The junction nearest to a pole; exports round apexes off the axis (6-digit data),
+         * so "near" is up to the loosest fit tolerance, 1e4 times the trim tolerance. */
+        int best = -1;
+        double best_e = 1e4 * fc->f->tol;
+        for (int j = 1; j < n; ++j) {
+            double q[2], qe[2], cand[2];
+            curve_ends(&l->c[j - 1], qe, q);
+            memcpy(cand, q, sizeof cand);
+            cand[k] -= m * period[k];
+            double e = bridge_extent(fc, q, cand);
+            if (e <= best_e)
+                best = j, best_e = e;
+        }
+        for (int i = best; best > 0 && i < n; ++i)
+            shift_curve(&l->c[i], k, -m * period[k]);
+        if (best > 0)
+            winding_pole = best;
+    }
     /* The loop as a whole goes where its box is centred in the domain. */
     if (period[0] > 0 || period[1] > 0) {
         double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY},
@@ -447,7 +483,7 @@ static sc_status finish_loop(face_ctx *fc, iges_curves *l, int outer, sc_face *f
         curve_ends(&l->c[i], a, b);
         curve_ends(&l->c[(i + 1) % n], na, nb);
         double gap = dist2(b, na);
-        if (gap > IGES_MAX_GAP_FRACTION * diag && !bridge_is_degenerate(fc, b, na))
+        if (gap > IGES_MAX_GAP_FRACTION * diag && i + 1 != winding_pole && !bridge_is_degenerate(fc, b, na))
             return iges_fail(fc->f, fc->idx, SC_ERR_INVALID,
                              "trim loop not closed: gap %g (model space %g) after curve %d of %d (domain "
                              "diagonal %g)",
@@ -826,7 +862,12 @@ sc_status iges_face_build(iges_file *f, int idx, int reversed, sc_model *m)
     if (st == SC_OK) {
         face.surface = surf.s;
         memset(&surf.s, 0, sizeof surf.s);
+        /* The face entity's colour, else its surface's (exporters put it on either). */
+        int si = -1;
         face.has_color = iges_entity_color(f, idx, face.color);
+        if (!face.has_color && (type == 144 || type == 510 || type == 143) &&
+            iges_ptr(f, idx, type == 143 ? 2 : 1, &si) == SC_OK && si >= 0)
+            face.has_color = iges_entity_color(f, si, face.color);
         if (sc_model_add_face(m, &face) != SC_OK)
             st = iges_fail(f, idx, SC_ERR_NOMEM, "out of memory");
     }
@@ -862,8 +903,21 @@ static sc_status shell(iges_file *f, int idx, int reversed, sc_model *m)
     return SC_OK;
 }
 
+/* Faces first..m->n_faces-1 without a colour of their own take entity idx's (shell, solid). */
+static void inherit_color(iges_file *f, int idx, sc_model *m, int first)
+{
+    float rgb[3];
+    if (!iges_entity_color(f, idx, rgb))
+        return;
+    for (int i = first; i < m->n_faces; ++i)
+        if (!m->faces[i].has_color) {
+            m->faces[i].has_color = 1;
+            memcpy(m->faces[i].color, rgb, sizeof rgb);
+        }
+}
+
 /* 186 (§4.149 MANIFOLD SOLID B-REP): SHELL, SOF, N, then VOID shell and orientation pairs. */
-sc_status iges_shell_build(iges_file *f, int idx, sc_model *m)
+static sc_status solid_or_shell(iges_file *f, int idx, sc_model *m)
 {
     if (f->ent[idx].type == 514)
         return shell(f, idx, 0, m);
@@ -887,8 +941,17 @@ sc_status iges_shell_build(iges_file *f, int idx, sc_model *m)
     return SC_OK;
 }
 
+sc_status iges_shell_build(iges_file *f, int idx, sc_model *m)
+{
+    int first = m->n_faces;
+    sc_status st = solid_or_shell(f, idx, m);
+    if (st == SC_OK)
+        inherit_color(f, idx, m, first);
+    return st;
+}
+
 /* Pointer parameters through which an entity owns other entities that are then not imported
- * on their own: first parameter index and count (count < 0: count is parameter -count). */
+ * on their own (marked used, recursively). */
 void iges_mark_used(iges_file *f, int idx, int depth)
 {
     if (depth > IGES_MAX_DEPTH || iges_params(f, idx) != SC_OK)
