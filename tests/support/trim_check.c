@@ -50,6 +50,12 @@ void sc_test_trim_check_model(const char *name, const sc_model *m, int points, u
     }
     sc_rng rng = {seed};
     int printed = 0;
+    sc_vec2 *pts = malloc(sizeof(sc_vec2) * (size_t)points);
+    unsigned char *expect = malloc((size_t)points), *got[SC_TRIM_METHOD_COUNT];
+    assert_non_null(pts);
+    assert_non_null(expect);
+    for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k)
+        assert_non_null(got[k] = malloc((size_t)points));
     for (int f = 0; f < m->n_faces; ++f) {
         const sc_face *face = &m->faces[f];
         sc_trim_reference ref;
@@ -59,44 +65,53 @@ void sc_test_trim_check_model(const char *name, const sc_model *m, int points, u
         r->trimmed_faces += face->n_loops > 0;
         double u0, u1, v0, v1;
         sc_nurbs_surface_domain(&face->surface, &u0, &u1, &v0, &v1);
+        for (int i = 0; i < points; ++i)
+            pts[i] = (face->n_loops > 0 && (i & 1))
+                         ? near_curve_point(face, ref.size, &rng)
+                         : sc_v2(sc_rng_range(&rng, u0, u1), sc_rng_range(&rng, v0, v1));
+        /* Timed per pass, not per point: the process clock is a system call. */
+        double t0 = cpu_s();
+        for (int i = 0; i < points; ++i) /* the model's rule: a face without loops is inside everywhere */
+            expect[i] = (unsigned char)(face->n_loops == 0 ? 1 : sc_trim_reference_classify(&ref, pts[i]));
+        double t1 = cpu_s();
+        for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k)
+            for (int i = 0; i < points; ++i)
+                got[k][i] = index[k][f] < 0
+                                ? expect[i]
+                                : (unsigned char)sc_trim_classify(&buf[k], index[k][f], pts[i]).inside;
+        r->reference_s += t1 - t0;
+        r->methods_s += cpu_s() - t1;
+        r->points += points;
         for (int i = 0; i < points; ++i) {
-            sc_vec2 p = (face->n_loops > 0 && (i & 1))
-                            ? near_curve_point(face, ref.size, &rng)
-                            : sc_v2(sc_rng_range(&rng, u0, u1), sc_rng_range(&rng, v0, v1));
-            double t0 = cpu_s();
-            /* The model's rule: a face without loops is inside everywhere. */
-            int expect = face->n_loops == 0 ? 1 : sc_trim_reference_classify(&ref, p);
-            double t1 = cpu_s();
-            int got[SC_TRIM_METHOD_COUNT], any = 0;
-            for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k) {
-                got[k] = index[k][f] < 0 ? expect : sc_trim_classify(&buf[k], index[k][f], p).inside;
-                any |= got[k] != expect;
-            }
-            r->reference_s += t1 - t0;
-            r->methods_s += cpu_s() - t1;
-            r->points++;
+            int any = 0;
+            for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k)
+                any |= got[k][i] != expect[i];
             if (!any)
                 continue;
             /* Only a disagreement needs the distance: it is the expensive query. */
-            double dist = face->n_loops == 0 ? INFINITY : sc_trim_reference_distance(&ref, p);
+            double dist = face->n_loops == 0 ? INFINITY : sc_trim_reference_distance(&ref, pts[i]);
             if (dist <= SC_TEST_TRIM_BAND * ref.size) {
                 r->band++;
                 continue;
             }
             for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k)
-                if (got[k] != expect) {
+                if (got[k][i] != expect[i]) {
                     r->disagree[k]++;
                     if (printed++ < MAX_PRINT)
                         print_message("%s face %d (entity %d): %s says %d, reference %d at (%.17g, %.17g), "
                                       "%.2e of the domain from a curve (seed 0x%llx)\n",
-                                      name, f, face->entity, sc_trim_method_name((sc_trim_method)k), got[k],
-                                      expect, p.x, p.y, dist / ref.size, (unsigned long long)seed);
+                                      name, f, face->entity, sc_trim_method_name((sc_trim_method)k),
+                                      got[k][i], expect[i], pts[i].x, pts[i].y, dist / ref.size,
+                                      (unsigned long long)seed);
                 }
         }
         sc_trim_reference_free(&ref);
     }
+    free(pts);
+    free(expect);
     for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k) {
         sc_trim_buffer_free(&buf[k]);
         free(index[k]);
+        free(got[k]);
     }
 }
