@@ -15,5 +15,9 @@ int sc_cmd_info_gpu(int argc, char **argv);
 int sc_cmd_volume(int argc, char **argv);
 int sc_cmd_render(int argc, char **argv);
 int sc_cmd_demo(int argc, char **argv);
+/* bench BENCHMARK ...: dispatches on argv[1] (cmd_bench.c) to the benchmarks below. */
+int sc_cmd_bench(int argc, char **argv);
+/* bench trim [--grid N] [--append FILE] [FILES...] (cmd_bench_trim.c); argv[0] is "trim". */
+int sc_cmd_bench_trim(int argc, char **argv);
 
 #endif

@@ -8,6 +8,7 @@ static const sc_cmd commands[] = {
     {"info", "model statistics, trim structures, GPU capabilities", sc_cmd_info},
     {"render", "render a trimmed NURBS model (IGES) to PNG", sc_cmd_render},
     {"demo", "render the bundled sample to out/demo.png", sc_cmd_demo},
+    {"bench", "benchmarks of the thesis's tables: trim", sc_cmd_bench},
     {"volume", "volume models (G+Smo XML, VTU): info, add-field", sc_cmd_volume},
 };
 

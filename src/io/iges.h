@@ -8,13 +8,17 @@
 
 /* What an import measured; filled when sc_iges_options.stats is set. */
 typedef struct sc_iges_stats {
-    int entities;             /* directory entries */
-    int faces;                /* faces imported */
-    int bridged_gaps;         /* trim-loop gaps above the tolerance closed by a line segment */
-    int checked_curves;       /* trim curves given both in parameter and model space */
-    double max_deviation;     /* worst distance S(pcurve(t)) to the model-space curve (model units) */
-    int max_deviation_entity; /* DE number of the face where max_deviation occurs, -1 if none */
-    double tolerance;         /* trim tolerance used (model units) */
+    int entities;              /* directory entries */
+    int faces;                 /* faces imported */
+    int bridged_gaps;          /* trim-loop gaps above the tolerance closed by a line segment */
+    int loosened_fits;         /* model-space trim curves that met only a looser tolerance than
+                                  trim_tolerance (the file has them that far from the surface) */
+    int model_space_fallbacks; /* 142 loops whose parameter curves did not close, rebuilt from
+                                  their model-space curves */
+    int checked_curves;        /* trim curves given both in parameter and model space */
+    double max_deviation;      /* worst distance S(pcurve(t)) to the model-space curve (model units) */
+    int max_deviation_entity;  /* DE number of the face where max_deviation occurs, -1 if none */
+    double tolerance;          /* trim tolerance used (model units) */
 } sc_iges_stats;
 
 typedef struct sc_iges_options {
@@ -23,8 +27,8 @@ typedef struct sc_iges_options {
 } sc_iges_options;
 
 /* Reads path into out (initialised here; freed by the caller with sc_model_free, also on
- * failure). opt may be NULL. On failure err names the file, the line (the P record of the
- * entity's parameter data, or its D record) and the entity (DE number). A file with no face
+ * failure). opt may be NULL. On failure err names the file, the line (the file line of the
+ * entity's first P record, or of its D record) and the entity (DE number). A file with no face
  * entities gives a model with 0 faces. Bézier patches are not extracted here. */
 sc_status sc_iges_read(const char *path, const sc_iges_options *opt, sc_model *out, sc_error *err);
 

@@ -100,10 +100,11 @@ static sc_status bspline_surface(iges_file *f, int idx, sc_nurbs_surface *s)
     for (int i = 0; i < 5; ++i)
         if ((st = iges_int(f, idx, 5 + i, &prop[i])))
             return st;
-    long long n = (long long)(k1 + 1) * (k2 + 1);
-    long long need = 9 + (long long)(k1 + m1 + 2) + (k2 + m2 + 2) + 4 * n;
+    int np = iges_n_params(f, idx);
+    /* Counts are bounded by the data before any product is formed (no overflow). */
+    long long n = k1 >= 0 && k2 >= 0 && k1 <= np && k2 <= np ? (long long)(k1 + 1) * (k2 + 1) : 0;
     if (k1 < 1 || k2 < 1 || m1 < 1 || m2 < 1 || m1 > SC_MAX_DEGREE || m2 > SC_MAX_DEGREE || k1 < m1 ||
-        k2 < m2 || need > iges_n_params(f, idx))
+        k2 < m2 || k1 > np || k2 > np || 9 + (long long)(k1 + m1 + 2) + (k2 + m2 + 2) + 4 * n > np)
         return iges_fail(f, idx, SC_ERR_PARSE,
                          "degrees %d x %d with %d x %d control points do not fit the data (%d values)", m1,
                          m2, k1 + 1, k2 + 1, iges_n_params(f, idx));
@@ -333,10 +334,16 @@ static sc_status offset_surface(iges_file *f, int idx, int depth, iges_surface *
         iges_surface_free(&b);
         return iges_fail(f, idx, SC_ERR_UNSUPPORTED, "offset of an unbounded plane");
     }
-    (void)dist, (void)out;
+    /* Same domain as the base, so the base's parameter maps hold for the trim curves. The
+     * fit is tried at the trim tolerance and, for hard bases, at up to 100 times it. */
+    double max_err, tol = f->tol;
+    st = SC_ERR_INVALID;
+    for (int step = 0; step < 3 && st != SC_OK; ++step, tol *= 10)
+        st = sc_offset_surface_fit(&b.s, dist, tol, &out->s, &max_err, f->err);
+    out->map_u = b.map_u;
+    out->map_v = b.map_v;
     iges_surface_free(&b);
-    return iges_fail(f, idx, SC_ERR_UNSUPPORTED,
-                     "offset surface needs sc_offset_surface_fit (not yet available)");
+    return st == SC_OK ? SC_OK : iges_blame(f, idx, st);
 }
 
 sc_status iges_surface_build(iges_file *f, int idx, int depth, iges_surface *out)
