@@ -144,7 +144,7 @@ static int run(render_args *a)
     sc_frame *frame = NULL;
     sc_surface_renderer *surface = NULL;
     int rc = 1;
-    if (sc_render_options_camera(&a->out, ms.bounds, &cam, &err) != SC_OK)
+    if (sc_render_options_camera(&a->out, sc_model_trimmed_bounds(model), &cam, &err) != SC_OK)
         goto fail;
     if (sc_gpu_context_create(&(sc_gpu_desc){0}, &gpu, &err) != SC_OK)
         goto fail;

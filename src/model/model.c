@@ -138,3 +138,81 @@ void sc_nurbs_curve_transform(sc_nurbs_curve *c, const double m[12])
     if (c->dim >= 3)
         transform_points(c->ctrl, (size_t)c->n_ctrl, c->dim, m);
 }
+
+enum { TRIM_SAMPLES = 64, GRID = 24 };
+
+/* Even-odd over the sampled loops (polylines): a cheap stand-in for the trim classifiers, which
+ * live above the model layer; accurate enough to bound the kept region. */
+static int polyline_inside(const double *pts, const int *loop_len, int n_loops, double u, double v)
+{
+    int inside = 0;
+    for (int l = 0, base = 0; l < n_loops; base += loop_len[l], ++l)
+        for (int i = 0; i < loop_len[l]; ++i) {
+            const double *a = pts + 2 * (base + i), *b = pts + 2 * (base + (i + 1) % loop_len[l]);
+            if ((a[1] <= v) != (b[1] <= v) && u < a[0] + (v - a[1]) / (b[1] - a[1]) * (b[0] - a[0]))
+                inside ^= 1;
+        }
+    return inside;
+}
+
+static void add_point(sc_box3 *box, const sc_nurbs_surface *s, double u, double v)
+{
+    double p[3];
+    sc_nurbs_surface_eval(s, u, v, p);
+    if (isfinite(p[0]) && isfinite(p[1]) && isfinite(p[2]))
+        sc_box3_add(box, sc_v3(p[0], p[1], p[2]));
+}
+
+static void face_trimmed_bounds(const sc_face *f, sc_box3 *box)
+{
+    const sc_nurbs_surface *s = &f->surface;
+    size_t total = 0;
+    for (int l = 0; l < f->n_loops; ++l)
+        total += (size_t)f->loops[l].n_curves * TRIM_SAMPLES;
+    double *pts = sc_calloc(total ? total : 1, 2 * sizeof(double));
+    int *len = sc_calloc((size_t)f->n_loops + 1, sizeof(int));
+    if (!pts || !len) { /* fall back to the control net */
+        for (int k = 0; k < s->n_u * s->n_v; ++k)
+            sc_box3_add(box, sc_v3(s->ctrl[3 * k], s->ctrl[3 * k + 1], s->ctrl[3 * k + 2]));
+        free(pts), free(len);
+        return;
+    }
+    size_t n = 0;
+    for (int l = 0; l < f->n_loops; ++l) {
+        for (int c = 0; c < f->loops[l].n_curves; ++c) {
+            const sc_nurbs_curve *cv = &f->loops[l].curves[c];
+            double t0, t1;
+            sc_nurbs_curve_domain(cv, &t0, &t1);
+            for (int k = 0; k < TRIM_SAMPLES; ++k) {
+                sc_nurbs_curve_eval(cv, t0 + (t1 - t0) * k / TRIM_SAMPLES, pts + 2 * n);
+                add_point(box, s, pts[2 * n], pts[2 * n + 1]);
+                ++n;
+            }
+        }
+        len[l] = f->loops[l].n_curves * TRIM_SAMPLES;
+    }
+    double u0, u1, v0, v1;
+    sc_nurbs_surface_domain(s, &u0, &u1, &v0, &v1);
+    for (int j = 0; j < GRID; ++j)
+        for (int i = 0; i < GRID; ++i) {
+            double u = u0 + (u1 - u0) * (i + 0.5) / GRID, v = v0 + (v1 - v0) * (j + 0.5) / GRID;
+            if (polyline_inside(pts, len, f->n_loops, u, v))
+                add_point(box, s, u, v);
+        }
+    free(pts), free(len);
+}
+
+sc_box3 sc_model_trimmed_bounds(const sc_model *m)
+{
+    sc_box3 box = sc_box3_empty();
+    for (int i = 0; i < m->n_faces; ++i) {
+        const sc_face *f = &m->faces[i];
+        if (f->n_loops == 0) {
+            const sc_nurbs_surface *s = &f->surface;
+            for (int k = 0; k < s->n_u * s->n_v; ++k)
+                sc_box3_add(&box, sc_v3(s->ctrl[3 * k], s->ctrl[3 * k + 1], s->ctrl[3 * k + 2]));
+        } else
+            face_trimmed_bounds(f, &box);
+    }
+    return box;
+}

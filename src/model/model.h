@@ -69,6 +69,12 @@ sc_status sc_model_extract_patches(sc_model *m, sc_error *err);
 
 void sc_model_compute_stats(const sc_model *m, sc_model_stats *out);
 
+/* Bounds of what is actually kept: for trimmed faces the surface evaluated along the trim curves
+ * (64 samples each) and at the points of a 24 x 24 domain grid that the even-odd rule over the
+ * sampled loops keeps; for untrimmed faces the control points. Camera fitting uses it, since a
+ * trimmed face's control net can be far larger than the face. Empty box for an empty model. */
+sc_box3 sc_model_trimmed_bounds(const sc_model *m);
+
 /* Diagonal of the model's control-point bounding box: the "model size" tolerances refer to. */
 double sc_model_size(const sc_model *m);
 
