@@ -70,9 +70,10 @@ double iges_map_apply(const iges_param_map *m, double t)
 {
     if (m->kind != IGES_MAP_ARC)
         return t;
-    double step = (m->a1 - m->a0) / m->n_seg;
-    int k = (int)floor((t - m->a0) / step);
-    k = k < 0 ? 0 : k >= m->n_seg ? m->n_seg - 1 : k;
+    double step = (m->a1 - m->a0) / m->n_seg, q = floor((t - m->a0) / step);
+    if (!isfinite(t))
+        return t;
+    int k = q < 0 ? 0 : q >= m->n_seg ? m->n_seg - 1 : (int)q; /* clamped before the conversion */
     /* A rational quadratic arc of sweep step with middle weight cos(step/2) meets the angle
      * phi (from the segment start) at s with tan((phi - step/2)/2) = (2s - 1) tan(step/4). */
     double phi = t - (m->a0 + k * step);

@@ -169,13 +169,21 @@ static sc_status pcurve_from_3d(face_ctx *fc, int curve_idx, const sc_nurbs_curv
     /* Exported model-space curves are often only near the surface (to the exporter's own
      * tolerance, which can exceed ours): the tolerance is loosened in steps up to 1e-2 of the
      * model size (6-digit exports) before the curve is rejected. */
-    double max_err, tol = fc->f->tol;
-    for (int step = 0; step < 5; ++step, tol *= 10) {
+    double max_err, tol = fc->f->tol, loosest = 1e4 * fc->f->tol;
+    for (int step = 0; tol <= loosest; ++step) {
         if (sc_pcurve_fit(&fc->surf->s, c3, tol, out, &max_err, fc->f->err) == SC_OK) {
             if (step > 0 && fc->f->stats)
                 fc->f->stats->loosened_fits++;
             return SC_OK;
         }
+        /* The next try starts where this one got stuck (each try at the control-point limit
+         * is expensive), and a fit stuck above the loosest tolerance is not retried. */
+        double next = isfinite(max_err) ? fmax(10 * tol, 2 * max_err) : 10 * tol;
+        if (next > loosest && tol < loosest)
+            next = loosest;
+        else if (next > loosest)
+            break;
+        tol = next;
     }
     return iges_blame(fc->f, curve_idx, SC_ERR_INVALID);
 }
@@ -476,31 +484,38 @@ static sc_status finish_loop(face_ctx *fc, iges_curves *l, int outer, sc_face *f
                     shift_curve(&l->c[i], k, d);
             }
     }
-    /* Gaps first, so that nothing is moved when the loop is rejected. */
+    /* Gaps first, so that nothing is moved when the loop is rejected; the junction points are
+     * kept so that the second pass makes exactly the decisions counted here. */
+    double(*junction)[4] = sc_calloc((size_t)n, sizeof *junction); /* end of i, start of i+1 */
+    if (!junction)
+        return iges_fail(fc->f, fc->idx, SC_ERR_NOMEM, "out of memory");
     int bridges = 0;
     for (int i = 0; i < n; ++i) {
-        double a[2], b[2], na[2], nb[2];
-        curve_ends(&l->c[i], a, b);
+        double a[2], na[2], nb[2];
+        curve_ends(&l->c[i], a, junction[i]);
         curve_ends(&l->c[(i + 1) % n], na, nb);
-        double gap = dist2(b, na);
-        if (gap > IGES_MAX_GAP_FRACTION * diag && i + 1 != winding_pole && !bridge_is_degenerate(fc, b, na))
-            return iges_fail(fc->f, fc->idx, SC_ERR_INVALID,
-                             "trim loop not closed: gap %g (model space %g) after curve %d of %d (domain "
-                             "diagonal %g)",
-                             gap, surface_dist(fc, b, na), i + 1, n, diag);
-        bridges += gap > fc->tol_uv;
+        memcpy(junction[i] + 2, na, sizeof na);
+        double gap = dist2(junction[i], na);
+        if (!isfinite(gap) || (gap > IGES_MAX_GAP_FRACTION * diag && i + 1 != winding_pole &&
+                               !bridge_is_degenerate(fc, junction[i], na))) {
+            sc_status st = iges_fail(fc->f, fc->idx, SC_ERR_INVALID,
+                                     "trim loop not closed: gap %g (model space %g) after curve %d of %d "
+                                     "(domain diagonal %g)",
+                                     gap, surface_dist(fc, junction[i], na), i + 1, n, diag);
+            free(junction);
+            return st;
+        }
+        bridges += !(gap <= fc->tol_uv); /* the very test of the second pass */
     }
     sc_trim_loop loop = {0};
     loop.outer = outer;
     loop.curves = sc_calloc((size_t)(n + bridges), sizeof *loop.curves);
-    if (!loop.curves)
+    if (!loop.curves) {
+        free(junction);
         return iges_fail(fc->f, fc->idx, SC_ERR_NOMEM, "out of memory");
+    }
     for (int i = 0; i < n; ++i) {
-        double a[2], b[2], na[2], nb[2];
-        curve_ends(&l->c[i], a, b);
-        /* The first curve has moved already (unless it is this one); snapping changed only
-         * its end, not its start. */
-        curve_ends(i + 1 < n ? &l->c[i + 1] : n == 1 ? &l->c[0] : &loop.curves[0], na, nb);
+        const double *b = junction[i], *na = junction[i] + 2;
         sc_nurbs_curve *c = &loop.curves[loop.n_curves++];
         *c = l->c[i];
         memset(&l->c[i], 0, sizeof l->c[i]);
@@ -509,13 +524,15 @@ static sc_status finish_loop(face_ctx *fc, iges_curves *l, int outer, sc_face *f
             /* A clamped curve interpolates its last control point: snapping that point closes
              * the gap and moves the curve by at most the gap. */
             if (c->knots[c->n_ctrl] == c->knots[c->n_ctrl + c->degree])
-                memcpy(c->ctrl + 2 * (c->n_ctrl - 1), na, sizeof na);
+                memcpy(c->ctrl + 2 * (c->n_ctrl - 1), na, 2 * sizeof *na);
         } else if (line_2d(b, na, &loop.curves[loop.n_curves++]) != SC_OK) {
+            free(junction);
             free_curve_array(loop.curves, loop.n_curves);
             return iges_fail(fc->f, fc->idx, SC_ERR_NOMEM, "out of memory");
         } else
             fc->f->n_bridged++;
     }
+    free(junction);
     sc_trim_loop copy = {0};
     sc_status st = seam_copy(fc, &loop, period, &copy);
     if (st == SC_OK && sc_face_add_loop(face, &loop) != SC_OK)
@@ -671,7 +688,8 @@ static double uv_tolerance(const iges_surface *s, double tol)
     double u0, u1, v0, v1;
     sc_nurbs_surface_domain(&s->s, &u0, &u1, &v0, &v1);
     double model = box_diag(s->s.ctrl, s->s.n_u * s->s.n_v, 3), uv = hypot(u1 - u0, v1 - v0);
-    return model > 0 ? tol * uv / model : tol;
+    double t = model > 0 ? tol * uv / model : tol;
+    return isfinite(t) && t > 0 ? t : tol; /* a corrupt net (infinite extent) keeps the model tolerance */
 }
 
 /* A plane gets its patch from the box of its trim curves, with a margin so that no trim curve
