@@ -173,6 +173,7 @@ static void test_revolution_face(void **state)
     sc_error err = {0};
     assert_int_equal(read_entities(e, 10, "\n", &m, &err, NULL), SC_OK);
     assert_int_equal(m.n_faces, 1);
+    assert_int_equal(err.message[0], '\0'); /* untouched on success */
     const sc_face *f = &m.faces[0];
     assert_int_equal(f->entity, 19);
     assert_int_equal(f->n_loops, 1);

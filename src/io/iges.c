@@ -80,6 +80,8 @@ sc_status sc_iges_read(const char *path, const sc_iges_options *opt, sc_model *o
     if (!path)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "sc_iges_read: no path");
     snprintf(out->source, sizeof out->source, "%s", path);
+    /* Retried fits leave messages behind; a successful import leaves err as it was. */
+    sc_error saved = err ? *err : (sc_error){0};
     iges_file f;
     sc_status st = iges_file_open(&f, path, err);
     if (st != SC_OK)
@@ -108,5 +110,7 @@ sc_status sc_iges_read(const char *path, const sc_iges_options *opt, sc_model *o
     if (opt && opt->stats)
         *opt->stats = stats;
     iges_file_close(&f);
+    if (st == SC_OK && err)
+        *err = saved;
     return st;
 }
