@@ -24,17 +24,8 @@
 
 #define SAMPLE "samples/bracket.igs"
 
-static int run(const char *args, char *out, size_t cap)
-{
-    char cmd[2048];
-    snprintf(cmd, sizeof cmd, "%s/splinecast %s 2>&1", sc_test_bin_dir(), args);
-    FILE *p = popen(cmd, "r");
-    assert_non_null(p);
-    size_t n = fread(out, 1, cap - 1, p);
-    out[n] = '\0';
-    int status = pclose(p);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+/* The CLI with its output captured (tests/support/test_util.h). */
+static int run(const char *args, char *out, size_t cap) { return sc_test_run_cli(args, out, cap); }
 
 static int degree_bin(int d)
 {

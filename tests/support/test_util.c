@@ -6,6 +6,7 @@
 #include <string.h>
 #include <strings.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 
 const char *sc_test_data_dir(void)
 {
@@ -79,4 +80,17 @@ void sc_test_free_list(char **paths, int n)
     for (int i = 0; i < n; ++i)
         free(paths[i]);
     free(paths);
+}
+
+int sc_test_run_cli(const char *args, char *out, size_t cap)
+{
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd, "%s/splinecast %s 2>&1", sc_test_bin_dir(), args);
+    FILE *p = popen(cmd, "r");
+    if (!p)
+        return -1;
+    size_t n = fread(out, 1, cap - 1, p);
+    out[n] = '\0';
+    int status = pclose(p);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }

@@ -28,6 +28,10 @@ void sc_test_free_list(char **paths, int n);
 /* Directory of the build tree (for running the CLI from tests): $SC_BIN_DIR or "build". */
 const char *sc_test_bin_dir(void);
 
+/* Runs `$SC_BIN_DIR/splinecast ARGS` with stderr folded into stdout, captures up to cap-1 bytes
+ * of its output into out (NUL-terminated) and returns its exit status (-1 if it did not exit). */
+int sc_test_run_cli(const char *args, char *out, size_t cap);
+
 /* xorshift64* with an explicit state, so each test prints and reuses its seed. */
 typedef struct sc_rng {
     uint64_t s;
