@@ -327,19 +327,20 @@ static int split_pieces(const rquad *els, int n, piece *out)
 typedef struct err_stats {
     double sum, max;
     int n, worst_seed;
+    long evals; /* curve evaluations the hits cost, summed over the pixels */
 } err_stats;
 
 /* Where the hit comes from: the test's own bisection, the curve-list, double-binary and kd
- * classifiers on their serialised words, and segment.c's sc_trim_segment_crosses. The kd and
- * segment.c hits keep the last bisection box instead of narrowing the nearest piece towards p
- * (docs/trim-layout-baselines.md, "Hit"); their errors are reported, not asserted. */
+ * classifiers on their serialised words, and segment.c's sc_trim_segment_crosses. The
+ * classifiers narrow the nearest pieces they know towards p (docs/trim-layout-baselines.md,
+ * "Hit"); segment.c keeps the last bisection box and is reported, not asserted. */
 enum { SRC_OWN, SRC_CURVE_LIST, SRC_DOUBLE_BINARY, SRC_KD, SRC_SEGMENT, SRC_COUNT };
 static const char *const src_names[SRC_COUNT] = {"own bisection", "curve-list", "double-binary", "kd",
                                                  "segment_crosses"};
 
-static void stats_add(err_stats *st, double err, int seed)
+static void stats_add(err_stats *st, double err, int seed, const sc_trim_hit *h)
 {
-    st->sum += err, st->n++;
+    st->sum += err, st->n++, st->evals += h->curve_evals;
     if (err > st->max)
         st->max = err, st->worst_seed = seed;
 }
@@ -422,17 +423,17 @@ static void run_kind(edge_kind kind, int n_pixels, err_stats st[SRC_COUNT], cons
             hit.inside = parity;
             if (hit.inside != edge_inside(&de, p))
                 fail_msg("seed %d: bisection parity %d disagrees with exact classification", seed, parity);
-            stats_add(&st[SRC_OWN], fabs(sc_trim_coverage(&hit, p, J, table) - truth), seed);
+            stats_add(&st[SRC_OWN], fabs(sc_trim_coverage(&hit, p, J, table) - truth), seed, &hit);
             sc_trim_hit hl = sc_trim_curve_list_classify(bufs[0].words, 0, p);
             sc_trim_hit hd = sc_trim_double_binary_classify(bufs[1].words, 0, p);
             sc_trim_hit hk = sc_trim_kd_classify(bufs[2].words, 0, p);
             sc_trim_hit hs = {0};
             for (int i = 0; i < nseg; ++i)
                 hs.inside ^= sc_trim_segment_crosses(&segs[i], p, 1e-7 * dom_size, &hs);
-            stats_add(&st[SRC_CURVE_LIST], fabs(sc_trim_coverage(&hl, p, J, table) - truth), seed);
-            stats_add(&st[SRC_DOUBLE_BINARY], fabs(sc_trim_coverage(&hd, p, J, table) - truth), seed);
-            stats_add(&st[SRC_KD], fabs(sc_trim_coverage(&hk, p, J, table) - truth), seed);
-            stats_add(&st[SRC_SEGMENT], fabs(sc_trim_coverage(&hs, p, J, table) - truth), seed);
+            stats_add(&st[SRC_CURVE_LIST], fabs(sc_trim_coverage(&hl, p, J, table) - truth), seed, &hl);
+            stats_add(&st[SRC_DOUBLE_BINARY], fabs(sc_trim_coverage(&hd, p, J, table) - truth), seed, &hd);
+            stats_add(&st[SRC_KD], fabs(sc_trim_coverage(&hk, p, J, table) - truth), seed, &hk);
+            stats_add(&st[SRC_SEGMENT], fabs(sc_trim_coverage(&hs, p, J, table) - truth), seed, &hs);
         }
         free(bufs[0].words);
         free(bufs[1].words);
@@ -457,18 +458,24 @@ static void test_coverage_vs_supersampling(void **state)
             print_message("coverage %-18s hits %-15s: %d pixels, mean |err| %.4f, max |err| %.4f (seed %d)\n",
                           edge_names[k], src_names[s], st[s].n, st[s].sum / st[s].n, st[s].max,
                           st[s].worst_seed);
-            all[s].sum += st[s].sum, all[s].n += st[s].n, all[s].max = fmax(all[s].max, st[s].max);
+            all[s].sum += st[s].sum, all[s].n += st[s].n, all[s].evals += st[s].evals,
+                all[s].max = fmax(all[s].max, st[s].max);
         }
     }
     for (int s = 0; s < SRC_COUNT; ++s)
-        print_message("coverage all kinds         hits %-15s: %d pixels, mean |err| %.4f, max |err| %.4f\n",
-                      src_names[s], all[s].n, all[s].sum / all[s].n, all[s].max);
+        print_message("coverage all kinds         hits %-15s: %d pixels, mean |err| %.4f, max |err| %.4f, "
+                      "%.2f curve evaluations per pixel\n",
+                      src_names[s], all[s].n, all[s].sum / all[s].n, all[s].max,
+                      (double)all[s].evals / all[s].n);
     sc_coverage_table_free(&table);
-    /* Asserted for the hits of the test's own bisection and of the curve-list classifier,
-     * which follow the hit rule of docs/trim-layout-baselines.md; the others are reported. */
-    for (int s = SRC_OWN; s <= SRC_CURVE_LIST; ++s) {
+    /* Asserted for the test's own bisection, the curve-list and the kd classifier. The
+     * double-binary hits meet the mean but not yet the max (0.27 at seed 1589: a circle's pixel
+     * whose nearest curve is in none of the slabs and positions it offers), so its max is
+     * reported only; segment.c's last-box hits are reported only. */
+    for (int s = SRC_OWN; s <= SRC_KD; ++s) {
         assert_true(all[s].sum / all[s].n <= 0.03);
-        assert_true(all[s].max <= 0.15);
+        if (s != SRC_DOUBLE_BINARY)
+            assert_true(all[s].max <= 0.15);
     }
 }
 

@@ -1,96 +1,19 @@
 /* In-search trim classification (thesis §3.5.3, Algorithm 3.1) on the serialised kd method
  * words. Float arithmetic throughout, like the GPU: shaders/trim/classify_kd.glsl mirrors every
  * function here with the same name and comments, so the two return the same answer for the same
- * words. Layout: docs/trim-layout.md, "kd method". */
+ * words. Layout: docs/trim-layout.md, "kd method". The curves are curve records of
+ * curve_words.h: the bisection inside one curve and the narrowing of the hit's piece are the
+ * shared word-level ones the baseline methods use. */
+#include "trim/curve_words.h"
 #include "trim/face_header.h"
 #include "trim/kd_serialize.h"
 #include "trim/methods.h"
 
 #include <math.h>
 
-/* What the search knows about the boundary, in normalised coordinates (float, as on the GPU). */
-typedef struct sc_trim_kd_hit {
-    int has_boundary;
-    float closest[2], start[2], end[2];
-    float dist2;
-    int curve_evals;
-} sc_trim_kd_hit;
-
 static float sc_trim_kd_word_f(const uint32_t *w, uint32_t i)
 {
     return sc_trim_bits_float(w[i]);
-}
-
-/* Offers the boundary piece from a to b (both on the curve, in increasing v) to the hit record:
- * kept when its nearer end is closer to p than the closest point known so far. */
-static void sc_trim_kd_offer_piece(sc_trim_kd_hit *h, const float p[2], const float a[2], const float b[2])
-{
-    float da = (a[0] - p[0]) * (a[0] - p[0]) + (a[1] - p[1]) * (a[1] - p[1]);
-    float db = (b[0] - p[0]) * (b[0] - p[0]) + (b[1] - p[1]) * (b[1] - p[1]);
-    float d = fminf(da, db);
-    if (h->has_boundary && h->dist2 <= d)
-        return;
-    const float *c = da <= db ? a : b;
-    h->has_boundary = 1;
-    h->dist2 = d;
-    h->closest[0] = c[0], h->closest[1] = c[1];
-    h->start[0] = a[0], h->start[1] = a[1];
-    h->end[0] = b[0], h->end[1] = b[1];
-}
-
-/* Rational Bézier point by Horner's scheme in Bernstein basis (thesis Fig. 2.2) on the stored
- * homogeneous control points [w*u, w*v, w]. */
-static void sc_trim_kd_curve_eval(const uint32_t *w, uint32_t curve, float t, float out[2])
-{
-    int n = (int)(w[curve] & 0xffu);
-    const uint32_t cp = curve + 1;
-    float s = 1.0f - t, tn = 1.0f, bc = 1.0f;
-    float acc[3];
-    for (int a = 0; a < 3; ++a)
-        acc[a] = sc_trim_kd_word_f(w, cp + (uint32_t)a) * s;
-    for (int i = 1; i < n; ++i) {
-        tn *= t;
-        bc = bc * (float)(n - i + 1) / (float)i;
-        for (int a = 0; a < 3; ++a)
-            acc[a] = (acc[a] + tn * bc * sc_trim_kd_word_f(w, cp + 3u * (uint32_t)i + (uint32_t)a)) * s;
-    }
-    for (int a = 0; a < 3; ++a)
-        acc[a] += tn * t * sc_trim_kd_word_f(w, cp + 3u * (uint32_t)n + (uint32_t)a);
-    out[0] = acc[0] / acc[2];
-    out[1] = acc[1] / acc[2];
-}
-
-/* BINSEARCHCURVE: the curve bisection of [123] on one monotone curve stored in increasing v,
- * entered with p inside the curve's bounds (lo = its lower end point, hi = its upper one).
- * Each step halves t and keeps the half whose half-open v-range [v(a), v(b)) holds p.v; the
- * piece's box is spanned by its ends, so p left of it means a crossing, right of it none. */
-static int sc_trim_kd_bin_search_curve(const uint32_t *w, uint32_t curve, const float lo[2],
-                                       const float hi[2], const float p[2], float eps, sc_trim_kd_hit *h)
-{
-    float a[2] = {lo[0], lo[1]}, b[2] = {hi[0], hi[1]};
-    float ta = 0.0f, tb = 1.0f;
-    int result = -1;
-    /* 40 halvings exhaust float's parameter resolution; the chord decides what is left. */
-    for (int it = 0; it < 40 && result < 0; ++it) {
-        float tm = 0.5f * (ta + tb), m[2];
-        sc_trim_kd_curve_eval(w, curve, tm, m);
-        h->curve_evals++;
-        if (p[1] < m[1])
-            tb = tm, b[0] = m[0], b[1] = m[1];
-        else
-            ta = tm, a[0] = m[0], a[1] = m[1];
-        float umin = fminf(a[0], b[0]), umax = fmaxf(a[0], b[0]);
-        if (p[0] < umin)
-            result = 1;
-        else if (p[0] >= umax)
-            result = 0;
-        else if (umax - umin < eps && b[1] - a[1] < eps)
-            result = p[0] < 0.5f * (a[0] + b[0]);
-    }
-    if (result < 0)
-        result = p[0] < 0.5f * (a[0] + b[0]);
-    sc_trim_kd_offer_piece(h, p, a, b);
-    return result;
 }
 
 /* Lower and upper end point of curve k of a set (its bounds' corners, by the set's slope). */
@@ -108,7 +31,7 @@ static void sc_trim_kd_curve_ends(const uint32_t *w, uint32_t rec, int falling, 
  * u >= umax_c or u <= umin_c, so p's side of the centre's bounds often decides for a whole
  * subset; the subset's own outer bound decides the other way. */
 static int sc_trim_kd_bin_search_curve_set(const uint32_t *w, uint32_t base, uint32_t set, const float p[2],
-                                           float eps, sc_trim_kd_hit *h)
+                                           float eps, sc_trim_word_hit *h)
 {
     uint32_t head = w[set];
     int n = (int)(head & 0x0fffffffu);
@@ -117,30 +40,19 @@ static int sc_trim_kd_bin_search_curve_set(const uint32_t *w, uint32_t base, uin
     const uint32_t rec0 = set + 1;
 #define REC(k) (rec0 + SC_TRIM_KD_SET_RECORD * (uint32_t)(k))
     float first_lo[2], first_hi[2], last_lo[2], last_hi[2];
+    (void)first_hi, (void)last_lo;
     sc_trim_kd_curve_ends(w, REC(0), falling, first_lo, first_hi);
     sc_trim_kd_curve_ends(w, REC(n - 1), falling, last_lo, last_hi);
-    if (kind == SC_TRIM_KD_SET_HORIZONTAL) {
-        /* A horizontal line: never crossed, and its point above or below p is exact. */
-        float c[2] = {fminf(fmaxf(p[0], first_lo[0]), last_hi[0]), first_lo[1]};
-        sc_trim_kd_offer_piece(h, p, c, c);
+    /* A horizontal line is never crossed; a set is not crossed outside its v-range. */
+    if (kind == SC_TRIM_KD_SET_HORIZONTAL || p[1] < first_lo[1] || p[1] >= last_hi[1])
         return 0;
-    }
-    if (p[1] < first_lo[1] || p[1] >= last_hi[1]) {
-        sc_trim_kd_offer_piece(h, p, first_lo, last_hi);
-        return 0;
-    }
     int lo = 0, hi = n - 1;
     while (lo <= hi) {
         int c = (lo + hi) / 2;
         const uint32_t r = REC(c);
         float umin = sc_trim_kd_word_f(w, r), vmin = sc_trim_kd_word_f(w, r + 1),
               umax = sc_trim_kd_word_f(w, r + 2), vmax = sc_trim_kd_word_f(w, r + 3);
-        float c_lo[2], c_hi[2];
-        sc_trim_kd_curve_ends(w, r, falling, c_lo, c_hi);
         if (p[1] < vmin) {
-            float s_lo[2], s_hi[2];
-            sc_trim_kd_curve_ends(w, REC(lo), falling, s_lo, s_hi);
-            sc_trim_kd_offer_piece(h, p, s_lo, c_lo);
             if (!falling) {
                 if (p[0] >= umin)
                     return 0;
@@ -154,9 +66,6 @@ static int sc_trim_kd_bin_search_curve_set(const uint32_t *w, uint32_t base, uin
             }
             hi = c - 1;
         } else if (p[1] >= vmax) {
-            float s_lo[2], s_hi[2];
-            sc_trim_kd_curve_ends(w, REC(hi), falling, s_lo, s_hi);
-            sc_trim_kd_offer_piece(h, p, c_hi, s_hi);
             if (!falling) {
                 if (p[0] < umax)
                     return 1;
@@ -170,60 +79,141 @@ static int sc_trim_kd_bin_search_curve_set(const uint32_t *w, uint32_t base, uin
             }
             lo = c + 1;
         } else {
-            if (p[0] < umin || p[0] >= umax) {
-                sc_trim_kd_offer_piece(h, p, c_lo, c_hi);
+            if (p[0] < umin || p[0] >= umax)
                 return p[0] < umin;
-            }
-            return sc_trim_kd_bin_search_curve(w, base + w[r + 4], c_lo, c_hi, p, eps, h);
+            return sc_trim_curve_words_crosses(w + base + w[r + 4], p, eps, h);
         }
     }
 #undef REC
     return 0; /* only reachable across a gap between curves, which the build never leaves */
 }
 
+/* Offers the set's curves nearest to p to the hit (curve_words.h: each is narrowed towards p
+ * when its box is nearer than the hit's piece). The curves are sorted along the set's axis (v,
+ * or u for a horizontal set), so the curve whose range holds p's coordinate is found by binary
+ * search on the bounds; its two neighbours are offered too, because under an anisotropic
+ * Jacobian the nearest curve in pixels may be the next one along the axis. The search's last
+ * bisection box is not used: it is often far from p (thesis §3.5.4 needs the curve near p). */
+static void sc_trim_kd_offer_set(const uint32_t *w, uint32_t base, uint32_t set, const float p[2],
+                                 const float unit[2], float eps, sc_trim_word_hit *h)
+{
+    uint32_t head = w[set];
+    int n = (int)(head & 0x0fffffffu);
+    int horizontal = head >> 28 == SC_TRIM_KD_SET_HORIZONTAL;
+    const uint32_t rec0 = set + 1;
+    /* first curve whose upper bound along the axis (vmax, or umax) exceeds p's coordinate */
+    float x = horizontal ? p[0] : p[1];
+    int lo = 0, hi = n - 1;
+    while (lo < hi) {
+        int c = (lo + hi) / 2;
+        if (x < sc_trim_kd_word_f(w, rec0 + SC_TRIM_KD_SET_RECORD * (uint32_t)c + (horizontal ? 2u : 3u)))
+            hi = c;
+        else
+            lo = c + 1;
+    }
+    for (int k = lo - 1; k <= lo + 1; ++k)
+        if (k >= 0 && k < n)
+            sc_trim_curve_words_offer(w + base + w[rec0 + SC_TRIM_KD_SET_RECORD * (uint32_t)k + 4u], p, unit,
+                                      eps, h);
+}
+
 /* Descends from the root to the leaf holding p (p < split goes to the first child, which
- * directly follows its parent). The node word is read once per step and the axis picks p.x or
- * p.y explicitly: indexing p[axis] in this loop miscompiled on Mesa 22.3 llvmpipe (the leaf word
+ * directly follows its parent) and narrows cell (umin, vmin, umax, vmax; the root cell on
+ * entry) to the leaf's cell. The node word is read once per step and the axis picks p.x or p.y
+ * explicitly: indexing p[axis] in this loop miscompiled on Mesa 22.3 llvmpipe (the leaf word
  * read after the loop came back 0). */
-static uint32_t sc_trim_kd_find_leaf(const uint32_t *w, uint32_t base, uint32_t node, const float p[2])
+static uint32_t sc_trim_kd_find_leaf(const uint32_t *w, uint32_t base, uint32_t node, const float p[2],
+                                     float cell[4])
 {
     for (uint32_t word = w[node]; (word & 3u) != SC_TRIM_KD_LEAF; word = w[node]) {
-        float x = (word & 3u) == 0u ? p[0] : p[1];
-        node = x < sc_trim_kd_word_f(w, node + 1) ? node + 2 : base + (word >> 2);
+        float split = sc_trim_kd_word_f(w, node + 1);
+        int along_u = (word & 3u) == 0u;
+        int first = (along_u ? p[0] : p[1]) < split;
+        if (along_u && first)
+            cell[2] = split;
+        else if (along_u)
+            cell[0] = split;
+        else if (first)
+            cell[3] = split;
+        else
+            cell[1] = split;
+        node = first ? node + 2 : base + (word >> 2);
     }
     return node;
 }
 
+/* Offers the sets of one leaf to the hit; crossings are counted only when `count` is set. */
+static int sc_trim_kd_leaf_sets(const uint32_t *w, uint32_t base, uint32_t leaf, int count, const float p[2],
+                                const float unit[2], float eps, sc_trim_word_hit *h)
+{
+    int parity = 0;
+    for (uint32_t i = 0; i < (w[leaf] >> 3); ++i) {
+        uint32_t set = base + w[leaf + 1 + i];
+        if (count)
+            parity ^= sc_trim_kd_bin_search_curve_set(w, base, set, p, eps, h);
+        sc_trim_kd_offer_set(w, base, set, p, unit, eps, h);
+    }
+    return parity;
+}
+
+/* Step across a lower cell side into the neighbour (normalised units). Cells thinner than this
+ * are skipped over, which only costs the hit a candidate, never the classification. */
+#define SC_TRIM_KD_PROBE_STEP 1e-6f
+
+/* The curve nearest to p may lie in a neighbouring cell (p's leaf may even be empty), and the
+ * coverage estimation needs it for pixels near a cell side: each side of the cell of q (p
+ * clamped into the root cell) nearer to q than the hit's piece (every inner side when there is
+ * none) has its neighbour leaf, found at q moved just across the side, offered as well. One
+ * ring of neighbours only: a curve two cells away lies beyond a whole cell. */
+static void sc_trim_kd_offer_neighbours(const uint32_t *w, uint32_t base, uint32_t root,
+                                        const float root_cell[4], const float cell[4], const float p[2],
+                                        const float q[2], const float unit[2], float eps, sc_trim_word_hit *h)
+{
+    for (int side = 0; side < 4; ++side) {
+        int along_u = side == 0 || side == 2;
+        float x = along_u ? q[0] : q[1], edge = cell[side];
+        if (edge == root_cell[side])
+            continue; /* the root cell's side: nothing beyond it */
+        float gap = fabsf(x - edge) * (along_u ? unit[0] : unit[1]);
+        if (h->has && gap >= h->dist)
+            continue;
+        float r[2] = {q[0], q[1]};
+        float across = side < 2 ? edge - SC_TRIM_KD_PROBE_STEP : edge;
+        if (along_u)
+            r[0] = across;
+        else
+            r[1] = across;
+        float nc[4] = {root_cell[0], root_cell[1], root_cell[2], root_cell[3]};
+        uint32_t leaf = sc_trim_kd_find_leaf(w, base, root, r, nc);
+        sc_trim_kd_leaf_sets(w, base, leaf, 0, p, unit, eps, h);
+    }
+}
+
 sc_trim_hit sc_trim_kd_classify(const uint32_t *words, uint32_t face_offset, sc_vec2 pt)
 {
-    sc_trim_hit out = {0};
     sc_trim_face_header fh = sc_trim_face_header_read(words, face_offset);
-    if (fh.flags & SC_TRIM_FACE_UNTRIMMED) {
-        out.inside = 1;
-        return out;
-    }
+    if (fh.flags & SC_TRIM_FACE_UNTRIMMED)
+        return (sc_trim_hit){.inside = 1};
     float p[2];
     sc_trim_face_map_apply(&fh.map, pt, p);
     const uint32_t pay = face_offset + fh.root;
-    /* Outside the trim curves' box every closed loop is crossed an even number of times. */
-    if (!(p[0] >= sc_trim_kd_word_f(words, pay + 2) && p[0] < sc_trim_kd_word_f(words, pay + 4) &&
-          p[1] >= sc_trim_kd_word_f(words, pay + 3) && p[1] < sc_trim_kd_word_f(words, pay + 5)))
-        return out;
+    const float umin = sc_trim_kd_word_f(words, pay + 2), vmin = sc_trim_kd_word_f(words, pay + 3),
+                umax = sc_trim_kd_word_f(words, pay + 4), vmax = sc_trim_kd_word_f(words, pay + 5);
+    /* Outside the trim curves' box every closed loop is crossed an even number of times; the
+     * leaf of p clamped into the box still gives the coverage the curves nearest to p (a pixel
+     * just outside the box may touch them). */
+    int in_box = p[0] >= umin && p[0] < umax && p[1] >= vmin && p[1] < vmax;
+    float q[2] = {fminf(fmaxf(p[0], umin), umax), fminf(fmaxf(p[1], vmin), vmax)};
     float eps = sc_trim_kd_word_f(words, pay);
-    uint32_t leaf = sc_trim_kd_find_leaf(words, face_offset, face_offset + words[pay + 1], p);
-    uint32_t count = words[leaf] >> 3;
-    int parity = (int)((words[leaf] >> 2) & 1u);
-    sc_trim_kd_hit h = {0};
-    for (uint32_t i = 0; i < count; ++i)
-        parity ^= sc_trim_kd_bin_search_curve_set(words, face_offset, face_offset + words[leaf + 1 + i], p,
-                                                  eps, &h);
-    out.inside = parity;
-    out.has_boundary = h.has_boundary;
-    out.curve_evals = h.curve_evals;
-    if (h.has_boundary) {
-        out.closest = sc_trim_face_map_inverse(&fh.map, h.closest[0], h.closest[1]);
-        out.seg_start = sc_trim_face_map_inverse(&fh.map, h.start[0], h.start[1]);
-        out.seg_end = sc_trim_face_map_inverse(&fh.map, h.end[0], h.end[1]);
-    }
-    return out;
+    const float root_cell[4] = {umin, vmin, umax, vmax};
+    float cell[4] = {umin, vmin, umax, vmax};
+    const uint32_t root = face_offset + words[pay + 1];
+    uint32_t leaf = sc_trim_kd_find_leaf(words, face_offset, root, q, cell);
+    const float unit[2] = {1.0f / fh.map.scale[0], 1.0f / fh.map.scale[1]};
+    sc_trim_word_hit h = {0};
+    int parity = sc_trim_kd_leaf_sets(words, face_offset, leaf, in_box, p, unit, eps, &h);
+    if (in_box)
+        parity ^= (int)((words[leaf] >> 2) & 1u);
+    sc_trim_kd_offer_neighbours(words, face_offset, root, root_cell, cell, p, q, unit, eps, &h);
+    return sc_trim_word_hit_finish(&h, &fh.map, p, unit, parity);
 }
