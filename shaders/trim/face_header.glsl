@@ -40,9 +40,28 @@ sc_trim_face_header sc_trim_face_header_read(uint face_offset)
     return h;
 }
 
-// A fragment holds (u,v) in float already, so the map is applied in float (the C classifier
-// maps its double point in double and rounds once).
-vec2 sc_trim_face_map_apply(sc_trim_face_header h, vec2 p) { return p * h.scale + h.offset; }
+// A fragment holds (u,v) in float already, so the map is applied in float, but with the
+// product p * scale made exact (Dekker's product by Veltkamp splitting: hi + lo == p * scale):
+// then hi + offset is exact wherever the result is small against hi (Sterbenz), and one
+// rounding is left, as in the C classifier, which maps the float point in double and rounds
+// once. A plain p * scale + offset rounds at |p * scale|, which for a domain far from the
+// origin (u in [100, 100.02]: ~5000) costs 2e-4 of the domain size (test_trim_gpu.c caught
+// it); fma() need not be fused on every driver. `precise` keeps the compiler from
+// reassociating or fusing the steps.
+vec2 sc_trim_two_product_lo(vec2 a, vec2 b, vec2 hi)
+{
+    precise vec2 ca = a * 4097.0, cb = b * 4097.0; // 4097 = 2^12 + 1 splits 24 bits in 12 + 12
+    precise vec2 ah = ca - (ca - a), bh = cb - (cb - b);
+    precise vec2 al = a - ah, bl = b - bh;
+    precise vec2 lo = ((ah * bh - hi) + ah * bl + al * bh) + al * bl;
+    return lo;
+}
+vec2 sc_trim_face_map_apply(sc_trim_face_header h, vec2 p)
+{
+    precise vec2 hi = p * h.scale;
+    precise vec2 n = (hi + h.offset) + sc_trim_two_product_lo(p, h.scale, hi);
+    return n;
+}
 vec2 sc_trim_face_map_inverse(sc_trim_face_header h, vec2 n) { return (n - h.offset) / h.scale; }
 
 #endif
