@@ -4,6 +4,31 @@
 
 #include <math.h>
 
+sc_status sc_trim_curve_words_store(const sc_trim_segment *s, const sc_trim_face_map *m, int reverse,
+                                    uint32_t *w, sc_error *err)
+{
+    int n = s->curve.degree;
+    if (n < 1 || n > SC_MAX_DEGREE || s->curve.dim != 2)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "trim segment of degree %d, dim %d", n,
+                            s->curve.dim);
+    w[0] = (uint32_t)n;
+    for (int i = 0; i <= n; ++i) {
+        const double *q = s->curve.pw + 3 * (reverse ? n - i : i);
+        double wt = q[2];
+        sc_vec2 e =
+            m ? sc_trim_face_map_apply_d(m, sc_v2(q[0] / wt, q[1] / wt)) : sc_v2(q[0] / wt, q[1] / wt);
+        float f[3] = {m ? (float)(e.x * wt) : (float)q[0], m ? (float)(e.y * wt) : (float)q[1], (float)wt};
+        if (!(f[2] > 0) || !isfinite(f[0]) || !isfinite(f[1]) || !isfinite(f[2]))
+            return sc_error_set(
+                err, SC_ERR_INVALID, NULL, 0, -1,
+                "trim segment (loop %d, curve %d): control point %d is not finite or has weight <= 0",
+                s->loop, s->curve_index, i);
+        for (int k = 0; k < 3; ++k)
+            w[1 + 3 * i + k] = sc_trim_float_bits(f[k]);
+    }
+    return SC_OK;
+}
+
 sc_status sc_trim_curve_words_write(const sc_trim_segment *s, const sc_trim_face_map *m, sc_trim_buffer *b,
                                     size_t base, uint32_t *offset, sc_error *err)
 {
@@ -17,22 +42,10 @@ sc_status sc_trim_curve_words_write(const sc_trim_segment *s, const sc_trim_face
         return SC_ERR_NOMEM;
     /* Reversing a decreasing curve keeps it the same point set; the record then always runs
      * upwards in v (dir_v == 0 curves are stored as they come). */
-    int rev = s->dir_v < 0;
-    w[0] = (uint32_t)n;
-    for (int i = 0; i <= n; ++i) {
-        const double *q = s->curve.pw + 3 * (rev ? n - i : i);
-        double wt = q[2];
-        sc_vec2 e = sc_trim_face_map_apply_d(m, sc_v2(q[0] / wt, q[1] / wt));
-        float f[3] = {(float)(e.x * wt), (float)(e.y * wt), (float)wt};
-        if (!(f[2] > 0) || !isfinite(f[0]) || !isfinite(f[1]) || !isfinite(f[2])) {
-            b->n_words = at;
-            return sc_error_set(
-                err, SC_ERR_INVALID, NULL, 0, -1,
-                "trim segment (loop %d, curve %d): control point %d is not finite or has weight <= 0",
-                s->loop, s->curve_index, i);
-        }
-        for (int k = 0; k < 3; ++k)
-            w[1 + 3 * i + k] = sc_trim_float_bits(f[k]);
+    sc_status st = sc_trim_curve_words_store(s, m, s->dir_v < 0, w, err);
+    if (st != SC_OK) {
+        b->n_words = at;
+        return st;
     }
     *offset = (uint32_t)(at - base);
     return SC_OK;

@@ -1,6 +1,7 @@
 /* Serialised bi-monotonic segment curves and the word-level curve bisection of [123], shared by
- * the two baseline methods of thesis Table 3.3 (double_binary.c, curve_list.c) and mirrored by
- * shaders/trim/curve_words.glsl. Layout in docs/trim-layout-baselines.md ("Curve record").
+ * all three methods of thesis Table 3.3 (kd_serialize.c/classify_kd.c, double_binary.c,
+ * curve_list.c) and mirrored by shaders/trim/curve_words.glsl. Layout in docs/trim-layout-baselines.md
+ * ("Curve record").
  *
  * A curve record is the segment's rational Bézier curve in the face's normalised domain, as
  * float homogeneous control points, oriented so that v does not decrease from the first to the
@@ -54,6 +55,13 @@ void sc_trim_word_point(const sc_trim_face_map *m, sc_vec2 p, float out[2]);
  * non-positive mapped weight, SC_ERR_NOMEM when the buffer cannot grow. */
 sc_status sc_trim_curve_words_write(const sc_trim_segment *s, const sc_trim_face_map *m, sc_trim_buffer *b,
                                     size_t base, uint32_t *offset, sc_error *err);
+
+/* Stores the record of s into w (SC_TRIM_CURVE_WORDS(degree) words), control points reversed
+ * when `reverse` is set. m maps the face's coordinates to the normalised ones; NULL when s is
+ * normalised already (the kd method normalises before its optimisation splits curves). Fails
+ * with SC_ERR_INVALID for a bad degree or a non-finite or non-positive weight. */
+sc_status sc_trim_curve_words_store(const sc_trim_segment *s, const sc_trim_face_map *m, int reverse,
+                                    uint32_t *w, sc_error *err);
 
 /* A failed serialisation leaves the buffer as it was: truncates it back to `base`, names the
  * method and the face entity in e and returns e->status. */

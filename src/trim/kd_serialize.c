@@ -4,6 +4,7 @@
 
 #include "core/alloc.h"
 #include "core/error.h"
+#include "trim/curve_words.h"
 #include "trim/curveset_optimize.h"
 #include "trim/face_header.h"
 #include "trim/kdtree.h"
@@ -109,12 +110,6 @@ static uint32_t place_nodes(const sc_trim_kdtree *t, int i, uint32_t at, uint32_
     return at;
 }
 
-static void write_point(uint32_t *w, const double *q)
-{
-    for (int a = 0; a < 3; ++a)
-        w[a] = sc_trim_float_bits((float)q[a]);
-}
-
 sc_status sc_trim_kd_serialize_stats(const sc_trim_segment *segs, int n, const sc_face *face,
                                      const sc_trim_build_desc *d, sc_trim_buffer *b, sc_trim_kd_stats *stats,
                                      sc_error *err)
@@ -167,7 +162,7 @@ sc_status sc_trim_kd_serialize_stats(const sc_trim_segment *segs, int n, const s
         }
         for (int i = 0; i < nn; ++i) {
             L.curve_off[i] = (uint32_t)at;
-            at += 1 + 3 * (uint64_t)(ns[i].curve.degree + 1);
+            at += SC_TRIM_CURVE_WORDS(ns[i].curve.degree);
         }
         if (at > (1u << 29)) /* node words keep offsets in 30 bits, leaf counts in 29 */
             st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "kd: face record of %llu words is too large",
@@ -217,10 +212,8 @@ sc_status sc_trim_kd_serialize_stats(const sc_trim_segment *segs, int n, const s
                 /* Stored curves run in the set's order (increasing v, or u when horizontal),
                  * so that the GPU bisection needs no direction flag. */
                 int reverse = g->dir_v != 0 ? g->dir_v < 0 : g->dir_u < 0;
-                uint32_t *c = w + L.curve_off[s->seg[k]];
-                c[0] = (uint32_t)g->curve.degree;
-                for (int j = 0; j <= g->curve.degree; ++j)
-                    write_point(c + 1 + 3 * j, g->curve.pw + 3 * (reverse ? g->curve.degree - j : j));
+                if (st == SC_OK)
+                    st = sc_trim_curve_words_store(g, NULL, reverse, w + L.curve_off[s->seg[k]], err);
             }
         }
     }
