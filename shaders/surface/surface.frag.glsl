@@ -50,7 +50,7 @@ float trim_coverage(uint face_offset, vec2 p, mat2 J)
 #else
     sc_trim_hit hit = SC_TRIM_CLASSIFY(face_offset, p);
 #if SC_AA_MODE == 1
-    return sc_trim_coverage(hit.inside, hit.has_boundary, hit.closest, hit.seg_start, hit.seg_end, p, J,
+    return sc_trim_coverage(hit.inside, hit.has_boundary, hit.closest, hit.seg_start, hit.seg_end, J,
                             u_coverage_table);
 #else
     return hit.inside ? 1.0 : 0.0;

@@ -21,13 +21,14 @@ float sc_coverage_table_lookup(sampler2D table, float d, float alpha)
     return texture(table, st).r;
 }
 
-// Coverage in [0,1] of pixel centre p (domain coordinates) by the inside region:
+// Coverage in [0,1] of the pixel centre p by the inside region, from a hit of hit.glsl whose
+// points are offsets from p (so c - p is `closest` itself, exact even far from the origin):
 // J = mat2(dFdx(p), dFdy(p)) (columns dp/dx, dp/dy: domain units per pixel),
 // c' = J^-1 (c - p), s' = J^-1 s (s = seg_end - seg_start), d = distance of the pixel centre to
 // the line through c' along s' with the sign of `inside`, then one table lookup. Binary when the
 // hit holds no boundary, J is singular or not finite, or no line can be formed.
-float sc_trim_coverage(bool inside, bool has_boundary, vec2 closest, vec2 seg_start, vec2 seg_end,
-                       vec2 p, mat2 J, sampler2D table)
+float sc_trim_coverage(bool inside, bool has_boundary, vec2 closest, vec2 seg_start, vec2 seg_end, mat2 J,
+                       sampler2D table)
 {
     float binary = inside ? 1.0 : 0.0;
     if (!has_boundary)
@@ -39,7 +40,7 @@ float sc_trim_coverage(bool inside, bool has_boundary, vec2 closest, vec2 seg_st
     if (isnan(det) || isinf(det) || !(abs(det) > 1e-12 * scale * scale))
         return binary;
     mat2 inv = inverse(J);
-    vec2 cp = inv * (closest - p);             // eq. 3.4
+    vec2 cp = inv * closest;                   // eq. 3.4 (closest is c - p)
     vec2 sp = inv * (seg_end - seg_start);     // eq. 3.5
     // Normalising s before or after the map only rescales s', so it is normalised once here.
     float ls = length(sp), lc = length(cp);

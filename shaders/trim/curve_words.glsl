@@ -133,15 +133,16 @@ void sc_trim_curve_words_offer(uint rec, vec2 p, vec2 unit, float eps, inout sc_
     hit.b = b;
 }
 
-// The sc_trim_hit in the face's own coordinates (closest = the piece's end point nearer to p).
+// The sc_trim_hit, as offsets from p in face units (hit.glsl; closest = the piece's end point
+// nearer to p).
 sc_trim_hit sc_trim_word_hit_finish(sc_trim_word_hit h, sc_trim_face_header fh, vec2 p, vec2 unit, bool inside)
 {
     sc_trim_hit r;
     r.inside = inside;
     r.has_boundary = h.has;
     r.curve_evals = h.evals;
-    r.seg_start = sc_trim_face_map_inverse(fh, h.a);
-    r.seg_end = sc_trim_face_map_inverse(fh, h.b);
+    r.seg_start = (h.a - p) / fh.scale;
+    r.seg_end = (h.b - p) / fh.scale;
     r.closest = length((h.a - p) * unit) <= length((h.b - p) * unit) ? r.seg_start : r.seg_end;
     if (!h.has)
         r.closest = r.seg_start = r.seg_end = vec2(0.0);

@@ -123,6 +123,14 @@ int sc_trim_curve_words_crosses(const uint32_t *rec, const float p[2], float eps
     }
 }
 
+/* Length as GLSL's length() computes it, sqrt(x^2 + y^2) in float (not hypotf, which rounds
+ * differently): the hit's narrowing compares such lengths, and C and GLSL should take the same
+ * branch at a near tie (test_trim_gpu.c compares their coverages). */
+static float len2f(float x, float y)
+{
+    return sqrtf(x * x + y * y);
+}
+
 /* Distances in face units: normalised differences times unit[]. */
 static float chord_dist(const float p[2], const float a[2], const float b[2], const float unit[2])
 {
@@ -130,14 +138,14 @@ static float chord_dist(const float p[2], const float a[2], const float b[2], co
     float apx = (p[0] - a[0]) * unit[0], apy = (p[1] - a[1]) * unit[1];
     float l2 = abx * abx + aby * aby;
     float t = l2 > 0.0f ? fminf(fmaxf((apx * abx + apy * aby) / l2, 0.0f), 1.0f) : 0.0f;
-    return hypotf(apx - t * abx, apy - t * aby);
+    return len2f(apx - t * abx, apy - t * aby);
 }
 
 static float box_dist(const float p[2], const float a[2], const float b[2], const float unit[2])
 {
     float dx = fmaxf(fmaxf(fminf(a[0], b[0]) - p[0], p[0] - fmaxf(a[0], b[0])), 0.0f) * unit[0];
     float dy = fmaxf(fmaxf(fminf(a[1], b[1]) - p[1], p[1] - fmaxf(a[1], b[1])), 0.0f) * unit[1];
-    return hypotf(dx, dy);
+    return len2f(dx, dy);
 }
 
 void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const float unit[2], float eps,
@@ -149,7 +157,7 @@ void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const floa
         return;
     float d = chord_dist(p, a, b, unit);
     for (int it = 0; it < SC_TRIM_CURVE_MAX_STEPS; ++it) {
-        float len = hypotf((b[0] - a[0]) * unit[0], (b[1] - a[1]) * unit[1]);
+        float len = len2f((b[0] - a[0]) * unit[0], (b[1] - a[1]) * unit[1]);
         if (len <= 0.5f * d || (fabsf(b[0] - a[0]) < eps && fabsf(b[1] - a[1]) < eps))
             break;
         float tm = 0.5f * (ta + tb), m[2];
@@ -175,8 +183,8 @@ sc_trim_hit sc_trim_word_hit_finish(const sc_trim_word_hit *h, const sc_trim_fac
     r.curve_evals = h->evals;
     if (!h->has)
         return r;
-    float da = hypotf((h->a[0] - p[0]) * unit[0], (h->a[1] - p[1]) * unit[1]);
-    float db = hypotf((h->b[0] - p[0]) * unit[0], (h->b[1] - p[1]) * unit[1]);
+    float da = len2f((h->a[0] - p[0]) * unit[0], (h->a[1] - p[1]) * unit[1]);
+    float db = len2f((h->b[0] - p[0]) * unit[0], (h->b[1] - p[1]) * unit[1]);
     r.has_boundary = 1;
     r.seg_start = sc_trim_face_map_inverse(m, h->a[0], h->a[1]);
     r.seg_end = sc_trim_face_map_inverse(m, h->b[0], h->b[1]);
