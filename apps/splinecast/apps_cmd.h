@@ -13,5 +13,9 @@ int sc_cmd_info(int argc, char **argv);
 /* info --gpu [--json]: GPU capabilities (cmd_info_gpu.c); argv[0] is "info". */
 int sc_cmd_info_gpu(int argc, char **argv);
 int sc_cmd_volume(int argc, char **argv);
+/* bench trim --gpu [--size N] [--append FILE.md] [MODEL...]: thesis Table 3.3 on the GPU
+ * (cmd_bench_trim_gpu.c); the words "trim" and "--gpu" in argv are skipped, so the dispatcher
+ * may pass its argv on as it is. */
+int sc_bench_trim_gpu(int argc, char **argv);
 
 #endif

@@ -12,6 +12,10 @@
 #include "surface/patch.glsl"
 #include "common/fragment_interface.glsl"
 #include "trim/hit.glsl"
+// The composer resolves #include once per stage and ignores #if, so what the classifiers
+// share is included here, outside the method switch: included first inside a disabled
+// branch, it would be skipped in the enabled one.
+#include "trim/curve_words.glsl"
 #if SC_TRIM_METHOD == 0
 #include "trim/classify_kd.glsl"
 #define SC_TRIM_CLASSIFY sc_trim_kd_classify
