@@ -22,7 +22,7 @@ static size_t bytes_of(sc_trim_method method, const char *const *paths, int n)
         for (int k = 0; k < m->n_faces; ++k)
             if (m->faces[k].n_loops > 0)
                 assert_int_equal(sc_trim_buffer_add_face(&b, &m->faces[k], NULL, NULL, &err), SC_OK);
-        sc_model_free(m);
+        sc_model_destroy(m);
     }
     size_t bytes = sc_trim_buffer_bytes(&b);
     sc_trim_buffer_free(&b);

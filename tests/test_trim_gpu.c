@@ -17,7 +17,8 @@
  * Points: per face half uniform over the face's trim box (+5%), half within 1e-6 .. 5e-4 of the
  * domain size of a curve point, where the bisections run deepest. Each face gets a Jacobian of
  * a pixel of 1/PIXELS of its domain size (rotated, 1:2 anisotropic), so the near points sit in
- * pixels that the curves cross. */
+ * pixels that the curves cross. The curve evaluations per point of C and GLSL are printed too
+ * (equal but for a few near-tie points: the two do the same work). */
 #include "support/test_gpu.h"
 #include "support/test_util.h"
 #include "support/trim_faces.h"
@@ -52,6 +53,7 @@ typedef struct gpu_point {
 typedef struct gpu_result {
     uint32_t inside;
     float coverage[3];
+    int32_t curve_evals[3];
 } gpu_result;
 
 static const sc_trim_method methods[3] = {SC_TRIM_KD, SC_TRIM_DOUBLE_BINARY, SC_TRIM_CURVE_LIST};
@@ -160,6 +162,8 @@ static void check_faces(sc_gpu_context *gpu, const run *r, uint64_t seed, GLuint
     sc_coverage_table table;
     assert_int_equal(sc_coverage_table_init(&table, NULL, &err), SC_OK);
     int far[3] = {0}, near_diff[3] = {0}, far_diff[3] = {0}, inside[3] = {0}, n_frac[3] = {0};
+    long evals_c[3] = {0}, evals_g[3] = {0};
+    int evals_diff[3] = {0};
     double cov_sum[3] = {0}, cov_max[3] = {0}, c_mean[3] = {0}, g_mean[3] = {0};
     for (unsigned j = 0; j < n; ++j) {
         int i = face_of[j];
@@ -169,6 +173,11 @@ static void check_faces(sc_gpu_context *gpu, const run *r, uint64_t seed, GLuint
         for (int m = 0; m < 3; ++m) {
             sc_trim_hit h = sc_trim_classify(&bufs[m], i, p);
             int g = (int)((res[j].inside >> m) & 1u);
+            evals_c[m] += h.curve_evals, evals_g[m] += res[j].curve_evals[m];
+            if (h.curve_evals != res[j].curve_evals[m] && ++evals_diff[m] <= 3)
+                print_message("%s %s: face %d point (%.9g, %.9g): %d curve evaluations in C, %d in GLSL\n",
+                              r->name, sc_trim_method_name(methods[m]), i, p.x, p.y, h.curve_evals,
+                              res[j].curve_evals[m]);
             inside[m] += g;
             if (d > 1e-6 * refs[i].size) {
                 far[m]++;
@@ -196,6 +205,9 @@ static void check_faces(sc_gpu_context *gpu, const run *r, uint64_t seed, GLuint
                       "%d disagreements nearer\n",
                       r->name, sc_trim_method_name(methods[m]), n, inside[m], far[m], far_diff[m],
                       near_diff[m]);
+        print_message("%-9s %-13s: curve evaluations per point C %.2f GLSL %.2f, %d points differ\n", r->name,
+                      sc_trim_method_name(methods[m]), (double)evals_c[m] / n, (double)evals_g[m] / n,
+                      evals_diff[m]);
         print_message("%-9s %-13s: coverage on %d fractional pixels: mean C %.4f GLSL %.4f, |GLSL - C| "
                       "mean %.2e max %.2e\n",
                       r->name, sc_trim_method_name(methods[m]), n_frac[m], c_mean[m] / n_frac[m],
@@ -287,7 +299,7 @@ static void check_sample(void **state, const char *path, const char *name)
     check_faces(gpu, &r, 0x5EED2ull, prog, tex);
     glDeleteTextures(1, &tex);
     glDeleteProgram(prog);
-    sc_model_free(m);
+    sc_model_destroy(m);
 }
 
 static void test_trimtest_igs(void **state)

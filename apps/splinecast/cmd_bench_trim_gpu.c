@@ -350,7 +350,7 @@ done:
     sc_gpu_context_destroy(gpu);
     free(faces);
     for (int i = 0; i < n_models; ++i)
-        sc_model_free(models[i]);
+        sc_model_destroy(models[i]);
     free(models);
     if (owned_paths)
         for (int i = 0; i < n_paths; ++i)

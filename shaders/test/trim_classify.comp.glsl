@@ -21,6 +21,7 @@ struct sc_test_point {
 struct sc_test_result {
     uint inside; // bit m: inside by method m
     float coverage[3];
+    int curve_evals[3];
 };
 layout(std430, binding = 1) readonly buffer points_block { sc_test_point points[]; };
 layout(std430, binding = 2) writeonly buffer result_block { sc_test_result results[]; };
@@ -43,5 +44,8 @@ void main()
     r.coverage[0] = sc_trim_coverage(h[0].inside, h[0].has_boundary, h[0].closest, h[0].seg_start, h[0].seg_end, J, table);
     r.coverage[1] = sc_trim_coverage(h[1].inside, h[1].has_boundary, h[1].closest, h[1].seg_start, h[1].seg_end, J, table);
     r.coverage[2] = sc_trim_coverage(h[2].inside, h[2].has_boundary, h[2].closest, h[2].seg_start, h[2].seg_end, J, table);
+    r.curve_evals[0] = h[0].curve_evals;
+    r.curve_evals[1] = h[1].curve_evals;
+    r.curve_evals[2] = h[2].curve_evals;
     results[i] = r;
 }
