@@ -14,6 +14,7 @@
 #define SC_TRIM_KD_SET_RECORD 5u     // words per curve in a set: umin, vmin, umax, vmax, curve
 #define SC_TRIM_KD_SET_FALLING 1u    // set kind (bits 28-31 of its header): u falls as v grows
 #define SC_TRIM_KD_SET_HORIZONTAL 2u // never crossed; only gives the closest point
+#define SC_TRIM_KD_MAX_DEPTH 24      // deepest leaf the build makes (src/trim/kdtree.h)
 
 float sc_trim_kd_word_f(uint i) { return uintBitsToFloat(SC_TRIM_WORD(i)); }
 
@@ -114,12 +115,18 @@ void sc_trim_kd_offer_set(uint base, uint set, vec2 p, vec2 unit, float eps, ino
 
 // Descends from the root to the leaf holding p (p < split goes to the first child, which
 // directly follows its parent) and narrows cell (umin, vmin, umax, vmax; the root cell on
-// entry) to the leaf's cell. The node word is read once per step and the axis picks p.x or p.y
-// explicitly: indexing p[axis] in this loop miscompiled on Mesa 22.3 llvmpipe (the leaf word
-// read after the loop came back 0).
+// entry) to the leaf's cell. The loop is bounded by the build's depth and leaves by an explicit
+// break: with the leaf test as the loop condition, llvmpipe's fragment shaders ran this ~100x
+// slower for points outside the root cell; the bound also keeps corrupt words from looping
+// forever. The node word is read once per step and the axis picks p.x or p.y explicitly:
+// indexing p[axis] in this loop miscompiled on Mesa 22.3 llvmpipe (the leaf word read after the
+// loop came back 0).
 uint sc_trim_kd_find_leaf(uint base, uint node, vec2 p, inout vec4 cell)
 {
-    for (uint w = SC_TRIM_WORD(node); (w & 3u) != SC_TRIM_KD_LEAF; w = SC_TRIM_WORD(node)) {
+    for (int depth = 0; depth <= SC_TRIM_KD_MAX_DEPTH; ++depth) {
+        uint w = SC_TRIM_WORD(node);
+        if ((w & 3u) == SC_TRIM_KD_LEAF)
+            break;
         float split = sc_trim_kd_word_f(node + 1u);
         bool along_u = (w & 3u) == 0u;
         bool first = (along_u ? p.x : p.y) < split;

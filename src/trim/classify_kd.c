@@ -7,6 +7,7 @@
 #include "trim/curve_words.h"
 #include "trim/face_header.h"
 #include "trim/kd_serialize.h"
+#include "trim/kdtree.h"
 #include "trim/methods.h"
 
 #include <math.h>
@@ -119,13 +120,19 @@ static void sc_trim_kd_offer_set(const uint32_t *w, uint32_t base, uint32_t set,
 
 /* Descends from the root to the leaf holding p (p < split goes to the first child, which
  * directly follows its parent) and narrows cell (umin, vmin, umax, vmax; the root cell on
- * entry) to the leaf's cell. The node word is read once per step and the axis picks p.x or p.y
- * explicitly: indexing p[axis] in this loop miscompiled on Mesa 22.3 llvmpipe (the leaf word
- * read after the loop came back 0). */
+ * entry) to the leaf's cell. The loop is bounded by the build's depth and leaves by an explicit
+ * break: with the leaf test as the loop condition, llvmpipe's fragment shaders ran the GLSL
+ * mirror ~100x slower for points outside the root cell (shaders/trim/classify_kd.glsl); the
+ * bound also keeps corrupt words from looping forever. The node word is read once per step and
+ * the axis picks p.x or p.y explicitly: indexing p[axis] in this loop miscompiled on Mesa 22.3
+ * llvmpipe (the leaf word read after the loop came back 0). */
 static uint32_t sc_trim_kd_find_leaf(const uint32_t *w, uint32_t base, uint32_t node, const float p[2],
                                      float cell[4])
 {
-    for (uint32_t word = w[node]; (word & 3u) != SC_TRIM_KD_LEAF; word = w[node]) {
+    for (int depth = 0; depth <= SC_TRIM_KD_MAX_DEPTH; ++depth) {
+        uint32_t word = w[node];
+        if ((word & 3u) == SC_TRIM_KD_LEAF)
+            break;
         float split = sc_trim_kd_word_f(w, node + 1);
         int along_u = (word & 3u) == 0u;
         int first = (along_u ? p[0] : p[1]) < split;

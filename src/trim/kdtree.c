@@ -8,10 +8,9 @@
 
 /* SAH costs in memory accesses (words, docs/trim-layout.md): descending an inner node reads
  * its 2 words; a listed set costs at least its header and one 5-word curve record. Deeper than
- * MAX_DEPTH is never worth it for trim domains and bounds the recursion. */
+ * SC_TRIM_KD_MAX_DEPTH (kdtree.h) is never worth it for trim domains and bounds the recursion. */
 #define SAH_TRAVERSE       2.0
 #define SAH_SET            6.0
-#define MAX_DEPTH          24
 #define MAX_CANDIDATE_SETS 48
 
 int sc_trim_kd_relation(const sc_trim_curve_set *s, sc_box2 cell)
@@ -79,7 +78,7 @@ static sc_status build(builder *bd, int node, sc_box2 cell, const int *list, int
      * only (at most ~4 * MAX_CANDIDATE_SETS candidates): O(n) per node instead of O(n^2), with
      * the full search once the sets have thinned out further down. */
     const int stride = n > MAX_CANDIDATE_SETS ? (n + MAX_CANDIDATE_SETS - 1) / MAX_CANDIDATE_SETS : 1;
-    for (int i = 0; i < n && depth < MAX_DEPTH && area(cell) > 0; i += stride) {
+    for (int i = 0; i < n && depth < SC_TRIM_KD_MAX_DEPTH && area(cell) > 0; i += stride) {
         sc_box2 b = bd->sets->sets[list[i]].box;
         const double cand[4] = {b.min.x, b.max.x, b.min.y, b.max.y};
         for (int c = 0; c < 4; ++c) {

@@ -18,6 +18,9 @@
 
 #include <stddef.h>
 
+/* Deepest leaf the build makes (root = 0); the classifiers' descent loops are bounded by it. */
+#define SC_TRIM_KD_MAX_DEPTH 24
+
 enum { SC_TRIM_KD_IGNORE = 0, SC_TRIM_KD_FLIP = 1, SC_TRIM_KD_LIST = 2 };
 
 typedef struct sc_trim_kd_node {
