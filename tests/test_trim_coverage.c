@@ -468,14 +468,11 @@ static void test_coverage_vs_supersampling(void **state)
                       src_names[s], all[s].n, all[s].sum / all[s].n, all[s].max,
                       (double)all[s].evals / all[s].n);
     sc_coverage_table_free(&table);
-    /* Asserted for the test's own bisection, the curve-list and the kd classifier. The
-     * double-binary hits meet the mean but not yet the max (0.27 at seed 1589: a circle's pixel
-     * whose nearest curve is in none of the slabs and positions it offers), so its max is
-     * reported only; segment.c's last-box hits are reported only. */
+    /* Asserted for the test's own bisection and the three classifiers; segment.c's last-box
+     * hits are reported only. */
     for (int s = SRC_OWN; s <= SRC_KD; ++s) {
         assert_true(all[s].sum / all[s].n <= 0.03);
-        if (s != SRC_DOUBLE_BINARY)
-            assert_true(all[s].max <= 0.15);
+        assert_true(all[s].max <= 0.15);
     }
 }
 

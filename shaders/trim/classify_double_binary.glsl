@@ -90,16 +90,23 @@ sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd)
     uint cnt = SC_TRIM_WORD(start + lo + 1u) - SC_TRIM_WORD(start + lo);
     uint k = in_range ? sc_trim_db_first_right(face, se, cnt, p, eps, hit) : sc_trim_db_position_by_bounds(se, cnt, p.x);
     sc_trim_db_offer_around(face, se, cnt, k, p, unit, eps, hit);
-    // The nearest boundary point (in pixels, under an anisotropic Jacobian) may lie in the slab
-    // beyond the nearer slab boundary: offer its curves around p as well.
-    if (in_range) {
-        float below = p.y - sc_trim_bits_float(vs + lo), above = sc_trim_bits_float(vs + lo + 1u) - p.y;
-        bool has_j = below < above ? lo > 0u : lo + 2u < n_v;
-        uint j = below < above ? lo - 1u : lo + 1u;
-        if (has_j) {
-            uint sj = ent + SC_TRIM_DB_ENTRY_WORDS * SC_TRIM_WORD(start + j);
-            uint cj = SC_TRIM_WORD(start + j + 1u) - SC_TRIM_WORD(start + j);
+    // The nearest boundary piece may lie in another slab (thin slabs pile up near a loop's v
+    // extrema): walk the slabs outwards on both sides while the slab's near boundary is closer
+    // to p (in face units) than the hit's piece, offering each one's curves around p. The walk
+    // is a bounded loop left by explicit breaks (llvmpipe, see classify_kd.glsl's descent).
+    for (int side = 0; side < 2; ++side) {
+        uint j = side == 1 ? lo + 1u : lo;
+        for (uint it = 0u; it < n_v; ++it) {
+            if (side == 1 ? j + 1u >= n_v : j == 0u)
+                break;
+            uint s_j = side == 1 ? j : j - 1u; // the slab entered: above vs[j] or below vs[j]
+            float gap = abs(p.y - sc_trim_bits_float(vs + j)) * unit.y;
+            if (hit.has && gap >= hit.dist)
+                break;
+            uint sj = ent + SC_TRIM_DB_ENTRY_WORDS * SC_TRIM_WORD(start + s_j);
+            uint cj = SC_TRIM_WORD(start + s_j + 1u) - SC_TRIM_WORD(start + s_j);
             sc_trim_db_offer_around(face, sj, cj, sc_trim_db_position_by_bounds(sj, cj, p.x), p, unit, eps, hit);
+            j = side == 1 ? j + 1u : j - 1u;
         }
     }
     return sc_trim_word_hit_finish(hit, h, p, unit, in_range && ((cnt - k) & 1u) != 0u);

@@ -283,17 +283,19 @@ sc_trim_hit sc_trim_double_binary_classify(const uint32_t *words, uint32_t face_
     uint32_t cnt = start[lo + 1] - start[lo];
     uint32_t k = in_range ? first_right(face, se, cnt, p, eps, &hit) : position_by_bounds(se, cnt, p[0]);
     offer_around(face, se, cnt, k, p, unit, eps, &hit);
-    /* The nearest boundary point (in pixels, under an anisotropic Jacobian) may lie in the slab
-     * beyond the nearer slab boundary: offer its curves around p as well. */
-    if (in_range) {
-        float below = p[1] - sc_trim_bits_float(vs[lo]), above = sc_trim_bits_float(vs[lo + 1]) - p[1];
-        int has_j = below < above ? lo > 0 : lo + 2 < n_v;
-        uint32_t j = below < above ? lo - 1 : lo + 1;
-        if (has_j) {
-            const uint32_t *sj = ent + DB_ENTRY_WORDS * start[j];
-            uint32_t cj = start[j + 1] - start[j];
+    /* The nearest boundary piece may lie in another slab (thin slabs pile up near a loop's v
+     * extrema): walk the slabs outwards on both sides while the slab's near boundary is closer
+     * to p (in face units) than the hit's piece, offering each one's curves around p. Offering
+     * only the slab beyond the nearer boundary left errors of 0.27 in test_trim_coverage. */
+    for (int side = 0; side < 2; ++side)
+        for (uint32_t j = side ? lo + 1 : lo; side ? j + 1 < n_v : j > 0; j = side ? j + 1 : j - 1) {
+            uint32_t s_j = side ? j : j - 1; /* the slab entered: above vs[j] or below vs[j] */
+            float gap = fabsf(p[1] - sc_trim_bits_float(vs[j])) * unit[1];
+            if (hit.has && gap >= hit.dist)
+                break;
+            const uint32_t *sj = ent + DB_ENTRY_WORDS * start[s_j];
+            uint32_t cj = start[s_j + 1] - start[s_j];
             offer_around(face, sj, cj, position_by_bounds(sj, cj, p[0]), p, unit, eps, &hit);
         }
-    }
     return sc_trim_word_hit_finish(&hit, &h.map, p, unit, in_range ? (int)((cnt - k) & 1u) : 0);
 }
