@@ -19,5 +19,9 @@ int sc_cmd_demo(int argc, char **argv);
 int sc_cmd_bench(int argc, char **argv);
 /* bench trim [--grid N] [--append FILE] [FILES...] (cmd_bench_trim.c); argv[0] is "trim". */
 int sc_cmd_bench_trim(int argc, char **argv);
+/* bench trim --gpu [--size N] [--append FILE.md] [MODEL...]: thesis Table 3.3 on the GPU
+ * (cmd_bench_trim_gpu.c); the words "trim" and "--gpu" in argv are skipped, so the dispatcher
+ * may pass its argv on as it is. */
+int sc_bench_trim_gpu(int argc, char **argv);
 
 #endif

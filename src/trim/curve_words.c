@@ -4,6 +4,31 @@
 
 #include <math.h>
 
+sc_status sc_trim_curve_words_store(const sc_trim_segment *s, const sc_trim_face_map *m, int reverse,
+                                    uint32_t *w, sc_error *err)
+{
+    int n = s->curve.degree;
+    if (n < 1 || n > SC_MAX_DEGREE || s->curve.dim != 2)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "trim segment of degree %d, dim %d", n,
+                            s->curve.dim);
+    w[0] = (uint32_t)n;
+    for (int i = 0; i <= n; ++i) {
+        const double *q = s->curve.pw + 3 * (reverse ? n - i : i);
+        double wt = q[2];
+        sc_vec2 e =
+            m ? sc_trim_face_map_apply_d(m, sc_v2(q[0] / wt, q[1] / wt)) : sc_v2(q[0] / wt, q[1] / wt);
+        float f[3] = {m ? (float)(e.x * wt) : (float)q[0], m ? (float)(e.y * wt) : (float)q[1], (float)wt};
+        if (!(f[2] > 0) || !isfinite(f[0]) || !isfinite(f[1]) || !isfinite(f[2]))
+            return sc_error_set(
+                err, SC_ERR_INVALID, NULL, 0, -1,
+                "trim segment (loop %d, curve %d): control point %d is not finite or has weight <= 0",
+                s->loop, s->curve_index, i);
+        for (int k = 0; k < 3; ++k)
+            w[1 + 3 * i + k] = sc_trim_float_bits(f[k]);
+    }
+    return SC_OK;
+}
+
 sc_status sc_trim_curve_words_write(const sc_trim_segment *s, const sc_trim_face_map *m, sc_trim_buffer *b,
                                     size_t base, uint32_t *offset, sc_error *err)
 {
@@ -17,22 +42,10 @@ sc_status sc_trim_curve_words_write(const sc_trim_segment *s, const sc_trim_face
         return SC_ERR_NOMEM;
     /* Reversing a decreasing curve keeps it the same point set; the record then always runs
      * upwards in v (dir_v == 0 curves are stored as they come). */
-    int rev = s->dir_v < 0;
-    w[0] = (uint32_t)n;
-    for (int i = 0; i <= n; ++i) {
-        const double *q = s->curve.pw + 3 * (rev ? n - i : i);
-        double wt = q[2];
-        sc_vec2 e = sc_trim_face_map_apply_d(m, sc_v2(q[0] / wt, q[1] / wt));
-        float f[3] = {(float)(e.x * wt), (float)(e.y * wt), (float)wt};
-        if (!(f[2] > 0) || !isfinite(f[0]) || !isfinite(f[1]) || !isfinite(f[2])) {
-            b->n_words = at;
-            return sc_error_set(
-                err, SC_ERR_INVALID, NULL, 0, -1,
-                "trim segment (loop %d, curve %d): control point %d is not finite or has weight <= 0",
-                s->loop, s->curve_index, i);
-        }
-        for (int k = 0; k < 3; ++k)
-            w[1 + 3 * i + k] = sc_trim_float_bits(f[k]);
+    sc_status st = sc_trim_curve_words_store(s, m, s->dir_v < 0, w, err);
+    if (st != SC_OK) {
+        b->n_words = at;
+        return st;
     }
     *offset = (uint32_t)(at - base);
     return SC_OK;
@@ -110,6 +123,14 @@ int sc_trim_curve_words_crosses(const uint32_t *rec, const float p[2], float eps
     }
 }
 
+/* Length as GLSL's length() computes it, sqrt(x^2 + y^2) in float (not hypotf, which rounds
+ * differently): the hit's narrowing compares such lengths, and C and GLSL should take the same
+ * branch at a near tie (test_trim_gpu.c compares their coverages). */
+static float len2f(float x, float y)
+{
+    return sqrtf(x * x + y * y);
+}
+
 /* Distances in face units: normalised differences times unit[]. */
 static float chord_dist(const float p[2], const float a[2], const float b[2], const float unit[2])
 {
@@ -117,14 +138,14 @@ static float chord_dist(const float p[2], const float a[2], const float b[2], co
     float apx = (p[0] - a[0]) * unit[0], apy = (p[1] - a[1]) * unit[1];
     float l2 = abx * abx + aby * aby;
     float t = l2 > 0.0f ? fminf(fmaxf((apx * abx + apy * aby) / l2, 0.0f), 1.0f) : 0.0f;
-    return hypotf(apx - t * abx, apy - t * aby);
+    return len2f(apx - t * abx, apy - t * aby);
 }
 
 static float box_dist(const float p[2], const float a[2], const float b[2], const float unit[2])
 {
     float dx = fmaxf(fmaxf(fminf(a[0], b[0]) - p[0], p[0] - fmaxf(a[0], b[0])), 0.0f) * unit[0];
     float dy = fmaxf(fmaxf(fminf(a[1], b[1]) - p[1], p[1] - fmaxf(a[1], b[1])), 0.0f) * unit[1];
-    return hypotf(dx, dy);
+    return len2f(dx, dy);
 }
 
 void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const float unit[2], float eps,
@@ -136,7 +157,7 @@ void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const floa
         return;
     float d = chord_dist(p, a, b, unit);
     for (int it = 0; it < SC_TRIM_CURVE_MAX_STEPS; ++it) {
-        float len = hypotf((b[0] - a[0]) * unit[0], (b[1] - a[1]) * unit[1]);
+        float len = len2f((b[0] - a[0]) * unit[0], (b[1] - a[1]) * unit[1]);
         if (len <= 0.5f * d || (fabsf(b[0] - a[0]) < eps && fabsf(b[1] - a[1]) < eps))
             break;
         float tm = 0.5f * (ta + tb), m[2];
@@ -162,8 +183,8 @@ sc_trim_hit sc_trim_word_hit_finish(const sc_trim_word_hit *h, const sc_trim_fac
     r.curve_evals = h->evals;
     if (!h->has)
         return r;
-    float da = hypotf((h->a[0] - p[0]) * unit[0], (h->a[1] - p[1]) * unit[1]);
-    float db = hypotf((h->b[0] - p[0]) * unit[0], (h->b[1] - p[1]) * unit[1]);
+    float da = len2f((h->a[0] - p[0]) * unit[0], (h->a[1] - p[1]) * unit[1]);
+    float db = len2f((h->b[0] - p[0]) * unit[0], (h->b[1] - p[1]) * unit[1]);
     r.has_boundary = 1;
     r.seg_start = sc_trim_face_map_inverse(m, h->a[0], h->a[1]);
     r.seg_end = sc_trim_face_map_inverse(m, h->b[0], h->b[1]);
