@@ -6,7 +6,8 @@
 #include <string.h>
 
 static const sc_cmd benches[] = {
-    {"trim", "thesis Table 3.3: trim partitions (kd, SF2009 double-binary, curve list)", sc_cmd_bench_trim},
+    {"trim", "thesis Table 3.3: trim partitions (kd, SF2009 double-binary, curve list); --gpu on the GPU",
+     sc_cmd_bench_trim},
 };
 
 static void usage(FILE *f)
@@ -23,6 +24,11 @@ int sc_cmd_bench(int argc, char **argv)
         usage(argc < 2 ? stderr : stdout);
         return argc < 2 ? 2 : 0;
     }
+    /* `bench trim --gpu`: Table 3.3 with every domain drawn as a full-screen quad */
+    if (!strcmp(argv[1], "trim"))
+        for (int i = 2; i < argc; ++i)
+            if (!strcmp(argv[i], "--gpu"))
+                return sc_bench_trim_gpu(argc - 1, argv + 1);
     for (size_t i = 0; i < sizeof benches / sizeof benches[0]; ++i)
         if (!strcmp(argv[1], benches[i].name))
             return benches[i].run(argc - 1, argv + 1);
