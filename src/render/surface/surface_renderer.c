@@ -38,6 +38,8 @@ struct sc_surface_renderer {
     int n_patches;
     int max_level;
     size_t subpatch_capacity, subpatch_max;
+    /* Sub-patches per tessellation draw; 0: one indirect draw for the whole list. */
+    uint32_t draw_batch;
     sc_gpu_buffer patches, points, subpatches, draw, trim_words, trim_faces, face_colors;
     sc_gpu_texture coverage;
     GLuint estimate_program, tess_program, vao;
@@ -175,6 +177,17 @@ sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *mode
     glGetIntegerv(GL_MAX_TESS_GEN_LEVEL, &max_level);
     glGetIntegerv(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_ssbo);
     r->max_level = max_level > 0 ? max_level : 64;
+    /* llvmpipe's draw module loses or scrambles tessellated output when one draw generates
+     * too many vertices (measured: 63 sub-patches at levels ~60 drew the near patch nowhere and
+     * the rest tens of pixels off, while the same list drawn 16 sub-patches at a time is exact —
+     * tests/test_render_pretess.c). Its tessellator output is indexed with 16 bits, so draw at
+     * most 65535 / (max_level + 1)^2 sub-patches at once there; hardware drivers take the single
+     * indirect draw. */
+    const char *gl_renderer = (const char *)glGetString(GL_RENDERER);
+    if (gl_renderer && strstr(gl_renderer, "llvmpipe")) {
+        uint32_t per = (uint32_t)((r->max_level + 1) * (r->max_level + 1));
+        r->draw_batch = per < 65535u ? 65535u / per : 1u;
+    }
     r->subpatch_max = (size_t)(unsigned)max_ssbo / sizeof(sc_subpatch);
 
     sc_patch_buffer pb;
@@ -299,7 +312,12 @@ sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_err
     glPatchParameteri(GL_PATCH_VERTICES, 1);
     glBindVertexArray(r->vao);
     glBindBuffer(GL_DRAW_INDIRECT_BUFFER, r->draw.id);
-    glDrawArraysIndirect(GL_PATCHES, 0);
+    if (r->draw_batch == 0)
+        glDrawArraysIndirect(GL_PATCHES, 0);
+    else /* the count is known on the host: the estimation read it back */
+        for (uint32_t first = 0; first < drawn; first += r->draw_batch)
+            glDrawArrays(GL_PATCHES, (GLint)first,
+                         (GLsizei)(drawn - first < r->draw_batch ? drawn - first : r->draw_batch));
     glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
     glBindVertexArray(0);
     sc_gpu_timer_end(r->timer, 1);
