@@ -1,0 +1,65 @@
+/* `splinecast bench aa` (apps/splinecast/cmd_bench_aa.c, compiled into this test: the CLI's
+ * sources are not a library) on a small close-up: it runs, prints the table, appends it with
+ * machine / date / GL renderer to --append FILE, and the coverage estimation (§3.5.4) is closer
+ * to the ss:8 reference than binary trimming — PSNR(coverage) > PSNR(none), the claim of
+ * Table 3.4 that does not depend on timing. */
+#include "support/test_util.h"
+
+#include "../apps/splinecast/cmd_bench_aa.c"
+
+#include <unistd.h>
+
+/* PSNR column of the table row named `mode` ("| mode | rmse | psnr | ssim | ms |"). */
+static double psnr_of(const char *table, const char *mode)
+{
+    char key[64];
+    snprintf(key, sizeof key, "\n| %s |", mode);
+    const char *row = strstr(table, key);
+    if (!row)
+        fail_msg("no row '%s' in:\n%s", mode, table);
+    double rmse, psnr;
+    if (sscanf(row + strlen(key), " %lf | %lf |", &rmse, &psnr) != 2)
+        fail_msg("bad row '%s'", mode);
+    return psnr;
+}
+
+static void test_bench_aa_runs(void **state)
+{
+    (void)state;
+    char path[512];
+    snprintf(path, sizeof path, "%s/sc_bench_aa_%ld.md", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp",
+             (long)getpid());
+    unlink(path);
+    char *argv[] = {"aa", "--size", "96", "--frames", "1", "--append", path, NULL};
+    assert_int_equal(sc_bench_aa(7, argv), 0);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    static char text[1 << 14];
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    text[n] = '\0';
+    fclose(f);
+    unlink(path);
+    assert_non_null(strstr(text, "GL renderer: "));
+    assert_non_null(strstr(text, "machine: "));
+    double none = psnr_of(text, "none"), coverage = psnr_of(text, "coverage"), ss2 = psnr_of(text, "ss:2");
+    print_message("PSNR vs ss:8: none %.2f dB, ss:2 %.2f dB, coverage %.2f dB\n", none, ss2, coverage);
+    assert_true(coverage > none);
+}
+
+static void test_bench_aa_usage(void **state)
+{
+    (void)state;
+    char *bad[] = {"aa", "--size", "huge", NULL};
+    assert_int_equal(sc_bench_aa(3, bad), 2);
+    char *unknown[] = {"aa", "--frobnicate", NULL};
+    assert_int_equal(sc_bench_aa(2, unknown), 2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bench_aa_runs),
+        cmocka_unit_test(test_bench_aa_usage),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
