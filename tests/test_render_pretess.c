@@ -25,7 +25,7 @@
 enum { SIZE = 128 };
 /* 16 px per segment: llvmpipe tessellates every off-screen sub-patch too, and 4 px would cost
  * 16x the sub-patches (~20000, minutes); the claim is about the level limit, not the target. */
-static const double PIXELS_PER_SEGMENT = 16, FOV_DEG = 0.2;
+static const double PIXELS_PER_SEGMENT = 16, FOV_DEG = 0.3;
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -64,9 +64,10 @@ static deviation measure(const sc_model *m, const sc_test_scene *s)
     return d;
 }
 
-/* A telephoto close-up of the vase's side, slightly oblique: eye 60 mm away, fov 0.2°, so one
- * pixel is about 1.6 µm and a quarter-circle patch spans some 3*10^4 pixels — levels of ~2000 at
- * 16 px per segment, 64 in single-pass mode. The eye stays outside every patch's bounding box:
+/* A telephoto close-up of the vase's side, slightly oblique: eye 60 mm away, fov 0.3°, so one
+ * pixel is about 2.5 µm and a patch spans some 10^4 pixels — levels of several hundred at 16 px
+ * per segment (the three-pass run splits the 5 visible patches into ~575 sub-patches of <= 64
+ * levels), clamped to 64 in single-pass mode. The eye stays outside every patch's bounding box:
  * for a box that straddles the eye plane the estimation pass takes the viewport area as the
  * patch's size (estimate.c), which under-tessellates real walk-through close-ups; that is a
  * separate limitation, not what this test is about. */
