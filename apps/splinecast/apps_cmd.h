@@ -9,14 +9,14 @@ typedef struct sc_cmd {
     int (*run)(int argc, char **argv);
 } sc_cmd;
 
+/* bench aa [FILE] [--size N] [--zoom Z] [--frames N] [--reference K] [--append FILE]: thesis
+ * Table 3.4 (cmd_bench_aa.c); argv[0] is "aa". Dispatched by cmd_bench.c. */
+int sc_bench_aa(int argc, char **argv);
 int sc_cmd_info(int argc, char **argv);
 /* info --gpu [--json]: GPU capabilities (cmd_info_gpu.c); argv[0] is "info". */
 int sc_cmd_info_gpu(int argc, char **argv);
 int sc_cmd_volume(int argc, char **argv);
 int sc_cmd_render(int argc, char **argv);
 int sc_cmd_demo(int argc, char **argv);
-/* bench aa [FILE] [--size N] [--zoom Z] [--frames N] [--reference K] [--append FILE]: thesis
- * Table 3.4 (cmd_bench_aa.c); argv[0] is "aa". Dispatched by cmd_bench.c. */
-int sc_bench_aa(int argc, char **argv);
 
 #endif
