@@ -8,6 +8,8 @@
 static const sc_cmd benches[] = {
     {"trim", "thesis Table 3.3: trim partitions (kd, SF2009 double-binary, curve list); --gpu on the GPU",
      sc_cmd_bench_trim},
+    {"aa", "thesis Table 3.4: anti-aliasing modes vs an 8x8 supersampled reference (RMSE, PSNR, SSIM, ms)",
+     sc_bench_aa},
 };
 
 static void usage(FILE *f)
