@@ -40,8 +40,11 @@ test-asan: deps
 	cmake --build $(BUILD_ASAN) -j $(JOBS)
 	cd $(BUILD_ASAN) && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS)
 
+# Thesis tables (3.3 on CPU and GPU, 3.4); each appends its table with machine and date.
 bench: build
 	./$(BUILD)/splinecast bench trim --append bench/RESULTS.md
+	./$(BUILD)/splinecast bench trim --gpu --append bench/RESULTS.md
+	./$(BUILD)/splinecast bench aa --append bench/RESULTS.md
 
 samples: build
 	./$(BUILD)/gen_samples samples
