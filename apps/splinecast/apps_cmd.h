@@ -13,5 +13,9 @@ int sc_cmd_info(int argc, char **argv);
 /* info --gpu [--json]: GPU capabilities (cmd_info_gpu.c); argv[0] is "info". */
 int sc_cmd_info_gpu(int argc, char **argv);
 int sc_cmd_volume(int argc, char **argv);
+/* iso FILE --field NAME --iso V[,V...] ... (cmd_iso.c): isosurfaces of a volume's field. */
+int sc_cmd_iso(int argc, char **argv);
+/* bench iso (cmd_bench_iso.c), dispatched by `bench`; argv[0] is "iso". */
+int sc_bench_iso(int argc, char **argv);
 
 #endif

@@ -7,6 +7,7 @@
 static const sc_cmd commands[] = {
     {"info", "model statistics, trim structures, GPU capabilities", sc_cmd_info},
     {"volume", "volume models (G+Smo XML, VTU): info, add-field", sc_cmd_volume},
+    {"iso", "isosurfaces of a volume field, GPU ray casting -> PNG", sc_cmd_iso},
 };
 
 static void usage(FILE *f)
