@@ -5,7 +5,9 @@
  *    the G-buffer depth of the first opaque isosurface agrees with the reference depth to 1e-3 of
  *    the model diagonal on >= 99.5 % of the pixels (hit/miss must agree too); ids name a cell
  *    whose field range holds the isovalue, uv lie in [0,1]^2;
- *  - an interval-list budget of one page grows (pass 1 re-runs) and gives the identical image.
+ *  - an interval-list budget of one page grows (pass 1 re-runs) and gives the identical image;
+ *  - a semi-transparent isosurface in front of an opaque one: one A-buffer record per reference
+ *    crossing in front of the opaque layer; an opaque boundary: depth of the first model entry.
  * Tolerance: the reference marches at diag/4000 and bisects to rounding; pass 3 refines to a
  * hundredth of a pixel; depth is stored as float (1e-7 relative). 1e-3 x diag is ~1/10 pixel at
  * 64 px. The 0.5 % allowance covers silhouette pixels where the isosurface grazes the ray: the
@@ -17,6 +19,7 @@
 
 #include "io/gismo_xml.h"
 #include "volume/iso_reference.h"
+#include "volume/ray_intervals.h"
 
 #define _POSIX_C_SOURCE 200809L /* setenv */
 #include <math.h>
@@ -191,15 +194,108 @@ static void test_overflow_identical(void **state)
     iso_scene_free(&s);
 }
 
+/* Semi-transparent layer in front of an opaque one: the G-buffer holds the opaque isosurface
+ * (reference depth as above) and the A-buffer one record per crossing of the transparent value in
+ * front of it, which the reference counts with sc_volume_iso_reference_all (all pixels). */
+static void test_transparent_layers(void **state)
+{
+    iso_scene s;
+    two_patch_scene(&s);
+    const double lo = s.cells->attr_min, hi = s.cells->attr_max;
+    const double values[2] = {lo + 0.3 * (hi - lo), lo + 0.6 * (hi - lo)};
+    const float alphas[2] = {0.5f, 1.0f};
+    const sc_iso_renderer_desc d = {.values = values, .alphas = alphas, .n_values = 2};
+    const int w = 32, h = 32;
+    const sc_camera cam = iso_scene_camera(&s, "iso", w, h);
+    iso_image im;
+    render(state, &s, &d, &cam, &im);
+    compare_with_reference(&s, &cam, &im, values[1], "opaque layer behind a transparent one");
+    double b[16];
+    sc_camera_view_matrix(&cam, b);
+    long expected = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            sc_vec3 o, dir;
+            sc_camera_ray(&cam, x + 0.5, h - (y + 0.5), &o, &dir);
+            const double oo[3] = {o.x, o.y, o.z}, dd[3] = {dir.x, dir.y, dir.z};
+            double t_op, ts[16];
+            int c, cs[16];
+            const double t_front =
+                sc_volume_iso_reference(s.cells, oo, dd, values[1], NULL, &t_op, &c) ? t_op : INFINITY;
+            const int n = sc_volume_iso_reference_all(s.cells, oo, dd, values[0], NULL, ts, cs, 16);
+            for (int k = 0; k < n; ++k)
+                expected += ts[k] < t_front;
+        }
+    print_message("A-buffer records %u, reference transparent crossings in front of the opaque layer %ld\n",
+                  im.abuffer_nodes, expected);
+    assert_true(expected > 0);
+    assert_true(fabs((double)im.abuffer_nodes - (double)expected) <= 0.01 * (double)expected + 1);
+    iso_image_free(&im);
+    iso_scene_free(&s);
+}
+
+/* Opaque boundary: the G-buffer holds the first entry into the model, i.e. the first hull
+ * crossing of the ray with the model's outer faces; the reference is the whole-ray C reference's
+ * boundary_t (sc_volume_raycast_cpu) along the same camera ray; ids name an outer face. */
+static void test_boundary_opaque(void **state)
+{
+    iso_scene s;
+    two_patch_scene(&s);
+    const double iso = 0.5 * (s.cells->attr_min + s.cells->attr_max);
+    const sc_iso_renderer_desc d = {.values = &iso, .n_values = 1, .boundary = SC_ISO_BOUNDARY_OPAQUE};
+    const int w = 32, h = 32;
+    const sc_camera cam = iso_scene_camera(&s, "front", w, h);
+    iso_image im;
+    render(state, &s, &d, &cam, &im);
+    double v[16];
+    sc_camera_view_matrix(&cam, v);
+    const sc_vec3 back = sc_v3(v[8], v[9], v[10]);
+    const double pixel = sc_iso_renderer_pixel(&cam, s.cells->aabb), tol = 1e-3 * s.diag;
+    int agree = 0, covered = 0;
+    double worst = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            sc_vec3 o, dir;
+            sc_camera_ray(&cam, x + 0.5, h - (y + 0.5), &o, &dir);
+            const double oo[3] = {o.x, o.y, o.z}, dd[3] = {dir.x, dir.y, dir.z};
+            sc_ray_frame fr;
+            sc_volume_ray_frame(oo, dd, &fr);
+            sc_face_interval iv[256];
+            const int n = sc_volume_ray_intervals(s.cells, s.faces, s.hulls, &fr, &iso, 1, iv, 256, NULL);
+            const sc_iso_layer layer = {.value = iso, .opaque = 1};
+            const sc_raycast_desc rd = {.pixel = pixel, .layers = &layer, .n_layers = 1};
+            sc_raycast_result res;
+            sc_volume_raycast_cpu(s.cells, s.faces, &fr, iv, n, &rd, &res);
+            const float g = im.depth[y * w + x];
+            const int ref = res.boundary_t < INFINITY;
+            covered += ref;
+            if (!ref) {
+                agree += !(g > 0);
+                continue;
+            }
+            const double e = fabs(res.boundary_t * -sc_v3_dot(dir, back) - g);
+            worst = fmax(worst, e);
+            const int face = im.ids[2 * (y * w + x) + 1];
+            agree += g > 0 && e <= tol && face >= 0 && face < s.faces->n_faces &&
+                     s.faces->faces[face].neighbor < 0;
+        }
+    print_message("boundary: %d of %d pixels agree, %d covered, worst depth error %.3g x diag\n", agree,
+                  w * h, covered, worst / s.diag);
+    assert_true(covered > w * h / 10);
+    assert_true(agree >= 0.995 * w * h);
+    iso_image_free(&im);
+    iso_scene_free(&s);
+}
+
 int main(void)
 {
     /* llvmpipe's LLVM optimisation of the pass-3 shader (double precision, everything inlined)
      * takes minutes; unoptimised it compiles in about a second (see iso_renderer.h). */
     setenv("GALLIVM_PERF", "nopt", 0);
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_two_patch_vs_reference),
-        cmocka_unit_test(test_beam_vs_reference),
-        cmocka_unit_test(test_overflow_identical),
+        cmocka_unit_test(test_two_patch_vs_reference), cmocka_unit_test(test_beam_vs_reference),
+        cmocka_unit_test(test_overflow_identical),     cmocka_unit_test(test_transparent_layers),
+        cmocka_unit_test(test_boundary_opaque),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
 }

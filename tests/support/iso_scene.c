@@ -63,6 +63,7 @@ sc_status iso_scene_render(sc_gpu_context *gpu, const iso_scene *s, const sc_iso
         if (st == SC_OK)
             st = sc_gbuffer_read(gb, SC_GBUFFER_UV, out->uv, sizeof(float) * 2 * (size_t)w * (size_t)h, err);
         sc_iso_renderer_get_stats(r, &out->stats);
+        out->abuffer_nodes = sc_frame_abuffer(frame)->last_needed;
     }
     sc_iso_renderer_destroy(r);
     sc_frame_destroy(frame);

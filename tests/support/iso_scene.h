@@ -26,6 +26,7 @@ typedef struct iso_image {
     int *ids;     /* 2 per pixel */
     float *uv;    /* 2 per pixel */
     sc_iso_renderer_stats stats;
+    unsigned abuffer_nodes; /* A-buffer records the frame needed */
 } iso_image;
 
 sc_status iso_scene_render(sc_gpu_context *gpu, const iso_scene *s, const sc_iso_renderer_desc *desc,

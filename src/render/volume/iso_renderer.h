@@ -13,7 +13,13 @@
  * parameters u, v); semi-transparent isosurfaces and a transparent boundary go into the A-buffer.
  * A G-buffer depth already written by earlier renderers stops the rays (early termination) and
  * is only overwritten by nearer hits. The hardware depth attachment is not written (a compute
- * pass cannot), so renderers that rely on the depth test should be added before this one. */
+ * pass cannot), so renderers that rely on the depth test should be added before this one.
+ *
+ * Pass 3 is one large double-precision shader with every function inlined; llvmpipe's LLVM
+ * optimisation of it takes minutes (measured: > 100 s, not waited for), unoptimised it compiles
+ * in about a second and renders the test scenes correctly. The CLI, the bench and the tests set
+ * GALLIVM_PERF=nopt (llvmpipe only; a value the user set wins) before creating the context.
+ * Per-ray arrays live in scratch SSBOs (see the shader), so pass 3 runs in 64 x 64 tiles. */
 #ifndef SC_RENDER_VOLUME_ISO_RENDERER_H
 #define SC_RENDER_VOLUME_ISO_RENDERER_H
 

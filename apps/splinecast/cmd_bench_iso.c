@@ -1,0 +1,250 @@
+/* splinecast bench iso [--size WxH] [--rays N] [--append FILE]
+ * Table 4.2 of the thesis for the isosurface ray caster: list fragments and GPU time of list
+ * generation (pass 1), sorting (pass 2) and ray casting (pass 3) for the beam sample and every
+ * volume of ../shared/data/volumes (field x*y + z fitted on each patch), and the variant
+ * comparisons of the C references on N pixel rays of the same view: adaptive vs equidistant
+ * (one-pixel step) point evaluations, and rays whose first isosurface hit disagrees with the
+ * independent reference (sc_volume_iso_reference) for root isolation vs the two-hit heuristic.
+ * Dispatched by `splinecast bench` (cmd_bench.c). */
+#define _POSIX_C_SOURCE 200809L /* setenv */
+#include "apps_cmd.h"
+#include "cli_util.h"
+
+#include "core/error.h"
+#include "io/gismo_xml.h"
+#include "render/volume/iso_renderer.h"
+#include "volume/field_fit.h"
+#include "volume/iso_reference.h"
+#include "volume/ray_intervals.h"
+
+#include <dirent.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { MAX_MODELS = 64, MAX_INTERVALS = 512 };
+
+typedef struct bench_row {
+    char name[64];
+    int cells, faces_drawn;
+    unsigned long long fragments;
+    double ms_lists, ms_sort, ms_raycast;
+    long evals_adaptive, evals_equidistant;
+    int rays, miss_root, miss_two;
+} bench_row;
+
+static int cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* Cells of a file: the beam's von_mises, otherwise the generated field. */
+static sc_status load_cells(const char *path, const char *field, const sc_expr *gen, sc_volume_cells **out,
+                            sc_error *err)
+{
+    sc_volume_model *m = NULL;
+    sc_status st = sc_gismo_xml_read(path, &m, err);
+    for (int p = 0; st == SC_OK && !field && p < m->n_patches; ++p) {
+        sc_nurbs_volume f;
+        st = sc_field_fit_expr(&m->patches[p].geom, gen, &f, err);
+        if (st == SC_OK) {
+            st = sc_volume_model_add_field(m, "gen", p, &f, err);
+            sc_nurbs_volume_free(&f);
+        }
+    }
+    if (st == SC_OK)
+        st = sc_volume_cells_from_model(m, field ? field : "gen", SC_VOLUME_REDUCE_MAGNITUDE, out, err);
+    sc_volume_model_destroy(m);
+    return st;
+}
+
+/* One CPU ray with the given variants; returns the first opaque hit's t or INFINITY. */
+static double cpu_ray(const sc_volume_cells *cells, const sc_volume_faces *faces, const sc_volume_hull *hulls,
+                      const sc_ray_frame *fr, double iso, double pixel, sc_face_method fm, sc_iso_method im,
+                      long *evals)
+{
+    static sc_face_interval iv[MAX_INTERVALS];
+    const int n = sc_volume_ray_intervals(cells, faces, hulls, fr, &iso, 1, iv, MAX_INTERVALS, NULL);
+    const sc_iso_layer layer = {.value = iso, .opaque = 1};
+    const sc_raycast_desc d = {
+        .pixel = pixel, .layers = &layer, .n_layers = 1, .face_method = fm, .iso_method = im};
+    sc_raycast_result res;
+    sc_volume_raycast_cpu(cells, faces, fr, iv, n, &d, &res);
+    if (evals)
+        *evals += res.iso_point_evals;
+    return res.hit ? res.opaque.t : INFINITY;
+}
+
+static sc_status bench_model(sc_gpu_context *gpu, const char *path, const char *field, const sc_expr *gen,
+                             int w, int h, int rays, bench_row *row, sc_error *err)
+{
+    sc_volume_cells *cells = NULL;
+    sc_volume_faces *faces = NULL;
+    sc_volume_hull *hulls = NULL;
+    sc_frame *frame = NULL;
+    sc_iso_renderer *r = NULL;
+    sc_status st = load_cells(path, field, gen, &cells, err);
+    if (st == SC_OK)
+        st = sc_volume_faces_build(cells, NULL, &faces, err);
+    if (st == SC_OK)
+        st = sc_volume_hulls_build(faces, &hulls, err);
+    if (st != SC_OK)
+        goto done;
+    const double iso = 0.5 * (cells->attr_min + cells->attr_max), diag = sc_box3_diag(cells->aabb);
+    const sc_vec3 centre = sc_v3_scale(sc_v3_add(cells->aabb.min, cells->aabb.max), 0.5);
+    sc_camera cam;
+    st = sc_camera_view("iso", centre, 0.5 * diag, w, h, &cam, err);
+    if (st != SC_OK)
+        goto done;
+    sc_camera_fit(&cam, centre, 0.5 * diag);
+    sc_camera_zoom(&cam, 1.8);
+    const sc_frame_desc fd = {.width = w, .height = h};
+    const sc_iso_renderer_desc d = {.values = &iso, .n_values = 1};
+    st = sc_frame_create(gpu, &fd, &frame, err);
+    if (st == SC_OK)
+        st = sc_iso_renderer_create(frame, cells, faces, hulls, &d, &r, err);
+    if (st == SC_OK) {
+        sc_frame_set_camera(frame, &cam);
+        st = sc_frame_add_geometry(frame, sc_iso_renderer_draw, r, err);
+    }
+    if (st == SC_OK)
+        st = sc_frame_render(frame, err); /* warm-up: first-use costs of the driver */
+    if (st == SC_OK)
+        st = sc_frame_render(frame, err);
+    if (st != SC_OK)
+        goto done;
+    sc_iso_renderer_stats s;
+    sc_iso_renderer_get_stats(r, &s);
+    const char *base = strrchr(path, '/');
+    snprintf(row->name, sizeof row->name, "%s", base ? base + 1 : path);
+    row->cells = cells->n_cells, row->faces_drawn = s.faces_drawn;
+    row->fragments = (unsigned long long)s.ilist.fragments;
+    row->ms_lists = s.ms_lists, row->ms_sort = s.ms_sort, row->ms_raycast = s.ms_raycast;
+    /* Variant comparisons on a fixed pseudo-random set of pixels (seed 12345). */
+    const double pixel = sc_iso_renderer_pixel(&cam, cells->aabb), tol = 1e-3 * diag;
+    uint64_t seed = 12345;
+    for (int k = 0; k < rays; ++k) {
+        seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+        const double px = (double)((seed >> 33) % (uint64_t)w) + 0.5;
+        seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+        const double py = (double)((seed >> 33) % (uint64_t)h) + 0.5;
+        sc_vec3 o, dir;
+        sc_camera_ray(&cam, px, py, &o, &dir);
+        const double oo[3] = {o.x, o.y, o.z}, dd[3] = {dir.x, dir.y, dir.z};
+        sc_ray_frame fr;
+        sc_volume_ray_frame(oo, dd, &fr);
+        double t_ref;
+        int c_ref;
+        const double ref =
+            sc_volume_iso_reference(cells, oo, dd, iso, NULL, &t_ref, &c_ref) ? t_ref : INFINITY;
+        const double ta = cpu_ray(cells, faces, hulls, &fr, iso, pixel, SC_FACE_ROOT_ISOLATION,
+                                  SC_ISO_ADAPTIVE, &row->evals_adaptive);
+        cpu_ray(cells, faces, hulls, &fr, iso, pixel, SC_FACE_ROOT_ISOLATION, SC_ISO_EQUIDISTANT,
+                &row->evals_equidistant);
+        const double t2 =
+            cpu_ray(cells, faces, hulls, &fr, iso, pixel, SC_FACE_TWO_HITS, SC_ISO_ADAPTIVE, NULL);
+        row->miss_root += isinf(ref) != isinf(ta) || (!isinf(ref) && fabs(ta - ref) > tol);
+        row->miss_two += isinf(ref) != isinf(t2) || (!isinf(ref) && fabs(t2 - ref) > tol);
+        ++row->rays;
+    }
+done:
+    sc_iso_renderer_destroy(r);
+    sc_frame_destroy(frame);
+    if (hulls)
+        sc_volume_hulls_free(hulls, faces->n_faces);
+    sc_volume_faces_destroy(faces);
+    sc_volume_cells_destroy(cells);
+    return st;
+}
+
+static void print_table(FILE *f, const bench_row *rows, int n, int w, int h, const char *device)
+{
+    fprintf(f, "\n### bench iso (%dx%d, %s; thesis Table 4.2 and §4.8 variants)\n\n", w, h, device);
+    fprintf(f, "| model | cells | faces drawn | #fragments | list generation ms | sorting ms | ray casting "
+               "ms | GPU ms "
+               "| point evals adaptive/equidistant | misses root isolation / two hits (of rays) |\n");
+    fprintf(f, "|---|---|---|---|---|---|---|---|---|---|\n");
+    for (int i = 0; i < n; ++i) {
+        const bench_row *r = &rows[i];
+        const double ratio =
+            r->evals_equidistant > 0 ? (double)r->evals_adaptive / (double)r->evals_equidistant : 0;
+        fprintf(f, "| %s | %d | %d | %llu | %.1f | %.1f | %.1f | %.1f | %ld / %ld (%.2f) | %d / %d (%d) |\n",
+                r->name, r->cells, r->faces_drawn, r->fragments, r->ms_lists, r->ms_sort, r->ms_raycast,
+                r->ms_lists + r->ms_sort + r->ms_raycast, r->evals_adaptive, r->evals_equidistant, ratio,
+                r->miss_root, r->miss_two, r->rays);
+    }
+}
+
+int sc_bench_iso(int argc, char **argv)
+{
+    int w = 128, h = 128, rays = 200;
+    const char *append = NULL;
+    for (int i = 1; i < argc; ++i) {
+        double v;
+        if (!strcmp(argv[i], "--size") && i + 1 < argc && !sc_cli_parse_size(argv[i + 1], &w, &h))
+            ++i;
+        else if (!strcmp(argv[i], "--rays") && i + 1 < argc && !sc_cli_parse_double(argv[i + 1], &v) &&
+                 v >= 0 && v <= 1e6)
+            rays = (int)v, ++i;
+        else if (!strcmp(argv[i], "--append") && i + 1 < argc)
+            append = argv[++i];
+        else {
+            fprintf(stderr, "usage: splinecast bench iso [--size WxH] [--rays N] [--append FILE]\n");
+            return 2;
+        }
+    }
+    char *paths[MAX_MODELS];
+    int n_paths = 0;
+    paths[n_paths++] = strdup("samples/beam_stress.xml");
+    DIR *dir = opendir("../shared/data/volumes");
+    for (struct dirent *e; dir && (e = readdir(dir)) && n_paths < MAX_MODELS;) {
+        const size_t len = strlen(e->d_name);
+        if (len > 4 && !strcmp(e->d_name + len - 4, ".xml")) {
+            char buf[512];
+            snprintf(buf, sizeof buf, "../shared/data/volumes/%s", e->d_name);
+            paths[n_paths++] = strdup(buf);
+        }
+    }
+    if (dir)
+        closedir(dir);
+    qsort(paths + 1, (size_t)n_paths - 1, sizeof *paths, cmp_str);
+    setenv("GALLIVM_PERF", "nopt", 0); /* see iso_renderer.h */
+    sc_error err = {0};
+    sc_gpu_context *gpu = NULL;
+    sc_expr *gen = NULL;
+    int status = 0;
+    bench_row *rows = calloc((size_t)n_paths, sizeof *rows);
+    int n_rows = 0;
+    sc_status st = rows ? sc_gpu_context_create(&(sc_gpu_desc){0}, &gpu, &err)
+                        : sc_error_set(&err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
+    if (st == SC_OK)
+        st = sc_expr_parse("x*y + z", &gen, &err);
+    for (int i = 0; st == SC_OK && i < n_paths; ++i) {
+        sc_error e = {0};
+        if (bench_model(gpu, paths[i], i == 0 ? "von_mises" : NULL, gen, w, h, rays, &rows[n_rows], &e) ==
+            SC_OK)
+            ++n_rows;
+        else
+            fprintf(stderr, "splinecast bench iso: %s skipped: %s\n", paths[i], e.message);
+    }
+    if (st == SC_OK) {
+        const char *device = "llvmpipe";
+        print_table(stdout, rows, n_rows, w, h, device);
+        FILE *f = append ? fopen(append, "a") : NULL;
+        if (append && !f)
+            st = sc_error_set(&err, SC_ERR_IO, append, 0, -1, "cannot append to the results file");
+        if (f) {
+            print_table(f, rows, n_rows, w, h, device);
+            fclose(f);
+        }
+    }
+    if (st != SC_OK)
+        status = sc_cli_fail("bench iso", &err);
+    sc_expr_destroy(gen);
+    sc_gpu_context_destroy(gpu);
+    free(rows);
+    for (int i = 0; i < n_paths; ++i)
+        free(paths[i]);
+    return status;
+}
