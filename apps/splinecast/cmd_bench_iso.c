@@ -1,11 +1,12 @@
-/* splinecast bench iso [--size WxH] [--rays N] [--append FILE]
+/* splinecast bench iso [--size WxH] [--rays N] [--max-cells N] [--append FILE]
  * Table 4.2 of the thesis for the isosurface ray caster: list fragments and GPU time of list
  * generation (pass 1), sorting (pass 2) and ray casting (pass 3) for the beam sample and every
  * volume of ../shared/data/volumes (field x*y + z fitted on each patch), and the variant
  * comparisons of the C references on N pixel rays of the same view: adaptive vs equidistant
  * (one-pixel step) point evaluations, and rays whose first isosurface hit disagrees with the
  * independent reference (sc_volume_iso_reference) for root isolation vs the two-hit heuristic.
- * Dispatched by `splinecast bench` (cmd_bench.c). */
+ * --max-cells skips bigger models (llvmpipe runs the unoptimised pass 3 at a few hundred cells
+ * for minutes). Rows are printed as they are measured. Dispatched by `splinecast bench` (cmd_bench.c). */
 #define _POSIX_C_SOURCE 200809L /* setenv */
 #include "apps_cmd.h"
 #include "cli_util.h"
@@ -77,7 +78,7 @@ static double cpu_ray(const sc_volume_cells *cells, const sc_volume_faces *faces
 }
 
 static sc_status bench_model(sc_gpu_context *gpu, const char *path, const char *field, const sc_expr *gen,
-                             int w, int h, int rays, bench_row *row, sc_error *err)
+                             int w, int h, int rays, int max_cells, bench_row *row, sc_error *err)
 {
     sc_volume_cells *cells = NULL;
     sc_volume_faces *faces = NULL;
@@ -85,6 +86,9 @@ static sc_status bench_model(sc_gpu_context *gpu, const char *path, const char *
     sc_frame *frame = NULL;
     sc_iso_renderer *r = NULL;
     sc_status st = load_cells(path, field, gen, &cells, err);
+    if (st == SC_OK && max_cells > 0 && cells->n_cells > max_cells)
+        st = sc_error_set(err, SC_ERR_UNSUPPORTED, path, 0, -1, "%d cells > --max-cells %d", cells->n_cells,
+                          max_cells);
     if (st == SC_OK)
         st = sc_volume_faces_build(cells, NULL, &faces, err);
     if (st == SC_OK)
@@ -158,13 +162,17 @@ done:
     return st;
 }
 
-static void print_table(FILE *f, const bench_row *rows, int n, int w, int h, const char *device)
+static void print_header(FILE *f, int w, int h, const char *device)
 {
     fprintf(f, "\n### bench iso (%dx%d, %s; thesis Table 4.2 and §4.8 variants)\n\n", w, h, device);
     fprintf(f, "| model | cells | faces drawn | #fragments | list generation ms | sorting ms | ray casting "
                "ms | GPU ms "
                "| point evals adaptive/equidistant | misses root isolation / two hits (of rays) |\n");
     fprintf(f, "|---|---|---|---|---|---|---|---|---|---|\n");
+}
+
+static void print_rows(FILE *f, const bench_row *rows, int n)
+{
     for (int i = 0; i < n; ++i) {
         const bench_row *r = &rows[i];
         const double ratio =
@@ -178,7 +186,7 @@ static void print_table(FILE *f, const bench_row *rows, int n, int w, int h, con
 
 int sc_bench_iso(int argc, char **argv)
 {
-    int w = 128, h = 128, rays = 200;
+    int w = 64, h = 64, rays = 100, max_cells = 0;
     const char *append = NULL;
     for (int i = 1; i < argc; ++i) {
         double v;
@@ -187,10 +195,14 @@ int sc_bench_iso(int argc, char **argv)
         else if (!strcmp(argv[i], "--rays") && i + 1 < argc && !sc_cli_parse_double(argv[i + 1], &v) &&
                  v >= 0 && v <= 1e6)
             rays = (int)v, ++i;
+        else if (!strcmp(argv[i], "--max-cells") && i + 1 < argc && !sc_cli_parse_double(argv[i + 1], &v) &&
+                 v >= 0 && v <= 1e9)
+            max_cells = (int)v, ++i;
         else if (!strcmp(argv[i], "--append") && i + 1 < argc)
             append = argv[++i];
         else {
-            fprintf(stderr, "usage: splinecast bench iso [--size WxH] [--rays N] [--append FILE]\n");
+            fprintf(stderr,
+                    "usage: splinecast bench iso [--size WxH] [--rays N] [--max-cells N] [--append FILE]\n");
             return 2;
         }
     }
@@ -220,22 +232,27 @@ int sc_bench_iso(int argc, char **argv)
                         : sc_error_set(&err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
     if (st == SC_OK)
         st = sc_expr_parse("x*y + z", &gen, &err);
+    const char *device = "llvmpipe, pass 3 unoptimised (GALLIVM_PERF=nopt)";
+    if (st == SC_OK)
+        print_header(stdout, w, h, device);
     for (int i = 0; st == SC_OK && i < n_paths; ++i) {
         sc_error e = {0};
-        if (bench_model(gpu, paths[i], i == 0 ? "von_mises" : NULL, gen, w, h, rays, &rows[n_rows], &e) ==
-            SC_OK)
+        if (bench_model(gpu, paths[i], i == 0 ? "von_mises" : NULL, gen, w, h, rays, max_cells, &rows[n_rows],
+                        &e) == SC_OK) {
+            print_rows(stdout, &rows[n_rows], 1);
+            fflush(stdout);
             ++n_rows;
-        else
+        } else {
             fprintf(stderr, "splinecast bench iso: %s skipped: %s\n", paths[i], e.message);
+        }
     }
     if (st == SC_OK) {
-        const char *device = "llvmpipe";
-        print_table(stdout, rows, n_rows, w, h, device);
         FILE *f = append ? fopen(append, "a") : NULL;
         if (append && !f)
             st = sc_error_set(&err, SC_ERR_IO, append, 0, -1, "cannot append to the results file");
         if (f) {
-            print_table(f, rows, n_rows, w, h, device);
+            print_header(f, w, h, device);
+            print_rows(f, rows, n_rows);
             fclose(f);
         }
     }

@@ -951,51 +951,51 @@ void main()
         sc_face_interval iv;
         iv.face = 0, iv.t0 = INF_T, iv.t1 = INF_T, iv.uvw0 = dvec3(0.5LF), iv.uvw1 = dvec3(0.5LF);
         if (!at_end) {
-        uint w = e * ILIST_WORDS;
-        uint next = ilist_entry[w + 2u];
-        uint fw = ilist_entry[w + 1u];
-        bool back = (fw & ILIST_BACK) != 0u;
-        iv.face = int(fw & ~ILIST_BACK);
-        double depth = double(uintBitsToFloat(ilist_entry[w]));
-        dvec3 guess = dvec3(uintBitsToFloat(ilist_entry[w + 3u]), uintBitsToFloat(ilist_entry[w + 4u]),
-                            uintBitsToFloat(ilist_entry[w + 5u]));
-        bool have = false;
-        if (!back) {
-            // The interval runs from this front entry to the next back entry of the same face.
-            iv.t0 = depth / cos_view, iv.uvw0 = guess;
-            uint f = next;
-            for (int g2 = 0; g2 < MAX_LIST; ++g2) {
-                if (f == ILIST_END)
-                    break;
-                uint fw2 = ilist_entry[f * ILIST_WORDS + 1u];
-                if (fw2 == (uint(iv.face) | ILIST_BACK)) {
-                    iv.t1 = double(uintBitsToFloat(ilist_entry[f * ILIST_WORDS])) / cos_view;
-                    iv.uvw1 = dvec3(uintBitsToFloat(ilist_entry[f * ILIST_WORDS + 3u]),
-                                    uintBitsToFloat(ilist_entry[f * ILIST_WORDS + 4u]),
-                                    uintBitsToFloat(ilist_entry[f * ILIST_WORDS + 5u]));
-                    have = true;
-                    break;
+            uint w = e * ILIST_WORDS;
+            uint next = ilist_entry[w + 2u];
+            uint fw = ilist_entry[w + 1u];
+            bool back = (fw & ILIST_BACK) != 0u;
+            iv.face = int(fw & ~ILIST_BACK);
+            double depth = double(uintBitsToFloat(ilist_entry[w]));
+            dvec3 guess = dvec3(uintBitsToFloat(ilist_entry[w + 3u]), uintBitsToFloat(ilist_entry[w + 4u]),
+                                uintBitsToFloat(ilist_entry[w + 5u]));
+            bool have = false;
+            if (!back) {
+                // The interval runs from this front entry to the next back entry of the same face.
+                iv.t0 = depth / cos_view, iv.uvw0 = guess;
+                uint f = next;
+                for (int g2 = 0; g2 < MAX_LIST; ++g2) {
+                    if (f == ILIST_END)
+                        break;
+                    uint fw2 = ilist_entry[f * ILIST_WORDS + 1u];
+                    if (fw2 == (uint(iv.face) | ILIST_BACK)) {
+                        iv.t1 = double(uintBitsToFloat(ilist_entry[f * ILIST_WORDS])) / cos_view;
+                        iv.uvw1 = dvec3(uintBitsToFloat(ilist_entry[f * ILIST_WORDS + 3u]),
+                                        uintBitsToFloat(ilist_entry[f * ILIST_WORDS + 4u]),
+                                        uintBitsToFloat(ilist_entry[f * ILIST_WORDS + 5u]));
+                        have = true;
+                        break;
+                    }
+                    f = ilist_entry[f * ILIST_WORDS + 2u];
                 }
-                f = ilist_entry[f * ILIST_WORDS + 2u];
+            } else {
+                // A back entry without a front one in front of it: the eye is inside the hull.
+                have = true;
+                uint f = head;
+                for (int g2 = 0; g2 < MAX_LIST; ++g2) {
+                    if (f == e || f == ILIST_END)
+                        break;
+                    if (ilist_entry[f * ILIST_WORDS + 1u] == uint(iv.face))
+                        have = false;
+                    f = ilist_entry[f * ILIST_WORDS + 2u];
+                }
+                iv.t0 = 0.0LF, iv.uvw0 = guess;
+                iv.t1 = depth / cos_view, iv.uvw1 = guess;
             }
-        } else {
-            // A back entry without a front one in front of it: the eye is inside the hull.
-            have = true;
-            uint f = head;
-            for (int g2 = 0; g2 < MAX_LIST; ++g2) {
-                if (f == e || f == ILIST_END)
-                    break;
-                if (ilist_entry[f * ILIST_WORDS + 1u] == uint(iv.face))
-                    have = false;
-                f = ilist_entry[f * ILIST_WORDS + 2u];
-            }
-            iv.t0 = 0.0LF, iv.uvw0 = guess;
-            iv.t1 = depth / cos_view, iv.uvw1 = guess;
-        }
-        e = next;
-        if (!have)
-            continue;
-        at_end = iv.t0 > t_stop;
+            e = next;
+            if (!have)
+                continue;
+            at_end = iv.t0 > t_stop;
         }
         // Hits in front of this interval's entry are final (face hits lie inside their hull);
         // at the end of the list every hit is.
