@@ -3,14 +3,15 @@
  * pass 3 but Horner evaluation), along the very camera rays of the pixels (sc_camera_ray):
  *  - a 2-patch warped volume with a smooth field, and the beam_stress sample (field von_mises):
  *    the G-buffer depth of the first opaque isosurface agrees with the reference depth to 1e-3 of
- *    the model diagonal on >= 99.5 % of the pixels (hit/miss must agree too); ids name a cell
- *    whose field range holds the isovalue, uv lie in [0,1]^2;
+ *    the model diagonal on >= 99.5 % of the compared pixels (every second one in x and y at
+ *    64 x 64; hit/miss must agree too); ids name a cell whose field range holds the isovalue, uv
+ *    lie in [0,1]^2;
  *  - an interval-list budget of one page grows (pass 1 re-runs) and gives the identical image;
  *  - a semi-transparent isosurface in front of an opaque one: one A-buffer record per reference
  *    crossing in front of the opaque layer; an opaque boundary: depth of the first model entry.
  * Tolerance: the reference marches at diag/4000 and bisects to rounding; pass 3 refines to a
- * hundredth of a pixel; depth is stored as float (1e-7 relative). 1e-3 x diag is ~1/10 pixel at
- * 64 px. The 0.5 % allowance covers silhouette pixels where the isosurface grazes the ray: the
+ * hundredth of a pixel; depth is stored as float (1e-7 relative). 1e-3 x diag is ~1/15 pixel in
+ * these views. The 0.5 % allowance covers silhouette pixels where the isosurface grazes the ray: the
  * two methods may then legitimately disagree on a hit within one march step. */
 #include "support/iso_scene.h"
 #include "support/test_gpu.h"
