@@ -26,5 +26,9 @@ int sc_cmd_bench_trim(int argc, char **argv);
  * (cmd_bench_trim_gpu.c); the words "trim" and "--gpu" in argv are skipped, so the dispatcher
  * may pass its argv on as it is. */
 int sc_bench_trim_gpu(int argc, char **argv);
+/* iso FILE --field NAME --iso V[,V...] ... (cmd_iso.c): isosurfaces of a volume's field. */
+int sc_cmd_iso(int argc, char **argv);
+/* bench iso (cmd_bench_iso.c), dispatched by `bench`; argv[0] is "iso". */
+int sc_bench_iso(int argc, char **argv);
 
 #endif

@@ -10,6 +10,7 @@ static const sc_cmd benches[] = {
      sc_cmd_bench_trim},
     {"aa", "thesis Table 3.4: anti-aliasing modes vs an 8x8 supersampled reference (RMSE, PSNR, SSIM, ms)",
      sc_bench_aa},
+    {"iso", "thesis Table 4.2: isosurface passes, sampling and root-isolation comparisons", sc_bench_iso},
 };
 
 static void usage(FILE *f)

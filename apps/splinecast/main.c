@@ -10,6 +10,7 @@ static const sc_cmd commands[] = {
     {"demo", "render the bundled sample to out/demo.png", sc_cmd_demo},
     {"bench", "benchmarks of the thesis's tables: trim", sc_cmd_bench},
     {"volume", "volume models (G+Smo XML, VTU): info, add-field", sc_cmd_volume},
+    {"iso", "isosurfaces of a volume field, GPU ray casting -> PNG", sc_cmd_iso},
 };
 
 static void usage(FILE *f)
