@@ -32,7 +32,11 @@ static sc_status run_qhull(const double *pts, const double *uvs, int n, sc_volum
     memcpy(coords, pts, sizeof(double) * 3 * (size_t)n);
     qhT qh_storage, *qh = &qh_storage;
     qh_zero(qh, m.f);
-    char cmd[] = "qhull Qt";
+    /* QJ joggles the input instead of merging near-coplanar facets: every facet is a triangle,
+     * and a control net with many nearly coplanar points (terrificPart01) no longer spends
+     * minutes in qh_mergesimplex as it did with Qt. The joggle (~1e-11 relative) is far below
+     * the hull's role as a conservative proxy. */
+    char cmd[] = "qhull QJ";
     int code = qh_new_qhull(qh, 3, n, coords, False, cmd, NULL, m.f);
     sc_status st = SC_OK;
     if (code != 0) {
@@ -61,7 +65,7 @@ static sc_status run_qhull(const double *pts, const double *uvs, int n, sc_volum
                     ++k;
                 }
                 if (k != 3)
-                    continue; /* "Qt" makes every facet a triangle; anything else is skipped */
+                    continue; /* "QJ" output is simplicial: every facet is a triangle */
                 for (int c = 0; c < 3; ++c) {
                     if (map[id[c]] < 0) {
                         map[id[c]] = out->n_verts;
@@ -238,7 +242,7 @@ int sc_volume_hull_ray(const sc_volume_hull *h, const double o[3], const double 
         sc_vec3 c = sc_v3(h->pos[3 * t[2]], h->pos[3 * t[2] + 1], h->pos[3 * t[2] + 2]);
         sc_vec3 n = sc_v3_cross(sc_v3_sub(b, a), sc_v3_sub(c, a));
         if (sc_v3_dot(n, n) == 0)
-            continue; /* a sliver "Qt" may emit; its neighbours carry the plane */
+            continue; /* a degenerate sliver; its neighbours carry the plane */
         /* Inside: n.(x - a) <= 0. */
         const double den = sc_v3_dot(n, D), num = sc_v3_dot(n, sc_v3_sub(a, O));
         if (den == 0) {
