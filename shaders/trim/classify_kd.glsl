@@ -143,14 +143,15 @@ uint sc_trim_kd_find_leaf(uint base, uint node, vec2 p, inout vec4 cell)
     return node;
 }
 
-// Offers the sets of one leaf to the hit; crossings are counted only when `count` is set.
+// Offers the sets of one leaf, listed and near ones (kdtree.h), to the hit; crossings of the
+// listed ones are counted only when `count` is set, of the near ones never.
 int sc_trim_kd_leaf_sets(uint base, uint leaf, bool count, vec2 p, vec2 unit, float eps, inout sc_trim_word_hit h)
 {
     int parity = 0;
-    uint n = SC_TRIM_WORD(leaf) >> 3;
-    for (uint i = 0u; i < n; ++i) {
-        uint set = base + SC_TRIM_WORD(leaf + 1u + i);
-        if (count)
+    uint listed = SC_TRIM_WORD(leaf) >> 3, all = listed + SC_TRIM_WORD(leaf + 1u);
+    for (uint i = 0u; i < all; ++i) {
+        uint set = base + SC_TRIM_WORD(leaf + 2u + i);
+        if (count && i < listed)
             parity ^= sc_trim_kd_bin_search_curve_set(base, set, p, eps, h);
         sc_trim_kd_offer_set(base, set, p, unit, eps, h);
     }

@@ -51,7 +51,13 @@ float sc_trim_coverage(bool inside, bool has_boundary, vec2 closest, vec2 seg_st
         n = cp / lc;
     else
         return binary;
-    float dist = abs(dot(n, cp));
+    // The line stands for the boundary only near the known piece: a pixel centre far beyond the
+    // piece's ends (e.g. beyond a corner whose other side the hit did not keep) is at least its
+    // distance to the piece [a', b'] from the boundary, less one pixel of slack, which leaves
+    // the narrowed pieces' small overshoot (len <= d/2, curve_words.glsl) to the line.
+    vec2 ap = inv * seg_start; // seg_start is a - p
+    float foot = ls > 0.0 ? clamp(-dot(ap, sp) / (ls * ls), 0.0, 1.0) : 0.0;
+    float dist = max(abs(dot(n, cp)), length(ap + sp * foot) - 1.0);
     if (isnan(dist) || isinf(dist))
         return binary;
     float alpha = atan(min(abs(n.x), abs(n.y)), max(abs(n.x), abs(n.y)));

@@ -149,14 +149,16 @@ static uint32_t sc_trim_kd_find_leaf(const uint32_t *w, uint32_t base, uint32_t 
     return node;
 }
 
-/* Offers the sets of one leaf to the hit; crossings are counted only when `count` is set. */
+/* Offers the sets of one leaf, listed and near ones (kdtree.h), to the hit; crossings of the
+ * listed ones are counted only when `count` is set, of the near ones never. */
 static int sc_trim_kd_leaf_sets(const uint32_t *w, uint32_t base, uint32_t leaf, int count, const float p[2],
                                 const float unit[2], float eps, sc_trim_word_hit *h)
 {
     int parity = 0;
-    for (uint32_t i = 0; i < (w[leaf] >> 3); ++i) {
-        uint32_t set = base + w[leaf + 1 + i];
-        if (count)
+    const uint32_t listed = w[leaf] >> 3, all = listed + w[leaf + 1];
+    for (uint32_t i = 0; i < all; ++i) {
+        uint32_t set = base + w[leaf + 2 + i];
+        if (count && i < listed)
             parity ^= sc_trim_kd_bin_search_curve_set(w, base, set, p, eps, h);
         sc_trim_kd_offer_set(w, base, set, p, unit, eps, h);
     }

@@ -108,7 +108,14 @@ double sc_trim_coverage(const sc_trim_hit *hit, sc_vec2 p, const double J[4], co
         n = sc_v2_scale(cp, 1.0 / lc);
     else
         return binary;
-    double dist = fabs(sc_v2_dot(n, cp));
+    /* The line stands for the boundary only near the known piece: a pixel centre far beyond the
+     * piece's ends (e.g. beyond a corner whose other side the hit did not keep) is at least its
+     * distance to the piece [a', b'] from the boundary, less one pixel of slack, which leaves
+     * the narrowed pieces' small overshoot (len <= d/2, curve_words.c) to the line. */
+    sc_vec2 a = sc_v2_sub(hit->seg_start, p);
+    sc_vec2 ap = {inv[0] * a.x + inv[1] * a.y, inv[2] * a.x + inv[3] * a.y};
+    double foot = ls > 0 ? fmin(fmax(-sc_v2_dot(ap, sp) / (ls * ls), 0.0), 1.0) : 0.0;
+    double dist = fmax(fabs(sc_v2_dot(n, cp)), sc_v2_len(sc_v2_add(ap, sc_v2_scale(sp, foot))) - 1.0);
     if (!isfinite(dist))
         return binary;
     double alpha = atan2(fmin(fabs(n.x), fabs(n.y)), fmax(fabs(n.x), fabs(n.y)));

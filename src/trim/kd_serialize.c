@@ -90,7 +90,7 @@ static void round_to_float(sc_trim_segment *s, int n, sc_trim_curve_sets *sets)
 
 static uint32_t node_words(const sc_trim_kdtree *t, int i)
 {
-    return t->nodes[i].axis < 0 ? 1u + (uint32_t)t->nodes[i].count : 2u;
+    return t->nodes[i].axis < 0 ? 2u + (uint32_t)t->nodes[i].count + (uint32_t)t->nodes[i].near : 2u;
 }
 
 typedef struct layout {
@@ -191,8 +191,9 @@ sc_status sc_trim_kd_serialize_stats(const sc_trim_segment *segs, int n, const s
                 o[1] = sc_trim_float_bits((float)nd->split);
             } else {
                 o[0] = SC_TRIM_KD_LEAF | ((uint32_t)nd->parity << 2) | ((uint32_t)nd->count << 3);
-                for (int k = 0; k < nd->count; ++k)
-                    o[1 + k] = L.set_off[tree.items[nd->first + k]];
+                o[1] = (uint32_t)nd->near;
+                for (int k = 0; k < nd->count + nd->near; ++k)
+                    o[2 + k] = L.set_off[tree.items[nd->first + k]];
             }
         }
         for (int i = 0; i < sets.n; ++i) {

@@ -67,9 +67,53 @@ static sc_status new_node(builder *bd, int *index)
     return SC_OK;
 }
 
+/* Whether box b touches the closed cell. A sub-cell lies inside its parent, so the near sets of
+ * a child are found among its parent's LIST and near sets. Growing the cell by a quarter of its
+ * extent gave the same `bench aa` PSNR on trimtest.igs at 5-8 % more words: the neighbour ring
+ * of the classifier already offers the sets of adjacent cells. */
+static int near_cell(sc_box2 b, sc_box2 cell)
+{
+    return b.min.x <= cell.max.x && b.max.x >= cell.min.x && b.min.y <= cell.max.y && b.max.y >= cell.min.y;
+}
+
+/* Appends to `sub` the sets of `from` that are near `cell` but not LIST there. */
+static int add_near(const builder *bd, const int *from, int n, sc_box2 cell, int *sub, int m)
+{
+    for (int i = 0; i < n; ++i) {
+        const sc_trim_curve_set *s = &bd->sets->sets[from[i]];
+        if (sc_trim_kd_relation(s, cell) != SC_TRIM_KD_LIST && near_cell(s->box, cell))
+            sub[m++] = from[i];
+    }
+    return m;
+}
+
+static sc_status make_leaf(builder *bd, int node, const int *list, int n, const int *near, int n_near,
+                           int parity)
+{
+    sc_trim_kdtree *t = bd->t;
+    if (sc_grow((void **)&t->items, &t->cap_items, (size_t)t->n_items + (size_t)n + (size_t)n_near,
+                sizeof(int)) != 0)
+        return sc_error_set(bd->err, SC_ERR_NOMEM, NULL, 0, -1, "kd-tree: out of memory");
+    sc_trim_kd_node *nd = &t->nodes[node];
+    nd->axis = -1;
+    nd->parity = parity;
+    nd->first = t->n_items;
+    nd->count = n;
+    nd->near = n_near;
+    if (n > 0) /* items is still NULL while every leaf so far was empty */
+        memcpy(t->items + t->n_items, list, (size_t)n * sizeof(int));
+    if (n_near > 0)
+        memcpy(t->items + t->n_items + n, near, (size_t)n_near * sizeof(int));
+    t->n_items += n + n_near;
+    t->n_leaves++;
+    t->n_empty_leaves += n == 0;
+    return SC_OK;
+}
+
 /* list: the LIST sets of `cell` (only they can be LIST or FLIP in a sub-cell: IGNORE and FLIP
- * are inherited by every sub-cell). */
-static sc_status build(builder *bd, int node, sc_box2 cell, const int *list, int n, int parity, int depth)
+ * are inherited by every sub-cell); near: its near sets (kdtree.h). */
+static sc_status build(builder *bd, int node, sc_box2 cell, const int *list, int n, const int *near,
+                       int n_near, int parity, int depth)
 {
     sc_trim_kdtree *t = bd->t;
     double best = n * SAH_SET, best_x = 0;
@@ -96,22 +140,9 @@ static sc_status build(builder *bd, int node, sc_box2 cell, const int *list, int
     }
     if (depth > t->depth)
         t->depth = depth;
-    if (best_axis < 0) {
-        if (sc_grow((void **)&t->items, &t->cap_items, (size_t)t->n_items + (size_t)n, sizeof(int)) != 0)
-            return sc_error_set(bd->err, SC_ERR_NOMEM, NULL, 0, -1, "kd-tree: out of memory");
-        sc_trim_kd_node *nd = &t->nodes[node];
-        nd->axis = -1;
-        nd->parity = parity;
-        nd->first = t->n_items;
-        nd->count = n;
-        if (n > 0) /* items is still NULL while every leaf so far was empty */
-            memcpy(t->items + t->n_items, list, (size_t)n * sizeof(int));
-        t->n_items += n;
-        t->n_leaves++;
-        t->n_empty_leaves += n == 0;
-        return SC_OK;
-    }
-    int *sub = sc_calloc((size_t)n + 1, sizeof(int));
+    if (best_axis < 0)
+        return make_leaf(bd, node, list, n, near, n_near, parity);
+    int *sub = sc_calloc((size_t)n + (size_t)n_near + 1, sizeof(int));
     if (!sub)
         return sc_error_set(bd->err, SC_ERR_NOMEM, NULL, 0, -1, "kd-tree: out of memory");
     sc_status st = SC_OK;
@@ -127,9 +158,10 @@ static sc_status build(builder *bd, int node, sc_box2 cell, const int *list, int
             else if (r == SC_TRIM_KD_LIST)
                 sub[m++] = list[i];
         }
+        int m_near = add_near(bd, near, n_near, cc, sub, add_near(bd, list, n, cc, sub, m)) - m;
         if ((st = new_node(bd, &child)) == SC_OK) {
             t->nodes[node].child[side] = child;
-            st = build(bd, child, cc, sub, m, par, depth + 1);
+            st = build(bd, child, cc, sub, m, sub + m, m_near, par, depth + 1);
         }
     }
     free(sub);
@@ -142,7 +174,7 @@ sc_status sc_trim_kdtree_build(const sc_trim_curve_sets *sets, sc_box2 root, sc_
     memset(out, 0, sizeof *out);
     builder bd = {sets, out, err};
     int *list = sc_calloc((size_t)sets->n + 1, sizeof(int));
-    int root_node = 0, n = 0, parity = 0;
+    int root_node = 0, n = 0, n_near = 0, parity = 0;
     sc_status st = list ? new_node(&bd, &root_node)
                         : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "kd-tree: out of memory");
     for (int i = 0; st == SC_OK && i < sets->n; ++i) {
@@ -152,8 +184,14 @@ sc_status sc_trim_kdtree_build(const sc_trim_curve_sets *sets, sc_box2 root, sc_
         else if (r == SC_TRIM_KD_LIST)
             list[n++] = i;
     }
-    if (st == SC_OK)
-        st = build(&bd, root_node, root, list, n, parity, 0);
+    if (st == SC_OK) {
+        /* the root's near sets follow its LIST sets in `list` */
+        for (int i = 0; i < sets->n; ++i)
+            if (sc_trim_kd_relation(&sets->sets[i], root) != SC_TRIM_KD_LIST &&
+                near_cell(sets->sets[i].box, root))
+                list[n + n_near++] = i;
+        st = build(&bd, root_node, root, list, n, list + n, n_near, parity, 0);
+    }
     free(list);
     if (st != SC_OK)
         sc_trim_kdtree_free(out);

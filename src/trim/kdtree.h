@@ -10,7 +10,13 @@
  *   LIST    anything else: the leaf stores it and Algorithm 3.1 searches it.
  * The classification of a point is then parity XOR the crossings of the listed sets; an empty
  * leaf is its parity bit alone (the thesis's precomputed classification). docs/trim-layout.md
- * explains why this is our reading of §3.5.2. */
+ * explains why this is our reading of §3.5.2.
+ *
+ * Besides its LIST sets a leaf keeps "near" sets: IGNORE/FLIP sets whose box touches the cell
+ * (closed: a set on a side of the cell is near). They never count for the parity; the hit
+ * search offers them for the coverage estimate (§3.5.4), which needs the boundary nearest to
+ * p even when that boundary does not cross p's ray (e.g. a horizontal edge on a split line or
+ * on the root cell's side, which no leaf lists). */
 #ifndef SC_TRIM_KDTREE_H
 #define SC_TRIM_KDTREE_H
 
@@ -28,7 +34,8 @@ typedef struct sc_trim_kd_node {
     double split;     /* inner node: points with p[axis] < split go to child[0] */
     int child[2];     /* inner node: node indices */
     int parity;       /* leaf: crossings of the folded FLIP sets, mod 2 */
-    int first, count; /* leaf: its sets are items[first .. first+count) */
+    int first, count; /* leaf: its LIST sets are items[first .. first+count) */
+    int near;         /* leaf: its near sets follow them, items[first+count .. +near) */
 } sc_trim_kd_node;
 
 typedef struct sc_trim_kdtree {
@@ -37,7 +44,7 @@ typedef struct sc_trim_kdtree {
     sc_trim_kd_node *nodes; /* nodes[0] is the root */
     int n_items;
     size_t cap_items;
-    int *items; /* set indices of the leaves' lists */
+    int *items; /* set indices of the leaves' lists (LIST, then near) */
     int depth;  /* of the deepest leaf (root = 0) */
     int n_leaves, n_empty_leaves;
 } sc_trim_kdtree;
