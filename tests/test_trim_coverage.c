@@ -540,11 +540,37 @@ static void test_degenerate_hits(void **state)
     sc_coverage_table_free(&t);
 }
 
+/* The line through the hit's piece counts only near the piece: with J = 0.01 * I, a horizontal
+ * piece 0.2 px above the centre, ending 3 px left of it (beyond a corner whose other side the
+ * hit did not keep), is at least 3 - 1 px away: the pixel is fully on its side (inside: 1). A
+ * piece ending 0.5 px left keeps the line's 0.2 px (an axis-aligned line: 0.5 + 0.2), like a
+ * piece abreast of the centre. */
+static void test_piece_ends(void **state)
+{
+    (void)state;
+    sc_coverage_table t;
+    assert_int_equal(sc_coverage_table_init(&t, NULL, NULL), SC_OK);
+    const double J[4] = {0.01, 0, 0, 0.01};
+    sc_vec2 p = {0.5, 0.5};
+    sc_trim_hit h = {.inside = 1,
+                     .has_boundary = 1,
+                     .closest = {0.47, 0.502},
+                     .seg_start = {0.4, 0.502},
+                     .seg_end = {0.47, 0.502}};
+    assert_true(sc_trim_coverage(&h, p, J, &t) == 1.0);
+    h.closest = h.seg_end = sc_v2(0.495, 0.502);
+    sc_assert_near(sc_trim_coverage(&h, p, J, &t), 0.7, 1e-6);
+    h.seg_end = sc_v2(0.6, 0.502);
+    sc_assert_near(sc_trim_coverage(&h, p, J, &t), 0.7, 1e-6);
+    sc_coverage_table_free(&t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_table_matches_area),
         cmocka_unit_test(test_degenerate_hits),
+        cmocka_unit_test(test_piece_ends),
         cmocka_unit_test(test_coverage_vs_supersampling),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

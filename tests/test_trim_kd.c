@@ -200,11 +200,81 @@ static void test_degenerate_faces(void **state)
     }
 }
 
+/* Boundary offered near every curve (thesis §3.5.4 needs the closest boundary point of every
+ * pixel a curve passes through): a square with a square hole, whose horizontal edges lie on the
+ * root cell's sides and on kd split lines, where the sets are IGNORE or FLIP for the cells on
+ * both sides (kdtree.h). Property: every point within 1e-2 of the domain size of an edge (and
+ * farther than 1e-6) gets a boundary point, at most 1.5x its brute-force distance away: edges
+ * are lines, so the chord distance of a piece is exact and narrowing stops at a piece no longer
+ * than half the distance (curve_words.c), whose nearer end is within sqrt(1 + 1/4) of it. */
+static void test_boundary_near_every_curve(void **state)
+{
+    (void)state;
+    const double sq[2][4] = {{0.2, 0.2, 0.8, 0.8}, {0.35, 0.4, 0.5, 0.6}};
+    sc_face f = {0};
+    f.entity = -1;
+    for (int l = 0; l < 2; ++l) {
+        const double *r = sq[l];
+        sc_nurbs_curve *c = calloc(4, sizeof *c);
+        c[0] = line(r[0], r[1], r[2], r[1]), c[1] = line(r[2], r[1], r[2], r[3]);
+        c[2] = line(r[2], r[3], r[0], r[3]), c[3] = line(r[0], r[3], r[0], r[1]);
+        sc_trim_loop loop = {.n_curves = 4, .curves = c};
+        assert_int_equal(sc_face_add_loop(&f, &loop), SC_OK);
+    }
+    sc_trim_segment *segs = NULL;
+    int n = 0;
+    assert_int_equal(sc_trim_segments_build(&f, &segs, &n, NULL), SC_OK);
+    sc_trim_buffer b = {.method = SC_TRIM_KD};
+    assert_int_equal(sc_trim_kd_serialize(segs, n, &f, NULL, &b, NULL), SC_OK);
+    sc_trim_reference ref;
+    assert_int_equal(sc_trim_reference_build(&f, &ref, NULL), SC_OK);
+    const uint64_t seed = 0xb0dd2026;
+    sc_rng rng = {seed};
+    const double size = hypot(0.6, 0.6);
+    int checked = 0, no_boundary = 0, far_closest = 0;
+    for (int k = 0; k < 4000; ++k) {
+        const double *r = sq[sc_rng_next(&rng) & 1];
+        int edge = (int)(sc_rng_next(&rng) % 4);
+        double t = sc_rng_uniform(&rng);
+        sc_vec2 e = edge == 0   ? sc_v2(r[0] + t * (r[2] - r[0]), r[1])
+                    : edge == 1 ? sc_v2(r[2], r[1] + t * (r[3] - r[1]))
+                    : edge == 2 ? sc_v2(r[0] + t * (r[2] - r[0]), r[3])
+                                : sc_v2(r[0], r[1] + t * (r[3] - r[1]));
+        sc_vec2 p =
+            sc_v2(e.x + sc_rng_range(&rng, -1e-2, 1e-2) * size, e.y + sc_rng_range(&rng, -1e-2, 1e-2) * size);
+        double d = sc_trim_reference_distance(&ref, p);
+        if (d < 1e-6 * size)
+            continue;
+        sc_trim_hit h = sc_trim_kd_classify(b.words, 0, p);
+        assert_int_equal(h.inside, sc_trim_reference_classify(&ref, p));
+        ++checked;
+        if (!h.has_boundary) {
+            if (++no_boundary <= 5)
+                print_message("seed %llx: p=(%.17g, %.17g) distance %.3g: no boundary\n",
+                              (unsigned long long)seed, p.x, p.y, d);
+        } else if (sc_v2_len(sc_v2_sub(h.closest, p)) > 1.5 * d + 1e-6 * size) {
+            if (++far_closest <= 5)
+                print_message("seed %llx: p=(%.17g, %.17g) distance %.3g: closest (%.9g, %.9g)\n",
+                              (unsigned long long)seed, p.x, p.y, d, h.closest.x, h.closest.y);
+        }
+    }
+    print_message("boundary near every curve: %d points, %d without boundary, %d with a far closest point\n",
+                  checked, no_boundary, far_closest);
+    assert_true(checked > 3900);
+    assert_int_equal(no_boundary, 0);
+    assert_int_equal(far_closest, 0);
+    sc_trim_reference_free(&ref);
+    sc_trim_segments_free(segs, n);
+    free(b.words);
+    sc_face_free(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_kd_matches_reference),
         cmocka_unit_test(test_degenerate_faces),
+        cmocka_unit_test(test_boundary_near_every_curve),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
