@@ -19,7 +19,10 @@
 static const char *samples[] = {"samples/bracket.igs", "samples/trimtest.igs"};
 
 /* The CLI with its output captured (tests/support/test_util.h). */
-static int run(const char *args, char *out, size_t cap) { return sc_test_run_cli(args, out, cap); }
+static int run(const char *args, char *out, size_t cap)
+{
+    return sc_test_run_cli(args, out, cap);
+}
 
 static int count(const char *hay, const char *needle)
 {

@@ -25,7 +25,10 @@
 #define SAMPLE "samples/bracket.igs"
 
 /* The CLI with its output captured (tests/support/test_util.h). */
-static int run(const char *args, char *out, size_t cap) { return sc_test_run_cli(args, out, cap); }
+static int run(const char *args, char *out, size_t cap)
+{
+    return sc_test_run_cli(args, out, cap);
+}
 
 static int degree_bin(int d)
 {

@@ -13,7 +13,10 @@
 #include <unistd.h>
 
 /* The CLI with its output captured (tests/support/test_util.h). */
-static int run(const char *args, char *out, size_t cap) { return sc_test_run_cli(args, out, cap); }
+static int run(const char *args, char *out, size_t cap)
+{
+    return sc_test_run_cli(args, out, cap);
+}
 
 static const cJSON *field_named(const cJSON *root, const char *name)
 {

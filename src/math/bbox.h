@@ -9,8 +9,8 @@
 
 typedef struct sc_obb {
     sc_vec3 center;
-    sc_vec3 axis[3];      /* orthonormal, right-handed */
-    double half[3];       /* half extents along axis[i] */
+    sc_vec3 axis[3]; /* orthonormal, right-handed */
+    double half[3];  /* half extents along axis[i] */
 } sc_obb;
 
 /* AABB of n homogeneous points (stride dim+1, w last) of Euclidean dimension 2 or 3. */

@@ -152,10 +152,9 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
     if (st == SC_OK)
         st = sc_pipeline_create(f->desc.max_restarts, &f->pipeline, err);
     const sc_pass_desc passes[] = {
-        {"clear", pass_clear, f, false},       {"geometry", pass_geometry, f, false},
-        {"abuffer", pass_abuffer, f, false},   {"crackfill", pass_crackfill, f, !desc->crack_fill},
-        {"composite", pass_composite, f, false},
-        {"fxaa", pass_fxaa, f, desc->no_fxaa},
+        {"clear", pass_clear, f, false},         {"geometry", pass_geometry, f, false},
+        {"abuffer", pass_abuffer, f, false},     {"crackfill", pass_crackfill, f, !desc->crack_fill},
+        {"composite", pass_composite, f, false}, {"fxaa", pass_fxaa, f, desc->no_fxaa},
     };
     for (size_t i = 0; st == SC_OK && i < sizeof passes / sizeof passes[0]; ++i)
         st = sc_pipeline_add(f->pipeline, &passes[i], err);

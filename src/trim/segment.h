@@ -29,12 +29,12 @@ typedef struct sc_trim_segment {
  * the coverage estimation of §3.5.4 the closest known boundary point and the remaining part of
  * the curve as a box whose diagonal, oriented start → end, approximates the curve's tangent. */
 typedef struct sc_trim_hit {
-    int inside;          /* 1 inside (kept), 0 trimmed */
-    int has_boundary;    /* 0: decided without touching a curve (empty kd leaf, far from curves) */
-    sc_vec2 closest;     /* closest known point on the trim boundary */
-    sc_vec2 seg_start;   /* remaining curve piece: start and end point (its box is spanned by them) */
+    int inside;        /* 1 inside (kept), 0 trimmed */
+    int has_boundary;  /* 0: decided without touching a curve (empty kd leaf, far from curves) */
+    sc_vec2 closest;   /* closest known point on the trim boundary */
+    sc_vec2 seg_start; /* remaining curve piece: start and end point (its box is spanned by them) */
     sc_vec2 seg_end;
-    int curve_evals;     /* number of curve evaluations spent (for the benchmarks) */
+    int curve_evals; /* number of curve evaluations spent (for the benchmarks) */
 } sc_trim_hit;
 
 /* Splits every trim curve of the face into bi-monotonic rational Bézier segments, in loop
