@@ -27,3 +27,6 @@ render cylinder-catia "$data/OCC8842_cylinder_CATIA.igs"
 render torus "$data/OCC26138_Torus.igs"
 render pro20359-l1 "$data/PRO20359-L1.igs"
 render cts17806 "$data/CTS17806-38038.igs"
+# Isosurfaces of the project's own two-patch beam (von Mises field), GPU ray casting (thesis ch. 4).
+"$sc" iso samples/beam_stress.xml --field von_mises --iso 8,20 --alpha 0.5 --boundary transparent \
+    --size 256x256 -o "$out/beam-iso.png" >/dev/null 2>&1 && rm -f "$out/beam-iso.json" && echo "rendered beam-iso"
