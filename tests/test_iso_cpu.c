@@ -129,6 +129,36 @@ static int top_face_roots(const double o[3], const double d[3], double A, double
     return n;
 }
 
+/* The Fig. 4.12 scene: the strongly curved tricubic cell of gen_curved_tricubic(A) with the
+ * field x, its cells and faces; and ray r of the 40 that skim its doubly curved top face. */
+typedef struct curved_scene {
+    sc_nurbs_volume g, f;
+    sc_volume_cells *cs;
+    sc_volume_faces *fs;
+} curved_scene;
+
+static void curved_scene_begin(curved_scene *sc, double A)
+{
+    assert_true(gen_curved_tricubic(&sc->g, A));
+    assert_true(gen_field_at_ctrl(&sc->g, coord_x, NULL, &sc->f));
+    sc->cs = build_cells(&sc->g, &sc->f, 1);
+    sc->fs = NULL;
+    assert_int_equal(sc_volume_faces_build(sc->cs, NULL, &sc->fs, NULL), SC_OK);
+}
+
+static void curved_scene_end(curved_scene *sc)
+{
+    sc_volume_faces_destroy(sc->fs), sc_volume_cells_destroy(sc->cs);
+    sc_nurbs_volume_free(&sc->g), sc_nurbs_volume_free(&sc->f);
+}
+
+static void skimming_ray(int r, sc_ray_frame *fr)
+{
+    const double h = 0.04 + 0.004 * r, dy = -0.03 + 0.0015 * r;
+    const double o[3] = {-0.5, -0.5 + dy, 1 + h}, dir[3] = {1, 1 + 0.3 * dy, 0};
+    sc_volume_ray_frame(o, dir, fr);
+}
+
 /* Fig. 4.12: rays skimming the doubly curved top face enter and leave it twice (4 hits). Root
  * isolation finds every hit of every ray to 1e-8; the two-intersection heuristic finds at most
  * two per face, so it misses hits on every 4-hit ray. Both facts are asserted. */
@@ -136,12 +166,10 @@ static void test_root_isolation_curved_face(void **state)
 {
     (void)state;
     const double A = 3.0;
-    sc_nurbs_volume g, f;
-    assert_true(gen_curved_tricubic(&g, A));
-    assert_true(gen_field_at_ctrl(&g, coord_x, NULL, &f));
-    sc_volume_cells *cs = build_cells(&g, &f, 1);
-    sc_volume_faces *fs = NULL;
-    assert_int_equal(sc_volume_faces_build(cs, NULL, &fs, NULL), SC_OK);
+    curved_scene sc;
+    curved_scene_begin(&sc, A);
+    sc_volume_cells *cs = sc.cs;
+    sc_volume_faces *fs = sc.fs;
     int top = -1;
     for (int i = 0; i < fs->n_faces; ++i)
         top = fs->faces[i].side == 5 ? i : top;
@@ -151,10 +179,8 @@ static void test_root_isolation_curved_face(void **state)
     int four = 0, iso_all = 0, two_all = 0, two_max = 0;
     long evals = 0;
     for (int r = 0; r < 40; ++r) {
-        const double h = 0.04 + 0.004 * r, dy = -0.03 + 0.0015 * r;
-        const double o[3] = {-0.5, -0.5 + dy, 1 + h}, dir[3] = {1, 1 + 0.3 * dy, 0};
         sc_ray_frame fr;
-        sc_volume_ray_frame(o, dir, &fr);
+        skimming_ray(r, &fr);
         double ref[8];
         const int nref = top_face_roots(fr.o, fr.d, A, ref, 8);
         sc_face_interval iv = {.face = top};
@@ -192,8 +218,7 @@ static void test_root_isolation_curved_face(void **state)
     assert_true(two_max <= 2);
     assert_true(two_all <= 40 - four);
     sc_volume_hull_free(&hull);
-    sc_volume_faces_destroy(fs), sc_volume_cells_destroy(cs);
-    sc_nurbs_volume_free(&g), sc_nurbs_volume_free(&f);
+    curved_scene_end(&sc);
 }
 
 /* --- 2-patch model with a random smooth field ------------------------------------------------ */
@@ -542,24 +567,19 @@ static void test_box_plane_closed_form(void **state)
 static void test_two_hit_artifact(void **state)
 {
     (void)state;
-    const double A = 3.0;
-    sc_nurbs_volume g, f;
-    assert_true(gen_curved_tricubic(&g, A));
-    assert_true(gen_field_at_ctrl(&g, coord_x, NULL, &f));
-    sc_volume_cells *cs = build_cells(&g, &f, 1);
-    sc_volume_faces *fs = NULL;
+    curved_scene sc;
+    curved_scene_begin(&sc, 3.0);
+    sc_volume_cells *cs = sc.cs;
+    sc_volume_faces *fs = sc.fs;
     sc_volume_hull *hulls = NULL;
-    assert_int_equal(sc_volume_faces_build(cs, NULL, &fs, NULL), SC_OK);
     assert_int_equal(sc_volume_hulls_build(fs, &hulls, NULL), SC_OK);
     int iso_ok = 0, two_ok = 0, ref_hits[2] = {0, 0};
     for (int k = 0; k < 2; ++k) {
         const double iso = k ? 0.5 : 0.7;
         const sc_iso_layer layer = {iso, 1};
         for (int r = 0; r < 40; ++r) {
-            const double h = 0.04 + 0.004 * r, dy = -0.03 + 0.0015 * r;
-            const double o[3] = {-0.5, -0.5 + dy, 1 + h}, dir[3] = {1, 1 + 0.3 * dy, 0};
             sc_ray_frame fr;
-            sc_volume_ray_frame(o, dir, &fr);
+            skimming_ray(r, &fr);
             double t_ref;
             int cell;
             const int ref = sc_volume_iso_reference(cs, fr.o, fr.d, iso, NULL, &t_ref, &cell);
@@ -586,8 +606,7 @@ static void test_two_hit_artifact(void **state)
     assert_int_equal(iso_ok, 80);
     assert_true(two_ok < iso_ok);
     sc_volume_hulls_free(hulls, fs->n_faces);
-    sc_volume_faces_destroy(fs), sc_volume_cells_destroy(cs);
-    sc_nurbs_volume_free(&g), sc_nurbs_volume_free(&f);
+    curved_scene_end(&sc);
 }
 
 /* Segment classification (§4.6.4): consistent neighbouring hits decide without a point

@@ -60,6 +60,17 @@ static sc_volume_model *load(const char *path)
     return m;
 }
 
+/* ../shared/data/volumes/NAME, or a skip with a message when the corpus is absent. */
+static sc_volume_model *load_corpus(const char *name)
+{
+    const char *dir = sc_test_data_dir();
+    if (!dir)
+        sc_test_skip_no_data();
+    char path[1200];
+    snprintf(path, sizeof path, "%s/volumes/%s", dir, name);
+    return load(path);
+}
+
 static double model_size(const sc_volume_model *m)
 {
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
@@ -103,12 +114,7 @@ static void test_corpus_import(void **state)
 static void test_known_geometry(void **state)
 {
     (void)state;
-    const char *dir = sc_test_data_dir();
-    if (!dir)
-        sc_test_skip_no_data();
-    char path[1200];
-    snprintf(path, sizeof path, "%s/volumes/camembert.xml", dir);
-    sc_volume_model *m = load(path);
+    sc_volume_model *m = load_corpus("camembert.xml");
     assert_int_equal(m->n_patches, 1);
     assert_true(m->patches[0].rational);
     assert_int_equal(sc_volume_model_cell_count(m), 3);
@@ -119,8 +125,7 @@ static void test_known_geometry(void **state)
         sc_assert_near(p[2], 0.3, 1e-15);
     }
     sc_volume_model_destroy(m);
-    snprintf(path, sizeof path, "%s/volumes/fichera_u56p.xml", dir);
-    m = load(path);
+    m = load_corpus("fichera_u56p.xml");
     assert_int_equal(m->n_patches, 56);
     assert_int_equal(m->n_interfaces, 120);
     assert_int_equal(m->n_boundary, 96);
@@ -434,9 +439,7 @@ static void test_fit_greville_exact(void **state)
     sc_expr *e;
     assert_int_equal(sc_expr_parse("sin(3*x)*exp(y) + z^2 + u - v*w", &e, NULL), SC_OK);
     for (size_t f = 0; f < sizeof names / sizeof names[0]; ++f) {
-        char path[1200];
-        snprintf(path, sizeof path, "%s/volumes/%s", dir, names[f]);
-        sc_volume_model *m = load(path);
+        sc_volume_model *m = load_corpus(names[f]);
         const sc_nurbs_volume *g = &m->patches[0].geom;
         sc_nurbs_volume fld;
         sc_error err = {0};
@@ -468,12 +471,7 @@ static void test_fit_greville_exact(void **state)
 static void test_fit_polynomial(void **state)
 {
     (void)state;
-    const char *dir = sc_test_data_dir();
-    if (!dir)
-        sc_test_skip_no_data();
-    char path[1200];
-    snprintf(path, sizeof path, "%s/volumes/tensorBSpline.xml", dir);
-    sc_volume_model *m = load(path);
+    sc_volume_model *m = load_corpus("tensorBSpline.xml");
     const sc_nurbs_volume *g = &m->patches[0].geom;
     assert_false(m->patches[0].rational);
     char text[256];
