@@ -3,11 +3,18 @@
 #ifndef SC_APPS_CMD_H
 #define SC_APPS_CMD_H
 
+#include <stddef.h>
+
 typedef struct sc_cmd {
     const char *name;
     const char *help;
     int (*run)(int argc, char **argv);
 } sc_cmd;
+
+/* Runs the entry of `table` named argv[1] with argv shifted by one; prints the table as usage
+ * for --help / -h (exit 0), no argument or an unknown name (exit 2). `prog` and `what` word the
+ * messages ("splinecast", "command"). Shared by main.c and the bench dispatcher (cmd_bench.c). */
+int sc_cmd_dispatch(const char *prog, const char *what, const sc_cmd *table, size_t n, int argc, char **argv);
 
 /* bench aa [FILE] [--size N] [--zoom Z] [--frames N] [--reference K] [--append FILE]: thesis
  * Table 3.4 (cmd_bench_aa.c); argv[0] is "aa". Dispatched by cmd_bench.c. */
