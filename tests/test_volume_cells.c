@@ -2,6 +2,7 @@
  * sampled field and geometry; face adjacency counts of a split cube, across differently
  * parameterised patches and on a cylinder whose inner faces collapse to its axis; face hulls
  * contain their faces; attribute bins keep every face the exact culling test draws. */
+#include "support/hull_check.h"
 #include "support/test_util.h"
 #include "support/volume_gen.h"
 
@@ -262,48 +263,10 @@ static void test_cylinder_degenerate(void **state)
         sc_nurbs_volume_free(&g[q]);
 }
 
-/* Every sampled face point lies inside every plane of its hull (triangles outward: a flipped or
- * missing triangle, or a hull of the wrong points, fails), and the ray interval through a face
- * point contains that point's depth. Runs on curved (warped), rational (cylinder) and flat (cube)
- * faces; the flat ones take the prism path. */
-static void check_hulls(const sc_volume_faces *fs, sc_rng *rng, int *flat, int *solid)
-{
-    sc_volume_hull *hulls = NULL;
-    sc_error err = {0};
-    if (sc_volume_hulls_build(fs, &hulls, &err) != SC_OK)
-        fail_msg("hulls: %s", err.message);
-    for (int i = 0; i < fs->n_faces; ++i) {
-        const sc_volume_hull *h = &hulls[i];
-        *flat += h->flat, *solid += !h->flat;
-        assert_true(h->n_tris >= 4);
-        for (int s = 0; s < 100; ++s) {
-            double p[3];
-            const double u = sc_rng_uniform(rng), v = sc_rng_uniform(rng);
-            sc_bezier_surface_eval(&fs->faces[i].surf, u, v, p, NULL, NULL);
-            for (int t = 0; t < h->n_tris; ++t) {
-                const int *tr = h->tris + 3 * t;
-                const double *a = h->pos + 3 * tr[0], *b = h->pos + 3 * tr[1], *c = h->pos + 3 * tr[2];
-                sc_vec3 n = sc_v3_cross(sc_v3(b[0] - a[0], b[1] - a[1], b[2] - a[2]),
-                                        sc_v3(c[0] - a[0], c[1] - a[1], c[2] - a[2]));
-                const double len = sc_v3_len(n);
-                if (len < 1e-14)
-                    continue;
-                const double dist = sc_v3_dot(n, sc_v3(p[0] - a[0], p[1] - a[1], p[2] - a[2])) / len;
-                if (dist > 1e-9)
-                    fail_msg("face %d: point (%g,%g) is %g outside hull triangle %d", i, u, v, dist, t);
-            }
-            const double dir[3] = {sc_rng_range(rng, -1, 1), sc_rng_range(rng, -1, 1),
-                                   sc_rng_range(rng, -1, 1)};
-            const double o[3] = {p[0] - 5 * dir[0], p[1] - 5 * dir[1], p[2] - 5 * dir[2]};
-            double t0, t1, uv0[2], uv1[2];
-            assert_true(sc_volume_hull_ray(h, o, dir, &t0, &t1, uv0, uv1));
-            assert_true(t0 <= 5 + 1e-9 && t1 >= 5 - 1e-9);
-            assert_true(uv0[0] >= 0 && uv0[0] <= 1 && uv1[1] >= 0 && uv1[1] <= 1);
-        }
-    }
-    sc_volume_hulls_free(hulls, fs->n_faces);
-}
-
+/* Face hulls contain their faces (support/hull_check.h: triangles outward — a flipped or
+ * missing triangle, or a hull of the wrong points, fails — and the ray interval through a face
+ * point contains that point's depth). Runs on curved (warped), rational (cylinder) and flat
+ * (cube) faces; the flat ones take the prism path. */
 static void test_hulls_contain_faces(void **state)
 {
     (void)state;
@@ -316,20 +279,20 @@ static void test_hulls_contain_faces(void **state)
     sc_volume_cells *cs = cells_of(g, 1);
     sc_volume_faces *fs = NULL;
     assert_int_equal(sc_volume_faces_build(cs, NULL, &fs, NULL), SC_OK);
-    check_hulls(fs, &rng, &flat, &solid);
+    hull_check_faces(fs, &rng, 100, 1e-9, &flat, &solid);
     sc_volume_faces_destroy(fs), sc_volume_cells_destroy(cs), sc_nurbs_volume_free(&g[0]);
     assert_true(gen_box_volume(&g[0], deg, spans, lo, hi, 0, NULL, NULL));
     cs = cells_of(g, 1);
     assert_int_equal(sc_volume_faces_build(cs, NULL, &fs, NULL), SC_OK);
     const int flat_before = flat;
-    check_hulls(fs, &rng, &flat, &solid);
+    hull_check_faces(fs, &rng, 100, 1e-9, &flat, &solid);
     assert_int_equal(flat - flat_before, fs->n_faces); /* every face of a box is planar */
     sc_volume_faces_destroy(fs), sc_volume_cells_destroy(cs), sc_nurbs_volume_free(&g[0]);
     for (int q = 0; q < 4; ++q)
         assert_true(gen_quarter_cylinder(&g[q], q, 1, 1));
     cs = cells_of(g, 4);
     assert_int_equal(sc_volume_faces_build(cs, NULL, &fs, NULL), SC_OK);
-    check_hulls(fs, &rng, &flat, &solid);
+    hull_check_faces(fs, &rng, 100, 1e-9, &flat, &solid);
     sc_volume_faces_destroy(fs), sc_volume_cells_destroy(cs);
     for (int q = 0; q < 4; ++q)
         sc_nurbs_volume_free(&g[q]);

@@ -1,10 +1,13 @@
-/* splinecast bench iso [--size WxH] [--rays N] [--max-cells N] [--append FILE]
+/* splinecast bench iso [--size WxH] [--ray-size WxH] [--rays N] [--max-cells N] [--append FILE]
  * Table 4.2 of the thesis for the isosurface ray caster: list fragments and GPU time of list
  * generation (pass 1), sorting (pass 2) and ray casting (pass 3) for the beam sample and every
  * volume of ../shared/data/volumes (field x*y + z fitted on each patch), and the variant
- * comparisons of the C references on N pixel rays of the same view: adaptive vs equidistant
- * (one-pixel step) point evaluations, and rays whose first isosurface hit disagrees with the
- * independent reference (sc_volume_iso_reference) for root isolation vs the two-hit heuristic.
+ * comparisons of the C references on N pixel rays of the same view rendered at --ray-size
+ * (default 1024x1024, the thesis's window for ch. 4; the pixel footprint sets t_min and the
+ * equidistant step): adaptive vs equidistant (one-pixel step) point evaluations (Fig. 4.15), and
+ * rays whose first isosurface hit disagrees with the independent reference
+ * (sc_volume_iso_reference) for adaptive sampling, equidistant sampling and the two-hit
+ * heuristic (Fig. 4.12), so that the evaluation counts are compared at measured accuracy.
  * --max-cells skips bigger models (llvmpipe runs the unoptimised pass 3 at a few hundred cells
  * for minutes). Rows are printed as they are measured. Dispatched by `splinecast bench` (cmd_bench.c). */
 #define _POSIX_C_SOURCE 200809L /* setenv */
@@ -32,7 +35,7 @@ typedef struct bench_row {
     unsigned long long fragments;
     double ms_lists, ms_sort, ms_raycast;
     long evals_adaptive, evals_equidistant;
-    int rays, miss_root, miss_two;
+    int rays, miss_root, miss_equidistant, miss_two;
 } bench_row;
 
 static int cmp_str(const void *a, const void *b)
@@ -78,7 +81,8 @@ static double cpu_ray(const sc_volume_cells *cells, const sc_volume_faces *faces
 }
 
 static sc_status bench_model(sc_gpu_context *gpu, const char *path, const char *field, const sc_expr *gen,
-                             int w, int h, int rays, int max_cells, bench_row *row, sc_error *err)
+                             int w, int h, int rw, int rh, int rays, int max_cells, bench_row *row,
+                             sc_error *err)
 {
     sc_volume_cells *cells = NULL;
     sc_volume_faces *faces = NULL;
@@ -125,16 +129,23 @@ static sc_status bench_model(sc_gpu_context *gpu, const char *path, const char *
     row->cells = cells->n_cells, row->faces_drawn = s.faces_drawn;
     row->fragments = (unsigned long long)s.ilist.fragments;
     row->ms_lists = s.ms_lists, row->ms_sort = s.ms_sort, row->ms_raycast = s.ms_raycast;
-    /* Variant comparisons on a fixed pseudo-random set of pixels (seed 12345). */
-    const double pixel = sc_iso_renderer_pixel(&cam, cells->aabb), tol = 1e-3 * diag;
+    /* Variant comparisons on a fixed pseudo-random set of pixels (seed 12345) of the same view
+     * at the ray resolution. */
+    sc_camera rcam;
+    st = sc_camera_view("iso", centre, 0.5 * diag, rw, rh, &rcam, err);
+    if (st != SC_OK)
+        goto done;
+    sc_camera_fit(&rcam, centre, 0.5 * diag);
+    sc_camera_zoom(&rcam, 1.8);
+    const double pixel = sc_iso_renderer_pixel(&rcam, cells->aabb), tol = 1e-3 * diag;
     uint64_t seed = 12345;
     for (int k = 0; k < rays; ++k) {
         seed = seed * 6364136223846793005ull + 1442695040888963407ull;
-        const double px = (double)((seed >> 33) % (uint64_t)w) + 0.5;
+        const double px = (double)((seed >> 33) % (uint64_t)rw) + 0.5;
         seed = seed * 6364136223846793005ull + 1442695040888963407ull;
-        const double py = (double)((seed >> 33) % (uint64_t)h) + 0.5;
+        const double py = (double)((seed >> 33) % (uint64_t)rh) + 0.5;
         sc_vec3 o, dir;
-        sc_camera_ray(&cam, px, py, &o, &dir);
+        sc_camera_ray(&rcam, px, py, &o, &dir);
         const double oo[3] = {o.x, o.y, o.z}, dd[3] = {dir.x, dir.y, dir.z};
         sc_ray_frame fr;
         sc_volume_ray_frame(oo, dd, &fr);
@@ -144,11 +155,12 @@ static sc_status bench_model(sc_gpu_context *gpu, const char *path, const char *
             sc_volume_iso_reference(cells, oo, dd, iso, NULL, &t_ref, &c_ref) ? t_ref : INFINITY;
         const double ta = cpu_ray(cells, faces, hulls, &fr, iso, pixel, SC_FACE_ROOT_ISOLATION,
                                   SC_ISO_ADAPTIVE, &row->evals_adaptive);
-        cpu_ray(cells, faces, hulls, &fr, iso, pixel, SC_FACE_ROOT_ISOLATION, SC_ISO_EQUIDISTANT,
-                &row->evals_equidistant);
+        const double te = cpu_ray(cells, faces, hulls, &fr, iso, pixel, SC_FACE_ROOT_ISOLATION,
+                                  SC_ISO_EQUIDISTANT, &row->evals_equidistant);
         const double t2 =
             cpu_ray(cells, faces, hulls, &fr, iso, pixel, SC_FACE_TWO_HITS, SC_ISO_ADAPTIVE, NULL);
         row->miss_root += isinf(ref) != isinf(ta) || (!isinf(ref) && fabs(ta - ref) > tol);
+        row->miss_equidistant += isinf(ref) != isinf(te) || (!isinf(ref) && fabs(te - ref) > tol);
         row->miss_two += isinf(ref) != isinf(t2) || (!isinf(ref) && fabs(t2 - ref) > tol);
         ++row->rays;
     }
@@ -162,12 +174,13 @@ done:
     return st;
 }
 
-static void print_header(FILE *f, int w, int h, const char *device)
+static void print_header(FILE *f, int w, int h, int rw, int rh, const char *device)
 {
-    fprintf(f, "\n### bench iso (%dx%d, %s; thesis Table 4.2 and §4.8 variants)\n\n", w, h, device);
+    fprintf(f, "\n### bench iso (%dx%d, %s; thesis Table 4.2 and §4.8 variants on C rays at %dx%d)\n\n", w, h,
+            device, rw, rh);
     fprintf(f, "| model | cells | faces drawn | #fragments | list generation ms | sorting ms | ray casting "
                "ms | GPU ms "
-               "| point evals adaptive/equidistant | misses root isolation / two hits (of rays) |\n");
+               "| point evals adaptive/equidistant | misses adaptive / equidistant / two hits (of rays) |\n");
     fprintf(f, "|---|---|---|---|---|---|---|---|---|---|\n");
 }
 
@@ -177,20 +190,23 @@ static void print_rows(FILE *f, const bench_row *rows, int n)
         const bench_row *r = &rows[i];
         const double ratio =
             r->evals_equidistant > 0 ? (double)r->evals_adaptive / (double)r->evals_equidistant : 0;
-        fprintf(f, "| %s | %d | %d | %llu | %.1f | %.1f | %.1f | %.1f | %ld / %ld (%.2f) | %d / %d (%d) |\n",
-                r->name, r->cells, r->faces_drawn, r->fragments, r->ms_lists, r->ms_sort, r->ms_raycast,
-                r->ms_lists + r->ms_sort + r->ms_raycast, r->evals_adaptive, r->evals_equidistant, ratio,
-                r->miss_root, r->miss_two, r->rays);
+        fprintf(
+            f, "| %s | %d | %d | %llu | %.1f | %.1f | %.1f | %.1f | %ld / %ld (%.3f) | %d / %d / %d (%d) |\n",
+            r->name, r->cells, r->faces_drawn, r->fragments, r->ms_lists, r->ms_sort, r->ms_raycast,
+            r->ms_lists + r->ms_sort + r->ms_raycast, r->evals_adaptive, r->evals_equidistant, ratio,
+            r->miss_root, r->miss_equidistant, r->miss_two, r->rays);
     }
 }
 
 int sc_bench_iso(int argc, char **argv)
 {
-    int w = 64, h = 64, rays = 100, max_cells = 0;
+    int w = 64, h = 64, rw = 1024, rh = 1024, rays = 100, max_cells = 0;
     const char *append = NULL;
     for (int i = 1; i < argc; ++i) {
         double v;
         if (!strcmp(argv[i], "--size") && i + 1 < argc && !sc_cli_parse_size(argv[i + 1], &w, &h))
+            ++i;
+        else if (!strcmp(argv[i], "--ray-size") && i + 1 < argc && !sc_cli_parse_size(argv[i + 1], &rw, &rh))
             ++i;
         else if (!strcmp(argv[i], "--rays") && i + 1 < argc && !sc_cli_parse_double(argv[i + 1], &v) &&
                  v >= 0 && v <= 1e6)
@@ -202,7 +218,8 @@ int sc_bench_iso(int argc, char **argv)
             append = argv[++i];
         else {
             fprintf(stderr,
-                    "usage: splinecast bench iso [--size WxH] [--rays N] [--max-cells N] [--append FILE]\n");
+                    "usage: splinecast bench iso [--size WxH] [--ray-size WxH] [--rays N] [--max-cells N] "
+                    "[--append FILE]\n");
             return 2;
         }
     }
@@ -234,11 +251,11 @@ int sc_bench_iso(int argc, char **argv)
         st = sc_expr_parse("x*y + z", &gen, &err);
     const char *device = "llvmpipe, pass 3 unoptimised (GALLIVM_PERF=nopt)";
     if (st == SC_OK)
-        print_header(stdout, w, h, device);
+        print_header(stdout, w, h, rw, rh, device);
     for (int i = 0; st == SC_OK && i < n_paths; ++i) {
         sc_error e = {0};
-        if (bench_model(gpu, paths[i], i == 0 ? "von_mises" : NULL, gen, w, h, rays, max_cells, &rows[n_rows],
-                        &e) == SC_OK) {
+        if (bench_model(gpu, paths[i], i == 0 ? "von_mises" : NULL, gen, w, h, rw, rh, rays, max_cells,
+                        &rows[n_rows], &e) == SC_OK) {
             print_rows(stdout, &rows[n_rows], 1);
             fflush(stdout);
             ++n_rows;
@@ -251,7 +268,7 @@ int sc_bench_iso(int argc, char **argv)
         if (append && !f)
             st = sc_error_set(&err, SC_ERR_IO, append, 0, -1, "cannot append to the results file");
         if (f) {
-            print_header(f, w, h, device);
+            print_header(f, w, h, rw, rh, device);
             print_rows(f, rows, n_rows);
             fclose(f);
         }

@@ -653,6 +653,7 @@ bool sc_volume_ray_segment(sc_face_hit a, sc_face_hit b, out sc_ray_segment seg)
 struct iso_sample {
     double t, f, df; // f = Psi - rho0 and df/dt
     dvec3 uvw;
+    dvec3 dudt; // parameter velocity J^-1 d (eq. 4.13): predicts the next sample's guess
     bool valid;
 };
 
@@ -678,7 +679,7 @@ layout(std430, binding = 14) buffer ScratchTransparent { transparent_rec scr_tra
 
 void iso_eval(int cell, double iso, double eps, double t, dvec3 guess, out iso_sample s)
 {
-    s.t = t, s.valid = false, s.uvw = guess, s.f = 0.0LF, s.df = 0.0LF;
+    s.t = t, s.valid = false, s.uvw = guess, s.dudt = dvec3(0.0LF), s.f = 0.0LF, s.df = 0.0LF;
     // Slack 1e-6 in parameters: segment ends come from face hits accurate to ~1e-10.
     sc_point_eval pe;
     bool ok = sc_volume_point_eval(cell, g_fr, t, guess, eps, u_point_eval_iters, 1e-6LF, pe);
@@ -691,6 +692,7 @@ void iso_eval(int cell, double iso, double eps, double t, dvec3 guess, out iso_s
     if (!sc_volume_param_velocity(pe.jac, g_fr.d, dudt))
         return;
     s.uvw = pe.uvw;
+    s.dudt = dudt;
     s.f = psi - iso;
     s.df = dot(dudt, grad); // eq. 4.12
     s.valid = true;
@@ -715,6 +717,28 @@ bool sc_volume_iso_normal(int cell, dvec3 uvw, dvec3 d, out dvec3 n)
     return true;
 }
 
+// Newton's initial guess for the sample at t after a: the first-order prediction
+// a.uvw + (t - a.t) a.dudt, clamped into the cell (iso_search.c: a's own parameters are a poor
+// guess an adaptive step of up to t_max ahead).
+void iso_eval_from(int cell, double iso, double eps, iso_sample a, double t, out iso_sample s)
+{
+    iso_eval(cell, iso, eps, t, clamp(a.uvw + (t - a.t) * a.dudt, dvec3(0.0LF), dvec3(1.0LF)), s);
+}
+
+// The sample dt ahead of a (at most t_end); a failed point evaluation halves the step down to
+// t_min before the ray is taken to have left the cell (iso_search.c). Adds the evaluations to used.
+void iso_step(int cell, double iso, double eps, iso_sample a, double dt, double t_min, double t_end,
+              out iso_sample b, inout int used)
+{
+    for (int it = 0; it < 64; ++it) {
+        iso_eval_from(cell, iso, eps, a, min(a.t + dt, t_end), b);
+        ++used;
+        if (b.valid || !(0.5LF * dt >= t_min))
+            break;
+        dt *= 0.5LF;
+    }
+}
+
 // Bisection of a bracketed crossing down to eps_t, then the regula-falsi point of the last bracket.
 sc_iso_hit bisect(int cell, double iso, double eps, iso_sample lo, iso_sample hi, double eps_t)
 {
@@ -722,7 +746,7 @@ sc_iso_hit bisect(int cell, double iso, double eps, iso_sample lo, iso_sample hi
         if (!(hi.t - lo.t > eps_t))
             break;
         iso_sample m;
-        iso_eval(cell, iso, eps, 0.5LF * (lo.t + hi.t), lo.uvw, m);
+        iso_eval_from(cell, iso, eps, lo, 0.5LF * (lo.t + hi.t), m);
         if (!m.valid)
             break;
         if ((m.f > 0.0LF) == (lo.f > 0.0LF))
@@ -768,15 +792,14 @@ int search(sc_ray_segment seg, double iso, bool equidistant, double t_min, doubl
             double delta = a.df != 0.0LF ? -a.f / a.df : -1.0LF;            // eq. 4.11
             dt = delta >= 0.0LF && delta < t_max ? max(t_min, delta) : t_max; // eq. 4.10
         }
-        iso_eval(cell, iso, eps, min(a.t + dt, seg.t1), a.uvw, b);
-        ++used;
+        iso_step(cell, iso, eps, a, dt, t_min, seg.t1, b, used);
         if (!b.valid)
             break; // left the cell: the segment ends here
         if (!equidistant && (a.f > 0.0LF) == (b.f > 0.0LF) && used < max_samples) {
             double s;
             if (sc_hermite_sign_extremum(a.f, a.df, b.f, b.df, b.t - a.t, s) && s > 0.5LF * t_min) {
                 iso_sample e;
-                iso_eval(cell, iso, eps, a.t + s, a.uvw, e);
+                iso_eval_from(cell, iso, eps, a, a.t + s, e);
                 ++used;
                 if (e.valid)
                     b = e;

@@ -48,7 +48,8 @@ static sc_status run_qhull(const double *pts, const double *uvs, int n, sc_volum
         out->tris = sc_calloc((size_t)qh->num_facets * 3 + 1, sizeof *out->tris);
         out->pos = sc_calloc((size_t)n * 3, sizeof *out->pos);
         out->uv = sc_calloc((size_t)n * 2, sizeof *out->uv);
-        if (!map || !out->tris || !out->pos || !out->uv) {
+        out->planes = sc_calloc((size_t)qh->num_facets * 4 + 1, sizeof *out->planes);
+        if (!map || !out->tris || !out->pos || !out->uv || !out->planes) {
             st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "no memory for a hull");
         } else {
             for (int i = 0; i < n; ++i)
@@ -66,6 +67,21 @@ static sc_status run_qhull(const double *pts, const double *uvs, int n, sc_volum
                 }
                 if (k != 3)
                     continue; /* "QJ" output is simplicial: every facet is a triangle */
+                const double *a = pts + 3 * id[0], *b = pts + 3 * id[1], *c = pts + 3 * id[2];
+                sc_vec3 nrm = sc_v3_cross(sc_v3(b[0] - a[0], b[1] - a[1], b[2] - a[2]),
+                                          sc_v3(c[0] - a[0], c[1] - a[1], c[2] - a[2]));
+                /* The clipping plane of the facet (sc_volume_hull_ray): qhull's unit normal of the
+                 * joggled hull, moved out to the farthest original point. A plane through the
+                 * facet's three original points is no good: a sliver of nearly collinear control
+                 * points (straight net rows: terrificPart01, chairStand) tilts by joggle / width
+                 * there and cut up to 4 % of the model size off the face's hull, so rays lost
+                 * their cell exits. The normals of a closed hull bound the polyhedron; the offsets
+                 * make it contain every control point, hence the face. */
+                const sc_vec3 fn = sc_v3(facet->normal[0], facet->normal[1], facet->normal[2]);
+                double offset = -INFINITY;
+                for (int q = 0; q < n; ++q)
+                    offset = fmax(offset, sc_v3_dot(fn, sc_v3(pts[3 * q], pts[3 * q + 1], pts[3 * q + 2])));
+                const double sgn = sc_v3_dot(nrm, fn) < 0 ? -1.0 : 1.0;
                 for (int c = 0; c < 3; ++c) {
                     if (map[id[c]] < 0) {
                         map[id[c]] = out->n_verts;
@@ -74,10 +90,9 @@ static sc_status run_qhull(const double *pts, const double *uvs, int n, sc_volum
                         ++out->n_verts;
                     }
                 }
-                const double *a = pts + 3 * id[0], *b = pts + 3 * id[1], *c = pts + 3 * id[2];
-                sc_vec3 nrm = sc_v3_cross(sc_v3(b[0] - a[0], b[1] - a[1], b[2] - a[2]),
-                                          sc_v3(c[0] - a[0], c[1] - a[1], c[2] - a[2]));
-                int flip = nrm.x * facet->normal[0] + nrm.y * facet->normal[1] + nrm.z * facet->normal[2] < 0;
+                int flip = sgn < 0;
+                double *pl = out->planes + 4 * out->n_tris;
+                pl[0] = fn.x, pl[1] = fn.y, pl[2] = fn.z, pl[3] = offset;
                 int *t = out->tris + 3 * out->n_tris++;
                 t[0] = map[id[0]], t[1] = map[id[flip ? 2 : 1]], t[2] = map[id[flip ? 1 : 2]];
             }
@@ -180,7 +195,7 @@ void sc_volume_hull_free(sc_volume_hull *h)
 {
     if (!h)
         return;
-    free(h->pos), free(h->uv), free(h->tris);
+    free(h->pos), free(h->uv), free(h->tris), free(h->planes);
     memset(h, 0, sizeof *h);
 }
 
@@ -236,15 +251,10 @@ int sc_volume_hull_ray(const sc_volume_hull *h, const double o[3], const double 
     int tri_lo = -1, tri_hi = -1;
     const sc_vec3 O = sc_v3(o[0], o[1], o[2]), D = sc_v3(d[0], d[1], d[2]);
     for (int i = 0; i < h->n_tris; ++i) {
-        const int *t = h->tris + 3 * i;
-        sc_vec3 a = sc_v3(h->pos[3 * t[0]], h->pos[3 * t[0] + 1], h->pos[3 * t[0] + 2]);
-        sc_vec3 b = sc_v3(h->pos[3 * t[1]], h->pos[3 * t[1] + 1], h->pos[3 * t[1] + 2]);
-        sc_vec3 c = sc_v3(h->pos[3 * t[2]], h->pos[3 * t[2] + 1], h->pos[3 * t[2] + 2]);
-        sc_vec3 n = sc_v3_cross(sc_v3_sub(b, a), sc_v3_sub(c, a));
-        if (sc_v3_dot(n, n) == 0)
-            continue; /* a degenerate sliver; its neighbours carry the plane */
-        /* Inside: n.(x - a) <= 0. */
-        const double den = sc_v3_dot(n, D), num = sc_v3_dot(n, sc_v3_sub(a, O));
+        /* Inside: n.x <= offset. */
+        const double *pl = h->planes + 4 * i;
+        const sc_vec3 n = sc_v3(pl[0], pl[1], pl[2]);
+        const double den = sc_v3_dot(n, D), num = pl[3] - sc_v3_dot(n, O);
         if (den == 0) {
             if (num < 0)
                 return 0;
@@ -256,7 +266,9 @@ int sc_volume_hull_ray(const sc_volume_hull *h, const double o[3], const double 
         else if (den > 0 && tp < hi)
             hi = tp, tri_hi = i;
     }
-    if (tri_lo < 0 || tri_hi < 0 || lo > hi)
+    if (tri_lo < 0 || tri_hi < 0)
+        return 0;
+    if (lo > hi)
         return 0;
     *t0 = lo, *t1 = hi;
     if (uv0)

@@ -16,10 +16,12 @@
 
 typedef struct sc_volume_hull {
     int n_verts, n_tris;
-    double *pos; /* 3 per vertex */
-    double *uv;  /* 2 per vertex: face parameters of the control point it came from */
-    int *tris;   /* 3 per triangle, counter-clockwise seen from outside (outward normal) */
-    int flat;    /* 1 if the net was planar and a prism was built */
+    double *pos;    /* 3 per vertex */
+    double *uv;     /* 2 per vertex: face parameters of the control point it came from */
+    int *tris;      /* 3 per triangle, counter-clockwise seen from outside (outward normal) */
+    double *planes; /* 4 per triangle: unit outward normal n and offset c of its facet, inside
+                       n.x <= c (qhull's normal, offset to the farthest control point) */
+    int flat;       /* 1 if the net was planar and a prism was built */
 } sc_volume_hull;
 
 /* Hull of surface s (homogeneous net, positive weights). min_half_thickness is the prism half
@@ -34,8 +36,8 @@ void sc_volume_hulls_free(sc_volume_hull *h, int n);
 
 /* What rasterising the hull gives one pixel: ray o + t d (d need not be unit) enters at t0 and
  * leaves at t1 (t0 <= t1), with the face parameters interpolated over the entry and exit
- * triangles. Returns 0 if the ray misses the hull. Exact for a convex polyhedron (clipping by
- * every triangle's plane). */
+ * triangles. Returns 0 if the ray misses the hull. Exact for the convex polyhedron of the facet
+ * planes (clipping by each). */
 int sc_volume_hull_ray(const sc_volume_hull *h, const double o[3], const double d[3], double *t0, double *t1,
                        double uv0[2], double uv1[2]);
 

@@ -10,7 +10,8 @@
 typedef struct iso_sample {
     double t, f, df; /* f = Psi - rho0 and df/dt */
     double uvw[3];
-    int valid; /* converged inside the cell (with slack) */
+    double dudt[3]; /* parameter velocity J^-1 d (eq. 4.13): predicts the next sample's guess */
+    int valid;      /* converged inside the cell (with slack) */
 } iso_sample;
 
 typedef struct iso_ctx {
@@ -37,6 +38,7 @@ static void iso_eval(const iso_ctx *c, double t, const double guess[3], iso_samp
     if (!sc_volume_param_velocity(pe.jac, c->fr->d, dudt))
         return;
     memcpy(s->uvw, pe.uvw, sizeof s->uvw);
+    memcpy(s->dudt, dudt, sizeof s->dudt);
     s->f = psi - c->iso;
     s->df = dudt[0] * grad[0] + dudt[1] * grad[1] + dudt[2] * grad[2]; /* eq. 4.12 */
     s->valid = 1;
@@ -61,13 +63,24 @@ int sc_volume_iso_normal(const sc_volume_cell *cell, const double uvw[3], const 
     return 1;
 }
 
+/* Newton's initial guess for the sample at t after a: the first-order prediction
+ * a.uvw + (t - a.t) a.dudt, clamped into the cell. a's own parameters are a poor guess an
+ * adaptive step of up to t_max = S/2n ahead, where Newton may leave its basin. */
+static void iso_eval_from(const iso_ctx *c, const iso_sample *a, double t, iso_sample *s)
+{
+    double guess[3];
+    for (int k = 0; k < 3; ++k)
+        guess[k] = fmin(fmax(a->uvw[k] + (t - a->t) * a->dudt[k], 0.0), 1.0);
+    iso_eval(c, t, guess, s);
+}
+
 /* Bisection of a bracketed crossing down to eps_t, then the regula-falsi point of the last
  * bracket; one point evaluation per halving. */
 static void bisect(const iso_ctx *c, iso_sample lo, iso_sample hi, double eps_t, sc_iso_hit *hit)
 {
     for (int it = 0; it < 64 && hi.t - lo.t > eps_t; ++it) {
         iso_sample m;
-        iso_eval(c, 0.5 * (lo.t + hi.t), lo.uvw, &m);
+        iso_eval_from(c, &lo, 0.5 * (lo.t + hi.t), &m);
         if (c->stats)
             ++c->stats->bisect_evals;
         if (!m.valid)
@@ -84,6 +97,21 @@ static void bisect(const iso_ctx *c, iso_sample lo, iso_sample hi, double eps_t,
     hit->value = c->iso;
     if (!sc_volume_iso_normal(c->cell, hit->uvw, c->fr->d, hit->normal))
         hit->normal[0] = -c->fr->d[0], hit->normal[1] = -c->fr->d[1], hit->normal[2] = -c->fr->d[2];
+}
+
+/* The sample dt ahead of a (at most t_end). A step whose point evaluation fails is halved down
+ * to t_min before the ray is taken to have left the cell: a failed long step must not skip what
+ * short steps find (camembert.xml lost a crossing just before the segment end that way). */
+static void iso_step(const iso_ctx *c, const iso_sample *a, double dt, double t_min, double t_end,
+                     iso_sample *b, int *used)
+{
+    for (int it = 0; it < 64; ++it) { /* bounded like the GLSL; dt/t_min < 2^64 in practice */
+        iso_eval_from(c, a, fmin(a->t + dt, t_end), b);
+        ++*used;
+        if (b->valid || !(0.5 * dt >= t_min))
+            break;
+        dt *= 0.5;
+    }
 }
 
 /* Shared loop: adaptive (step from eq. 4.10) when equidistant == 0, else fixed steps. */
@@ -114,15 +142,14 @@ static int search(const sc_volume_cell *cell, const sc_ray_frame *fr, const sc_r
             const double delta = a.df != 0 ? -a.f / a.df : -1;             /* eq. 4.11 */
             dt = delta >= 0 && delta < t_max ? fmax(t_min, delta) : t_max; /* eq. 4.10 */
         }
-        iso_eval(&c, fmin(a.t + dt, seg->t1), a.uvw, &b);
-        ++used;
+        iso_step(&c, &a, dt, t_min, seg->t1, &b, &used);
         if (!b.valid)
             break; /* left the cell: the segment ends here */
         if (!equidistant && !desc->no_extremum && (a.f > 0) == (b.f > 0) && used < max_samples) {
             double s;
             if (sc_hermite_sign_extremum(a.f, a.df, b.f, b.df, b.t - a.t, &s) && s > 0.5 * t_min) {
                 iso_sample e;
-                iso_eval(&c, a.t + s, a.uvw, &e);
+                iso_eval_from(&c, &a, a.t + s, &e);
                 ++used;
                 if (e.valid)
                     b = e;
