@@ -45,6 +45,7 @@ bench: build
 	./$(BUILD)/splinecast bench trim --append bench/RESULTS.md
 	./$(BUILD)/splinecast bench trim --gpu --append bench/RESULTS.md
 	./$(BUILD)/splinecast bench aa --append bench/RESULTS.md
+	./$(BUILD)/splinecast bench iso --append bench/RESULTS.md
 
 samples: build
 	./$(BUILD)/gen_samples samples
