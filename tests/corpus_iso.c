@@ -13,7 +13,6 @@
 #include "io/gismo_xml.h"
 #include "volume/field_fit.h"
 #include "volume/iso_reference.h"
-#include "volume/ray_intervals.h"
 #include "volume/raycast_cpu.h"
 
 #include <math.h>
@@ -42,14 +41,21 @@ static void load_scene(const char *path, const sc_expr *e, iso_scene *s)
         fail_msg("%s: preprocessing: %s", path, err.message);
 }
 
+/* The corpus volume files (skips the test without the data) and the generated field. */
+static int corpus_volumes(char ***paths, sc_expr **e)
+{
+    const int n = sc_test_data_dir() ? sc_test_list_files("volumes", ".xml", paths) : 0;
+    if (n == 0)
+        sc_test_skip_no_data();
+    assert_int_equal(sc_expr_parse("x*y + z", e, NULL), SC_OK);
+    return n;
+}
+
 static void test_corpus_volumes(void **state)
 {
     char **paths = NULL;
-    const int n = sc_test_data_dir() ? sc_test_list_files("volumes", ".xml", &paths) : 0;
-    if (n == 0)
-        sc_test_skip_no_data();
     sc_expr *e = NULL;
-    assert_int_equal(sc_expr_parse("x*y + z", &e, NULL), SC_OK);
+    const int n = corpus_volumes(&paths, &e);
     int rendered = 0;
     for (int i = 0; i < n; ++i) {
         sc_error err = {0};
@@ -80,21 +86,6 @@ static void test_corpus_volumes(void **state)
     print_message("%d volumes rendered\n", rendered);
 }
 
-/* First opaque hit of the C reference of pass 3 (ray_intervals + raycast_cpu), INFINITY if none;
- * adds the isosurface search's point evaluations to *evals. */
-static double cpu_first_hit(const iso_scene *s, const sc_ray_frame *fr, double iso, double pixel,
-                            sc_iso_method method, long *evals)
-{
-    sc_face_interval iv[512];
-    const int n = sc_volume_ray_intervals(s->cells, s->faces, s->hulls, fr, &iso, 1, iv, 512, NULL);
-    const sc_iso_layer layer = {.value = iso, .opaque = 1};
-    const sc_raycast_desc d = {.pixel = pixel, .layers = &layer, .n_layers = 1, .iso_method = method};
-    sc_raycast_result res;
-    sc_volume_raycast_cpu(s->cells, s->faces, fr, iv, n, &d, &res);
-    *evals += res.iso_point_evals;
-    return res.hit ? res.opaque.t : INFINITY;
-}
-
 /* Hulls: 20 samples per face (hull_check.h). Rays: 40 pixels per volume of a 256 x 256 view;
  * a hit is right when it is within 1e-3 of the model size of sc_volume_iso_reference's (the
  * issue's accuracy bound). Adaptive sampling (eq. 4.9-4.15) must be right wherever equidistant
@@ -106,11 +97,8 @@ static void test_corpus_cpu_rays(void **state)
 {
     (void)state;
     char **paths = NULL;
-    const int n = sc_test_data_dir() ? sc_test_list_files("volumes", ".xml", &paths) : 0;
-    if (n == 0)
-        sc_test_skip_no_data();
     sc_expr *e = NULL;
-    assert_int_equal(sc_expr_parse("x*y + z", &e, NULL), SC_OK);
+    const int n = corpus_volumes(&paths, &e);
     sc_rng rng = {2026};
     int rays = 0, wrong_adaptive = 0, wrong_equidistant = 0, flat = 0, solid = 0;
     long evals_adaptive = 0, evals_equidistant = 0;
@@ -132,8 +120,12 @@ static void test_corpus_cpu_rays(void **state)
             int c_ref;
             const double ref =
                 sc_volume_iso_reference(s.cells, oo, dd, iso, NULL, &t_ref, &c_ref) ? t_ref : INFINITY;
-            const double ta = cpu_first_hit(&s, &fr, iso, pixel, SC_ISO_ADAPTIVE, &evals_adaptive);
-            const double te = cpu_first_hit(&s, &fr, iso, pixel, SC_ISO_EQUIDISTANT, &evals_equidistant);
+            sc_raycast_result ra, re;
+            const double ta = sc_volume_raycast_first_hit(s.cells, s.faces, s.hulls, &fr, iso, pixel,
+                                                          SC_FACE_ROOT_ISOLATION, SC_ISO_ADAPTIVE, &ra);
+            const double te = sc_volume_raycast_first_hit(s.cells, s.faces, s.hulls, &fr, iso, pixel,
+                                                          SC_FACE_ROOT_ISOLATION, SC_ISO_EQUIDISTANT, &re);
+            evals_adaptive += ra.iso_point_evals, evals_equidistant += re.iso_point_evals;
             const int bad_a = isinf(ref) != isinf(ta) || (!isinf(ref) && fabs(ta - ref) > tol);
             const int bad_e = isinf(ref) != isinf(te) || (!isinf(ref) && fabs(te - ref) > tol);
             if (bad_a && !bad_e)

@@ -19,7 +19,6 @@
 #include "render/volume/iso_renderer.h"
 #include "volume/field_fit.h"
 #include "volume/iso_reference.h"
-#include "volume/ray_intervals.h"
 
 #include <dirent.h>
 #include <math.h>
@@ -27,7 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { MAX_MODELS = 64, MAX_INTERVALS = 512 };
+enum { MAX_MODELS = 64 };
 
 typedef struct bench_row {
     char name[64];
@@ -68,16 +67,24 @@ static double cpu_ray(const sc_volume_cells *cells, const sc_volume_faces *faces
                       const sc_ray_frame *fr, double iso, double pixel, sc_face_method fm, sc_iso_method im,
                       long *evals)
 {
-    static sc_face_interval iv[MAX_INTERVALS];
-    const int n = sc_volume_ray_intervals(cells, faces, hulls, fr, &iso, 1, iv, MAX_INTERVALS, NULL);
-    const sc_iso_layer layer = {.value = iso, .opaque = 1};
-    const sc_raycast_desc d = {
-        .pixel = pixel, .layers = &layer, .n_layers = 1, .face_method = fm, .iso_method = im};
     sc_raycast_result res;
-    sc_volume_raycast_cpu(cells, faces, fr, iv, n, &d, &res);
+    const double t = sc_volume_raycast_first_hit(cells, faces, hulls, fr, iso, pixel, fm, im, &res);
     if (evals)
         *evals += res.iso_point_evals;
-    return res.hit ? res.opaque.t : INFINITY;
+    return t;
+}
+
+/* The bench's view of a model at w x h: the "iso" view fitted to its box, zoomed in 1.8x. */
+static sc_status bench_camera(const sc_volume_cells *cells, int w, int h, sc_camera *cam, sc_error *err)
+{
+    const double diag = sc_box3_diag(cells->aabb);
+    const sc_vec3 centre = sc_v3_scale(sc_v3_add(cells->aabb.min, cells->aabb.max), 0.5);
+    sc_status st = sc_camera_view("iso", centre, 0.5 * diag, w, h, cam, err);
+    if (st == SC_OK) {
+        sc_camera_fit(cam, centre, 0.5 * diag);
+        sc_camera_zoom(cam, 1.8);
+    }
+    return st;
 }
 
 static sc_status bench_model(sc_gpu_context *gpu, const char *path, const char *field, const sc_expr *gen,
@@ -100,13 +107,10 @@ static sc_status bench_model(sc_gpu_context *gpu, const char *path, const char *
     if (st != SC_OK)
         goto done;
     const double iso = 0.5 * (cells->attr_min + cells->attr_max), diag = sc_box3_diag(cells->aabb);
-    const sc_vec3 centre = sc_v3_scale(sc_v3_add(cells->aabb.min, cells->aabb.max), 0.5);
     sc_camera cam;
-    st = sc_camera_view("iso", centre, 0.5 * diag, w, h, &cam, err);
+    st = bench_camera(cells, w, h, &cam, err);
     if (st != SC_OK)
         goto done;
-    sc_camera_fit(&cam, centre, 0.5 * diag);
-    sc_camera_zoom(&cam, 1.8);
     const sc_frame_desc fd = {.width = w, .height = h};
     const sc_iso_renderer_desc d = {.values = &iso, .n_values = 1};
     st = sc_frame_create(gpu, &fd, &frame, err);
@@ -132,11 +136,9 @@ static sc_status bench_model(sc_gpu_context *gpu, const char *path, const char *
     /* Variant comparisons on a fixed pseudo-random set of pixels (seed 12345) of the same view
      * at the ray resolution. */
     sc_camera rcam;
-    st = sc_camera_view("iso", centre, 0.5 * diag, rw, rh, &rcam, err);
+    st = bench_camera(cells, rw, rh, &rcam, err);
     if (st != SC_OK)
         goto done;
-    sc_camera_fit(&rcam, centre, 0.5 * diag);
-    sc_camera_zoom(&rcam, 1.8);
     const double pixel = sc_iso_renderer_pixel(&rcam, cells->aabb), tol = 1e-3 * diag;
     uint64_t seed = 12345;
     for (int k = 0; k < rays; ++k) {

@@ -1,6 +1,8 @@
 /* Pass 3 for one ray: face hits, segment classification, isosurface search (thesis Fig. 4.3). */
 #include "volume/raycast_cpu.h"
 
+#include "volume/ray_intervals.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -112,4 +114,24 @@ int sc_volume_raycast_cpu(const sc_volume_cells *cells, const sc_volume_faces *f
             insert_hit(&s, &hits[k], desc->pixel);
     }
     return process(cells, faces, fr, desc, &s, INFINITY, res);
+}
+
+double sc_volume_raycast_first_hit(const sc_volume_cells *cells, const sc_volume_faces *faces,
+                                   const sc_volume_hull *hulls, const sc_ray_frame *fr, double iso,
+                                   double pixel, sc_face_method face_method, sc_iso_method iso_method,
+                                   sc_raycast_result *res)
+{
+    sc_face_interval iv[SC_RAYCAST_MAX_INTERVALS];
+    const int n =
+        sc_volume_ray_intervals(cells, faces, hulls, fr, &iso, 1, iv, SC_RAYCAST_MAX_INTERVALS, NULL);
+    const sc_iso_layer layer = {.value = iso, .opaque = 1};
+    const sc_raycast_desc d = {.pixel = pixel,
+                               .layers = &layer,
+                               .n_layers = 1,
+                               .face_method = face_method,
+                               .iso_method = iso_method};
+    sc_raycast_result local;
+    sc_raycast_result *r = res ? res : &local;
+    sc_volume_raycast_cpu(cells, faces, fr, iv, n, &d, r);
+    return r->hit ? r->opaque.t : INFINITY;
 }

@@ -6,6 +6,7 @@
 #ifndef SC_VOLUME_RAYCAST_CPU_H
 #define SC_VOLUME_RAYCAST_CPU_H
 
+#include "volume/hull.h"
 #include "volume/iso_search.h"
 
 /* Fixed per-ray budgets, as the GPU version has: face hits kept while a ray is processed, and
@@ -54,5 +55,15 @@ typedef struct sc_raycast_result {
 int sc_volume_raycast_cpu(const sc_volume_cells *cells, const sc_volume_faces *faces, const sc_ray_frame *fr,
                           const sc_face_interval *intervals, int n_intervals, const sc_raycast_desc *desc,
                           sc_raycast_result *res);
+
+/* The C reference of passes 1-3 for one pixel ray and one opaque isovalue: the intervals of the
+ * culled hulls (sc_volume_ray_intervals, up to SC_RAYCAST_MAX_INTERVALS), then
+ * sc_volume_raycast_cpu. Returns the first hit's t, INFINITY if none; res (may be NULL) gets the
+ * counters. For tests and benchmarks that compare the variants. */
+#define SC_RAYCAST_MAX_INTERVALS 512
+double sc_volume_raycast_first_hit(const sc_volume_cells *cells, const sc_volume_faces *faces,
+                                   const sc_volume_hull *hulls, const sc_ray_frame *fr, double iso,
+                                   double pixel, sc_face_method face_method, sc_iso_method iso_method,
+                                   sc_raycast_result *res);
 
 #endif
