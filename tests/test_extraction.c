@@ -12,6 +12,7 @@
 #include "support/test_util.h"
 
 #include "math/bezier.h"
+#include "math/nurbs_restrict.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -348,12 +349,75 @@ static void test_volume_extraction(void **state)
     print_message("volume extraction vs Cox-de Boor (30 volumes x 35 params): %.2e\n", worst);
 }
 
+/* Restriction to a sub-range (IGES 126 V0..V1, 128 U0..V1): the restricted surface has the
+ * sub-range as its domain and equals the original there (Cox-de Boor on both, 1e-9), with
+ * ranges ending at random values, at existing knots and at the domain ends. */
+static void test_surface_restrict(void **state)
+{
+    (void)state;
+    const uint64_t seed = 0x5e571c7;
+    sc_rng rng = {seed};
+    double worst = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        const int pu = rand_int(&rng, 1, 5), pv = rand_int(&rng, 1, 5);
+        const int nu = pu + 1 + rand_int(&rng, 0, 5), nv = pv + 1 + rand_int(&rng, 0, 5);
+        const int cu = (int)(sc_rng_next(&rng) & 1), cv = (int)(sc_rng_next(&rng) & 1);
+        sc_nurbs_surface s, r;
+        assert_int_equal(sc_nurbs_surface_init(&s, pu, pv, nu, nv), SC_OK);
+        random_knots(&rng, nu, pu, cu, s.knots_u);
+        random_knots(&rng, nv, pv, cv, s.knots_v);
+        random_points(&rng, (size_t)nu * (size_t)nv, 3, s.ctrl, s.weights);
+        assert_int_equal(sc_nurbs_surface_validate(&s, NULL), SC_OK);
+        double u0, u1, v0, v1, a[4];
+        sc_nurbs_surface_domain(&s, &u0, &u1, &v0, &v1);
+        const double lo[2] = {u0, v0}, hi[2] = {u1, v1};
+        for (int d = 0; d < 2; ++d) {
+            const double *kn = d ? s.knots_v : s.knots_u;
+            const int n = d ? nv : nu, p = d ? pv : pu, kind = trial % 3;
+            double x = sc_rng_range(&rng, lo[d], hi[d]), y = sc_rng_range(&rng, lo[d], hi[d]);
+            if (kind == 1) /* an existing interior knot (or the domain end) as one end */
+                x = kn[rand_int(&rng, p, n)];
+            a[2 * d] = fmin(x, y), a[2 * d + 1] = kind == 2 ? hi[d] : fmax(x, y);
+            if (!(a[2 * d + 1] > a[2 * d]))
+                a[2 * d] = lo[d], a[2 * d + 1] = hi[d];
+        }
+        assert_int_equal(sc_nurbs_surface_init(&r, pu, pv, nu, nv), SC_OK);
+        memcpy(r.knots_u, s.knots_u, sizeof(double) * (size_t)(nu + pu + 1));
+        memcpy(r.knots_v, s.knots_v, sizeof(double) * (size_t)(nv + pv + 1));
+        memcpy(r.ctrl, s.ctrl, sizeof(double) * 3 * (size_t)(nu * nv));
+        memcpy(r.weights, s.weights, sizeof(double) * (size_t)(nu * nv));
+        if (sc_nurbs_surface_restrict(&r, a[0], a[1], a[2], a[3]) != SC_OK)
+            fail_msg("seed %#llx trial %d: restrict to [%g,%g]x[%g,%g] failed", (unsigned long long)seed,
+                     trial, a[0], a[1], a[2], a[3]);
+        assert_int_equal(sc_nurbs_surface_validate(&r, NULL), SC_OK);
+        double ru0, ru1, rv0, rv1;
+        sc_nurbs_surface_domain(&r, &ru0, &ru1, &rv0, &rv1);
+        assert_true(ru0 == a[0] && ru1 == a[1] && rv0 == a[2] && rv1 == a[3]);
+        for (int k = 0; k < 30; ++k) {
+            const double u = k == 0 ? a[0] : k == 1 ? a[1] : sc_rng_range(&rng, a[0], a[1]);
+            const double v = k == 0 ? a[3] : k == 1 ? a[2] : sc_rng_range(&rng, a[2], a[3]);
+            double x[3], y[3];
+            sc_nurbs_surface_eval(&s, u, v, x);
+            sc_nurbs_surface_eval(&r, u, v, y);
+            for (int d = 0; d < 3; ++d) {
+                if (!(fabs(x[d] - y[d]) <= TOL))
+                    fail_msg("seed %#llx trial %d at (%.17g,%.17g): %.17g vs %.17g", (unsigned long long)seed,
+                             trial, u, v, x[d], y[d]);
+                worst = fmax(worst, fabs(x[d] - y[d]));
+            }
+        }
+        sc_nurbs_surface_free(&r);
+        sc_nurbs_surface_free(&s);
+    }
+    print_message("restricted vs original surface (40 surfaces x 30 params): %.2e\n", worst);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_curve_extraction),  cmocka_unit_test(test_knot_insertion),
         cmocka_unit_test(test_insert_rejects),    cmocka_unit_test(test_surface_extraction),
-        cmocka_unit_test(test_volume_extraction),
+        cmocka_unit_test(test_volume_extraction), cmocka_unit_test(test_surface_restrict),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -262,6 +262,39 @@ static void test_bspline_trimmed_face(void **state)
     sc_model_free(&m);
 }
 
+/* A standalone 128 with U0..V1 = [0.25, 0.75] x [0, 0.5] is only that part of the spline: the
+ * face's surface has the sub-range as its domain and the same parametrisation (S(u,v) =
+ * (4u, 2v, uv) there). 44 of the corpus's 116 B-spline surfaces carry such a sub-range. */
+static void test_bspline_surface_subrange(void **state)
+{
+    (void)state;
+    const ent e[] = {
+        {128, "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,0.,4.,2.,"
+              "1.,0.25,0.75,0.,0.5;"},
+    };
+    sc_model m;
+    sc_error err = {0};
+    sc_iges_stats st = {0};
+    assert_int_equal(read_entities(e, 1, "\n", &m, &err, &st), SC_OK);
+    assert_int_equal(m.n_faces, 1);
+    const sc_nurbs_surface *s = &m.faces[0].surface;
+    double u0, u1, v0, v1;
+    sc_nurbs_surface_domain(s, &u0, &u1, &v0, &v1);
+    sc_assert_near(u0, 0.25, 1e-15);
+    sc_assert_near(u1, 0.75, 1e-15);
+    sc_assert_near(v0, 0.0, 1e-15);
+    sc_assert_near(v1, 0.5, 1e-15);
+    const double uv[3][2] = {{0.25, 0}, {0.75, 0.5}, {0.4, 0.3}};
+    for (int k = 0; k < 3; ++k) {
+        double x[3];
+        sc_nurbs_surface_eval(s, uv[k][0], uv[k][1], x);
+        sc_assert_near(x[0], 4 * uv[k][0], 1e-14);
+        sc_assert_near(x[1], 2 * uv[k][1], 1e-14);
+        sc_assert_near(x[2], uv[k][0] * uv[k][1], 1e-14);
+    }
+    sc_model_free(&m);
+}
+
 /* Curves and points only: a model with 0 faces, not an error. */
 static void test_curves_only(void **state)
 {
@@ -622,6 +655,7 @@ int main(void)
         cmocka_unit_test(test_arc_parameter_map),
         cmocka_unit_test(test_revolution_face),
         cmocka_unit_test(test_bspline_trimmed_face),
+        cmocka_unit_test(test_bspline_surface_subrange),
         cmocka_unit_test(test_curves_only),
         cmocka_unit_test(test_spline_and_conic_curves),
         cmocka_unit_test(test_line_ends),

@@ -9,6 +9,7 @@
  * iges_map_apply() gives the exact correspondence (a Möbius function of tan(angle/2) per
  * segment), which surfaces of revolution and tabulated cylinders need for their trim curves. */
 #include "io/iges_file.h"
+#include "math/nurbs_restrict.h"
 
 #include "core/alloc.h"
 
@@ -290,61 +291,6 @@ static sc_status parametric_spline(iges_file *f, int idx, sc_nurbs_curve *c)
     return st;
 }
 
-static int multiplicity(const sc_nurbs_curve *c, double t, int *first)
-{
-    int m = 0;
-    *first = -1;
-    for (int i = 0; i < c->n_ctrl + c->degree + 1; ++i)
-        if (c->knots[i] == t) {
-            if (*first < 0)
-                *first = i;
-            ++m;
-        }
-    return m;
-}
-
-/* Restricts c to [a, b] inside its domain (126's V0, V1: the curve is only that part) by
- * raising a and b to multiplicity degree (Boehm insertion keeps the curve) and keeping the
- * control points between them. */
-static sc_status restrict_curve(sc_nurbs_curve *c, double a, double b)
-{
-    double t0, t1;
-    sc_nurbs_curve_domain(c, &t0, &t1);
-    int cut_a = a > t0, cut_b = b < t1, p = c->degree, first;
-    if (!cut_a && !cut_b)
-        return SC_OK;
-    if (!(b > a))
-        return SC_ERR_INVALID;
-    for (int end = 0; end < 2; ++end) {
-        double t = end ? b : a;
-        if (!(end ? cut_b : cut_a))
-            continue;
-        int r = p - multiplicity(c, t, &first);
-        if (r > 0 && sc_nurbs_curve_insert_knot(c, t, r, c) != SC_OK)
-            return SC_ERR_INVALID;
-    }
-    int lo = 0, hi = c->n_ctrl + p;
-    if (cut_a) {
-        int m = multiplicity(c, a, &first);
-        lo = first + m - p - 1;
-    }
-    if (cut_b) {
-        multiplicity(c, b, &first);
-        hi = first + p;
-    }
-    sc_nurbs_curve r;
-    if (lo < 0 || sc_nurbs_curve_init(&r, p, hi - lo - p, c->dim) != SC_OK)
-        return SC_ERR_INVALID;
-    memcpy(r.knots, c->knots + lo, sizeof(double) * (size_t)(hi - lo + 1));
-    r.knots[0] = cut_a ? a : r.knots[0];
-    r.knots[hi - lo] = cut_b ? b : r.knots[hi - lo];
-    memcpy(r.ctrl, c->ctrl + (size_t)lo * (size_t)c->dim, sizeof(double) * (size_t)r.n_ctrl * (size_t)c->dim);
-    memcpy(r.weights, c->weights + lo, sizeof(double) * (size_t)r.n_ctrl);
-    sc_nurbs_curve_free(c);
-    *c = r;
-    return SC_OK;
-}
-
 /* 126 (§4.23): K, M, PROP1-4, knots T(-M..N+M), weights W(0..K), points P(0..K), V0, V1. */
 static sc_status rational_bspline(iges_file *f, int idx, sc_nurbs_curve *c)
 {
@@ -379,7 +325,7 @@ static sc_status rational_bspline(iges_file *f, int idx, sc_nurbs_curve *c)
         /* Only a proper sub-range is applied; V0, V1 outside the knot range are rounding. */
         double a = fmax(v[0], t0), b = fmin(v[1], t1), eps = 1e-12 * (t1 - t0);
         if ((a > t0 + eps || b < t1 - eps) && b > a &&
-            restrict_curve(c, a > t0 + eps ? a : t0, b < t1 - eps ? b : t1))
+            sc_nurbs_curve_restrict(c, a > t0 + eps ? a : t0, b < t1 - eps ? b : t1))
             return iges_fail(f, idx, SC_ERR_INVALID, "cannot restrict the curve to [%g, %g]", v[0], v[1]);
     }
     return SC_OK;

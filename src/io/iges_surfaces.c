@@ -7,6 +7,7 @@
  * over the box of their trim curves once those are known (iges_plane_patch). Their IGES
  * parameters are the coordinates in that frame, so the patch is parametrised by them. */
 #include "io/iges_file.h"
+#include "math/nurbs_restrict.h"
 
 #include "core/alloc.h"
 #include "model/fit.h"
@@ -120,6 +121,22 @@ static sc_status bspline_surface(iges_file *f, int idx, sc_nurbs_surface *s)
             s->weights[i] = 1.0;
     if (sc_nurbs_surface_validate(s, f->err) != SC_OK)
         return iges_blame(f, idx, SC_ERR_INVALID);
+    /* U0, U1, V0, V1: the surface is only that part of the spline (44 of the corpus's 116 use a
+     * proper sub-range). Like 126's V0, V1 only a proper sub-range is applied; ends outside the
+     * knot range are rounding. */
+    double r[4];
+    const int at = p + nu + nv + 4 * (int)n;
+    if (np >= at + 3 && iges_reals(f, idx, at, 4, r) == SC_OK) {
+        double u0, u1, v0, v1;
+        sc_nurbs_surface_domain(s, &u0, &u1, &v0, &v1);
+        const double eu = 1e-12 * (u1 - u0), ev = 1e-12 * (v1 - v0);
+        const double a = r[0] > u0 + eu ? r[0] : u0, b = r[1] < u1 - eu ? r[1] : u1;
+        const double c = r[2] > v0 + ev ? r[2] : v0, d = r[3] < v1 - ev ? r[3] : v1;
+        if ((a > u0 || b < u1 || c > v0 || d < v1) && b > a && d > c &&
+            sc_nurbs_surface_restrict(s, a, b, c, d) != SC_OK)
+            return iges_fail(f, idx, SC_ERR_INVALID, "cannot restrict the surface to [%g, %g] x [%g, %g]",
+                             r[0], r[1], r[2], r[3]);
+    }
     return SC_OK;
 }
 
