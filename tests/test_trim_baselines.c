@@ -9,6 +9,7 @@
 #include "support/test_util.h"
 #include "support/trim_faces.h"
 
+#include "trim/curve_words.h"
 #include "trim/methods.h"
 #include "trim/reference.h"
 
@@ -137,7 +138,7 @@ typedef struct method_run {
     const char *name;
     sc_status (*serialize)(const sc_trim_segment *, int, const sc_face *, const sc_trim_build_desc *,
                            sc_trim_buffer *, sc_error *);
-    sc_trim_hit (*classify)(const uint32_t *, uint32_t, sc_vec2);
+    sc_trim_hit (*classify)(const uint32_t *, uint32_t, sc_vec2, float);
     sc_trim_buffer buf;
     uint32_t offset[N_FACES];
     int disagree, excused, hits_off, evals;
@@ -200,7 +201,7 @@ static void test_agree_with_reference(void **state)
             int truth = sc_trim_reference_classify(ref, p);
             for (int r = 0; r < 2; ++r) {
                 method_run *mr = &runs[r];
-                sc_trim_hit h = mr->classify(mr->buf.words, mr->offset[fi], p);
+                sc_trim_hit h = mr->classify(mr->buf.words, mr->offset[fi], p, SC_TRIM_RADIUS_UNLIMITED);
                 mr->evals += h.curve_evals;
                 if (h.inside != truth) {
                     /* the exact distance is costly: only a disagreement needs it */
@@ -252,13 +253,13 @@ static void test_empty_and_invalid(void **state)
     sc_status (*ser[2])(const sc_trim_segment *, int, const sc_face *, const sc_trim_build_desc *,
                         sc_trim_buffer *,
                         sc_error *) = {sc_trim_double_binary_serialize, sc_trim_curve_list_serialize};
-    sc_trim_hit (*cls[2])(const uint32_t *, uint32_t, sc_vec2) = {sc_trim_double_binary_classify,
-                                                                  sc_trim_curve_list_classify};
+    sc_trim_hit (*cls[2])(const uint32_t *, uint32_t, sc_vec2, float) = {sc_trim_double_binary_classify,
+                                                                         sc_trim_curve_list_classify};
     for (int r = 0; r < 2; ++r) {
         sc_trim_buffer b = {0};
         sc_error err = {0};
         assert_int_equal(ser[r](NULL, 0, NULL, NULL, &b, &err), SC_OK);
-        sc_trim_hit h = cls[r](b.words, 0, sc_v2(3, -7));
+        sc_trim_hit h = cls[r](b.words, 0, sc_v2(3, -7), SC_TRIM_RADIUS_UNLIMITED);
         assert_int_equal(h.inside, 1);
         assert_int_equal(h.has_boundary, 0);
         size_t before = b.n_words;

@@ -10,6 +10,7 @@
 #include "support/test_util.h"
 
 #include "trim/coverage.h"
+#include "trim/curve_words.h"
 #include "trim/methods.h"
 
 #include <math.h>
@@ -364,6 +365,36 @@ static void edge_face(const edge *de, sc_face *f)
     assert_int_equal(sc_face_add_loop(f, &loop), SC_OK);
 }
 
+/* The boundary search radius (partition.h) changes nothing that is used: within
+ * sc_trim_coverage_radius(J) the coverage equals the unlimited search's (coverage.h argues
+ * why), and radius 0 gives the same parity without any boundary. Also for a pixel 3 px away
+ * (binary coverage): a radius of a third of that offers nothing, coverage stays the same. */
+static void check_radius(const sc_trim_buffer *b, sc_vec2 p, const double J[4],
+                         const sc_coverage_table *table, const sc_trim_hit *unlimited, int seed)
+{
+    sc_trim_buffer one = *b;
+    uint32_t off = 0;
+    one.face_offset = &off, one.n_faces = 1;
+    double want = sc_trim_coverage(unlimited, p, J, table);
+    sc_trim_hit hr = sc_trim_classify_within(&one, 0, p, sc_trim_coverage_radius(J));
+    sc_trim_hit h0 = sc_trim_classify_within(&one, 0, p, 0.0);
+    if (hr.inside != unlimited->inside || sc_trim_coverage(&hr, p, J, table) != want)
+        fail_msg("seed %d %s: coverage %.9g within the coverage radius, %.9g unlimited", seed,
+                 sc_trim_method_name(b->method), sc_trim_coverage(&hr, p, J, table), want);
+    if (h0.inside != unlimited->inside || h0.has_boundary)
+        fail_msg("seed %d %s: radius 0 gives inside %d boundary %d (unlimited: inside %d)", seed,
+                 sc_trim_method_name(b->method), h0.inside, h0.has_boundary, unlimited->inside);
+    /* the same pixel shifted 3 px along the domain's first pixel axis, seen with radius 1 px */
+    sc_vec2 far = sc_v2(p.x + 3 * J[0], p.y + 3 * J[2]);
+    sc_trim_hit hu = sc_trim_classify(&one, 0, far);
+    sc_trim_hit hf = sc_trim_classify_within(&one, 0, far, sc_trim_coverage_radius(J));
+    if (hf.inside != hu.inside ||
+        sc_trim_coverage(&hf, far, J, table) != sc_trim_coverage(&hu, far, J, table))
+        fail_msg("seed %d %s: coverage 3 px away %.9g within the radius, %.9g unlimited", seed,
+                 sc_trim_method_name(b->method), sc_trim_coverage(&hf, far, J, table),
+                 sc_trim_coverage(&hu, far, J, table));
+}
+
 /* For each edge kind: many edges x Jacobians x pixels whose footprint straddles the edge. */
 static void run_kind(edge_kind kind, int n_pixels, err_stats st[SRC_COUNT], const sc_coverage_table *table)
 {
@@ -424,9 +455,12 @@ static void run_kind(edge_kind kind, int n_pixels, err_stats st[SRC_COUNT], cons
             if (hit.inside != edge_inside(&de, p))
                 fail_msg("seed %d: bisection parity %d disagrees with exact classification", seed, parity);
             stats_add(&st[SRC_OWN], fabs(sc_trim_coverage(&hit, p, J, table) - truth), seed, &hit);
-            sc_trim_hit hl = sc_trim_curve_list_classify(bufs[0].words, 0, p);
-            sc_trim_hit hd = sc_trim_double_binary_classify(bufs[1].words, 0, p);
-            sc_trim_hit hk = sc_trim_kd_classify(bufs[2].words, 0, p);
+            sc_trim_hit hl = sc_trim_curve_list_classify(bufs[0].words, 0, p, SC_TRIM_RADIUS_UNLIMITED);
+            sc_trim_hit hd = sc_trim_double_binary_classify(bufs[1].words, 0, p, SC_TRIM_RADIUS_UNLIMITED);
+            sc_trim_hit hk = sc_trim_kd_classify(bufs[2].words, 0, p, SC_TRIM_RADIUS_UNLIMITED);
+            const sc_trim_hit unlimited[3] = {hl, hd, hk};
+            for (int m = 0; m < 3; ++m)
+                check_radius(&bufs[m], p, J, table, &unlimited[m], seed);
             sc_trim_hit hs = {0};
             for (int i = 0; i < nseg; ++i)
                 hs.inside ^= sc_trim_segment_crosses(&segs[i], p, 1e-7 * dom_size, &hs);

@@ -17,8 +17,10 @@
  * Points: per face half uniform over the face's trim box (+5%), half within 1e-6 .. 5e-4 of the
  * domain size of a curve point, where the bisections run deepest. Each face gets a Jacobian of
  * a pixel of 1/PIXELS of its domain size (rotated, 1:2 anisotropic), so the near points sit in
- * pixels that the curves cross. The curve evaluations per point of C and GLSL are printed too
- * (equal but for a few near-tie points: the two do the same work). */
+ * pixels that the curves cross. The points take turns with three boundary search radii: none
+ * (the unlimited search), 0 (parity only) and the coverage's radius for the point's Jacobian.
+ * The curve evaluations per point of C and GLSL are printed too (equal but for a few near-tie
+ * points: the two do the same work). */
 #include "support/test_gpu.h"
 #include "support/test_util.h"
 #include "support/trim_faces.h"
@@ -28,6 +30,7 @@
 #include "math/bezier.h"
 #include "splinecast/sc_model.h"
 #include "trim/coverage.h"
+#include "trim/curve_words.h"
 #include "trim/partition.h"
 #include "trim/reference.h"
 
@@ -46,7 +49,7 @@
 typedef struct gpu_point {
     float p[2];
     uint32_t face_offset[3];
-    uint32_t pad;
+    float radius; /* boundary search radius in face units (partition.h, sc_trim_classify_within) */
     float J[4];
 } gpu_point;
 
@@ -136,6 +139,11 @@ static void check_faces(sc_gpu_context *gpu, const run *r, uint64_t seed, GLuint
             for (int m = 0; m < 3; ++m)
                 pts[j].face_offset[m] = (uint32_t)(base[m] + bufs[m].face_offset[i]);
             memcpy(pts[j].J, J, sizeof J);
+            /* Points take turns with the unlimited boundary search, none (radius 0: the parity
+             * alone) and the coverage's radius: C and GLSL must agree in all three. */
+            const double Jd[4] = {J[0], J[1], J[2], J[3]};
+            const float radius[3] = {SC_TRIM_RADIUS_UNLIMITED, 0.0f, (float)sc_trim_coverage_radius(Jd)};
+            pts[j].radius = radius[k % 3];
             face_of[j] = i;
         }
     }
@@ -171,7 +179,7 @@ static void check_faces(sc_gpu_context *gpu, const run *r, uint64_t seed, GLuint
         double J[4] = {pts[j].J[0], pts[j].J[1], pts[j].J[2], pts[j].J[3]};
         double d = sc_trim_reference_distance(&refs[i], p);
         for (int m = 0; m < 3; ++m) {
-            sc_trim_hit h = sc_trim_classify(&bufs[m], i, p);
+            sc_trim_hit h = sc_trim_classify_within(&bufs[m], i, p, pts[j].radius);
             int g = (int)((res[j].inside >> m) & 1u);
             evals_c[m] += h.curve_evals, evals_g[m] += res[j].curve_evals[m];
             if (h.curve_evals != res[j].curve_evals[m] && ++evals_diff[m] <= 3)

@@ -9,6 +9,7 @@
 #include "support/test_util.h"
 #include "support/trim_faces.h"
 
+#include "trim/curve_words.h"
 #include "trim/face_header.h"
 #include "trim/kd_serialize.h"
 #include "trim/methods.h"
@@ -101,7 +102,7 @@ static void test_kd_matches_reference(void **state)
                 continue;
             }
             int want = sc_trim_reference_classify(&ref, p);
-            sc_trim_hit hit = sc_trim_kd_classify(b.words, offset[i], p);
+            sc_trim_hit hit = sc_trim_kd_classify(b.words, offset[i], p, SC_TRIM_RADIUS_UNLIMITED);
             ++checked;
             inside += want;
             evals += hit.curve_evals;
@@ -182,7 +183,7 @@ static void test_degenerate_faces(void **state)
             sc_vec2 p = sc_v2(sc_rng_uniform(&rng), sc_rng_uniform(&rng));
             if (ref.n_pieces > 0 && sc_trim_reference_distance(&ref, p) < 1e-6)
                 continue;
-            sc_trim_hit h = sc_trim_kd_classify(b.words, 0, p);
+            sc_trim_hit h = sc_trim_kd_classify(b.words, 0, p, SC_TRIM_RADIUS_UNLIMITED);
             assert_int_equal(h.inside, sc_trim_reference_classify(&ref, p));
             inside += h.inside;
             boundary += h.has_boundary;
@@ -245,7 +246,7 @@ static void test_boundary_near_every_curve(void **state)
         double d = sc_trim_reference_distance(&ref, p);
         if (d < 1e-6 * size)
             continue;
-        sc_trim_hit h = sc_trim_kd_classify(b.words, 0, p);
+        sc_trim_hit h = sc_trim_kd_classify(b.words, 0, p, SC_TRIM_RADIUS_UNLIMITED);
         assert_int_equal(h.inside, sc_trim_reference_classify(&ref, p));
         ++checked;
         if (!h.has_boundary) {

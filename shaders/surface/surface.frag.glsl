@@ -42,22 +42,24 @@ flat in uint e_flags;
 float trim_coverage(uint face_offset, vec2 p, mat2 J)
 {
 #if SC_AA_MODE == 2
-    // Shader "MSAA" of Table 3.4: k x k classifications over the pixel footprint p + J * offset.
+    // Shader "MSAA" of Table 3.4: k x k classifications over the pixel footprint p + J * offset,
+    // parity only (search radius 0: no boundary search, nothing uses it).
     float kept = 0.0;
     for (int j = 0; j < SC_AA_SAMPLES; ++j)
         for (int i = 0; i < SC_AA_SAMPLES; ++i) {
             vec2 o = (vec2(i, j) + 0.5) / float(SC_AA_SAMPLES) - 0.5;
-            kept += SC_TRIM_CLASSIFY(face_offset, p + J * o).inside ? 1.0 : 0.0;
+            kept += SC_TRIM_CLASSIFY(face_offset, p + J * o, 0.0).inside ? 1.0 : 0.0;
         }
     return kept / float(SC_AA_SAMPLES * SC_AA_SAMPLES);
-#else
-    sc_trim_hit hit = SC_TRIM_CLASSIFY(face_offset, p);
-#if SC_AA_MODE == 1
+#elif SC_AA_MODE == 1
+    // The boundary search reaches as far as a piece can still make the coverage fractional
+    // (coverage.glsl, sc_trim_coverage_radius); beyond it the coverage is 0 or 1 anyway.
+    sc_trim_hit hit = SC_TRIM_CLASSIFY(face_offset, p, sc_trim_coverage_radius(J));
     return sc_trim_coverage(hit.inside, hit.has_boundary, hit.closest, hit.seg_start, hit.seg_end, J,
                             u_coverage_table);
 #else
-    return hit.inside ? 1.0 : 0.0;
-#endif
+    // none / fxaa: the parity alone (search radius 0)
+    return SC_TRIM_CLASSIFY(face_offset, p, 0.0).inside ? 1.0 : 0.0;
 #endif
 }
 

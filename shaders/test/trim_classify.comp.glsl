@@ -3,7 +3,8 @@
 // (test_trim_gpu.c): all three classifiers are included in one shader, as the tests (not the
 // renderer) do, so a duplicate definition between them fails to compile. The words of the three
 // methods' buffers are concatenated in one SSBO; face_offset[m] is the face record of the point
-// in method m's part; j is the point's Jacobian, row-major like sc_trim_coverage's.
+// in method m's part; j is the point's Jacobian, row-major like sc_trim_coverage's; radius the
+// boundary search radius (the same float the C classifier gets).
 layout(local_size_x = 64) in;
 
 #define SC_TRIM_WORDS_BINDING 0
@@ -15,7 +16,7 @@ layout(local_size_x = 64) in;
 struct sc_test_point {
     vec2 p;
     uint face_offset[3]; // kd, double-binary, curve-list
-    uint pad;
+    float radius;        // boundary search radius in face units
     float j[4];
 };
 struct sc_test_result {
@@ -36,9 +37,9 @@ void main()
     sc_test_point q = points[i];
     mat2 J = mat2(q.j[0], q.j[2], q.j[1], q.j[3]); // columns dp/dx, dp/dy
     sc_trim_hit h[3];
-    h[0] = sc_trim_kd_classify(q.face_offset[0], q.p);
-    h[1] = sc_trim_double_binary_classify(q.face_offset[1], q.p);
-    h[2] = sc_trim_curve_list_classify(q.face_offset[2], q.p);
+    h[0] = sc_trim_kd_classify(q.face_offset[0], q.p, q.radius);
+    h[1] = sc_trim_double_binary_classify(q.face_offset[1], q.p, q.radius);
+    h[2] = sc_trim_curve_list_classify(q.face_offset[2], q.p, q.radius);
     sc_test_result r;
     r.inside = (h[0].inside ? 1u : 0u) | (h[1].inside ? 2u : 0u) | (h[2].inside ? 4u : 0u);
     r.coverage[0] = sc_trim_coverage(h[0].inside, h[0].has_boundary, h[0].closest, h[0].seg_start, h[0].seg_end, J, table);

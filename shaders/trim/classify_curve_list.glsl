@@ -11,11 +11,12 @@
 #define SC_TRIM_LIST_HEAD_WORDS 2u
 #define SC_TRIM_LIST_BOUND_WORDS 4u
 
-// Classifies p, given in the face's own (u,v), of the face record at word `face`.
-sc_trim_hit sc_trim_curve_list_classify(uint face, vec2 pd)
+// Classifies p, given in the face's own (u,v), of the face record at word `face`; boundary
+// pieces are searched within `radius` face units of p (partition.h, sc_trim_classify_within).
+sc_trim_hit sc_trim_curve_list_classify(uint face, vec2 pd, float radius)
 {
     sc_trim_face_header h = sc_trim_face_header_read(face);
-    sc_trim_word_hit hit = sc_trim_word_hit(false, 0.0, vec2(0.0), vec2(0.0), 0);
+    sc_trim_word_hit hit = sc_trim_word_hit_start(radius);
     if ((h.flags & SC_TRIM_FACE_UNTRIMMED) != 0u)
         return sc_trim_hit(true, false, vec2(0.0), vec2(0.0), vec2(0.0), 0);
     vec2 p = sc_trim_face_map_apply(h, pd), unit = 1.0 / h.scale;
@@ -29,7 +30,8 @@ sc_trim_hit sc_trim_curve_list_classify(uint face, vec2 pd)
         // half-open v-range [vmin, vmax): shared end points count once, horizontals never
         if (sc_trim_bits_float(s + 2u) <= p.y && p.y < sc_trim_bits_float(s + 3u))
             parity = parity != sc_trim_curve_words_crosses(rec, p, eps, hit);
-        sc_trim_curve_words_offer(rec, p, unit, eps, hit);
+        if (hit.dist > 0.0) // radius 0, or a piece through p: nothing can be nearer
+            sc_trim_curve_words_offer(rec, p, unit, eps, hit);
         s = rec + sc_trim_curve_words_size(rec);
     }
     return sc_trim_word_hit_finish(hit, h, p, unit, parity);

@@ -61,11 +61,12 @@ void sc_trim_db_offer_around(uint face, uint ent, uint cnt, uint k, vec2 p, vec2
         sc_trim_curve_words_offer(face + SC_TRIM_WORD(ent + SC_TRIM_DB_ENTRY_WORDS * k + 2u), p, unit, eps, hit);
 }
 
-// Classifies p, given in the face's own (u,v), of the face record at word `face`.
-sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd)
+// Classifies p, given in the face's own (u,v), of the face record at word `face`; boundary
+// pieces are searched within `radius` face units of p (partition.h, sc_trim_classify_within).
+sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd, float radius)
 {
     sc_trim_face_header h = sc_trim_face_header_read(face);
-    sc_trim_word_hit hit = sc_trim_word_hit(false, 0.0, vec2(0.0), vec2(0.0), 0);
+    sc_trim_word_hit hit = sc_trim_word_hit_start(radius);
     if ((h.flags & SC_TRIM_FACE_UNTRIMMED) != 0u)
         return sc_trim_hit(true, false, vec2(0.0), vec2(0.0), vec2(0.0), 0);
     vec2 p = sc_trim_face_map_apply(h, pd), unit = 1.0 / h.scale;
@@ -88,12 +89,18 @@ sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd)
     }
     uint se = ent + SC_TRIM_DB_ENTRY_WORDS * SC_TRIM_WORD(start + lo);
     uint cnt = SC_TRIM_WORD(start + lo + 1u) - SC_TRIM_WORD(start + lo);
-    uint k = in_range ? sc_trim_db_first_right(face, se, cnt, p, eps, hit) : sc_trim_db_position_by_bounds(se, cnt, p.x);
+    uint k = in_range ? sc_trim_db_first_right(face, se, cnt, p, eps, hit) : cnt;
+    bool inside = in_range && ((cnt - k) & 1u) != 0u;
+    if (!(hit.dist > 0.0)) // radius 0: parity only
+        return sc_trim_word_hit_finish(hit, h, p, unit, inside);
+    if (!in_range)
+        k = sc_trim_db_position_by_bounds(se, cnt, p.x);
     sc_trim_db_offer_around(face, se, cnt, k, p, unit, eps, hit);
     // The nearest boundary piece may lie in another slab (thin slabs pile up near a loop's v
     // extrema): walk the slabs outwards on both sides while the slab's near boundary is closer
-    // to p (in face units) than the hit's piece, offering each one's curves around p. The walk
-    // is a bounded loop left by explicit breaks (llvmpipe, see classify_kd.glsl's descent).
+    // to p (in face units) than the hit's piece, or the search radius, offering each one's
+    // curves around p. The walk is a bounded loop left by explicit breaks (llvmpipe, see
+    // classify_kd.glsl's descent).
     for (int side = 0; side < 2; ++side) {
         uint j = side == 1 ? lo + 1u : lo;
         for (uint it = 0u; it < n_v; ++it) {
@@ -101,7 +108,7 @@ sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd)
                 break;
             uint s_j = side == 1 ? j : j - 1u; // the slab entered: above vs[j] or below vs[j]
             float gap = abs(p.y - sc_trim_bits_float(vs + j)) * unit.y;
-            if (hit.has && gap >= hit.dist)
+            if (gap >= hit.dist)
                 break;
             uint sj = ent + SC_TRIM_DB_ENTRY_WORDS * SC_TRIM_WORD(start + s_j);
             uint cj = SC_TRIM_WORD(start + s_j + 1u) - SC_TRIM_WORD(start + s_j);
@@ -109,7 +116,7 @@ sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd)
             j = side == 1 ? j + 1u : j - 1u;
         }
     }
-    return sc_trim_word_hit_finish(hit, h, p, unit, in_range && ((cnt - k) & 1u) != 0u);
+    return sc_trim_word_hit_finish(hit, h, p, unit, inside);
 }
 
 #endif

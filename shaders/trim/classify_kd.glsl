@@ -96,8 +96,16 @@ void sc_trim_kd_offer_set(uint base, uint set, vec2 p, vec2 unit, float eps, ino
 {
     uint head = SC_TRIM_WORD(set);
     int n = int(head & 0x0fffffffu);
-    bool horizontal = (head >> 28) == SC_TRIM_KD_SET_HORIZONTAL;
+    uint kind = head >> 28;
+    bool horizontal = kind == SC_TRIM_KD_SET_HORIZONTAL;
     uint rec0 = set + 1u;
+    // A monotone set lies in the box of its first curve's lower and last curve's upper end: a
+    // set no nearer than the hit's piece (or the search radius) has nothing to offer.
+    vec2 first_lo, first_hi, last_lo, last_hi;
+    sc_trim_kd_curve_ends(rec0, kind == SC_TRIM_KD_SET_FALLING, first_lo, first_hi);
+    sc_trim_kd_curve_ends(rec0 + SC_TRIM_KD_SET_RECORD * uint(n - 1), kind == SC_TRIM_KD_SET_FALLING, last_lo, last_hi);
+    if (sc_trim_box_dist(p, first_lo, last_hi, unit) >= h.dist)
+        return;
     // first curve whose upper bound along the axis (vmax, or umax) exceeds p's coordinate
     float x = horizontal ? p.x : p.y;
     int lo = 0, hi = n - 1;
@@ -144,16 +152,19 @@ uint sc_trim_kd_find_leaf(uint base, uint node, vec2 p, inout vec4 cell)
 }
 
 // Offers the sets of one leaf, listed and near ones (kdtree.h), to the hit; crossings of the
-// listed ones are counted only when `count` is set, of the near ones never.
+// listed ones are counted only when `count` is set, of the near ones never. With radius 0
+// (h.dist == 0: nothing can be nearer) only the listed sets are searched, for the parity.
 int sc_trim_kd_leaf_sets(uint base, uint leaf, bool count, vec2 p, vec2 unit, float eps, inout sc_trim_word_hit h)
 {
     int parity = 0;
-    uint listed = SC_TRIM_WORD(leaf) >> 3, all = listed + SC_TRIM_WORD(leaf + 1u);
+    bool search = h.dist > 0.0;
+    uint listed = SC_TRIM_WORD(leaf) >> 3, all = search ? listed + SC_TRIM_WORD(leaf + 1u) : count ? listed : 0u;
     for (uint i = 0u; i < all; ++i) {
         uint set = base + SC_TRIM_WORD(leaf + 2u + i);
         if (count && i < listed)
             parity ^= sc_trim_kd_bin_search_curve_set(base, set, p, eps, h);
-        sc_trim_kd_offer_set(base, set, p, unit, eps, h);
+        if (search)
+            sc_trim_kd_offer_set(base, set, p, unit, eps, h);
     }
     return parity;
 }
@@ -164,8 +175,8 @@ int sc_trim_kd_leaf_sets(uint base, uint leaf, bool count, vec2 p, vec2 unit, fl
 
 // The curve nearest to p may lie in a neighbouring cell (p's leaf may even be empty), and the
 // coverage estimation needs it for pixels near a cell side: each side of the cell of q (p
-// clamped into the root cell) nearer to q than the hit's piece (every inner side when there is
-// none) has its neighbour leaf, found at q moved just across the side, offered as well. One
+// clamped into the root cell) nearer to q than the hit's piece (than the search radius while
+// there is none) has its neighbour leaf, found at q moved just across the side, offered as well. One
 // ring of neighbours only: a curve two cells away lies beyond a whole cell. The sides are
 // picked with explicit branches (no dynamic vector indexing, see sc_trim_kd_find_leaf).
 void sc_trim_kd_offer_neighbours(uint base, uint root, vec4 root_cell, vec4 cell, vec2 p, vec2 q, vec2 unit,
@@ -191,8 +202,8 @@ void sc_trim_kd_offer_neighbours(uint base, uint root, vec4 root_cell, vec4 cell
         if (edge == root_edge)
             continue; // the root cell's side: nothing beyond it
         float gap = abs(x - edge) * (along_u ? unit.x : unit.y);
-        if (h.has && gap >= h.dist)
-            continue;
+        if (gap >= h.dist)
+            continue; // beyond the hit's piece or the search radius
         vec2 r = q;
         float across = side < 2 ? edge - SC_TRIM_KD_PROBE_STEP : edge;
         if (along_u)
@@ -205,8 +216,9 @@ void sc_trim_kd_offer_neighbours(uint base, uint root, vec4 root_cell, vec4 cell
     }
 }
 
-// Classifies p, given in the face's own (u,v), of the face record at word face_offset.
-sc_trim_hit sc_trim_kd_classify(uint face_offset, vec2 pt)
+// Classifies p, given in the face's own (u,v), of the face record at word face_offset; boundary
+// pieces are searched within `radius` face units of p (partition.h, sc_trim_classify_within).
+sc_trim_hit sc_trim_kd_classify(uint face_offset, vec2 pt, float radius)
 {
     sc_trim_face_header fh = sc_trim_face_header_read(face_offset);
     if ((fh.flags & SC_TRIM_FACE_UNTRIMMED) != 0u)
@@ -219,13 +231,15 @@ sc_trim_hit sc_trim_kd_classify(uint face_offset, vec2 pt)
     // leaf of p clamped into the box still gives the coverage the curves nearest to p (a pixel
     // just outside the box may touch them).
     bool in_box = p.x >= root_cell.x && p.x < root_cell.z && p.y >= root_cell.y && p.y < root_cell.w;
+    sc_trim_word_hit h = sc_trim_word_hit_start(radius);
+    vec2 unit = 1.0 / fh.scale;
+    if (!in_box && !(h.dist > 0.0)) // radius 0: parity only
+        return sc_trim_word_hit_finish(h, fh, p, unit, false);
     vec2 q = clamp(p, root_cell.xy, root_cell.zw);
     float eps = sc_trim_kd_word_f(pay);
     vec4 cell = root_cell;
     uint root = face_offset + SC_TRIM_WORD(pay + 1u);
     uint leaf = sc_trim_kd_find_leaf(face_offset, root, q, cell);
-    vec2 unit = 1.0 / fh.scale;
-    sc_trim_word_hit h = sc_trim_word_hit(false, 0.0, vec2(0.0), vec2(0.0), 0);
     int parity = sc_trim_kd_leaf_sets(face_offset, leaf, in_box, p, unit, eps, h);
     if (in_box)
         parity ^= int((SC_TRIM_WORD(leaf) >> 2) & 1u);

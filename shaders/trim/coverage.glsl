@@ -64,4 +64,13 @@ float sc_trim_coverage(bool inside, bool has_boundary, vec2 closest, vec2 seg_st
     return sc_coverage_table_lookup(table, inside ? dist : -dist, alpha);
 }
 
+// Search radius, in face units, that the coverage of a pixel with Jacobian J needs
+// (sc_trim_*_classify's radius): (d_max + 1) * |J|_F. A piece at pixel distance D gives
+// dist >= D - 1 above, and |dist| >= d_max reads table nodes that are exactly 0 or 1, so a
+// piece farther than this cannot make the coverage fractional (coverage.h has the argument).
+float sc_trim_coverage_radius(mat2 J)
+{
+    return (SC_COVERAGE_D_MAX + 1.0) * sqrt(dot(J[0], J[0]) + dot(J[1], J[1]));
+}
+
 #endif

@@ -11,13 +11,24 @@
 // Bisection steps after which float t no longer changes; the loops stop there at the latest.
 #define SC_TRIM_CURVE_MAX_STEPS 40
 
-// The nearest piece found so far, in normalised coordinates.
+// Search radius (face units) that leaves no piece out: FLT_MAX, the value C uses.
+#define SC_TRIM_RADIUS_UNLIMITED uintBitsToFloat(0x7f7fffffu)
+
+// The nearest piece found so far, in normalised coordinates. `dist` starts at the search
+// radius: a piece or a cell is looked at only while it may be nearer than `dist`, so nothing at
+// or beyond the radius is ever narrowed or visited, and radius 0 offers nothing at all.
 struct sc_trim_word_hit {
     bool has;
-    float dist; // chord distance of the piece to p, in face units
+    float dist; // chord distance of the piece to p (the radius while !has), in face units
     vec2 a, b;  // piece end points, v non-decreasing
     int evals;
 };
+
+// The empty hit of a search within `radius` (face units; <= 0: parity only).
+sc_trim_word_hit sc_trim_word_hit_start(float radius)
+{
+    return sc_trim_word_hit(false, max(radius, 0.0), vec2(0.0), vec2(0.0), 0);
+}
 
 vec3 sc_trim_curve_words_ctrl(uint rec, uint i)
 {
@@ -96,15 +107,15 @@ float sc_trim_box_dist(vec2 p, vec2 a, vec2 b, vec2 unit)
     return length(d);
 }
 
-// Offers the record to the hit: when its box is nearer than the hit's piece, it is narrowed
-// towards p (keep the half whose chord is nearer) until its chord is at most half its distance
-// to p. unit = 1/scale of the face map (face units per normalised unit).
+// Offers the record to the hit: when its box is nearer than the hit's piece (or, with no piece
+// yet, than the search radius), it is narrowed towards p (keep the half whose chord is nearer)
+// until its chord is at most half its distance to p, and kept when that chord is nearer still. unit = 1/scale of the face map (face units per normalised unit).
 void sc_trim_curve_words_offer(uint rec, vec2 p, vec2 unit, float eps, inout sc_trim_word_hit hit)
 {
     vec2 a, b;
     float ta = 0.0, tb = 1.0;
     sc_trim_curve_words_ends(rec, a, b);
-    if (hit.has && sc_trim_box_dist(p, a, b, unit) >= hit.dist)
+    if (sc_trim_box_dist(p, a, b, unit) >= hit.dist)
         return;
     float d = sc_trim_chord_dist(p, a, b, unit);
     for (int it = 0; it < SC_TRIM_CURVE_MAX_STEPS; ++it) {
@@ -125,7 +136,7 @@ void sc_trim_curve_words_offer(uint rec, vec2 p, vec2 unit, float eps, inout sc_
             d = dr;
         }
     }
-    if (hit.has && d >= hit.dist)
+    if (d >= hit.dist)
         return;
     hit.has = true;
     hit.dist = d;

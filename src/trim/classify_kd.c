@@ -100,8 +100,18 @@ static void sc_trim_kd_offer_set(const uint32_t *w, uint32_t base, uint32_t set,
 {
     uint32_t head = w[set];
     int n = (int)(head & 0x0fffffffu);
-    int horizontal = head >> 28 == SC_TRIM_KD_SET_HORIZONTAL;
+    uint32_t kind = head >> 28;
+    int horizontal = kind == SC_TRIM_KD_SET_HORIZONTAL;
     const uint32_t rec0 = set + 1;
+    /* A monotone set lies in the box of its first curve's lower and last curve's upper end: a
+     * set no nearer than the hit's piece (or the search radius) has nothing to offer. */
+    float first_lo[2], first_hi[2], last_lo[2], last_hi[2];
+    (void)first_hi, (void)last_lo;
+    sc_trim_kd_curve_ends(w, rec0, kind == SC_TRIM_KD_SET_FALLING, first_lo, first_hi);
+    sc_trim_kd_curve_ends(w, rec0 + SC_TRIM_KD_SET_RECORD * (uint32_t)(n - 1), kind == SC_TRIM_KD_SET_FALLING,
+                          last_lo, last_hi);
+    if (sc_trim_curve_words_box_dist(p, first_lo, last_hi, unit) >= h->dist)
+        return;
     /* first curve whose upper bound along the axis (vmax, or umax) exceeds p's coordinate */
     float x = horizontal ? p[0] : p[1];
     int lo = 0, hi = n - 1;
@@ -150,17 +160,20 @@ static uint32_t sc_trim_kd_find_leaf(const uint32_t *w, uint32_t base, uint32_t 
 }
 
 /* Offers the sets of one leaf, listed and near ones (kdtree.h), to the hit; crossings of the
- * listed ones are counted only when `count` is set, of the near ones never. */
+ * listed ones are counted only when `count` is set, of the near ones never. With radius 0
+ * (h->dist == 0: nothing can be nearer) only the listed sets are searched, for the parity. */
 static int sc_trim_kd_leaf_sets(const uint32_t *w, uint32_t base, uint32_t leaf, int count, const float p[2],
                                 const float unit[2], float eps, sc_trim_word_hit *h)
 {
     int parity = 0;
-    const uint32_t listed = w[leaf] >> 3, all = listed + w[leaf + 1];
+    const int search = h->dist > 0.0f;
+    const uint32_t listed = w[leaf] >> 3, all = search ? listed + w[leaf + 1] : count ? listed : 0u;
     for (uint32_t i = 0; i < all; ++i) {
         uint32_t set = base + w[leaf + 2 + i];
         if (count && i < listed)
             parity ^= sc_trim_kd_bin_search_curve_set(w, base, set, p, eps, h);
-        sc_trim_kd_offer_set(w, base, set, p, unit, eps, h);
+        if (search)
+            sc_trim_kd_offer_set(w, base, set, p, unit, eps, h);
     }
     return parity;
 }
@@ -171,8 +184,8 @@ static int sc_trim_kd_leaf_sets(const uint32_t *w, uint32_t base, uint32_t leaf,
 
 /* The curve nearest to p may lie in a neighbouring cell (p's leaf may even be empty), and the
  * coverage estimation needs it for pixels near a cell side: each side of the cell of q (p
- * clamped into the root cell) nearer to q than the hit's piece (every inner side when there is
- * none) has its neighbour leaf, found at q moved just across the side, offered as well. One
+ * clamped into the root cell) nearer to q than the hit's piece (than the search radius while
+ * there is none) has its neighbour leaf, found at q moved just across the side, offered as well. One
  * ring of neighbours only: a curve two cells away lies beyond a whole cell. */
 static void sc_trim_kd_offer_neighbours(const uint32_t *w, uint32_t base, uint32_t root,
                                         const float root_cell[4], const float cell[4], const float p[2],
@@ -184,8 +197,8 @@ static void sc_trim_kd_offer_neighbours(const uint32_t *w, uint32_t base, uint32
         if (edge == root_cell[side])
             continue; /* the root cell's side: nothing beyond it */
         float gap = fabsf(x - edge) * (along_u ? unit[0] : unit[1]);
-        if (h->has && gap >= h->dist)
-            continue;
+        if (gap >= h->dist)
+            continue; /* beyond the hit's piece or the search radius */
         float r[2] = {q[0], q[1]};
         float across = side < 2 ? edge - SC_TRIM_KD_PROBE_STEP : edge;
         if (along_u)
@@ -198,7 +211,7 @@ static void sc_trim_kd_offer_neighbours(const uint32_t *w, uint32_t base, uint32
     }
 }
 
-sc_trim_hit sc_trim_kd_classify(const uint32_t *words, uint32_t face_offset, sc_vec2 pt)
+sc_trim_hit sc_trim_kd_classify(const uint32_t *words, uint32_t face_offset, sc_vec2 pt, float radius)
 {
     sc_trim_face_header fh = sc_trim_face_header_read(words, face_offset);
     if (fh.flags & SC_TRIM_FACE_UNTRIMMED)
@@ -212,14 +225,16 @@ sc_trim_hit sc_trim_kd_classify(const uint32_t *words, uint32_t face_offset, sc_
      * leaf of p clamped into the box still gives the coverage the curves nearest to p (a pixel
      * just outside the box may touch them). */
     int in_box = p[0] >= umin && p[0] < umax && p[1] >= vmin && p[1] < vmax;
+    sc_trim_word_hit h = sc_trim_word_hit_start(radius);
+    const float unit[2] = {1.0f / fh.map.scale[0], 1.0f / fh.map.scale[1]};
+    if (!in_box && !(h.dist > 0.0f)) /* radius 0: parity only */
+        return sc_trim_word_hit_finish(&h, &fh.map, p, unit, 0);
     float q[2] = {fminf(fmaxf(p[0], umin), umax), fminf(fmaxf(p[1], vmin), vmax)};
     float eps = sc_trim_kd_word_f(words, pay);
     const float root_cell[4] = {umin, vmin, umax, vmax};
     float cell[4] = {umin, vmin, umax, vmax};
     const uint32_t root = face_offset + words[pay + 1];
     uint32_t leaf = sc_trim_kd_find_leaf(words, face_offset, root, q, cell);
-    const float unit[2] = {1.0f / fh.map.scale[0], 1.0f / fh.map.scale[1]};
-    sc_trim_word_hit h = {0};
     int parity = sc_trim_kd_leaf_sets(words, face_offset, leaf, in_box, p, unit, eps, &h);
     if (in_box)
         parity ^= (int)((words[leaf] >> 2) & 1u);

@@ -42,7 +42,7 @@ sc_status sc_coverage_table_init(sc_coverage_table *t, const sc_coverage_table_d
     t->data = sc_calloc((size_t)na * (size_t)nd, sizeof *t->data);
     if (!t->data)
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "coverage table %d x %d", na, nd);
-    t->n_angles = na, t->n_dist = nd, t->d_max = 1.0f;
+    t->n_angles = na, t->n_dist = nd, t->d_max = SC_COVERAGE_D_MAX;
     for (int ia = 0; ia < na; ++ia)
         for (int id = 0; id < nd; ++id) {
             double alpha = ia * QUARTER_PI / (na - 1);
@@ -120,4 +120,10 @@ double sc_trim_coverage(const sc_trim_hit *hit, sc_vec2 p, const double J[4], co
         return binary;
     double alpha = atan2(fmin(fabs(n.x), fabs(n.y)), fmax(fabs(n.x), fabs(n.y)));
     return sc_coverage_table_lookup(t, hit->inside ? dist : -dist, alpha);
+}
+
+double sc_trim_coverage_radius(const double J[4])
+{
+    double f = sqrt(J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3]);
+    return isfinite(f) ? (SC_COVERAGE_D_MAX + 1.0) * f : 0.0;
 }

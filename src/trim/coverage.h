@@ -35,6 +35,8 @@
  * on nodes; 64 angle nodes over [0, pi/4] keep the angular interpolation error below 1e-3. */
 #define SC_COVERAGE_DEFAULT_ANGLES    64
 #define SC_COVERAGE_DEFAULT_DISTANCES 65
+/* Half-range of the distance axis in pixels (every table's d_max; coverage.glsl mirrors it). */
+#define SC_COVERAGE_D_MAX 1.0f
 
 typedef struct sc_coverage_table_desc {
     int n_angles; /* angle nodes over [0, pi/4]; 0 means SC_COVERAGE_DEFAULT_ANGLES, else >= 2 */
@@ -65,5 +67,21 @@ double sc_coverage_table_lookup(const sc_coverage_table *t, double d, double alp
  * Binary (hit->inside) when the hit holds no boundary, J is singular or not finite, or no line
  * can be formed. */
 double sc_trim_coverage(const sc_trim_hit *hit, sc_vec2 p, const double J[4], const sc_coverage_table *t);
+
+/* Search radius, in face units, that the coverage of a pixel with Jacobian J needs
+ * (sc_trim_classify_within, partition.h): (d_max + 1) * |J|_F, with |J|_F the Frobenius norm.
+ * Why nothing farther matters: sc_trim_coverage's distance is
+ *     dist = max(|n.c'|, |pixel distance from the centre to the piece| - 1),
+ * so a piece at pixel distance D gives dist >= D - 1, and a lookup at |dist| >= d_max returns
+ * the table's edge nodes, which are exactly 0 or 1 (fractional coverage needs |d| < (a+b)/2
+ * <= sqrt(2)/2 < d_max = 1, and every node beyond sqrt(2)/2 holds 0 or 1 exactly): the same as
+ * the binary answer of a hit without boundary. A face-space offset v is D = |J^-1 v| >=
+ * |v| / sigma_max(J) >= |v| / |J|_F pixels away, so a piece farther than the radius in face
+ * units (its box, which holds every chord of it, farther still) cannot make the coverage
+ * fractional. Since the classifiers keep the nearest piece they are offered, leaving out the
+ * pieces beyond the radius changes the result only where the unlimited hit was beyond it too,
+ * i.e. binary either way. The margin (fractional only below 1 + sqrt(2)/2 ~ 1.71 px, radius
+ * 2 px) absorbs the float rounding of the distances. Returns 0 for a non-finite J. */
+double sc_trim_coverage_radius(const double J[4]);
 
 #endif

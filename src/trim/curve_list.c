@@ -52,7 +52,7 @@ sc_status sc_trim_curve_list_serialize(const sc_trim_segment *segs, int n, const
     return SC_OK;
 }
 
-sc_trim_hit sc_trim_curve_list_classify(const uint32_t *words, uint32_t face_offset, sc_vec2 pd)
+sc_trim_hit sc_trim_curve_list_classify(const uint32_t *words, uint32_t face_offset, sc_vec2 pd, float radius)
 {
     sc_trim_face_header h = sc_trim_face_header_read(words, face_offset);
     if (h.flags & SC_TRIM_FACE_UNTRIMMED)
@@ -62,7 +62,7 @@ sc_trim_hit sc_trim_curve_list_classify(const uint32_t *words, uint32_t face_off
     const uint32_t *w = words + face_offset + h.root;
     uint32_t n = w[0];
     float eps = sc_trim_bits_float(w[1]);
-    sc_trim_word_hit hit = {0};
+    sc_trim_word_hit hit = sc_trim_word_hit_start(radius);
     int parity = 0;
     const uint32_t *s = w + LIST_HEAD_WORDS;
     for (uint32_t i = 0; i < n; ++i) {
@@ -70,7 +70,8 @@ sc_trim_hit sc_trim_curve_list_classify(const uint32_t *words, uint32_t face_off
         /* half-open v-range [vmin, vmax): shared end points count once, horizontals never */
         if (sc_trim_bits_float(s[2]) <= p[1] && p[1] < sc_trim_bits_float(s[3]))
             parity ^= sc_trim_curve_words_crosses(rec, p, eps, &hit);
-        sc_trim_curve_words_offer(rec, p, unit, eps, &hit);
+        if (hit.dist > 0.0f) /* radius 0, or a piece through p: nothing can be nearer */
+            sc_trim_curve_words_offer(rec, p, unit, eps, &hit);
         s = rec + SC_TRIM_CURVE_WORDS(rec[0] & 0xffu);
     }
     return sc_trim_word_hit_finish(&hit, &h.map, p, unit, parity);

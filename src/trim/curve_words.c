@@ -141,7 +141,7 @@ static float chord_dist(const float p[2], const float a[2], const float b[2], co
     return len2f(apx - t * abx, apy - t * aby);
 }
 
-static float box_dist(const float p[2], const float a[2], const float b[2], const float unit[2])
+float sc_trim_curve_words_box_dist(const float p[2], const float a[2], const float b[2], const float unit[2])
 {
     float dx = fmaxf(fmaxf(fminf(a[0], b[0]) - p[0], p[0] - fmaxf(a[0], b[0])), 0.0f) * unit[0];
     float dy = fmaxf(fmaxf(fminf(a[1], b[1]) - p[1], p[1] - fmaxf(a[1], b[1])), 0.0f) * unit[1];
@@ -153,7 +153,7 @@ void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const floa
 {
     float a[2], b[2], ta = 0.0f, tb = 1.0f;
     sc_trim_curve_words_ends(rec, a, b);
-    if (hit->has && box_dist(p, a, b, unit) >= hit->dist)
+    if (sc_trim_curve_words_box_dist(p, a, b, unit) >= hit->dist)
         return;
     float d = chord_dist(p, a, b, unit);
     for (int it = 0; it < SC_TRIM_CURVE_MAX_STEPS; ++it) {
@@ -169,7 +169,7 @@ void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const floa
         else
             ta = tm, a[0] = m[0], a[1] = m[1], d = dr;
     }
-    if (hit->has && d >= hit->dist)
+    if (d >= hit->dist)
         return;
     hit->has = 1, hit->dist = d;
     hit->a[0] = a[0], hit->a[1] = a[1], hit->b[0] = b[0], hit->b[1] = b[1];

@@ -20,6 +20,7 @@
 
 #include "trim/face_header.h"
 
+#include <float.h>
 #include <stdint.h>
 
 /* Words of a curve record of the given degree: [0] degree (bits 0-7; the readers mask them, so
@@ -35,14 +36,38 @@ static inline float sc_trim_curve_words_eps(const sc_trim_build_desc *d)
     return (float)(d && d->eps > 0 ? d->eps : 1e-7);
 }
 
+/* Search radius (face units) that leaves no piece out: every distance of a finite domain is
+ * below it. C and GLSL (curve_words.glsl) use the same float value. */
+#define SC_TRIM_RADIUS_UNLIMITED FLT_MAX
+
 /* The nearest piece found so far, in normalised float coordinates (what the classifiers carry
- * while they search; sc_trim_word_hit_finish turns it into an sc_trim_hit). */
+ * while they search; sc_trim_word_hit_finish turns it into an sc_trim_hit). `dist` starts at
+ * the search radius (partition.h, sc_trim_classify_within): a piece or a cell is looked at only
+ * while it may be nearer than `dist`, so nothing at or beyond the radius is ever narrowed or
+ * visited, and radius 0 offers nothing at all. */
 typedef struct sc_trim_word_hit {
     int has;
-    float dist;       /* chord distance of the piece to p, in face units */
+    float dist;       /* chord distance of the piece to p (the radius while !has), in face units */
     float a[2], b[2]; /* piece end points, v non-decreasing */
     int evals;
 } sc_trim_word_hit;
+
+/* The empty hit of a search within `radius` (face units, float; see sc_trim_search_radius). */
+static inline sc_trim_word_hit sc_trim_word_hit_start(float radius)
+{
+    sc_trim_word_hit h = {0};
+    h.dist = radius;
+    return h;
+}
+
+/* The float search radius of a double one: NaN and values <= 0 give 0 (parity only), values
+ * beyond the float range SC_TRIM_RADIUS_UNLIMITED. */
+static inline float sc_trim_search_radius(double radius)
+{
+    if (!(radius > 0))
+        return 0.0f;
+    return radius >= (double)FLT_MAX ? SC_TRIM_RADIUS_UNLIMITED : (float)radius;
+}
 
 /* The classified point in normalised float coordinates: mapped in double and rounded once, so a
  * domain far from the origin (u in [100, 100.01]) keeps the float precision of the normalised
@@ -77,8 +102,12 @@ void sc_trim_curve_words_ends(const uint32_t *rec, float first[2], float last[2]
  * box is below eps (then the side of the chord decides). */
 int sc_trim_curve_words_crosses(const uint32_t *rec, const float p[2], float eps, sc_trim_word_hit *hit);
 
+/* Distance in face units from p to the box spanned by corners a and b (normalised). */
+float sc_trim_curve_words_box_dist(const float p[2], const float a[2], const float b[2], const float unit[2]);
+
 /* Offers the record to the hit: narrows it towards p as described above when its box is nearer
- * than the hit's piece. unit[2] = 1/scale of the face map (face units per normalised unit). */
+ * than the hit's piece (or, with no piece yet, than the search radius) and keeps it when its
+ * narrowed chord is nearer still. unit[2] = 1/scale of the face map (face units per normalised unit). */
 void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const float unit[2], float eps,
                                sc_trim_word_hit *hit);
 

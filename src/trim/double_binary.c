@@ -254,7 +254,8 @@ static void offer_around(const uint32_t *face, const uint32_t *ent, uint32_t cnt
         sc_trim_curve_words_offer(face + ent[DB_ENTRY_WORDS * k + 2], p, unit, eps, hit);
 }
 
-sc_trim_hit sc_trim_double_binary_classify(const uint32_t *words, uint32_t face_offset, sc_vec2 pd)
+sc_trim_hit sc_trim_double_binary_classify(const uint32_t *words, uint32_t face_offset, sc_vec2 pd,
+                                           float radius)
 {
     sc_trim_face_header h = sc_trim_face_header_read(words, face_offset);
     if (h.flags & SC_TRIM_FACE_UNTRIMMED)
@@ -265,7 +266,7 @@ sc_trim_hit sc_trim_double_binary_classify(const uint32_t *words, uint32_t face_
     uint32_t n_v = w[0];
     float eps = sc_trim_bits_float(w[1]);
     const uint32_t *vs = w + DB_HEAD_WORDS, *start = vs + n_v, *ent = start + n_v;
-    sc_trim_word_hit hit = {0};
+    sc_trim_word_hit hit = sc_trim_word_hit_start(radius);
     if (n_v < 2)
         return sc_trim_word_hit_finish(&hit, &h.map, p, unit, 0);
     /* Slab k with vs[k] <= p.v < vs[k+1]; outside all slabs no ray crosses anything, but the
@@ -281,21 +282,27 @@ sc_trim_hit sc_trim_double_binary_classify(const uint32_t *words, uint32_t face_
     }
     const uint32_t *se = ent + DB_ENTRY_WORDS * start[lo];
     uint32_t cnt = start[lo + 1] - start[lo];
-    uint32_t k = in_range ? first_right(face, se, cnt, p, eps, &hit) : position_by_bounds(se, cnt, p[0]);
+    uint32_t k = in_range ? first_right(face, se, cnt, p, eps, &hit) : cnt;
+    const int inside = in_range && ((cnt - k) & 1u);
+    if (!(hit.dist > 0.0f)) /* radius 0: parity only */
+        return sc_trim_word_hit_finish(&hit, &h.map, p, unit, inside);
+    if (!in_range)
+        k = position_by_bounds(se, cnt, p[0]);
     offer_around(face, se, cnt, k, p, unit, eps, &hit);
     /* The nearest boundary piece may lie in another slab (thin slabs pile up near a loop's v
      * extrema): walk the slabs outwards on both sides while the slab's near boundary is closer
-     * to p (in face units) than the hit's piece, offering each one's curves around p. Offering
-     * only the slab beyond the nearer boundary left errors of 0.27 in test_trim_coverage. */
+     * to p (in face units) than the hit's piece, or the search radius, offering each one's
+     * curves around p. Offering only the slab beyond the nearer boundary left errors of 0.27 in
+     * test_trim_coverage. */
     for (int side = 0; side < 2; ++side)
         for (uint32_t j = side ? lo + 1 : lo; side ? j + 1 < n_v : j > 0; j = side ? j + 1 : j - 1) {
             uint32_t s_j = side ? j : j - 1; /* the slab entered: above vs[j] or below vs[j] */
             float gap = fabsf(p[1] - sc_trim_bits_float(vs[j])) * unit[1];
-            if (hit.has && gap >= hit.dist)
+            if (gap >= hit.dist)
                 break;
             const uint32_t *sj = ent + DB_ENTRY_WORDS * start[s_j];
             uint32_t cj = start[s_j + 1] - start[s_j];
             offer_around(face, sj, cj, position_by_bounds(sj, cj, p[0]), p, unit, eps, &hit);
         }
-    return sc_trim_word_hit_finish(&hit, &h.map, p, unit, in_range ? (int)((cnt - k) & 1u) : 0);
+    return sc_trim_word_hit_finish(&hit, &h.map, p, unit, inside);
 }

@@ -5,15 +5,17 @@
 
 #include "core/alloc.h"
 #include "core/error.h"
+#include "trim/curve_words.h"
 #include "trim/face_header.h"
 #include "trim/methods.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 typedef sc_status (*serialize_fn)(const sc_trim_segment *, int, const sc_face *, const sc_trim_build_desc *,
                                   sc_trim_buffer *, sc_error *);
-typedef sc_trim_hit (*classify_fn)(const uint32_t *, uint32_t, sc_vec2);
+typedef sc_trim_hit (*classify_fn)(const uint32_t *, uint32_t, sc_vec2, float);
 
 static const struct {
     const char *name;
@@ -90,6 +92,11 @@ sc_status sc_trim_buffer_add_face(sc_trim_buffer *b, const sc_face *face, const 
 
 sc_trim_hit sc_trim_classify(const sc_trim_buffer *b, int face, sc_vec2 p)
 {
+    return sc_trim_classify_within(b, face, p, INFINITY);
+}
+
+sc_trim_hit sc_trim_classify_within(const sc_trim_buffer *b, int face, sc_vec2 p, double radius)
+{
     sc_trim_hit none = {0};
     if (face < 0 || face >= b->n_faces)
         return none;
@@ -101,7 +108,7 @@ sc_trim_hit sc_trim_classify(const sc_trim_buffer *b, int face, sc_vec2 p)
     }
     if ((int)h.method < 0 || h.method >= SC_TRIM_METHOD_COUNT)
         return none;
-    return methods[h.method].classify(b->words, off, p);
+    return methods[h.method].classify(b->words, off, p, sc_trim_search_radius(radius));
 }
 
 size_t sc_trim_buffer_bytes(const sc_trim_buffer *b)

@@ -54,8 +54,18 @@ void sc_trim_buffer_free(sc_trim_buffer *b);
  * receives its index. A face without loops is stored as "whole domain inside". */
 sc_status sc_trim_buffer_add_face(sc_trim_buffer *b, const sc_face *face, const sc_trim_build_desc *desc,
                                   int *face_index, sc_error *err);
-/* Classifies domain point p (in the face's own (u,v), not normalised) of face `face`. */
+/* Classifies domain point p (in the face's own (u,v), not normalised) of face `face`, and
+ * reports the nearest boundary piece the method finds (sc_trim_hit, for the coverage of §3.5.4)
+ * with no limit on its distance. */
 sc_trim_hit sc_trim_classify(const sc_trim_buffer *b, int face, sc_vec2 p);
+/* The same, with the boundary search limited to `radius` face units around p: pieces whose box
+ * is at least that far from p are never offered or narrowed, and the kd neighbour leaves and
+ * double-binary slabs beyond it are not visited, so a hit farther than `radius` is never
+ * reported (has_boundary = 0). radius 0 (or negative, or NaN) is the parity alone: no boundary
+ * search at all, what SF2009 [123] computes and what the AA modes without coverage need. The
+ * coverage estimate needs sc_trim_coverage_radius(J) (coverage.h), within which it gives what
+ * the unlimited search gives. `inside` never depends on the radius. */
+sc_trim_hit sc_trim_classify_within(const sc_trim_buffer *b, int face, sc_vec2 p, double radius);
 /* Bytes the GPU needs for this buffer (words + face offsets). */
 size_t sc_trim_buffer_bytes(const sc_trim_buffer *b);
 const char *sc_trim_method_name(sc_trim_method m); /* "kd", "double-binary", "curve-list" */

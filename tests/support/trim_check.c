@@ -74,11 +74,15 @@ void sc_test_trim_check_model(const char *name, const sc_model *m, int points, u
         for (int i = 0; i < points; ++i) /* the model's rule: a face without loops is inside everywhere */
             expect[i] = (unsigned char)(face->n_loops == 0 ? 1 : sc_trim_reference_classify(&ref, pts[i]));
         double t1 = cpu_s();
+        /* The answer must not depend on the boundary search (partition.h): point pairs take
+         * turns with the unlimited search, none (radius 0) and a radius of 1e-3 of the domain. */
+        const double radius[3] = {INFINITY, 0.0, 1e-3 * ref.size};
         for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k)
             for (int i = 0; i < points; ++i)
-                got[k][i] = index[k][f] < 0
-                                ? expect[i]
-                                : (unsigned char)sc_trim_classify(&buf[k], index[k][f], pts[i]).inside;
+                got[k][i] = index[k][f] < 0 ? expect[i]
+                                            : (unsigned char)sc_trim_classify_within(
+                                                  &buf[k], index[k][f], pts[i], radius[(i >> 1) % 3])
+                                                  .inside;
         r->reference_s += t1 - t0;
         r->methods_s += cpu_s() - t1;
         r->points += points;
