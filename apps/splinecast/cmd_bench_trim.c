@@ -1,14 +1,18 @@
 /* splinecast bench trim — thesis Table 3.3: for every face of every model, the face's domain is
  * classified on an N x N grid (the thesis's "full-screen quad per domain", one sample per pixel
  * centre) with each trimming method; partition size and classification time are reported
- * relative to SF2009 [123] (the double-binary method = 100 %). The methods take turns face by
- * face on the same points, so a change in machine load hits all three alike. */
+ * relative to SF2009 [123] (the double-binary method = 100 %). Every method is timed twice: the
+ * parity alone (search radius 0: what SF2009 computes and the thesis times) and with the
+ * boundary search the coverage AA of one grid cell's footprint needs (sc_trim_coverage_radius).
+ * The methods take turns face by face on the same points, so a change in machine load hits all
+ * three alike. */
 #include "apps_cmd.h"
 #include "bench_report.h"
 #include "cli_util.h"
 
 #include "model/model.h"
 #include "splinecast/sc_model.h"
+#include "trim/coverage.h"
 #include "trim/partition.h"
 
 #include <dirent.h>
@@ -20,17 +24,20 @@
 #define DEFAULT_DIR  "../shared/data/iges"
 #define DEFAULT_GRID 64
 
+/* The two timed modes: parity only, and the boundary search of the coverage estimate. */
+enum { MODE_PARITY, MODE_COVERAGE, MODE_COUNT };
+
 typedef struct method_total {
     size_t bytes;
-    double build_s, classify_s;
-    long long points, evals;
+    double build_s, classify_s[MODE_COUNT];
+    long long points, evals[MODE_COUNT];
 } method_total;
 
 typedef struct trim_bench {
     int grid;
     int models, failed, faces, trimmed_faces;
     long long trim_curves;
-    long long disagreements; /* grid points where a baseline differs from the kd method */
+    long long disagreements; /* grid points where a method or mode differs from the kd parity */
     method_total m[SC_TRIM_METHOD_COUNT];
 } trim_bench;
 
@@ -39,7 +46,8 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: splinecast bench trim [--grid N] [--append FILE] [FILES...]\n\n"
             "Classifies an N x N grid (default %d) over every face's domain with the kd, SF2009\n"
-            "double-binary and curve-list methods and prints the rows of thesis Table 3.3. Without\n"
+            "double-binary and curve-list methods, parity only and with the boundary search of\n"
+            "coverage AA for one grid cell, and prints the rows of thesis Table 3.3. Without\n"
             "FILES, every .igs/.iges in %s. --append FILE also appends the table,\n"
             "machine, date and command to FILE (e.g. bench/RESULTS.md).\n",
             DEFAULT_GRID, DEFAULT_DIR);
@@ -87,23 +95,28 @@ static void bench_model(const sc_model *model, trim_bench *tb)
             tb->trim_curves += face->loops[l].n_curves;
         double u0, u1, v0, v1;
         sc_nurbs_surface_domain(&face->surface, &u0, &u1, &v0, &v1);
-        for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k) {
-            long long evals = 0;
-            double t0 = sc_cli_now();
-            for (int j = 0; j < n; ++j)
-                for (int i = 0; i < n; ++i) {
-                    sc_vec2 p = sc_v2(u0 + (u1 - u0) * (i + 0.5) / n, v0 + (v1 - v0) * (j + 0.5) / n);
-                    sc_trim_hit h = sc_trim_classify(&buf[k], f, p);
-                    evals += h.curve_evals;
-                    if (k == SC_TRIM_KD)
-                        ref[j * n + i] = (unsigned char)h.inside;
-                    else
-                        tb->disagreements += ref[j * n + i] != (unsigned char)h.inside;
-                }
-            tb->m[k].classify_s += sc_cli_now() - t0;
+        /* one grid cell is the pixel: its footprint Jacobian is diagonal */
+        const double J[4] = {(u1 - u0) / n, 0, 0, (v1 - v0) / n};
+        const double radius[MODE_COUNT] = {0.0, sc_trim_coverage_radius(J)};
+        for (int mode = 0; mode < MODE_COUNT; ++mode)
+            for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k) {
+                long long evals = 0;
+                double t0 = sc_cli_now();
+                for (int j = 0; j < n; ++j)
+                    for (int i = 0; i < n; ++i) {
+                        sc_vec2 p = sc_v2(u0 + (u1 - u0) * (i + 0.5) / n, v0 + (v1 - v0) * (j + 0.5) / n);
+                        sc_trim_hit h = sc_trim_classify_within(&buf[k], f, p, radius[mode]);
+                        evals += h.curve_evals;
+                        if (k == SC_TRIM_KD && mode == MODE_PARITY)
+                            ref[j * n + i] = (unsigned char)h.inside;
+                        else
+                            tb->disagreements += ref[j * n + i] != (unsigned char)h.inside;
+                    }
+                tb->m[k].classify_s[mode] += sc_cli_now() - t0;
+                tb->m[k].evals[mode] += evals;
+            }
+        for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k)
             tb->m[k].points += (long long)n * n;
-            tb->m[k].evals += evals;
-        }
     }
     free(ref);
     for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k) {
@@ -181,20 +194,27 @@ static void format_table(const trim_bench *tb, char *out, size_t cap)
 #define EMIT(...) at += (size_t)snprintf(out + at, at < cap ? cap - at : 0, __VA_ARGS__)
     EMIT(
         "%d models (%d not imported or not preprocessed), %d faces, %d trimmed, %lld trim curves; %dx%d grid "
-        "per trimmed face = %lld points per method; %lld baseline points differ from kd\n\n",
+        "per trimmed face = %lld points per method and mode; %lld points of a method or mode differ from "
+        "the kd parity\n\n"
+        "parity: search radius 0 (the crossing test alone, what SF2009 [123] computes); coverage: the "
+        "boundary search within the coverage radius of one grid cell's footprint (what coverage AA "
+        "costs). Times relative to SF2009 in the same mode.\n\n",
         tb->models, tb->failed, tb->faces, tb->trimmed_faces, tb->trim_curves, tb->grid, tb->grid,
         tb->m[0].points, tb->disagreements);
-    EMIT("| method | partition bytes | size vs SF2009 | build s | classify s | time vs SF2009 | bytes / trim "
-         "curve "
-         "| curve evals / point |\n|---|---:|---:|---:|---:|---:|---:|---:|\n");
+    EMIT("| method | partition bytes | size vs SF2009 | build s | parity s | parity vs SF2009 | coverage s "
+         "| coverage vs SF2009 | bytes / trim curve | curve evals / point parity | curve evals / point "
+         "coverage |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k) {
         const method_total *m = &tb->m[k];
-        EMIT("| %s | %zu | %.1f %% | %.3f | %.3f | %.1f %% | %.1f | %.3f |\n",
-             sc_trim_method_name((sc_trim_method)k), m->bytes,
-             sf->bytes ? 100.0 * (double)m->bytes / (double)sf->bytes : 0.0, m->build_s, m->classify_s,
-             sf->classify_s > 0 ? 100.0 * m->classify_s / sf->classify_s : 0.0,
-             tb->trim_curves ? (double)m->bytes / (double)tb->trim_curves : 0.0,
-             m->points ? (double)m->evals / (double)m->points : 0.0);
+        EMIT("| %s | %zu | %.1f %% | %.3f", sc_trim_method_name((sc_trim_method)k), m->bytes,
+             sf->bytes ? 100.0 * (double)m->bytes / (double)sf->bytes : 0.0, m->build_s);
+        for (int mode = 0; mode < MODE_COUNT; ++mode)
+            EMIT(" | %.3f | %.1f %%", m->classify_s[mode],
+                 sf->classify_s[mode] > 0 ? 100.0 * m->classify_s[mode] / sf->classify_s[mode] : 0.0);
+        EMIT(" | %.1f", tb->trim_curves ? (double)m->bytes / (double)tb->trim_curves : 0.0);
+        for (int mode = 0; mode < MODE_COUNT; ++mode)
+            EMIT(" | %.3f", m->points ? (double)m->evals[mode] / (double)m->points : 0.0);
+        EMIT(" |\n");
     }
 #undef EMIT
 }

@@ -5,8 +5,11 @@
  * (shaders/bench/trim_classify.frag.glsl) classifies the fragment's (u,v). One GPU timer
  * (src/gpu/timer.h) spans all faces of one method, the fastest of BENCH_REPS passes counts;
  * each method is drawn once untimed first so that shader compilation and first-use costs stay
- * out. On a software renderer absolute times
- * mean little; the ratios to double-binary are what compares with Table 3.3. */
+ * out. Every method is timed twice: the parity alone (search radius 0, what SF2009 [123]
+ * computes and the thesis times on full-screen quads) and with the boundary search that coverage
+ * AA needs for one fragment's footprint (sc_trim_coverage_radius of the face's domain over SIZE
+ * fragments). On a software renderer absolute times mean little; the ratios to double-binary in
+ * the same mode are what compares with Table 3.3. */
 #include "apps_cmd.h"
 
 #include "core/error.h"
@@ -16,6 +19,7 @@
 #include "model/model.h"
 #include "splinecast/sc_gpu.h"
 #include "splinecast/sc_model.h"
+#include "trim/coverage.h"
 #include "trim/partition.h"
 
 #include <epoxy/gl.h>
@@ -35,15 +39,20 @@
 static const sc_trim_method bench_methods[SC_TRIM_METHOD_COUNT] = {SC_TRIM_KD, SC_TRIM_DOUBLE_BINARY,
                                                                    SC_TRIM_CURVE_LIST};
 
+/* The two timed modes: parity only, and the boundary search of the coverage estimate. */
+enum { MODE_PARITY, MODE_COVERAGE, MODE_COUNT };
+static const char *const mode_names[MODE_COUNT] = {"parity", "coverage"};
+
 typedef struct bench_face {
     const sc_face *face;
     float domain[4];                       /* umin, vmin, umax, vmax of the surface */
     uint32_t offset[SC_TRIM_METHOD_COUNT]; /* face record in each method's buffer */
+    float radius[MODE_COUNT];              /* boundary search radius (face units) per mode */
 } bench_face;
 
 typedef struct bench_result {
     size_t bytes;
-    double ms;
+    double ms[MODE_COUNT];
 } bench_result;
 
 static int usage(void)
@@ -97,38 +106,47 @@ static char **list_dir(const char *dir, int *n)
     return out;
 }
 
-/* Draws every face with one method's program; returns the GPU time in ms (-1 on timer failure). */
-static double draw_faces(GLuint prog, const bench_face *faces, int n, int m, int size, sc_gpu_timer *timer,
-                         int timed)
+/* Draws every face with one method's program in one mode; returns the GPU time in ms (-1 on
+ * timer failure). Timer query slot: method * MODE_COUNT + mode. */
+static double draw_faces(GLuint prog, const bench_face *faces, int n, int m, int mode, int size,
+                         sc_gpu_timer *timer, int timed)
 {
     glUseProgram(prog);
     glUniform2f(glGetUniformLocation(prog, "u_viewport"), (float)size, (float)size);
     GLint loc_face = glGetUniformLocation(prog, "u_face_offset"),
-          loc_dom = glGetUniformLocation(prog, "u_domain");
+          loc_dom = glGetUniformLocation(prog, "u_domain"),
+          loc_radius = glGetUniformLocation(prog, "u_radius");
+    const int slot = m * MODE_COUNT + mode;
     if (timed)
-        sc_gpu_timer_begin(timer, m);
+        sc_gpu_timer_begin(timer, slot);
     for (int i = 0; i < n; ++i) {
         glUniform1ui(loc_face, faces[i].offset[m]);
         glUniform4fv(loc_dom, 1, faces[i].domain);
+        glUniform1f(loc_radius, faces[i].radius[mode]);
         glDrawArrays(GL_TRIANGLES, 0, 3);
     }
     if (!timed) {
         glFinish();
         return 0;
     }
-    sc_gpu_timer_end(timer, m);
-    return sc_gpu_timer_ms(timer, m);
+    sc_gpu_timer_end(timer, slot);
+    return sc_gpu_timer_ms(timer, slot);
 }
 
 static void print_table(FILE *out, const bench_result *r)
 {
     const bench_result *ref = &r[SC_TRIM_DOUBLE_BINARY];
-    fprintf(out, "| method | partition bytes | size / double-binary | GPU ms | time / double-binary |\n");
-    fprintf(out, "|---|---:|---:|---:|---:|\n");
-    for (int m = 0; m < SC_TRIM_METHOD_COUNT; ++m)
-        fprintf(out, "| %s | %zu | %.3f | %.3f | %.3f |\n", sc_trim_method_name(bench_methods[m]), r[m].bytes,
-                ref->bytes ? (double)r[m].bytes / (double)ref->bytes : 0.0, r[m].ms,
-                ref->ms > 0 ? r[m].ms / ref->ms : 0.0);
+    fprintf(out, "| method | partition bytes | size / double-binary");
+    for (int k = 0; k < MODE_COUNT; ++k)
+        fprintf(out, " | %s GPU ms | %s time / double-binary", mode_names[k], mode_names[k]);
+    fprintf(out, " |\n|---|---:|---:|---:|---:|---:|---:|\n");
+    for (int m = 0; m < SC_TRIM_METHOD_COUNT; ++m) {
+        fprintf(out, "| %s | %zu | %.3f", sc_trim_method_name(bench_methods[m]), r[m].bytes,
+                ref->bytes ? (double)r[m].bytes / (double)ref->bytes : 0.0);
+        for (int k = 0; k < MODE_COUNT; ++k)
+            fprintf(out, " | %.3f | %.3f", r[m].ms[k], ref->ms[k] > 0 ? r[m].ms[k] / ref->ms[k] : 0.0);
+        fprintf(out, " |\n");
+    }
 }
 
 static int append_markdown(const char *path, const bench_result *r, const sc_gpu_caps *caps, int n_models,
@@ -149,8 +167,11 @@ static int append_markdown(const char *path, const bench_result *r, const sc_gpu
     fprintf(f, "\n### Trim partitions on the GPU (thesis Table 3.3)\n\n");
     fprintf(f, "machine: %s %s; date: %s; renderer: %s (%s)\n\n", have_uname ? u.nodename : "?",
             have_uname ? u.machine : "?", date, caps->renderer, caps->version);
-    fprintf(f, "%d models, %d trimmed faces, each face's domain over %d x %d fragments.\n\n", n_models,
-            n_faces, size, size);
+    fprintf(f,
+            "%d models, %d trimmed faces, each face's domain over %d x %d fragments. parity: search radius "
+            "0 (the crossing test alone); coverage: the boundary search within the coverage radius of one "
+            "fragment's footprint. Times relative to double-binary in the same mode.\n\n",
+            n_models, n_faces, size, size);
     print_table(f, r);
     int bad = ferror(f);
     if (fclose(f) || bad) {
@@ -242,6 +263,11 @@ int sc_bench_trim_gpu(int argc, char **argv)
             const sc_nurbs_surface *s = &face->surface;
             bf.domain[0] = (float)s->knots_u[s->degree_u], bf.domain[2] = (float)s->knots_u[s->n_u];
             bf.domain[1] = (float)s->knots_v[s->degree_v], bf.domain[3] = (float)s->knots_v[s->n_v];
+            /* one fragment's footprint: the domain over size x size fragments */
+            const double J[4] = {((double)bf.domain[2] - bf.domain[0]) / size, 0, 0,
+                                 ((double)bf.domain[3] - bf.domain[1]) / size};
+            bf.radius[MODE_PARITY] = 0.0f;
+            bf.radius[MODE_COVERAGE] = (float)sc_trim_coverage_radius(J);
             /* A face any method rejects is left out of all three, so the sums compare. */
             size_t mark[SC_TRIM_METHOD_COUNT];
             int ok = 1, added = 0;
@@ -296,7 +322,7 @@ int sc_bench_trim_gpu(int argc, char **argv)
             goto done;
         }
     }
-    if (sc_gpu_timer_create(SC_TRIM_METHOD_COUNT, &timer, &err) != SC_OK) {
+    if (sc_gpu_timer_create(SC_TRIM_METHOD_COUNT * MODE_COUNT, &timer, &err) != SC_OK) {
         rc = bench_fail("GPU timer", &err);
         goto done;
     }
@@ -317,12 +343,14 @@ int sc_bench_trim_gpu(int argc, char **argv)
     glBindVertexArray(vao);
     for (int m = 0; m < SC_TRIM_METHOD_COUNT; ++m) {
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, words[m].id);
-        draw_faces(progs[m], faces, n_faces, m, size, timer, 0);
-        res[m].ms = -1;
-        for (int rep = 0; rep < BENCH_REPS; ++rep) {
-            double ms = draw_faces(progs[m], faces, n_faces, m, size, timer, 1);
-            if (ms >= 0 && (res[m].ms < 0 || ms < res[m].ms))
-                res[m].ms = ms;
+        draw_faces(progs[m], faces, n_faces, m, MODE_COVERAGE, size, timer, 0);
+        for (int mode = 0; mode < MODE_COUNT; ++mode) {
+            res[m].ms[mode] = -1;
+            for (int rep = 0; rep < BENCH_REPS; ++rep) {
+                double ms = draw_faces(progs[m], faces, n_faces, m, mode, size, timer, 1);
+                if (ms >= 0 && (res[m].ms[mode] < 0 || ms < res[m].ms[mode]))
+                    res[m].ms[mode] = ms;
+            }
         }
     }
     glDeleteVertexArrays(1, &vao);
