@@ -5,7 +5,7 @@
  * parity alone (search radius 0: what SF2009 computes and the thesis times) and with the
  * boundary search the coverage AA of one grid cell's footprint needs (sc_trim_coverage_radius).
  * The methods take turns face by face on the same points, so a change in machine load hits all
- * three alike. */
+ * three alike, and each face's time is the fastest of BENCH_REPS passes. */
 #include "apps_cmd.h"
 #include "bench_report.h"
 #include "cli_util.h"
@@ -23,6 +23,9 @@
 
 #define DEFAULT_DIR  "../shared/data/iges"
 #define DEFAULT_GRID 64
+/* Passes per face, method and mode; the fastest counts (the machine is shared: the others
+ * carry other processes' load). */
+#define BENCH_REPS 3
 
 /* The two timed modes: parity only, and the boundary search of the coverage estimate. */
 enum { MODE_PARITY, MODE_COVERAGE, MODE_COUNT };
@@ -100,20 +103,27 @@ static void bench_model(const sc_model *model, trim_bench *tb)
         const double radius[MODE_COUNT] = {0.0, sc_trim_coverage_radius(J)};
         for (int mode = 0; mode < MODE_COUNT; ++mode)
             for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k) {
-                long long evals = 0;
-                double t0 = sc_cli_now();
-                for (int j = 0; j < n; ++j)
-                    for (int i = 0; i < n; ++i) {
-                        sc_vec2 p = sc_v2(u0 + (u1 - u0) * (i + 0.5) / n, v0 + (v1 - v0) * (j + 0.5) / n);
-                        sc_trim_hit h = sc_trim_classify_within(&buf[k], f, p, radius[mode]);
-                        evals += h.curve_evals;
-                        if (k == SC_TRIM_KD && mode == MODE_PARITY)
-                            ref[j * n + i] = (unsigned char)h.inside;
-                        else
-                            tb->disagreements += ref[j * n + i] != (unsigned char)h.inside;
-                    }
-                tb->m[k].classify_s[mode] += sc_cli_now() - t0;
-                tb->m[k].evals[mode] += evals;
+                double best = -1;
+                for (int rep = 0; rep < BENCH_REPS; ++rep) {
+                    long long evals = 0;
+                    double t0 = sc_cli_now();
+                    for (int j = 0; j < n; ++j)
+                        for (int i = 0; i < n; ++i) {
+                            sc_vec2 p = sc_v2(u0 + (u1 - u0) * (i + 0.5) / n, v0 + (v1 - v0) * (j + 0.5) / n);
+                            sc_trim_hit h = sc_trim_classify_within(&buf[k], f, p, radius[mode]);
+                            evals += h.curve_evals;
+                            if (k == SC_TRIM_KD && mode == MODE_PARITY)
+                                ref[j * n + i] = (unsigned char)h.inside;
+                            else if (rep == 0)
+                                tb->disagreements += ref[j * n + i] != (unsigned char)h.inside;
+                        }
+                    double dt = sc_cli_now() - t0;
+                    if (best < 0 || dt < best)
+                        best = dt;
+                    if (rep == 0)
+                        tb->m[k].evals[mode] += evals;
+                }
+                tb->m[k].classify_s[mode] += best;
             }
         for (int k = 0; k < SC_TRIM_METHOD_COUNT; ++k)
             tb->m[k].points += (long long)n * n;

@@ -27,11 +27,12 @@ sc_trim_hit sc_trim_curve_list_classify(uint face, vec2 pd, float radius)
     uint s = w + SC_TRIM_LIST_HEAD_WORDS;
     for (uint i = 0u; i < n; ++i) {
         uint rec = s + SC_TRIM_LIST_BOUND_WORDS;
+        sc_trim_curve c = sc_trim_curve_record(rec);
         // half-open v-range [vmin, vmax): shared end points count once, horizontals never
         if (sc_trim_bits_float(s + 2u) <= p.y && p.y < sc_trim_bits_float(s + 3u))
-            parity = parity != sc_trim_curve_words_crosses(rec, p, eps, hit);
+            parity = parity != sc_trim_curve_words_crosses(c, p, eps, hit);
         if (hit.dist > 0.0) // radius 0, or a piece through p: nothing can be nearer
-            sc_trim_curve_words_offer(rec, p, unit, eps, hit);
+            sc_trim_curve_words_offer(c, p, unit, eps, hit);
         s = rec + sc_trim_curve_words_size(rec);
     }
     return sc_trim_word_hit_finish(hit, h, p, unit, parity);

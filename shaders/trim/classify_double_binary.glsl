@@ -25,7 +25,7 @@ uint sc_trim_db_first_right(uint face, uint ent, uint cnt, vec2 p, float eps, in
         else if (p.x >= sc_trim_bits_float(e + 1u))
             right = false;
         else
-            right = sc_trim_curve_words_crosses(face + SC_TRIM_WORD(e + 2u), p, eps, hit);
+            right = sc_trim_curve_words_crosses(sc_trim_curve_record(face + SC_TRIM_WORD(e + 2u)), p, eps, hit);
         if (right)
             hi = m;
         else
@@ -55,10 +55,8 @@ uint sc_trim_db_position_by_bounds(uint ent, uint cnt, float u)
 void sc_trim_db_offer_around(uint face, uint ent, uint cnt, uint k, vec2 p, vec2 unit, float eps,
                              inout sc_trim_word_hit hit)
 {
-    if (k > 0u)
-        sc_trim_curve_words_offer(face + SC_TRIM_WORD(ent + SC_TRIM_DB_ENTRY_WORDS * (k - 1u) + 2u), p, unit, eps, hit);
-    if (k < cnt)
-        sc_trim_curve_words_offer(face + SC_TRIM_WORD(ent + SC_TRIM_DB_ENTRY_WORDS * k + 2u), p, unit, eps, hit);
+    for (uint i = k > 0u ? k - 1u : 0u; i <= k && i < cnt; ++i)
+        sc_trim_curve_words_offer(sc_trim_curve_record(face + SC_TRIM_WORD(ent + SC_TRIM_DB_ENTRY_WORDS * i + 2u)), p, unit, eps, hit);
 }
 
 // Classifies p, given in the face's own (u,v), of the face record at word `face`; boundary

@@ -1,9 +1,10 @@
 // In-search trim classification (thesis §3.5.3, Algorithm 3.1) on the serialised kd method
 // words — GLSL mirror of src/trim/classify_kd.c: same function names, same comments, same
 // float arithmetic, so the two return the same answer for the same words.
-// Layout: docs/trim-layout.md, "kd method". Entry point: sc_trim_kd_classify(face_offset, p).
-// The curves are curve records of curve_words.glsl: the bisection inside one curve and the
-// narrowing of the hit's piece are the shared word-level ones the baseline methods use.
+// Layout: docs/trim-layout.md, "kd method". Entry point: sc_trim_kd_classify(face_offset, p,
+// radius). The curves of a set are read through curve_words.glsl's sc_trim_curve: the bisection
+// inside one curve and the narrowing of the hit's piece are the shared word-level ones the
+// baseline methods use.
 #ifndef SC_TRIM_CLASSIFY_KD_GLSL
 #define SC_TRIM_CLASSIFY_KD_GLSL
 
@@ -11,114 +12,143 @@
 
 #define SC_TRIM_KD_HEAD_WORDS 6u      // payload head: eps, root node offset, root cell umin, vmin, umax, vmax
 #define SC_TRIM_KD_LEAF 2u           // node tag in bits 0-1; 0/1 are the split axes
-#define SC_TRIM_KD_SET_RECORD 5u     // words per curve in a set: umin, vmin, umax, vmax, curve
-#define SC_TRIM_KD_SET_FALLING 1u    // set kind (bits 28-31 of its header): u falls as v grows
+// Leaf word: tag | parity << 2 | listed sets << 3 (14 bits) | near sets << 17 (15 bits).
+#define SC_TRIM_KD_LEAF_MAX_COUNT 0x3fffu
+#define SC_TRIM_KD_LEAF_NEAR_SHIFT 17
+// Curve set header: curves (bits 0-20) | degree << 21 (5 bits) | rational << 26 | kind << 28.
+#define SC_TRIM_KD_SET_MAX_CURVES 0x1fffffu
+#define SC_TRIM_KD_SET_DEGREE_SHIFT 21
+#define SC_TRIM_KD_SET_RATIONAL_SHIFT 26
+#define SC_TRIM_KD_SET_KIND_SHIFT 28
+#define SC_TRIM_KD_SET_FALLING 1u    // set kind: u falls as v grows (0: rising or vertical)
 #define SC_TRIM_KD_SET_HORIZONTAL 2u // never crossed; only gives the closest point
 #define SC_TRIM_KD_MAX_DEPTH 24      // deepest leaf the build makes (src/trim/kdtree.h)
 
 float sc_trim_kd_word_f(uint i) { return uintBitsToFloat(SC_TRIM_WORD(i)); }
 
-// Lower and upper end point of curve k of a set (its bounds' corners, by the set's slope).
-void sc_trim_kd_curve_ends(uint rec, bool falling, out vec2 lo, out vec2 hi)
+// A curve set's header and where its vertices and inner control points start (layout:
+// docs/trim-layout.md, "Curve set").
+struct sc_trim_kd_set {
+    int n;           // curves
+    uint kind;       // 0 rising, SC_TRIM_KD_SET_FALLING, SC_TRIM_KD_SET_HORIZONTAL
+    int degree;
+    uint inner_words; // 2 (polynomial) or 3 (rational) per inner control point
+    uint vert;        // word of vertex 0; vertex k at vert + 2k
+    uint inner;       // word of curve 0's first inner control point
+};
+
+sc_trim_kd_set sc_trim_kd_set_read(uint set)
 {
-    float umin = sc_trim_kd_word_f(rec), vmin = sc_trim_kd_word_f(rec + 1u), umax = sc_trim_kd_word_f(rec + 2u), vmax = sc_trim_kd_word_f(rec + 3u);
-    lo = vec2(falling ? umax : umin, vmin);
-    hi = vec2(falling ? umin : umax, vmax);
+    uint head = SC_TRIM_WORD(set);
+    sc_trim_kd_set s;
+    s.n = int(head & SC_TRIM_KD_SET_MAX_CURVES);
+    s.degree = int((head >> SC_TRIM_KD_SET_DEGREE_SHIFT) & 31u);
+    s.inner_words = ((head >> SC_TRIM_KD_SET_RATIONAL_SHIFT) & 1u) != 0u ? 3u : 2u;
+    s.kind = head >> SC_TRIM_KD_SET_KIND_SHIFT;
+    s.vert = set + 1u;
+    s.inner = s.vert + 2u * (uint(s.n) + 1u);
+    return s;
+}
+
+// Vertex k of the set: the lower end of curve k and the upper end of curve k-1 (v grows with
+// k; horizontal sets: u grows).
+vec2 sc_trim_kd_vertex(sc_trim_kd_set s, int k)
+{
+    return vec2(sc_trim_kd_word_f(s.vert + 2u * uint(k)), sc_trim_kd_word_f(s.vert + 2u * uint(k) + 1u));
+}
+
+// Curve k of the set for the shared curve code (curve_words.glsl): its end points are vertices
+// k and k+1 (weight 1), its inner control points are its own.
+sc_trim_curve sc_trim_kd_set_curve(sc_trim_kd_set s, int k)
+{
+    uint v = s.vert + 2u * uint(k);
+    return sc_trim_curve(v, v + 2u, s.inner + uint(k) * uint(s.degree - 1) * s.inner_words, s.degree, 2u, s.inner_words);
 }
 
 // BINSEARCHCURVESET (Algorithm 3.1) with the half-open v rule: returns the number of crossings
-// (0/1) of the +u ray from p with the set. Curve k covers [vmin_k, vmax_k); the curves below
-// the centre lie in u <= umin_c (rising set) or u >= umax_c (falling set), those above in
-// u >= umax_c or u <= umin_c, so p's side of the centre's bounds often decides for a whole
-// subset; the subset's own outer bound decides the other way.
-#define REC(k) (rec0 + SC_TRIM_KD_SET_RECORD * uint(k))
-int sc_trim_kd_bin_search_curve_set(uint base, uint set, vec2 p, float eps, inout sc_trim_word_hit h)
+// (0/1) of the +u ray from p with the set. Curve k spans vertices V_k (lower) to V_k+1 (upper)
+// and covers [V_k.v, V_k+1.v). The curves below curve c lie in u <= V_c.u (rising set) or
+// u >= V_c.u (falling set), those above in u >= V_c+1.u or u <= V_c+1.u, so p's side of the
+// centre's end points often decides for a whole subset; the subset's own outer end decides the
+// other way.
+int sc_trim_kd_bin_search_curve_set(uint set, vec2 p, float eps, inout sc_trim_word_hit h)
 {
-    uint head = SC_TRIM_WORD(set);
-    int n = int(head & 0x0fffffffu);
-    uint kind = head >> 28;
-    bool falling = kind == SC_TRIM_KD_SET_FALLING;
-    uint rec0 = set + 1u;
-    vec2 first_lo, first_hi, last_lo, last_hi;
-    sc_trim_kd_curve_ends(REC(0), falling, first_lo, first_hi);
-    sc_trim_kd_curve_ends(REC(n - 1), falling, last_lo, last_hi);
+    sc_trim_kd_set s = sc_trim_kd_set_read(set);
+    bool falling = s.kind == SC_TRIM_KD_SET_FALLING;
+    vec2 first = sc_trim_kd_vertex(s, 0), last = sc_trim_kd_vertex(s, s.n);
     // A horizontal line is never crossed; a set is not crossed outside its v-range.
-    if (kind == SC_TRIM_KD_SET_HORIZONTAL || p.y < first_lo.y || p.y >= last_hi.y)
+    if (s.kind == SC_TRIM_KD_SET_HORIZONTAL || p.y < first.y || p.y >= last.y)
         return 0;
-    int lo = 0, hi = n - 1;
+    int lo = 0, hi = s.n - 1;
     while (lo <= hi) {
         int c = (lo + hi) / 2;
-        uint r = REC(c);
-        float umin = sc_trim_kd_word_f(r), vmin = sc_trim_kd_word_f(r + 1u), umax = sc_trim_kd_word_f(r + 2u), vmax = sc_trim_kd_word_f(r + 3u);
-        if (p.y < vmin) {
+        vec2 a = sc_trim_kd_vertex(s, c), b = sc_trim_kd_vertex(s, c + 1);
+        if (p.y < a.y) {
+            vec2 outer = sc_trim_kd_vertex(s, lo);
             if (!falling) {
-                if (p.x >= umin)
+                if (p.x >= a.x)
                     return 0;
-                if (p.x < sc_trim_kd_word_f(REC(lo)))
+                if (p.x < outer.x)
                     return 1;
             } else {
-                if (p.x < umax)
+                if (p.x < a.x)
                     return 1;
-                if (p.x >= sc_trim_kd_word_f(REC(lo) + 2u))
+                if (p.x >= outer.x)
                     return 0;
             }
             hi = c - 1;
-        } else if (p.y >= vmax) {
+        } else if (p.y >= b.y) {
+            vec2 outer = sc_trim_kd_vertex(s, hi + 1);
             if (!falling) {
-                if (p.x < umax)
+                if (p.x < b.x)
                     return 1;
-                if (p.x >= sc_trim_kd_word_f(REC(hi) + 2u))
+                if (p.x >= outer.x)
                     return 0;
             } else {
-                if (p.x >= umin)
+                if (p.x >= b.x)
                     return 0;
-                if (p.x < sc_trim_kd_word_f(REC(hi)))
+                if (p.x < outer.x)
                     return 1;
             }
             lo = c + 1;
         } else {
+            float umin = min(a.x, b.x), umax = max(a.x, b.x);
             if (p.x < umin || p.x >= umax)
                 return p.x < umin ? 1 : 0;
-            return sc_trim_curve_words_crosses(base + SC_TRIM_WORD(r + 4u), p, eps, h) ? 1 : 0;
+            return sc_trim_curve_words_crosses(sc_trim_kd_set_curve(s, c), p, eps, h) ? 1 : 0;
         }
     }
     return 0; // only reachable across a gap between curves, which the build never leaves
 }
-#undef REC
 
 // Offers the set's curves nearest to p to the hit (curve_words.glsl: each is narrowed towards p
 // when its box is nearer than the hit's piece). The curves are sorted along the set's axis (v,
 // or u for a horizontal set), so the curve whose range holds p's coordinate is found by binary
-// search on the bounds; its two neighbours are offered too, because under an anisotropic
+// search on the vertices; its two neighbours are offered too, because under an anisotropic
 // Jacobian the nearest curve in pixels may be the next one along the axis. The search's last
 // bisection box is not used: it is often far from p (thesis §3.5.4 needs the curve near p).
-void sc_trim_kd_offer_set(uint base, uint set, vec2 p, vec2 unit, float eps, inout sc_trim_word_hit h)
+void sc_trim_kd_offer_set(uint set, vec2 p, vec2 unit, float eps, inout sc_trim_word_hit h)
 {
-    uint head = SC_TRIM_WORD(set);
-    int n = int(head & 0x0fffffffu);
-    uint kind = head >> 28;
-    bool horizontal = kind == SC_TRIM_KD_SET_HORIZONTAL;
-    uint rec0 = set + 1u;
-    // A monotone set lies in the box of its first curve's lower and last curve's upper end: a
-    // set no nearer than the hit's piece (or the search radius) has nothing to offer.
-    vec2 first_lo, first_hi, last_lo, last_hi;
-    sc_trim_kd_curve_ends(rec0, kind == SC_TRIM_KD_SET_FALLING, first_lo, first_hi);
-    sc_trim_kd_curve_ends(rec0 + SC_TRIM_KD_SET_RECORD * uint(n - 1), kind == SC_TRIM_KD_SET_FALLING, last_lo, last_hi);
-    if (sc_trim_box_dist(p, first_lo, last_hi, unit) >= h.dist)
+    sc_trim_kd_set s = sc_trim_kd_set_read(set);
+    bool horizontal = s.kind == SC_TRIM_KD_SET_HORIZONTAL;
+    // A monotone set lies in the box of its first and last vertex: a set no nearer than the
+    // hit's piece (or the search radius) has nothing to offer.
+    if (sc_trim_box_dist(p, sc_trim_kd_vertex(s, 0), sc_trim_kd_vertex(s, s.n), unit) >= h.dist)
         return;
-    // first curve whose upper bound along the axis (vmax, or umax) exceeds p's coordinate
+    // first curve whose upper end along the axis (v, or u) exceeds p's coordinate
     float x = horizontal ? p.x : p.y;
-    int lo = 0, hi = n - 1;
+    int lo = 0, hi = s.n - 1;
     while (lo < hi) {
         int c = (lo + hi) / 2;
-        if (x < sc_trim_kd_word_f(rec0 + SC_TRIM_KD_SET_RECORD * uint(c) + (horizontal ? 2u : 3u)))
+        vec2 b = sc_trim_kd_vertex(s, c + 1);
+        if (x < (horizontal ? b.x : b.y))
             hi = c;
         else
             lo = c + 1;
     }
     for (int k = lo - 1; k <= lo + 1; ++k)
-        if (k >= 0 && k < n)
-            sc_trim_curve_words_offer(base + SC_TRIM_WORD(rec0 + SC_TRIM_KD_SET_RECORD * uint(k) + 4u), p, unit, eps, h);
+        if (k >= 0 && k < s.n)
+            sc_trim_curve_words_offer(sc_trim_kd_set_curve(s, k), p, unit, eps, h);
 }
 
 // Descends from the root to the leaf holding p (p < split goes to the first child, which
@@ -158,13 +188,14 @@ int sc_trim_kd_leaf_sets(uint base, uint leaf, bool count, vec2 p, vec2 unit, fl
 {
     int parity = 0;
     bool search = h.dist > 0.0;
-    uint listed = SC_TRIM_WORD(leaf) >> 3, all = search ? listed + SC_TRIM_WORD(leaf + 1u) : count ? listed : 0u;
+    uint word = SC_TRIM_WORD(leaf), listed = (word >> 3) & SC_TRIM_KD_LEAF_MAX_COUNT;
+    uint all = search ? listed + (word >> SC_TRIM_KD_LEAF_NEAR_SHIFT) : count ? listed : 0u;
     for (uint i = 0u; i < all; ++i) {
-        uint set = base + SC_TRIM_WORD(leaf + 2u + i);
+        uint set = base + SC_TRIM_WORD(leaf + 1u + i);
         if (count && i < listed)
-            parity ^= sc_trim_kd_bin_search_curve_set(base, set, p, eps, h);
+            parity ^= sc_trim_kd_bin_search_curve_set(set, p, eps, h);
         if (search)
-            sc_trim_kd_offer_set(base, set, p, unit, eps, h);
+            sc_trim_kd_offer_set(set, p, unit, eps, h);
     }
     return parity;
 }

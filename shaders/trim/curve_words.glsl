@@ -30,46 +30,67 @@ sc_trim_word_hit sc_trim_word_hit_start(float radius)
     return sc_trim_word_hit(false, max(radius, 0.0), vec2(0.0), vec2(0.0), 0);
 }
 
-vec3 sc_trim_curve_words_ctrl(uint rec, uint i)
+// Where one stored curve's control points are (word offsets): the first and last one take
+// end_words words each, the inner ones (1 .. degree-1) inner_words words each from `inner` on:
+// 3 words are (w*u, w*v, w), 2 words (u, v) of weight 1. Curve records are all 3-word points
+// (sc_trim_curve_record); the kd sets store shared end points once, of weight 1, and the inner
+// points of polynomial sets without weights (docs/trim-layout.md).
+struct sc_trim_curve {
+    uint first, last, inner;
+    int degree;
+    uint end_words, inner_words; // 2 or 3
+};
+
+// The curve of a curve record: [0] degree, then (n+1) x (w*u, w*v, w).
+sc_trim_curve sc_trim_curve_record(uint rec)
 {
-    uint k = rec + 1u + 3u * i;
-    return vec3(sc_trim_bits_float(k), sc_trim_bits_float(k + 1u), sc_trim_bits_float(k + 2u));
+    int n = int(SC_TRIM_WORD(rec) & 0xffu);
+    return sc_trim_curve(rec + 1u, rec + 1u + 3u * uint(n), rec + 4u, n, 3u, 3u);
 }
 
 // Words of a curve record of degree n: [0] degree, then (n+1) x (w*u, w*v, w).
 uint sc_trim_curve_words_size(uint rec) { return 1u + 3u * ((SC_TRIM_WORD(rec) & 0xffu) + 1u); }
 
-vec2 sc_trim_curve_words_eval(uint rec, float t)
+// Control point i as (w*u, w*v, w); a 2-word point has weight 1.
+vec3 sc_trim_curve_words_ctrl(sc_trim_curve c, int i)
+{
+    bool end = i == 0 || i == c.degree;
+    uint k = i == 0 ? c.first : i == c.degree ? c.last : c.inner + uint(i - 1) * c.inner_words;
+    uint words = end ? c.end_words : c.inner_words;
+    return vec3(sc_trim_bits_float(k), sc_trim_bits_float(k + 1u), words == 3u ? sc_trim_bits_float(k + 2u) : 1.0);
+}
+
+vec2 sc_trim_curve_words_eval(sc_trim_curve c, float t)
 {
     // Horner in Bernstein basis: sum C(n,i) t^i s^(n-i) P_i with the binomial updated on the
     // fly and s factored out term by term, reading the control points once, in order.
-    int n = int(SC_TRIM_WORD(rec) & 0xffu);
+    int n = c.degree;
     float s = 1.0 - t, tn = 1.0, binom = 1.0;
-    vec3 acc = sc_trim_curve_words_ctrl(rec, 0u) * s;
+    vec3 acc = sc_trim_curve_words_ctrl(c, 0) * s;
     for (int i = 1; i < n; ++i) {
         tn *= t;
         binom *= float(n - i + 1) / float(i);
-        acc = (acc + tn * binom * sc_trim_curve_words_ctrl(rec, uint(i))) * s;
+        acc = (acc + tn * binom * sc_trim_curve_words_ctrl(c, i)) * s;
     }
-    acc += tn * t * sc_trim_curve_words_ctrl(rec, uint(n));
+    acc += tn * t * sc_trim_curve_words_ctrl(c, n);
     return acc.xy / acc.z;
 }
 
-void sc_trim_curve_words_ends(uint rec, out vec2 first, out vec2 last)
+void sc_trim_curve_words_ends(sc_trim_curve c, out vec2 first, out vec2 last)
 {
-    vec3 p0 = sc_trim_curve_words_ctrl(rec, 0u), pn = sc_trim_curve_words_ctrl(rec, SC_TRIM_WORD(rec) & 0xffu);
+    vec3 p0 = sc_trim_curve_words_ctrl(c, 0), pn = sc_trim_curve_words_ctrl(c, c.degree);
     first = p0.xy / p0.z;
     last = pn.xy / pn.z;
 }
 
-// Does the +u ray from p cross the record's curve, given v(first) <= p.v < v(last)? Box first,
-// then bisection in t keeping the half whose v-range holds p.v until p leaves the box in u or
-// the box is below eps (then the side of the chord decides).
-bool sc_trim_curve_words_crosses(uint rec, vec2 p, float eps, inout sc_trim_word_hit hit)
+// Does the +u ray from p cross the curve, given v(first) <= p.v < v(last)? Box first, then
+// bisection in t keeping the half whose v-range holds p.v until p leaves the box in u or the
+// box is below eps (then the side of the chord decides).
+bool sc_trim_curve_words_crosses(sc_trim_curve c, vec2 p, float eps, inout sc_trim_word_hit hit)
 {
     vec2 a, b;
     float ta = 0.0, tb = 1.0;
-    sc_trim_curve_words_ends(rec, a, b);
+    sc_trim_curve_words_ends(c, a, b);
     for (int it = 0;; ++it) {
         float umin = min(a.x, b.x), umax = max(a.x, b.x);
         if (p.x < umin)
@@ -80,7 +101,7 @@ bool sc_trim_curve_words_crosses(uint rec, vec2 p, float eps, inout sc_trim_word
             // p is left of the upward chord a -> b exactly when the ray crosses it
             return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) > 0.0;
         float tm = 0.5 * (ta + tb);
-        vec2 m = sc_trim_curve_words_eval(rec, tm);
+        vec2 m = sc_trim_curve_words_eval(c, tm);
         ++hit.evals;
         if (p.y < m.y) {
             tb = tm;
@@ -107,14 +128,14 @@ float sc_trim_box_dist(vec2 p, vec2 a, vec2 b, vec2 unit)
     return length(d);
 }
 
-// Offers the record to the hit: when its box is nearer than the hit's piece (or, with no piece
+// Offers the curve to the hit: when its box is nearer than the hit's piece (or, with no piece
 // yet, than the search radius), it is narrowed towards p (keep the half whose chord is nearer)
 // until its chord is at most half its distance to p, and kept when that chord is nearer still. unit = 1/scale of the face map (face units per normalised unit).
-void sc_trim_curve_words_offer(uint rec, vec2 p, vec2 unit, float eps, inout sc_trim_word_hit hit)
+void sc_trim_curve_words_offer(sc_trim_curve c, vec2 p, vec2 unit, float eps, inout sc_trim_word_hit hit)
 {
     vec2 a, b;
     float ta = 0.0, tb = 1.0;
-    sc_trim_curve_words_ends(rec, a, b);
+    sc_trim_curve_words_ends(c, a, b);
     if (sc_trim_box_dist(p, a, b, unit) >= hit.dist)
         return;
     float d = sc_trim_chord_dist(p, a, b, unit);
@@ -123,7 +144,7 @@ void sc_trim_curve_words_offer(uint rec, vec2 p, vec2 unit, float eps, inout sc_
         if (len <= 0.5 * d || (abs(b.x - a.x) < eps && abs(b.y - a.y) < eps))
             break;
         float tm = 0.5 * (ta + tb);
-        vec2 m = sc_trim_curve_words_eval(rec, tm);
+        vec2 m = sc_trim_curve_words_eval(c, tm);
         ++hit.evals;
         float dl = sc_trim_chord_dist(p, a, m, unit), dr = sc_trim_chord_dist(p, m, b, unit);
         if (dl <= dr) {

@@ -1,9 +1,9 @@
 /* In-search trim classification (thesis §3.5.3, Algorithm 3.1) on the serialised kd method
  * words. Float arithmetic throughout, like the GPU: shaders/trim/classify_kd.glsl mirrors every
  * function here with the same name and comments, so the two return the same answer for the same
- * words. Layout: docs/trim-layout.md, "kd method". The curves are curve records of
- * curve_words.h: the bisection inside one curve and the narrowing of the hit's piece are the
- * shared word-level ones the baseline methods use. */
+ * words. Layout: docs/trim-layout.md, "kd method". The curves of a set are read through
+ * curve_words.h's sc_trim_curve: the bisection inside one curve and the narrowing of the hit's
+ * piece are the shared word-level ones the baseline methods use. */
 #include "trim/curve_words.h"
 #include "trim/face_header.h"
 #include "trim/kd_serialize.h"
@@ -17,115 +17,145 @@ static float sc_trim_kd_word_f(const uint32_t *w, uint32_t i)
     return sc_trim_bits_float(w[i]);
 }
 
-/* Lower and upper end point of curve k of a set (its bounds' corners, by the set's slope). */
-static void sc_trim_kd_curve_ends(const uint32_t *w, uint32_t rec, int falling, float lo[2], float hi[2])
+/* A curve set's header and where its vertices and inner control points start (layout:
+ * docs/trim-layout.md, "Curve set"). */
+typedef struct sc_trim_kd_set {
+    int n;         /* curves */
+    uint32_t kind; /* 0 rising, SC_TRIM_KD_SET_FALLING, SC_TRIM_KD_SET_HORIZONTAL */
+    int degree;
+    int inner_words; /* 2 (polynomial) or 3 (rational) per inner control point */
+    uint32_t vert;   /* word of vertex 0; vertex k at vert + 2k */
+    uint32_t inner;  /* word of curve 0's first inner control point */
+} sc_trim_kd_set;
+
+static sc_trim_kd_set sc_trim_kd_set_read(const uint32_t *w, uint32_t set)
 {
-    float umin = sc_trim_kd_word_f(w, rec), vmin = sc_trim_kd_word_f(w, rec + 1),
-          umax = sc_trim_kd_word_f(w, rec + 2), vmax = sc_trim_kd_word_f(w, rec + 3);
-    lo[0] = falling ? umax : umin, lo[1] = vmin;
-    hi[0] = falling ? umin : umax, hi[1] = vmax;
+    uint32_t head = w[set];
+    sc_trim_kd_set s;
+    s.n = (int)(head & SC_TRIM_KD_SET_MAX_CURVES);
+    s.degree = (int)((head >> SC_TRIM_KD_SET_DEGREE_SHIFT) & 31u);
+    s.inner_words = (head >> SC_TRIM_KD_SET_RATIONAL_SHIFT) & 1u ? 3 : 2;
+    s.kind = head >> SC_TRIM_KD_SET_KIND_SHIFT;
+    s.vert = set + 1;
+    s.inner = s.vert + 2 * ((uint32_t)s.n + 1);
+    return s;
+}
+
+/* Vertex k of the set: the lower end of curve k and the upper end of curve k-1 (v grows with
+ * k; horizontal sets: u grows). */
+static void sc_trim_kd_vertex(const uint32_t *w, const sc_trim_kd_set *s, int k, float out[2])
+{
+    out[0] = sc_trim_kd_word_f(w, s->vert + 2 * (uint32_t)k);
+    out[1] = sc_trim_kd_word_f(w, s->vert + 2 * (uint32_t)k + 1);
+}
+
+/* Curve k of the set for the shared curve code (curve_words.h): its end points are vertices k
+ * and k+1 (weight 1), its inner control points are its own. */
+static sc_trim_curve sc_trim_kd_set_curve(const uint32_t *w, const sc_trim_kd_set *s, int k)
+{
+    const uint32_t *v = w + s->vert + 2 * (uint32_t)k;
+    return (sc_trim_curve){
+        v,         v + 2, w + s->inner + (uint32_t)k * (uint32_t)(s->degree - 1) * (uint32_t)s->inner_words,
+        s->degree, 2,     s->inner_words};
 }
 
 /* BINSEARCHCURVESET (Algorithm 3.1) with the half-open v rule: returns the number of crossings
- * (0/1) of the +u ray from p with the set. Curve k covers [vmin_k, vmax_k); the curves below
- * the centre lie in u <= umin_c (rising set) or u >= umax_c (falling set), those above in
- * u >= umax_c or u <= umin_c, so p's side of the centre's bounds often decides for a whole
- * subset; the subset's own outer bound decides the other way. */
-static int sc_trim_kd_bin_search_curve_set(const uint32_t *w, uint32_t base, uint32_t set, const float p[2],
-                                           float eps, sc_trim_word_hit *h)
+ * (0/1) of the +u ray from p with the set. Curve k spans vertices V_k (lower) to V_k+1 (upper)
+ * and covers [V_k.v, V_k+1.v). The curves below curve c lie in u <= V_c.u (rising set) or
+ * u >= V_c.u (falling set), those above in u >= V_c+1.u or u <= V_c+1.u, so p's side of the
+ * centre's end points often decides for a whole subset; the subset's own outer end decides the
+ * other way. */
+static int sc_trim_kd_bin_search_curve_set(const uint32_t *w, uint32_t set, const float p[2], float eps,
+                                           sc_trim_word_hit *h)
 {
-    uint32_t head = w[set];
-    int n = (int)(head & 0x0fffffffu);
-    uint32_t kind = head >> 28;
-    int falling = kind == SC_TRIM_KD_SET_FALLING;
-    const uint32_t rec0 = set + 1;
-#define REC(k) (rec0 + SC_TRIM_KD_SET_RECORD * (uint32_t)(k))
-    float first_lo[2], first_hi[2], last_lo[2], last_hi[2];
-    (void)first_hi, (void)last_lo;
-    sc_trim_kd_curve_ends(w, REC(0), falling, first_lo, first_hi);
-    sc_trim_kd_curve_ends(w, REC(n - 1), falling, last_lo, last_hi);
+    const sc_trim_kd_set s = sc_trim_kd_set_read(w, set);
+    const int falling = s.kind == SC_TRIM_KD_SET_FALLING;
+    float first[2], last[2];
+    sc_trim_kd_vertex(w, &s, 0, first);
+    sc_trim_kd_vertex(w, &s, s.n, last);
     /* A horizontal line is never crossed; a set is not crossed outside its v-range. */
-    if (kind == SC_TRIM_KD_SET_HORIZONTAL || p[1] < first_lo[1] || p[1] >= last_hi[1])
+    if (s.kind == SC_TRIM_KD_SET_HORIZONTAL || p[1] < first[1] || p[1] >= last[1])
         return 0;
-    int lo = 0, hi = n - 1;
+    int lo = 0, hi = s.n - 1;
     while (lo <= hi) {
         int c = (lo + hi) / 2;
-        const uint32_t r = REC(c);
-        float umin = sc_trim_kd_word_f(w, r), vmin = sc_trim_kd_word_f(w, r + 1),
-              umax = sc_trim_kd_word_f(w, r + 2), vmax = sc_trim_kd_word_f(w, r + 3);
-        if (p[1] < vmin) {
+        float a[2], b[2], outer[2];
+        sc_trim_kd_vertex(w, &s, c, a);
+        sc_trim_kd_vertex(w, &s, c + 1, b);
+        if (p[1] < a[1]) {
+            sc_trim_kd_vertex(w, &s, lo, outer);
             if (!falling) {
-                if (p[0] >= umin)
+                if (p[0] >= a[0])
                     return 0;
-                if (p[0] < sc_trim_kd_word_f(w, REC(lo)))
+                if (p[0] < outer[0])
                     return 1;
             } else {
-                if (p[0] < umax)
+                if (p[0] < a[0])
                     return 1;
-                if (p[0] >= sc_trim_kd_word_f(w, REC(lo) + 2))
+                if (p[0] >= outer[0])
                     return 0;
             }
             hi = c - 1;
-        } else if (p[1] >= vmax) {
+        } else if (p[1] >= b[1]) {
+            sc_trim_kd_vertex(w, &s, hi + 1, outer);
             if (!falling) {
-                if (p[0] < umax)
+                if (p[0] < b[0])
                     return 1;
-                if (p[0] >= sc_trim_kd_word_f(w, REC(hi) + 2))
+                if (p[0] >= outer[0])
                     return 0;
             } else {
-                if (p[0] >= umin)
+                if (p[0] >= b[0])
                     return 0;
-                if (p[0] < sc_trim_kd_word_f(w, REC(hi)))
+                if (p[0] < outer[0])
                     return 1;
             }
             lo = c + 1;
         } else {
+            float umin = fminf(a[0], b[0]), umax = fmaxf(a[0], b[0]);
             if (p[0] < umin || p[0] >= umax)
                 return p[0] < umin;
-            return sc_trim_curve_words_crosses(w + base + w[r + 4], p, eps, h);
+            const sc_trim_curve curve = sc_trim_kd_set_curve(w, &s, c);
+            return sc_trim_curve_words_crosses(&curve, p, eps, h);
         }
     }
-#undef REC
     return 0; /* only reachable across a gap between curves, which the build never leaves */
 }
 
 /* Offers the set's curves nearest to p to the hit (curve_words.h: each is narrowed towards p
  * when its box is nearer than the hit's piece). The curves are sorted along the set's axis (v,
  * or u for a horizontal set), so the curve whose range holds p's coordinate is found by binary
- * search on the bounds; its two neighbours are offered too, because under an anisotropic
+ * search on the vertices; its two neighbours are offered too, because under an anisotropic
  * Jacobian the nearest curve in pixels may be the next one along the axis. The search's last
  * bisection box is not used: it is often far from p (thesis §3.5.4 needs the curve near p). */
-static void sc_trim_kd_offer_set(const uint32_t *w, uint32_t base, uint32_t set, const float p[2],
-                                 const float unit[2], float eps, sc_trim_word_hit *h)
+static void sc_trim_kd_offer_set(const uint32_t *w, uint32_t set, const float p[2], const float unit[2],
+                                 float eps, sc_trim_word_hit *h)
 {
-    uint32_t head = w[set];
-    int n = (int)(head & 0x0fffffffu);
-    uint32_t kind = head >> 28;
-    int horizontal = kind == SC_TRIM_KD_SET_HORIZONTAL;
-    const uint32_t rec0 = set + 1;
-    /* A monotone set lies in the box of its first curve's lower and last curve's upper end: a
-     * set no nearer than the hit's piece (or the search radius) has nothing to offer. */
-    float first_lo[2], first_hi[2], last_lo[2], last_hi[2];
-    (void)first_hi, (void)last_lo;
-    sc_trim_kd_curve_ends(w, rec0, kind == SC_TRIM_KD_SET_FALLING, first_lo, first_hi);
-    sc_trim_kd_curve_ends(w, rec0 + SC_TRIM_KD_SET_RECORD * (uint32_t)(n - 1), kind == SC_TRIM_KD_SET_FALLING,
-                          last_lo, last_hi);
-    if (sc_trim_curve_words_box_dist(p, first_lo, last_hi, unit) >= h->dist)
+    const sc_trim_kd_set s = sc_trim_kd_set_read(w, set);
+    const int horizontal = s.kind == SC_TRIM_KD_SET_HORIZONTAL;
+    /* A monotone set lies in the box of its first and last vertex: a set no nearer than the
+     * hit's piece (or the search radius) has nothing to offer. */
+    float first[2], last[2];
+    sc_trim_kd_vertex(w, &s, 0, first);
+    sc_trim_kd_vertex(w, &s, s.n, last);
+    if (sc_trim_curve_words_box_dist(p, first, last, unit) >= h->dist)
         return;
-    /* first curve whose upper bound along the axis (vmax, or umax) exceeds p's coordinate */
+    /* first curve whose upper end along the axis (v, or u) exceeds p's coordinate */
     float x = horizontal ? p[0] : p[1];
-    int lo = 0, hi = n - 1;
+    int lo = 0, hi = s.n - 1;
     while (lo < hi) {
         int c = (lo + hi) / 2;
-        if (x < sc_trim_kd_word_f(w, rec0 + SC_TRIM_KD_SET_RECORD * (uint32_t)c + (horizontal ? 2u : 3u)))
+        float b[2];
+        sc_trim_kd_vertex(w, &s, c + 1, b);
+        if (x < (horizontal ? b[0] : b[1]))
             hi = c;
         else
             lo = c + 1;
     }
     for (int k = lo - 1; k <= lo + 1; ++k)
-        if (k >= 0 && k < n)
-            sc_trim_curve_words_offer(w + base + w[rec0 + SC_TRIM_KD_SET_RECORD * (uint32_t)k + 4u], p, unit,
-                                      eps, h);
+        if (k >= 0 && k < s.n) {
+            const sc_trim_curve curve = sc_trim_kd_set_curve(w, &s, k);
+            sc_trim_curve_words_offer(&curve, p, unit, eps, h);
+        }
 }
 
 /* Descends from the root to the leaf holding p (p < split goes to the first child, which
@@ -167,13 +197,14 @@ static int sc_trim_kd_leaf_sets(const uint32_t *w, uint32_t base, uint32_t leaf,
 {
     int parity = 0;
     const int search = h->dist > 0.0f;
-    const uint32_t listed = w[leaf] >> 3, all = search ? listed + w[leaf + 1] : count ? listed : 0u;
+    const uint32_t word = w[leaf], listed = (word >> 3) & SC_TRIM_KD_LEAF_MAX_COUNT;
+    const uint32_t all = search ? listed + (word >> SC_TRIM_KD_LEAF_NEAR_SHIFT) : count ? listed : 0u;
     for (uint32_t i = 0; i < all; ++i) {
-        uint32_t set = base + w[leaf + 2 + i];
+        uint32_t set = base + w[leaf + 1 + i];
         if (count && i < listed)
-            parity ^= sc_trim_kd_bin_search_curve_set(w, base, set, p, eps, h);
+            parity ^= sc_trim_kd_bin_search_curve_set(w, set, p, eps, h);
         if (search)
-            sc_trim_kd_offer_set(w, base, set, p, unit, eps, h);
+            sc_trim_kd_offer_set(w, set, p, unit, eps, h);
     }
     return parity;
 }

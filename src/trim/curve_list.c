@@ -42,7 +42,8 @@ sc_status sc_trim_curve_list_serialize(const sc_trim_segment *segs, int n, const
         /* Bounds from the stored record's own end points, so that the v-range test and the
          * bisection see the same numbers. */
         float first[2], last[2];
-        sc_trim_curve_words_ends(b->words + at + LIST_BOUND_WORDS, first, last);
+        sc_trim_curve c = sc_trim_curve_record(b->words + at + LIST_BOUND_WORDS);
+        sc_trim_curve_words_ends(&c, first, last);
         uint32_t *w = b->words + at;
         w[0] = sc_trim_float_bits(fminf(first[0], last[0]));
         w[1] = sc_trim_float_bits(fmaxf(first[0], last[0]));
@@ -67,11 +68,12 @@ sc_trim_hit sc_trim_curve_list_classify(const uint32_t *words, uint32_t face_off
     const uint32_t *s = w + LIST_HEAD_WORDS;
     for (uint32_t i = 0; i < n; ++i) {
         const uint32_t *rec = s + LIST_BOUND_WORDS;
+        const sc_trim_curve c = sc_trim_curve_record(rec);
         /* half-open v-range [vmin, vmax): shared end points count once, horizontals never */
         if (sc_trim_bits_float(s[2]) <= p[1] && p[1] < sc_trim_bits_float(s[3]))
-            parity ^= sc_trim_curve_words_crosses(rec, p, eps, &hit);
+            parity ^= sc_trim_curve_words_crosses(&c, p, eps, &hit);
         if (hit.dist > 0.0f) /* radius 0, or a piece through p: nothing can be nearer */
-            sc_trim_curve_words_offer(rec, p, unit, eps, &hit);
+            sc_trim_curve_words_offer(&c, p, unit, eps, &hit);
         s = rec + SC_TRIM_CURVE_WORDS(rec[0] & 0xffu);
     }
     return sc_trim_word_hit_finish(&hit, &h.map, p, unit, parity);

@@ -66,44 +66,58 @@ sc_status sc_trim_words_rollback(sc_trim_buffer *b, size_t base, const sc_face *
     return e->status;
 }
 
-static float rec_float(const uint32_t *rec, int i)
+sc_trim_curve sc_trim_curve_record(const uint32_t *rec)
 {
-    return sc_trim_bits_float(rec[1 + i]);
+    int n = (int)(rec[0] & 0xffu);
+    return (sc_trim_curve){rec + 1, rec + 1 + 3 * n, rec + 4, n, 3, 3};
 }
 
-void sc_trim_curve_words_eval(const uint32_t *rec, float t, float out[2])
+/* Control point i as (w*u, w*v, w); a 2-word point has weight 1. */
+static void ctrl(const sc_trim_curve *c, int i, float out[3])
+{
+    const uint32_t *w = i == 0 ? c->first : i == c->degree ? c->last : c->inner + (i - 1) * c->inner_words;
+    int words = i == 0 || i == c->degree ? c->end_words : c->inner_words;
+    out[0] = sc_trim_bits_float(w[0]);
+    out[1] = sc_trim_bits_float(w[1]);
+    out[2] = words == 3 ? sc_trim_bits_float(w[2]) : 1.0f;
+}
+
+void sc_trim_curve_words_eval(const sc_trim_curve *c, float t, float out[2])
 {
     /* Horner in Bernstein basis: sum C(n,i) t^i s^(n-i) P_i with the binomial updated on the fly
      * and s factored out term by term, reading the control points once, in order. */
-    int n = (int)(rec[0] & 0xffu);
-    float s = 1.0f - t, tn = 1.0f, binom = 1.0f, acc[3];
+    int n = c->degree;
+    float s = 1.0f - t, tn = 1.0f, binom = 1.0f, acc[3], q[3];
+    ctrl(c, 0, q);
     for (int k = 0; k < 3; ++k)
-        acc[k] = rec_float(rec, k) * s;
+        acc[k] = q[k] * s;
     for (int i = 1; i < n; ++i) {
         tn *= t;
         binom *= (float)(n - i + 1) / (float)i;
+        ctrl(c, i, q);
         for (int k = 0; k < 3; ++k)
-            acc[k] = (acc[k] + tn * binom * rec_float(rec, 3 * i + k)) * s;
+            acc[k] = (acc[k] + tn * binom * q[k]) * s;
     }
+    ctrl(c, n, q);
     for (int k = 0; k < 3; ++k)
-        acc[k] += tn * t * rec_float(rec, 3 * n + k);
+        acc[k] += tn * t * q[k];
     out[0] = acc[0] / acc[2];
     out[1] = acc[1] / acc[2];
 }
 
-void sc_trim_curve_words_ends(const uint32_t *rec, float first[2], float last[2])
+void sc_trim_curve_words_ends(const sc_trim_curve *c, float first[2], float last[2])
 {
-    int n = (int)(rec[0] & 0xffu);
-    first[0] = rec_float(rec, 0) / rec_float(rec, 2);
-    first[1] = rec_float(rec, 1) / rec_float(rec, 2);
-    last[0] = rec_float(rec, 3 * n) / rec_float(rec, 3 * n + 2);
-    last[1] = rec_float(rec, 3 * n + 1) / rec_float(rec, 3 * n + 2);
+    float q[3];
+    ctrl(c, 0, q);
+    first[0] = q[0] / q[2], first[1] = q[1] / q[2];
+    ctrl(c, c->degree, q);
+    last[0] = q[0] / q[2], last[1] = q[1] / q[2];
 }
 
-int sc_trim_curve_words_crosses(const uint32_t *rec, const float p[2], float eps, sc_trim_word_hit *hit)
+int sc_trim_curve_words_crosses(const sc_trim_curve *c, const float p[2], float eps, sc_trim_word_hit *hit)
 {
     float a[2], b[2], ta = 0.0f, tb = 1.0f;
-    sc_trim_curve_words_ends(rec, a, b);
+    sc_trim_curve_words_ends(c, a, b);
     for (int it = 0;; ++it) {
         float umin = fminf(a[0], b[0]), umax = fmaxf(a[0], b[0]);
         if (p[0] < umin)
@@ -114,7 +128,7 @@ int sc_trim_curve_words_crosses(const uint32_t *rec, const float p[2], float eps
             /* p is left of the upward chord a -> b exactly when the ray crosses it */
             return (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]) > 0.0f;
         float tm = 0.5f * (ta + tb), m[2];
-        sc_trim_curve_words_eval(rec, tm, m);
+        sc_trim_curve_words_eval(c, tm, m);
         ++hit->evals;
         if (p[1] < m[1])
             tb = tm, b[0] = m[0], b[1] = m[1];
@@ -148,11 +162,11 @@ float sc_trim_curve_words_box_dist(const float p[2], const float a[2], const flo
     return len2f(dx, dy);
 }
 
-void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const float unit[2], float eps,
+void sc_trim_curve_words_offer(const sc_trim_curve *c, const float p[2], const float unit[2], float eps,
                                sc_trim_word_hit *hit)
 {
     float a[2], b[2], ta = 0.0f, tb = 1.0f;
-    sc_trim_curve_words_ends(rec, a, b);
+    sc_trim_curve_words_ends(c, a, b);
     if (sc_trim_curve_words_box_dist(p, a, b, unit) >= hit->dist)
         return;
     float d = chord_dist(p, a, b, unit);
@@ -161,7 +175,7 @@ void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const floa
         if (len <= 0.5f * d || (fabsf(b[0] - a[0]) < eps && fabsf(b[1] - a[1]) < eps))
             break;
         float tm = 0.5f * (ta + tb), m[2];
-        sc_trim_curve_words_eval(rec, tm, m);
+        sc_trim_curve_words_eval(c, tm, m);
         ++hit->evals;
         float dl = chord_dist(p, a, m, unit), dr = chord_dist(p, m, b, unit);
         if (dl <= dr)

@@ -93,22 +93,38 @@ sc_status sc_trim_curve_words_store(const sc_trim_segment *s, const sc_trim_face
 sc_status sc_trim_words_rollback(sc_trim_buffer *b, size_t base, const sc_face *face, sc_error *e,
                                  const char *method);
 
-/* Point at t (Horner in Bernstein basis, Fig. 2.2) and the record's end points. */
-void sc_trim_curve_words_eval(const uint32_t *rec, float t, float out[2]);
-void sc_trim_curve_words_ends(const uint32_t *rec, float first[2], float last[2]);
+/* Where one stored curve's control points are. The first and last one take `end_words` words
+ * each, the inner ones (1 .. degree-1) `inner_words` words each from `inner` on: 3 words are a
+ * homogeneous float point (w*u, w*v, w), 2 words a point (u, v) of weight 1. A curve record
+ * above is all 3-word points (sc_trim_curve_record); the kd method's curve sets store their
+ * curves' end points once, shared by consecutive curves and of weight 1, and the inner points
+ * of polynomial sets without weights (docs/trim-layout.md). The readers below take any of
+ * them and do the same float arithmetic on each (a stored weight 1 and an implied one alike). */
+typedef struct sc_trim_curve {
+    const uint32_t *first, *last, *inner;
+    int degree;
+    int end_words, inner_words; /* 2 or 3 */
+} sc_trim_curve;
 
-/* Does the +u ray from p cross the record's curve, given v(first) <= p.v < v(last)? Box first,
- * then bisection in t keeping the half whose v-range holds p.v until p leaves the box in u or the
+/* The curve of a curve record (layout above). */
+sc_trim_curve sc_trim_curve_record(const uint32_t *rec);
+
+/* Point at t (Horner in Bernstein basis, Fig. 2.2) and the curve's end points. */
+void sc_trim_curve_words_eval(const sc_trim_curve *c, float t, float out[2]);
+void sc_trim_curve_words_ends(const sc_trim_curve *c, float first[2], float last[2]);
+
+/* Does the +u ray from p cross the curve, given v(first) <= p.v < v(last)? Box first, then
+ * bisection in t keeping the half whose v-range holds p.v until p leaves the box in u or the
  * box is below eps (then the side of the chord decides). */
-int sc_trim_curve_words_crosses(const uint32_t *rec, const float p[2], float eps, sc_trim_word_hit *hit);
+int sc_trim_curve_words_crosses(const sc_trim_curve *c, const float p[2], float eps, sc_trim_word_hit *hit);
 
 /* Distance in face units from p to the box spanned by corners a and b (normalised). */
 float sc_trim_curve_words_box_dist(const float p[2], const float a[2], const float b[2], const float unit[2]);
 
-/* Offers the record to the hit: narrows it towards p as described above when its box is nearer
+/* Offers the curve to the hit: narrows it towards p as described above when its box is nearer
  * than the hit's piece (or, with no piece yet, than the search radius) and keeps it when its
  * narrowed chord is nearer still. unit[2] = 1/scale of the face map (face units per normalised unit). */
-void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const float unit[2], float eps,
+void sc_trim_curve_words_offer(const sc_trim_curve *c, const float p[2], const float unit[2], float eps,
                                sc_trim_word_hit *hit);
 
 /* The sc_trim_hit in the face's own coordinates (closest = the piece's end point nearer to p). */

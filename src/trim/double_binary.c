@@ -57,7 +57,7 @@ static int cmp_rec_lower(const void *a, const void *b)
 
 /* Parameter bracket of the crossing of height v on a record (v non-decreasing in t): returns t
  * with v(t) <= v when `below`, else with v(t) >= v, as close as float bisection gets. */
-static float t_at_v(const uint32_t *rec, float v, int below)
+static float t_at_v(const sc_trim_curve *rec, float v, int below)
 {
     float lo = 0.0f, hi = 1.0f, q[2];
     for (int it = 0; it < SC_TRIM_CURVE_MAX_STEPS; ++it) {
@@ -107,7 +107,8 @@ sc_status sc_trim_double_binary_serialize(const sc_trim_segment *segs, int n, co
         if ((st = sc_trim_curve_words_write(&segs[i], &map, &recs, 0, &off, e)) != SC_OK)
             goto done;
         float first[2], last[2];
-        sc_trim_curve_words_ends(recs.words + off, first, last);
+        sc_trim_curve c = sc_trim_curve_record(recs.words + off);
+        sc_trim_curve_words_ends(&c, first, last);
         if (!(first[1] < last[1])) { /* horizontal after rounding to float */
             recs.n_words = off;
             continue;
@@ -135,7 +136,8 @@ sc_status sc_trim_double_binary_serialize(const sc_trim_segment *segs, int n, co
     }
     for (int r = 0; r < n_rec; ++r) {
         float first[2], last[2];
-        sc_trim_curve_words_ends(recs.words + rec_off[r], first, last);
+        sc_trim_curve c = sc_trim_curve_record(recs.words + rec_off[r]);
+        sc_trim_curve_words_ends(&c, first, last);
         order[r] = (db_rec){first[1], last[1], rec_off[r]};
     }
     qsort(order, (size_t)n_rec, sizeof *order, cmp_rec_lower);
@@ -147,7 +149,7 @@ sc_status sc_trim_double_binary_serialize(const sc_trim_segment *segs, int n, co
         int kept = 0;
         for (int a = 0; a < n_act; ++a) {
             db_rec r = active[a];
-            const uint32_t *rec = recs.words + r.off;
+            const sc_trim_curve curve = sc_trim_curve_record(recs.words + r.off), *rec = &curve;
             if (r.upper <= vs[k])
                 continue; /* ended below this slab: gone for good */
             active[kept++] = r;
@@ -217,8 +219,10 @@ static uint32_t first_right(const uint32_t *face, const uint32_t *ent, uint32_t 
             right = 1;
         else if (p[0] >= sc_trim_bits_float(e[1]))
             right = 0;
-        else
-            right = sc_trim_curve_words_crosses(face + e[2], p, eps, hit);
+        else {
+            const sc_trim_curve c = sc_trim_curve_record(face + e[2]);
+            right = sc_trim_curve_words_crosses(&c, p, eps, hit);
+        }
         if (right)
             hi = m;
         else
@@ -248,10 +252,10 @@ static uint32_t position_by_bounds(const uint32_t *ent, uint32_t cnt, float u)
 static void offer_around(const uint32_t *face, const uint32_t *ent, uint32_t cnt, uint32_t k,
                          const float p[2], const float unit[2], float eps, sc_trim_word_hit *hit)
 {
-    if (k > 0)
-        sc_trim_curve_words_offer(face + ent[DB_ENTRY_WORDS * (k - 1) + 2], p, unit, eps, hit);
-    if (k < cnt)
-        sc_trim_curve_words_offer(face + ent[DB_ENTRY_WORDS * k + 2], p, unit, eps, hit);
+    for (uint32_t i = k > 0 ? k - 1 : 0; i <= k && i < cnt; ++i) {
+        const sc_trim_curve c = sc_trim_curve_record(face + ent[DB_ENTRY_WORDS * i + 2]);
+        sc_trim_curve_words_offer(&c, p, unit, eps, hit);
+    }
 }
 
 sc_trim_hit sc_trim_double_binary_classify(const uint32_t *words, uint32_t face_offset, sc_vec2 pd,

@@ -88,13 +88,130 @@ static void round_to_float(sc_trim_segment *s, int n, sc_trim_curve_sets *sets)
         sets->sets[i].box = sc_trim_curve_set_box(s, sets->sets[i].seg, sets->sets[i].n);
 }
 
+/* Whether g runs against its set's order (increasing v; horizontal sets: increasing u) and is
+ * stored reversed, so that the GPU bisection needs no direction flag. */
+static int runs_backwards(const sc_trim_segment *g)
+{
+    return g->dir_v != 0 ? g->dir_v < 0 : g->dir_u < 0;
+}
+
+static sc_vec2 lower_end(const sc_trim_segment *g)
+{
+    return runs_backwards(g) ? g->p1 : g->p0;
+}
+
+static sc_vec2 upper_end(const sc_trim_segment *g)
+{
+    return runs_backwards(g) ? g->p0 : g->p1;
+}
+
+/* A stored set shares each vertex between consecutive curves and has one degree (the readers
+ * find curve k's words from k alone, docs/trim-layout.md): a set whose curves change degree
+ * (13 of 2939 sets on the IGES corpus), or whose consecutive curves do not meet bit for bit
+ * after the rounding (the gap closing of normalise() should leave none), is cut there. */
+static sc_status split_chains(const sc_trim_segment *s, sc_trim_curve_sets *sets, sc_error *err)
+{
+    sc_trim_curve_sets out = {0};
+    sc_status st = SC_OK;
+    for (int i = 0; i < sets->n && st == SC_OK; ++i) {
+        const sc_trim_curve_set *c = &sets->sets[i];
+        for (int a = 0, z; a < c->n && st == SC_OK; a = z) {
+            for (z = a + 1; z < c->n && (uint32_t)(z - a) < SC_TRIM_KD_SET_MAX_CURVES; ++z) {
+                const sc_trim_segment *g = &s[c->seg[z - 1]], *h = &s[c->seg[z]];
+                sc_vec2 top = upper_end(g), bottom = lower_end(h);
+                if (h->curve.degree != g->curve.degree || top.x != bottom.x || top.y != bottom.y)
+                    break;
+            }
+            st = sc_trim_curve_sets_append(&out, c, s, c->seg + a, z - a, err);
+        }
+    }
+    if (st != SC_OK) {
+        sc_trim_curve_sets_free(&out);
+        return st;
+    }
+    sc_trim_curve_sets_free(sets);
+    *sets = out;
+    return SC_OK;
+}
+
+/* Weight scale of g's control point i (in the set's order) that makes both end weights 1: a
+ * rational Bézier curve keeps its shape under w_i -> w_i rho^i / w_0 (a Möbius
+ * reparametrisation, then a common factor) with rho = (w_0 / w_n)^(1/n), so its end points are
+ * stored as the shared vertices of weight 1. Polynomial curves get factor 1 exactly. */
+static double weight_factor(const sc_trim_segment *g, int i)
+{
+    int n = g->curve.degree, rev = runs_backwards(g);
+    double w0 = g->curve.pw[3 * (rev ? n : 0) + 2], wn = g->curve.pw[3 * (rev ? 0 : n) + 2];
+    return w0 == wn ? 1.0 / w0 : pow(w0 / wn, (double)i / n) / w0;
+}
+
+/* Whether some curve of the set keeps a weight other than 1 after weight_factor: its inner
+ * control points then carry their weights (3 words instead of 2). */
+static int set_is_rational(const sc_trim_segment *ns, const sc_trim_curve_set *s)
+{
+    for (int k = 0; k < s->n; ++k) {
+        const sc_trim_segment *g = &ns[s->seg[k]];
+        int n = g->curve.degree, rev = runs_backwards(g);
+        for (int i = 1; i < n; ++i)
+            if (g->curve.pw[3 * (rev ? n - i : i) + 2] * weight_factor(g, i) != 1.0)
+                return 1;
+    }
+    return 0;
+}
+
+static uint32_t set_words(const sc_trim_segment *ns, const sc_trim_curve_set *s, int rational)
+{
+    uint32_t inner = (uint32_t)(ns[s->seg[0]].curve.degree - 1) * (rational ? 3u : 2u);
+    return 1u + 2u * ((uint32_t)s->n + 1u) + (uint32_t)s->n * inner;
+}
+
+/* Writes the set record (docs/trim-layout.md, "Curve set"): header, the n+1 vertices, then
+ * each curve's inner control points. Fails with SC_ERR_INVALID for a weight that is not finite
+ * and positive, or a control point that does not fit a float. */
+static sc_status store_set(const sc_trim_segment *ns, const sc_trim_curve_set *s, int rational, uint32_t *o,
+                           sc_error *err)
+{
+    const int d = ns[s->seg[0]].curve.degree;
+    const uint32_t kind =
+        s->dir_v == 0 ? SC_TRIM_KD_SET_HORIZONTAL : (s->du < 0 ? SC_TRIM_KD_SET_FALLING : 0u);
+    o[0] = (uint32_t)s->n | (uint32_t)d << SC_TRIM_KD_SET_DEGREE_SHIFT |
+           (uint32_t)rational << SC_TRIM_KD_SET_RATIONAL_SHIFT | kind << SC_TRIM_KD_SET_KIND_SHIFT;
+    uint32_t *vert = o + 1, *inner = vert + 2 * (s->n + 1);
+    sc_vec2 v0 = lower_end(&ns[s->seg[0]]);
+    vert[0] = sc_trim_float_bits((float)v0.x), vert[1] = sc_trim_float_bits((float)v0.y);
+    for (int k = 0; k < s->n; ++k) {
+        const sc_trim_segment *g = &ns[s->seg[k]];
+        sc_vec2 top = upper_end(g);
+        vert[2 * k + 2] = sc_trim_float_bits((float)top.x),
+                     vert[2 * k + 3] = sc_trim_float_bits((float)top.y);
+        for (int i = 0; i <= d; ++i) {
+            const double *q = g->curve.pw + 3 * (runs_backwards(g) ? d - i : i);
+            double f = weight_factor(g, i);
+            float c[3] = {(float)(q[0] * f), (float)(q[1] * f), (float)(q[2] * f)};
+            if (!(q[2] > 0) || !isfinite(f) || !isfinite(c[0]) || !isfinite(c[1]) || !(c[2] > 0) ||
+                !isfinite(c[2]))
+                return sc_error_set(
+                    err, SC_ERR_INVALID, NULL, 0, -1,
+                    "trim segment (loop %d, curve %d): control point %d is not finite or has weight <= 0",
+                    g->loop, g->curve_index, i);
+            if (i == 0 || i == d)
+                continue; /* the shared vertices, weight 1 */
+            for (int a = 0; a < (rational ? 3 : 2); ++a)
+                *inner++ = sc_trim_float_bits(c[a]);
+        }
+    }
+    return SC_OK;
+}
+
+/* Leaf: one word (tag, parity, counts), then the set references. */
 static uint32_t node_words(const sc_trim_kdtree *t, int i)
 {
-    return t->nodes[i].axis < 0 ? 2u + (uint32_t)t->nodes[i].count + (uint32_t)t->nodes[i].near : 2u;
+    return t->nodes[i].axis < 0 ? 1u + (uint32_t)t->nodes[i].count + (uint32_t)t->nodes[i].near : 2u;
 }
 
 typedef struct layout {
-    uint32_t *node_off, *set_off, *curve_off; /* relative to the face header */
+    uint32_t *node_off, *set_off; /* relative to the face header */
+    int *rational;                /* per set */
     uint32_t total;
 } layout;
 
@@ -139,6 +256,9 @@ sc_status sc_trim_kd_serialize_stats(const sc_trim_segment *segs, int n, const s
     sc_box2 root = {{0, 0}, {0, 0}};
     if (st == SC_OK) {
         round_to_float(ns, nn, &sets);
+        st = split_chains(ns, &sets, err);
+    }
+    if (st == SC_OK) {
         if (nn > 0)
             root = sc_box2_empty();
         for (int i = 0; i < nn; ++i)
@@ -148,23 +268,25 @@ sc_status sc_trim_kd_serialize_stats(const sc_trim_segment *segs, int n, const s
     if (st == SC_OK) {
         L.node_off = sc_calloc((size_t)tree.n_nodes, sizeof(uint32_t));
         L.set_off = sc_calloc((size_t)sets.n + 1, sizeof(uint32_t));
-        L.curve_off = sc_calloc((size_t)nn + 1, sizeof(uint32_t));
-        if (!L.node_off || !L.set_off || !L.curve_off)
+        L.rational = sc_calloc((size_t)sets.n + 1, sizeof(int));
+        if (!L.node_off || !L.set_off || !L.rational)
             st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "kd: out of memory");
     }
+    for (int i = 0; st == SC_OK && i < tree.n_nodes; ++i)
+        if (tree.nodes[i].axis < 0 && ((uint32_t)tree.nodes[i].count > SC_TRIM_KD_LEAF_MAX_COUNT ||
+                                       (uint32_t)tree.nodes[i].near > SC_TRIM_KD_LEAF_MAX_NEAR))
+            st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "kd: leaf of %d + %d sets is too large",
+                              tree.nodes[i].count, tree.nodes[i].near);
     if (st == SC_OK) {
         /* Sizes first (offsets are relative to the face header), then one pass of writes. */
         uint64_t at = SC_TRIM_FACE_HEADER_WORDS + SC_TRIM_KD_HEAD_WORDS;
         at = place_nodes(&tree, 0, (uint32_t)at, L.node_off);
-        for (int i = 0; i < sets.n; ++i) {
+        for (int i = 0; i < sets.n && at <= (1u << 29); ++i) {
             L.set_off[i] = (uint32_t)at;
-            at += 1 + SC_TRIM_KD_SET_RECORD * (uint64_t)sets.sets[i].n;
+            L.rational[i] = set_is_rational(ns, &sets.sets[i]);
+            at += set_words(ns, &sets.sets[i], L.rational[i]);
         }
-        for (int i = 0; i < nn; ++i) {
-            L.curve_off[i] = (uint32_t)at;
-            at += SC_TRIM_CURVE_WORDS(ns[i].curve.degree);
-        }
-        if (at > (1u << 29)) /* node words keep offsets in 30 bits, leaf counts in 29 */
+        if (at > (1u << 29)) /* node words keep offsets in 30 bits */
             st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "kd: face record of %llu words is too large",
                               (unsigned long long)at);
         L.total = (uint32_t)at;
@@ -190,33 +312,14 @@ sc_status sc_trim_kd_serialize_stats(const sc_trim_segment *segs, int n, const s
                 o[0] = (uint32_t)nd->axis | (L.node_off[nd->child[1]] << 2);
                 o[1] = sc_trim_float_bits((float)nd->split);
             } else {
-                o[0] = SC_TRIM_KD_LEAF | ((uint32_t)nd->parity << 2) | ((uint32_t)nd->count << 3);
-                o[1] = (uint32_t)nd->near;
+                o[0] = SC_TRIM_KD_LEAF | ((uint32_t)nd->parity << 2) | ((uint32_t)nd->count << 3) |
+                       ((uint32_t)nd->near << SC_TRIM_KD_LEAF_NEAR_SHIFT);
                 for (int k = 0; k < nd->count + nd->near; ++k)
-                    o[2 + k] = L.set_off[tree.items[nd->first + k]];
+                    o[1 + k] = L.set_off[tree.items[nd->first + k]];
             }
         }
-        for (int i = 0; i < sets.n; ++i) {
-            const sc_trim_curve_set *s = &sets.sets[i];
-            uint32_t kind =
-                s->dir_v == 0 ? SC_TRIM_KD_SET_HORIZONTAL : (s->du < 0 ? SC_TRIM_KD_SET_FALLING : 0u);
-            uint32_t *o = w + L.set_off[i];
-            o[0] = (uint32_t)s->n | (kind << 28);
-            for (int k = 0; k < s->n; ++k) {
-                const sc_trim_segment *g = &ns[s->seg[k]];
-                uint32_t *r = o + 1 + SC_TRIM_KD_SET_RECORD * (uint32_t)k;
-                r[0] = sc_trim_float_bits((float)g->box.min.x);
-                r[1] = sc_trim_float_bits((float)g->box.min.y);
-                r[2] = sc_trim_float_bits((float)g->box.max.x);
-                r[3] = sc_trim_float_bits((float)g->box.max.y);
-                r[4] = L.curve_off[s->seg[k]];
-                /* Stored curves run in the set's order (increasing v, or u when horizontal),
-                 * so that the GPU bisection needs no direction flag. */
-                int reverse = g->dir_v != 0 ? g->dir_v < 0 : g->dir_u < 0;
-                if (st == SC_OK)
-                    st = sc_trim_curve_words_store(g, NULL, reverse, w + L.curve_off[s->seg[k]], err);
-            }
-        }
+        for (int i = 0; i < sets.n && st == SC_OK; ++i)
+            st = store_set(ns, &sets.sets[i], L.rational[i], w + L.set_off[i], err);
     }
     if (stats && st == SC_OK) {
         stats->segments = nn;
@@ -235,7 +338,7 @@ sc_status sc_trim_kd_serialize_stats(const sc_trim_segment *segs, int n, const s
         b->n_words = face_start; /* leave no half-written record behind */
     free(L.node_off);
     free(L.set_off);
-    free(L.curve_off);
+    free(L.rational);
     sc_trim_kdtree_free(&tree);
     sc_trim_curve_sets_free(&sets);
     sc_trim_segments_free(ns, ns ? nn : 0);
