@@ -112,7 +112,8 @@ int sc_trim_kd_bin_search_curve_set(uint set, vec2 p, float eps, inout sc_trim_w
             }
             lo = c + 1;
         } else {
-            float umin = min(a.x, b.x), umax = max(a.x, b.x);
+            // the set is monotone in u: its vertices' u are ordered by the slope
+            float umin = falling ? b.x : a.x, umax = falling ? a.x : b.x;
             if (p.x < umin || p.x >= umax)
                 return p.x < umin ? 1 : 0;
             return sc_trim_curve_words_crosses(sc_trim_kd_set_curve(s, c), p, eps, h) ? 1 : 0;

@@ -111,7 +111,8 @@ static int sc_trim_kd_bin_search_curve_set(const uint32_t *w, uint32_t set, cons
             }
             lo = c + 1;
         } else {
-            float umin = fminf(a[0], b[0]), umax = fmaxf(a[0], b[0]);
+            /* the set is monotone in u: its vertices' u are ordered by the slope */
+            float umin = falling ? b[0] : a[0], umax = falling ? a[0] : b[0];
             if (p[0] < umin || p[0] >= umax)
                 return p[0] < umin;
             const sc_trim_curve curve = sc_trim_kd_set_curve(w, &s, c);
@@ -260,7 +261,12 @@ sc_trim_hit sc_trim_kd_classify(const uint32_t *words, uint32_t face_offset, sc_
     const float unit[2] = {1.0f / fh.map.scale[0], 1.0f / fh.map.scale[1]};
     if (!in_box && !(h.dist > 0.0f)) /* radius 0: parity only */
         return sc_trim_word_hit_finish(&h, &fh.map, p, unit, 0);
-    float q[2] = {fminf(fmaxf(p[0], umin), umax), fminf(fmaxf(p[1], vmin), vmax)};
+    float q[2] = {p[0] < umin   ? umin
+                  : p[0] > umax ? umax
+                                : p[0],
+                  p[1] < vmin   ? vmin
+                  : p[1] > vmax ? vmax
+                                : p[1]};
     float eps = sc_trim_kd_word_f(words, pay);
     const float root_cell[4] = {umin, vmin, umax, vmax};
     float cell[4] = {umin, vmin, umax, vmax};

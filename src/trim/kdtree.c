@@ -6,10 +6,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* SAH costs in memory accesses (words, docs/trim-layout.md): descending an inner node reads
- * its 2 words; a listed set costs at least its header and one 5-word curve record. Deeper than
- * SC_TRIM_KD_MAX_DEPTH (kdtree.h) is never worth it for trim domains and bounds the recursion. */
-#define SAH_TRAVERSE       2.0
+/* SAH costs in words (docs/trim-layout.md). A listed set costs its leaf reference, its header
+ * and the two vertices of one curve: 6. A split is priced at 16, not at the 2 words its
+ * descent reads: each split also costs memory, its inner node, one more leaf word and the sets
+ * (LIST and near) referenced from both children, and on the IGES corpus the 2-word price built
+ * 5829 inner nodes holding 13823 near references for 2939 sets (35 % of the kd words), while 16
+ * builds 730 and 2523 at 46 % instead of 65 % of SF2009's bytes, for a parity at 56-62 %
+ * instead of 50-52 % of SF2009's time (`bench trim --grid 128`; 8 gave 52 % / 61-81 %, 12
+ * 47.6 % / 58-62 %). Deeper than SC_TRIM_KD_MAX_DEPTH (kdtree.h) is never worth it for trim domains and
+ * bounds the recursion. */
+#define SAH_TRAVERSE       16.0
 #define SAH_SET            6.0
 #define MAX_CANDIDATE_SETS 48
 
