@@ -9,12 +9,15 @@
 #include "support/test_util.h"
 #include "support/trim_faces.h"
 
+#include "math/bezier.h"
+
 #include "trim/curve_words.h"
 #include "trim/face_header.h"
 #include "trim/kd_serialize.h"
 #include "trim/methods.h"
 #include "trim/reference.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -58,6 +61,15 @@ static void make_face(int kind, sc_rng *rng, sc_face *f)
                               3 + (int)(sc_rng_next(rng) % 5), (int)(sc_rng_next(rng) & 1), f);
         }
     }
+}
+
+/* The face's segments, its kd record alone in b (offset 0) and its brute-force reference. */
+static void build_kd(const sc_face *f, sc_trim_segment **segs, int *n, sc_trim_buffer *b,
+                     sc_trim_reference *ref)
+{
+    assert_int_equal(sc_trim_segments_build(f, segs, n, NULL), SC_OK);
+    assert_int_equal(sc_trim_kd_serialize(*segs, *n, f, NULL, b, NULL), SC_OK);
+    assert_int_equal(sc_trim_reference_build(f, ref, NULL), SC_OK);
 }
 
 static void test_kd_matches_reference(void **state)
@@ -172,11 +184,9 @@ static void test_degenerate_faces(void **state)
         assert_int_equal(sc_face_add_loop(&f, &loop), SC_OK);
         sc_trim_segment *segs = NULL;
         int n = 0;
-        assert_int_equal(sc_trim_segments_build(&f, &segs, &n, NULL), SC_OK);
         sc_trim_buffer b = {.method = SC_TRIM_KD};
-        assert_int_equal(sc_trim_kd_serialize(segs, n, &f, NULL, &b, NULL), SC_OK);
         sc_trim_reference ref;
-        assert_int_equal(sc_trim_reference_build(&f, &ref, NULL), SC_OK);
+        build_kd(&f, &segs, &n, &b, &ref);
         sc_rng rng = {(uint64_t)kind + 1};
         int inside = 0, boundary = 0;
         for (int k = 0; k < 2000; ++k) {
@@ -224,11 +234,9 @@ static void test_boundary_near_every_curve(void **state)
     }
     sc_trim_segment *segs = NULL;
     int n = 0;
-    assert_int_equal(sc_trim_segments_build(&f, &segs, &n, NULL), SC_OK);
     sc_trim_buffer b = {.method = SC_TRIM_KD};
-    assert_int_equal(sc_trim_kd_serialize(segs, n, &f, NULL, &b, NULL), SC_OK);
     sc_trim_reference ref;
-    assert_int_equal(sc_trim_reference_build(&f, &ref, NULL), SC_OK);
+    build_kd(&f, &segs, &n, &b, &ref);
     const uint64_t seed = 0xb0dd2026;
     sc_rng rng = {seed};
     const double size = hypot(0.6, 0.6);
@@ -270,12 +278,58 @@ static void test_boundary_near_every_curve(void **state)
     sc_face_free(&f);
 }
 
+/* The stored curves are the face's curves (docs/trim-layout.md, "Curve set"): a set keeps each
+ * vertex once with weight 1 and rational curves are reweighted (w_i -> w_i rho^i / w_0) to get
+ * there, which must not move them. Property: for points near the curves of rational faces
+ * (random rational NURBS with weights in [0.3, 3], exact circles, rational cubics), the hit's
+ * closest point, a vertex or an evaluation of a stored curve, lies on the true boundary within
+ * 1e-6 of the domain size (the float storage costs ~1e-7); a wrong weight moves the inner
+ * evaluations by up to the curve's bulge, 1e-2 and more. */
+static void test_stored_curves_on_boundary(void **state)
+{
+    (void)state;
+    sc_rng rng = {0x5e7c4a1ull};
+    double worst = 0;
+    int checked = 0;
+    for (int kind = 0; kind < 5; ++kind) {
+        sc_face f;
+        make_face(kind, &rng, &f);
+        sc_trim_segment *segs = NULL;
+        int n = 0;
+        sc_trim_buffer b = {.method = SC_TRIM_KD};
+        sc_trim_reference ref;
+        build_kd(&f, &segs, &n, &b, &ref);
+        for (int k = 0; k < 2000; ++k) {
+            const sc_bezier_curve *c = &ref.pieces[(int)(sc_rng_uniform(&rng) * ref.n_pieces)];
+            double q[2], a = sc_rng_range(&rng, 0, 6.283185307179586), r = 1e-3 * ref.size;
+            sc_bezier_horner(c->pw, c->degree, 2, sc_rng_uniform(&rng), q);
+            sc_vec2 p = sc_v2(q[0] + r * cos(a), q[1] + r * sin(a));
+            sc_trim_hit h = sc_trim_kd_classify(b.words, 0, p, SC_TRIM_RADIUS_UNLIMITED);
+            assert_true(h.has_boundary);
+            double d = sc_trim_reference_distance(&ref, h.closest) / ref.size;
+            worst = fmax(worst, d);
+            if (d > 1e-6)
+                fail_msg("kind %d: closest point (%.17g, %.17g) of p = (%.17g, %.17g) is %.3g of the domain "
+                         "off the boundary",
+                         kind, h.closest.x, h.closest.y, p.x, p.y, d);
+            ++checked;
+        }
+        sc_trim_reference_free(&ref);
+        free(b.words);
+        sc_trim_segments_free(segs, n);
+        sc_face_free(&f);
+    }
+    print_message("stored curves: %d closest points, worst %.3g of the domain off the boundary\n", checked,
+                  worst);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_kd_matches_reference),
         cmocka_unit_test(test_degenerate_faces),
         cmocka_unit_test(test_boundary_near_every_curve),
+        cmocka_unit_test(test_stored_curves_on_boundary),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -4,8 +4,11 @@
 
 #include <math.h>
 
-sc_status sc_trim_curve_words_store(const sc_trim_segment *s, const sc_trim_face_map *m, int reverse,
-                                    uint32_t *w, sc_error *err)
+/* Stores the record of s, mapped by m, into w (SC_TRIM_CURVE_WORDS(degree) words), control
+ * points reversed when `reverse` is set. Fails with SC_ERR_INVALID for a bad degree or a
+ * non-finite or non-positive weight. */
+static sc_status store_record(const sc_trim_segment *s, const sc_trim_face_map *m, int reverse, uint32_t *w,
+                              sc_error *err)
 {
     int n = s->curve.degree;
     if (n < 1 || n > SC_MAX_DEGREE || s->curve.dim != 2)
@@ -15,9 +18,8 @@ sc_status sc_trim_curve_words_store(const sc_trim_segment *s, const sc_trim_face
     for (int i = 0; i <= n; ++i) {
         const double *q = s->curve.pw + 3 * (reverse ? n - i : i);
         double wt = q[2];
-        sc_vec2 e =
-            m ? sc_trim_face_map_apply_d(m, sc_v2(q[0] / wt, q[1] / wt)) : sc_v2(q[0] / wt, q[1] / wt);
-        float f[3] = {m ? (float)(e.x * wt) : (float)q[0], m ? (float)(e.y * wt) : (float)q[1], (float)wt};
+        sc_vec2 e = sc_trim_face_map_apply_d(m, sc_v2(q[0] / wt, q[1] / wt));
+        float f[3] = {(float)(e.x * wt), (float)(e.y * wt), (float)wt};
         if (!(f[2] > 0) || !isfinite(f[0]) || !isfinite(f[1]) || !isfinite(f[2]))
             return sc_error_set(
                 err, SC_ERR_INVALID, NULL, 0, -1,
@@ -42,7 +44,7 @@ sc_status sc_trim_curve_words_write(const sc_trim_segment *s, const sc_trim_face
         return SC_ERR_NOMEM;
     /* Reversing a decreasing curve keeps it the same point set; the record then always runs
      * upwards in v (dir_v == 0 curves are stored as they come). */
-    sc_status st = sc_trim_curve_words_store(s, m, s->dir_v < 0, w, err);
+    sc_status st = store_record(s, m, s->dir_v < 0, w, err);
     if (st != SC_OK) {
         b->n_words = at;
         return st;

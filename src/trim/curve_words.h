@@ -1,15 +1,15 @@
 /* Serialised bi-monotonic segment curves and the word-level curve bisection of [123], shared by
- * all three methods of thesis Table 3.3 (kd_serialize.c/classify_kd.c, double_binary.c,
- * curve_list.c) and mirrored by shaders/trim/curve_words.glsl. Layout in docs/trim-layout-baselines.md
- * ("Curve record").
+ * all three methods of thesis Table 3.3 (classify_kd.c, double_binary.c, curve_list.c) and
+ * mirrored by shaders/trim/curve_words.glsl. Layouts: docs/trim-layout-baselines.md ("Curve
+ * record", the baselines') and docs/trim-layout.md ("Curve set", the kd method's chains).
  *
- * A curve record is the segment's rational Bézier curve in the face's normalised domain, as
- * float homogeneous control points, oriented so that v does not decrease from the first to the
- * last control point: then "the half of [ta,tb] whose v-range holds p.v" is the lower half
+ * A stored curve is the segment's rational Bézier curve in the face's normalised domain, as
+ * float control points, oriented so that v does not decrease from the first to the last
+ * control point (horizontal kd sets: u): then "the half of [ta,tb] whose v-range holds p.v" is the lower half
  * exactly when p.v < v(tm), in C and GLSL alike. All arithmetic here is float, like the GPU's.
  *
  * Hits: besides the even-odd answer a classification reports the nearest boundary piece it
- * knows (sc_trim_hit). A record whose box is nearer to p than the current hit's piece is
+ * knows (sc_trim_hit). A curve whose box is nearer to p than the current hit's piece is
  * narrowed towards p — keep the half whose chord is nearer — until its chord is at most half its
  * distance to p; its chord is then a tangent approximation whose error is second order in a
  * length bounded by the distance, which is what the linear edge model of the coverage
@@ -23,9 +23,8 @@
 #include <float.h>
 #include <stdint.h>
 
-/* Words of a curve record of the given degree: [0] degree (bits 0-7; the readers mask them, so
- * the kd method's curve records, which use the same layout with flags above, can be offered
- * too), then (degree+1) x (w*u, w*v, w). */
+/* Words of a curve record of the given degree: [0] degree (bits 0-7; readers mask them), then
+ * (degree+1) x (w*u, w*v, w). */
 #define SC_TRIM_CURVE_WORDS(degree) (1u + 3u * ((uint32_t)(degree) + 1u))
 /* Bisection steps after which float t no longer changes; the loops stop there at the latest. */
 #define SC_TRIM_CURVE_MAX_STEPS 40
@@ -80,13 +79,6 @@ void sc_trim_word_point(const sc_trim_face_map *m, sc_vec2 p, float out[2]);
  * non-positive mapped weight, SC_ERR_NOMEM when the buffer cannot grow. */
 sc_status sc_trim_curve_words_write(const sc_trim_segment *s, const sc_trim_face_map *m, sc_trim_buffer *b,
                                     size_t base, uint32_t *offset, sc_error *err);
-
-/* Stores the record of s into w (SC_TRIM_CURVE_WORDS(degree) words), control points reversed
- * when `reverse` is set. m maps the face's coordinates to the normalised ones; NULL when s is
- * normalised already (the kd method normalises before its optimisation splits curves). Fails
- * with SC_ERR_INVALID for a bad degree or a non-finite or non-positive weight. */
-sc_status sc_trim_curve_words_store(const sc_trim_segment *s, const sc_trim_face_map *m, int reverse,
-                                    uint32_t *w, sc_error *err);
 
 /* A failed serialisation leaves the buffer as it was: truncates it back to `base`, names the
  * method and the face entity in e and returns e->status. */

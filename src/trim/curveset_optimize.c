@@ -8,9 +8,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define C_SET      1.0
-#define C_KD       1.0
-#define C_BIN_STEP 5.0
+#define C_SET 1.0
+#define C_KD  1.0
+/* One binary search step reads the two 2-word vertices of a curve (docs/trim-layout.md). */
+#define C_BIN_STEP 4.0
 /* The greedy stops after this many accepted splits per initial set: a guard against
  * pathological inputs, far above what the cost model asks for on CAD data. */
 #define MAX_SPLITS_PER_SET 16
@@ -28,9 +29,11 @@ static double overlap_area(sc_box2 a, sc_box2 b)
     return (w > 0 && h > 0) ? w * h : 0;
 }
 
+/* A mean of two evaluations inside a curve box [123], each reading the curve's control
+ * points: 2 words each (vertices and polynomial inner points; rational sets are rare). */
 static double c_eval(int degree)
 {
-    return 2.0 * (3.0 * (degree + 1) + 1.0);
+    return 2.0 * (2.0 * (degree + 1));
 }
 static double c_bin(int n)
 {
