@@ -68,6 +68,19 @@ sc_status sc_trim_words_rollback(sc_trim_buffer *b, size_t base, const sc_face *
     return e->status;
 }
 
+/* min and max of two numbers, as GLSL's min() and max() give them: libm's fminf and fmaxf are
+ * function calls here (their NaN rules keep the compiler from inlining them) and took 17 % of
+ * `bench trim`'s time in the hit search. */
+static float minf(float a, float b)
+{
+    return b < a ? b : a;
+}
+
+static float maxf(float a, float b)
+{
+    return a < b ? b : a;
+}
+
 sc_trim_curve sc_trim_curve_record(const uint32_t *rec)
 {
     int n = (int)(rec[0] & 0xffu);
@@ -121,7 +134,7 @@ int sc_trim_curve_words_crosses(const sc_trim_curve *c, const float p[2], float 
     float a[2], b[2], ta = 0.0f, tb = 1.0f;
     sc_trim_curve_words_ends(c, a, b);
     for (int it = 0;; ++it) {
-        float umin = fminf(a[0], b[0]), umax = fmaxf(a[0], b[0]);
+        float umin = minf(a[0], b[0]), umax = maxf(a[0], b[0]);
         if (p[0] < umin)
             return 1;
         if (p[0] >= umax)
@@ -153,14 +166,14 @@ static float chord_dist(const float p[2], const float a[2], const float b[2], co
     float abx = (b[0] - a[0]) * unit[0], aby = (b[1] - a[1]) * unit[1];
     float apx = (p[0] - a[0]) * unit[0], apy = (p[1] - a[1]) * unit[1];
     float l2 = abx * abx + aby * aby;
-    float t = l2 > 0.0f ? fminf(fmaxf((apx * abx + apy * aby) / l2, 0.0f), 1.0f) : 0.0f;
+    float t = l2 > 0.0f ? minf(maxf((apx * abx + apy * aby) / l2, 0.0f), 1.0f) : 0.0f;
     return len2f(apx - t * abx, apy - t * aby);
 }
 
 float sc_trim_curve_words_box_dist(const float p[2], const float a[2], const float b[2], const float unit[2])
 {
-    float dx = fmaxf(fmaxf(fminf(a[0], b[0]) - p[0], p[0] - fmaxf(a[0], b[0])), 0.0f) * unit[0];
-    float dy = fmaxf(fmaxf(fminf(a[1], b[1]) - p[1], p[1] - fmaxf(a[1], b[1])), 0.0f) * unit[1];
+    float dx = maxf(maxf(minf(a[0], b[0]) - p[0], p[0] - maxf(a[0], b[0])), 0.0f) * unit[0];
+    float dy = maxf(maxf(minf(a[1], b[1]) - p[1], p[1] - maxf(a[1], b[1])), 0.0f) * unit[1];
     return len2f(dx, dy);
 }
 
