@@ -184,20 +184,21 @@ uint sc_trim_kd_find_leaf(uint base, uint node, vec2 p, inout vec4 cell)
 
 // Offers the sets of one leaf, listed and near ones (kdtree.h), to the hit; crossings of the
 // listed ones are counted only when `count` is set, of the near ones never. With radius 0
-// (h.dist == 0: nothing can be nearer) only the listed sets are searched, for the parity.
+// (h.dist == 0: nothing can be nearer) only the listed sets are searched, for the parity. The
+// crossings leave the hit's piece alone, so counting first and offering after gives what
+// doing both per set gives; as two loops whose trip count is 0 when not needed, neither costs
+// anything then even on llvmpipe, which runs an if body masked for the whole SIMD group but
+// leaves a loop once no lane is active (docs/trim-layout-baselines.md, Table 3.3 on the GPU).
 int sc_trim_kd_leaf_sets(uint base, uint leaf, bool count, vec2 p, vec2 unit, float eps, inout sc_trim_word_hit h)
 {
     int parity = 0;
-    bool search = h.dist > 0.0;
     uint word = SC_TRIM_WORD(leaf), listed = (word >> 3) & SC_TRIM_KD_LEAF_MAX_COUNT;
-    uint all = search ? listed + (word >> SC_TRIM_KD_LEAF_NEAR_SHIFT) : count ? listed : 0u;
-    for (uint i = 0u; i < all; ++i) {
-        uint set = base + SC_TRIM_WORD(leaf + 1u + i);
-        if (count && i < listed)
-            parity ^= sc_trim_kd_bin_search_curve_set(set, p, eps, h);
-        if (search)
-            sc_trim_kd_offer_set(set, p, unit, eps, h);
-    }
+    uint counted = count ? listed : 0u;
+    uint offered = h.dist > 0.0 ? listed + (word >> SC_TRIM_KD_LEAF_NEAR_SHIFT) : 0u;
+    for (uint i = 0u; i < counted; ++i)
+        parity ^= sc_trim_kd_bin_search_curve_set(base + SC_TRIM_WORD(leaf + 1u + i), p, eps, h);
+    for (uint i = 0u; i < offered; ++i)
+        sc_trim_kd_offer_set(base + SC_TRIM_WORD(leaf + 1u + i), p, unit, eps, h);
     return parity;
 }
 
@@ -214,7 +215,8 @@ int sc_trim_kd_leaf_sets(uint base, uint leaf, bool count, vec2 p, vec2 unit, fl
 void sc_trim_kd_offer_neighbours(uint base, uint root, vec4 root_cell, vec4 cell, vec2 p, vec2 q, vec2 unit,
                                  float eps, inout sc_trim_word_hit h)
 {
-    for (int side = 0; side < 4; ++side) {
+    int sides = h.dist > 0.0 ? 4 : 0; // radius 0: none is nearer (a loop, not an if: see above)
+    for (int side = 0; side < sides; ++side) {
         bool along_u = side == 0 || side == 2;
         float x = along_u ? q.x : q.y;
         float edge, root_edge;

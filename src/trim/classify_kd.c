@@ -192,21 +192,22 @@ static uint32_t sc_trim_kd_find_leaf(const uint32_t *w, uint32_t base, uint32_t 
 
 /* Offers the sets of one leaf, listed and near ones (kdtree.h), to the hit; crossings of the
  * listed ones are counted only when `count` is set, of the near ones never. With radius 0
- * (h->dist == 0: nothing can be nearer) only the listed sets are searched, for the parity. */
+ * (h->dist == 0: nothing can be nearer) only the listed sets are searched, for the parity. The
+ * crossings leave the hit's piece alone, so counting first and offering after gives what doing
+ * both per set gives; as two loops whose trip count is 0 when not needed, neither costs anything
+ * then even on llvmpipe, which runs an if body masked for the whole SIMD group but leaves a loop
+ * once no lane is active (docs/trim-layout-baselines.md, Table 3.3 on the GPU). */
 static int sc_trim_kd_leaf_sets(const uint32_t *w, uint32_t base, uint32_t leaf, int count, const float p[2],
                                 const float unit[2], float eps, sc_trim_word_hit *h)
 {
     int parity = 0;
-    const int search = h->dist > 0.0f;
     const uint32_t word = w[leaf], listed = (word >> 3) & SC_TRIM_KD_LEAF_MAX_COUNT;
-    const uint32_t all = search ? listed + (word >> SC_TRIM_KD_LEAF_NEAR_SHIFT) : count ? listed : 0u;
-    for (uint32_t i = 0; i < all; ++i) {
-        uint32_t set = base + w[leaf + 1 + i];
-        if (count && i < listed)
-            parity ^= sc_trim_kd_bin_search_curve_set(w, set, p, eps, h);
-        if (search)
-            sc_trim_kd_offer_set(w, set, p, unit, eps, h);
-    }
+    const uint32_t counted = count ? listed : 0u;
+    const uint32_t offered = h->dist > 0.0f ? listed + (word >> SC_TRIM_KD_LEAF_NEAR_SHIFT) : 0u;
+    for (uint32_t i = 0; i < counted; ++i)
+        parity ^= sc_trim_kd_bin_search_curve_set(w, base + w[leaf + 1 + i], p, eps, h);
+    for (uint32_t i = 0; i < offered; ++i)
+        sc_trim_kd_offer_set(w, base + w[leaf + 1 + i], p, unit, eps, h);
     return parity;
 }
 
@@ -223,7 +224,8 @@ static void sc_trim_kd_offer_neighbours(const uint32_t *w, uint32_t base, uint32
                                         const float root_cell[4], const float cell[4], const float p[2],
                                         const float q[2], const float unit[2], float eps, sc_trim_word_hit *h)
 {
-    for (int side = 0; side < 4; ++side) {
+    const int sides = h->dist > 0.0f ? 4 : 0; /* radius 0: none is nearer (a loop, not an if: above) */
+    for (int side = 0; side < sides; ++side) {
         int along_u = side == 0 || side == 2;
         float x = along_u ? q[0] : q[1], edge = cell[side];
         if (edge == root_cell[side])
