@@ -367,8 +367,9 @@ static void edge_face(const edge *de, sc_face *f)
 
 /* The boundary search radius (partition.h) changes nothing that is used: within
  * sc_trim_coverage_radius(J) the coverage equals the unlimited search's (coverage.h argues
- * why), and radius 0 gives the same parity without any boundary. Also for a pixel 3 px away
- * (binary coverage): a radius of a third of that offers nothing, coverage stays the same. */
+ * why), and radius 0 gives the same parity without any boundary. The same for the pixel 3 px
+ * further along its x axis, which mostly lies beyond the radius from the edge: there the
+ * limited search finds nothing and the coverage must be as binary as the unlimited one's. */
 static void check_radius(const sc_trim_buffer *b, sc_vec2 p, const double J[4],
                          const sc_coverage_table *table, const sc_trim_hit *unlimited, int seed)
 {
@@ -384,7 +385,7 @@ static void check_radius(const sc_trim_buffer *b, sc_vec2 p, const double J[4],
     if (h0.inside != unlimited->inside || h0.has_boundary)
         fail_msg("seed %d %s: radius 0 gives inside %d boundary %d (unlimited: inside %d)", seed,
                  sc_trim_method_name(b->method), h0.inside, h0.has_boundary, unlimited->inside);
-    /* the same pixel shifted 3 px along the domain's first pixel axis, seen with radius 1 px */
+    /* the pixel 3 px further along its x axis */
     sc_vec2 far = sc_v2(p.x + 3 * J[0], p.y + 3 * J[2]);
     sc_trim_hit hu = sc_trim_classify(&one, 0, far);
     sc_trim_hit hf = sc_trim_classify_within(&one, 0, far, sc_trim_coverage_radius(J));
