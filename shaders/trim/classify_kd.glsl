@@ -209,9 +209,9 @@ int sc_trim_kd_leaf_sets(uint base, uint leaf, bool count, vec2 p, vec2 unit, fl
 // The curve nearest to p may lie in a neighbouring cell (p's leaf may even be empty), and the
 // coverage estimation needs it for pixels near a cell side: each side of the cell of q (p
 // clamped into the root cell) nearer to q than the hit's piece (than the search radius while
-// there is none) has its neighbour leaf, found at q moved just across the side, offered as well. One
-// ring of neighbours only: a curve two cells away lies beyond a whole cell. The sides are
-// picked with explicit branches (no dynamic vector indexing, see sc_trim_kd_find_leaf).
+// there is none) has its neighbour leaf, found at q moved just across the side, offered as
+// well. One ring of neighbours only: a curve two cells away lies beyond a whole cell. The sides
+// are picked with explicit branches (no dynamic vector indexing, see sc_trim_kd_find_leaf).
 void sc_trim_kd_offer_neighbours(uint base, uint root, vec4 root_cell, vec4 cell, vec2 p, vec2 q, vec2 unit,
                                  float eps, inout sc_trim_word_hit h)
 {

@@ -17,6 +17,12 @@ static float sc_trim_kd_word_f(const uint32_t *w, uint32_t i)
     return sc_trim_bits_float(w[i]);
 }
 
+/* GLSL's clamp() by comparisons: libm's fminf/fmaxf are calls here (curve_words.c). */
+static float sc_trim_kd_clamp(float x, float lo, float hi)
+{
+    return x < lo ? lo : x > hi ? hi : x;
+}
+
 /* A curve set's header and where its vertices and inner control points start (layout:
  * docs/trim-layout.md, "Curve set"). */
 typedef struct sc_trim_kd_set {
@@ -218,8 +224,8 @@ static int sc_trim_kd_leaf_sets(const uint32_t *w, uint32_t base, uint32_t leaf,
 /* The curve nearest to p may lie in a neighbouring cell (p's leaf may even be empty), and the
  * coverage estimation needs it for pixels near a cell side: each side of the cell of q (p
  * clamped into the root cell) nearer to q than the hit's piece (than the search radius while
- * there is none) has its neighbour leaf, found at q moved just across the side, offered as well. One
- * ring of neighbours only: a curve two cells away lies beyond a whole cell. */
+ * there is none) has its neighbour leaf, found at q moved just across the side, offered as
+ * well. One ring of neighbours only: a curve two cells away lies beyond a whole cell. */
 static void sc_trim_kd_offer_neighbours(const uint32_t *w, uint32_t base, uint32_t root,
                                         const float root_cell[4], const float cell[4], const float p[2],
                                         const float q[2], const float unit[2], float eps, sc_trim_word_hit *h)
@@ -263,12 +269,7 @@ sc_trim_hit sc_trim_kd_classify(const uint32_t *words, uint32_t face_offset, sc_
     const float unit[2] = {1.0f / fh.map.scale[0], 1.0f / fh.map.scale[1]};
     if (!in_box && !(h.dist > 0.0f)) /* radius 0: parity only */
         return sc_trim_word_hit_finish(&h, &fh.map, p, unit, 0);
-    float q[2] = {p[0] < umin   ? umin
-                  : p[0] > umax ? umax
-                                : p[0],
-                  p[1] < vmin   ? vmin
-                  : p[1] > vmax ? vmax
-                                : p[1]};
+    float q[2] = {sc_trim_kd_clamp(p[0], umin, umax), sc_trim_kd_clamp(p[1], vmin, vmax)};
     float eps = sc_trim_kd_word_f(words, pay);
     const float root_cell[4] = {umin, vmin, umax, vmax};
     float cell[4] = {umin, vmin, umax, vmax};
