@@ -4,8 +4,11 @@
 
 #include <math.h>
 
-sc_status sc_trim_curve_words_store(const sc_trim_segment *s, const sc_trim_face_map *m, int reverse,
-                                    uint32_t *w, sc_error *err)
+/* Stores the record of s, mapped by m, into w (SC_TRIM_CURVE_WORDS(degree) words), control
+ * points reversed when `reverse` is set. Fails with SC_ERR_INVALID for a bad degree or a
+ * non-finite or non-positive weight. */
+static sc_status store_record(const sc_trim_segment *s, const sc_trim_face_map *m, int reverse, uint32_t *w,
+                              sc_error *err)
 {
     int n = s->curve.degree;
     if (n < 1 || n > SC_MAX_DEGREE || s->curve.dim != 2)
@@ -15,9 +18,8 @@ sc_status sc_trim_curve_words_store(const sc_trim_segment *s, const sc_trim_face
     for (int i = 0; i <= n; ++i) {
         const double *q = s->curve.pw + 3 * (reverse ? n - i : i);
         double wt = q[2];
-        sc_vec2 e =
-            m ? sc_trim_face_map_apply_d(m, sc_v2(q[0] / wt, q[1] / wt)) : sc_v2(q[0] / wt, q[1] / wt);
-        float f[3] = {m ? (float)(e.x * wt) : (float)q[0], m ? (float)(e.y * wt) : (float)q[1], (float)wt};
+        sc_vec2 e = sc_trim_face_map_apply_d(m, sc_v2(q[0] / wt, q[1] / wt));
+        float f[3] = {(float)(e.x * wt), (float)(e.y * wt), (float)wt};
         if (!(f[2] > 0) || !isfinite(f[0]) || !isfinite(f[1]) || !isfinite(f[2]))
             return sc_error_set(
                 err, SC_ERR_INVALID, NULL, 0, -1,
@@ -42,7 +44,7 @@ sc_status sc_trim_curve_words_write(const sc_trim_segment *s, const sc_trim_face
         return SC_ERR_NOMEM;
     /* Reversing a decreasing curve keeps it the same point set; the record then always runs
      * upwards in v (dir_v == 0 curves are stored as they come). */
-    sc_status st = sc_trim_curve_words_store(s, m, s->dir_v < 0, w, err);
+    sc_status st = store_record(s, m, s->dir_v < 0, w, err);
     if (st != SC_OK) {
         b->n_words = at;
         return st;
@@ -66,46 +68,73 @@ sc_status sc_trim_words_rollback(sc_trim_buffer *b, size_t base, const sc_face *
     return e->status;
 }
 
-static float rec_float(const uint32_t *rec, int i)
+/* min and max of two numbers, as GLSL's min() and max() give them: libm's fminf and fmaxf are
+ * function calls here (their NaN rules keep the compiler from inlining them) and took 17 % of
+ * `bench trim`'s time in the hit search. */
+static float minf(float a, float b)
 {
-    return sc_trim_bits_float(rec[1 + i]);
+    return b < a ? b : a;
 }
 
-void sc_trim_curve_words_eval(const uint32_t *rec, float t, float out[2])
+static float maxf(float a, float b)
+{
+    return a < b ? b : a;
+}
+
+sc_trim_curve sc_trim_curve_record(const uint32_t *rec)
+{
+    int n = (int)(rec[0] & 0xffu);
+    return (sc_trim_curve){rec + 1, rec + 1 + 3 * n, rec + 4, n, 3, 3};
+}
+
+/* Control point i as (w*u, w*v, w); a 2-word point has weight 1. */
+static void ctrl(const sc_trim_curve *c, int i, float out[3])
+{
+    const uint32_t *w = i == 0 ? c->first : i == c->degree ? c->last : c->inner + (i - 1) * c->inner_words;
+    int words = i == 0 || i == c->degree ? c->end_words : c->inner_words;
+    out[0] = sc_trim_bits_float(w[0]);
+    out[1] = sc_trim_bits_float(w[1]);
+    out[2] = words == 3 ? sc_trim_bits_float(w[2]) : 1.0f;
+}
+
+void sc_trim_curve_words_eval(const sc_trim_curve *c, float t, float out[2])
 {
     /* Horner in Bernstein basis: sum C(n,i) t^i s^(n-i) P_i with the binomial updated on the fly
      * and s factored out term by term, reading the control points once, in order. */
-    int n = (int)(rec[0] & 0xffu);
-    float s = 1.0f - t, tn = 1.0f, binom = 1.0f, acc[3];
+    int n = c->degree;
+    float s = 1.0f - t, tn = 1.0f, binom = 1.0f, acc[3], q[3];
+    ctrl(c, 0, q);
     for (int k = 0; k < 3; ++k)
-        acc[k] = rec_float(rec, k) * s;
+        acc[k] = q[k] * s;
     for (int i = 1; i < n; ++i) {
         tn *= t;
         binom *= (float)(n - i + 1) / (float)i;
+        ctrl(c, i, q);
         for (int k = 0; k < 3; ++k)
-            acc[k] = (acc[k] + tn * binom * rec_float(rec, 3 * i + k)) * s;
+            acc[k] = (acc[k] + tn * binom * q[k]) * s;
     }
+    ctrl(c, n, q);
     for (int k = 0; k < 3; ++k)
-        acc[k] += tn * t * rec_float(rec, 3 * n + k);
+        acc[k] += tn * t * q[k];
     out[0] = acc[0] / acc[2];
     out[1] = acc[1] / acc[2];
 }
 
-void sc_trim_curve_words_ends(const uint32_t *rec, float first[2], float last[2])
+void sc_trim_curve_words_ends(const sc_trim_curve *c, float first[2], float last[2])
 {
-    int n = (int)(rec[0] & 0xffu);
-    first[0] = rec_float(rec, 0) / rec_float(rec, 2);
-    first[1] = rec_float(rec, 1) / rec_float(rec, 2);
-    last[0] = rec_float(rec, 3 * n) / rec_float(rec, 3 * n + 2);
-    last[1] = rec_float(rec, 3 * n + 1) / rec_float(rec, 3 * n + 2);
+    float q[3];
+    ctrl(c, 0, q);
+    first[0] = q[0] / q[2], first[1] = q[1] / q[2];
+    ctrl(c, c->degree, q);
+    last[0] = q[0] / q[2], last[1] = q[1] / q[2];
 }
 
-int sc_trim_curve_words_crosses(const uint32_t *rec, const float p[2], float eps, sc_trim_word_hit *hit)
+int sc_trim_curve_words_crosses(const sc_trim_curve *c, const float p[2], float eps, sc_trim_word_hit *hit)
 {
     float a[2], b[2], ta = 0.0f, tb = 1.0f;
-    sc_trim_curve_words_ends(rec, a, b);
+    sc_trim_curve_words_ends(c, a, b);
     for (int it = 0;; ++it) {
-        float umin = fminf(a[0], b[0]), umax = fmaxf(a[0], b[0]);
+        float umin = minf(a[0], b[0]), umax = maxf(a[0], b[0]);
         if (p[0] < umin)
             return 1;
         if (p[0] >= umax)
@@ -114,7 +143,7 @@ int sc_trim_curve_words_crosses(const uint32_t *rec, const float p[2], float eps
             /* p is left of the upward chord a -> b exactly when the ray crosses it */
             return (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]) > 0.0f;
         float tm = 0.5f * (ta + tb), m[2];
-        sc_trim_curve_words_eval(rec, tm, m);
+        sc_trim_curve_words_eval(c, tm, m);
         ++hit->evals;
         if (p[1] < m[1])
             tb = tm, b[0] = m[0], b[1] = m[1];
@@ -137,23 +166,23 @@ static float chord_dist(const float p[2], const float a[2], const float b[2], co
     float abx = (b[0] - a[0]) * unit[0], aby = (b[1] - a[1]) * unit[1];
     float apx = (p[0] - a[0]) * unit[0], apy = (p[1] - a[1]) * unit[1];
     float l2 = abx * abx + aby * aby;
-    float t = l2 > 0.0f ? fminf(fmaxf((apx * abx + apy * aby) / l2, 0.0f), 1.0f) : 0.0f;
+    float t = l2 > 0.0f ? minf(maxf((apx * abx + apy * aby) / l2, 0.0f), 1.0f) : 0.0f;
     return len2f(apx - t * abx, apy - t * aby);
 }
 
-static float box_dist(const float p[2], const float a[2], const float b[2], const float unit[2])
+float sc_trim_curve_words_box_dist(const float p[2], const float a[2], const float b[2], const float unit[2])
 {
-    float dx = fmaxf(fmaxf(fminf(a[0], b[0]) - p[0], p[0] - fmaxf(a[0], b[0])), 0.0f) * unit[0];
-    float dy = fmaxf(fmaxf(fminf(a[1], b[1]) - p[1], p[1] - fmaxf(a[1], b[1])), 0.0f) * unit[1];
+    float dx = maxf(maxf(minf(a[0], b[0]) - p[0], p[0] - maxf(a[0], b[0])), 0.0f) * unit[0];
+    float dy = maxf(maxf(minf(a[1], b[1]) - p[1], p[1] - maxf(a[1], b[1])), 0.0f) * unit[1];
     return len2f(dx, dy);
 }
 
-void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const float unit[2], float eps,
+void sc_trim_curve_words_offer(const sc_trim_curve *c, const float p[2], const float unit[2], float eps,
                                sc_trim_word_hit *hit)
 {
     float a[2], b[2], ta = 0.0f, tb = 1.0f;
-    sc_trim_curve_words_ends(rec, a, b);
-    if (hit->has && box_dist(p, a, b, unit) >= hit->dist)
+    sc_trim_curve_words_ends(c, a, b);
+    if (sc_trim_curve_words_box_dist(p, a, b, unit) >= hit->dist)
         return;
     float d = chord_dist(p, a, b, unit);
     for (int it = 0; it < SC_TRIM_CURVE_MAX_STEPS; ++it) {
@@ -161,7 +190,7 @@ void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const floa
         if (len <= 0.5f * d || (fabsf(b[0] - a[0]) < eps && fabsf(b[1] - a[1]) < eps))
             break;
         float tm = 0.5f * (ta + tb), m[2];
-        sc_trim_curve_words_eval(rec, tm, m);
+        sc_trim_curve_words_eval(c, tm, m);
         ++hit->evals;
         float dl = chord_dist(p, a, m, unit), dr = chord_dist(p, m, b, unit);
         if (dl <= dr)
@@ -169,7 +198,7 @@ void sc_trim_curve_words_offer(const uint32_t *rec, const float p[2], const floa
         else
             ta = tm, a[0] = m[0], a[1] = m[1], d = dr;
     }
-    if (hit->has && d >= hit->dist)
+    if (d >= hit->dist)
         return;
     hit->has = 1, hit->dist = d;
     hit->a[0] = a[0], hit->a[1] = a[1], hit->b[0] = b[0], hit->b[1] = b[1];
