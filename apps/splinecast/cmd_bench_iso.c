@@ -6,15 +6,19 @@
  * (one-pixel step) point evaluations, and rays whose first isosurface hit disagrees with the
  * independent reference (sc_volume_iso_reference) for root isolation vs the two-hit heuristic.
  * --max-cells skips bigger models (llvmpipe runs the unoptimised pass 3 at a few hundred cells
- * for minutes). Rows are printed as they are measured. Dispatched by `splinecast bench` (cmd_bench.c). */
+ * for minutes). Rows are printed as they are measured. Dispatched by `splinecast bench` (cmd_bench.c).
+ * A second table compares the interval method with the grid-based ray caster of [141] (Fig. 4.14)
+ * on every pixel of a --grid-size frame (default --size) of the same view, both in C on the CPU. */
 #define _POSIX_C_SOURCE 200809L /* setenv */
 #include "apps_cmd.h"
+#include "bench_report.h"
 #include "cli_util.h"
 
 #include "core/error.h"
 #include "io/gismo_xml.h"
 #include "render/volume/iso_renderer.h"
 #include "volume/field_fit.h"
+#include "volume/grid_caster.h"
 #include "volume/iso_reference.h"
 #include "volume/ray_intervals.h"
 
@@ -184,9 +188,208 @@ static void print_rows(FILE *f, const bench_row *rows, int n)
     }
 }
 
+/* --- interval method vs the grid-based ray caster of Üffinger et al. [141] (§4.8, Fig. 4.14) --- */
+
+typedef struct method_stats {
+    double ms_list, ms_kernel; /* interval list generation | sc_volume_raycast_cpu */
+    long rays_kernel;          /* rays with a non-empty list */
+    long intervals;            /* face intervals handed to the kernel */
+    long point_evals;          /* all of the kernel's (face sampling, segments, isosurface search) */
+    int disagree;              /* first hit differs from sc_volume_iso_reference (1e-3 diag) */
+} method_stats;
+
+typedef struct grid_row {
+    char name[64];
+    int cells, faces, pixels;
+    method_stats iv, grid;
+    double ms_grid_build, grid_mean_per_cell;
+    size_t grid_bytes;
+    int grid_res[3], grid_max_per_cell;
+    long grid_cells_visited, box_tests;
+} grid_row;
+
+/* One pixel's ray through one method: the list (timed), then the kernel (timed). */
+static double grid_cmp_ray(const sc_volume_cells *cells, const sc_volume_faces *faces,
+                           const sc_volume_hull *hulls, const sc_grid_caster *grid, sc_grid_mailbox *mb,
+                           const sc_ray_frame *fr, double iso, double pixel, sc_grid_ray_stats *gs,
+                           method_stats *ms)
+{
+    static sc_face_interval iv[MAX_INTERVALS];
+    const double t0 = sc_cli_now();
+    const int n = grid ? sc_grid_caster_ray(grid, mb, cells, faces, fr, &iso, 1, iv, MAX_INTERVALS, NULL, gs)
+                       : sc_volume_ray_intervals(cells, faces, hulls, fr, &iso, 1, iv, MAX_INTERVALS, NULL);
+    const double t1 = sc_cli_now();
+    const sc_iso_layer layer = {.value = iso, .opaque = 1};
+    const sc_raycast_desc d = {.pixel = pixel, .layers = &layer, .n_layers = 1};
+    sc_raycast_result res;
+    sc_volume_raycast_cpu(cells, faces, fr, iv, n, &d, &res);
+    ms->ms_list += 1e3 * (t1 - t0), ms->ms_kernel += 1e3 * (sc_cli_now() - t1);
+    ms->rays_kernel += n > 0, ms->intervals += n, ms->point_evals += res.point_evals;
+    return res.hit ? res.opaque.t : INFINITY;
+}
+
+/* Every pixel of a w x h frame of the Table 4.2 view, single-threaded C, both methods. */
+static sc_status grid_cmp_model(const char *path, const char *field, const sc_expr *gen, int w, int h,
+                                int max_cells, grid_row *row, sc_error *err)
+{
+    sc_volume_cells *cells = NULL;
+    sc_volume_faces *faces = NULL;
+    sc_volume_hull *hulls = NULL;
+    sc_grid_caster *grid = NULL;
+    sc_grid_mailbox mb = {0};
+    sc_status st = load_cells(path, field, gen, &cells, err);
+    if (st == SC_OK && max_cells > 0 && cells->n_cells > max_cells)
+        st = sc_error_set(err, SC_ERR_UNSUPPORTED, path, 0, -1, "%d cells > --max-cells %d", cells->n_cells,
+                          max_cells);
+    if (st == SC_OK)
+        st = sc_volume_faces_build(cells, NULL, &faces, err);
+    if (st == SC_OK)
+        st = sc_volume_hulls_build(faces, &hulls, err);
+    const double t_build = sc_cli_now();
+    if (st == SC_OK)
+        st = sc_grid_caster_build(faces, NULL, &grid, err);
+    row->ms_grid_build = 1e3 * (sc_cli_now() - t_build);
+    if (st == SC_OK)
+        st = sc_grid_mailbox_init(&mb, grid, err);
+    sc_camera cam;
+    const double diag = cells ? sc_box3_diag(cells->aabb) : 0;
+    if (st == SC_OK) {
+        /* The view of bench_model (the Table 4.2 rows). */
+        const sc_vec3 centre = sc_v3_scale(sc_v3_add(cells->aabb.min, cells->aabb.max), 0.5);
+        st = sc_camera_view("iso", centre, 0.5 * diag, w, h, &cam, err);
+        sc_camera_fit(&cam, centre, 0.5 * diag);
+        sc_camera_zoom(&cam, 1.8);
+    }
+    if (st != SC_OK)
+        goto done;
+    const char *base = strrchr(path, '/');
+    snprintf(row->name, sizeof row->name, "%s", base ? base + 1 : path);
+    row->cells = cells->n_cells, row->faces = faces->n_faces, row->pixels = w * h;
+    row->grid_bytes = grid->bytes, row->grid_max_per_cell = grid->max_per_cell;
+    memcpy(row->grid_res, grid->res, sizeof row->grid_res);
+    row->grid_mean_per_cell = grid->n_nonempty ? (double)grid->n_entries / grid->n_nonempty : 0;
+    const double iso = 0.5 * (cells->attr_min + cells->attr_max), tol = 1e-3 * diag;
+    const double pixel = sc_iso_renderer_pixel(&cam, cells->aabb);
+    sc_grid_ray_stats gs = {0};
+    for (int py = 0; py < h; ++py)
+        for (int px = 0; px < w; ++px) {
+            sc_vec3 o, dir;
+            sc_camera_ray(&cam, px + 0.5, py + 0.5, &o, &dir);
+            const double oo[3] = {o.x, o.y, o.z}, dd[3] = {dir.x, dir.y, dir.z};
+            sc_ray_frame fr;
+            sc_volume_ray_frame(oo, dd, &fr);
+            double t_ref;
+            int c_ref;
+            const double ref =
+                sc_volume_iso_reference(cells, oo, dd, iso, NULL, &t_ref, &c_ref) ? t_ref : INFINITY;
+            const double ti = grid_cmp_ray(cells, faces, hulls, NULL, NULL, &fr, iso, pixel, NULL, &row->iv);
+            const double tg = grid_cmp_ray(cells, faces, hulls, grid, &mb, &fr, iso, pixel, &gs, &row->grid);
+            row->iv.disagree += isinf(ref) != isinf(ti) || (!isinf(ref) && fabs(ti - ref) > tol);
+            row->grid.disagree += isinf(ref) != isinf(tg) || (!isinf(ref) && fabs(tg - ref) > tol);
+        }
+    row->grid_cells_visited = gs.grid_cells, row->box_tests = gs.box_tests;
+done:
+    sc_grid_mailbox_free(&mb);
+    sc_grid_caster_destroy(grid);
+    if (hulls)
+        sc_volume_hulls_free(hulls, faces->n_faces);
+    sc_volume_faces_destroy(faces);
+    sc_volume_cells_destroy(cells);
+    return st;
+}
+
+static void grid_cmp_header(FILE *f, int w, int h)
+{
+    fprintf(
+        f,
+        "%dx%d pixels per model (every pixel of the Table 4.2 view), isovalue = mid-range, single-threaded "
+        "C on the CPU, root isolation + adaptive search for both (the same kernel, "
+        "sc_volume_raycast_cpu). Per method: list = interval list generation (ray-hull intervals of "
+        "every culled face | grid DDA + parallelepiped slabs), kernel = pass 3; rays = rays with a "
+        "non-empty list; intervals = face intervals processed; evals = point evaluations; wrong = "
+        "pixels whose first hit differs from sc_volume_iso_reference by more than 1e-3 of the model "
+        "diagonal. Preprocessing of the grid (not in the ms): build ms, KiB, resolution, mean / max "
+        "faces per non-empty grid cell.\n\n",
+        w, h);
+    fprintf(f,
+            "| model | cells | faces | interval: list ms | kernel ms | total ms | rays | intervals | evals | "
+            "wrong | grid: list ms | kernel ms | total ms | rays | intervals | evals | wrong | grid cells "
+            "walked | box tests | time grid/interval | kernel time grid/interval | evals grid/interval | "
+            "grid build ms | grid KiB | "
+            "grid res | faces/cell mean, max |\n");
+    fprintf(f,
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+            "---:|---:|---:|---:|---|---|\n");
+}
+
+static void grid_cmp_print(FILE *f, const grid_row *r)
+{
+    const method_stats *a = &r->iv, *b = &r->grid;
+    const double ta = a->ms_list + a->ms_kernel, tb = b->ms_list + b->ms_kernel;
+    fprintf(f,
+            "| %s | %d | %d | %.1f | %.1f | %.1f | %ld | %ld | %ld | %d | %.1f | %.1f | %.1f | %ld | %ld | "
+            "%ld | %d "
+            "| %ld | %ld | %.2f | %.2f | %.2f | %.1f | %.1f | %dx%dx%d | %.2f, %d |\n",
+            r->name, r->cells, r->faces, a->ms_list, a->ms_kernel, ta, a->rays_kernel, a->intervals,
+            a->point_evals, a->disagree, b->ms_list, b->ms_kernel, tb, b->rays_kernel, b->intervals,
+            b->point_evals, b->disagree, r->grid_cells_visited, r->box_tests, ta > 0 ? tb / ta : 0,
+            a->ms_kernel > 0 ? b->ms_kernel / a->ms_kernel : 0,
+            a->point_evals > 0 ? (double)b->point_evals / (double)a->point_evals : 0, r->ms_grid_build,
+            (double)r->grid_bytes / 1024.0, r->grid_res[0], r->grid_res[1], r->grid_res[2],
+            r->grid_mean_per_cell, r->grid_max_per_cell);
+}
+
+/* The comparison table over all models, printed as measured and appended (with machine, date
+ * and command) to `append` if given. Returns the exit status. */
+static int grid_cmp_run(char **paths, int n_paths, const sc_expr *gen, int w, int h, int max_cells,
+                        const char *append, int argc, char **argv)
+{
+    char *table = NULL;
+    size_t len = 0;
+    FILE *mem = open_memstream(&table, &len);
+    if (!mem)
+        return 1;
+    grid_cmp_header(mem, w, h);
+    printf("\n### bench iso: interval method vs grid [141] (thesis §4.8, Fig. 4.14)\n\n");
+    grid_cmp_header(stdout, w, h);
+    double sum_iv = 0, sum_grid = 0, kernel_iv = 0, kernel_grid = 0;
+    long evals_iv = 0, evals_grid = 0;
+    for (int i = 0; i < n_paths; ++i) {
+        sc_error e = {0};
+        grid_row row = {0};
+        if (grid_cmp_model(paths[i], i == 0 ? "von_mises" : NULL, gen, w, h, max_cells, &row, &e) != SC_OK) {
+            fprintf(stderr, "splinecast bench iso: %s skipped (grid comparison): %s\n", paths[i], e.message);
+            continue;
+        }
+        grid_cmp_print(stdout, &row), grid_cmp_print(mem, &row);
+        fflush(stdout);
+        sum_iv += row.iv.ms_list + row.iv.ms_kernel, sum_grid += row.grid.ms_list + row.grid.ms_kernel;
+        kernel_iv += row.iv.ms_kernel, kernel_grid += row.grid.ms_kernel;
+        evals_iv += row.iv.point_evals, evals_grid += row.grid.point_evals;
+    }
+    const char *fair =
+        "\nAll models: interval %.1f ms, grid %.1f ms (grid/interval %.2f); point evaluations %ld vs %ld "
+        "(%.2f).\n"
+        "Fairness: the interval method's list step on the CPU (sc_volume_ray_intervals tests every culled "
+        "hull "
+        "per ray) is a brute-force stand-in for the GPU rasterisation of pass 1, so if anything it is slower "
+        "here than it would be on a GPU; the grid's list step is what [141] does per ray on the GPU too.\n";
+    const double tr = sum_iv > 0 ? sum_grid / sum_iv : 0,
+                 er = evals_iv > 0 ? (double)evals_grid / evals_iv : 0;
+    printf(fair, sum_iv, sum_grid, tr, evals_iv, evals_grid, er);
+    fprintf(mem, fair, sum_iv, sum_grid, tr, evals_iv, evals_grid, er);
+    fclose(mem);
+    const int st = append && sc_bench_append(append,
+                                             "bench iso: interval method vs grid [141] (thesis §4.8, "
+                                             "Fig. 4.14)",
+                                             table, argc, argv) != 0;
+    free(table);
+    return st;
+}
+
 int sc_bench_iso(int argc, char **argv)
 {
-    int w = 64, h = 64, rays = 100, max_cells = 0;
+    int w = 64, h = 64, rays = 100, max_cells = 0, grid_w = 0, grid_h = 0;
     const char *append = NULL;
     for (int i = 1; i < argc; ++i) {
         double v;
@@ -200,9 +403,13 @@ int sc_bench_iso(int argc, char **argv)
             max_cells = (int)v, ++i;
         else if (!strcmp(argv[i], "--append") && i + 1 < argc)
             append = argv[++i];
+        else if (!strcmp(argv[i], "--grid-size") && i + 1 < argc &&
+                 !sc_cli_parse_size(argv[i + 1], &grid_w, &grid_h))
+            ++i;
         else {
             fprintf(stderr,
-                    "usage: splinecast bench iso [--size WxH] [--rays N] [--max-cells N] [--append FILE]\n");
+                    "usage: splinecast bench iso [--size WxH] [--rays N] [--max-cells N] [--append FILE] "
+                    "[--grid-size WxH]\n");
             return 2;
         }
     }
@@ -258,6 +465,9 @@ int sc_bench_iso(int argc, char **argv)
     }
     if (st != SC_OK)
         status = sc_cli_fail("bench iso", &err);
+    else
+        status = grid_cmp_run(paths, n_paths, gen, grid_w ? grid_w : w, grid_w ? grid_h : h, max_cells,
+                              append, argc, argv);
     sc_expr_destroy(gen);
     sc_gpu_context_destroy(gpu);
     free(rows);
