@@ -5,6 +5,7 @@
 #include "core/alloc.h"
 #include "core/error.h"
 #include "math/nurbs.h"
+#include "volume/ray_intervals.h"
 
 #include <limits.h>
 #include <math.h>
@@ -466,10 +467,7 @@ int sc_grid_caster_ray(const sc_grid_caster *g, sc_grid_mailbox *mb, const sc_vo
             if (mb->stamp[f] == mb->ray)
                 continue;
             mb->stamp[f] = mb->ray;
-            int vis = n_iso == 0;
-            for (int k = 0; k < n_iso && !vis; ++k)
-                vis = sc_volume_face_visible(faces, cells, f, iso[k]);
-            if (!vis)
+            if (!sc_volume_face_visible_any(faces, cells, f, iso, n_iso))
                 continue;
             if (stats)
                 ++stats->box_tests;
@@ -477,15 +475,7 @@ int sc_grid_caster_ray(const sc_grid_caster *g, sc_grid_mailbox *mb, const sc_vo
             if (!sc_grid_caster_face_ray(g, f, fr, &iv) || iv.t1 < 0)
                 continue;
             ++all;
-            if (n >= max_out)
-                continue;
-            /* Insertion by t0, as sc_volume_ray_intervals does. */
-            int at = n++;
-            while (at > 0 && out[at - 1].t0 > iv.t0) {
-                out[at] = out[at - 1];
-                --at;
-            }
-            out[at] = iv;
+            n = sc_face_interval_insert(out, n, max_out, &iv);
         }
     }
     if (total)

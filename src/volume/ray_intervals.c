@@ -7,22 +7,12 @@ int sc_volume_ray_intervals(const sc_volume_cells *cells, const sc_volume_faces 
 {
     int n = 0, all = 0;
     for (int f = 0; f < faces->n_faces; ++f) {
-        int vis = n_iso == 0;
-        for (int k = 0; k < n_iso && !vis; ++k)
-            vis = sc_volume_face_visible(faces, cells, f, iso[k]);
         sc_face_interval iv = {.face = f};
-        if (!vis || !sc_volume_hull_ray(&hulls[f], fr->o, fr->d, &iv.t0, &iv.t1, iv.uv0, iv.uv1) || iv.t1 < 0)
+        if (!sc_volume_face_visible_any(faces, cells, f, iso, n_iso) ||
+            !sc_volume_hull_ray(&hulls[f], fr->o, fr->d, &iv.t0, &iv.t1, iv.uv0, iv.uv1) || iv.t1 < 0)
             continue;
         ++all;
-        if (n >= max_out)
-            continue;
-        /* Insertion: the lists are short (Bubblesort in §4.6.2 for the same reason). */
-        int at = n++;
-        while (at > 0 && out[at - 1].t0 > iv.t0) {
-            out[at] = out[at - 1];
-            --at;
-        }
-        out[at] = iv;
+        n = sc_face_interval_insert(out, n, max_out, &iv);
     }
     if (total)
         *total = all;

@@ -15,4 +15,30 @@ int sc_volume_ray_intervals(const sc_volume_cells *cells, const sc_volume_faces 
                             const sc_volume_hull *hulls, const sc_ray_frame *fr, const double *iso, int n_iso,
                             sc_face_interval *out, int max_out, int *total);
 
+/* What both list builders (this one and the grid of grid_caster.h) share: the culling of
+ * §4.6.1.1 for a set of isovalues (every face if n_iso == 0), and insertion into a list kept
+ * ascending in t0 — insertion because the lists are short (Bubblesort in §4.6.2 for the same
+ * reason). The insertion returns the new count; a full list (n == max_out) is left as it is. */
+static inline int sc_volume_face_visible_any(const sc_volume_faces *faces, const sc_volume_cells *cells,
+                                             int face, const double *iso, int n_iso)
+{
+    int vis = n_iso == 0;
+    for (int k = 0; k < n_iso && !vis; ++k)
+        vis = sc_volume_face_visible(faces, cells, face, iso[k]);
+    return vis;
+}
+static inline int sc_face_interval_insert(sc_face_interval *out, int n, int max_out,
+                                          const sc_face_interval *iv)
+{
+    if (n >= max_out)
+        return n;
+    int at = n;
+    while (at > 0 && out[at - 1].t0 > iv->t0) {
+        out[at] = out[at - 1];
+        --at;
+    }
+    out[at] = *iv;
+    return n + 1;
+}
+
 #endif
