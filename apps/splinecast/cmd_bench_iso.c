@@ -14,6 +14,7 @@
 #include "bench_report.h"
 #include "cli_util.h"
 
+#include "core/alloc.h"
 #include "core/error.h"
 #include "io/gismo_xml.h"
 #include "render/volume/iso_renderer.h"
@@ -28,7 +29,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { MAX_MODELS = 64, MAX_INTERVALS = 512 };
+enum { MAX_MODELS = 64, MAX_INTERVALS = 512, GRID_CMP_REPEATS = 3 };
 
 typedef struct bench_row {
     char name[64];
@@ -228,6 +229,15 @@ static double grid_cmp_ray(const sc_volume_cells *cells, const sc_volume_faces *
     return res.hit ? res.opaque.t : INFINITY;
 }
 
+/* Ray of pixel k (row-major) of a frame w pixels wide. */
+static void grid_cmp_pixel(const sc_camera *cam, int w, int k, sc_ray_frame *fr)
+{
+    sc_vec3 o, dir;
+    sc_camera_ray(cam, k % w + 0.5, k / w + 0.5, &o, &dir);
+    const double oo[3] = {o.x, o.y, o.z}, dd[3] = {dir.x, dir.y, dir.z};
+    sc_volume_ray_frame(oo, dd, fr);
+}
+
 /* Every pixel of a w x h frame of the Table 4.2 view, single-threaded C, both methods. */
 static sc_status grid_cmp_model(const char *path, const char *field, const sc_expr *gen, int w, int h,
                                 int max_cells, grid_row *row, sc_error *err)
@@ -270,23 +280,45 @@ static sc_status grid_cmp_model(const char *path, const char *field, const sc_ex
     row->grid_mean_per_cell = grid->n_nonempty ? (double)grid->n_entries / grid->n_nonempty : 0;
     const double iso = 0.5 * (cells->attr_min + cells->attr_max), tol = 1e-3 * diag;
     const double pixel = sc_iso_renderer_pixel(&cam, cells->aabb);
+    const int n_px = w * h;
+    double *t_first = sc_calloc((size_t)n_px * 2, sizeof *t_first);
+    if (!t_first) {
+        st = sc_error_set(err, SC_ERR_NOMEM, path, 0, -1, "no memory for %d pixels", n_px);
+        goto done;
+    }
+    /* One method at a time over the whole frame, alternating, GRID_CMP_REPEATS times, keeping the
+     * fastest pass of each: interleaved per pixel, the second method ran on caches the first had
+     * warmed for the same ray (~20 % faster kernels on identical work), and the machine is shared. */
     sc_grid_ray_stats gs = {0};
-    for (int py = 0; py < h; ++py)
-        for (int px = 0; px < w; ++px) {
-            sc_vec3 o, dir;
-            sc_camera_ray(&cam, px + 0.5, py + 0.5, &o, &dir);
-            const double oo[3] = {o.x, o.y, o.z}, dd[3] = {dir.x, dir.y, dir.z};
-            sc_ray_frame fr;
-            sc_volume_ray_frame(oo, dd, &fr);
-            double t_ref;
-            int c_ref;
-            const double ref =
-                sc_volume_iso_reference(cells, oo, dd, iso, NULL, &t_ref, &c_ref) ? t_ref : INFINITY;
-            const double ti = grid_cmp_ray(cells, faces, hulls, NULL, NULL, &fr, iso, pixel, NULL, &row->iv);
-            const double tg = grid_cmp_ray(cells, faces, hulls, grid, &mb, &fr, iso, pixel, &gs, &row->grid);
-            row->iv.disagree += isinf(ref) != isinf(ti) || (!isinf(ref) && fabs(ti - ref) > tol);
-            row->grid.disagree += isinf(ref) != isinf(tg) || (!isinf(ref) && fabs(tg - ref) > tol);
+    for (int rep = 0; rep < GRID_CMP_REPEATS; ++rep)
+        for (int m = 0; m < 2; ++m) {
+            method_stats pass = {0};
+            for (int k = 0; k < n_px; ++k) {
+                sc_ray_frame fr;
+                grid_cmp_pixel(&cam, w, k, &fr);
+                t_first[2 * k + m] = grid_cmp_ray(cells, faces, hulls, m ? grid : NULL, &mb, &fr, iso, pixel,
+                                                  m && rep == 0 ? &gs : NULL, &pass);
+            }
+            method_stats *best = m ? &row->grid : &row->iv;
+            if (rep == 0)
+                *best = pass;
+            best->ms_list = fmin(best->ms_list, pass.ms_list);
+            best->ms_kernel = fmin(best->ms_kernel, pass.ms_kernel);
         }
+    for (int k = 0; k < n_px; ++k) {
+        sc_ray_frame fr;
+        grid_cmp_pixel(&cam, w, k, &fr);
+        double t_ref;
+        int c_ref;
+        const double ref =
+            sc_volume_iso_reference(cells, fr.o, fr.d, iso, NULL, &t_ref, &c_ref) ? t_ref : INFINITY;
+        for (int m = 0; m < 2; ++m) {
+            const double t = t_first[2 * k + m];
+            (m ? &row->grid : &row->iv)->disagree +=
+                isinf(ref) != isinf(t) || (!isinf(ref) && fabs(t - ref) > tol);
+        }
+    }
+    free(t_first);
     row->grid_cells_visited = gs.grid_cells, row->box_tests = gs.box_tests;
 done:
     sc_grid_mailbox_free(&mb);
@@ -368,16 +400,19 @@ static int grid_cmp_run(char **paths, int n_paths, const sc_expr *gen, int w, in
         evals_iv += row.iv.point_evals, evals_grid += row.grid.point_evals;
     }
     const char *fair =
-        "\nAll models: interval %.1f ms, grid %.1f ms (grid/interval %.2f); point evaluations %ld vs %ld "
-        "(%.2f).\n"
+        "\nAll models: interval %.1f ms, grid %.1f ms (grid/interval %.2f); kernel alone %.1f vs %.1f ms "
+        "(%.2f); "
+        "point evaluations %ld vs %ld (%.2f). Times: the fastest of %d passes per method (alternating).\n"
         "Fairness: the interval method's list step on the CPU (sc_volume_ray_intervals tests every culled "
         "hull "
         "per ray) is a brute-force stand-in for the GPU rasterisation of pass 1, so if anything it is slower "
         "here than it would be on a GPU; the grid's list step is what [141] does per ray on the GPU too.\n";
-    const double tr = sum_iv > 0 ? sum_grid / sum_iv : 0,
-                 er = evals_iv > 0 ? (double)evals_grid / evals_iv : 0;
-    printf(fair, sum_iv, sum_grid, tr, evals_iv, evals_grid, er);
-    fprintf(mem, fair, sum_iv, sum_grid, tr, evals_iv, evals_grid, er);
+    const double tr = sum_iv > 0 ? sum_grid / sum_iv : 0, kr = kernel_iv > 0 ? kernel_grid / kernel_iv : 0;
+    const double er = evals_iv > 0 ? (double)evals_grid / (double)evals_iv : 0;
+    printf(fair, sum_iv, sum_grid, tr, kernel_iv, kernel_grid, kr, evals_iv, evals_grid, er,
+           GRID_CMP_REPEATS);
+    fprintf(mem, fair, sum_iv, sum_grid, tr, kernel_iv, kernel_grid, kr, evals_iv, evals_grid, er,
+            GRID_CMP_REPEATS);
     fclose(mem);
     const int st = append && sc_bench_append(append,
                                              "bench iso: interval method vs grid [141] (thesis §4.8, "
