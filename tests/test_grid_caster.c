@@ -14,6 +14,7 @@
 #include "volume/ray_intervals.h"
 #include "volume/raycast_cpu.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -433,7 +434,7 @@ static void test_iso_vs_reference(void **state)
 
 /* The grid's list holds exactly the culled faces whose parallelepiped the ray meets (brute force
  * over all faces with sc_grid_caster_face_ray), once each, ascending in t0: mailboxing and the
- * traversal lose nothing and repeat nothing. */
+ * traversal lose nothing and repeat nothing, also when the mailbox's ray counter wraps around. */
 static void test_list_matches_brute_force(void **state)
 {
     (void)state;
@@ -446,6 +447,7 @@ static void test_list_matches_brute_force(void **state)
     assert_int_equal(sc_grid_mailbox_init(&mb, g, NULL), SC_OK);
     const double iso = 0.5 * (s.cells->attr_min + s.cells->attr_max);
     long listed_total = 0;
+    mb.ray = UINT_MAX - 100; /* the ray counter wraps around during the 300 rays */
     for (int r = 0; r < 300; ++r) {
         sc_ray_frame fr;
         sphere_ray(&s, &rng, &fr);
