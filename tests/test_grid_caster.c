@@ -478,7 +478,8 @@ static void test_list_matches_brute_force(void **state)
     gscene_free(&s);
 }
 
-/* Bad input is an sc_status with a message, never a crash. */
+/* Bad input is an sc_status with a message, never a crash; odd rays and a foreign mailbox are
+ * harmless (UBSan checks the conversions). */
 static void test_bad_input(void **state)
 {
     (void)state;
@@ -495,6 +496,23 @@ static void test_bad_input(void **state)
         assert_null(g);
         assert_true(err.message[0] != 0);
     }
+    /* A far origin (the DDA entry point is inexact there) and a foreign mailbox are harmless. */
+    g = build_grid(&s, NULL);
+    sc_grid_mailbox mb;
+    assert_int_equal(sc_grid_mailbox_init(&mb, g, NULL), SC_OK);
+    const double far_o[3] = {1e300, 0.5, 0.5}, far_d[3] = {-1, 1e-300, 0};
+    sc_ray_frame fr;
+    assert_true(sc_volume_ray_frame(far_o, far_d, &fr));
+    sc_face_interval iv[MAX_IV];
+    sc_grid_caster_ray(g, &mb, s.cells, s.faces, &fr, NULL, 0, iv, MAX_IV, NULL, NULL);
+    const double o[3] = {-1, 0.5, 0.5}, d[3] = {1, 0, 0};
+    assert_true(sc_volume_ray_frame(o, d, &fr));
+    assert_true(sc_grid_caster_ray(g, &mb, s.cells, s.faces, &fr, NULL, 0, iv, MAX_IV, NULL, NULL) > 0);
+    mb.n_faces = 1;
+    assert_int_equal(sc_grid_caster_ray(g, &mb, s.cells, s.faces, &fr, NULL, 0, iv, MAX_IV, NULL, NULL), 0);
+    mb.n_faces = g->n_faces;
+    sc_grid_mailbox_free(&mb);
+    sc_grid_caster_destroy(g);
     sc_volume_faces empty = {0};
     assert_int_equal(sc_grid_caster_build(&empty, NULL, &g, &err), SC_ERR_INVALID);
     /* A NaN control point names its face. */

@@ -377,8 +377,10 @@ int sc_grid_dda_begin(const sc_grid_caster *g, const sc_ray_frame *fr, double t_
         return 0;
     t0 = fmax(t0, t_min);
     for (int k = 0; k < 3; ++k) {
-        const int c = (int)floor((fr->o[k] + t0 * fr->d[k] - lo[k]) / g->cell[k]);
-        it->cell[k] = c < 0 ? 0 : c >= g->res[k] ? g->res[k] - 1 : c;
+        /* Clamped as a double: a far origin makes the entry point inexact, and converting an
+         * out-of-range double to int is undefined. */
+        const double c = floor((fr->o[k] + t0 * fr->d[k] - lo[k]) / g->cell[k]);
+        it->cell[k] = !(c >= 0) ? 0 : c >= g->res[k] ? g->res[k] - 1 : (int)c;
         it->step[k] = fr->d[k] > 0 ? 1 : fr->d[k] < 0 ? -1 : 0;
     }
     it->t_end = t1, it->done = 0;
@@ -452,6 +454,11 @@ int sc_grid_caster_ray(const sc_grid_caster *g, sc_grid_mailbox *mb, const sc_vo
                        const sc_volume_faces *faces, const sc_ray_frame *fr, const double *iso, int n_iso,
                        sc_face_interval *out, int max_out, int *total, sc_grid_ray_stats *stats)
 {
+    if (mb->n_faces != g->n_faces) {
+        if (total)
+            *total = 0;
+        return 0; /* a mailbox of another grid */
+    }
     if (++mb->ray == 0) { /* stamps wrapped around: forget them all */
         memset(mb->stamp, 0, sizeof *mb->stamp * (size_t)mb->n_faces);
         mb->ray = 1;

@@ -126,8 +126,8 @@ typedef struct sc_grid_ray_stats {
 /* The grid's counterpart of sc_volume_ray_intervals, with its contract: intervals of the faces
  * visible for any of the n_iso isovalues (all if n_iso == 0) whose parallelepiped the ray meets
  * with t1 >= 0, ascending in t0; returns the count written (at most max_out; *total, if not NULL,
- * receives how many there were). faces and cells are those the grid was built from. stats may be
- * NULL (counts are added). */
+ * receives how many there were). faces and cells are those the grid was built from, mb was
+ * initialised for g (else nothing is listed). stats may be NULL (counts are added). */
 int sc_grid_caster_ray(const sc_grid_caster *g, sc_grid_mailbox *mb, const sc_volume_cells *cells,
                        const sc_volume_faces *faces, const sc_ray_frame *fr, const double *iso, int n_iso,
                        sc_face_interval *out, int max_out, int *total, sc_grid_ray_stats *stats);
