@@ -29,7 +29,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { MAX_MODELS = 64, MAX_INTERVALS = 512, GRID_CMP_REPEATS = 3 };
+enum { MAX_MODELS = 64, MAX_INTERVALS = 512, GRID_CMP_REPEATS = 3, GRID_CMP_METHODS = 3 };
 
 typedef struct bench_row {
     char name[64];
@@ -202,7 +202,7 @@ typedef struct method_stats {
 typedef struct grid_row {
     char name[64];
     int cells, faces, pixels;
-    method_stats iv, grid;
+    method_stats ms[GRID_CMP_METHODS]; /* interval method, grid, grid with the two-hit heuristic */
     double ms_grid_build, grid_mean_per_cell;
     size_t grid_bytes;
     int grid_res[3], grid_max_per_cell;
@@ -212,8 +212,8 @@ typedef struct grid_row {
 /* One pixel's ray through one method: the list (timed), then the kernel (timed). */
 static double grid_cmp_ray(const sc_volume_cells *cells, const sc_volume_faces *faces,
                            const sc_volume_hull *hulls, const sc_grid_caster *grid, sc_grid_mailbox *mb,
-                           const sc_ray_frame *fr, double iso, double pixel, sc_grid_ray_stats *gs,
-                           method_stats *ms)
+                           sc_face_method fm, const sc_ray_frame *fr, double iso, double pixel,
+                           sc_grid_ray_stats *gs, method_stats *ms)
 {
     static sc_face_interval iv[MAX_INTERVALS];
     const double t0 = sc_cli_now();
@@ -221,7 +221,7 @@ static double grid_cmp_ray(const sc_volume_cells *cells, const sc_volume_faces *
                        : sc_volume_ray_intervals(cells, faces, hulls, fr, &iso, 1, iv, MAX_INTERVALS, NULL);
     const double t1 = sc_cli_now();
     const sc_iso_layer layer = {.value = iso, .opaque = 1};
-    const sc_raycast_desc d = {.pixel = pixel, .layers = &layer, .n_layers = 1};
+    const sc_raycast_desc d = {.pixel = pixel, .layers = &layer, .n_layers = 1, .face_method = fm};
     sc_raycast_result res;
     sc_volume_raycast_cpu(cells, faces, fr, iv, n, &d, &res);
     ms->ms_list += 1e3 * (t1 - t0), ms->ms_kernel += 1e3 * (sc_cli_now() - t1);
@@ -281,25 +281,28 @@ static sc_status grid_cmp_model(const char *path, const char *field, const sc_ex
     const double iso = 0.5 * (cells->attr_min + cells->attr_max), tol = 1e-3 * diag;
     const double pixel = sc_iso_renderer_pixel(&cam, cells->aabb);
     const int n_px = w * h;
-    double *t_first = sc_calloc((size_t)n_px * 2, sizeof *t_first);
+    double *t_first = sc_calloc((size_t)n_px * GRID_CMP_METHODS, sizeof *t_first);
     if (!t_first) {
         st = sc_error_set(err, SC_ERR_NOMEM, path, 0, -1, "no memory for %d pixels", n_px);
         goto done;
     }
     /* One method at a time over the whole frame, alternating, GRID_CMP_REPEATS times, keeping the
      * fastest pass of each: interleaved per pixel, the second method ran on caches the first had
-     * warmed for the same ray (~20 % faster kernels on identical work), and the machine is shared. */
+     * warmed for the same ray (~20 % faster kernels on identical work), and the machine is shared.
+     * Method 2 is [141] as published: the grid's intervals with the two-hit heuristic. */
     sc_grid_ray_stats gs = {0};
     for (int rep = 0; rep < GRID_CMP_REPEATS; ++rep)
-        for (int m = 0; m < 2; ++m) {
+        for (int m = 0; m < GRID_CMP_METHODS; ++m) {
             method_stats pass = {0};
+            const sc_face_method fm = m == 2 ? SC_FACE_TWO_HITS : SC_FACE_ROOT_ISOLATION;
             for (int k = 0; k < n_px; ++k) {
                 sc_ray_frame fr;
                 grid_cmp_pixel(&cam, w, k, &fr);
-                t_first[2 * k + m] = grid_cmp_ray(cells, faces, hulls, m ? grid : NULL, &mb, &fr, iso, pixel,
-                                                  m && rep == 0 ? &gs : NULL, &pass);
+                t_first[GRID_CMP_METHODS * k + m] =
+                    grid_cmp_ray(cells, faces, hulls, m ? grid : NULL, &mb, fm, &fr, iso, pixel,
+                                 m == 1 && rep == 0 ? &gs : NULL, &pass);
             }
-            method_stats *best = m ? &row->grid : &row->iv;
+            method_stats *best = &row->ms[m];
             if (rep == 0)
                 *best = pass;
             best->ms_list = fmin(best->ms_list, pass.ms_list);
@@ -312,10 +315,9 @@ static sc_status grid_cmp_model(const char *path, const char *field, const sc_ex
         int c_ref;
         const double ref =
             sc_volume_iso_reference(cells, fr.o, fr.d, iso, NULL, &t_ref, &c_ref) ? t_ref : INFINITY;
-        for (int m = 0; m < 2; ++m) {
-            const double t = t_first[2 * k + m];
-            (m ? &row->grid : &row->iv)->disagree +=
-                isinf(ref) != isinf(t) || (!isinf(ref) && fabs(t - ref) > tol);
+        for (int m = 0; m < GRID_CMP_METHODS; ++m) {
+            const double t = t_first[GRID_CMP_METHODS * k + m];
+            row->ms[m].disagree += isinf(ref) != isinf(t) || (!isinf(ref) && fabs(t - ref) > tol);
         }
     }
     free(t_first);
@@ -335,10 +337,11 @@ static void grid_cmp_header(FILE *f, int w, int h)
     fprintf(
         f,
         "%dx%d pixels per model (every pixel of the Table 4.2 view), isovalue = mid-range, single-threaded "
-        "C on the CPU, root isolation + adaptive search for both (the same kernel, "
-        "sc_volume_raycast_cpu). Per method: list = interval list generation (ray-hull intervals of "
-        "every culled face | grid DDA + parallelepiped slabs), kernel = pass 3; rays = rays with a "
-        "non-empty list; intervals = face intervals processed; evals = point evaluations; wrong = "
+        "C on the CPU, the same kernel (sc_volume_raycast_cpu, adaptive search) for all. interval = hull "
+        "lists + root isolation; grid = the lists of [141] + root isolation; grid 2-hit = the lists of "
+        "[141] + the two-hit heuristic (as [141] publishes it). list = interval list generation (ray-hull "
+        "intervals of every culled face | grid DDA + parallelepiped slabs), kernel = pass 3; rays = rays "
+        "with a non-empty list; intervals = face intervals processed; evals = point evaluations; wrong = "
         "pixels whose first hit differs from sc_volume_iso_reference by more than 1e-3 of the model "
         "diagonal. Preprocessing of the grid (not in the ms): build ms, KiB, resolution, mean / max "
         "faces per non-empty grid cell.\n\n",
@@ -347,28 +350,28 @@ static void grid_cmp_header(FILE *f, int w, int h)
             "| model | cells | faces | interval: list ms | kernel ms | total ms | rays | intervals | evals | "
             "wrong | grid: list ms | kernel ms | total ms | rays | intervals | evals | wrong | grid cells "
             "walked | box tests | time grid/interval | kernel time grid/interval | evals grid/interval | "
-            "grid build ms | grid KiB | "
-            "grid res | faces/cell mean, max |\n");
+            "grid 2-hit: kernel ms | evals | wrong | grid build ms | grid KiB | grid res | faces/cell mean, "
+            "max |\n");
     fprintf(f,
             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-            "---:|---:|---:|---:|---|---|\n");
+            "---:|---:|---:|---:|---:|---:|---:|---:|---|---|\n");
 }
 
 static void grid_cmp_print(FILE *f, const grid_row *r)
 {
-    const method_stats *a = &r->iv, *b = &r->grid;
+    const method_stats *a = &r->ms[0], *b = &r->ms[1], *c = &r->ms[2];
     const double ta = a->ms_list + a->ms_kernel, tb = b->ms_list + b->ms_kernel;
     fprintf(f,
             "| %s | %d | %d | %.1f | %.1f | %.1f | %ld | %ld | %ld | %d | %.1f | %.1f | %.1f | %ld | %ld | "
             "%ld | %d "
-            "| %ld | %ld | %.2f | %.2f | %.2f | %.1f | %.1f | %dx%dx%d | %.2f, %d |\n",
+            "| %ld | %ld | %.2f | %.2f | %.2f | %.1f | %ld | %d | %.1f | %.1f | %dx%dx%d | %.2f, %d |\n",
             r->name, r->cells, r->faces, a->ms_list, a->ms_kernel, ta, a->rays_kernel, a->intervals,
             a->point_evals, a->disagree, b->ms_list, b->ms_kernel, tb, b->rays_kernel, b->intervals,
             b->point_evals, b->disagree, r->grid_cells_visited, r->box_tests, ta > 0 ? tb / ta : 0,
             a->ms_kernel > 0 ? b->ms_kernel / a->ms_kernel : 0,
-            a->point_evals > 0 ? (double)b->point_evals / (double)a->point_evals : 0, r->ms_grid_build,
-            (double)r->grid_bytes / 1024.0, r->grid_res[0], r->grid_res[1], r->grid_res[2],
-            r->grid_mean_per_cell, r->grid_max_per_cell);
+            a->point_evals > 0 ? (double)b->point_evals / (double)a->point_evals : 0, c->ms_kernel,
+            c->point_evals, c->disagree, r->ms_grid_build, (double)r->grid_bytes / 1024.0, r->grid_res[0],
+            r->grid_res[1], r->grid_res[2], r->grid_mean_per_cell, r->grid_max_per_cell);
 }
 
 /* The comparison table over all models, printed as measured and appended (with machine, date
@@ -384,8 +387,9 @@ static int grid_cmp_run(char **paths, int n_paths, const sc_expr *gen, int w, in
     grid_cmp_header(mem, w, h);
     printf("\n### bench iso: interval method vs grid [141] (thesis §4.8, Fig. 4.14)\n\n");
     grid_cmp_header(stdout, w, h);
-    double sum_iv = 0, sum_grid = 0, kernel_iv = 0, kernel_grid = 0;
-    long evals_iv = 0, evals_grid = 0;
+    /* Over all models, per method: total ms, kernel ms, point evaluations, wrong pixels. */
+    double total[GRID_CMP_METHODS] = {0}, kernel[GRID_CMP_METHODS] = {0};
+    long evals[GRID_CMP_METHODS] = {0}, wrong[GRID_CMP_METHODS] = {0};
     for (int i = 0; i < n_paths; ++i) {
         sc_error e = {0};
         grid_row row = {0};
@@ -395,24 +399,25 @@ static int grid_cmp_run(char **paths, int n_paths, const sc_expr *gen, int w, in
         }
         grid_cmp_print(stdout, &row), grid_cmp_print(mem, &row);
         fflush(stdout);
-        sum_iv += row.iv.ms_list + row.iv.ms_kernel, sum_grid += row.grid.ms_list + row.grid.ms_kernel;
-        kernel_iv += row.iv.ms_kernel, kernel_grid += row.grid.ms_kernel;
-        evals_iv += row.iv.point_evals, evals_grid += row.grid.point_evals;
+        for (int m = 0; m < GRID_CMP_METHODS; ++m) {
+            total[m] += row.ms[m].ms_list + row.ms[m].ms_kernel, kernel[m] += row.ms[m].ms_kernel;
+            evals[m] += row.ms[m].point_evals, wrong[m] += row.ms[m].disagree;
+        }
     }
     const char *fair =
-        "\nAll models: interval %.1f ms, grid %.1f ms (grid/interval %.2f); kernel alone %.1f vs %.1f ms "
-        "(%.2f); "
-        "point evaluations %ld vs %ld (%.2f). Times: the fastest of %d passes per method (alternating).\n"
+        "\nAll models: total ms interval %.1f, grid %.1f (grid/interval %.2f); kernel alone %.1f vs %.1f ms "
+        "(%.2f); point evaluations %ld vs %ld (%.2f); wrong pixels %ld vs %ld. Grid with the two-hit "
+        "heuristic: kernel %.1f ms, %ld point evaluations, %ld wrong pixels. Times: the fastest of %d passes "
+        "per method (alternating).\n"
         "Fairness: the interval method's list step on the CPU (sc_volume_ray_intervals tests every culled "
         "hull "
         "per ray) is a brute-force stand-in for the GPU rasterisation of pass 1, so if anything it is slower "
         "here than it would be on a GPU; the grid's list step is what [141] does per ray on the GPU too.\n";
-    const double tr = sum_iv > 0 ? sum_grid / sum_iv : 0, kr = kernel_iv > 0 ? kernel_grid / kernel_iv : 0;
-    const double er = evals_iv > 0 ? (double)evals_grid / (double)evals_iv : 0;
-    printf(fair, sum_iv, sum_grid, tr, kernel_iv, kernel_grid, kr, evals_iv, evals_grid, er,
-           GRID_CMP_REPEATS);
-    fprintf(mem, fair, sum_iv, sum_grid, tr, kernel_iv, kernel_grid, kr, evals_iv, evals_grid, er,
-            GRID_CMP_REPEATS);
+    for (int out = 0; out < 2; ++out)
+        fprintf(out ? mem : stdout, fair, total[0], total[1], total[0] > 0 ? total[1] / total[0] : 0,
+                kernel[0], kernel[1], kernel[0] > 0 ? kernel[1] / kernel[0] : 0, evals[0], evals[1],
+                evals[0] > 0 ? (double)evals[1] / (double)evals[0] : 0, wrong[0], wrong[1], kernel[2],
+                evals[2], wrong[2], GRID_CMP_REPEATS);
     fclose(mem);
     const int st = append && sc_bench_append(append,
                                              "bench iso: interval method vs grid [141] (thesis §4.8, "
