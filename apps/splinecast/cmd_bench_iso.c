@@ -1,4 +1,4 @@
-/* splinecast bench iso [--size WxH] [--rays N] [--max-cells N] [--append FILE]
+/* splinecast bench iso [--size WxH] [--rays N] [--max-cells N] [--append FILE] [--grid-size WxH]
  * Table 4.2 of the thesis for the isosurface ray caster: list fragments and GPU time of list
  * generation (pass 1), sorting (pass 2) and ray casting (pass 3) for the beam sample and every
  * volume of ../shared/data/volumes (field x*y + z fitted on each patch), and the variant
