@@ -1,4 +1,5 @@
 /* splinecast bench iso [--size WxH] [--ray-size WxH] [--rays N] [--max-cells N] [--append FILE]
+ *                      [--grid-size WxH]
  * Table 4.2 of the thesis for the isosurface ray caster: list fragments and GPU time of list
  * generation (pass 1), sorting (pass 2) and ray casting (pass 3) for the beam sample and every
  * volume of ../shared/data/volumes (field x*y + z fitted on each patch), and the variant
@@ -9,16 +10,22 @@
  * (sc_volume_iso_reference) for adaptive sampling, equidistant sampling and the two-hit
  * heuristic (Fig. 4.12), so that the evaluation counts are compared at measured accuracy.
  * --max-cells skips bigger models (llvmpipe runs the unoptimised pass 3 at a few hundred cells
- * for minutes). Rows are printed as they are measured. Dispatched by `splinecast bench` (cmd_bench.c). */
+ * for minutes). Rows are printed as they are measured. Dispatched by `splinecast bench` (cmd_bench.c).
+ * A second table compares the interval method with the grid-based ray caster of [141] (Fig. 4.14)
+ * on every pixel of a --grid-size frame (default --size) of the same view, both in C on the CPU. */
 #define _POSIX_C_SOURCE 200809L /* setenv */
 #include "apps_cmd.h"
+#include "bench_report.h"
 #include "cli_util.h"
 
+#include "core/alloc.h"
 #include "core/error.h"
 #include "io/gismo_xml.h"
 #include "render/volume/iso_renderer.h"
 #include "volume/field_fit.h"
+#include "volume/grid_caster.h"
 #include "volume/iso_reference.h"
+#include "volume/ray_intervals.h"
 
 #include <dirent.h>
 #include <math.h>
@@ -26,7 +33,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { MAX_MODELS = 64 };
+enum { MAX_MODELS = 64, GRID_CMP_REPEATS = 3, GRID_CMP_METHODS = 3 };
 
 typedef struct bench_row {
     char name[64];
@@ -200,9 +207,248 @@ static void print_rows(FILE *f, const bench_row *rows, int n)
     }
 }
 
+/* --- interval method vs the grid-based ray caster of Üffinger et al. [141] (§4.8, Fig. 4.14) --- */
+
+typedef struct method_stats {
+    double ms_list, ms_kernel; /* interval list generation | sc_volume_raycast_cpu */
+    long rays_kernel;          /* rays with a non-empty list */
+    long intervals;            /* face intervals handed to the kernel */
+    long point_evals;          /* all of the kernel's (face sampling, segments, isosurface search) */
+    int disagree;              /* first hit differs from sc_volume_iso_reference (1e-3 diag) */
+} method_stats;
+
+typedef struct grid_row {
+    char name[64];
+    int cells, faces, pixels;
+    method_stats ms[GRID_CMP_METHODS]; /* interval method, grid, grid with the two-hit heuristic */
+    double ms_grid_build, grid_mean_per_cell;
+    size_t grid_bytes;
+    int grid_res[3], grid_max_per_cell;
+    long grid_cells_visited, box_tests;
+} grid_row;
+
+/* One pixel's ray through one method: the list (timed), then the kernel (timed). */
+static double grid_cmp_ray(const sc_volume_cells *cells, const sc_volume_faces *faces,
+                           const sc_volume_hull *hulls, const sc_grid_caster *grid, sc_grid_mailbox *mb,
+                           sc_face_method fm, const sc_ray_frame *fr, double iso, double pixel,
+                           sc_grid_ray_stats *gs, method_stats *ms)
+{
+    static sc_face_interval iv[SC_RAYCAST_MAX_INTERVALS];
+    const double t0 = sc_cli_now();
+    const int n =
+        grid ? sc_grid_caster_ray(grid, mb, cells, faces, fr, &iso, 1, iv, SC_RAYCAST_MAX_INTERVALS, NULL, gs)
+             : sc_volume_ray_intervals(cells, faces, hulls, fr, &iso, 1, iv, SC_RAYCAST_MAX_INTERVALS, NULL);
+    const double t1 = sc_cli_now();
+    const sc_iso_layer layer = {.value = iso, .opaque = 1};
+    const sc_raycast_desc d = {.pixel = pixel, .layers = &layer, .n_layers = 1, .face_method = fm};
+    sc_raycast_result res;
+    sc_volume_raycast_cpu(cells, faces, fr, iv, n, &d, &res);
+    ms->ms_list += 1e3 * (t1 - t0), ms->ms_kernel += 1e3 * (sc_cli_now() - t1);
+    ms->rays_kernel += n > 0, ms->intervals += n, ms->point_evals += res.point_evals;
+    return res.hit ? res.opaque.t : INFINITY;
+}
+
+/* Ray of pixel k (row-major) of a frame w pixels wide. */
+static void grid_cmp_pixel(const sc_camera *cam, int w, int k, sc_ray_frame *fr)
+{
+    sc_vec3 o, dir;
+    sc_camera_ray(cam, k % w + 0.5, k / w + 0.5, &o, &dir);
+    const double oo[3] = {o.x, o.y, o.z}, dd[3] = {dir.x, dir.y, dir.z};
+    sc_volume_ray_frame(oo, dd, fr);
+}
+
+/* Every pixel of a w x h frame of the Table 4.2 view, single-threaded C, both methods. */
+static sc_status grid_cmp_model(const char *path, const char *field, const sc_expr *gen, int w, int h,
+                                int max_cells, grid_row *row, sc_error *err)
+{
+    sc_volume_cells *cells = NULL;
+    sc_volume_faces *faces = NULL;
+    sc_volume_hull *hulls = NULL;
+    sc_grid_caster *grid = NULL;
+    sc_grid_mailbox mb = {0};
+    sc_status st = load_cells(path, field, gen, &cells, err);
+    if (st == SC_OK && max_cells > 0 && cells->n_cells > max_cells)
+        st = sc_error_set(err, SC_ERR_UNSUPPORTED, path, 0, -1, "%d cells > --max-cells %d", cells->n_cells,
+                          max_cells);
+    if (st == SC_OK)
+        st = sc_volume_faces_build(cells, NULL, &faces, err);
+    if (st == SC_OK)
+        st = sc_volume_hulls_build(faces, &hulls, err);
+    const double t_build = sc_cli_now();
+    if (st == SC_OK)
+        st = sc_grid_caster_build(faces, NULL, &grid, err);
+    row->ms_grid_build = 1e3 * (sc_cli_now() - t_build);
+    if (st == SC_OK)
+        st = sc_grid_mailbox_init(&mb, grid, err);
+    sc_camera cam;
+    const double diag = cells ? sc_box3_diag(cells->aabb) : 0;
+    if (st == SC_OK) {
+        /* The view of bench_model (the Table 4.2 rows). */
+        const sc_vec3 centre = sc_v3_scale(sc_v3_add(cells->aabb.min, cells->aabb.max), 0.5);
+        st = sc_camera_view("iso", centre, 0.5 * diag, w, h, &cam, err);
+        sc_camera_fit(&cam, centre, 0.5 * diag);
+        sc_camera_zoom(&cam, 1.8);
+    }
+    if (st != SC_OK)
+        goto done;
+    const char *base = strrchr(path, '/');
+    snprintf(row->name, sizeof row->name, "%s", base ? base + 1 : path);
+    row->cells = cells->n_cells, row->faces = faces->n_faces, row->pixels = w * h;
+    row->grid_bytes = grid->bytes, row->grid_max_per_cell = grid->max_per_cell;
+    memcpy(row->grid_res, grid->res, sizeof row->grid_res);
+    row->grid_mean_per_cell = grid->n_nonempty ? (double)grid->n_entries / grid->n_nonempty : 0;
+    const double iso = 0.5 * (cells->attr_min + cells->attr_max), tol = 1e-3 * diag;
+    const double pixel = sc_iso_renderer_pixel(&cam, cells->aabb);
+    const int n_px = w * h;
+    double *t_first = sc_calloc((size_t)n_px * GRID_CMP_METHODS, sizeof *t_first);
+    if (!t_first) {
+        st = sc_error_set(err, SC_ERR_NOMEM, path, 0, -1, "no memory for %d pixels", n_px);
+        goto done;
+    }
+    /* One method at a time over the whole frame, alternating, GRID_CMP_REPEATS times, keeping the
+     * fastest pass of each: interleaved per pixel, the second method ran on caches the first had
+     * warmed for the same ray (~20 % faster kernels on identical work), and the machine is shared.
+     * Method 2 is [141] as published: the grid's intervals with the two-hit heuristic. */
+    sc_grid_ray_stats gs = {0};
+    for (int rep = 0; rep < GRID_CMP_REPEATS; ++rep)
+        for (int m = 0; m < GRID_CMP_METHODS; ++m) {
+            method_stats pass = {0};
+            const sc_face_method fm = m == 2 ? SC_FACE_TWO_HITS : SC_FACE_ROOT_ISOLATION;
+            for (int k = 0; k < n_px; ++k) {
+                sc_ray_frame fr;
+                grid_cmp_pixel(&cam, w, k, &fr);
+                t_first[GRID_CMP_METHODS * k + m] =
+                    grid_cmp_ray(cells, faces, hulls, m ? grid : NULL, &mb, fm, &fr, iso, pixel,
+                                 m == 1 && rep == 0 ? &gs : NULL, &pass);
+            }
+            method_stats *best = &row->ms[m];
+            if (rep == 0)
+                *best = pass;
+            best->ms_list = fmin(best->ms_list, pass.ms_list);
+            best->ms_kernel = fmin(best->ms_kernel, pass.ms_kernel);
+        }
+    for (int k = 0; k < n_px; ++k) {
+        sc_ray_frame fr;
+        grid_cmp_pixel(&cam, w, k, &fr);
+        double t_ref;
+        int c_ref;
+        const double ref =
+            sc_volume_iso_reference(cells, fr.o, fr.d, iso, NULL, &t_ref, &c_ref) ? t_ref : INFINITY;
+        for (int m = 0; m < GRID_CMP_METHODS; ++m) {
+            const double t = t_first[GRID_CMP_METHODS * k + m];
+            row->ms[m].disagree += isinf(ref) != isinf(t) || (!isinf(ref) && fabs(t - ref) > tol);
+        }
+    }
+    free(t_first);
+    row->grid_cells_visited = gs.grid_cells, row->box_tests = gs.box_tests;
+done:
+    sc_grid_mailbox_free(&mb);
+    sc_grid_caster_destroy(grid);
+    if (hulls)
+        sc_volume_hulls_free(hulls, faces->n_faces);
+    sc_volume_faces_destroy(faces);
+    sc_volume_cells_destroy(cells);
+    return st;
+}
+
+static void grid_cmp_header(FILE *f, int w, int h)
+{
+    fprintf(
+        f,
+        "%dx%d pixels per model (every pixel of the Table 4.2 view), isovalue = mid-range, single-threaded "
+        "C on the CPU, the same kernel (sc_volume_raycast_cpu, adaptive search) for all. interval = hull "
+        "lists + root isolation; grid = the lists of [141] + root isolation; grid 2-hit = the lists of "
+        "[141] + the two-hit heuristic (as [141] publishes it). list = interval list generation (ray-hull "
+        "intervals of every culled face | grid DDA + parallelepiped slabs), kernel = pass 3; rays = rays "
+        "with a non-empty list; intervals = face intervals processed; evals = point evaluations; wrong = "
+        "pixels whose first hit differs from sc_volume_iso_reference by more than 1e-3 of the model "
+        "diagonal. Preprocessing of the grid (not in the ms): build ms, KiB, resolution, mean / max "
+        "faces per non-empty grid cell.\n\n",
+        w, h);
+    fprintf(f,
+            "| model | cells | faces | interval: list ms | kernel ms | total ms | rays | intervals | evals | "
+            "wrong | grid: list ms | kernel ms | total ms | rays | intervals | evals | wrong | grid cells "
+            "walked | box tests | time grid/interval | kernel time grid/interval | evals grid/interval | "
+            "grid 2-hit: kernel ms | evals | wrong | grid build ms | grid KiB | grid res | faces/cell mean, "
+            "max |\n");
+    fprintf(f,
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+            "---:|---:|---:|---:|---:|---:|---:|---:|---|---|\n");
+}
+
+static void grid_cmp_print(FILE *f, const grid_row *r)
+{
+    const method_stats *a = &r->ms[0], *b = &r->ms[1], *c = &r->ms[2];
+    const double ta = a->ms_list + a->ms_kernel, tb = b->ms_list + b->ms_kernel;
+    fprintf(f,
+            "| %s | %d | %d | %.1f | %.1f | %.1f | %ld | %ld | %ld | %d | %.1f | %.1f | %.1f | %ld | %ld | "
+            "%ld | %d "
+            "| %ld | %ld | %.2f | %.2f | %.2f | %.1f | %ld | %d | %.1f | %.1f | %dx%dx%d | %.2f, %d |\n",
+            r->name, r->cells, r->faces, a->ms_list, a->ms_kernel, ta, a->rays_kernel, a->intervals,
+            a->point_evals, a->disagree, b->ms_list, b->ms_kernel, tb, b->rays_kernel, b->intervals,
+            b->point_evals, b->disagree, r->grid_cells_visited, r->box_tests, ta > 0 ? tb / ta : 0,
+            a->ms_kernel > 0 ? b->ms_kernel / a->ms_kernel : 0,
+            a->point_evals > 0 ? (double)b->point_evals / (double)a->point_evals : 0, c->ms_kernel,
+            c->point_evals, c->disagree, r->ms_grid_build, (double)r->grid_bytes / 1024.0, r->grid_res[0],
+            r->grid_res[1], r->grid_res[2], r->grid_mean_per_cell, r->grid_max_per_cell);
+}
+
+/* The comparison table over all models, printed as measured and appended (with machine, date
+ * and command) to `append` if given. Returns the exit status. */
+static int grid_cmp_run(char **paths, int n_paths, const sc_expr *gen, int w, int h, int max_cells,
+                        const char *append, int argc, char **argv)
+{
+    char *table = NULL;
+    size_t len = 0;
+    FILE *mem = open_memstream(&table, &len);
+    if (!mem)
+        return 1;
+    grid_cmp_header(mem, w, h);
+    printf("\n### bench iso: interval method vs grid [141] (thesis §4.8, Fig. 4.14)\n\n");
+    grid_cmp_header(stdout, w, h);
+    /* Over all models, per method: total ms, kernel ms, point evaluations, wrong pixels. */
+    double total[GRID_CMP_METHODS] = {0}, kernel[GRID_CMP_METHODS] = {0};
+    long evals[GRID_CMP_METHODS] = {0}, wrong[GRID_CMP_METHODS] = {0};
+    for (int i = 0; i < n_paths; ++i) {
+        sc_error e = {0};
+        grid_row row = {0};
+        if (grid_cmp_model(paths[i], i == 0 ? "von_mises" : NULL, gen, w, h, max_cells, &row, &e) != SC_OK) {
+            fprintf(stderr, "splinecast bench iso: %s skipped (grid comparison): %s\n", paths[i], e.message);
+            continue;
+        }
+        grid_cmp_print(stdout, &row), grid_cmp_print(mem, &row);
+        fflush(stdout);
+        for (int m = 0; m < GRID_CMP_METHODS; ++m) {
+            total[m] += row.ms[m].ms_list + row.ms[m].ms_kernel, kernel[m] += row.ms[m].ms_kernel;
+            evals[m] += row.ms[m].point_evals, wrong[m] += row.ms[m].disagree;
+        }
+    }
+    const char *fair =
+        "\nAll models: total ms interval %.1f, grid %.1f (grid/interval %.2f); kernel alone %.1f vs %.1f ms "
+        "(%.2f); point evaluations %ld vs %ld (%.2f); wrong pixels %ld vs %ld. Grid with the two-hit "
+        "heuristic: kernel %.1f ms, %ld point evaluations, %ld wrong pixels. Times: the fastest of %d passes "
+        "per method (alternating).\n"
+        "Fairness: the interval method's list step on the CPU (sc_volume_ray_intervals tests every culled "
+        "hull "
+        "per ray) is a brute-force stand-in for the GPU rasterisation of pass 1, so if anything it is slower "
+        "here than it would be on a GPU; the grid's list step is what [141] does per ray on the GPU too.\n";
+    for (int out = 0; out < 2; ++out)
+        fprintf(out ? mem : stdout, fair, total[0], total[1], total[0] > 0 ? total[1] / total[0] : 0,
+                kernel[0], kernel[1], kernel[0] > 0 ? kernel[1] / kernel[0] : 0, evals[0], evals[1],
+                evals[0] > 0 ? (double)evals[1] / (double)evals[0] : 0, wrong[0], wrong[1], kernel[2],
+                evals[2], wrong[2], GRID_CMP_REPEATS);
+    fclose(mem);
+    const int st = append && sc_bench_append(append,
+                                             "bench iso: interval method vs grid [141] (thesis §4.8, "
+                                             "Fig. 4.14)",
+                                             table, argc, argv) != 0;
+    free(table);
+    return st;
+}
+
 int sc_bench_iso(int argc, char **argv)
 {
-    int w = 64, h = 64, rw = 1024, rh = 1024, rays = 100, max_cells = 0;
+    int w = 64, h = 64, rw = 1024, rh = 1024, rays = 100, max_cells = 0, grid_w = 0, grid_h = 0;
     const char *append = NULL;
     for (int i = 1; i < argc; ++i) {
         double v;
@@ -218,10 +464,13 @@ int sc_bench_iso(int argc, char **argv)
             max_cells = (int)v, ++i;
         else if (!strcmp(argv[i], "--append") && i + 1 < argc)
             append = argv[++i];
+        else if (!strcmp(argv[i], "--grid-size") && i + 1 < argc &&
+                 !sc_cli_parse_size(argv[i + 1], &grid_w, &grid_h))
+            ++i;
         else {
             fprintf(stderr,
                     "usage: splinecast bench iso [--size WxH] [--ray-size WxH] [--rays N] [--max-cells N] "
-                    "[--append FILE]\n");
+                    "[--append FILE] [--grid-size WxH]\n");
             return 2;
         }
     }
@@ -277,6 +526,9 @@ int sc_bench_iso(int argc, char **argv)
     }
     if (st != SC_OK)
         status = sc_cli_fail("bench iso", &err);
+    else
+        status = grid_cmp_run(paths, n_paths, gen, grid_w ? grid_w : w, grid_w ? grid_h : h, max_cells,
+                              append, argc, argv);
     sc_expr_destroy(gen);
     sc_gpu_context_destroy(gpu);
     free(rows);
