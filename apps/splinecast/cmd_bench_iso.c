@@ -21,6 +21,7 @@
 #include "core/alloc.h"
 #include "core/error.h"
 #include "io/gismo_xml.h"
+#include "render/volume/hull_tiles.h"
 #include "render/volume/iso_renderer.h"
 #include "volume/field_fit.h"
 #include "volume/grid_caster.h"
@@ -228,16 +229,22 @@ typedef struct grid_row {
 } grid_row;
 
 /* One pixel's ray through one method: the list (timed), then the kernel (timed). */
+/* The interval method's list is that of the hulls in the pixel's screen tile (hull_tiles.h, the
+ * CPU stand-in for pass 1's rasterisation), the grid's that of its traversal. */
 static double grid_cmp_ray(const sc_volume_cells *cells, const sc_volume_faces *faces,
-                           const sc_volume_hull *hulls, const sc_grid_caster *grid, sc_grid_mailbox *mb,
-                           sc_face_method fm, const sc_ray_frame *fr, double iso, double pixel,
-                           sc_grid_ray_stats *gs, method_stats *ms)
+                           const sc_volume_hull *hulls, const sc_hull_tiles *tiles, double px, double py,
+                           const sc_grid_caster *grid, sc_grid_mailbox *mb, sc_face_method fm,
+                           const sc_ray_frame *fr, double iso, double pixel, sc_grid_ray_stats *gs,
+                           method_stats *ms)
 {
     static sc_face_interval iv[SC_RAYCAST_MAX_INTERVALS];
     const double t0 = sc_cli_now();
+    int n_cand = 0;
+    const int *cand = grid ? NULL : sc_hull_tiles_at(tiles, px, py, &n_cand);
     const int n =
         grid ? sc_grid_caster_ray(grid, mb, cells, faces, fr, &iso, 1, iv, SC_RAYCAST_MAX_INTERVALS, NULL, gs)
-             : sc_volume_ray_intervals(cells, faces, hulls, fr, &iso, 1, iv, SC_RAYCAST_MAX_INTERVALS, NULL);
+             : sc_volume_ray_intervals_among(cells, faces, hulls, fr, &iso, 1, cand, n_cand, iv,
+                                             SC_RAYCAST_MAX_INTERVALS, NULL);
     const double t1 = sc_cli_now();
     const sc_iso_layer layer = {.value = iso, .opaque = 1};
     const sc_raycast_desc d = {.pixel = pixel, .layers = &layer, .n_layers = 1, .face_method = fm};
@@ -314,13 +321,24 @@ static sc_status grid_cmp_model(const char *path, const char *field, const sc_ex
         for (int m = 0; m < GRID_CMP_METHODS; ++m) {
             method_stats pass = {0};
             const sc_face_method fm = m == 2 ? SC_FACE_TWO_HITS : SC_FACE_ROOT_ISOLATION;
+            sc_hull_tiles tiles = {0};
+            if (m == 0) { /* binning the hulls is part of the interval method's list step */
+                const double tb = sc_cli_now();
+                st = sc_hull_tiles_build(cells, faces, hulls, &cam, &iso, 1, 8, &tiles, err);
+                pass.ms_list += 1e3 * (sc_cli_now() - tb);
+                if (st != SC_OK) {
+                    free(t_first);
+                    goto done;
+                }
+            }
             for (int k = 0; k < n_px; ++k) {
                 sc_ray_frame fr;
                 grid_cmp_pixel(&cam, w, k, &fr);
                 t_first[GRID_CMP_METHODS * k + m] =
-                    grid_cmp_ray(cells, faces, hulls, m ? grid : NULL, &mb, fm, &fr, iso, pixel,
-                                 m == 1 && rep == 0 ? &gs : NULL, &pass);
+                    grid_cmp_ray(cells, faces, hulls, &tiles, k % w + 0.5, k / w + 0.5, m ? grid : NULL, &mb,
+                                 fm, &fr, iso, pixel, m == 1 && rep == 0 ? &gs : NULL, &pass);
             }
+            sc_hull_tiles_free(&tiles);
             method_stats *best = &row->ms[m];
             if (rep == 0)
                 *best = pass;
@@ -428,10 +446,10 @@ static int grid_cmp_run(char **paths, int n_paths, const sc_expr *gen, int w, in
         "(%.2f); point evaluations %ld vs %ld (%.2f); wrong pixels %ld vs %ld. Grid with the two-hit "
         "heuristic: kernel %.1f ms, %ld point evaluations, %ld wrong pixels. Times: the fastest of %d passes "
         "per method (alternating).\n"
-        "Fairness: the interval method's list step on the CPU (sc_volume_ray_intervals tests every culled "
-        "hull "
-        "per ray) is a brute-force stand-in for the GPU rasterisation of pass 1, so if anything it is slower "
-        "here than it would be on a GPU; the grid's list step is what [141] does per ray on the GPU too.\n";
+        "Lists: the interval method's list step is the CPU stand-in for pass 1's rasterisation: the culled "
+        "hulls binned into 8x8-pixel screen tiles by their projected bounding boxes (render/volume/"
+        "hull_tiles.c, timed with the list), then each ray intersected with its tile's hulls, sorted; the "
+        "grid's list step is its traversal, what [141] does per ray on the GPU too.\n";
     for (int out = 0; out < 2; ++out)
         fprintf(out ? mem : stdout, fair, total[0], total[1], total[0] > 0 ? total[1] / total[0] : 0,
                 kernel[0], kernel[1], kernel[0] > 0 ? kernel[1] / kernel[0] : 0, evals[0], evals[1],

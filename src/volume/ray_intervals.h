@@ -14,6 +14,12 @@
 int sc_volume_ray_intervals(const sc_volume_cells *cells, const sc_volume_faces *faces,
                             const sc_volume_hull *hulls, const sc_ray_frame *fr, const double *iso, int n_iso,
                             sc_face_interval *out, int max_out, int *total);
+/* The same over the candidate faces cand[0..n_cand) only (cand NULL: faces 0..n_cand-1), e.g.
+ * those a screen tile lists (render/volume/hull_tiles.h); a face must appear at most once. */
+int sc_volume_ray_intervals_among(const sc_volume_cells *cells, const sc_volume_faces *faces,
+                                  const sc_volume_hull *hulls, const sc_ray_frame *fr, const double *iso,
+                                  int n_iso, const int *cand, int n_cand, sc_face_interval *out, int max_out,
+                                  int *total);
 
 /* What both list builders (this one and the grid of grid_caster.h) share: the culling of
  * §4.6.1.1 for a set of isovalues (every face if n_iso == 0), and insertion into a list kept
