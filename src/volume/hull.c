@@ -30,6 +30,14 @@ static sc_status run_qhull(const double *pts, const double *uvs, int n, sc_volum
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "no memory for %d hull points", n);
     }
     memcpy(coords, pts, sizeof(double) * 3 * (size_t)n);
+    /* Diagonal of the points' box: the scale of "a point lies on a facet's plane". */
+    double lo[3] = {pts[0], pts[1], pts[2]}, hi[3] = {pts[0], pts[1], pts[2]}, extent = 0;
+    for (int i = 1; i < n; ++i)
+        for (int c = 0; c < 3; ++c)
+            lo[c] = fmin(lo[c], pts[3 * i + c]), hi[c] = fmax(hi[c], pts[3 * i + c]);
+    for (int c = 0; c < 3; ++c)
+        extent += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+    extent = sqrt(extent);
     qhT qh_storage, *qh = &qh_storage;
     qh_zero(qh, m.f);
     /* QJ joggles the input instead of merging near-coplanar facets: every facet is a triangle,
@@ -70,18 +78,34 @@ static sc_status run_qhull(const double *pts, const double *uvs, int n, sc_volum
                 const double *a = pts + 3 * id[0], *b = pts + 3 * id[1], *c = pts + 3 * id[2];
                 sc_vec3 nrm = sc_v3_cross(sc_v3(b[0] - a[0], b[1] - a[1], b[2] - a[2]),
                                           sc_v3(c[0] - a[0], c[1] - a[1], c[2] - a[2]));
-                /* The clipping plane of the facet (sc_volume_hull_ray): qhull's unit normal of the
-                 * joggled hull, moved out to the farthest original point. A plane through the
-                 * facet's three original points is no good: a sliver of nearly collinear control
-                 * points (straight net rows: terrificPart01, chairStand) tilts by joggle / width
-                 * there and cut up to 4 % of the model size off the face's hull, so rays lost
-                 * their cell exits. The normals of a closed hull bound the polyhedron; the offsets
-                 * make it contain every control point, hence the face. */
+                /* The clipping plane of the facet (sc_volume_hull_ray): the plane of its three
+                 * original control points where that plane supports the net (every control point
+                 * on its inner side, to 1e-9 of the extent), else qhull's unit normal of the
+                 * joggled hull moved out to the farthest control point. A sliver of nearly
+                 * collinear points (straight net rows: terrificPart01, chairStand) tilts its own
+                 * plane by joggle / width; clipped by it the hull lost up to 4 % of the model
+                 * size, so rays missed their cell exits. Supporting planes keep the polyhedron
+                 * around every control point, hence the face. (qhull's normals everywhere would
+                 * do that too, but move t0/t1 of healthy facets off the triangles' planes, which
+                 * cost pole_u2p grazing hits whose guesses sit at an interval's end.) */
                 const sc_vec3 fn = sc_v3(facet->normal[0], facet->normal[1], facet->normal[2]);
-                double offset = -INFINITY;
-                for (int q = 0; q < n; ++q)
-                    offset = fmax(offset, sc_v3_dot(fn, sc_v3(pts[3 * q], pts[3 * q + 1], pts[3 * q + 2])));
                 const double sgn = sc_v3_dot(nrm, fn) < 0 ? -1.0 : 1.0;
+                const double len = sc_v3_len(nrm);
+                sc_vec3 pn = fn;
+                double offset = -INFINITY, own = -INFINITY;
+                if (len > 0) {
+                    const sc_vec3 on = sc_v3_scale(nrm, sgn / len);
+                    const double oc = sc_v3_dot(on, sc_v3(a[0], a[1], a[2]));
+                    for (int q = 0; q < n; ++q)
+                        own =
+                            fmax(own, sc_v3_dot(on, sc_v3(pts[3 * q], pts[3 * q + 1], pts[3 * q + 2])) - oc);
+                    if (own <= 1e-9 * extent)
+                        pn = on, offset = oc;
+                }
+                if (offset == -INFINITY)
+                    for (int q = 0; q < n; ++q)
+                        offset =
+                            fmax(offset, sc_v3_dot(fn, sc_v3(pts[3 * q], pts[3 * q + 1], pts[3 * q + 2])));
                 for (int c = 0; c < 3; ++c) {
                     if (map[id[c]] < 0) {
                         map[id[c]] = out->n_verts;
@@ -92,7 +116,7 @@ static sc_status run_qhull(const double *pts, const double *uvs, int n, sc_volum
                 }
                 int flip = sgn < 0;
                 double *pl = out->planes + 4 * out->n_tris;
-                pl[0] = fn.x, pl[1] = fn.y, pl[2] = fn.z, pl[3] = offset;
+                pl[0] = pn.x, pl[1] = pn.y, pl[2] = pn.z, pl[3] = offset;
                 int *t = out->tris + 3 * out->n_tris++;
                 t[0] = map[id[0]], t[1] = map[id[flip ? 2 : 1]], t[2] = map[id[flip ? 1 : 2]];
             }
@@ -228,6 +252,7 @@ void sc_volume_hulls_free(sc_volume_hull *h, int n)
 }
 
 /* Face parameters at point p on triangle tri, by barycentric interpolation (clamped). */
+/* Face parameters at hull point p, interpolated over triangle tri (weights clamped). */
 static void tri_uv(const sc_volume_hull *h, int tri, sc_vec3 p, double uv[2])
 {
     const int *t = h->tris + 3 * tri;
@@ -268,8 +293,22 @@ int sc_volume_hull_ray(const sc_volume_hull *h, const double o[3], const double 
     }
     if (tri_lo < 0 || tri_hi < 0)
         return 0;
-    if (lo > hi)
-        return 0;
+    if (lo > hi) {
+        /* A ray through a point on the boundary of a thin part of the hull may see lo pass hi
+         * by rounding (supporting planes hold the net to 1e-9 of its extent): within that it
+         * touches the hull there, as a rasteriser would draw it. */
+        double ext = 0;
+        for (int k = 0; k < 3; ++k) {
+            double mn = INFINITY, mx = -INFINITY;
+            for (int v = 0; v < h->n_verts; ++v)
+                mn = fmin(mn, h->pos[3 * v + k]), mx = fmax(mx, h->pos[3 * v + k]);
+            ext += (mx - mn) * (mx - mn);
+        }
+        if (lo - hi > 4e-9 * sqrt(ext / sc_v3_dot(D, D)))
+            return 0;
+        const double swap = lo; /* the gap between the two is where it touches */
+        lo = hi, hi = swap;
+    }
     *t0 = lo, *t1 = hi;
     if (uv0)
         tri_uv(h, tri_lo, sc_v3_add(O, sc_v3_scale(D, lo)), uv0);

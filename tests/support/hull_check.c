@@ -24,12 +24,19 @@ void hull_check_faces(const sc_volume_faces *fs, sc_rng *rng, int samples, doubl
             double p[3];
             const double u = sc_rng_uniform(rng), v = sc_rng_uniform(rng);
             sc_bezier_surface_eval(&fs->faces[i].surf, u, v, p, NULL, NULL);
+            double depth = INFINITY; /* how far inside the hull p is */
             for (int t = 0; t < h->n_tris; ++t) {
                 const double *pl = h->planes + 4 * t;
                 const double dist = pl[0] * p[0] + pl[1] * p[1] + pl[2] * p[2] - pl[3];
                 if (dist > tol)
                     fail_msg("face %d: point (%g,%g) is %g outside hull facet %d", i, u, v, dist, t);
+                depth = fmin(depth, -dist);
             }
+            /* The ray test below needs p inside: a point on the hull's boundary (a face's edge at
+             * a hull vertex, a flat part of a net) is only touched by a ray, at whatever rounding
+             * puts it. */
+            if (!(depth > 1e-7 * sqrt(scale2)))
+                continue;
             /* A ray through the face point from five hull extents before it: p is at t = back (t in
              * units of the non-unit direction, as sc_volume_hull_ray takes it). */
             const double dir[3] = {sc_rng_range(rng, -1, 1), sc_rng_range(rng, -1, 1),
