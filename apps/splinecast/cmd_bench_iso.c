@@ -70,6 +70,23 @@ static sc_status load_cells(const char *path, const char *field, const sc_expr *
     return st;
 }
 
+/* Cells (see load_cells), faces and hulls of a file; models above max_cells (> 0) are skipped
+ * with SC_ERR_UNSUPPORTED. The caller frees what was built, also on failure. */
+static sc_status load_scene(const char *path, const char *field, const sc_expr *gen, int max_cells,
+                            sc_volume_cells **cells, sc_volume_faces **faces, sc_volume_hull **hulls,
+                            sc_error *err)
+{
+    sc_status st = load_cells(path, field, gen, cells, err);
+    if (st == SC_OK && max_cells > 0 && (*cells)->n_cells > max_cells)
+        st = sc_error_set(err, SC_ERR_UNSUPPORTED, path, 0, -1, "%d cells > --max-cells %d",
+                          (*cells)->n_cells, max_cells);
+    if (st == SC_OK)
+        st = sc_volume_faces_build(*cells, NULL, faces, err);
+    if (st == SC_OK)
+        st = sc_volume_hulls_build(*faces, hulls, err);
+    return st;
+}
+
 /* One CPU ray with the given variants; returns the first opaque hit's t or INFINITY. */
 static double cpu_ray(const sc_volume_cells *cells, const sc_volume_faces *faces, const sc_volume_hull *hulls,
                       const sc_ray_frame *fr, double iso, double pixel, sc_face_method fm, sc_iso_method im,
@@ -104,14 +121,7 @@ static sc_status bench_model(sc_gpu_context *gpu, const char *path, const char *
     sc_volume_hull *hulls = NULL;
     sc_frame *frame = NULL;
     sc_iso_renderer *r = NULL;
-    sc_status st = load_cells(path, field, gen, &cells, err);
-    if (st == SC_OK && max_cells > 0 && cells->n_cells > max_cells)
-        st = sc_error_set(err, SC_ERR_UNSUPPORTED, path, 0, -1, "%d cells > --max-cells %d", cells->n_cells,
-                          max_cells);
-    if (st == SC_OK)
-        st = sc_volume_faces_build(cells, NULL, &faces, err);
-    if (st == SC_OK)
-        st = sc_volume_hulls_build(faces, &hulls, err);
+    sc_status st = load_scene(path, field, gen, max_cells, &cells, &faces, &hulls, err);
     if (st != SC_OK)
         goto done;
     const double iso = 0.5 * (cells->attr_min + cells->attr_max), diag = sc_box3_diag(cells->aabb);
@@ -273,14 +283,7 @@ static sc_status grid_cmp_model(const char *path, const char *field, const sc_ex
     sc_volume_hull *hulls = NULL;
     sc_grid_caster *grid = NULL;
     sc_grid_mailbox mb = {0};
-    sc_status st = load_cells(path, field, gen, &cells, err);
-    if (st == SC_OK && max_cells > 0 && cells->n_cells > max_cells)
-        st = sc_error_set(err, SC_ERR_UNSUPPORTED, path, 0, -1, "%d cells > --max-cells %d", cells->n_cells,
-                          max_cells);
-    if (st == SC_OK)
-        st = sc_volume_faces_build(cells, NULL, &faces, err);
-    if (st == SC_OK)
-        st = sc_volume_hulls_build(faces, &hulls, err);
+    sc_status st = load_scene(path, field, gen, max_cells, &cells, &faces, &hulls, err);
     const double t_build = sc_cli_now();
     if (st == SC_OK)
         st = sc_grid_caster_build(faces, NULL, &grid, err);
@@ -289,13 +292,8 @@ static sc_status grid_cmp_model(const char *path, const char *field, const sc_ex
         st = sc_grid_mailbox_init(&mb, grid, err);
     sc_camera cam;
     const double diag = cells ? sc_box3_diag(cells->aabb) : 0;
-    if (st == SC_OK) {
-        /* The view of bench_model (the Table 4.2 rows). */
-        const sc_vec3 centre = sc_v3_scale(sc_v3_add(cells->aabb.min, cells->aabb.max), 0.5);
-        st = sc_camera_view("iso", centre, 0.5 * diag, w, h, &cam, err);
-        sc_camera_fit(&cam, centre, 0.5 * diag);
-        sc_camera_zoom(&cam, 1.8);
-    }
+    if (st == SC_OK)
+        st = bench_camera(cells, w, h, &cam, err); /* the view of the Table 4.2 rows */
     if (st != SC_OK)
         goto done;
     const char *base = strrchr(path, '/');
