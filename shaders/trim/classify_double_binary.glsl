@@ -63,14 +63,14 @@ void sc_trim_db_offer_around(uint face, uint ent, uint cnt, uint k, vec2 p, vec2
 // pieces are searched within `radius` face units of p (partition.h, sc_trim_classify_within).
 sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd, float radius)
 {
-    sc_trim_face_header h = sc_trim_face_header_read(face);
+    sc_trim_baseline_face f;
     sc_trim_word_hit hit = sc_trim_word_hit_start(radius);
-    if ((h.flags & SC_TRIM_FACE_UNTRIMMED) != 0u)
+    if (!sc_trim_baseline_face_open(face, pd, f))
         return sc_trim_hit(true, false, vec2(0.0), vec2(0.0), vec2(0.0), 0);
-    vec2 p = sc_trim_face_map_apply(h, pd), unit = 1.0 / h.scale;
-    uint w = face + h.root;
-    uint n_v = SC_TRIM_WORD(w);
-    float eps = sc_trim_bits_float(w + 1u);
+    sc_trim_face_header h = f.h;
+    vec2 p = f.p, unit = f.unit;
+    uint w = f.payload, n_v = f.count;
+    float eps = f.eps;
     uint vs = w + SC_TRIM_DB_HEAD_WORDS, start = vs + n_v, ent = start + n_v;
     if (n_v < 2u)
         return sc_trim_word_hit_finish(hit, h, p, unit, false);

@@ -182,3 +182,27 @@ sc_trim_hit sc_trim_word_hit_finish(sc_trim_word_hit h, sc_trim_face_header fh, 
 }
 
 #endif
+
+// What the two baseline classifiers (curve list, double-binary) read first: the face header,
+// p and the face unit lengths in normalised coordinates, and their common payload head (word 0
+// a count, word 1 eps). sc_trim_baseline_face_open of curve_words.c; false for an untrimmed face.
+struct sc_trim_baseline_face {
+    sc_trim_face_header h;
+    vec2 p, unit;
+    uint payload; // word of the method's payload (the header's root)
+    uint count;   // payload word 0: segments (curve list) or v values (double-binary)
+    float eps;    // payload word 1
+};
+
+bool sc_trim_baseline_face_open(uint face, vec2 pd, out sc_trim_baseline_face f)
+{
+    f.h = sc_trim_face_header_read(face);
+    f.p = vec2(0.0), f.unit = vec2(1.0), f.payload = 0u, f.count = 0u, f.eps = 0.0;
+    if ((f.h.flags & SC_TRIM_FACE_UNTRIMMED) != 0u)
+        return false;
+    f.p = sc_trim_face_map_apply(f.h, pd), f.unit = 1.0 / f.h.scale;
+    f.payload = face + f.h.root;
+    f.count = SC_TRIM_WORD(f.payload);
+    f.eps = sc_trim_bits_float(f.payload + 1u);
+    return true;
+}

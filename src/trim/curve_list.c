@@ -55,14 +55,12 @@ sc_status sc_trim_curve_list_serialize(const sc_trim_segment *segs, int n, const
 
 sc_trim_hit sc_trim_curve_list_classify(const uint32_t *words, uint32_t face_offset, sc_vec2 pd, float radius)
 {
-    sc_trim_face_header h = sc_trim_face_header_read(words, face_offset);
-    if (h.flags & SC_TRIM_FACE_UNTRIMMED)
+    sc_trim_baseline_face f;
+    if (!sc_trim_baseline_face_open(words, face_offset, pd, &f))
         return (sc_trim_hit){.inside = 1};
-    float p[2], unit[2] = {1.0f / h.map.scale[0], 1.0f / h.map.scale[1]};
-    sc_trim_word_point(&h.map, pd, p);
-    const uint32_t *w = words + face_offset + h.root;
-    uint32_t n = w[0];
-    float eps = sc_trim_bits_float(w[1]);
+    const sc_trim_face_header h = f.h;
+    const float *p = f.p, *unit = f.unit, eps = f.eps;
+    const uint32_t *w = f.payload, n = f.count;
     sc_trim_word_hit hit = sc_trim_word_hit_start(radius);
     int parity = 0;
     const uint32_t *s = w + LIST_HEAD_WORDS;

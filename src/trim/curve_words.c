@@ -220,3 +220,17 @@ sc_trim_hit sc_trim_word_hit_finish(const sc_trim_word_hit *h, const sc_trim_fac
     r.closest = da <= db ? r.seg_start : r.seg_end;
     return r;
 }
+
+int sc_trim_baseline_face_open(const uint32_t *words, uint32_t face_offset, sc_vec2 pd,
+                               sc_trim_baseline_face *f)
+{
+    f->h = sc_trim_face_header_read(words, face_offset);
+    if (f->h.flags & SC_TRIM_FACE_UNTRIMMED)
+        return 0;
+    f->unit[0] = 1.0f / f->h.map.scale[0], f->unit[1] = 1.0f / f->h.map.scale[1];
+    sc_trim_word_point(&f->h.map, pd, f->p);
+    f->payload = words + face_offset + f->h.root;
+    f->count = f->payload[0];
+    f->eps = sc_trim_bits_float(f->payload[1]);
+    return 1;
+}

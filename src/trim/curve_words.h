@@ -74,6 +74,21 @@ static inline float sc_trim_search_radius(double radius)
  * rounding for float inputs (what the GLSL classifiers receive). */
 void sc_trim_word_point(const sc_trim_face_map *m, sc_vec2 p, float out[2]);
 
+/* What the two baseline classifiers (curve list, double-binary) read first: the face header,
+ * the classified point and the face unit lengths in normalised coordinates, and their common
+ * payload head (word 0 a count, word 1 eps; docs/trim-layout-baselines.md). */
+typedef struct sc_trim_baseline_face {
+    sc_trim_face_header h;
+    float p[2], unit[2];
+    const uint32_t *payload; /* the method's payload at the header's root */
+    uint32_t count;          /* payload word 0: segments (curve list) or v values (double-binary) */
+    float eps;               /* payload word 1 */
+} sc_trim_baseline_face;
+/* Fills *f for point pd (the face's own coordinates) of the face record at face_offset; returns
+ * 0 for a face flagged untrimmed (everything inside, no payload). Mirrored in GLSL. */
+int sc_trim_baseline_face_open(const uint32_t *words, uint32_t face_offset, sc_vec2 pd,
+                               sc_trim_baseline_face *f);
+
 /* Appends the record of s, mapped by m, to b; *offset receives its word offset relative to
  * `base` (the face record's first word). Fails with SC_ERR_INVALID for a non-finite or
  * non-positive mapped weight, SC_ERR_NOMEM when the buffer cannot grow. */
