@@ -5,6 +5,7 @@
  * Table 3.4 that does not depend on timing. */
 #include "support/test_util.h"
 
+#include "../apps/splinecast/bench_report.c"
 #include "../apps/splinecast/cmd_bench_aa.c"
 
 #include <unistd.h>

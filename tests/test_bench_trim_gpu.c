@@ -7,6 +7,7 @@
  * is not part of the library, so its source is compiled into this test. */
 #include "support/test_util.h"
 
+#include "../apps/splinecast/bench_report.c"
 #include "../apps/splinecast/cmd_bench_trim_gpu.c"
 
 #include <unistd.h>

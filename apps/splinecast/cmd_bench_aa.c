@@ -13,6 +13,7 @@
  * Crack filling is off: it is the same for every mode and would only add noise to the times.
  * Dispatched from cmd_bench.c as `splinecast bench aa`; argv[0] is "aa". */
 #include "apps_cmd.h"
+#include "bench_report.h"
 
 #include "core/error.h"
 #include "model/model.h"
@@ -26,8 +27,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/utsname.h>
-#include <time.h>
 
 #ifdef SC_SOURCE_DIR
 #define DEFAULT_MODEL SC_SOURCE_DIR "/samples/trimtest.igs"
@@ -223,29 +222,22 @@ static void print_table(FILE *f, const bench_args *a, const aa_row *rows, double
     fprintf(f, "| ss:%d (reference) | 0 | inf | 1 | %.2f |\n", a->reference, ref_ms);
 }
 
-static int append_table(const bench_args *a, const aa_row *rows, double ref_ms, const sc_gpu_caps *caps)
+static int append_table(const bench_args *a, const aa_row *rows, double ref_ms, const sc_gpu_caps *caps,
+                        int argc, char **argv)
 {
-    FILE *f = fopen(a->append, "a");
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
     if (!f) {
-        fprintf(stderr, "splinecast bench aa: --append: cannot open '%s'\n", a->append);
+        fprintf(stderr, "splinecast bench aa: out of memory\n");
         return 1;
     }
-    struct utsname u;
-    char date[64] = "unknown";
-    time_t now = time(NULL);
-    struct tm tm;
-    if (gmtime_r(&now, &tm))
-        strftime(date, sizeof date, "%Y-%m-%d %H:%M:%S UTC", &tm);
-    int have_u = uname(&u) == 0;
-    fprintf(f, "\n### bench aa — %s\n\nmachine: %s %s, GL renderer: %s (%s), median of %d frames\n\n", date,
-            have_u ? u.nodename : "unknown", have_u ? u.machine : "", caps->renderer, caps->version,
-            a->frames);
+    fprintf(f, "GL renderer: %s (%s), median of %d frames\n\n", caps->renderer, caps->version, a->frames);
     print_table(f, a, rows, ref_ms);
-    int bad = ferror(f);
-    bad |= fclose(f) != 0;
-    if (bad)
-        fprintf(stderr, "splinecast bench aa: --append: cannot write '%s'\n", a->append);
-    return bad ? 1 : 0;
+    fclose(f);
+    const int rc = sc_bench_append(a->append, "bench aa (thesis Table 3.4)", buf, argc, argv) != 0;
+    free(buf);
+    return rc;
 }
 
 int sc_bench_aa(int argc, char **argv)
@@ -288,7 +280,7 @@ int sc_bench_aa(int argc, char **argv)
     }
     if (st == SC_OK) {
         print_table(stdout, &a, rows, ref_ms);
-        rc = a.append ? append_table(&a, rows, ref_ms, sc_gpu_context_caps(gpu)) : 0;
+        rc = a.append ? append_table(&a, rows, ref_ms, sc_gpu_context_caps(gpu), argc, argv) : 0;
     } else {
         sc_error_format(&err, buf, sizeof buf);
         fprintf(stderr, "splinecast bench aa: %s\n", buf[0] ? buf : sc_status_name(err.status));

@@ -194,10 +194,10 @@ done:
     return st;
 }
 
+/* The GPU rows' setting and the table head. */
 static void print_header(FILE *f, int w, int h, int rw, int rh, const char *device)
 {
-    fprintf(f, "\n### bench iso (%dx%d, %s; thesis Table 4.2 and §4.8 variants on C rays at %dx%d)\n\n", w, h,
-            device, rw, rh);
+    fprintf(f, "%dx%d, %s; variants on C rays at %dx%d\n\n", w, h, device, rw, rh);
     fprintf(f, "| model | cells | faces drawn | #fragments | list generation ms | sorting ms | ray casting "
                "ms | GPU ms "
                "| point evals adaptive/equidistant | misses adaptive / equidistant / two hits (of rays) |\n");
@@ -516,9 +516,16 @@ int sc_bench_iso(int argc, char **argv)
                         : sc_error_set(&err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
     if (st == SC_OK)
         st = sc_expr_parse("x*y + z", &gen, &err);
-    const char *device = "llvmpipe, pass 3 unoptimised (GALLIVM_PERF=nopt)";
-    if (st == SC_OK)
+    char device[320] = "?";
+    if (st == SC_OK) { /* the renderer that timed the rows; GALLIVM_PERF only affects llvmpipe */
+        const sc_gpu_caps *caps = sc_gpu_context_caps(gpu);
+        snprintf(device, sizeof device, "%s%s", caps->renderer,
+                 caps->software ? ", pass 3 unoptimised (GALLIVM_PERF=nopt)" : "");
+    }
+    if (st == SC_OK) {
+        printf("\n### bench iso (thesis Table 4.2 and §4.8 variants)\n\n");
         print_header(stdout, w, h, rw, rh, device);
+    }
     for (int i = 0; st == SC_OK && i < n_paths; ++i) {
         sc_error e = {0};
         if (bench_model(gpu, paths[i], i == 0 ? "von_mises" : NULL, gen, w, h, rw, rh, rays, max_cells,
@@ -531,14 +538,19 @@ int sc_bench_iso(int argc, char **argv)
         }
     }
     if (st == SC_OK) {
-        FILE *f = append ? fopen(append, "a") : NULL;
+        char *table = NULL;
+        size_t len = 0;
+        FILE *f = append ? open_memstream(&table, &len) : NULL;
         if (append && !f)
-            st = sc_error_set(&err, SC_ERR_IO, append, 0, -1, "cannot append to the results file");
+            st = sc_error_set(&err, SC_ERR_NOMEM, append, 0, -1, "no memory for the results table");
         if (f) {
             print_header(f, w, h, rw, rh, device);
             print_rows(f, rows, n_rows);
             fclose(f);
+            if (sc_bench_append(append, "bench iso (thesis Table 4.2 and §4.8 variants)", table, argc, argv))
+                st = sc_error_set(&err, SC_ERR_IO, append, 0, -1, "cannot append to the results file");
         }
+        free(table);
     }
     if (st != SC_OK)
         status = sc_cli_fail("bench iso", &err);

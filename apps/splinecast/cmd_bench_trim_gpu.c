@@ -11,6 +11,7 @@
  * fragments). On a software renderer absolute times mean little; the ratios to double-binary in
  * the same mode are what compares with Table 3.3. */
 #include "apps_cmd.h"
+#include "bench_report.h"
 
 #include "core/error.h"
 #include "gpu/buffer.h"
@@ -29,8 +30,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <sys/utsname.h>
-#include <time.h>
 
 #define BENCH_DEFAULT_DIR "../shared/data/iges"
 /* Timed passes per method; the fastest is reported (the others carry scheduling noise). */
@@ -150,35 +149,27 @@ static void print_table(FILE *out, const bench_result *r)
 }
 
 static int append_markdown(const char *path, const bench_result *r, const sc_gpu_caps *caps, int n_models,
-                           int n_faces, int size)
+                           int n_faces, int size, int argc, char **argv)
 {
-    FILE *f = fopen(path, "a");
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
     if (!f) {
-        fprintf(stderr, "splinecast bench trim --gpu: cannot open '%s' for appending\n", path);
+        fprintf(stderr, "splinecast bench trim --gpu: out of memory\n");
         return 1;
     }
-    struct utsname u;
-    char date[64] = "?";
-    time_t now = time(NULL);
-    struct tm tm;
-    if (gmtime_r(&now, &tm))
-        strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", &tm);
-    int have_uname = uname(&u) == 0;
-    fprintf(f, "\n### Trim partitions on the GPU (thesis Table 3.3)\n\n");
-    fprintf(f, "machine: %s %s; date: %s; renderer: %s (%s)\n\n", have_uname ? u.nodename : "?",
-            have_uname ? u.machine : "?", date, caps->renderer, caps->version);
+    fprintf(f, "renderer: %s (%s)\n\n", caps->renderer, caps->version);
     fprintf(f,
             "%d models, %d trimmed faces, each face's domain over %d x %d fragments. parity: search radius "
             "0 (the crossing test alone); coverage: the boundary search within the coverage radius of one "
             "fragment's footprint. Times relative to double-binary in the same mode.\n\n",
             n_models, n_faces, size, size);
     print_table(f, r);
-    int bad = ferror(f);
-    if (fclose(f) || bad) {
-        fprintf(stderr, "splinecast bench trim --gpu: writing '%s' failed\n", path);
-        return 1;
-    }
-    return 0;
+    fclose(f);
+    const int rc =
+        sc_bench_append(path, "Trim partitions on the GPU (thesis Table 3.3)", buf, argc, argv) != 0;
+    free(buf);
+    return rc;
 }
 
 static int bench_fail(const char *what, const sc_error *err)
@@ -360,7 +351,7 @@ int sc_bench_trim_gpu(int argc, char **argv)
            "%d x %d fragments per face, renderer %s\n",
            n_models, n_faces, skipped, size, size, caps->renderer);
     print_table(stdout, res);
-    rc = append ? append_markdown(append, res, caps, n_models, n_faces, size) : 0;
+    rc = append ? append_markdown(append, res, caps, n_models, n_faces, size, argc, argv) : 0;
 
 done:
     if (fbo)
