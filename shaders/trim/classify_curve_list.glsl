@@ -19,7 +19,6 @@ sc_trim_hit sc_trim_curve_list_classify(uint face, vec2 pd, float radius)
     sc_trim_word_hit hit = sc_trim_word_hit_start(radius);
     if (!sc_trim_baseline_face_open(face, pd, f))
         return sc_trim_hit(true, false, vec2(0.0), vec2(0.0), vec2(0.0), 0);
-    sc_trim_face_header h = f.h;
     vec2 p = f.p, unit = f.unit;
     uint w = f.payload, n = f.count;
     float eps = f.eps;
@@ -35,7 +34,7 @@ sc_trim_hit sc_trim_curve_list_classify(uint face, vec2 pd, float radius)
             sc_trim_curve_words_offer(c, p, unit, eps, hit);
         s = rec + sc_trim_curve_words_size(rec);
     }
-    return sc_trim_word_hit_finish(hit, h, p, unit, parity);
+    return sc_trim_word_hit_finish(hit, f.h, p, unit, parity);
 }
 
 #endif

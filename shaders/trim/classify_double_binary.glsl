@@ -67,13 +67,12 @@ sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd, float radius)
     sc_trim_word_hit hit = sc_trim_word_hit_start(radius);
     if (!sc_trim_baseline_face_open(face, pd, f))
         return sc_trim_hit(true, false, vec2(0.0), vec2(0.0), vec2(0.0), 0);
-    sc_trim_face_header h = f.h;
     vec2 p = f.p, unit = f.unit;
     uint w = f.payload, n_v = f.count;
     float eps = f.eps;
     uint vs = w + SC_TRIM_DB_HEAD_WORDS, start = vs + n_v, ent = start + n_v;
     if (n_v < 2u)
-        return sc_trim_word_hit_finish(hit, h, p, unit, false);
+        return sc_trim_word_hit_finish(hit, f.h, p, unit, false);
     // Slab k with vs[k] <= p.v < vs[k+1]; outside all slabs no ray crosses anything, but the
     // nearest slab still gives the coverage its boundary piece.
     bool in_range = sc_trim_bits_float(vs) <= p.y && p.y < sc_trim_bits_float(vs + n_v - 1u);
@@ -90,7 +89,7 @@ sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd, float radius)
     uint k = in_range ? sc_trim_db_first_right(face, se, cnt, p, eps, hit) : cnt;
     bool inside = in_range && ((cnt - k) & 1u) != 0u;
     if (!(hit.dist > 0.0)) // radius 0: parity only
-        return sc_trim_word_hit_finish(hit, h, p, unit, inside);
+        return sc_trim_word_hit_finish(hit, f.h, p, unit, inside);
     if (!in_range)
         k = sc_trim_db_position_by_bounds(se, cnt, p.x);
     sc_trim_db_offer_around(face, se, cnt, k, p, unit, eps, hit);
@@ -114,7 +113,7 @@ sc_trim_hit sc_trim_double_binary_classify(uint face, vec2 pd, float radius)
             j = side == 1 ? j + 1u : j - 1u;
         }
     }
-    return sc_trim_word_hit_finish(hit, h, p, unit, inside);
+    return sc_trim_word_hit_finish(hit, f.h, p, unit, inside);
 }
 
 #endif

@@ -58,7 +58,6 @@ sc_trim_hit sc_trim_curve_list_classify(const uint32_t *words, uint32_t face_off
     sc_trim_baseline_face f;
     if (!sc_trim_baseline_face_open(words, face_offset, pd, &f))
         return (sc_trim_hit){.inside = 1};
-    const sc_trim_face_header h = f.h;
     const float *p = f.p, *unit = f.unit, eps = f.eps;
     const uint32_t *w = f.payload, n = f.count;
     sc_trim_word_hit hit = sc_trim_word_hit_start(radius);
@@ -74,5 +73,5 @@ sc_trim_hit sc_trim_curve_list_classify(const uint32_t *words, uint32_t face_off
             sc_trim_curve_words_offer(&c, p, unit, eps, &hit);
         s = rec + SC_TRIM_CURVE_WORDS(rec[0] & 0xffu);
     }
-    return sc_trim_word_hit_finish(&hit, &h.map, p, unit, parity);
+    return sc_trim_word_hit_finish(&hit, &f.h.map, p, unit, parity);
 }

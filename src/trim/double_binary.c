@@ -264,13 +264,12 @@ sc_trim_hit sc_trim_double_binary_classify(const uint32_t *words, uint32_t face_
     sc_trim_baseline_face f;
     if (!sc_trim_baseline_face_open(words, face_offset, pd, &f))
         return (sc_trim_hit){.inside = 1};
-    const sc_trim_face_header h = f.h;
     const float *p = f.p, *unit = f.unit, eps = f.eps;
     const uint32_t *face = words + face_offset, *w = f.payload, n_v = f.count;
     const uint32_t *vs = w + DB_HEAD_WORDS, *start = vs + n_v, *ent = start + n_v;
     sc_trim_word_hit hit = sc_trim_word_hit_start(radius);
     if (n_v < 2)
-        return sc_trim_word_hit_finish(&hit, &h.map, p, unit, 0);
+        return sc_trim_word_hit_finish(&hit, &f.h.map, p, unit, 0);
     /* Slab k with vs[k] <= p.v < vs[k+1]; outside all slabs no ray crosses anything, but the
      * nearest slab still gives the coverage its boundary piece. */
     int in_range = sc_trim_bits_float(vs[0]) <= p[1] && p[1] < sc_trim_bits_float(vs[n_v - 1]);
@@ -287,7 +286,7 @@ sc_trim_hit sc_trim_double_binary_classify(const uint32_t *words, uint32_t face_
     uint32_t k = in_range ? first_right(face, se, cnt, p, eps, &hit) : cnt;
     const int inside = in_range && ((cnt - k) & 1u);
     if (!(hit.dist > 0.0f)) /* radius 0: parity only */
-        return sc_trim_word_hit_finish(&hit, &h.map, p, unit, inside);
+        return sc_trim_word_hit_finish(&hit, &f.h.map, p, unit, inside);
     if (!in_range)
         k = position_by_bounds(se, cnt, p[0]);
     offer_around(face, se, cnt, k, p, unit, eps, &hit);
@@ -306,5 +305,5 @@ sc_trim_hit sc_trim_double_binary_classify(const uint32_t *words, uint32_t face_
             uint32_t cj = start[s_j + 1] - start[s_j];
             offer_around(face, sj, cj, position_by_bounds(sj, cj, p[0]), p, unit, eps, &hit);
         }
-    return sc_trim_word_hit_finish(&hit, &h.map, p, unit, inside);
+    return sc_trim_word_hit_finish(&hit, &f.h.map, p, unit, inside);
 }
