@@ -48,6 +48,13 @@ const char *sc_render_options_help(void)
            "  --iso V[,V...]           volumes: isovalues (up to 8)\n"
            "  --alpha A                volumes: isosurface opacity in (0, 1] (default 1)\n"
            "  --boundary MODE          volumes: off (default) | opaque | transparent\n"
+           "  --stereo LAYOUT          sbs | tb | anaglyph | pair (OUT.left.png, OUT.right.png): a stereo\n"
+           "                           pair with off-axis eyes converging at the target (docs/warp.md)\n"
+           "  --eye-separation D       stereo: model units between the eyes (default 1/30 of --convergence)\n"
+           "  --convergence D          stereo: distance of zero disparity (default the target's)\n"
+           "  --warp MODE              stereo: none (render both eyes, default) | cyclops | alternate\n"
+           "  --grid NAME              warp grid: partial-cross (default) | cross | didyk\n"
+           "  --fill NAME              warp holes: pyramid (default) | stretch | rubber-sheets | none\n"
            "  --json                   print the sidecar JSON to stdout (errors as JSON)\n"
            "  --progress               progress on stderr also when it is not a terminal\n"
            "  --strict                 exit 3 when there were warnings\n";
@@ -83,6 +90,41 @@ static int parse_buffers(const char *v, unsigned *out)
     return 0;
 }
 
+/* The stereo options (--stereo, --eye-separation, --convergence, --warp, --grid, --fill): 1 when a
+ * is one (*why set on a bad value v), else 0. */
+static int parse_stereo(sc_render_options *o, const char *a, const char *v, const char **why)
+{
+    static const char *const names[] = {
+        "--stereo", "--eye-separation", "--convergence", "--warp", "--grid", "--fill", NULL};
+    int known = 0;
+    for (int k = 0; names[k] && !known; ++k)
+        known = !strcmp(a, names[k]);
+    if (!known)
+        return 0;
+    if (!v) {
+        *why = "option needs a value";
+        return 1;
+    }
+    if (!strcmp(a, "--stereo")) {
+        o->stereo = 1;
+        if (sc_stereo_layout_parse(v, &o->stereo_layout, NULL) != SC_OK)
+            *why = "--stereo: expected sbs, tb, anaglyph or pair";
+    } else if (!strcmp(a, "--eye-separation") || !strcmp(a, "--convergence")) {
+        double *x = a[2] == 'e' ? &o->stereo_desc.eye_separation : &o->stereo_desc.convergence;
+        if (sc_cli_parse_double(v, x) || !(*x > 0) || *x > 1e30)
+            *why = a[2] == 'e' ? "--eye-separation: expected a positive distance"
+                               : "--convergence: expected a positive distance";
+    } else if (!strcmp(a, "--warp")) {
+        if (sc_stereo_warp_parse(v, &o->stereo_desc.warp, NULL) != SC_OK)
+            *why = "--warp: expected none, cyclops or alternate";
+    } else if (!strcmp(a, "--grid")) {
+        if (sc_stereo_grid_parse(v, &o->stereo_desc.grid, NULL) != SC_OK)
+            *why = "--grid: expected partial-cross, cross or didyk";
+    } else if (sc_stereo_fill_parse(v, &o->stereo_desc.fill, NULL) != SC_OK)
+        *why = "--fill: expected pyramid, stretch, rubber-sheets or none";
+    return 1;
+}
+
 int sc_render_options_parse(sc_render_options *o, int argc, char **argv, int *i, void (*usage)(FILE *))
 {
     const char *a = argv[*i], *v = *i + 1 < argc ? argv[*i + 1] : NULL;
@@ -99,6 +141,11 @@ int sc_render_options_parse(sc_render_options *o, int argc, char **argv, int *i,
                 o->renderer.no_crack_fill |= k == 3;
             return 1;
         }
+    const char *why = NULL;
+    if (parse_stereo(o, a, v, &why)) {
+        *i += v != NULL;
+        return why ? sc_cli_usage_error(o->cmd, why, v ? v : a, usage) : 1;
+    }
     int known = 0;
     for (int k = 0; valued[k] && !known; ++k)
         known = !strcmp(a, valued[k]);
@@ -107,7 +154,6 @@ int sc_render_options_parse(sc_render_options *o, int argc, char **argv, int *i,
     if (!v)
         return sc_cli_usage_error(o->cmd, "option needs a value", a, usage);
     *i += 1;
-    const char *why = NULL;
     if (!strcmp(a, "-o")) {
         const size_t n = strlen(v);
         o->output = v;
@@ -246,6 +292,32 @@ static void warn_isovalues(const sc_render_options *o, sc_scene *scene)
     }
 }
 
+/* --stereo: the pair through sc_stereo_render, written in the layout; releases r, gpu, scene. */
+static int render_stereo(const sc_render_options *o, sc_renderer *r, const sc_renderer_desc *rd,
+                         sc_scene *scene, const sc_camera *cam, sc_gpu_context *gpu)
+{
+    sc_error err = {0};
+    sc_stereo_pair pair = {0};
+    char paths[2][1024];
+    sc_status st = sc_stereo_render(r, rd, scene, cam, &o->stereo_desc, &pair, &err);
+    if (st == SC_OK)
+        st = sc_stereo_write(&pair, o->stereo_layout, o->output, paths, &err);
+    if (st == SC_OK) {
+        const sc_stereo_stats *s = &pair.stats;
+        fprintf(stderr,
+                "splinecast %s: stereo %dx%d per eye, shifts %d/%d px; render %.1f ms, grid %.1f ms "
+                "(%zu cells), warp %.1f ms (%zu triangles), hole fill %.1f ms (%ld holes)\n  wrote %s%s%s\n",
+                o->cmd, pair.width, pair.height, s->shift_px[0], s->shift_px[1], s->render_ms,
+                s->preprocess_ms, s->cells, s->warp_ms, s->triangles, s->fill_ms, s->holes, paths[0],
+                paths[1][0] ? " " : "", paths[1]);
+    }
+    sc_stereo_pair_free(&pair);
+    sc_renderer_destroy(r);
+    sc_gpu_context_destroy(gpu);
+    sc_scene_destroy(scene);
+    return st == SC_OK ? 0 : sc_cli_fail(o->cmd, &err);
+}
+
 int sc_render_run(const sc_render_options *o)
 {
     sc_error err = {0};
@@ -284,6 +356,8 @@ int sc_render_run(const sc_render_options *o)
     rd.progress = sc_cli_progress, rd.progress_user = (void *)o->cmd;
     if (st == SC_OK)
         st = sc_renderer_create(gpu, &rd, &r, &err);
+    if (st == SC_OK && o->stereo)
+        return sc_cli_exit(render_stereo(o, r, &rd, scene, &cam, gpu));
     if (st == SC_OK)
         st = sc_renderer_render(r, scene, &cam, &frame, &err);
     const double t_render = sc_cli_now();

@@ -5,6 +5,7 @@
 
 #include "splinecast/sc_renderer.h"
 #include "splinecast/sc_scene.h"
+#include "splinecast/sc_stereo.h"
 
 #include <stdio.h>
 
@@ -29,6 +30,10 @@ typedef struct sc_render_options {
     int n_isovalues;
     double alpha;                /* --alpha A */
     sc_volume_boundary boundary; /* --boundary MODE */
+    /* --stereo LAYOUT (and --eye-separation, --convergence, --warp, --grid, --fill) */
+    int stereo;
+    sc_stereo_layout stereo_layout;
+    sc_stereo_desc stereo_desc;
 } sc_render_options;
 
 void sc_render_options_defaults(sc_render_options *o, const char *cmd);

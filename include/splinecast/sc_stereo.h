@@ -1,0 +1,121 @@
+/* Stereo images: both eyes rendered (the ground truth) or one view warped to the eyes by the
+ * hybrid image warping of thesis ch. 6 — an adaptive warp grid from a surface-estimation
+ * quadtree of the depth buffer (§6.5), grid warping with connectedness-aware corners and
+ * filtering (§6.6.1) and depth-aware hole filling (§6.6.2) — composed side by side, top-bottom,
+ * as a red-cyan anaglyph or as two images.
+ *
+ *   sc_stereo_pair pair = {0};
+ *   if (sc_stereo_render(renderer, &renderer_desc, scene, &camera,
+ *                        &(sc_stereo_desc){ .eye_separation = 0.05, .warp = SC_STEREO_WARP_CYCLOPS },
+ *                        &pair, &err) == SC_OK)
+ *       sc_stereo_write(&pair, SC_STEREO_ANAGLYPH, "out/part.png", NULL, &err);
+ *   sc_stereo_pair_free(&pair);
+ *
+ * Eyes have parallel view axes and off-axis frusta converging at the camera's target (the plane
+ * there has zero disparity). Not done yet (docs/warp.md): transparent fragments are warped as
+ * the final image's colour at the opaque depth (no A-buffer ray casting, §6.6.3), and the warp
+ * runs on the CPU (the quadtree reductions also have a GLSL version). Same thread as the renderer. */
+#ifndef SPLINECAST_SC_STEREO_H
+#define SPLINECAST_SC_STEREO_H
+
+#include "splinecast/sc_camera.h"
+#include "splinecast/sc_export.h"
+#include "splinecast/sc_renderer.h"
+#include "splinecast/sc_scene.h"
+#include "splinecast/sc_status.h"
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum sc_stereo_layout {
+    SC_STEREO_SIDE_BY_SIDE = 0, /* left | right, 2W x H */
+    SC_STEREO_TOP_BOTTOM,       /* left above right, W x 2H */
+    SC_STEREO_ANAGLYPH,         /* red from the left eye, green and blue from the right, W x H */
+    SC_STEREO_PAIR              /* two images OUT.left.png and OUT.right.png */
+} sc_stereo_layout;
+
+typedef enum sc_stereo_warp {
+    SC_STEREO_WARP_NONE = 0, /* render both eyes (the ground truth) */
+    SC_STEREO_WARP_CYCLOPS,  /* render the centre view, warp it to both eyes (§6.7) */
+    SC_STEREO_WARP_ALTERNATE /* render the left eye, warp it to the right (one frame of
+                                alternate-frame warping, where the eyes take turns) */
+} sc_stereo_warp;
+
+typedef enum sc_stereo_grid {
+    SC_STEREO_GRID_PARTIAL_CROSS = 0, /* partial cross-kernel reduction, §6.5.1.2 (default) */
+    SC_STEREO_GRID_CROSS,             /* cross-kernel reduction, §6.5.1.1 */
+    SC_STEREO_GRID_DIDYK              /* min/max disparity quadtree of Didyk et al. (baseline) */
+} sc_stereo_grid;
+
+typedef enum sc_stereo_fill {
+    SC_STEREO_FILL_PYRAMID = 0,   /* depth-aware low-pass pyramid + epipolar border search (§6.6.2) */
+    SC_STEREO_FILL_STRETCH,       /* stretch inpainting along the epipolar direction (baseline) */
+    SC_STEREO_FILL_RUBBER_SHEETS, /* no tearing: every grid corner between pixels (baseline) */
+    SC_STEREO_FILL_NONE           /* holes stay transparent black */
+} sc_stereo_fill;
+
+typedef struct sc_stereo_desc {
+    double eye_separation; /* model units between the eyes; 0 = 1/30 of the convergence distance */
+    double convergence;    /* eye depth of zero disparity; 0 = the camera's target distance */
+    sc_stereo_warp warp;
+    sc_stereo_grid grid;
+    sc_stereo_fill fill;
+    float epsilon;     /* collinearity tolerance of eq. 6.2 in disparity pixels; 0 = 0.5 */
+    float tolerance;   /* bending tolerance of a grid cell in disparity pixels; 0 = 0.25 */
+    float didyk_range; /* Didyk grid: disparity range of a cell in pixels; 0 = 1 */
+} sc_stereo_desc;
+
+/* What a stereo render did. Times are wall-clock milliseconds on this machine (renders include
+ * read-back). */
+typedef struct sc_stereo_stats {
+    double render_ms;     /* all renders */
+    double preprocess_ms; /* quadtree + grid (once per source view) */
+    double warp_ms;       /* grid warping, all warped eyes */
+    double fill_ms;       /* hole filling, all warped eyes */
+    size_t cells;         /* grid cells of the (last) source view */
+    size_t triangles;     /* triangles warped, all eyes */
+    long holes;           /* hole pixels before filling, all eyes */
+    int shift_px[2];      /* image shift sigma of the left and right eye (off-axis frusta) */
+} sc_stereo_stats;
+
+/* Both eyes, sRGB RGBA8, top row first. */
+typedef struct sc_stereo_pair {
+    int width, height;
+    uint8_t *left, *right;
+    sc_stereo_stats stats;
+} sc_stereo_pair;
+
+/* Renders (and warps) the pair with a renderer created with renderer_desc, which it
+ * reconfigures for the wider eye renders and leaves at the camera's size. Orthographic cameras
+ * are SC_ERR_UNSUPPORTED; a separation <= 0 or >= the convergence distance SC_ERR_INVALID. */
+SC_API sc_status sc_stereo_render(sc_renderer *renderer, const sc_renderer_desc *renderer_desc,
+                                  sc_scene *scene, const sc_camera *camera, const sc_stereo_desc *desc,
+                                  sc_stereo_pair *out, sc_error *err);
+/* Accepts NULL and a zeroed pair. */
+SC_API void sc_stereo_pair_free(sc_stereo_pair *pair);
+
+/* The composed image of a layout other than PAIR: *width x *height RGBA8, malloc'ed (the caller
+ * frees); NULL when out of memory. */
+SC_API uint8_t *sc_stereo_compose(const sc_stereo_pair *pair, sc_stereo_layout layout, int *width,
+                                  int *height);
+/* Writes png (ending in .png), or for PAIR OUT.left.png and OUT.right.png; paths (may be NULL)
+ * receive the files written (the second empty unless PAIR). Errors name the file. */
+SC_API sc_status sc_stereo_write(const sc_stereo_pair *pair, sc_stereo_layout layout, const char *png,
+                                 char paths[2][1024], sc_error *err);
+
+/* Names: "sbs", "tb", "anaglyph", "pair"; "none", "cyclops", "alternate"; "partial-cross",
+ * "cross", "didyk"; "pyramid", "stretch", "rubber-sheets", "none". SC_ERR_INVALID lists the
+ * accepted names when the name is unknown. */
+SC_API sc_status sc_stereo_layout_parse(const char *name, sc_stereo_layout *out, sc_error *err);
+SC_API sc_status sc_stereo_warp_parse(const char *name, sc_stereo_warp *out, sc_error *err);
+SC_API sc_status sc_stereo_grid_parse(const char *name, sc_stereo_grid *out, sc_error *err);
+SC_API sc_status sc_stereo_fill_parse(const char *name, sc_stereo_fill *out, sc_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

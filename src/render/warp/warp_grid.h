@@ -1,0 +1,68 @@
+/* The adaptive warp grid (thesis §6.5.1.4) and its warp (§6.6.1).
+ *
+ * Building: every 32 x 32 tile starts as one cell; a cell is split into its quadtree children
+ * until its node is a SURFACE whose estimated bending is within tolerance, or it is one pixel.
+ * The bending estimate of a cell of side s is k * error * s^2 / 8 disparity pixels: a function
+ * whose second differences are at most `error` deviates from its linear interpolation over a
+ * length of s samples by at most error * s^2 / 8. Didyk's grid has no such term (its range test
+ * bounds the whole disparity spread).
+ *
+ * Warping (grid_warp.c): each cell is a quad whose corners lie on the pixel-corner lattice; a
+ * corner takes its w between pixels (the mean of the four pixels around it) where those four
+ * are linked to each other, else from the cell's own corner pixel, extrapolated half a pixel
+ * along the cell's diagonal — so connected surfaces stay watertight and discontinuities tear
+ * instead of stretching rubber sheets. One combined warp matrix M (source pixel -> eye ->
+ * world -> target eye -> target pixel) takes a source point to the target: o = M (px, py, 1, w),
+ * px' = o0 / o2, py' = o1 / o2, w' = o3 / o2 (stereo_camera.c builds it). */
+#ifndef SC_RENDER_WARP_GRID_H
+#define SC_RENDER_WARP_GRID_H
+
+#include "render/warp/warp_quadtree.h"
+
+#include <stdbool.h>
+#include <stdint.h>
+
+typedef struct sc_warp_cell {
+    int32_t x, y, size; /* pixels [x, x + size) x [y, y + size), clipped at the image border */
+} sc_warp_cell;
+
+typedef struct sc_warp_grid {
+    sc_warp_cell *cells;
+    size_t count, capacity;
+} sc_warp_grid;
+
+/* tolerance: bending tolerance in disparity pixels; 0 = 0.25. Returns 0, or -1 when out of memory. */
+int sc_warp_grid_build(const sc_warp_pyramid *p, sc_warp_reduction reduction, const sc_warp_params *params,
+                       float tolerance, sc_warp_grid *grid);
+/* The uniform grid of 1-pixel cells: the rubber-sheet baseline needs it, since an adaptive grid's
+ * T-junctions tear where a sheet stretches. Returns 0, or -1 when out of memory. */
+int sc_warp_grid_pixels(int width, int height, sc_warp_grid *grid);
+void sc_warp_grid_free(sc_warp_grid *grid);
+
+/* The warp's outputs, width x height, top row first. */
+typedef struct sc_warp_target {
+    int width, height;
+    uint8_t *rgba; /* sRGB RGBA8; holes keep alpha 0 */
+    float *w;      /* inverse eye depth of the target; -1 = hole */
+} sc_warp_target;
+
+typedef struct sc_warp_source {
+    int width, height;
+    const uint8_t *rgba;         /* sRGB RGBA8, top row first */
+    const float *w;              /* inverse eye depth, 0 = background */
+    const sc_warp_pyramid *tree; /* level 0 links pick the corner depths and the texture filter */
+} sc_warp_source;
+
+typedef struct sc_warp_options {
+    bool rubber_sheets; /* baseline: every corner between pixels, every lookup linear */
+    bool nearest_only;  /* no adaptive filtering: nearest lookups everywhere */
+} sc_warp_options;
+
+/* Clears the target to holes and rasterises the grid's cells warped by M (row-major 4x4) with a
+ * nearest-wins test on w'. Returns the number of triangles drawn. */
+size_t sc_warp_grid_render(const sc_warp_source *src, const sc_warp_grid *grid, const double M[16],
+                           const sc_warp_options *opt, sc_warp_target *dst);
+/* 1 when the four pixels around the lattice point (X, Y) exist and are linked to each other. */
+int sc_warp_corner_connected(const sc_warp_pyramid *p, int X, int Y);
+
+#endif

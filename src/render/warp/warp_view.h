@@ -1,0 +1,30 @@
+/* One source view warped to target views (thesis §6.4, Fig. 6.3): preprocessing once per
+ * source (inverse depth, surface-estimation quadtree, adaptive grid; independent of the warp
+ * direction), then per target the grid warp (sc_warp_grid_render) and the hole filling (sc_hole_fill_run). */
+#ifndef SC_RENDER_WARP_VIEW_H
+#define SC_RENDER_WARP_VIEW_H
+
+#include "render/warp/hole_fill.h"
+#include "render/warp/warp_grid.h"
+
+typedef struct sc_warp_setup {
+    sc_warp_reduction reduction;
+    sc_warp_params params; /* params.k: the largest |disparity per unit w| of the warps to come */
+    float tolerance;       /* grid bending tolerance (sc_warp_grid_build) */
+    sc_hole_fill fill;
+    sc_warp_options options;
+} sc_warp_setup;
+
+typedef struct sc_warp_prepared {
+    int width, height;
+    const uint8_t *rgba; /* the caller's source image, kept until sc_warp_prepared_free */
+    float *w;            /* inverse depth of the source */
+    sc_warp_pyramid tree;
+    sc_warp_grid grid;
+} sc_warp_prepared;
+
+/* depth: eye depth per pixel, 0 = background (SC_CHANNEL_DEPTH). Returns 0, -1 when out of memory. */
+int sc_warp_prepare(const uint8_t *rgba, const float *depth, int width, int height,
+                    const sc_warp_setup *setup, sc_warp_prepared *out);
+void sc_warp_prepared_free(sc_warp_prepared *p);
+#endif
