@@ -36,7 +36,7 @@ typedef struct fixture {
 static void check(sc_status st, const sc_error *err)
 {
     if (st != SC_OK)
-        fail_msg("%s:%d: %s", err->file ? err->file : "", err->line, err->message);
+        fail_msg("%s:%d: %s", err->file, err->line, err->message);
 }
 
 static int setup(void **state)

@@ -97,7 +97,7 @@ static void test_grid_warp_exact(void **state)
         const sc_warp_setup setup = {
             .reduction = (sc_warp_reduction)r, .params = {.k = -SHIFT_B}, .fill = SC_HOLE_FILL_NONE};
         sc_warp_prepared p;
-        assert_int_equal(sc_warp_prepare(rgba, depth, W, H, &setup, &p), 0);
+        assert_int_equal(sc_warp_prepare(rgba, depth, W, H, &setup, NULL, &p, NULL), SC_OK);
         sc_warp_target t = {W, H, out, tw};
         const sc_warp_source src = {W, H, rgba, p.w, &p.tree};
         const size_t tris = sc_warp_grid_render(&src, &p.grid, Mw, &setup.options, &t);
@@ -158,7 +158,7 @@ static void test_hole_fill_background(void **state)
     for (int method = SC_HOLE_FILL_PYRAMID; method <= SC_HOLE_FILL_STRETCH; ++method) {
         const sc_warp_setup setup = {.params = {.k = -SHIFT_B}, .fill = (sc_hole_fill)method};
         sc_warp_prepared p;
-        assert_int_equal(sc_warp_prepare(rgba, depth, W, H, &setup, &p), 0);
+        assert_int_equal(sc_warp_prepare(rgba, depth, W, H, &setup, NULL, &p, NULL), SC_OK);
         sc_warp_target t = {W, H, out, tw};
         const sc_warp_source src = {W, H, rgba, p.w, &p.tree};
         sc_warp_grid_render(&src, &p.grid, M, &setup.options, &t);

@@ -22,6 +22,7 @@ int sc_cmd_dispatch(const char *prog, const char *what, const sc_cmd *table, siz
  * Table 3.4 (cmd_bench_aa.c); argv[0] is "aa". Dispatched by cmd_bench.c. */
 int sc_bench_aa(int argc, char **argv);
 int sc_bench_oit(int argc, char **argv);
+int sc_bench_warp(int argc, char **argv);
 int sc_cmd_info(int argc, char **argv);
 /* info --gpu [--json]: GPU capabilities (cmd_info_gpu.c); argv[0] is "info". */
 int sc_cmd_info_gpu(int argc, char **argv);

@@ -132,6 +132,23 @@ typedef struct sc_bench_scale_desc {
 } sc_bench_scale_desc;
 SC_API sc_status sc_bench_scale_run(const sc_bench_scale_desc *desc, sc_error *err);
 
+/* Thesis §6.7, Tables 6.1 and 6.2: stereo warping (include/splinecast/sc_stereo.h, cyclops) on a
+ * CAD assembly of corpus IGES parts (../shared/data/iges, or the bundled samples), the hairball
+ * and the glass gallery. Per scene and reduction (Didyk min/max, cross, partial cross kernel):
+ * warp-grid triangles per eye and their ratio to Didyk's, quadtree ms in C and GLSL, grid and
+ * warp ms, PSNR / SSIM (luma, Wang et al.) of the warped eyes against the rendered eyes; per
+ * hole filling (rubber sheets, stretch inpainting, the depth-aware pyramid): PSNR / SSIM; and the
+ * time of rendering one eye against warping it, in the same run. */
+typedef struct sc_bench_warp_desc {
+    int width, height;        /* per eye; 0 = 512 x 288 */
+    double separation;        /* eye separation / convergence distance; 0 = 1/30 */
+    int tubes;                /* hairball tubes; 0 = 600 */
+    const char *const *files; /* CAD parts; n_files 0 = the default corpus parts */
+    int n_files;
+    sc_bench_output output;
+} sc_bench_warp_desc;
+SC_API sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err);
+
 #ifdef __cplusplus
 }
 #endif

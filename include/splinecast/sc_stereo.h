@@ -24,6 +24,7 @@
 #include "splinecast/sc_scene.h"
 #include "splinecast/sc_status.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -67,6 +68,8 @@ typedef struct sc_stereo_desc {
     float epsilon;     /* collinearity tolerance of eq. 6.2 in disparity pixels; 0 = 0.5 */
     float tolerance;   /* bending tolerance of a grid cell in disparity pixels; 0 = 0.25 */
     float didyk_range; /* Didyk grid: disparity range of a cell in pixels; 0 = 1 */
+    bool gpu_quadtree; /* build the quadtree with the GLSL compute pass (the same tree as the C
+                          reference, read back for the grid); the context must be current */
 } sc_stereo_desc;
 
 /* What a stereo render did. Times are wall-clock milliseconds on this machine (renders include
@@ -74,6 +77,7 @@ typedef struct sc_stereo_desc {
 typedef struct sc_stereo_stats {
     double render_ms;     /* all renders */
     double preprocess_ms; /* quadtree + grid (once per source view) */
+    double quadtree_ms;   /* of which the quadtree (GPU: upload, passes and read-back) */
     double warp_ms;       /* grid warping, all warped eyes */
     double fill_ms;       /* hole filling, all warped eyes */
     size_t cells;         /* grid cells of the (last) source view */

@@ -1,98 +1,36 @@
-/* include/splinecast/sc_stereo.h: eye renders (the ground truth) and the cyclops and
- * alternate-frame warps (thesis §6.7) over src/render/warp/. */
-#include "core/clock.h"
+/* include/splinecast/sc_stereo.h: the stereo pipeline (src/render/warp/stereo_pipeline.c) on the
+ * public renderer, and the stereo option names. */
 #include "core/error.h"
-#include "render/warp/stereo_camera.h"
-#include "render/warp/warp_view.h"
+#include "render/warp/stereo_pipeline.h"
 
 #include "splinecast/sc_frame.h"
 #include "splinecast/sc_stereo.h"
 
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* Renders a view (wider, then cropped: stereo_camera.h) into rgba and, when depth is not NULL,
- * its eye depth; both view.camera.width x height. */
-static sc_status render_view(sc_renderer *r, const sc_renderer_desc *rd, sc_scene *scene,
-                             const sc_stereo_view *view, uint8_t *rgba, float *depth, sc_error *err)
-{
-    sc_camera wide;
-    int crop = 0;
-    sc_stereo_wide_camera(view, &wide, &crop);
-    sc_renderer_desc d = *rd;
-    d.width = wide.width, d.height = wide.height;
-    const sc_frame *frame = NULL;
-    sc_status st = sc_renderer_configure(r, &d, err);
-    if (st == SC_OK)
-        st = sc_renderer_render(r, scene, &wide, &frame, err);
-    const size_t n = (size_t)wide.width * (size_t)wide.height;
-    uint8_t *img = st == SC_OK ? malloc(4 * n) : NULL;
-    float *dep = st == SC_OK && depth ? malloc(sizeof(float) * n) : NULL;
-    if (st == SC_OK && (!img || (depth && !dep)))
-        st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory reading back a %dx%d eye",
-                          wide.width, wide.height);
-    if (st == SC_OK)
-        st = sc_frame_read_rgba8(frame, img, 4 * n, err);
-    if (st == SC_OK && depth)
-        st = sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, dep, n, err);
-    const int w = view->camera.width;
-    for (int y = 0; st == SC_OK && y < view->camera.height; ++y) {
-        memcpy(rgba + 4 * (size_t)y * (size_t)w, img + 4 * ((size_t)y * (size_t)wide.width + (size_t)crop),
-               4 * (size_t)w);
-        if (depth)
-            memcpy(depth + (size_t)y * (size_t)w, dep + (size_t)y * (size_t)wide.width + (size_t)crop,
-                   sizeof(float) * (size_t)w);
-    }
-    free(img), free(dep);
-    return st;
-}
+typedef struct public_renderer {
+    sc_renderer *renderer;
+    const sc_renderer_desc *desc;
+    sc_scene *scene;
+} public_renderer;
 
-/* Warps the rendered source (rgba, depth) of view `from` to the eyes in `to` (n of them). */
-static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *from, const uint8_t *rgba,
-                            const float *depth, const sc_stereo_view *to, uint8_t **out, int n,
-                            sc_stereo_stats *stats, sc_error *err)
+/* The renderer resized to the camera (an eye renders wider than the output). */
+static sc_status render_public(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
+                               sc_error *err)
 {
-    const int w = from->camera.width, h = from->camera.height;
-    double M[2][16], dir[2][2], k = 0;
-    for (int i = 0; i < n; ++i) {
-        sc_stereo_warp_matrix(from, &to[i], M[i]);
-        k = fmax(k, sc_stereo_disparity_scale(M[i], 0.5 * w, 0.5 * h, dir[i]));
-    }
-    static const sc_warp_reduction reductions[] = {SC_WARP_REDUCTION_PARTIAL_CROSS, SC_WARP_REDUCTION_CROSS,
-                                                   SC_WARP_REDUCTION_DIDYK};
-    static const sc_hole_fill fills[] = {SC_HOLE_FILL_PYRAMID, SC_HOLE_FILL_STRETCH, SC_HOLE_FILL_STRETCH,
-                                         SC_HOLE_FILL_NONE};
-    const sc_warp_setup setup = {
-        .reduction = reductions[desc->grid],
-        .params = {.k = (float)fmax(k, 1e-12), .epsilon = desc->epsilon, .didyk_range = desc->didyk_range},
-        .tolerance = desc->tolerance,
-        .fill = fills[desc->fill],
-        .options = {.rubber_sheets = desc->fill == SC_STEREO_FILL_RUBBER_SHEETS}};
-    sc_warp_prepared prep;
-    double t0 = sc_clock_now();
-    if (sc_warp_prepare(rgba, depth, w, h, &setup, &prep))
-        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory building the %dx%d warp grid", w,
-                            h);
-    stats->preprocess_ms += 1e3 * (sc_clock_now() - t0);
-    stats->cells = prep.grid.count;
-    sc_warp_target t = {w, h, NULL, malloc(sizeof(float) * (size_t)w * (size_t)h)};
-    sc_status st =
-        t.w ? SC_OK : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for the warp target");
-    for (int i = 0; st == SC_OK && i < n; ++i) {
-        t.rgba = out[i];
-        t0 = sc_clock_now();
-        const sc_warp_source src = {w, h, prep.rgba, prep.w, &prep.tree};
-        const size_t tris = sc_warp_grid_render(&src, &prep.grid, M[i], &setup.options, &t);
-        const double t1 = sc_clock_now();
-        const long holes = sc_hole_fill_run(&t, setup.fill, dir[i]);
-        stats->warp_ms += 1e3 * (t1 - t0), stats->fill_ms += 1e3 * (sc_clock_now() - t1);
-        if (holes < 0)
-            st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory filling holes");
-        stats->holes += holes > 0 ? holes : 0, stats->triangles += tris;
-    }
-    free(t.w);
-    sc_warp_prepared_free(&prep);
+    const public_renderer *p = user;
+    sc_renderer_desc d = *p->desc;
+    d.width = camera->width, d.height = camera->height;
+    const sc_frame *frame = NULL;
+    const size_t n = (size_t)camera->width * (size_t)camera->height;
+    sc_status st = sc_renderer_configure(p->renderer, &d, err);
+    if (st == SC_OK)
+        st = sc_renderer_render(p->renderer, p->scene, camera, &frame, err);
+    if (st == SC_OK)
+        st = sc_frame_read_rgba8(frame, rgba, 4 * n, err);
+    if (st == SC_OK && depth)
+        st = sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, n, err);
     return st;
 }
 
@@ -100,61 +38,14 @@ sc_status sc_stereo_render(sc_renderer *renderer, const sc_renderer_desc *render
                            const sc_camera *camera, const sc_stereo_desc *desc, sc_stereo_pair *out,
                            sc_error *err)
 {
-    static const sc_stereo_desc defaults = {0};
-    const sc_stereo_desc *d = desc ? desc : &defaults;
-    memset(out, 0, sizeof *out);
-    if (camera->projection != SC_PROJECTION_PERSPECTIVE)
-        return sc_error_set(err, SC_ERR_UNSUPPORTED, NULL, 0, -1, "stereo needs a perspective camera");
-    if ((unsigned)d->warp > SC_STEREO_WARP_ALTERNATE || (unsigned)d->grid > SC_STEREO_GRID_DIDYK ||
-        (unsigned)d->fill > SC_STEREO_FILL_NONE)
-        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "stereo: unknown warp, grid or fill");
-    const double dx = camera->target.x - camera->eye.x, dy = camera->target.y - camera->eye.y,
-                 dz = camera->target.z - camera->eye.z;
-    const double conv = d->convergence > 0 ? d->convergence : sqrt(dx * dx + dy * dy + dz * dz);
-    const double sep = d->eye_separation != 0 ? d->eye_separation : conv / 30;
-    if (!(conv > 0) || !(sep > 0) || !(sep < conv))
-        return sc_error_set(
-            err, SC_ERR_INVALID, NULL, 0, -1,
-            "stereo: eye separation %g must be positive and below the convergence distance %g", sep, conv);
-    const int w = camera->width, h = camera->height;
-    const size_t n = (size_t)w * (size_t)h;
-    sc_stereo_view eyes[2], centre = {*camera, 0};
-    sc_stereo_eye_view(camera, -0.5 * sep, conv, &eyes[0]);
-    sc_stereo_eye_view(camera, 0.5 * sep, conv, &eyes[1]);
-    out->width = w, out->height = h;
-    out->stats.shift_px[0] = (int)eyes[0].shift, out->stats.shift_px[1] = (int)eyes[1].shift;
-    out->left = malloc(4 * n), out->right = malloc(4 * n);
-    uint8_t *src = d->warp != SC_STEREO_WARP_NONE ? malloc(4 * n) : NULL;
-    float *depth = d->warp != SC_STEREO_WARP_NONE ? malloc(sizeof(float) * n) : NULL;
-    sc_status st = SC_OK;
-    if (!out->left || !out->right || (d->warp != SC_STEREO_WARP_NONE && (!src || !depth)))
-        st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a %dx%d stereo pair", w, h);
-    uint8_t *images[2] = {out->left, out->right};
-    const double t0 = sc_clock_now();
-    if (st == SC_OK && d->warp == SC_STEREO_WARP_NONE) {
-        for (int e = 0; e < 2 && st == SC_OK; ++e)
-            st = render_view(renderer, renderer_desc, scene, &eyes[e], images[e], NULL, err);
-        out->stats.render_ms = 1e3 * (sc_clock_now() - t0);
-    } else if (st == SC_OK && d->warp == SC_STEREO_WARP_CYCLOPS) {
-        st = render_view(renderer, renderer_desc, scene, &centre, src, depth, err);
-        out->stats.render_ms = 1e3 * (sc_clock_now() - t0);
-        if (st == SC_OK)
-            st = warp_views(d, &centre, src, depth, eyes, images, 2, &out->stats, err);
-    } else if (st == SC_OK) {
-        st = render_view(renderer, renderer_desc, scene, &eyes[0], out->left, depth, err);
-        out->stats.render_ms = 1e3 * (sc_clock_now() - t0);
-        if (st == SC_OK)
-            st = warp_views(d, &eyes[0], out->left, depth, &eyes[1], &images[1], 1, &out->stats, err);
-    }
-    free(src), free(depth);
+    public_renderer p = {renderer, renderer_desc, scene};
+    sc_status st = sc_stereo_run(camera, desc, render_public, &p, out, err);
     sc_renderer_desc back = *renderer_desc;
-    back.width = w, back.height = h;
+    back.width = camera->width, back.height = camera->height;
     const sc_status st2 = sc_renderer_configure(renderer, &back, st == SC_OK ? err : NULL);
-    if (st == SC_OK)
-        st = st2;
-    if (st != SC_OK)
+    if (st == SC_OK && st2 != SC_OK)
         sc_stereo_pair_free(out);
-    return st;
+    return st == SC_OK ? st2 : st;
 }
 
 void sc_stereo_pair_free(sc_stereo_pair *pair)

@@ -32,21 +32,24 @@ static int border_distance(const sc_warp_target *t, int x, int y, double sx, dou
     return 0;
 }
 
+/* Stretch inpainting: the first non-hole pixel from (x, y) along (sx, sy); where the image border
+ * comes first (a hole at the border the background left), the other way. */
 static void stretch(sc_warp_target *t, const uint8_t *rgba, const float *w, int x, int y, double sx,
                     double sy)
 {
     const int limit = t->width + t->height;
-    for (int s = 1; s <= limit; ++s) {
-        const int qx = (int)floor(x + 0.5 + s * sx), qy = (int)floor(y + 0.5 + s * sy);
-        if (qx < 0 || qy < 0 || qx >= t->width || qy >= t->height)
-            break;
-        const size_t q = (size_t)qy * (size_t)t->width + (size_t)qx;
-        if (w[q] >= 0) {
-            memcpy(t->rgba + 4 * ((size_t)y * (size_t)t->width + (size_t)x), rgba + 4 * q, 4);
-            return;
+    for (int side = 1; side >= -1; side -= 2)
+        for (int s = 1; s <= limit; ++s) {
+            const int qx = (int)floor(x + 0.5 + side * s * sx), qy = (int)floor(y + 0.5 + side * s * sy);
+            if (qx < 0 || qy < 0 || qx >= t->width || qy >= t->height)
+                break;
+            const size_t q = (size_t)qy * (size_t)t->width + (size_t)qx;
+            if (w[q] >= 0) {
+                memcpy(t->rgba + 4 * ((size_t)y * (size_t)t->width + (size_t)x), rgba + 4 * q, 4);
+                return;
+            }
         }
-    }
-    /* nothing that way (the image border): leave the pixel black but opaque */
+    /* a whole line of holes: leave the pixel black but opaque */
     t->rgba[4 * ((size_t)y * (size_t)t->width + (size_t)x) + 3] = 255;
 }
 

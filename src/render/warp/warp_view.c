@@ -1,5 +1,8 @@
 #include "render/warp/warp_view.h"
 
+#include "core/clock.h"
+#include "core/error.h"
+
 #include <stdlib.h>
 #include <string.h>
 
@@ -26,24 +29,38 @@ static void dilate_silhouettes(const float *depth, int width, int height, float 
         }
 }
 
-int sc_warp_prepare(const uint8_t *rgba, const float *depth, int width, int height,
-                    const sc_warp_setup *setup, sc_warp_prepared *out)
+sc_status sc_warp_prepare(const uint8_t *rgba, const float *depth, int width, int height,
+                          const sc_warp_setup *setup, sc_warp_quadtree_gpu *gpu, sc_warp_prepared *out,
+                          sc_error *err)
 {
     memset(out, 0, sizeof *out);
     out->width = width, out->height = height, out->rgba = rgba;
     const size_t n = (size_t)width * (size_t)height;
     out->w = malloc(n * sizeof(float));
     if (!out->w || sc_warp_pyramid_init(&out->tree, width, height))
-        return sc_warp_prepared_free(out), -1;
+        return sc_warp_prepared_free(out),
+               sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a %dx%d warp", width, height);
     for (size_t i = 0; i < n; ++i)
         out->w[i] = depth[i] > 0 ? 1.0f / depth[i] : 0.0f;
     dilate_silhouettes(depth, width, height, out->w);
-    sc_warp_build_quadtree(out->w, &setup->params, setup->reduction, &out->tree);
+    const double t0 = sc_clock_now();
+    if (gpu) {
+        sc_status st = sc_warp_quadtree_gpu_build(gpu, out->w, &setup->params, setup->reduction, err);
+        if (st == SC_OK)
+            st = sc_warp_quadtree_gpu_read(gpu, err);
+        if (st != SC_OK)
+            return sc_warp_prepared_free(out), st;
+        memcpy(out->tree.nodes, gpu->layout.nodes, sizeof(sc_warp_node) * out->tree.count);
+    } else
+        sc_warp_build_quadtree(out->w, &setup->params, setup->reduction, &out->tree);
+    out->quadtree_ms = 1e3 * (sc_clock_now() - t0);
     if (setup->options.rubber_sheets
             ? sc_warp_grid_pixels(width, height, &out->grid)
             : sc_warp_grid_build(&out->tree, setup->reduction, &setup->params, setup->tolerance, &out->grid))
-        return sc_warp_prepared_free(out), -1;
-    return 0;
+        return sc_warp_prepared_free(out),
+               sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory building the %dx%d warp grid",
+                            width, height);
+    return SC_OK;
 }
 
 void sc_warp_prepared_free(sc_warp_prepared *p)

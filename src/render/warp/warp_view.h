@@ -5,6 +5,7 @@
 #define SC_RENDER_WARP_VIEW_H
 
 #include "render/warp/hole_fill.h"
+#include "render/warp/quadtree_gpu.h"
 #include "render/warp/warp_grid.h"
 
 typedef struct sc_warp_setup {
@@ -21,10 +22,15 @@ typedef struct sc_warp_prepared {
     float *w;            /* inverse depth of the source */
     sc_warp_pyramid tree;
     sc_warp_grid grid;
+    double quadtree_ms; /* wall-clock time of the quadtree build (GPU: upload, passes, read-back) */
 } sc_warp_prepared;
 
-/* depth: eye depth per pixel, 0 = background (SC_CHANNEL_DEPTH). Returns 0, -1 when out of memory. */
-int sc_warp_prepare(const uint8_t *rgba, const float *depth, int width, int height,
-                    const sc_warp_setup *setup, sc_warp_prepared *out);
+/* depth: eye depth per pixel, 0 = background (SC_CHANNEL_DEPTH). gpu (may be NULL: the C
+ * reference) builds the quadtree with the GLSL pass and reads it back; it must be sized
+ * width x height. */
+sc_status sc_warp_prepare(const uint8_t *rgba, const float *depth, int width, int height,
+                          const sc_warp_setup *setup, sc_warp_quadtree_gpu *gpu, sc_warp_prepared *out,
+                          sc_error *err);
 void sc_warp_prepared_free(sc_warp_prepared *p);
+
 #endif

@@ -1,0 +1,344 @@
+/* splinecast bench warp — thesis §6.7: Table 6.1 / Fig. 6.12-6.13 (per reduction: warp-grid
+ * triangles, quadtree time in C and GLSL, warp time, PSNR and SSIM of the warped eyes against the
+ * rendered ones), Table 6.2 (hole filling: rubber sheets, stretch inpainting, ours) and warp vs
+ * render time of one eye, all measured in one run on the same scenes. Cyclops strategy: the centre
+ * view warped to both eyes. Scenes: a CAD assembly of corpus IGES parts (bundled samples when
+ * ../shared/data is absent), the hairball tube tangle and the glass-window gallery of
+ * src/render/mesh/stress_scene.c (their transparency is warped at the opaque depth: §6.6.3 is not
+ * implemented). */
+#include "core/clock.h"
+#include "core/error.h"
+#include "render/frame.h"
+#include "render/image_metrics.h"
+#include "render/mesh/stress_scene.h"
+#include "render/warp/stereo_pipeline.h"
+
+#include "splinecast/sc_bench.h"
+#include "splinecast/sc_frame.h"
+#include "splinecast/sc_gpu.h"
+#include "splinecast/sc_renderer.h"
+#include "splinecast/sc_scene.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { N_GRIDS = 3, N_FILLS = 3, MAX_PARTS = 8 };
+
+/* The corpus parts of the CAD scene (those present are used) and the bundled fallback. */
+static const char *const k_corpus_parts[] = {"BIGES.igs",
+                                             "hammer.iges",
+                                             "OCC26138_Torus.igs",
+                                             "PRO20359-L1.igs",
+                                             "Disc.igs",
+                                             "OCC8842_cylinder_CATIA.igs",
+                                             NULL};
+static const char *const k_sample_parts[] = {"samples/bracket.igs", "samples/vase.igs", "samples/torus.igs",
+                                             "samples/trimtest.igs", NULL};
+
+/* A scene the pipeline can render: the public renderer (CAD) or an internal frame (stress). */
+typedef struct bench_scene {
+    char name[32];
+    sc_camera camera;
+    /* public */
+    sc_renderer *renderer;
+    sc_renderer_desc rdesc;
+    sc_scene *scene;
+    /* stress */
+    sc_gpu_context *gpu;
+    sc_stress_scene stress;
+} bench_scene;
+
+static sc_status render_public(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
+                               sc_error *err)
+{
+    bench_scene *s = user;
+    sc_renderer_desc d = s->rdesc;
+    d.width = camera->width, d.height = camera->height;
+    const size_t n = (size_t)camera->width * (size_t)camera->height;
+    const sc_frame *frame = NULL;
+    sc_status st = sc_renderer_configure(s->renderer, &d, err);
+    if (st == SC_OK)
+        st = sc_renderer_render(s->renderer, s->scene, camera, &frame, err);
+    if (st == SC_OK)
+        st = sc_frame_read_rgba8(frame, rgba, 4 * n, err);
+    if (st == SC_OK && depth)
+        st = sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, n, err);
+    return st;
+}
+
+/* A frame of the camera's size per render (the stress scenes draw through the internal frame). */
+static sc_status render_stress(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
+                               sc_error *err)
+{
+    bench_scene *s = user;
+    sc_frame *frame = NULL;
+    const size_t n = (size_t)camera->width * (size_t)camera->height;
+    sc_status st = sc_frame_create(
+        s->gpu,
+        &(sc_frame_desc){.width = camera->width, .height = camera->height, .background = SC_FRAME_BACKGROUND},
+        &frame, err);
+    if (st == SC_OK)
+        st = sc_stress_scene_attach(&s->stress, frame, err);
+    if (st == SC_OK) {
+        sc_frame_set_camera(frame, camera);
+        st = sc_frame_render(frame, err);
+    }
+    if (st == SC_OK)
+        st = sc_frame_read_rgba8(frame, rgba, 4 * n, err);
+    if (st == SC_OK && depth)
+        st = sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, n, err);
+    sc_frame_destroy(frame);
+    return st;
+}
+
+/* The CAD assembly: each part scaled to a unit bounding sphere, placed along a diagonal row
+ * that recedes from the iso view so that parts occlude each other. */
+static sc_status cad_scene(bench_scene *s, const sc_bench_warp_desc *d, int w, int h, FILE *log,
+                           sc_error *err)
+{
+    sc_status st = sc_scene_create(NULL, &s->scene, err);
+    const char *data = getenv("SC_DATA_DIR") ? getenv("SC_DATA_DIR") : "../shared/data";
+    int parts = 0;
+    char path[1024];
+    for (int pass = 0; st == SC_OK && pass < 2 && !parts; ++pass)
+        for (int i = 0; st == SC_OK && parts < MAX_PARTS; ++i) {
+            const char *file = d->n_files  ? (i < d->n_files ? d->files[i] : NULL)
+                               : pass == 0 ? k_corpus_parts[i]
+                                           : k_sample_parts[i];
+            if (!file)
+                break;
+            if (!d->n_files && pass == 0)
+                snprintf(path, sizeof path, "%s/iges/%s", data, file);
+            else
+                snprintf(path, sizeof path, "%s", file);
+            sc_error e = {0};
+            sc_object_id id = 0;
+            sc_object_info info;
+            if (sc_scene_add(s->scene, &(sc_object_desc){.file = path}, &id, &e) != SC_OK ||
+                sc_scene_object_info(s->scene, id, &info, &e) != SC_OK) {
+                fprintf(log, "bench warp: %s skipped: %s\n", path, e.message);
+                if (id)
+                    sc_scene_remove(s->scene, id, NULL);
+                continue;
+            }
+            const sc_vec3 lo = info.bounds.min, hi = info.bounds.max;
+            const double r = 0.5 * sqrt((hi.x - lo.x) * (hi.x - lo.x) + (hi.y - lo.y) * (hi.y - lo.y) +
+                                        (hi.z - lo.z) * (hi.z - lo.z));
+            const double k = r > 0 ? 1.0 / r : 1.0;
+            const double cx = 0.5 * (lo.x + hi.x), cy = 0.5 * (lo.y + hi.y), cz = 0.5 * (lo.z + hi.z);
+            const double px = 1.1 * (parts % 3) - 1.1, py = 1.3 * (parts / 3) - 0.6 * (parts % 3), pz = 0.0;
+            sc_object_desc od = {.file = path};
+            const double t[16] = {k, 0, 0, px - k * cx, 0, k, 0, py - k * cy,
+                                  0, 0, k, pz - k * cz, 0, 0, 0, 1};
+            memcpy(od.transform, t, sizeof t);
+            if (sc_scene_update(s->scene, id, &od, &e) != SC_OK) {
+                fprintf(log, "bench warp: %s skipped: %s\n", path, e.message);
+                sc_scene_remove(s->scene, id, NULL);
+                continue;
+            }
+            ++parts;
+        }
+    if (st == SC_OK && !parts)
+        return sc_error_set(err, SC_ERR_IO, NULL, 0, -1, "bench warp: no CAD part could be imported");
+    snprintf(s->name, sizeof s->name, "CAD (%d parts)", parts);
+    sc_box3 box;
+    if (st == SC_OK)
+        st = sc_scene_bounds(s->scene, &box, err);
+    if (st == SC_OK)
+        st = sc_camera_view("iso", (sc_vec3){0, 0, 0}, 1, w, h, &s->camera, err);
+    if (st == SC_OK)
+        sc_camera_fit_bounds(&s->camera, box);
+    s->rdesc = (sc_renderer_desc){.width = w, .height = h};
+    if (st == SC_OK)
+        st = sc_renderer_create(s->gpu, &s->rdesc, &s->renderer, err);
+    return st;
+}
+
+static double psnr_pair(const sc_stereo_pair *a, const sc_stereo_pair *b)
+{
+    const size_t n = (size_t)a->width * (size_t)a->height;
+    return 0.5 * (sc_image_psnr(sc_image_rmse_rgba8(a->left, b->left, n)) +
+                  sc_image_psnr(sc_image_rmse_rgba8(a->right, b->right, n)));
+}
+
+static double ssim_pair(const sc_stereo_pair *a, const sc_stereo_pair *b, float *la, float *lb)
+{
+    const size_t n = (size_t)a->width * (size_t)a->height;
+    double s = 0;
+    for (int e = 0; e < 2; ++e) {
+        sc_image_luma_rgba8(e ? a->right : a->left, n, la);
+        sc_image_luma_rgba8(e ? b->right : b->left, n, lb);
+        s += 0.5 * sc_image_ssim(la, lb, a->width, a->height);
+    }
+    return s;
+}
+
+static void emit(FILE *out, FILE *log, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void emit(FILE *out, FILE *log, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vfprintf(out, fmt, ap);
+    va_end(ap);
+    va_start(ap, fmt);
+    vfprintf(log, fmt, ap);
+    va_end(ap);
+    fflush(out);
+}
+
+/* One scene's rows of the three tables. */
+static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, double sep, FILE *out, FILE *log,
+                         char *rows[3], size_t len[3], sc_error *err)
+{
+    FILE *t[3];
+    for (int k = 0; k < 3; ++k)
+        t[k] = open_memstream(&rows[k], &len[k]);
+    const double dx = s->camera.target.x - s->camera.eye.x, dy = s->camera.target.y - s->camera.eye.y,
+                 dz = s->camera.target.z - s->camera.eye.z;
+    const double conv = sqrt(dx * dx + dy * dy + dz * dz);
+    sc_stereo_desc base = {.eye_separation = sep * conv, .warp = SC_STEREO_WARP_NONE};
+    sc_stereo_pair truth = {0}, pair = {0};
+    const size_t n = (size_t)s->camera.width * (size_t)s->camera.height;
+    float *la = malloc(sizeof(float) * n), *lb = malloc(sizeof(float) * n);
+    sc_status st = la && lb ? sc_stereo_run(&s->camera, &base, fn, s, &truth, err)
+                            : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
+    const double render_eye = truth.stats.render_ms / 2;
+    static const char *const grid_names[N_GRIDS] = {"Didyk min/max", "cross kernel", "partial cross kernel"};
+    static const sc_stereo_grid grids[N_GRIDS] = {SC_STEREO_GRID_DIDYK, SC_STEREO_GRID_CROSS,
+                                                  SC_STEREO_GRID_PARTIAL_CROSS};
+    double warp_eye = 0, didyk_tris = 0;
+    for (int g = 0; st == SC_OK && g < N_GRIDS; ++g) {
+        sc_stereo_desc d = base;
+        d.warp = SC_STEREO_WARP_CYCLOPS, d.grid = grids[g];
+        st = sc_stereo_run(&s->camera, &d, fn, s, &pair, err);
+        if (st != SC_OK)
+            break;
+        const sc_stereo_stats c = pair.stats;
+        const double p = psnr_pair(&pair, &truth), q = ssim_pair(&pair, &truth, la, lb);
+        sc_stereo_pair_free(&pair);
+        d.gpu_quadtree = true;
+        st = sc_stereo_run(&s->camera, &d, fn, s, &pair, err);
+        if (st != SC_OK)
+            break;
+        if (pair.stats.cells != c.cells)
+            fprintf(log, "bench warp: %s, %s: GLSL grid %zu cells, C grid %zu\n", s->name, grid_names[g],
+                    pair.stats.cells, c.cells);
+        const double tris = (double)c.triangles / 2;
+        if (g == 0)
+            didyk_tris = tris;
+        fprintf(t[0], "| %s | %s | %.0f | %.3f | %.1f | %.1f | %.1f | %.1f | %.2f | %.4f |\n", s->name,
+                grid_names[g], tris, didyk_tris > 0 ? tris / didyk_tris : 0, c.quadtree_ms,
+                pair.stats.quadtree_ms, c.preprocess_ms - c.quadtree_ms, c.warp_ms / 2, p, q);
+        emit(out, log, "%s, %s: %.0f triangles per eye, PSNR %.2f dB, SSIM %.4f\n", s->name, grid_names[g],
+             tris, p, q);
+        if (g == N_GRIDS - 1)
+            warp_eye = (c.preprocess_ms + c.warp_ms + c.fill_ms) / 2;
+        sc_stereo_pair_free(&pair);
+    }
+    static const char *const fill_names[N_FILLS] = {"rubber sheets", "stretch inpainting",
+                                                    "depth-aware pyramid"};
+    static const sc_stereo_fill fills[N_FILLS] = {SC_STEREO_FILL_RUBBER_SHEETS, SC_STEREO_FILL_STRETCH,
+                                                  SC_STEREO_FILL_PYRAMID};
+    for (int f = 0; st == SC_OK && f < N_FILLS; ++f) {
+        sc_stereo_desc d = base;
+        d.warp = SC_STEREO_WARP_CYCLOPS, d.fill = fills[f];
+        st = sc_stereo_run(&s->camera, &d, fn, s, &pair, err);
+        if (st != SC_OK)
+            break;
+        const double p = psnr_pair(&pair, &truth), q = ssim_pair(&pair, &truth, la, lb);
+        fprintf(t[1], "| %s | %s | %ld | %.2f | %.4f | %.1f |\n", s->name, fill_names[f],
+                pair.stats.holes / 2, p, q, pair.stats.fill_ms / 2);
+        emit(out, log, "%s, %s: PSNR %.2f dB, SSIM %.4f\n", s->name, fill_names[f], p, q);
+        sc_stereo_pair_free(&pair);
+    }
+    if (st == SC_OK)
+        fprintf(t[2], "| %s | %.1f | %.1f | %.3f |\n", s->name, render_eye, warp_eye,
+                render_eye > 0 ? warp_eye / render_eye : 0);
+    for (int k = 0; k < 3; ++k)
+        fclose(t[k]);
+    sc_stereo_pair_free(&truth);
+    free(la), free(lb);
+    if (st != SC_OK)
+        sc_error_prefix(err, "bench warp, %s", s->name);
+    return st;
+}
+
+sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
+{
+    const sc_bench_warp_desc zero = {0};
+    const sc_bench_warp_desc *d = desc ? desc : &zero;
+    const int w = d->width > 0 ? d->width : 512, h = d->height > 0 ? d->height : 288;
+    const double sep = d->separation > 0 ? d->separation : 1.0 / 30;
+    const int tubes = d->tubes > 0 ? d->tubes : 600;
+    FILE *out = d->output.out ? d->output.out : stdout, *note = d->output.log ? d->output.log : stderr;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *log = open_memstream(&buf, &len);
+    if (!log)
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
+    sc_gpu_context *gpu = NULL;
+    sc_status st = sc_gpu_context_create(&(sc_gpu_desc){0}, &gpu, err);
+    bench_scene scenes[3];
+    memset(scenes, 0, sizeof scenes);
+    for (int k = 0; k < 3; ++k)
+        scenes[k].gpu = gpu;
+    if (st == SC_OK)
+        st = cad_scene(&scenes[0], d, w, h, note, err);
+    if (st == SC_OK)
+        st = sc_stress_hairball(&scenes[1].stress, tubes, 0.5f, 1, w, h, err);
+    if (st == SC_OK)
+        st = sc_stress_gallery(&scenes[2].stress, 8, 0.5f, w, h, err);
+    for (int k = 1; st == SC_OK && k < 3; ++k) {
+        scenes[k].camera = scenes[k].stress.camera;
+        snprintf(scenes[k].name, sizeof scenes[k].name, "%s", k == 1 ? "hairball" : "gallery");
+    }
+    char *rows[3][3] = {{0}};
+    size_t lens[3][3] = {{0}};
+    if (st == SC_OK)
+        emit(out, log,
+             "GL renderer: %s; %dx%d per eye, eye separation %.4g of the convergence distance, cyclops warp; "
+             "times are wall-clock ms of the CPU warp (C) and of the GLSL quadtree pass with read-back\n\n",
+             sc_gpu_context_caps(gpu)->renderer, w, h, sep);
+    for (int k = 0; st == SC_OK && k < 3; ++k)
+        st = measure(&scenes[k], k ? render_stress : render_public, sep, out, log, rows[k], lens[k], err);
+    if (st == SC_OK) {
+        emit(
+            out, log,
+            "\nTable 6.1 / Fig. 6.13 — warp grids (pyramid hole filling; quadtree C | GLSL, grid and warp ms "
+            "per eye)\n\n| scene | reduction | triangles/eye | / Didyk | quadtree C ms | quadtree GLSL ms | "
+            "grid ms "
+            "| warp ms | PSNR dB | SSIM |\n|---|---|---|---|---|---|---|---|---|---|\n");
+        for (int k = 0; k < 3; ++k)
+            emit(out, log, "%s", rows[k][0]);
+        emit(out, log,
+             "\nTable 6.2 — hole filling (partial cross-kernel grid)\n\n| scene | method | holes/eye | PSNR "
+             "dB | "
+             "SSIM | fill ms/eye |\n|---|---|---|---|---|---|\n");
+        for (int k = 0; k < 3; ++k)
+            emit(out, log, "%s", rows[k][1]);
+        emit(
+            out, log,
+            "\nWarp vs render, one eye (render: symmetric wider frustum + read-back; warp: quadtree + grid + "
+            "warp + fill, C, half the cyclops cost)\n\n| scene | render ms | warp ms | warp / render |\n"
+            "|---|---|---|---|\n");
+        for (int k = 0; k < 3; ++k)
+            emit(out, log, "%s", rows[k][2]);
+    }
+    for (int k = 0; k < 3; ++k) {
+        for (int j = 0; j < 3; ++j)
+            free(rows[k][j]);
+        sc_renderer_destroy(scenes[k].renderer);
+        sc_scene_destroy(scenes[k].scene);
+        sc_stress_scene_free(&scenes[k].stress);
+    }
+    sc_gpu_context_destroy(gpu);
+    fclose(log);
+    if (st == SC_OK && d->output.append)
+        st = sc_bench_append(d->output.append, "bench warp (thesis Tables 6.1, 6.2)", buf, d->output.argc,
+                             d->output.argv, err);
+    free(buf);
+    return st;
+}

@@ -1,0 +1,20 @@
+/* The stereo strategies of thesis §6.7 over any renderer: both eyes rendered (ground truth),
+ * cyclops (the centre view warped to both eyes) or one frame of alternate-frame warping (the
+ * left eye rendered, the right warped from it). The renderer is a callback that draws a camera
+ * (an eye's wider symmetric camera, stereo_camera.h) and reads back its image and eye depth,
+ * so the public renderer (src/api/stereo.c) and the benchmark's stress scenes share it. */
+#ifndef SC_RENDER_WARP_STEREO_PIPELINE_H
+#define SC_RENDER_WARP_STEREO_PIPELINE_H
+
+#include "splinecast/sc_stereo.h"
+
+/* Renders camera (camera->width x height) into rgba (sRGB RGBA8, top row first) and, when depth
+ * is not NULL, its eye depth (0 = background). */
+typedef sc_status (*sc_stereo_render_fn)(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
+                                         sc_error *err);
+
+/* sc_stereo_render's work with a render callback (validation included). */
+sc_status sc_stereo_run(const sc_camera *camera, const sc_stereo_desc *desc, sc_stereo_render_fn render,
+                        void *user, sc_stereo_pair *out, sc_error *err);
+
+#endif

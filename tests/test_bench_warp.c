@@ -1,0 +1,60 @@
+/* sc_bench_warp_run (src/bench/bench_warp.c, behind `splinecast bench warp`) at 96 x 64 with two
+ * bundled samples as the CAD scene: it runs, prints Tables 6.1 and 6.2 and the warp-vs-render
+ * table with a row per scene and method, every grid has triangles, every PSNR is finite and every
+ * SSIM in (0, 1]. (The grids' exact behaviour is tests/test_warp_quadtree.c's.) */
+#include "support/test_util.h"
+
+#include "splinecast/sc_bench.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void test_bench_warp_runs(void **state)
+{
+    (void)state;
+    static const char *const parts[] = {"samples/bracket.igs", "samples/vase.igs"};
+    char *text = NULL;
+    size_t len = 0;
+    FILE *out = open_memstream(&text, &len), *log = tmpfile();
+    const sc_bench_warp_desc d = {.width = 96,
+                                  .height = 64,
+                                  .tubes = 40,
+                                  .files = parts,
+                                  .n_files = 2,
+                                  .output = {.out = out, .log = log}};
+    sc_error err = {0};
+    if (sc_bench_warp_run(&d, &err) != SC_OK)
+        fail_msg("bench warp: %s", err.message);
+    fclose(out), fclose(log);
+    static const char *const scenes[] = {"CAD (2 parts)", "hairball", "gallery"};
+    static const char *const grids[] = {"Didyk min/max", "cross kernel", "partial cross kernel"};
+    static const char *const fills[] = {"rubber sheets", "stretch inpainting", "depth-aware pyramid"};
+    for (int s = 0; s < 3; ++s) {
+        char key[128];
+        for (int g = 0; g < 3; ++g) {
+            snprintf(key, sizeof key, "| %s | %s |", scenes[s], grids[g]);
+            const char *row = strstr(text, key);
+            if (!row)
+                fail_msg("no row '%s' in:\n%s", key, text);
+            double tris, ratio, qc, qg, grid, warp, psnr, ssim;
+            if (sscanf(row + strlen(key), " %lf | %lf | %lf | %lf | %lf | %lf | %lf | %lf |", &tris, &ratio,
+                       &qc, &qg, &grid, &warp, &psnr, &ssim) != 8)
+                fail_msg("bad row '%s'", key);
+            assert_true(tris > 0 && psnr > 10 && psnr < 100 && ssim > 0 && ssim <= 1);
+        }
+        for (int f = 0; f < 3; ++f) {
+            snprintf(key, sizeof key, "| %s | %s |", scenes[s], fills[f]);
+            if (!strstr(text, key))
+                fail_msg("no row '%s' in:\n%s", key, text);
+        }
+    }
+    assert_non_null(strstr(text, "warp / render"));
+    free(text);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_bench_warp_runs)};
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
