@@ -353,7 +353,7 @@ static void test_spline_and_conic_curves(void **state)
     iges_file f;
     sc_error err = {0};
     open_entities(e, 3, &f, &err);
-    iges_curves l = {0};
+    sc_curve_list l = {0};
     assert_int_equal(iges_curve_build(&f, 0, 0, &l, NULL), SC_OK);
     assert_int_equal(l.n, 1);
     const double seg[2][12] = {{1, 1, -1, 0.5, 0, 2, 0, -1, 3, 0, 0, 1},
@@ -369,7 +369,7 @@ static void test_spline_and_conic_curves(void **state)
             sc_assert_near(p[d], a[0] + sl * (a[1] + sl * (a[2] + sl * a[3])), 1e-12);
         }
     }
-    iges_curves_free(&l);
+    sc_curve_list_free(&l);
     for (int c = 1; c <= 2; ++c) {
         assert_int_equal(iges_curve_build(&f, c, 0, &l, NULL), SC_OK);
         const sc_nurbs_curve *cv = &l.c[l.n - 1];
@@ -385,7 +385,7 @@ static void test_spline_and_conic_curves(void **state)
         sc_assert_near(p[0], c == 1 ? 0.0 : 2.0, 1e-12);
         sc_assert_near(p[1], c == 1 ? 1.0 : sqrt(3.0), 1e-12);
     }
-    iges_curves_free(&l);
+    sc_curve_list_free(&l);
     iges_file_close(&f);
 }
 
@@ -931,7 +931,7 @@ static void test_copious_data(void **state)
     sc_error err = {0};
     open_entities(e, 3, &f, &err);
     f.err = &err;
-    iges_curves l = {0};
+    sc_curve_list l = {0};
     assert_int_equal(iges_curve_build(&f, 0, 0, &l, NULL), SC_OK);
     assert_int_equal(l.n, 1);
     assert_int_equal(l.c[0].degree, 1);
@@ -947,7 +947,7 @@ static void test_copious_data(void **state)
     sc_assert_near(l.c[1].ctrl[11], 2.5, 0);
     assert_int_equal(iges_curve_build(&f, 2, 0, &l, NULL), SC_ERR_UNSUPPORTED);
     assert_non_null(strstr(err.message, "form 1"));
-    iges_curves_free(&l);
+    sc_curve_list_free(&l);
     iges_file_close(&f);
     /* A closed polyline on S(u,v) = (4u, 2v, uv) as the model-space outer loop of a face. */
     const ent face[] = {

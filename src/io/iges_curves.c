@@ -10,6 +10,7 @@
  * iges_map_apply() gives the exact correspondence (a Möbius function of tan(angle/2) per
  * segment), which surfaces of revolution and tabulated cylinders need for their trim curves. */
 #include "io/iges_file.h"
+#include "math/nurbs_conic.h"
 #include "math/nurbs_restrict.h"
 
 #include "core/alloc.h"
@@ -22,49 +23,6 @@ int iges_is_curve(int type)
 {
     return type == 100 || type == 102 || type == 104 || type == 106 || type == 110 || type == 112 ||
            type == 126;
-}
-
-void iges_curves_free(iges_curves *l)
-{
-    for (int i = 0; i < l->n; ++i)
-        sc_nurbs_curve_free(&l->c[i]);
-    free(l->c);
-    memset(l, 0, sizeof *l);
-}
-
-sc_status iges_curves_push(iges_curves *l, sc_nurbs_curve *c)
-{
-    size_t cap = (size_t)l->cap;
-    if (sc_grow((void **)&l->c, &cap, (size_t)l->n + 1, sizeof *l->c)) {
-        sc_nurbs_curve_free(c);
-        return SC_ERR_NOMEM;
-    }
-    l->cap = (int)cap;
-    l->c[l->n++] = *c;
-    memset(c, 0, sizeof *c);
-    return SC_OK;
-}
-
-void iges_curve_reverse(sc_nurbs_curve *c)
-{
-    int n = c->n_ctrl, d = c->dim, m = c->n_ctrl + c->degree + 1;
-    for (int i = 0; i < n / 2; ++i) {
-        int j = n - 1 - i;
-        double w = c->weights[i];
-        c->weights[i] = c->weights[j], c->weights[j] = w;
-        for (int k = 0; k < d; ++k) {
-            double t = c->ctrl[i * d + k];
-            c->ctrl[i * d + k] = c->ctrl[j * d + k], c->ctrl[j * d + k] = t;
-        }
-    }
-    /* t -> a + b - t keeps the domain [a, b] and reverses the knot sequence. */
-    double a = c->knots[c->degree], b = c->knots[c->n_ctrl];
-    for (int i = 0; i < m / 2; ++i) {
-        double t = c->knots[i];
-        c->knots[i] = a + b - c->knots[m - 1 - i], c->knots[m - 1 - i] = a + b - t;
-    }
-    if (m % 2)
-        c->knots[m / 2] = a + b - c->knots[m / 2];
 }
 
 /* --- parameter maps --------------------------------------------------------------------- */
@@ -87,31 +45,11 @@ double iges_map_apply(const iges_param_map *m, double t)
 sc_status iges_arc_nurbs(const double centre[3], const double ex[3], const double ey[3], double r, double a0,
                          double a1, sc_nurbs_curve *out, iges_param_map *map)
 {
-    double sweep = a1 - a0;
-    if (!(sweep > 0) || sweep > 2 * IGES_PI + 1e-9)
-        return SC_ERR_INVALID;
-    /* At most a quarter turn per segment keeps the middle weight >= cos(pi/4). */
-    int n_seg = (int)ceil(sweep / (0.5 * IGES_PI) - 1e-9);
-    n_seg = n_seg < 1 ? 1 : n_seg;
-    sc_status st = sc_nurbs_curve_init(out, 2, 2 * n_seg + 1, 3);
-    if (st != SC_OK)
-        return st;
-    double step = sweep / n_seg, w = cos(0.5 * step);
-    for (int i = 0; i <= 2 * n_seg; ++i) {
-        double a = a0 + 0.5 * i * step;
-        double rr = (i % 2) ? r / w : r;
-        for (int k = 0; k < 3; ++k)
-            out->ctrl[3 * i + k] = centre[k] + rr * (cos(a) * ex[k] + sin(a) * ey[k]);
-        out->weights[i] = (i % 2) ? w : 1.0;
-    }
-    double *kn = out->knots;
-    kn[0] = kn[1] = kn[2] = a0;
-    for (int s = 1; s < n_seg; ++s)
-        kn[2 * s + 1] = kn[2 * s + 2] = a0 + s * step;
-    kn[2 * n_seg + 1] = kn[2 * n_seg + 2] = kn[2 * n_seg + 3] = a1;
-    if (map)
+    int n_seg;
+    sc_status st = sc_nurbs_arc(centre, ex, ey, r, r, a0, a1, out, &n_seg);
+    if (st == SC_OK && map)
         *map = (iges_param_map){IGES_MAP_ARC, a0, a1, n_seg};
-    return SC_OK;
+    return st;
 }
 
 /* --- entity converters ------------------------------------------------------------------ */
@@ -197,11 +135,8 @@ static sc_status line(iges_file *f, int idx, sc_nurbs_curve *c)
     sc_status st = iges_reals(f, idx, 1, 6, p);
     if (st != SC_OK)
         return st;
-    if (sc_nurbs_curve_init(c, 1, 2, 3) != SC_OK)
+    if (sc_nurbs_line(p, p + 3, 3, c) != SC_OK) /* P1 + t (P2 - P1), t in [0,1] (§4.13) */
         return iges_fail(f, idx, SC_ERR_NOMEM, "out of memory");
-    memcpy(c->ctrl, p, sizeof p);
-    c->knots[0] = c->knots[1] = 0.0; /* P1 + t (P2 - P1), t in [0,1] (§4.13) */
-    c->knots[2] = c->knots[3] = 1.0;
     return SC_OK;
 }
 
@@ -388,7 +323,7 @@ static sc_status rational_bspline(iges_file *f, int idx, sc_nurbs_curve *c)
     return SC_OK;
 }
 
-sc_status iges_curve_build(iges_file *f, int idx, int depth, iges_curves *out, iges_param_map *map)
+sc_status iges_curve_build(iges_file *f, int idx, int depth, sc_curve_list *out, iges_param_map *map)
 {
     if (idx < 0 || idx >= f->n_ent)
         return sc_error_set(f->err, SC_ERR_PARSE, f->path, 0, -1, "curve pointer out of range");
@@ -444,7 +379,7 @@ sc_status iges_curve_build(iges_file *f, int idx, int depth, iges_curves *out, i
         sc_nurbs_curve_free(&c);
         return st;
     }
-    if (c.n_ctrl > 0 && iges_curves_push(out, &c) != SC_OK)
+    if (c.n_ctrl > 0 && sc_curve_list_push(out, &c) != SC_OK)
         return iges_fail(f, idx, SC_ERR_NOMEM, "out of memory");
     /* Checked again in model space: a transform (or an arc's radius) can carry finite data
      * beyond SC_COORD_MAX. */

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "io/iges.h"
+#include "math/curve_list.h"
 #include "math/nurbs.h"
 #include "model/model.h"
 
@@ -117,13 +118,7 @@ void iges_matrix_mul(const double a[12], const double b[12], double out[12]);
 void iges_matrix_identity(double m[12]);
 int iges_matrix_is_identity(const double m[12]);
 
-/* --- curves (iges_curves.c) --------------------------------------------------------------- */
-
-/* A list of NURBS curves (pieces of one IGES curve, in order). */
-typedef struct iges_curves {
-    int n, cap;
-    sc_nurbs_curve *c;
-} iges_curves;
+/* --- curves (sc_curve_list.c) --------------------------------------------------------------- */
 
 /* How an IGES curve's own parameter maps onto its NURBS parameter: needed where a surface is
  * built from the curve (120 generatrix, 122 directrix), because trim curves use the IGES one. */
@@ -143,18 +138,13 @@ double iges_map_apply(const iges_param_map *m, double t);
 
 /* Appends the NURBS pieces of curve entity idx (dim 3, its transform chain applied) to out.
  * map (may be NULL) receives the parameter map when the entity is a single-piece curve. */
-sc_status iges_curve_build(iges_file *f, int idx, int depth, iges_curves *out, iges_param_map *map);
+sc_status iges_curve_build(iges_file *f, int idx, int depth, sc_curve_list *out, iges_param_map *map);
 /* Whether idx is a curve entity iges_curve_build understands. */
 int iges_is_curve(int type);
 /* Builds a rational circular arc of sweep [a0,a1] (a1 > a0, at most 2*pi) in the frame
  * centre + r*(cos a * ex + sin a * ey), parametrised over [a0,a1] with the IGES_MAP_ARC rule. */
 sc_status iges_arc_nurbs(const double centre[3], const double ex[3], const double ey[3], double r, double a0,
                          double a1, sc_nurbs_curve *out, iges_param_map *map);
-
-void iges_curves_free(iges_curves *l);
-sc_status iges_curves_push(iges_curves *l, sc_nurbs_curve *c); /* takes ownership */
-/* Reverses a curve's direction in place (same point set, parameter domain kept). */
-void iges_curve_reverse(sc_nurbs_curve *c);
 
 /* --- surfaces (iges_surfaces.c) ----------------------------------------------------------- */
 
@@ -170,13 +160,11 @@ typedef struct iges_surface {
     sc_nurbs_surface s;
     iges_param_map map_u, map_v;
     double origin[3], ex[3], ey[3]; /* plane: P(u,v) = origin + u*ex + v*ey (model space) */
-    iges_curves boundary;           /* 108 bounded plane: its bounding curve (model space) */
+    sc_curve_list boundary;         /* 108 bounded plane: its bounding curve (model space) */
 } iges_surface;
 
 int iges_is_surface(int type);
 sc_status iges_surface_build(iges_file *f, int idx, int depth, iges_surface *out);
-/* Builds the bilinear patch of a plane over [u0,u1]x[v0,v1] of its frame. */
-sc_status iges_plane_patch(iges_surface *p, double u0, double u1, double v0, double v1);
 void iges_surface_free(iges_surface *s);
 /* 114 parametric spline surface as a bicubic B-spline in its IGES parameters (iges_spline_surface.c). */
 sc_status iges_spline_surface(iges_file *f, int idx, sc_nurbs_surface *s);

@@ -5,9 +5,10 @@
  * model/model.h wants the NURBS ones).
  *
  * Planes have no extent of their own; they are kept as a frame and become a bilinear patch
- * over the box of their trim curves once those are known (iges_plane_patch). Their IGES
+ * over the box of their trim curves once those are known (model/loop_build.h). Their IGES
  * parameters are the coordinates in that frame, so the patch is parametrised by them. */
 #include "io/iges_file.h"
+#include "math/nurbs_conic.h"
 #include "math/nurbs_restrict.h"
 
 #include "core/alloc.h"
@@ -26,7 +27,7 @@ int iges_is_surface(int type)
 void iges_surface_free(iges_surface *s)
 {
     sc_nurbs_surface_free(&s->s);
-    iges_curves_free(&s->boundary);
+    sc_curve_list_free(&s->boundary);
     memset(s, 0, sizeof *s);
 }
 
@@ -71,25 +72,6 @@ static void plane_axes(const double n[3], double ex[3], double ey[3])
     for (int i = 0; i < 3; ++i)
         ex[i] /= sqrt(l);
     cross3(n, ex, ey);
-}
-
-sc_status iges_plane_patch(iges_surface *p, double u0, double u1, double v0, double v1)
-{
-    if (!(u1 > u0) || !(v1 > v0))
-        return SC_ERR_INVALID;
-    sc_nurbs_surface_free(&p->s); /* a provisional patch may exist */
-    sc_status st = sc_nurbs_surface_init(&p->s, 1, 1, 2, 2);
-    if (st != SC_OK)
-        return st;
-    const double u[2] = {u0, u1}, v[2] = {v0, v1};
-    for (int j = 0; j < 2; ++j)
-        for (int i = 0; i < 2; ++i)
-            for (int k = 0; k < 3; ++k)
-                p->s.ctrl[3 * (2 * j + i) + k] = p->origin[k] + u[i] * p->ex[k] + v[j] * p->ey[k];
-    p->s.knots_u[0] = p->s.knots_u[1] = u0, p->s.knots_u[2] = p->s.knots_u[3] = u1;
-    p->s.knots_v[0] = p->s.knots_v[1] = v0, p->s.knots_v[2] = p->s.knots_v[3] = v1;
-    p->kind = IGES_SURF_NURBS;
-    return SC_OK;
 }
 
 /* 128 (§4.24): K1, K2, M1, M2, PROP1-5, knots S, T, weights, points (u fastest), U0..V1. */
@@ -153,7 +135,7 @@ static sc_status single_curve(iges_file *f, int idx, int child, int depth, sc_nu
     if (!iges_is_curve(f->ent[child].type))
         return iges_fail(f, idx, SC_ERR_UNSUPPORTED, "%s is entity %d of type %d, not a curve", role,
                          2 * child + 1, f->ent[child].type);
-    iges_curves l = {0};
+    sc_curve_list l = {0};
     sc_status st = iges_curve_build(f, child, depth + 1, &l, map);
     if (st == SC_OK && l.n != 1)
         st = iges_fail(f, idx, SC_ERR_UNSUPPORTED,
@@ -163,47 +145,21 @@ static sc_status single_curve(iges_file *f, int idx, int child, int depth, sc_nu
         *c = l.c[0];
         memset(&l.c[0], 0, sizeof l.c[0]);
     }
-    iges_curves_free(&l);
+    sc_curve_list_free(&l);
     return st;
 }
 
 /* The surface swept by generatrix gen rotating about the axis through a with unit direction d
- * by the angles [sa, ta] (ta - sa <= 2 pi): NURBS u = the generatrix's parameter, v = the
- * rotation's, mapped from the angle by out->map_v (the exact map of the rational arc). */
+ * by the angles [sa, ta] (ta - sa <= 2 pi), exactly (math/nurbs_conic.h): NURBS u = the
+ * generatrix's parameter, v = the rotation's, mapped from the angle by out->map_v (the exact
+ * map of the rational arc of (n_v - 1) / 2 segments). */
 static sc_status revolve(const sc_nurbs_curve *gen, const double a[3], const double d[3], double sa,
                          double ta, iges_surface *out)
 {
-    sc_nurbs_curve arc = {0};
-    const double o[3] = {0, 0, 0}, x[3] = {1, 0, 0}, y[3] = {0, 1, 0};
-    sc_status st = iges_arc_nurbs(o, x, y, 1.0, sa, ta, &arc, &out->map_v);
+    sc_status st = sc_nurbs_revolve(gen, a, d, sa, ta, 0, &out->s);
     if (st == SC_OK)
-        st = sc_nurbs_surface_init(&out->s, gen->degree, 2, gen->n_ctrl, arc.n_ctrl);
-    if (st != SC_OK) {
-        sc_nurbs_curve_free(&arc);
-        return st;
-    }
-    sc_nurbs_surface *s = &out->s;
-    memcpy(s->knots_u, gen->knots, sizeof(double) * (size_t)(gen->n_ctrl + gen->degree + 1));
-    memcpy(s->knots_v, arc.knots, sizeof(double) * (size_t)(arc.n_ctrl + 3));
-    /* Rotating P about the axis by angle t gives O + cos t r + sin t (d x r); the arc's
-     * control points (with their 1/w scaling) are exactly (cos, sin) pairs, so each
-     * generatrix point sweeps its own exact arc. */
-    for (int i = 0; i < gen->n_ctrl; ++i) {
-        const double *p = gen->ctrl + 3 * i;
-        double rel[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]}, h = dot3(rel, d), ctr[3], r[3], dr[3];
-        for (int k = 0; k < 3; ++k)
-            ctr[k] = a[k] + h * d[k], r[k] = p[k] - ctr[k];
-        cross3(d, r, dr);
-        for (int j = 0; j < arc.n_ctrl; ++j) {
-            double cs = arc.ctrl[3 * j], sn = arc.ctrl[3 * j + 1];
-            double *q = s->ctrl + 3 * ((size_t)j * (size_t)gen->n_ctrl + (size_t)i);
-            for (int k = 0; k < 3; ++k)
-                q[k] = ctr[k] + cs * r[k] + sn * dr[k];
-            s->weights[(size_t)j * (size_t)gen->n_ctrl + (size_t)i] = gen->weights[i] * arc.weights[j];
-        }
-    }
-    sc_nurbs_curve_free(&arc);
-    return SC_OK;
+        out->map_v = (iges_param_map){IGES_MAP_ARC, sa, ta, (out->s.n_v - 1) / 2};
+    return st;
 }
 
 /* In the IGES parameters of a surface of revolution the generatrix parameter is u and the

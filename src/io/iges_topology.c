@@ -5,14 +5,14 @@
  *
  * Trim curves come either as parameter-space curves (142 BPTR, 141/508 pcurves), which are in
  * the IGES surface's parameters and are mapped into the NURBS's, or only as model-space
- * curves, which are projected exactly onto planes and fitted (sc_pcurve_fit) on other
- * surfaces. Loops are then chained head to tail: curves are flipped where the file's
- * orientation flags disagree with the geometry, end points within the tolerance are snapped,
- * and a small remaining gap is closed by a line (counted in the statistics). */
+ * curves. What is not IGES-specific — pcurves of model-space curves (exact on planes, fitted
+ * elsewhere), orienting, unwrapping, snapping and bridging loops — is the format-independent
+ * loop builder the STEP reader uses too (model/loop_build.h). */
 #include "io/iges_file.h"
 
 #include "core/alloc.h"
 #include "model/fit.h"
+#include "model/loop_build.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -21,14 +21,11 @@
 /* Control points a fitted trim curve may use (a trim curve needing more is not a trim curve). */
 #define IGES_MAX_FIT_CTRL 4096
 
-/* A gap larger than this fraction of the domain diagonal is not repaired: the loop is wrong. */
-#define IGES_MAX_GAP_FRACTION 1e-2
-
 typedef struct face_ctx {
     iges_file *f;
-    int idx; /* face entity, for messages */
-    iges_surface *surf;
-    double tol_uv;
+    int idx;            /* face entity, for messages */
+    iges_surface *surf; /* its parameter maps (the NURBS itself is lb.s) */
+    sc_loop_builder lb;
     int model_space; /* build 142 loops from their model-space curves */
 } face_ctx;
 
@@ -106,7 +103,7 @@ static sc_status map_pcurve(face_ctx *fc, int curve_idx, sc_nurbs_curve *c)
     double t0, t1, max_err;
     sc_nurbs_curve_domain(c, &t0, &t1);
     sc_nurbs_curve fit;
-    if (sc_fit_curve(mapped_eval, &m, 2, t0, t1, 3, fc->tol_uv, IGES_MAX_FIT_CTRL, &fit, &max_err,
+    if (sc_fit_curve(mapped_eval, &m, 2, t0, t1, 3, fc->lb.tol_uv, IGES_MAX_FIT_CTRL, &fit, &max_err,
                      fc->f->err) != SC_OK)
         return iges_blame(fc->f, curve_idx, SC_ERR_INVALID);
     sc_nurbs_curve_free(c);
@@ -115,9 +112,9 @@ static sc_status map_pcurve(face_ctx *fc, int curve_idx, sc_nurbs_curve *c)
 }
 
 /* Appends the pieces of parameter-space curve entity idx, mapped into the NURBS domain. */
-static sc_status add_pcurve(face_ctx *fc, int idx, int reverse, iges_curves *loop)
+static sc_status add_pcurve(face_ctx *fc, int idx, int reverse, sc_curve_list *loop)
 {
-    iges_curves l = {0};
+    sc_curve_list l = {0};
     sc_status st = iges_curve_build(fc->f, idx, 1, &l, NULL);
     for (int i = 0; st == SC_OK && i < l.n; ++i) {
         if (to_2d(&l.c[i]) != SC_OK)
@@ -128,87 +125,38 @@ static sc_status add_pcurve(face_ctx *fc, int idx, int reverse, iges_curves *loo
     for (int i = 0; st == SC_OK && i < l.n; ++i) {
         int k = reverse ? l.n - 1 - i : i;
         if (reverse)
-            iges_curve_reverse(&l.c[k]);
-        st = iges_curves_push(loop, &l.c[k]);
+            sc_nurbs_curve_reverse(&l.c[k]);
+        st = sc_curve_list_push(loop, &l.c[k]);
         if (st != SC_OK)
             st = iges_fail(fc->f, idx, st, "out of memory");
     }
-    iges_curves_free(&l);
+    sc_curve_list_free(&l);
     return st;
 }
 
-/* Parameters of model-space point p in a plane's frame (exact for points on the plane; the
- * frame may be sheared by a transform, hence the 2x2 normal equations). */
-static void plane_coords(const iges_surface *s, const double *p, double uv[2])
-{
-    double d[3] = {p[0] - s->origin[0], p[1] - s->origin[1], p[2] - s->origin[2]};
-    double a = 0, b = 0, c = 0, ru = 0, rv = 0;
-    for (int k = 0; k < 3; ++k) {
-        a += s->ex[k] * s->ex[k], b += s->ex[k] * s->ey[k], c += s->ey[k] * s->ey[k];
-        ru += d[k] * s->ex[k], rv += d[k] * s->ey[k];
-    }
-    double det = a * c - b * b;
-    uv[0] = (c * ru - b * rv) / det;
-    uv[1] = (a * rv - b * ru) / det;
-}
-
-/* Parameter-space curve of model-space curve c3 on the face's surface. */
+/* Parameter-space curve of model-space curve c3 on the face's surface (loop_build.h: exact
+ * on planes, fitted with a bounded loosening of the tolerance elsewhere). */
 static sc_status pcurve_from_3d(face_ctx *fc, int curve_idx, const sc_nurbs_curve *c3, sc_nurbs_curve *out)
 {
-    if (fc->surf->kind == IGES_SURF_PLANE) {
-        /* The frame coordinates are an affine function of the point, and affine maps carry a
-         * rational curve to the curve of the mapped control points with the same weights. */
-        if (sc_nurbs_curve_init(out, c3->degree, c3->n_ctrl, 2) != SC_OK)
-            return iges_fail(fc->f, curve_idx, SC_ERR_NOMEM, "out of memory");
-        memcpy(out->knots, c3->knots, sizeof(double) * (size_t)(c3->n_ctrl + c3->degree + 1));
-        memcpy(out->weights, c3->weights, sizeof(double) * (size_t)c3->n_ctrl);
-        for (int i = 0; i < c3->n_ctrl; ++i)
-            plane_coords(fc->surf, c3->ctrl + 3 * i, out->ctrl + 2 * i);
-        return SC_OK;
-    }
-    /* Exported model-space curves are often only near the surface (to the exporter's own
-     * tolerance, which can exceed ours): the tolerance is loosened in steps up to 1e-2 of the
-     * model size (6-digit exports) before the curve is rejected. The steps grow at least x10
-     * from a finite start, so at most MAX_LOOSEN tries are made; the count bounds the loop
-     * even where the tolerances stop being ordered (inf <= inf once kept it running). */
-    enum { MAX_LOOSEN = 5 };
-    double max_err, tol = fc->f->tol, loosest = 1e4 * fc->f->tol;
-    if (!(tol > 0 && isfinite(loosest)))
-        return iges_fail(fc->f, curve_idx, SC_ERR_INVALID,
-                         "trim tolerance %g is not a positive finite length", tol);
-    for (int step = 0; step < MAX_LOOSEN && tol <= loosest; ++step) {
-        if (sc_pcurve_fit(&fc->surf->s, c3, tol, out, &max_err, fc->f->err) == SC_OK) {
-            if (step > 0 && fc->f->stats)
-                fc->f->stats->loosened_fits++;
-            return SC_OK;
-        }
-        /* The next try starts where this one got stuck (each try at the control-point limit
-         * is expensive), and a fit stuck above the loosest tolerance is not retried. */
-        double next = isfinite(max_err) ? fmax(10 * tol, 2 * max_err) : 10 * tol;
-        if (next > loosest && tol < loosest)
-            next = loosest;
-        else if (next > loosest)
-            break;
-        tol = next;
-    }
-    return iges_blame(fc->f, curve_idx, SC_ERR_INVALID);
+    sc_status st = sc_loop_pcurve(&fc->lb, c3, out, fc->f->err);
+    return st == SC_OK ? st : iges_blame(fc->f, curve_idx, st);
 }
 
 /* Appends model-space curve entity idx as parameter-space pieces. */
-static sc_status add_3d_curve(face_ctx *fc, int idx, int reverse, iges_curves *loop)
+static sc_status add_3d_curve(face_ctx *fc, int idx, int reverse, sc_curve_list *loop)
 {
-    iges_curves l = {0};
+    sc_curve_list l = {0};
     sc_status st = iges_curve_build(fc->f, idx, 1, &l, NULL);
     for (int i = 0; st == SC_OK && i < l.n; ++i) {
         int k = reverse ? l.n - 1 - i : i;
         sc_nurbs_curve p = {0};
         st = pcurve_from_3d(fc, idx, &l.c[k], &p);
         if (st == SC_OK && reverse)
-            iges_curve_reverse(&p);
-        if (st == SC_OK && (st = iges_curves_push(loop, &p)) != SC_OK)
+            sc_nurbs_curve_reverse(&p);
+        if (st == SC_OK && (st = sc_curve_list_push(loop, &p)) != SC_OK)
             st = iges_fail(fc->f, idx, st, "out of memory");
     }
-    iges_curves_free(&l);
+    sc_curve_list_free(&l);
     return st;
 }
 
@@ -217,7 +165,7 @@ static sc_status add_3d_curve(face_ctx *fc, int idx, int reverse, iges_curves *l
 /* Distance from p to the curve pieces: the nearest of dense samples, refined by golden-section
  * search on the neighbouring sample interval (the distance is unimodal there for sane
  * sampling), so the result is the true distance, not the chordal one. */
-static double distance_to_curves(const iges_curves *l, const double p[3])
+static double distance_to_curves(const sc_curve_list *l, const double p[3])
 {
     enum { SAMPLES = 128 };
     double best = INFINITY;
@@ -255,12 +203,12 @@ static double distance_to_curves(const iges_curves *l, const double p[3])
 
 /* With statistics requested: the worst distance of S(pcurve(t)) from the model-space curve c3
  * for the parameter-space pieces loop->c[first..]. */
-static void check_deviation(face_ctx *fc, const iges_curves *loop, int first, int c3)
+static void check_deviation(face_ctx *fc, const sc_curve_list *loop, int first, int c3)
 {
     iges_file *f = fc->f;
     if (!f->stats || c3 < 0)
         return;
-    iges_curves l3 = {0};
+    sc_curve_list l3 = {0};
     sc_error *keep = f->err;
     f->err = NULL;
     sc_status st = iges_curve_build(f, c3, 1, &l3, NULL);
@@ -270,7 +218,7 @@ static void check_deviation(face_ctx *fc, const iges_curves *loop, int first, in
         sc_nurbs_curve_domain(&loop->c[i], &t0, &t1);
         for (int k = 0; k <= 32; ++k) {
             sc_nurbs_curve_eval(&loop->c[i], t0 + (t1 - t0) * k / 32, uv);
-            sc_nurbs_surface_eval(&fc->surf->s, uv[0], uv[1], p);
+            sc_nurbs_surface_eval(&fc->lb.s, uv[0], uv[1], p);
             worst = fmax(worst, distance_to_curves(&l3, p));
         }
         f->stats->checked_curves++;
@@ -279,284 +227,13 @@ static void check_deviation(face_ctx *fc, const iges_curves *loop, int first, in
             f->stats->max_deviation_entity = 2 * fc->idx + 1;
         }
     }
-    iges_curves_free(&l3);
-}
-
-/* --- loops -------------------------------------------------------------------------------- */
-
-static void curve_ends(const sc_nurbs_curve *c, double a[2], double b[2])
-{
-    double t0, t1;
-    sc_nurbs_curve_domain(c, &t0, &t1);
-    sc_nurbs_curve_eval(c, t0, a);
-    sc_nurbs_curve_eval(c, t1, b);
-}
-
-static double dist2(const double a[2], const double b[2])
-{
-    return hypot(a[0] - b[0], a[1] - b[1]);
-}
-
-static sc_status line_2d(const double a[2], const double b[2], sc_nurbs_curve *c)
-{
-    sc_status st = sc_nurbs_curve_init(c, 1, 2, 2);
-    if (st != SC_OK)
-        return st;
-    c->ctrl[0] = a[0], c->ctrl[1] = a[1], c->ctrl[2] = b[0], c->ctrl[3] = b[1];
-    c->knots[0] = c->knots[1] = 0, c->knots[2] = c->knots[3] = 1;
-    return SC_OK;
-}
-
-static void free_curve_array(sc_nurbs_curve *c, int n)
-{
-    for (int i = 0; i < n; ++i)
-        sc_nurbs_curve_free(&c[i]);
-    free(c);
-}
-
-static double surface_dist(face_ctx *fc, const double a[2], const double b[2])
-{
-    double p[3], q[3];
-    sc_nurbs_surface_eval(&fc->surf->s, a[0], a[1], p);
-    sc_nurbs_surface_eval(&fc->surf->s, b[0], b[1], q);
-    return hypot(hypot(p[0] - q[0], p[1] - q[1]), p[2] - q[2]);
-}
-
-static void shift_curve(sc_nurbs_curve *c, int k, double d)
-{
-    for (int i = 0; i < c->n_ctrl; ++i)
-        c->ctrl[2 * i + k] += d;
-}
-
-/* How far the straight parameter-space bridge a-b strays from S(a) in model space: zero when
- * it runs along a pole (e.g. the apex of a cone), where closing the loop with it is exact. */
-static double bridge_extent(face_ctx *fc, const double a[2], const double b[2])
-{
-    double e = 0;
-    for (int k = 1; k <= 8; ++k) {
-        double m[2] = {a[0] + (b[0] - a[0]) * k / 8, a[1] + (b[1] - a[1]) * k / 8};
-        e = fmax(e, surface_dist(fc, a, m));
-    }
-    return e;
-}
-
-static int bridge_is_degenerate(face_ctx *fc, const double a[2], const double b[2])
-{
-    return bridge_extent(fc, a, b) <= 10 * fc->f->tol;
-}
-
-/* Whether the surface's opposite boundaries in direction k meet (a seam), to 100 times the
- * tolerance: exporters write "2 pi" as 6.28318, which leaves a sliver no loop goes around. */
-static int nearly_closed(face_ctx *fc, int k)
-{
-    double u0, u1, v0, v1;
-    sc_nurbs_surface_domain(&fc->surf->s, &u0, &u1, &v0, &v1);
-    for (int i = 0; i <= 8; ++i) {
-        double a[2], b[2];
-        if (k == 0)
-            a[0] = u0, b[0] = u1, a[1] = b[1] = v0 + (v1 - v0) * i / 8;
-        else
-            a[1] = v0, b[1] = v1, a[0] = b[0] = u0 + (u1 - u0) * i / 8;
-        if (surface_dist(fc, a, b) > 100 * fc->f->tol)
-            return 0;
-    }
-    return 1;
-}
-
-/* A loop on a closed surface that crosses the seam reaches beyond the domain (by less than a
- * period, it is centred). Its copy shifted by one period covers the part of the face beyond
- * the seam; under the even-odd rule the two together classify every domain point as the face
- * does. (Splitting the curves at the seam would keep them inside the domain; the copy is
- * exact and needs no root finding.) */
-static sc_status seam_copy(face_ctx *fc, const sc_trim_loop *loop, const double period[2], sc_trim_loop *copy)
-{
-    double lo[2], hi[2], box[2][2] = {{INFINITY, -INFINITY}, {INFINITY, -INFINITY}};
-    sc_nurbs_surface_domain(&fc->surf->s, &lo[0], &hi[0], &lo[1], &hi[1]);
-    for (int i = 0; i < loop->n_curves; ++i)
-        for (int j = 0; j < loop->curves[i].n_ctrl; ++j)
-            for (int k = 0; k < 2; ++k) {
-                double x = loop->curves[i].ctrl[2 * j + k];
-                box[k][0] = fmin(box[k][0], x), box[k][1] = fmax(box[k][1], x);
-            }
-    double shift[2] = {0, 0};
-    int any = 0;
-    for (int k = 0; k < 2; ++k) {
-        if (!(period[k] > 0))
-            continue;
-        if (box[k][1] > hi[k] + fc->tol_uv)
-            shift[k] = -period[k], any = 1;
-        else if (box[k][0] < lo[k] - fc->tol_uv)
-            shift[k] = period[k], any = 1;
-    }
-    if (!any)
-        return SC_OK;
-    copy->outer = loop->outer;
-    copy->curves = sc_calloc((size_t)loop->n_curves, sizeof *copy->curves);
-    if (!copy->curves)
-        return SC_ERR_NOMEM;
-    for (int i = 0; i < loop->n_curves; ++i) {
-        if (sc_nurbs_curve_copy(&copy->curves[i], &loop->curves[i]) != SC_OK)
-            return SC_ERR_NOMEM;
-        copy->n_curves++;
-        for (int k = 0; k < 2; ++k)
-            shift_curve(&copy->curves[i], k, shift[k]);
-    }
-    return SC_OK;
-}
-
-/* Orients and closes the loop (see the file comment) and adds it to the face. l is consumed.
- * Orientation is decided in model space, where poles and seams do not separate points that
- * belong together; then curves on a closed surface are moved by whole periods so that each
- * starts where the previous one ended. */
-static sc_status finish_loop(face_ctx *fc, iges_curves *l, int outer, sc_face *face)
-{
-    int n = l->n;
-    if (n == 0)
-        return SC_OK;
-    double u0, u1, v0, v1;
-    sc_nurbs_surface_domain(&fc->surf->s, &u0, &u1, &v0, &v1);
-    double diag = hypot(u1 - u0, v1 - v0), period[2] = {0, 0};
-    if (fc->surf->kind != IGES_SURF_PLANE)
-        for (int k = 0; k < 2; ++k)
-            period[k] = nearly_closed(fc, k) ? (k ? v1 - v0 : u1 - u0) : 0;
-    if (n > 1) {
-        double a0[2], b0[2], a1[2], b1[2];
-        curve_ends(&l->c[0], a0, b0);
-        curve_ends(&l->c[1], a1, b1);
-        double keep = fmin(surface_dist(fc, b0, a1), surface_dist(fc, b0, b1));
-        double flip = fmin(surface_dist(fc, a0, a1), surface_dist(fc, a0, b1));
-        if (flip < keep)
-            iges_curve_reverse(&l->c[0]);
-    }
-    for (int i = 1; i < n; ++i) {
-        double pa[2], pb[2], ca[2], cb[2];
-        curve_ends(&l->c[i - 1], pa, pb);
-        curve_ends(&l->c[i], ca, cb);
-        if (surface_dist(fc, pb, cb) < surface_dist(fc, pb, ca)) {
-            iges_curve_reverse(&l->c[i]);
-            memcpy(ca, cb, sizeof ca);
-        }
-        /* Across a pole the loop runs along the degenerate edge: no period applies there. */
-        if (dist2(pb, ca) <= fc->tol_uv || bridge_is_degenerate(fc, pb, ca))
-            continue;
-        for (int k = 0; k < 2; ++k)
-            if (period[k] > 0)
-                shift_curve(&l->c[i], k, -period[k] * round((ca[k] - pb[k]) / period[k]));
-    }
-    /* A loop that comes back whole periods off winds around the surface; on a surface with a
-     * pole (a cone's apex) the face boundary then runs along the pole: the curves after the
-     * first junction that lies on a pole move by those periods and the pole is bridged. */
-    int winding_pole = -1; /* junction bridged along a (near) pole */
-    for (int k = 0; k < 2 && n > 1; ++k) {
-        if (!(period[k] > 0))
-            continue;
-        double a0[2], b0[2], al[2], bl[2];
-        curve_ends(&l->c[0], a0, b0);
-        curve_ends(&l->c[n - 1], al, bl);
-        double off = bl[k] - a0[k], m = round(off / period[k]);
-        if (m == 0 || fabs(off - m * period[k]) > IGES_MAX_GAP_FRACTION * diag)
-            continue;
-        /* The junction nearest to a pole; exports round apexes off the axis (6-digit data),
-         * so "near" is up to the loosest fit tolerance, 1e4 times the trim tolerance. */
-        int best = -1;
-        double best_e = 1e4 * fc->f->tol;
-        for (int j = 1; j < n; ++j) {
-            double q[2], qe[2], cand[2];
-            curve_ends(&l->c[j - 1], qe, q);
-            memcpy(cand, q, sizeof cand);
-            cand[k] -= m * period[k];
-            double e = bridge_extent(fc, q, cand);
-            if (e <= best_e)
-                best = j, best_e = e;
-        }
-        for (int i = best; best > 0 && i < n; ++i)
-            shift_curve(&l->c[i], k, -m * period[k]);
-        if (best > 0)
-            winding_pole = best;
-    }
-    /* The loop as a whole goes where its box is centred in the domain. */
-    if (period[0] > 0 || period[1] > 0) {
-        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY},
-               mid[2] = {0.5 * (u0 + u1), 0.5 * (v0 + v1)};
-        for (int i = 0; i < n; ++i)
-            for (int j = 0; j < l->c[i].n_ctrl; ++j)
-                for (int k = 0; k < 2; ++k)
-                    lo[k] = fmin(lo[k], l->c[i].ctrl[2 * j + k]),
-                    hi[k] = fmax(hi[k], l->c[i].ctrl[2 * j + k]);
-        for (int k = 0; k < 2; ++k)
-            if (period[k] > 0) {
-                double d = -period[k] * round((0.5 * (lo[k] + hi[k]) - mid[k]) / period[k]);
-                for (int i = 0; i < n && d != 0; ++i)
-                    shift_curve(&l->c[i], k, d);
-            }
-    }
-    /* Gaps first, so that nothing is moved when the loop is rejected; the junction points are
-     * kept so that the second pass makes exactly the decisions counted here. */
-    double(*junction)[4] = sc_calloc((size_t)n, sizeof *junction); /* end of i, start of i+1 */
-    if (!junction)
-        return iges_fail(fc->f, fc->idx, SC_ERR_NOMEM, "out of memory");
-    int bridges = 0;
-    for (int i = 0; i < n; ++i) {
-        double a[2], na[2], nb[2];
-        curve_ends(&l->c[i], a, junction[i]);
-        curve_ends(&l->c[(i + 1) % n], na, nb);
-        memcpy(junction[i] + 2, na, sizeof na);
-        double gap = dist2(junction[i], na);
-        if (!isfinite(gap) || (gap > IGES_MAX_GAP_FRACTION * diag && i + 1 != winding_pole &&
-                               !bridge_is_degenerate(fc, junction[i], na))) {
-            sc_status st = iges_fail(fc->f, fc->idx, SC_ERR_INVALID,
-                                     "trim loop not closed: gap %g (model space %g) after curve %d of %d "
-                                     "(domain diagonal %g)",
-                                     gap, surface_dist(fc, junction[i], na), i + 1, n, diag);
-            free(junction);
-            return st;
-        }
-        bridges += !(gap <= fc->tol_uv); /* the very test of the second pass */
-    }
-    sc_trim_loop loop = {0};
-    loop.outer = outer;
-    loop.curves = sc_calloc((size_t)(n + bridges), sizeof *loop.curves);
-    if (!loop.curves) {
-        free(junction);
-        return iges_fail(fc->f, fc->idx, SC_ERR_NOMEM, "out of memory");
-    }
-    for (int i = 0; i < n; ++i) {
-        const double *b = junction[i], *na = junction[i] + 2;
-        sc_nurbs_curve *c = &loop.curves[loop.n_curves++];
-        *c = l->c[i];
-        memset(&l->c[i], 0, sizeof l->c[i]);
-        double gap = dist2(b, na);
-        if (gap <= fc->tol_uv) {
-            /* A clamped curve interpolates its last control point: snapping that point closes
-             * the gap and moves the curve by at most the gap. */
-            if (c->knots[c->n_ctrl] == c->knots[c->n_ctrl + c->degree])
-                memcpy(c->ctrl + 2 * (c->n_ctrl - 1), na, 2 * sizeof *na);
-        } else if (line_2d(b, na, &loop.curves[loop.n_curves++]) != SC_OK) {
-            free(junction);
-            free_curve_array(loop.curves, loop.n_curves);
-            return iges_fail(fc->f, fc->idx, SC_ERR_NOMEM, "out of memory");
-        } else
-            fc->f->n_bridged++;
-    }
-    free(junction);
-    sc_trim_loop copy = {0};
-    sc_status st = seam_copy(fc, &loop, period, &copy);
-    if (st == SC_OK && sc_face_add_loop(face, &loop) != SC_OK)
-        st = SC_ERR_NOMEM;
-    if (st == SC_OK && copy.n_curves && sc_face_add_loop(face, &copy) != SC_OK)
-        st = SC_ERR_NOMEM;
-    if (st != SC_OK) {
-        free_curve_array(loop.curves, loop.n_curves);
-        free_curve_array(copy.curves, copy.n_curves);
-        return iges_fail(fc->f, fc->idx, st, "out of memory");
-    }
-    return SC_OK;
+    sc_curve_list_free(&l3);
 }
 
 /* 142 (§4.20 CURVE ON A PARAMETRIC SURFACE): CRTN, SPTR, BPTR, CPTR, PREF. The parameter
  * curve is used when present (exact in the surface's parameters), the model curve otherwise
  * or when fc->model_space asks for it (the parameter curves did not form a loop). */
-static sc_status curve_on_surface(face_ctx *fc, int idx, iges_curves *loop)
+static sc_status curve_on_surface(face_ctx *fc, int idx, sc_curve_list *loop)
 {
     iges_file *f = fc->f;
     if (f->ent[idx].type != 142)
@@ -579,7 +256,7 @@ static sc_status curve_on_surface(face_ctx *fc, int idx, iges_curves *loop)
 }
 
 /* 141 (§4.19 BOUNDARY): TYPE, PREF, SPTR, N, then per curve CRVPT, SENSE, K, PSCPT(K). */
-static sc_status boundary(face_ctx *fc, int idx, iges_curves *loop)
+static sc_status boundary(face_ctx *fc, int idx, sc_curve_list *loop)
 {
     iges_file *f = fc->f;
     if (f->ent[idx].type != 141)
@@ -617,7 +294,7 @@ static sc_status boundary(face_ctx *fc, int idx, iges_curves *loop)
 }
 
 /* 508 (§4.146 LOOP): N, then per edge TYPE, EDGE (504), NDX, OF, K, (ISOP, CURV)*K. */
-static sc_status brep_loop(face_ctx *fc, int idx, iges_curves *loop)
+static sc_status brep_loop(face_ctx *fc, int idx, sc_curve_list *loop)
 {
     iges_file *f = fc->f;
     if (f->ent[idx].type != 508)
@@ -674,62 +351,11 @@ static sc_status brep_loop(face_ctx *fc, int idx, iges_curves *loop)
 
 /* --- faces -------------------------------------------------------------------------------- */
 
-static double box_diag(const double *ctrl, int n, int dim)
+/* Closes the loop curves l (consumed) and adds it to face. */
+static sc_status finish_loop(face_ctx *fc, sc_curve_list *l, int outer, sc_face *face)
 {
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, s = 0;
-    for (int i = 0; i < n; ++i)
-        for (int k = 0; k < dim; ++k)
-            lo[k] = fmin(lo[k], ctrl[dim * i + k]), hi[k] = fmax(hi[k], ctrl[dim * i + k]);
-    for (int k = 0; k < dim; ++k)
-        s += (hi[k] - lo[k]) * (hi[k] - lo[k]);
-    return sqrt(s);
-}
-
-/* Tolerance in the parameter domain matching the model tolerance: the ratio of domain size to
- * model size of the surface (a plane's frame is unit-speed, so its ratio is 1). */
-static double uv_tolerance(const iges_surface *s, double tol)
-{
-    if (s->kind == IGES_SURF_PLANE)
-        return tol;
-    double u0, u1, v0, v1;
-    sc_nurbs_surface_domain(&s->s, &u0, &u1, &v0, &v1);
-    double model = box_diag(s->s.ctrl, s->s.n_u * s->s.n_v, 3), uv = hypot(u1 - u0, v1 - v0);
-    double t = model > 0 ? tol * uv / model : tol;
-    return isfinite(t) && t > 0 ? t : tol; /* a corrupt net (infinite extent) keeps the model tolerance */
-}
-
-/* A plane gets its patch from the box of its trim curves, with a margin so that no trim curve
- * touches the patch border. */
-static sc_status close_plane(face_ctx *fc, sc_face *face)
-{
-    if (fc->surf->kind != IGES_SURF_PLANE)
-        return SC_OK;
-    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-    for (int i = 0; i < face->n_loops; ++i)
-        for (int j = 0; j < face->loops[i].n_curves; ++j) {
-            const sc_nurbs_curve *c = &face->loops[i].curves[j];
-            for (int k = 0; k < c->n_ctrl; ++k)
-                for (int d = 0; d < 2; ++d)
-                    lo[d] = fmin(lo[d], c->ctrl[2 * k + d]), hi[d] = fmax(hi[d], c->ctrl[2 * k + d]);
-        }
-    if (!(hi[0] > lo[0]) || !(hi[1] > lo[1]))
-        return iges_fail(fc->f, fc->idx, SC_ERR_INVALID, "plane without a bounded trim region");
-    double m = 0.01 * hypot(hi[0] - lo[0], hi[1] - lo[1]);
-    if (iges_plane_patch(fc->surf, lo[0] - m, hi[0] + m, lo[1] - m, hi[1] + m) != SC_OK)
-        return iges_fail(fc->f, fc->idx, SC_ERR_NOMEM, "out of memory");
-    return SC_OK;
-}
-
-/* Temporary plane domain used while loops are chained (the gap limit needs a diagonal). */
-static sc_status provisional_plane(face_ctx *fc)
-{
-    if (fc->surf->kind != IGES_SURF_PLANE)
-        return SC_OK;
-    double size = fc->f->tol * 1e6;
-    if (iges_plane_patch(fc->surf, -size, size, -size, size) != SC_OK)
-        return iges_fail(fc->f, fc->idx, SC_ERR_NOMEM, "out of memory");
-    fc->surf->kind = IGES_SURF_PLANE; /* keep projecting trim curves */
-    return SC_OK;
+    sc_status st = sc_loop_finish(&fc->lb, l->c, l->n, outer, face, fc->f->err);
+    return st == SC_OK ? st : iges_blame(fc->f, fc->idx, st);
 }
 
 /* The rectangle of the whole domain as a loop (a 144 with N1 = 0 and holes needs it: holes
@@ -737,33 +363,36 @@ static sc_status provisional_plane(face_ctx *fc)
 static sc_status domain_loop(face_ctx *fc, sc_face *face)
 {
     double u0, u1, v0, v1;
-    sc_nurbs_surface_domain(&fc->surf->s, &u0, &u1, &v0, &v1);
+    sc_nurbs_surface_domain(&fc->lb.s, &u0, &u1, &v0, &v1);
     const double c[5][2] = {{u0, v0}, {u1, v0}, {u1, v1}, {u0, v1}, {u0, v0}};
-    iges_curves l = {0};
+    sc_curve_list l = {0};
     for (int i = 0; i < 4; ++i) {
         sc_nurbs_curve e;
-        if (line_2d(c[i], c[i + 1], &e) != SC_OK || iges_curves_push(&l, &e) != SC_OK) {
-            iges_curves_free(&l);
+        if (sc_nurbs_line(c[i], c[i + 1], 2, &e) != SC_OK || sc_curve_list_push(&l, &e) != SC_OK) {
+            sc_curve_list_free(&l);
             return iges_fail(fc->f, fc->idx, SC_ERR_NOMEM, "out of memory");
         }
     }
     sc_status st = finish_loop(fc, &l, 1, face);
-    iges_curves_free(&l);
+    sc_curve_list_free(&l);
     return st;
 }
 
-typedef sc_status (*loop_fn)(face_ctx *, int, iges_curves *);
+typedef sc_status (*loop_fn)(face_ctx *, int, sc_curve_list *);
 
 static sc_status add_loop(face_ctx *fc, loop_fn fn, int loop_idx, int outer, sc_face *face)
 {
-    iges_curves l = {0};
+    sc_curve_list l = {0};
     sc_iges_stats before = fc->f->stats ? *fc->f->stats : (sc_iges_stats){0};
+    int loosened = fc->lb.loosened_fits;
     sc_status st = fn(fc, loop_idx, &l);
     if (st == SC_OK)
         st = finish_loop(fc, &l, outer, face);
-    iges_curves_free(&l);
-    if (st == SC_ERR_INVALID && fc->f->stats)
+    sc_curve_list_free(&l);
+    if (st == SC_ERR_INVALID && fc->f->stats) {
         *fc->f->stats = before; /* the checks of curves that are not used */
+        fc->lb.loosened_fits = loosened;
+    }
     /* Parameter curves that do not close although the model curves do (seen in exports
      * whose pcurves run along a pole twice): the loop is rebuilt from the model curves. */
     if (st == SC_ERR_INVALID && fn == curve_on_surface && !fc->model_space) {
@@ -771,12 +400,35 @@ static sc_status add_loop(face_ctx *fc, loop_fn fn, int loop_idx, int outer, sc_
         st = fn(fc, loop_idx, &l);
         if (st == SC_OK)
             st = finish_loop(fc, &l, outer, face);
-        iges_curves_free(&l);
+        sc_curve_list_free(&l);
         fc->model_space = 0;
         if (st == SC_OK && fc->f->stats)
             fc->f->stats->model_space_fallbacks++;
     }
     return st;
+}
+
+/* Starts the loop builder of face entity idx on surface s (moved into it; a plane keeps its
+ * frame and gets its patch when the loops are known). */
+static sc_status face_begin(iges_file *f, int idx, iges_surface *s, face_ctx *fc)
+{
+    *fc = (face_ctx){.f = f, .idx = idx, .surf = s};
+    if (s->kind != IGES_SURF_PLANE) {
+        sc_loop_builder_init(&fc->lb, &s->s, f->tol);
+        return SC_OK;
+    }
+    if (sc_loop_builder_init_plane(&fc->lb, s->origin, s->ex, s->ey, f->tol) != SC_OK)
+        return iges_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+    return SC_OK;
+}
+
+/* Statistics of the face's loop builder into the file's (also for a face that failed). */
+static void face_end(iges_file *f, face_ctx *fc)
+{
+    f->n_bridged += fc->lb.n_bridged;
+    if (f->stats)
+        f->stats->loosened_fits += fc->lb.loosened_fits;
+    sc_loop_builder_free(&fc->lb);
 }
 
 /* Reads the surface pointer at parameter i of face entity idx and converts the surface. */
@@ -791,11 +443,7 @@ static sc_status face_surface(iges_file *f, int idx, int i, iges_surface *s, fac
                          si < 0 ? 0 : 2 * si + 1, si < 0 ? " (null)" : "");
     if ((st = iges_surface_build(f, si, 1, s)))
         return st;
-    *fc = (face_ctx){f, idx, s, 0, 0};
-    if ((st = provisional_plane(fc)))
-        return st;
-    fc->tol_uv = uv_tolerance(s, f->tol);
-    return SC_OK;
+    return face_begin(f, idx, s, fc);
 }
 
 sc_status iges_face_build(iges_file *f, int idx, int reversed, sc_model *m)
@@ -804,7 +452,7 @@ sc_status iges_face_build(iges_file *f, int idx, int reversed, sc_model *m)
     if (st != SC_OK)
         return st;
     iges_surface surf = {0};
-    face_ctx fc;
+    face_ctx fc = {0};
     sc_face face = {0};
     face.entity = 2 * idx + 1;
     face.reversed = reversed;
@@ -857,36 +505,32 @@ sc_status iges_face_build(iges_file *f, int idx, int reversed, sc_model *m)
     } else if (iges_is_surface(type)) {
         if ((st = iges_surface_build(f, idx, 0, &surf)))
             goto done;
-        fc = (face_ctx){f, idx, &surf, 0, 0};
+        if (surf.kind == IGES_SURF_PLANE && surf.boundary.n == 0) {
+            st = iges_fail(f, idx, SC_ERR_UNSUPPORTED,
+                           "unbounded plane (no face trims it): no extent to draw");
+            goto done;
+        }
+        if ((st = face_begin(f, idx, &surf, &fc)))
+            goto done;
         if (surf.kind == IGES_SURF_PLANE) {
-            if (surf.boundary.n == 0) {
-                st = iges_fail(f, idx, SC_ERR_UNSUPPORTED,
-                               "unbounded plane (no face trims it): no extent to draw");
-                goto done;
-            }
-            if ((st = provisional_plane(&fc)))
-                goto done;
-            fc.tol_uv = uv_tolerance(&surf, f->tol);
-            iges_curves l = {0};
+            sc_curve_list l = {0};
             for (int i = 0; st == SC_OK && i < surf.boundary.n; ++i) {
                 sc_nurbs_curve p = {0};
                 st = pcurve_from_3d(&fc, idx, &surf.boundary.c[i], &p);
-                if (st == SC_OK && (st = iges_curves_push(&l, &p)) != SC_OK)
+                if (st == SC_OK && (st = sc_curve_list_push(&l, &p)) != SC_OK)
                     st = iges_fail(f, idx, st, "out of memory");
             }
             if (st == SC_OK)
                 st = finish_loop(&fc, &l, 1, &face);
-            iges_curves_free(&l);
+            sc_curve_list_free(&l);
         }
     } else {
         st = iges_fail(f, idx, SC_ERR_UNSUPPORTED, "entity type %d does not define a face", type);
         goto done;
     }
-    if (st == SC_OK)
-        st = close_plane(&fc, &face);
+    if (st == SC_OK && (st = sc_loop_builder_take_surface(&fc.lb, &face, &face.surface, f->err)) != SC_OK)
+        st = iges_blame(f, idx, st);
     if (st == SC_OK) {
-        face.surface = surf.s;
-        memset(&surf.s, 0, sizeof surf.s);
         /* The face entity's colour, else its surface's (exporters put it on either). */
         int si = -1;
         face.has_color = iges_entity_color(f, idx, face.color);
@@ -897,6 +541,7 @@ sc_status iges_face_build(iges_file *f, int idx, int reversed, sc_model *m)
             st = iges_fail(f, idx, SC_ERR_NOMEM, "out of memory");
     }
 done:
+    face_end(f, &fc);
     sc_face_free(&face);
     iges_surface_free(&surf);
     return st;

@@ -38,27 +38,6 @@ int step_has(const step_reader *r, int idx, step_type t)
     return step_params_of(r, idx, t) >= 0;
 }
 
-void step_curves_free(step_curves *l)
-{
-    for (int i = 0; i < l->n; ++i)
-        sc_nurbs_curve_free(&l->c[i]);
-    free(l->c);
-    memset(l, 0, sizeof *l);
-}
-
-sc_status step_curves_push(step_curves *l, sc_nurbs_curve *c)
-{
-    size_t cap = (size_t)l->cap;
-    if (sc_grow((void **)&l->c, &cap, (size_t)l->n + 1, sizeof *l->c)) {
-        sc_nurbs_curve_free(c);
-        return SC_ERR_NOMEM;
-    }
-    l->cap = (int)cap;
-    l->c[l->n++] = *c;
-    memset(c, 0, sizeof *c);
-    return SC_OK;
-}
-
 static double dot3(const double a[3], const double b[3])
 {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -384,7 +363,7 @@ static sc_status push_piece(step_reader *r, int idx, const sc_nurbs_curve *c, do
         sc_nurbs_curve_free(&piece);
         return step_fail(r->f, idx, SC_ERR_INVALID, "cannot cut the curve to [%g, %g]", a, b);
     }
-    if (step_curves_push(out, &piece) != SC_OK)
+    if (sc_curve_list_push(out, &piece) != SC_OK)
         return step_fail(r->f, idx, SC_ERR_NOMEM, "out of memory");
     return SC_OK;
 }
@@ -444,7 +423,7 @@ static sc_status line_piece(step_reader *r, int idx, const double *a, const doub
     memcpy(c.ctrl, a, 3 * sizeof *a);
     memcpy(c.ctrl + 3, b, 3 * sizeof *b);
     c.knots[0] = c.knots[1] = 0, c.knots[2] = c.knots[3] = 1;
-    if (step_curves_push(out, &c) != SC_OK)
+    if (sc_curve_list_push(out, &c) != SC_OK)
         return step_fail(r->f, idx, SC_ERR_NOMEM, "out of memory");
     return SC_OK;
 }
@@ -482,7 +461,7 @@ static sc_status conic(step_reader *r, int idx, const double *pa, const double *
     sc_nurbs_curve c;
     if (sc_nurbs_arc(o, x, y, rx, ry, a0, a1, &c, NULL) != SC_OK)
         return step_fail(f, idx, SC_ERR_INVALID, "cannot build the arc %g..%g", a0, a1);
-    if (step_curves_push(out, &c) != SC_OK)
+    if (sc_curve_list_push(out, &c) != SC_OK)
         return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
     return SC_OK;
 }
@@ -546,11 +525,11 @@ static sc_status trim_points(step_reader *r, int idx, int list, int which, int b
     if ((st = step_curve(r, basis, 1, NULL, NULL, 1, &tmp)))
         return st;
     if (tmp.n != 1) {
-        step_curves_free(&tmp);
+        sc_curve_list_free(&tmp);
         return step_fail(f, idx, SC_ERR_UNSUPPORTED, "parameter trim of a composite basis curve");
     }
     sc_nurbs_curve_eval(&tmp.c[0], par, p);
-    step_curves_free(&tmp);
+    sc_curve_list_free(&tmp);
     return SC_OK;
 }
 
@@ -671,7 +650,7 @@ sc_status step_pcurve(step_reader *r, int idx, const sc_nurbs_surface *s, const 
             return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
         memcpy(c.ctrl, uv[0], sizeof uv[0]), memcpy(c.ctrl + 2, uv[1], sizeof uv[1]);
         c.knots[0] = c.knots[1] = 0, c.knots[2] = c.knots[3] = 1;
-        if (step_curves_push(out, &c) != SC_OK)
+        if (sc_curve_list_push(out, &c) != SC_OK)
             return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
     } else if (step_has(r, idx, STEP_T_B_SPLINE_CURVE) ||
                step_has(r, idx, STEP_T_B_SPLINE_CURVE_WITH_KNOTS) || step_has(r, idx, STEP_T_BEZIER_CURVE) ||
@@ -933,17 +912,17 @@ static sc_status revolution(step_reader *r, int idx, int depth, const step_curve
         for (int k = 0; k < 3; ++k)
             a[k] = lo3[k] + lo * vd[k], b[k] = lo3[k] + hi * vd[k];
         sc_nurbs_curve c;
-        if (line_curve(a, b, &c) != SC_OK || step_curves_push(&prof, &c) != SC_OK)
+        if (line_curve(a, b, &c) != SC_OK || sc_curve_list_push(&prof, &c) != SC_OK)
             return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
     } else if ((st = step_curve(r, ci, depth + 1, NULL, NULL, 1, &prof)))
         return st;
     if (prof.n != 1) {
-        step_curves_free(&prof);
+        sc_curve_list_free(&prof);
         return step_fail(f, idx, SC_ERR_UNSUPPORTED, "swept curve of %d pieces", prof.n);
     }
     /* The seam of our NURBS is at the profile; STEP's u = 0 is there too. */
     st = revolve(r, idx, &prof.c[0], o, z, s);
-    step_curves_free(&prof);
+    sc_curve_list_free(&prof);
     return st;
 }
 
@@ -965,7 +944,7 @@ static sc_status extrusion(step_reader *r, int idx, int depth, const step_curves
     if ((st = step_curve(r, ci, depth + 1, NULL, NULL, 1, &prof)))
         return st;
     if (prof.n != 1) {
-        step_curves_free(&prof);
+        sc_curve_list_free(&prof);
         return step_fail(f, idx, SC_ERR_UNSUPPORTED, "swept curve of %d pieces", prof.n);
     }
     sc_nurbs_curve *c = &prof.c[0];
@@ -974,7 +953,7 @@ static sc_status extrusion(step_reader *r, int idx, int depth, const step_curves
     const double zero[3] = {0, 0, 0};
     double plo, phi, clo = INFINITY, chi = -INFINITY;
     if (!extent_along(bound, zero, du, &plo, &phi)) {
-        step_curves_free(&prof);
+        sc_curve_list_free(&prof);
         return step_fail(f, idx, SC_ERR_INVALID, "unbounded surface without edges to bound it");
     }
     for (int j = 0; j < c->n_ctrl; ++j) {
@@ -983,7 +962,7 @@ static sc_status extrusion(step_reader *r, int idx, int depth, const step_curves
     }
     double v0 = plo - chi, v1 = phi - clo;
     if (sc_nurbs_surface_init(s, c->degree, 1, c->n_ctrl, 2) != SC_OK) {
-        step_curves_free(&prof);
+        sc_curve_list_free(&prof);
         return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
     }
     memcpy(s->knots_u, c->knots, sizeof(double) * (size_t)(c->n_ctrl + c->degree + 1));
@@ -995,7 +974,7 @@ static sc_status extrusion(step_reader *r, int idx, int depth, const step_curves
                 s->ctrl[3 * (j * c->n_ctrl + i) + k] = c->ctrl[3 * i + k] + v * du[k];
             s->weights[j * c->n_ctrl + i] = c->weights[i];
         }
-    step_curves_free(&prof);
+    sc_curve_list_free(&prof);
     return SC_OK;
 }
 

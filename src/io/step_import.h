@@ -6,6 +6,7 @@
 #define SC_IO_STEP_IMPORT_H
 
 #include "io/step_file.h"
+#include "math/curve_list.h"
 #include "math/nurbs.h"
 #include "model/model.h"
 
@@ -120,10 +121,7 @@ typedef enum step_type { STEP_TYPES(STEP_TYPE_ENUM) STEP_T_COUNT } step_type;
 #undef STEP_TYPE_ENUM
 
 /* A list of NURBS curves (pieces of one edge or loop, in order). */
-typedef struct step_curves {
-    int n, cap;
-    sc_nurbs_curve *c;
-} step_curves;
+typedef sc_curve_list step_curves;
 
 typedef struct step_reader {
     step_file *f;
@@ -137,9 +135,6 @@ typedef struct step_reader {
 int step_has(const step_reader *r, int idx, step_type t);
 /* Parameters of idx's part of type t, -1 when it has none. */
 int step_params_of(const step_reader *r, int idx, step_type t);
-
-void step_curves_free(step_curves *l);
-sc_status step_curves_push(step_curves *l, sc_nurbs_curve *c); /* takes ownership */
 
 /* --- geometry (step_geometry.c) ----------------------------------------------------------- */
 

@@ -103,10 +103,10 @@ static sc_status oriented_edge(step_reader *r, int idx, step_curves *out, edge_u
             sc_nurbs_curve_reverse(&pieces.c[k]);
         if (piece_size(&pieces.c[k]) <= r->tol)
             continue;
-        if (step_curves_push(out, &pieces.c[k]) != SC_OK)
+        if (sc_curve_list_push(out, &pieces.c[k]) != SC_OK)
             st = step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
     }
-    step_curves_free(&pieces);
+    sc_curve_list_free(&pieces);
     uses->e[uses->n - 1].count = out->n - uses->e[uses->n - 1].first;
     return st;
 }
@@ -119,7 +119,7 @@ static sc_status push_segment(step_reader *r, int idx, const double a[3], const 
         return step_fail(r->f, idx, SC_ERR_NOMEM, "out of memory");
     memcpy(s.ctrl, a, 3 * sizeof *a), memcpy(s.ctrl + 3, b, 3 * sizeof *b);
     s.knots[0] = s.knots[1] = 0, s.knots[2] = s.knots[3] = 1;
-    if (step_curves_push(out, &s) != SC_OK)
+    if (sc_curve_list_push(out, &s) != SC_OK)
         return step_fail(r->f, idx, SC_ERR_NOMEM, "out of memory");
     return SC_OK;
 }
@@ -262,7 +262,7 @@ static sc_status use_pcurves(step_reader *r, sc_loop_builder *lb, int si, const 
         sc_status st = sc_loop_pcurve(lb, &all->c[u->first + j], &c, f->err);
         if (st != SC_OK)
             return st;
-        if (step_curves_push(uv, &c) != SC_OK)
+        if (sc_curve_list_push(uv, &c) != SC_OK)
             return sc_error_set(f->err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
     }
     return SC_OK;
@@ -332,7 +332,7 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
                 sc_nurbs_curve c = {0};
                 if ((st = sc_loop_pcurve(&lb, &all.c[j], &c, f->err)) != SC_OK)
                     st = step_blame(f, idx, st);
-                else if (step_curves_push(&uv, &c) != SC_OK)
+                else if (sc_curve_list_push(&uv, &c) != SC_OK)
                     st = step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
             }
         if (st == SC_OK && uv.n > 0) {
@@ -342,7 +342,7 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
             if (st != SC_OK)
                 st = step_blame(f, idx, st);
         }
-        step_curves_free(&uv);
+        sc_curve_list_free(&uv);
     }
     if (st == SC_OK && (st = sc_loop_builder_take_surface(&lb, face, &face->surface, f->err)) != SC_OK)
         st = step_blame(f, idx, st);
@@ -350,7 +350,7 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
     r->loosened_fits += lb.loosened_fits;
     sc_loop_builder_free(&lb);
     step_surface_free(&surf);
-    step_curves_free(&all);
+    sc_curve_list_free(&all);
     free(uses.e);
     free(loop_end), free(loop_outer), free(use_end);
     if (st != SC_OK)

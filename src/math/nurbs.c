@@ -75,6 +75,17 @@ sc_status sc_nurbs_volume_init(sc_nurbs_volume *v, const int degree[3], const in
     return SC_OK;
 }
 
+sc_status sc_nurbs_line(const double *a, const double *b, int dim, sc_nurbs_curve *out)
+{
+    sc_status st = sc_nurbs_curve_init(out, 1, 2, dim);
+    if (st != SC_OK)
+        return st;
+    memcpy(out->ctrl, a, sizeof(double) * (size_t)dim);
+    memcpy(out->ctrl + dim, b, sizeof(double) * (size_t)dim);
+    out->knots[0] = out->knots[1] = 0, out->knots[2] = out->knots[3] = 1;
+    return SC_OK;
+}
+
 sc_status sc_nurbs_curve_copy(sc_nurbs_curve *dst, const sc_nurbs_curve *src)
 {
     sc_status st = sc_nurbs_curve_init(dst, src->degree, src->n_ctrl, src->dim);

@@ -60,6 +60,8 @@ typedef struct sc_nurbs_volume {
 sc_status sc_nurbs_curve_init(sc_nurbs_curve *c, int degree, int n_ctrl, int dim);
 sc_status sc_nurbs_surface_init(sc_nurbs_surface *s, int degree_u, int degree_v, int n_u, int n_v);
 sc_status sc_nurbs_volume_init(sc_nurbs_volume *v, const int degree[3], const int n[3], int dim);
+/* The segment from a to b (dim coordinates each) as a degree-1 curve over [0, 1]. */
+sc_status sc_nurbs_line(const double *a, const double *b, int dim, sc_nurbs_curve *out);
 /* Deep copy; dst must be uninitialised or freed. */
 sc_status sc_nurbs_curve_copy(sc_nurbs_curve *dst, const sc_nurbs_curve *src);
 sc_status sc_nurbs_surface_copy(sc_nurbs_surface *dst, const sc_nurbs_surface *src);

@@ -11,16 +11,12 @@
 
 #include "core/alloc.h"
 #include "core/error.h"
+#include "math/curve_list.h"
 #include "model/fit.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-typedef struct curve_list {
-    int n, cap;
-    sc_nurbs_curve *c;
-} curve_list;
 
 void sc_loop_builder_init(sc_loop_builder *lb, sc_nurbs_surface *s, double tol)
 {
@@ -145,16 +141,6 @@ static double dist2(const double a[2], const double b[2])
     return hypot(a[0] - b[0], a[1] - b[1]);
 }
 
-static sc_status line_2d(const double a[2], const double b[2], sc_nurbs_curve *c)
-{
-    sc_status st = sc_nurbs_curve_init(c, 1, 2, 2);
-    if (st != SC_OK)
-        return st;
-    c->ctrl[0] = a[0], c->ctrl[1] = a[1], c->ctrl[2] = b[0], c->ctrl[3] = b[1];
-    c->knots[0] = c->knots[1] = 0, c->knots[2] = c->knots[3] = 1;
-    return SC_OK;
-}
-
 static void free_curve_array(sc_nurbs_curve *c, int n)
 {
     for (int i = 0; i < n; ++i)
@@ -269,7 +255,7 @@ static sc_status seam_copy(sc_loop_builder *lb, const sc_trim_loop *loop, const 
 
 /* How many whole periods in direction k the end of the loop l[0..n-1] lies off its start
  * (0 when it closes, or when the rest is more than a repairable gap). */
-static double winding(const curve_list *l, int n, int k, const double period[2], double diag, double a0[2],
+static double winding(const sc_curve_list *l, int n, int k, const double period[2], double diag, double a0[2],
                       double bl[2])
 {
     double b0[2], al[2];
@@ -283,7 +269,7 @@ static double winding(const curve_list *l, int n, int k, const double period[2],
  * Orientation is decided in model space, where poles and seams do not separate points that
  * belong together; then curves on a closed surface are moved by whole periods so that each
  * starts where the previous one ended. */
-static sc_status finish_loop(sc_loop_builder *lb, curve_list *l, int outer, sc_face *face, sc_error *err)
+static sc_status finish_loop(sc_loop_builder *lb, sc_curve_list *l, int outer, sc_face *face, sc_error *err)
 {
     int n = l->n;
     if (n == 0)
@@ -361,8 +347,8 @@ static sc_status finish_loop(sc_loop_builder *lb, curve_list *l, int outer, sc_f
         double p1[2], p2[2];
         p1[k] = bl[k], p2[k] = a0[k];
         p1[o] = p2[o] = o ? v1 : u1;
-        if (line_2d(bl, p1, &l->c[n]) != SC_OK || line_2d(p1, p2, &l->c[n + 1]) != SC_OK ||
-            line_2d(p2, a0, &l->c[n + 2]) != SC_OK)
+        if (sc_nurbs_line(bl, p1, 2, &l->c[n]) != SC_OK || sc_nurbs_line(p1, p2, 2, &l->c[n + 1]) != SC_OK ||
+            sc_nurbs_line(p2, a0, 2, &l->c[n + 2]) != SC_OK)
             return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
         l->n = n = n + 3;
         break;
@@ -424,7 +410,7 @@ static sc_status finish_loop(sc_loop_builder *lb, curve_list *l, int outer, sc_f
              * the gap and moves the curve by at most the gap. */
             if (c->knots[c->n_ctrl] == c->knots[c->n_ctrl + c->degree])
                 memcpy(c->ctrl + 2 * (c->n_ctrl - 1), na, 2 * sizeof *na);
-        } else if (line_2d(b, na, &loop.curves[loop.n_curves++]) != SC_OK) {
+        } else if (sc_nurbs_line(b, na, 2, &loop.curves[loop.n_curves++]) != SC_OK) {
             free(junction);
             free_curve_array(loop.curves, loop.n_curves);
             return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
@@ -450,7 +436,7 @@ sc_status sc_loop_finish(sc_loop_builder *lb, sc_nurbs_curve *curves, int n, int
                          sc_error *err)
 {
     /* Room for the three lines that close a winding loop. */
-    curve_list l = {n, n + 3, sc_calloc((size_t)n + 3, sizeof *curves)};
+    sc_curve_list l = {n, n + 3, sc_calloc((size_t)n + 3, sizeof *curves)};
     if (!l.c) {
         for (int i = 0; i < n; ++i)
             sc_nurbs_curve_free(&curves[i]);
