@@ -28,11 +28,12 @@ static void test_bench_warp_runs(void **state)
         fail_msg("bench warp: %s", err.message);
     fclose(out), fclose(log);
     static const char *const scenes[] = {"CAD (2 parts)", "hairball", "gallery"};
-    static const char *const grids[] = {"Didyk min/max", "cross kernel", "partial cross kernel"};
+    static const char *const grids[] = {"Didyk min/max", "cross kernel", "partial cross kernel",
+                                        "irregular grid"};
     static const char *const fills[] = {"rubber sheets", "stretch inpainting", "depth-aware pyramid"};
     for (int s = 0; s < 3; ++s) {
         char key[128];
-        for (int g = 0; g < 3; ++g) {
+        for (int g = 0; g < 4; ++g) {
             snprintf(key, sizeof key, "| %s | %s |", scenes[s], grids[g]);
             const char *row = strstr(text, key);
             if (!row)

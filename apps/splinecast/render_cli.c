@@ -53,7 +53,7 @@ const char *sc_render_options_help(void)
            "  --eye-separation D       stereo: model units between the eyes (default 1/30 of --convergence)\n"
            "  --convergence D          stereo: distance of zero disparity (default the target's)\n"
            "  --warp MODE              stereo: none (render both eyes, default) | cyclops | alternate\n"
-           "  --grid NAME              warp grid: partial-cross (default) | cross | didyk\n"
+           "  --grid NAME              warp grid: irregular (default) | partial-cross | cross | didyk\n"
            "  --fill NAME              warp holes: pyramid (default) | stretch | rubber-sheets | none\n"
            "  --json                   print the sidecar JSON to stdout (errors as JSON)\n"
            "  --progress               progress on stderr also when it is not a terminal\n"
@@ -119,7 +119,7 @@ static int parse_stereo(sc_render_options *o, const char *a, const char *v, cons
             *why = "--warp: expected none, cyclops or alternate";
     } else if (!strcmp(a, "--grid")) {
         if (sc_stereo_grid_parse(v, &o->stereo_desc.grid, NULL) != SC_OK)
-            *why = "--grid: expected partial-cross, cross or didyk";
+            *why = "--grid: expected irregular, partial-cross, cross or didyk";
     } else if (sc_stereo_fill_parse(v, &o->stereo_desc.fill, NULL) != SC_OK)
         *why = "--fill: expected pyramid, stretch, rubber-sheets or none";
     return 1;

@@ -47,9 +47,10 @@ typedef enum sc_stereo_warp {
 } sc_stereo_warp;
 
 typedef enum sc_stereo_grid {
-    SC_STEREO_GRID_PARTIAL_CROSS = 0, /* partial cross-kernel reduction, §6.5.1.2 (default) */
-    SC_STEREO_GRID_CROSS,             /* cross-kernel reduction, §6.5.1.1 */
-    SC_STEREO_GRID_DIDYK              /* min/max disparity quadtree of Didyk et al. (baseline) */
+    SC_STEREO_GRID_IRREGULAR = 0, /* partial cross kernel + 2:1 cells, §6.5.1.3 (default) */
+    SC_STEREO_GRID_PARTIAL_CROSS, /* partial cross-kernel reduction, §6.5.1.2 */
+    SC_STEREO_GRID_CROSS,         /* cross-kernel reduction, §6.5.1.1 */
+    SC_STEREO_GRID_DIDYK          /* min/max disparity quadtree of Didyk et al. (baseline) */
 } sc_stereo_grid;
 
 typedef enum sc_stereo_fill {
@@ -111,8 +112,8 @@ SC_API uint8_t *sc_stereo_compose(const sc_stereo_pair *pair, sc_stereo_layout l
 SC_API sc_status sc_stereo_write(const sc_stereo_pair *pair, sc_stereo_layout layout, const char *png,
                                  char paths[2][1024], sc_error *err);
 
-/* Names: "sbs", "tb", "anaglyph", "pair"; "none", "cyclops", "alternate"; "partial-cross",
- * "cross", "didyk"; "pyramid", "stretch", "rubber-sheets", "none". SC_ERR_INVALID lists the
+/* Names: "sbs", "tb", "anaglyph", "pair"; "none", "cyclops", "alternate"; "irregular",
+ * "partial-cross", "cross", "didyk"; "pyramid", "stretch", "rubber-sheets", "none". SC_ERR_INVALID lists the
  * accepted names when the name is unknown. */
 SC_API sc_status sc_stereo_layout_parse(const char *name, sc_stereo_layout *out, sc_error *err);
 SC_API sc_status sc_stereo_warp_parse(const char *name, sc_stereo_warp *out, sc_error *err);

@@ -89,7 +89,7 @@ sc_status sc_stereo_warp_parse(const char *name, sc_stereo_warp *out, sc_error *
 
 sc_status sc_stereo_grid_parse(const char *name, sc_stereo_grid *out, sc_error *err)
 {
-    static const char *const names[] = {"partial-cross", "cross", "didyk", NULL};
+    static const char *const names[] = {"irregular", "partial-cross", "cross", "didyk", NULL};
     int k = 0;
     const sc_status st = parse("grid", name, names, &k, err);
     if (st == SC_OK)

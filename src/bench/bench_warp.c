@@ -25,7 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { N_GRIDS = 3, N_FILLS = 3, MAX_PARTS = 8 };
+enum { N_GRIDS = 4, N_FILLS = 3, MAX_PARTS = 8 };
 
 /* The corpus parts of the CAD scene (those present are used) and the bundled fallback. */
 static const char *const k_corpus_parts[] = {"BIGES.igs",
@@ -206,9 +206,10 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, double sep, FIL
     sc_status st = la && lb ? sc_stereo_run(&s->camera, &base, fn, s, &truth, err)
                             : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
     const double render_eye = truth.stats.render_ms / 2;
-    static const char *const grid_names[N_GRIDS] = {"Didyk min/max", "cross kernel", "partial cross kernel"};
+    static const char *const grid_names[N_GRIDS] = {"Didyk min/max", "cross kernel", "partial cross kernel",
+                                                    "irregular grid"};
     static const sc_stereo_grid grids[N_GRIDS] = {SC_STEREO_GRID_DIDYK, SC_STEREO_GRID_CROSS,
-                                                  SC_STEREO_GRID_PARTIAL_CROSS};
+                                                  SC_STEREO_GRID_PARTIAL_CROSS, SC_STEREO_GRID_IRREGULAR};
     double warp_eye = 0, didyk_tris = 0;
     for (int g = 0; st == SC_OK && g < N_GRIDS; ++g) {
         sc_stereo_desc d = base;
@@ -314,7 +315,7 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
         for (int k = 0; k < 3; ++k)
             emit(out, log, "%s", rows[k][0]);
         emit(out, log,
-             "\nTable 6.2 — hole filling (partial cross-kernel grid)\n\n| scene | method | holes/eye | PSNR "
+             "\nTable 6.2 — hole filling (irregular grid)\n\n| scene | method | holes/eye | PSNR "
              "dB | "
              "SSIM | fill ms/eye |\n|---|---|---|---|---|---|\n");
         for (int k = 0; k < 3; ++k)

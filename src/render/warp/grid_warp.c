@@ -84,8 +84,7 @@ static void sample(const sc_warp_source *s, const sc_warp_options *opt, const sc
         return;
     }
     int x = (int)floor(u), y = (int)floor(v);
-    const int x1 = c->x + c->size - 1 < s->width - 1 ? c->x + c->size - 1 : s->width - 1;
-    const int y1 = c->y + c->size - 1 < s->height - 1 ? c->y + c->size - 1 : s->height - 1;
+    const int x1 = c->x + c->w - 1, y1 = c->y + c->h - 1;
     x = x < c->x ? c->x : x > x1 ? x1 : x;
     y = y < c->y ? c->y : y > y1 ? y1 : y;
     memcpy(out, s->rgba + 4 * ((size_t)y * (size_t)s->width + (size_t)x), 3);
@@ -131,9 +130,8 @@ size_t sc_warp_grid_render(const sc_warp_source *src, const sc_warp_grid *grid, 
     size_t triangles = 0;
     for (size_t k = 0; k < grid->count; ++k) {
         const sc_warp_cell *c = &grid->cells[k];
-        const int x1 = c->x + c->size < src->width ? c->x + c->size : src->width;
-        const int y1 = c->y + c->size < src->height ? c->y + c->size : src->height;
-        const int size = x1 - c->x < y1 - c->y ? x1 - c->x : y1 - c->y;
+        const int x1 = c->x + c->w, y1 = c->y + c->h;
+        const int size = c->w < c->h ? c->w : c->h;
         /* corners TL, TR, BR, BL */
         const int X[4] = {c->x, x1, x1, c->x}, Y[4] = {c->y, c->y, y1, y1};
         const int ix[4] = {1, -1, -1, 1}, iy[4] = {1, 1, -1, -1};

@@ -151,18 +151,30 @@ static long pyramid_fill(sc_warp_target *t, double sx, double sy)
             ++holes;
             float wb = INFINITY;
             const int d = border_distance(t, x, y, sx, sy, 1 << (n - 1), &wb);
+            uint8_t *p = t->rgba + 4 * ((size_t)y * (size_t)t->width + (size_t)x);
+            if (!d) {
+                /* The strip a warp uncovers at the image border: no occluder to dissolve and nothing
+                 * beyond the border to average, so the row is extrapolated (the nearest pixel the
+                 * other way, as stretch inpainting does); the pyramid's coarse levels blurred it
+                 * (bench warp, gallery: 31.3 dB against 32.5). */
+                stretch(t, t->rgba, t->w, x, y, -sx, -sy);
+                continue;
+            }
+            if (d == 1) { /* level 0: the border pixel itself, no blur for a hole one pixel deep */
+                const int qx = (int)floor(x + 0.5 + sx), qy = (int)floor(y + 0.5 + sy);
+                memcpy(p, t->rgba + 4 * ((size_t)qy * (size_t)t->width + (size_t)qx), 3);
+                p[3] = 255;
+                continue;
+            }
             int l = 1;
-            while (d && (1 << (l - 1)) < d && l + 1 < n)
+            while ((1 << (l - 1)) < d && l + 1 < n)
                 ++l; /* the first level whose texels are at least as wide as the hole's depth */
-            if (!d)
-                l = n - 1;
             const float max_w = wb * 1.05f + 1e-12f; /* 5 %: the background may recede a little */
             float rgb[3] = {0, 0, 0};
             while (!lookup(&lv[l], l, x, y, max_w, rgb) && l + 1 < n)
                 ++l;
             if (!lookup(&lv[l], l, x, y, max_w, rgb))
                 lookup(&lv[l], l, x, y, INFINITY, rgb);
-            uint8_t *p = t->rgba + 4 * ((size_t)y * (size_t)t->width + (size_t)x);
             for (int ch = 0; ch < 3; ++ch)
                 p[ch] = (uint8_t)lrintf(fminf(255, fmaxf(0, rgb[ch])));
             p[3] = 255;

@@ -6,7 +6,8 @@
  * so foreground objects dissolve and background spreads into holes (Fig. 6.9); a hole pixel
  * searches its background border along the epipolar direction with steps 1, 2, 4, ... and reads
  * the level whose texel size covers that distance (bilinear over the level's valid texels), going
- * up while that is a hole too.
+ * up while that is a hole too; a hole one pixel deep takes the border pixel itself (level 0), and
+ * the strip uncovered at the image border (no border that way) is extrapolated like stretch.
  * Stretch inpainting: the first non-hole pixel along the same direction, repeated. */
 #ifndef SC_RENDER_WARP_HOLE_FILL_H
 #define SC_RENDER_WARP_HOLE_FILL_H

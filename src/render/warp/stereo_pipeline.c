@@ -11,8 +11,8 @@
 
 /* Renders a view (wider, then cropped: stereo_camera.h) into rgba and, when depth is not NULL,
  * its eye depth; both view.camera.width x height. */
-static sc_status render_view(sc_stereo_render_fn render, void *user, const sc_stereo_view *view, uint8_t *rgba,
-                             float *depth, sc_error *err)
+static sc_status render_view(sc_stereo_render_fn render, void *user, const sc_stereo_view *view,
+                             uint8_t *rgba, float *depth, sc_error *err)
 {
     sc_camera wide;
     int crop = 0;
@@ -22,8 +22,8 @@ static sc_status render_view(sc_stereo_render_fn render, void *user, const sc_st
     float *dep = depth ? malloc(sizeof(float) * n) : NULL;
     sc_status st = SC_OK;
     if (!img || (depth && !dep))
-        st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory reading back a %dx%d eye", wide.width,
-                          wide.height);
+        st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory reading back a %dx%d eye",
+                          wide.width, wide.height);
     if (st == SC_OK)
         st = render(user, &wide, img, dep, err);
     const int w = view->camera.width;
@@ -49,7 +49,8 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
         sc_stereo_warp_matrix(from, &to[i], M[i]);
         k = fmax(k, sc_stereo_disparity_scale(M[i], 0.5 * w, 0.5 * h, dir[i]));
     }
-    static const sc_warp_reduction reductions[] = {SC_WARP_REDUCTION_PARTIAL_CROSS, SC_WARP_REDUCTION_CROSS,
+    static const sc_warp_reduction reductions[] = {SC_WARP_REDUCTION_PARTIAL_CROSS,
+                                                   SC_WARP_REDUCTION_PARTIAL_CROSS, SC_WARP_REDUCTION_CROSS,
                                                    SC_WARP_REDUCTION_DIDYK};
     static const sc_hole_fill fills[] = {SC_HOLE_FILL_PYRAMID, SC_HOLE_FILL_STRETCH, SC_HOLE_FILL_STRETCH,
                                          SC_HOLE_FILL_NONE};
@@ -57,6 +58,7 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
         .reduction = reductions[desc->grid],
         .params = {.k = (float)fmax(k, 1e-12), .epsilon = desc->epsilon, .didyk_range = desc->didyk_range},
         .tolerance = desc->tolerance,
+        .irregular = desc->grid == SC_STEREO_GRID_IRREGULAR,
         .fill = fills[desc->fill],
         .options = {.rubber_sheets = desc->fill == SC_STEREO_FILL_RUBBER_SHEETS}};
     sc_warp_prepared prep;
@@ -90,8 +92,8 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
     return st;
 }
 
-sc_status sc_stereo_run(const sc_camera *camera, const sc_stereo_desc *desc, sc_stereo_render_fn render, void *user,
-                        sc_stereo_pair *out, sc_error *err)
+sc_status sc_stereo_run(const sc_camera *camera, const sc_stereo_desc *desc, sc_stereo_render_fn render,
+                        void *user, sc_stereo_pair *out, sc_error *err)
 {
     static const sc_stereo_desc defaults = {0};
     const sc_stereo_desc *d = desc ? desc : &defaults;

@@ -2,7 +2,7 @@
 
 #include <stdlib.h>
 
-static int push(sc_warp_grid *g, int x, int y, int size)
+static int push(sc_warp_grid *g, int x, int y, int w, int h)
 {
     if (g->count == g->capacity) {
         const size_t cap = g->capacity ? 2 * g->capacity : 1024;
@@ -11,26 +11,98 @@ static int push(sc_warp_grid *g, int x, int y, int size)
             return -1;
         g->cells = c, g->capacity = cap;
     }
-    g->cells[g->count++] = (sc_warp_cell){x, y, size};
+    g->cells[g->count++] = (sc_warp_cell){x, y, w, h};
     return 0;
 }
 
 typedef struct build_ctx {
     const sc_warp_pyramid *p;
-    int didyk;
+    int didyk, irregular;
     float k, tolerance;
     sc_warp_grid *grid;
 } build_ctx;
 
+/* A node (or a rectangle of long side `side` with this error) passes as one cell: a SURFACE whose
+ * bending is within tolerance (Didyk: the range test made SURFACE). */
+static int passes(const build_ctx *b, const sc_warp_node *n, float side)
+{
+    return (n->flags & SC_WARP_SURFACE) && (b->didyk || b->k * n->error * side * side / 8.0f <= b->tolerance);
+}
+
+/* Emits the cell of the node at (level, x, y), clipped to the image. */
+static int emit(const build_ctx *b, int level, int x, int y, int nx, int ny)
+{
+    const int x0 = x << level, y0 = y << level;
+    int w = nx << level, h = ny << level;
+    w = x0 + w > b->p->width ? b->p->width - x0 : w;
+    h = y0 + h > b->p->height ? b->p->height - y0 : h;
+    return push(b->grid, x0, y0, w, h);
+}
+
+static int refine(const build_ctx *b, int level, int x, int y);
+
+/* Children a, b (level l, indices ka, kb of the parent's four) merge into one 2:1 cell. */
+static int pair_passes(const build_ctx *b, int level, const sc_warp_node *c[4], int ka, int kb, int da,
+                       int db)
+{
+    if (!c[ka] || !c[kb])
+        return 0;
+    const sc_warp_node *u = c[ka], *v = c[kb];
+    const sc_warp_node both = {u->flags & v->flags, u->error > v->error ? u->error : v->error, 0, 0};
+    return ((u->flags >> da) & (v->flags >> db) & 1u) && passes(b, &both, (float)(2 << level));
+}
+
+/* The irregular grid's merge types (Fig. 6.6) for a node that does not pass as a whole. */
+static int refine_irregular(const build_ctx *b, int level, int x, int y)
+{
+    const int l = level - 1;
+    const sc_warp_node *c[4];
+    for (int k = 0; k < 4; ++k) {
+        const int cx = 2 * x + (k & 1), cy = 2 * y + (k >> 1);
+        c[k] = cx < b->p->dims[l][0] && cy < b->p->dims[l][1] ? sc_warp_node_at(b->p, l, cx, cy) : NULL;
+    }
+    const int top = pair_passes(b, l, c, SC_WARP_TL, SC_WARP_TR, SC_WARP_RIGHT, SC_WARP_LEFT);
+    const int bottom = pair_passes(b, l, c, SC_WARP_BL, SC_WARP_BR, SC_WARP_RIGHT, SC_WARP_LEFT);
+    const int left = pair_passes(b, l, c, SC_WARP_TL, SC_WARP_BL, SC_WARP_DOWN, SC_WARP_UP);
+    const int right = pair_passes(b, l, c, SC_WARP_TR, SC_WARP_BR, SC_WARP_DOWN, SC_WARP_UP);
+    int rows = top + bottom, cols = left + right;
+    if (rows >= cols && rows) { /* one or both rows as 2:1 cells */
+        for (int r = 0; r < 2; ++r)
+            if (r ? bottom : top) {
+                if (emit(b, l, 2 * x, 2 * y + r, 2, 1))
+                    return -1;
+            } else
+                for (int k = 2 * r; k < 2 * r + 2; ++k)
+                    if (c[k] && refine(b, l, 2 * x + (k & 1), 2 * y + (k >> 1)))
+                        return -1;
+        return 0;
+    }
+    if (cols) {
+        for (int s = 0; s < 2; ++s)
+            if (s ? right : left) {
+                if (emit(b, l, 2 * x + s, 2 * y, 1, 2))
+                    return -1;
+            } else
+                for (int k = s; k < 4; k += 2)
+                    if (c[k] && refine(b, l, 2 * x + (k & 1), 2 * y + (k >> 1)))
+                        return -1;
+        return 0;
+    }
+    for (int k = 0; k < 4; ++k)
+        if (c[k] && refine(b, l, 2 * x + (k & 1), 2 * y + (k >> 1)))
+            return -1;
+    return 0;
+}
+
 /* The refinement of §6.5.1.4 for one node, depth first (the GPU's iterations, one per level,
- * visit the same nodes breadth first and emit the same cells). */
+ * would visit the same nodes breadth first and emit the same cells). */
 static int refine(const build_ctx *b, int level, int x, int y)
 {
     const sc_warp_node *n = sc_warp_node_at(b->p, level, x, y);
-    const float s = (float)(1 << level);
-    const int flat = b->didyk || b->k * n->error * s * s / 8.0f <= b->tolerance;
-    if (level == 0 || ((n->flags & SC_WARP_SURFACE) && flat))
-        return push(b->grid, x << level, y << level, 1 << level);
+    if (level == 0 || passes(b, n, (float)(1 << level)))
+        return emit(b, level, x, y, 1, 1);
+    if (b->irregular)
+        return refine_irregular(b, level, x, y);
     for (int k = 0; k < 4; ++k) {
         const int cx = 2 * x + (k & 1), cy = 2 * y + (k >> 1);
         if (cx < b->p->dims[level - 1][0] && cy < b->p->dims[level - 1][1] && refine(b, level - 1, cx, cy))
@@ -39,12 +111,12 @@ static int refine(const build_ctx *b, int level, int x, int y)
     return 0;
 }
 
-int sc_warp_grid_build(const sc_warp_pyramid *p, sc_warp_reduction reduction, const sc_warp_params *params,
-                       float tolerance, sc_warp_grid *grid)
+int sc_warp_grid_build(const sc_warp_pyramid *p, sc_warp_reduction reduction, bool irregular,
+                       const sc_warp_params *params, float tolerance, sc_warp_grid *grid)
 {
     grid->count = 0;
-    const build_ctx b = {p, reduction == SC_WARP_REDUCTION_DIDYK, params->k,
-                         tolerance > 0 ? tolerance : 0.25f, grid};
+    const build_ctx b = {p,         reduction == SC_WARP_REDUCTION_DIDYK, irregular,
+                         params->k, tolerance > 0 ? tolerance : 0.25f,    grid};
     const int top = SC_WARP_TILE_LEVEL;
     for (int y = 0; y < p->dims[top][1]; ++y)
         for (int x = 0; x < p->dims[top][0]; ++x)
@@ -58,7 +130,7 @@ int sc_warp_grid_pixels(int width, int height, sc_warp_grid *grid)
     grid->count = 0;
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x)
-            if (push(grid, x, y, 1))
+            if (push(grid, x, y, 1, 1))
                 return -1;
     return 0;
 }

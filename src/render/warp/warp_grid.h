@@ -2,6 +2,9 @@
  *
  * Building: every 32 x 32 tile starts as one cell; a cell is split into its quadtree children
  * until its node is a SURFACE whose estimated bending is within tolerance, or it is one pixel.
+ * The irregular grid (§6.5.1.3) merges two children of a split node into one 2:1 rectangle where
+ * both pass and are linked to each other: of the 8 merge types of Fig. 6.6 (none, both rows,
+ * both columns, one row and two cells, one column and two cells) the one with fewest cells.
  * The bending estimate of a cell of side s is k * error * s^2 / 8 disparity pixels: a function
  * whose second differences are at most `error` deviates from its linear interpolation over a
  * length of s samples by at most error * s^2 / 8. Didyk's grid has no such term (its range test
@@ -23,7 +26,7 @@
 #include <stdint.h>
 
 typedef struct sc_warp_cell {
-    int32_t x, y, size; /* pixels [x, x + size) x [y, y + size), clipped at the image border */
+    int32_t x, y, w, h; /* pixels [x, x + w) x [y, y + h), clipped at the image border */
 } sc_warp_cell;
 
 typedef struct sc_warp_grid {
@@ -31,9 +34,10 @@ typedef struct sc_warp_grid {
     size_t count, capacity;
 } sc_warp_grid;
 
-/* tolerance: bending tolerance in disparity pixels; 0 = 0.25. Returns 0, or -1 when out of memory. */
-int sc_warp_grid_build(const sc_warp_pyramid *p, sc_warp_reduction reduction, const sc_warp_params *params,
-                       float tolerance, sc_warp_grid *grid);
+/* tolerance: bending tolerance in disparity pixels; 0 = 0.25. irregular: 2:1 merges (the tree
+ * must be a partial cross-kernel one). Returns 0, or -1 when out of memory. */
+int sc_warp_grid_build(const sc_warp_pyramid *p, sc_warp_reduction reduction, bool irregular,
+                       const sc_warp_params *params, float tolerance, sc_warp_grid *grid);
 /* The uniform grid of 1-pixel cells: the rubber-sheet baseline needs it, since an adaptive grid's
  * T-junctions tear where a sheet stretches. Returns 0, or -1 when out of memory. */
 int sc_warp_grid_pixels(int width, int height, sc_warp_grid *grid);

@@ -54,9 +54,9 @@ sc_status sc_warp_prepare(const uint8_t *rgba, const float *depth, int width, in
     } else
         sc_warp_build_quadtree(out->w, &setup->params, setup->reduction, &out->tree);
     out->quadtree_ms = 1e3 * (sc_clock_now() - t0);
-    if (setup->options.rubber_sheets
-            ? sc_warp_grid_pixels(width, height, &out->grid)
-            : sc_warp_grid_build(&out->tree, setup->reduction, &setup->params, setup->tolerance, &out->grid))
+    if (setup->options.rubber_sheets ? sc_warp_grid_pixels(width, height, &out->grid)
+                                     : sc_warp_grid_build(&out->tree, setup->reduction, setup->irregular,
+                                                          &setup->params, setup->tolerance, &out->grid))
         return sc_warp_prepared_free(out),
                sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory building the %dx%d warp grid",
                             width, height);

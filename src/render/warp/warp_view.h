@@ -12,6 +12,7 @@ typedef struct sc_warp_setup {
     sc_warp_reduction reduction;
     sc_warp_params params; /* params.k: the largest |disparity per unit w| of the warps to come */
     float tolerance;       /* grid bending tolerance (sc_warp_grid_build) */
+    bool irregular;        /* 2:1 merges (§6.5.1.3; with the partial cross-kernel tree) */
     sc_hole_fill fill;
     sc_warp_options options;
 } sc_warp_setup;
