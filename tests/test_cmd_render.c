@@ -242,6 +242,10 @@ static void test_bad_inputs(void **state)
     snprintf(args, sizeof args, "render samples/bracket.igs -o %s/x.png --aa blur", g_dir);
     assert_true(run(args, out, sizeof out) != 0);
     assert_non_null(strstr(out, "--aa"));
+    snprintf(args, sizeof args,
+             "iso samples/beam_stress.xml --field von_mises --iso 8 -o %s/x.png --backend gl", g_dir);
+    assert_true(run(args, out, sizeof out) != 0);
+    assert_non_null(strstr(out, "--backend"));
 
     /* Malformed IGES: a start line followed by garbage in the directory section. */
     snprintf(bad, sizeof bad, "%s/bad.igs", g_dir);

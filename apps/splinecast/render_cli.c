@@ -48,6 +48,8 @@ const char *sc_render_options_help(void)
            "  --iso V[,V...]           volumes: isovalues (up to 8)\n"
            "  --alpha A                volumes: isosurface opacity in (0, 1] (default 1)\n"
            "  --boundary MODE          volumes: off (default) | opaque | transparent\n"
+           "  --backend B              volumes: auto (default: C on every core on a software renderer,\n"
+           "                           else the GPU) | gpu | cpu; the same ray caster and image\n"
            "  --json                   print the sidecar JSON to stdout (errors as JSON)\n"
            "  --progress               progress on stderr also when it is not a terminal\n"
            "  --strict                 exit 3 when there were warnings\n";
@@ -92,7 +94,7 @@ int sc_render_options_parse(sc_render_options *o, int argc, char **argv, int *i,
                                          "--aa",       "--trim",    "--pixels-per-segment",
                                          "--field",    "--iso",     "--alpha",
                                          "--boundary", "--abuffer", "--saturation",
-                                         NULL};
+                                         "--backend",  NULL};
     for (int k = 0; flags[k]; ++k)
         if (!strcmp(a, flags[k])) {
             o->fit |= k == 0, o->ortho |= k == 1, o->renderer.single_pass |= k == 2,
@@ -148,6 +150,12 @@ int sc_render_options_parse(sc_render_options *o, int argc, char **argv, int *i,
         if (sc_cli_parse_double(v, &x) || !(x > 0 && x < 1))
             why = "--saturation: expected a number in (0, 1), e.g. 0.98";
         o->renderer.abuffer_saturation = (float)x;
+    } else if (!strcmp(a, "--backend")) {
+        static const char *const names[] = {"auto", "gpu", "cpu"};
+        why = "--backend: expected gpu, cpu or auto";
+        for (int k = 0; k < 3; ++k)
+            if (!strcmp(v, names[k]))
+                o->renderer.volume_backend = (sc_volume_backend)k, why = NULL;
     } else if (!strcmp(a, "--field"))
         o->field = v;
     else if (!strcmp(a, "--iso")) {

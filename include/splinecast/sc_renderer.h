@@ -49,6 +49,14 @@ typedef enum sc_trimming {
     SC_TRIMMING_CURVE_LIST     /* every curve per fragment */
 } sc_trimming;
 
+/* Where volumes are ray cast (thesis ch. 4): both backends run the same algorithm and give the
+ * same image. */
+typedef enum sc_volume_backend {
+    SC_VOLUME_BACKEND_AUTO = 0, /* the C backend on a software renderer (llvmpipe), else the GPU */
+    SC_VOLUME_BACKEND_GPU,      /* passes 1-3 as GL passes */
+    SC_VOLUME_BACKEND_CPU       /* passes 1-3 in C on every core, the image written by the GPU */
+} sc_volume_backend;
+
 typedef enum sc_render_target {
     SC_TARGET_OFFSCREEN = 0, /* framebuffer objects only; read the frame back */
     SC_TARGET_WINDOW         /* also copied to the current context's default framebuffer */
@@ -67,7 +75,10 @@ typedef struct sc_renderer_desc {
                                   SC_ERR_UNSUPPORTED where the driver cannot run it (64-bit atomics) */
     float abuffer_saturation;  /* early-termination threshold of the "*" strategies in (0, 1); 0 = 0.98 */
     sc_render_target target;
-    sc_progress_fn progress; /* stages "upload" and "render"; NULL = silent */
+    sc_volume_backend volume_backend; /* zero = auto */
+    /* stages "upload" and "render"; NULL = silent. A frame with volumes reports "render" as
+     * rays done out of 1000 while it ray casts (from the ray caster's threads, one at a time). */
+    sc_progress_fn progress;
     void *progress_user;
 } sc_renderer_desc;
 

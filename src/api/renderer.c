@@ -81,6 +81,9 @@ static sc_status normalise(const sc_renderer_desc *in, sc_renderer_desc *d, floa
     if ((int)d->abuffer < 0 || d->abuffer >= SC_ABUFFER_INSERT_COUNT)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "unknown A-buffer strategy %d",
                             (int)d->abuffer);
+    if ((int)d->volume_backend < SC_VOLUME_BACKEND_AUTO || d->volume_backend > SC_VOLUME_BACKEND_CPU)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "unknown volume backend %d",
+                            (int)d->volume_backend);
     if (!(d->abuffer_saturation == 0 || (d->abuffer_saturation > 0 && d->abuffer_saturation < 1)))
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "abuffer_saturation outside (0, 1)");
     for (int k = 0; k < 3; ++k)
@@ -168,10 +171,11 @@ sc_status sc_renderer_configure(sc_renderer *r, const sc_renderer_desc *desc, sc
     r->desc.background = r->bg;
     if (frame_changed)
         return make_frame(r, r->crack_tolerance, err);
-    if (surfaces_changed) /* only the surface renderers depend on these */
-        for (int i = 0; i < r->n_objects; ++i)
-            if (r->objects[i].kind == SC_OBJECT_MODEL)
-                r->objects[i].revision = 0;
+    const int volumes_changed = d.volume_backend != old.volume_backend || !d.progress != !old.progress;
+    for (int i = 0; i < r->n_objects; ++i) /* only the surface renderers depend on these, and the */
+        if ((surfaces_changed && r->objects[i].kind == SC_OBJECT_MODEL) || /* volumes on the backend */
+            (volumes_changed && r->objects[i].kind == SC_OBJECT_VOLUME))
+            r->objects[i].revision = 0;
     return SC_OK;
 }
 
@@ -181,6 +185,13 @@ static const gpu_object *find_gpu(const sc_renderer *r, sc_object_id id)
         if (r->objects[i].id == id)
             return &r->objects[i];
     return NULL;
+}
+
+/* The ray caster's fraction of rays done as the renderer's "render" progress. */
+static void iso_progress(void *user, double fraction)
+{
+    const sc_renderer *r = user;
+    r->desc.progress(r->desc.progress_user, "render", (long long)(1000 * fraction), 1000);
 }
 
 static sc_status create_impl(sc_renderer *r, sc_scene *scene, const sc_scene_object *o, gpu_object *g,
@@ -214,12 +225,16 @@ static sc_status create_impl(sc_renderer *r, sc_scene *scene, const sc_scene_obj
         alphas[i] = o->desc.alpha > 0 ? o->desc.alpha : 1;
     static const sc_iso_boundary boundary[] = {SC_ISO_BOUNDARY_OFF, SC_ISO_BOUNDARY_OPAQUE,
                                                SC_ISO_BOUNDARY_TRANSPARENT};
+    static const sc_iso_backend backends[] = {SC_ISO_BACKEND_AUTO, SC_ISO_BACKEND_GPU, SC_ISO_BACKEND_CPU};
     const sc_iso_renderer_desc d = {.values = o->desc.isovalues,
                                     .alphas = alphas,
                                     .n_values = o->desc.n_isovalues,
                                     .boundary = boundary[o->desc.boundary],
                                     .boundary_alpha = o->desc.boundary_alpha,
-                                    .object_id = (int)o->id};
+                                    .object_id = (int)o->id,
+                                    .backend = backends[r->desc.volume_backend],
+                                    .progress = r->desc.progress ? iso_progress : NULL,
+                                    .progress_user = r};
     return sc_iso_renderer_create(r->frame, o->cells, o->faces, o->hulls, &d, (sc_iso_renderer **)&g->impl,
                                   err);
 }
