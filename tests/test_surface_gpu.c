@@ -165,7 +165,8 @@ static void test_glsl_estimate_matches_c(void **state)
     bind_patches(&pb, &bp, &bq);
     enum { CAP = 1 << 16 };
     assert_int_equal(sc_gpu_buffer_create(&bsub, sizeof(sc_subpatch) * CAP, NULL, &err), SC_OK);
-    assert_int_equal(sc_gpu_buffer_create(&bdraw, 6 * sizeof(uint32_t), NULL, &err), SC_OK);
+    assert_int_equal(sc_gpu_buffer_create(&bdraw, (2 * SC_SURFACE_BINS + 1) * sizeof(uint32_t), NULL, &err),
+                     SC_OK);
     const double zooms[] = {1.0, 12.0, 12.0};
     const int pretess[] = {1, 1, 0};
     const double pps[] = {4, 1, 1};
@@ -186,7 +187,7 @@ static void test_glsl_estimate_matches_c(void **state)
             n_cpu +=
                 sc_estimate_patch(&pb.patches[i], (uint32_t)i, mvp, 256, 256, &td, cpu + n_cpu, CAP - n_cpu);
         }
-        const uint32_t draw0[6] = {0, 1, 0, 0, 0, 0};
+        const uint32_t draw0[2 * SC_SURFACE_BINS + 1] = {0};
         sc_gpu_buffer_upload(&bdraw, 0, sizeof draw0, draw0, &err);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, bsub.id);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, bdraw.id);
@@ -197,15 +198,31 @@ static void test_glsl_estimate_matches_c(void **state)
         glUniform1f(glGetUniformLocation(prog, "u_max_level"), 64);
         glUniform1i(glGetUniformLocation(prog, "u_pretessellate"), pretess[run]);
         glUniform1ui(glGetUniformLocation(prog, "u_patch_count"), (GLuint)pb.n_patches);
-        glUniform1ui(glGetUniformLocation(prog, "u_capacity"), CAP);
+        GLuint first[SC_SURFACE_BINS], capacity[SC_SURFACE_BINS];
+        for (int b = 0; b < SC_SURFACE_BINS; ++b)
+            first[b] = (GLuint)(b * (CAP / SC_SURFACE_BINS)), capacity[b] = CAP / SC_SURFACE_BINS;
+        glUniform1uiv(glGetUniformLocation(prog, "u_bin_first"), SC_SURFACE_BINS, first);
+        glUniform1uiv(glGetUniformLocation(prog, "u_bin_capacity"), SC_SURFACE_BINS, capacity);
+        glUniform1i(glGetUniformLocation(prog, "u_fins"), 0);
         glDispatchCompute((GLuint)(pb.n_patches + 63) / 64, 1, 1);
         glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-        uint32_t draw[6];
+        uint32_t draw[2 * SC_SURFACE_BINS + 1]; /* count and needed per bin, culled */
         assert_int_equal(sc_gpu_buffer_read(&bdraw, 0, sizeof draw, draw, &err), SC_OK);
-        assert_int_equal((int)draw[4], n_cpu);
-        assert_int_equal((int)draw[5], culled_cpu); /* the frustum culling counts what C culls */
-        assert_int_equal((int)draw[0], n_cpu);
-        assert_int_equal(sc_gpu_buffer_read(&bsub, 0, sizeof(sc_subpatch) * (size_t)n_cpu, gpu, &err), SC_OK);
+        /* the frustum culling counts what C culls */
+        assert_int_equal((int)draw[2 * SC_SURFACE_BINS], culled_cpu);
+        int n_gpu = 0;
+        for (int b = 0; b < SC_SURFACE_BINS; ++b) {
+            assert_int_equal(draw[b], draw[SC_SURFACE_BINS + b]);
+            assert_true(n_gpu + (int)draw[b] <= n_cpu);
+            if (draw[b])
+                assert_int_equal(sc_gpu_buffer_read(&bsub, first[b] * sizeof(sc_subpatch),
+                                                    sizeof(sc_subpatch) * draw[b], gpu + n_gpu, &err),
+                                 SC_OK);
+            for (uint32_t k = 0; k < draw[b]; ++k) /* each in its patch's bin */
+                assert_int_equal(sc_surface_bin(pb.patches[gpu[n_gpu + k].patch].flags, 0), (unsigned)b);
+            n_gpu += (int)draw[b];
+        }
+        assert_int_equal(n_gpu, n_cpu);
         qsort(gpu, (size_t)n_cpu, sizeof *gpu, cmp_sub);
         qsort(cpu, (size_t)n_cpu, sizeof *cpu, cmp_sub);
         int max_level_seen = 0;

@@ -3,22 +3,20 @@
 // tessellation factors of eq. 3.6–3.8 and, where they exceed the hardware limit, a split into
 // rectangular sub-patches (our compute-shader equivalent of the transform-feedback
 // pre-tessellation of Fig. 3.7: the output is the same — rectangles with their domain ranges).
-// Mirrors src/render/surface/estimate.c; the sub-patch list is appended with an atomic counter
-// that lives in the indirect draw command, so the tessellation pass draws exactly what was
-// written. Overflow is counted, never silently dropped: the host grows the list and reruns.
+// Mirrors src/render/surface/estimate.c; each bin of the sub-patch list is appended with an
+// atomic counter, so the tessellation pass draws exactly what was written. Overflow is counted,
+// never silently dropped: the host grows the bin and reruns.
 layout(local_size_x = 64) in;
 
 #include "surface/patch.glsl"
 
 layout(std430, binding = SC_SURFACE_BINDING_SUBPATCHES) buffer sc_sub_buf { sc_subpatch sc_subs[]; };
-// DrawArraysIndirectCommand {count, instanceCount, first, baseInstance} + needed total + the
-// number of patches culled against the view frustum.
+// Per bin (patch.glsl, SC_SURFACE_BINS) the sub-patches written and needed, and the number of
+// patches culled against the view frustum. Bin b's sub-patches occupy u_bin_first[b] onwards,
+// at most u_bin_capacity[b]: each bin is drawn by its own program (surface_renderer.c).
 layout(std430, binding = SC_SURFACE_BINDING_DRAW) buffer sc_draw_buf {
-    uint draw_count;
-    uint draw_instances;
-    uint draw_first;
-    uint draw_base_instance;
-    uint needed;
+    uint bin_count[SC_SURFACE_BINS];
+    uint bin_needed[SC_SURFACE_BINS];
     uint culled;
 };
 
@@ -28,7 +26,9 @@ uniform float u_pixels_per_segment;
 uniform float u_max_level;
 uniform bool u_pretessellate;
 uniform uint u_patch_count;
-uniform uint u_capacity;
+uniform uint u_bin_first[SC_SURFACE_BINS];
+uniform uint u_bin_capacity[SC_SURFACE_BINS];
+uniform bool u_fins;    // coverage AA: the patch may show a silhouette (its bin gets the fins)
 uniform bool u_no_cull; // draw patches outside the frustum too (the culling test's reference)
 
 // Screen area of the projected box. A convex solid projects onto its silhouette exactly twice
@@ -99,10 +99,12 @@ void main()
     }
     float fu = min(tu / float(ku), u_max_level), fv = min(tv / float(kv), u_max_level);
     uint n = uint(ku * kv);
-    uint first = atomicAdd(needed, n);
-    if (first + n > u_capacity)
-        return; // host sees needed > capacity, grows the list and reruns
-    atomicAdd(draw_count, n);
+    uint bin = sc_surface_bin(P.info.w, u_fins);
+    uint first = atomicAdd(bin_needed[bin], n);
+    if (first + n > u_bin_capacity[bin])
+        return; // host sees needed > capacity, grows the bin and reruns
+    atomicAdd(bin_count[bin], n);
+    first += u_bin_first[bin];
     for (int j = 0; j < kv; ++j)
         for (int i = 0; i < ku; ++i) {
             sc_subpatch s;

@@ -26,6 +26,17 @@ struct sc_subpatch {
 // trim/curve_words.glsl reads the trim words at SC_TRIM_WORDS_BINDING.
 #define SC_TRIM_WORDS_BINDING 7
 
+// Sub-patch bins, each drawn by its own tessellation program so that a program carries only the
+// code its patches need (llvmpipe runs both sides of every branch for a whole SIMD group, so
+// code skipped per patch still costs there): bit 0 trimmed (the trim classification), bit 1 in
+// coverage AA a possible silhouette (the geometry stage's fins). Mirrors sc_surface_bin in
+// src/render/surface/estimate.h.
+#define SC_SURFACE_BINS 4
+uint sc_surface_bin(uint flags, bool contour)
+{
+    return ((flags & 2u) != 0u ? 1u : 0u) | (contour ? 2u : 0u);
+}
+
 layout(std430, binding = SC_SURFACE_BINDING_PATCHES) readonly buffer sc_patches_buf { sc_gpu_patch sc_patches[]; };
 layout(std430, binding = SC_SURFACE_BINDING_POINTS) readonly buffer sc_points_buf { vec4 sc_patch_points[]; };
 

@@ -9,6 +9,7 @@
 //   SC_TRIM_METHOD  0 kd-tree (ours), 1 SF2009 double-binary, 2 curve list   (Table 3.3)
 //   SC_AA_MODE      0 none, 1 coverage (§3.5.4), 2 supersampled trim classification ss:k
 //   SC_AA_SAMPLES   k for ss:k (k x k samples over the pixel's footprint in the domain)
+//   SC_TRIMMED      1: the bin of trimmed patches (render/surface/estimate.h), 0: no trim code
 
 #include "surface/patch.glsl"
 #include "common/fragment_interface.glsl"
@@ -71,8 +72,9 @@ void main()
 #if SC_AA_MODE == 1
     coverage = sc_silhouette_coverage(vtx.edge, gl_FragCoord.xy, u_coverage_table);
 #endif
-    if ((vtx.flags & 2u) != 0u)
-        coverage *= trim_coverage(sc_trim_face_offset[vtx.face], vtx.uv, J); // independent edges: product
+#if SC_TRIMMED
+    coverage *= trim_coverage(sc_trim_face_offset[vtx.face], vtx.uv, J); // independent edges: product
+#endif
     if (coverage <= 0.0)
         discard;
     sc_position = vtx.position;

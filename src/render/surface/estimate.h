@@ -20,6 +20,19 @@ typedef struct sc_subpatch {
     float tess_u, tess_v;
 } sc_subpatch;
 
+/* Sub-patch bins (shaders/surface/patch.glsl), each drawn by its own tessellation program so
+ * that a program carries only the code its patches need: llvmpipe executes both sides of every
+ * branch for a whole SIMD group, so trim code skipped per patch by a flag still cost there
+ * (bench aa, sphere sample, untrimmed, 128², CPU time per frame, two runs on the loaded 2-core
+ * machine: --aa coverage 17.5 ms with a per-patch flag test, 6.3 ms with bins; --aa none 4.8 ms
+ * and 3.1 ms; images identical). Bit 0: trimmed (the face's trim classification); bit 1: coverage AA and a
+ * possible silhouette (the geometry stage's fins). */
+enum { SC_SURFACE_BINS = 4 };
+static inline unsigned sc_surface_bin(uint32_t flags, int contour)
+{
+    return ((flags & 2u) ? 1u : 0u) | (contour ? 2u : 0u);
+}
+
 /* Area in pixels of the convex hull of the 8 projected OBB corners (what Schmalstieg–Tobler's
  * silhouette lookup computes). mvp is column-major (GL), applied to recentred positions.
  * *culled = 1 when all corners are outside one clip plane. A box crossing the eye plane is

@@ -26,10 +26,10 @@ enum {
     COVERAGE_UNIT = 8 /* above the G-buffer's units 0..5 used by compositing */
 };
 
-/* Indirect draw command + the count the estimation needed + the patches it culled
+/* Per bin the sub-patches written and needed, and the patches culled
  * (shaders/surface/estimate.comp.glsl). */
 typedef struct draw_record {
-    uint32_t count, instances, first, base_instance, needed, culled;
+    uint32_t count[SC_SURFACE_BINS], needed[SC_SURFACE_BINS], culled;
 } draw_record;
 
 struct sc_surface_renderer {
@@ -38,12 +38,17 @@ struct sc_surface_renderer {
     double origin[3];
     int n_patches;
     int max_level;
-    size_t subpatch_capacity, subpatch_max;
-    /* Sub-patches per tessellation draw; 0: one indirect draw for the whole list. */
+    /* Capacity of each bin of the sub-patch list (bins follow each other in the buffer) and the
+     * most one SSBO holds. */
+    size_t bin_capacity[SC_SURFACE_BINS], subpatch_max;
+    /* Sub-patches per tessellation draw; 0: one draw per bin. */
     uint32_t draw_batch;
     sc_gpu_buffer patches, points, subpatches, draw, trim_words, trim_faces, face_colors;
     sc_gpu_texture coverage;
-    GLuint estimate_program, tess_program, vao;
+    GLuint estimate_program, vao;
+    GLuint tess_program[SC_SURFACE_BINS]; /* per bin, compiled when the bin is first drawn */
+    sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT + 4];
+    char define_values[4][8];
     sc_gpu_timer *timer;
 };
 
@@ -58,8 +63,9 @@ void sc_surface_renderer_destroy(sc_surface_renderer *r)
     sc_gpu_texture_destroy(&r->coverage);
     if (r->estimate_program)
         glDeleteProgram(r->estimate_program);
-    if (r->tess_program)
-        glDeleteProgram(r->tess_program);
+    for (int b = 0; b < SC_SURFACE_BINS; ++b)
+        if (r->tess_program[b])
+            glDeleteProgram(r->tess_program[b]);
     if (r->vao)
         glDeleteVertexArrays(1, &r->vao);
     sc_gpu_timer_destroy(r->timer);
@@ -132,31 +138,43 @@ static sc_status upload_coverage_table(sc_surface_renderer *r, sc_error *err)
     return st;
 }
 
+static int aa_mode(const sc_surface_renderer *r)
+{
+    return r->desc.aa == SC_AA_COVERAGE ? 1 : r->desc.aa == SC_AA_SUPERSAMPLE ? 2 : 0;
+}
+
+/* The estimation program, and the defines of the tessellation programs (the frame's A-buffer
+ * variant, trim method, AA mode and samples; SC_TRIMMED is set per bin). */
 static sc_status compile(sc_surface_renderer *r, const sc_frame *frame, sc_error *err)
 {
-    sc_status st = sc_shader_program_create(&(sc_program_desc){.compute = "surface/estimate.comp.glsl"},
-                                            &r->estimate_program, err);
-    if (st != SC_OK)
-        return st;
-    char method[8], aa[8], samples[8];
-    snprintf(method, sizeof method, "%d", (int)r->desc.trim);
-    int aa_mode = r->desc.aa == SC_AA_COVERAGE ? 1 : r->desc.aa == SC_AA_SUPERSAMPLE ? 2 : 0;
-    snprintf(aa, sizeof aa, "%d", aa_mode);
-    snprintf(samples, sizeof samples, "%d", r->desc.aa_samples);
-    sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT + 3];
-    sc_frame_shader_defines(frame, defines);
-    defines[SC_ABUFFER_DEFINE_COUNT] = (sc_shader_define){"SC_TRIM_METHOD", method};
-    defines[SC_ABUFFER_DEFINE_COUNT + 1] = (sc_shader_define){"SC_AA_MODE", aa};
-    defines[SC_ABUFFER_DEFINE_COUNT + 2] = (sc_shader_define){"SC_AA_SAMPLES", samples};
+    snprintf(r->define_values[0], sizeof r->define_values[0], "%d", (int)r->desc.trim);
+    snprintf(r->define_values[1], sizeof r->define_values[1], "%d", aa_mode(r));
+    snprintf(r->define_values[2], sizeof r->define_values[2], "%d", r->desc.aa_samples);
+    sc_frame_shader_defines(frame, r->defines);
+    r->defines[SC_ABUFFER_DEFINE_COUNT] = (sc_shader_define){"SC_TRIM_METHOD", r->define_values[0]};
+    r->defines[SC_ABUFFER_DEFINE_COUNT + 1] = (sc_shader_define){"SC_AA_MODE", r->define_values[1]};
+    r->defines[SC_ABUFFER_DEFINE_COUNT + 2] = (sc_shader_define){"SC_AA_SAMPLES", r->define_values[2]};
+    return sc_shader_program_create(&(sc_program_desc){.compute = "surface/estimate.comp.glsl"},
+                                    &r->estimate_program, err);
+}
+
+/* The tessellation program of bin b (estimate.h): trim code only for trimmed patches, the
+ * geometry stage's silhouette fins only where a silhouette is possible. */
+static sc_status bin_program(sc_surface_renderer *r, unsigned b, sc_error *err)
+{
+    if (r->tess_program[b])
+        return SC_OK;
+    snprintf(r->define_values[3], sizeof r->define_values[3], "%u", b & 1u);
+    r->defines[SC_ABUFFER_DEFINE_COUNT + 3] = (sc_shader_define){"SC_TRIMMED", r->define_values[3]};
     return sc_shader_program_create(
         &(sc_program_desc){.vertex = "surface/surface.vert.glsl",
                            .tess_control = "surface/surface.tesc.glsl",
                            .tess_eval = "surface/surface.tese.glsl",
                            /* coverage AA: one-pixel fins along silhouettes (surface.geom.glsl) */
-                           .geometry = aa_mode == 1 ? "surface/surface.geom.glsl" : NULL,
+                           .geometry = (b & 2u) ? "surface/surface.geom.glsl" : NULL,
                            .fragment = "surface/surface.frag.glsl",
-                           .compose = {.defines = defines, .define_count = SC_ABUFFER_DEFINE_COUNT + 3}},
-        &r->tess_program, err);
+                           .compose = {.defines = r->defines, .define_count = SC_ABUFFER_DEFINE_COUNT + 4}},
+        &r->tess_program[b], err);
 }
 
 sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *model,
@@ -200,6 +218,9 @@ sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *mode
         return st;
     }
     memcpy(r->origin, pb.origin, sizeof r->origin);
+    unsigned bins_used = 0;
+    for (int i = 0; i < pb.n_patches; ++i)
+        bins_used |= 1u << sc_surface_bin(pb.patches[i].flags, r->desc.aa == SC_AA_COVERAGE);
     r->n_patches = pb.n_patches;
     r->stats.patches = pb.n_patches;
     r->stats.patch_bytes = sizeof(sc_gpu_patch) * (size_t)pb.n_patches + 16 * pb.n_points;
@@ -209,9 +230,13 @@ sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *mode
     if (st == SC_OK)
         st = sc_gpu_buffer_create(&r->points, n_point_bytes, pb.n_points ? pb.points : NULL, err);
     sc_patch_buffer_free(&pb);
-    r->subpatch_capacity = r->desc.subpatch_budget ? r->desc.subpatch_budget : 4 * (size_t)(r->n_patches + 1);
+    /* the initial budget split over the bins; a bin that overflows grows alone */
+    size_t budget = r->desc.subpatch_budget ? r->desc.subpatch_budget : 4 * (size_t)(r->n_patches + 1);
+    for (int b = 0; b < SC_SURFACE_BINS; ++b)
+        r->bin_capacity[b] = budget / SC_SURFACE_BINS + 1;
     if (st == SC_OK)
-        st = sc_gpu_buffer_create(&r->subpatches, r->subpatch_capacity * sizeof(sc_subpatch), NULL, err);
+        st =
+            sc_gpu_buffer_create(&r->subpatches, (budget + SC_SURFACE_BINS) * sizeof(sc_subpatch), NULL, err);
     if (st == SC_OK)
         st = sc_gpu_buffer_create(&r->draw, sizeof(draw_record), NULL, err);
     if (st == SC_OK)
@@ -222,6 +247,11 @@ sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *mode
         st = upload_coverage_table(r, err);
     if (st == SC_OK)
         st = compile(r, frame, err);
+    /* the bins the model's patches can fall into, compiled now so that a shader error shows at
+     * creation (bins a view never needs are not compiled) */
+    for (int b = 0; st == SC_OK && b < SC_SURFACE_BINS; ++b)
+        if (bins_used >> b & 1)
+            st = bin_program(r, (unsigned)b, err);
     if (st == SC_OK)
         st = sc_gpu_timer_create(2, &r->timer, err);
     if (st != SC_OK) {
@@ -233,15 +263,27 @@ sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *mode
     return SC_OK;
 }
 
-/* Estimation pass; grows the sub-patch list until everything the view needs fits. */
-static sc_status estimate(sc_surface_renderer *r, const float mvp[16], int width, int height, uint32_t *drawn,
-                          sc_error *err)
+/* First slot of each bin in the sub-patch list. */
+static void bin_first(const sc_surface_renderer *r, GLuint first[SC_SURFACE_BINS])
+{
+    size_t at = 0;
+    for (int b = 0; b < SC_SURFACE_BINS; ++b)
+        first[b] = (GLuint)at, at += r->bin_capacity[b];
+}
+
+/* Estimation pass; grows the bins of the sub-patch list until everything the view needs fits. */
+static sc_status estimate(sc_surface_renderer *r, const float mvp[16], int width, int height,
+                          uint32_t drawn[SC_SURFACE_BINS], sc_error *err)
 {
     for (int attempt = 0;; ++attempt) {
-        const draw_record zero = {0, 1, 0, 0, 0, 0};
+        const draw_record zero = {{0}, {0}, 0};
         sc_status st = sc_gpu_buffer_upload(&r->draw, 0, sizeof zero, &zero, err);
         if (st != SC_OK)
             return st;
+        GLuint first[SC_SURFACE_BINS], capacity[SC_SURFACE_BINS];
+        bin_first(r, first);
+        for (int b = 0; b < SC_SURFACE_BINS; ++b)
+            capacity[b] = (GLuint)r->bin_capacity[b];
         glUseProgram(r->estimate_program);
         GLuint p = r->estimate_program;
         glUniformMatrix4fv(glGetUniformLocation(p, "u_mvp"), 1, GL_FALSE, mvp);
@@ -250,7 +292,9 @@ static sc_status estimate(sc_surface_renderer *r, const float mvp[16], int width
         glUniform1f(glGetUniformLocation(p, "u_max_level"), (float)r->max_level);
         glUniform1i(glGetUniformLocation(p, "u_pretessellate"), !r->desc.single_pass);
         glUniform1ui(glGetUniformLocation(p, "u_patch_count"), (GLuint)r->n_patches);
-        glUniform1ui(glGetUniformLocation(p, "u_capacity"), (GLuint)r->subpatch_capacity);
+        glUniform1uiv(glGetUniformLocation(p, "u_bin_first"), SC_SURFACE_BINS, first);
+        glUniform1uiv(glGetUniformLocation(p, "u_bin_capacity"), SC_SURFACE_BINS, capacity);
+        glUniform1i(glGetUniformLocation(p, "u_fins"), aa_mode(r) == 1);
         glUniform1i(glGetUniformLocation(p, "u_no_cull"), r->desc.no_cull != 0);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_PATCHES, r->patches.id);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_POINTS, r->points.id);
@@ -263,22 +307,31 @@ static sc_status estimate(sc_surface_renderer *r, const float mvp[16], int width
         st = sc_gpu_buffer_read(&r->draw, 0, sizeof rec, &rec, err);
         if (st != SC_OK)
             return st;
-        if (rec.needed <= r->subpatch_capacity) {
-            *drawn = rec.count;
+        int overflow = 0;
+        size_t total = 0;
+        for (int b = 0; b < SC_SURFACE_BINS; ++b) {
+            overflow |= rec.needed[b] > r->bin_capacity[b];
+            total +=
+                rec.needed[b] > r->bin_capacity[b] ? rec.needed[b] + rec.needed[b] / 4 : r->bin_capacity[b];
+        }
+        if (!overflow) {
+            memcpy(drawn, rec.count, sizeof rec.count);
             r->stats.culled = rec.culled;
             return SC_OK;
         }
-        /* Overflow: grow to what this view needs (plus slack for small camera moves) and rerun. */
-        size_t want = (size_t)rec.needed + rec.needed / 4;
-        if (want > r->subpatch_max || attempt >= 3)
+        /* Overflow: grow the bins that overflowed to what this view needs (plus slack for small
+         * camera moves) and rerun. */
+        if (total > r->subpatch_max || attempt >= 3)
             return sc_error_set(err, SC_ERR_BUDGET, NULL, 0, -1,
-                                "estimation needs %u sub-patches, more than one SSBO holds (%zu)", rec.needed,
+                                "estimation needs %zu sub-patches, more than one SSBO holds (%zu)", total,
                                 r->subpatch_max);
+        for (int b = 0; b < SC_SURFACE_BINS; ++b)
+            if (rec.needed[b] > r->bin_capacity[b])
+                r->bin_capacity[b] = (size_t)rec.needed[b] + rec.needed[b] / 4;
         sc_gpu_buffer_destroy(&r->subpatches);
-        st = sc_gpu_buffer_create(&r->subpatches, want * sizeof(sc_subpatch), NULL, err);
+        st = sc_gpu_buffer_create(&r->subpatches, total * sizeof(sc_subpatch), NULL, err);
         if (st != SC_OK)
             return st;
-        r->subpatch_capacity = want;
         r->stats.subpatch_grows++;
     }
 }
@@ -291,23 +344,21 @@ sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_err
     const sc_gbuffer *gb = sc_frame_gbuffer(frame);
     float mv[16], mvp[16]; /* double-precision composition with the recentring offset */
     sc_camera_gl_matrices(sc_frame_camera(frame), r->origin, mv, mvp);
-    uint32_t drawn = 0;
+    uint32_t drawn[SC_SURFACE_BINS] = {0};
     sc_gpu_timer_begin(r->timer, 0);
-    sc_status st = estimate(r, mvp, gb->width, gb->height, &drawn, err);
+    sc_status st = estimate(r, mvp, gb->width, gb->height, drawn, err);
     sc_gpu_timer_end(r->timer, 0);
     if (st != SC_OK)
         return st;
-    r->stats.subpatches = drawn;
+    r->stats.subpatches = 0;
+    for (int b = 0; b < SC_SURFACE_BINS; ++b) {
+        r->stats.subpatches += drawn[b];
+        if (drawn[b] && (st = bin_program(r, (unsigned)b, err)) != SC_OK)
+            return st;
+    }
     /* the estimation pass bound its own program; restore the G-buffer target state */
     sc_gbuffer_bind(gb);
     sc_gpu_timer_begin(r->timer, 1);
-    GLuint p = r->tess_program;
-    glUseProgram(p);
-    glUniformMatrix4fv(glGetUniformLocation(p, "u_mvp"), 1, GL_FALSE, mvp);
-    glUniformMatrix4fv(glGetUniformLocation(p, "u_model_view"), 1, GL_FALSE, mv);
-    glUniform1i(glGetUniformLocation(p, "u_coverage_table"), COVERAGE_UNIT);
-    glUniform1i(glGetUniformLocation(p, "u_object_id"), r->desc.object_id);
-    glUniform2f(glGetUniformLocation(p, "u_viewport"), (float)gb->width, (float)gb->height);
     glBindTextureUnit(COVERAGE_UNIT, r->coverage.id);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_PATCHES, r->patches.id);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_POINTS, r->points.id);
@@ -317,14 +368,24 @@ sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_err
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_FACE_COLORS, r->face_colors.id);
     glPatchParameteri(GL_PATCH_VERTICES, 1);
     glBindVertexArray(r->vao);
-    glBindBuffer(GL_DRAW_INDIRECT_BUFFER, r->draw.id);
-    if (r->draw_batch == 0)
-        glDrawArraysIndirect(GL_PATCHES, 0);
-    else /* the count is known on the host: the estimation read it back */
-        for (uint32_t first = 0; first < drawn; first += r->draw_batch)
-            glDrawArrays(GL_PATCHES, (GLint)first,
-                         (GLsizei)(drawn - first < r->draw_batch ? drawn - first : r->draw_batch));
-    glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
+    GLuint first[SC_SURFACE_BINS];
+    bin_first(r, first);
+    /* the counts are known on the host: the estimation read them back */
+    for (int b = 0; b < SC_SURFACE_BINS; ++b) {
+        if (!drawn[b])
+            continue;
+        GLuint p = r->tess_program[b];
+        glUseProgram(p);
+        glUniformMatrix4fv(glGetUniformLocation(p, "u_mvp"), 1, GL_FALSE, mvp);
+        glUniformMatrix4fv(glGetUniformLocation(p, "u_model_view"), 1, GL_FALSE, mv);
+        glUniform1i(glGetUniformLocation(p, "u_coverage_table"), COVERAGE_UNIT);
+        glUniform1i(glGetUniformLocation(p, "u_object_id"), r->desc.object_id);
+        glUniform2f(glGetUniformLocation(p, "u_viewport"), (float)gb->width, (float)gb->height);
+        const uint32_t batch = r->draw_batch ? r->draw_batch : drawn[b];
+        for (uint32_t k = 0; k < drawn[b]; k += batch)
+            glDrawArrays(GL_PATCHES, (GLint)(first[b] + k),
+                         (GLsizei)(drawn[b] - k < batch ? drawn[b] - k : batch));
+    }
     glBindVertexArray(0);
     sc_gpu_timer_end(r->timer, 1);
     r->stats.estimate_ms = sc_gpu_timer_ms(r->timer, 0);

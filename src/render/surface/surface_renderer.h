@@ -2,7 +2,9 @@
  *
  *   estimation  compute pass: OBB screen area per patch, tessellation factors (eq. 3.6–3.8),
  *               split into sub-patches where the level exceeds GL_MAX_TESS_GEN_LEVEL (§3.6.1);
- *               the sub-patch list is an indirect draw, grown and re-run when it overflows
+ *               the sub-patch list has one bin per program (estimate.h: trimmed or not, fins or
+ *               not), each grown and the pass re-run when it overflows; the counts are read back
+ *               and each bin drawn by its own program
  *   tessellation Horner evaluation per tessellated vertex; per fragment trimming (Alg. 3.1) and
  *               coverage (§3.5.4); covered → G-buffer, partial → A-buffer, trimmed → discarded
  * The compositing pass (crack filling, §3.6.3) belongs to the frame (render/surface/crackfill).
