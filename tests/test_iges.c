@@ -2,6 +2,7 @@
  * generated from entity lists, so pointers and line counts are right unless a test breaks them
  * on purpose) and checks the imported geometry against closed forms, or checks that broken
  * input is rejected with the file, line and entity named. */
+#include "support/iges_gen.h"
 #include "support/test_util.h"
 
 #include "io/iges.h"
@@ -15,97 +16,6 @@
 #include <string.h>
 #include <unistd.h>
 
-/* --- writing IGES files --------------------------------------------------------------------- */
-
-typedef struct ent {
-    int type;
-    const char *params; /* full parameter data "type,...;"; pointers are DE numbers 2k+1 */
-    int form;
-    int transform; /* DE number of a 124, 0 = none */
-    int color;
-} ent;
-
-typedef struct text {
-    char *s;
-    size_t n, cap;
-} text;
-
-static void put(text *t, const char *s, size_t n)
-{
-    if (t->n + n + 1 > t->cap) {
-        t->cap = 2 * (t->n + n + 1);
-        t->s = realloc(t->s, t->cap);
-    }
-    memcpy(t->s + t->n, s, n);
-    t->n += n;
-    t->s[t->n] = '\0';
-}
-
-/* One record: data padded to `width` columns, then the section letter and sequence number. */
-static void record(text *t, const char *data, size_t len, size_t width, char sec, int seq, const char *eol)
-{
-    char line[96];
-    memset(line, ' ', 80);
-    memcpy(line, data, len);
-    (void)width;
-    snprintf(line + 72, 9, "%c%7d", sec, seq);
-    put(t, line, 80);
-    put(t, eol, strlen(eol));
-}
-
-/* S(u,v) = (4u, 2v, uv) on [0,1]^2, the bilinear patch most tests use. */
-#define GOOD_SURFACE                                                                                         \
-    "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,0.,4.,2.,1.,0.,1.,0." \
-    ",1.;"
-
-static const char *default_global =
-    "1H,,1H;,4Htest,8Htest.igs,3Hgen,3Hgen,32,38,6,308,15,4Htest,1.0,2,2HMM,1,"
-    "1.0,15H20261213.000000,1E-6,100.0,4Hauth,4Horgn,11,0,15H20261213.000000;";
-
-/* The whole file text; eol "\n", "\r\n" or "" (one 80-column stream). */
-static char *iges_text(const ent *e, int n, const char *global, const char *eol)
-{
-    text t = {0};
-    record(&t, "splinecast test", 15, 72, 'S', 1, eol);
-    size_t gl = strlen(global);
-    int g = 0;
-    for (size_t i = 0; i < gl; i += 72)
-        record(&t, global + i, gl - i < 72 ? gl - i : 72, 72, 'G', ++g, eol);
-    int pline = 1;
-    int *start = calloc((size_t)n, sizeof(int)), *count = calloc((size_t)n, sizeof(int));
-    for (int k = 0; k < n; ++k) {
-        size_t len = strlen(e[k].params);
-        start[k] = pline;
-        count[k] = (int)((len + 63) / 64);
-        pline += count[k];
-    }
-    for (int k = 0; k < n; ++k) {
-        char d[200];
-        snprintf(d, sizeof d, "%8d%8d%8d%8d%8d%8d%8d%8d%8s", e[k].type, start[k], 0, 0, 0, 0, e[k].transform,
-                 0, "00000000");
-        record(&t, d, 72, 72, 'D', 2 * k + 1, eol);
-        snprintf(d, sizeof d, "%8d%8d%8d%8d%8d%8s%8s%8s%8d", e[k].type, 0, e[k].color, count[k], e[k].form,
-                 "", "", "", 0);
-        record(&t, d, 72, 72, 'D', 2 * k + 2, eol);
-    }
-    int seq = 0;
-    for (int k = 0; k < n; ++k) {
-        size_t len = strlen(e[k].params);
-        for (size_t i = 0; i < len; i += 64) {
-            char p[80];
-            memset(p, ' ', 72);
-            memcpy(p, e[k].params + i, len - i < 64 ? len - i : 64);
-            snprintf(p + 64, 9, "%8d", 2 * k + 1);
-            record(&t, p, 72, 72, 'P', ++seq, eol);
-        }
-    }
-    char tt[80];
-    snprintf(tt, sizeof tt, "S%7dG%7dD%7dP%7d", 1, g, 2 * n, seq);
-    record(&t, tt, strlen(tt), 72, 'T', 1, eol);
-    free(start), free(count);
-    return t.s;
-}
-
 static char tmp_path[64];
 
 static const char *write_tmp(const char *s, size_t n)
@@ -118,10 +28,10 @@ static const char *write_tmp(const char *s, size_t n)
     return tmp_path;
 }
 
-static sc_status read_entities_opt(const ent *e, int n, const char *eol, const sc_iges_options *opt,
-                                   sc_model *m, sc_error *err)
+static sc_status read_entities_opt(const sc_test_iges_ent *e, int n, const char *eol,
+                                   const sc_iges_options *opt, sc_model *m, sc_error *err)
 {
-    char *s = iges_text(e, n, default_global, eol);
+    char *s = sc_test_iges_text(e, n, sc_test_iges_global, eol);
     const char *path = write_tmp(s, strlen(s));
     free(s);
     sc_status r = sc_iges_read(path, opt, m, err);
@@ -130,7 +40,7 @@ static sc_status read_entities_opt(const ent *e, int n, const char *eol, const s
 }
 
 /* Strict: most tests look at the error of the first bad entity, not at skips. */
-static sc_status read_entities(const ent *e, int n, const char *eol, sc_model *m, sc_error *err,
+static sc_status read_entities(const sc_test_iges_ent *e, int n, const char *eol, sc_model *m, sc_error *err,
                                sc_iges_stats *st)
 {
     return read_entities_opt(e, n, eol, &(sc_iges_options){.stats = st, .strict = 1}, m, err);
@@ -170,7 +80,7 @@ static void test_arc_parameter_map(void **state)
 static void test_revolution_face(void **state)
 {
     (void)state;
-    const ent e[] = {
+    const sc_test_iges_ent e[] = {
         {110, "110,0.,0.,0.,0.,0.,1.;"},        /* 1 axis */
         {110, "110,2.,0.,0.,2.,0.,3.;"},        /* 3 generatrix */
         {120, "120,1,3,0.,6.283185307179586;"}, /* 5 */
@@ -233,7 +143,7 @@ static void test_revolution_face(void **state)
 static void test_bspline_trimmed_face(void **state)
 {
     (void)state;
-    const ent e[] = {
+    const sc_test_iges_ent e[] = {
         {128, "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,0.,4.,2.,"
               "1.,0.,1.,0.,1.;"}, /* 1: S(u,v) = (4u, 2v, uv) */
         /* 3: pcurve (0.1,0.1)-(1.7,0.1) on [0,1], used only on [0,0.5]: (0.1,0.1)-(0.9,0.1) */
@@ -281,7 +191,7 @@ static void test_bspline_trimmed_face(void **state)
 static void test_bspline_surface_subrange(void **state)
 {
     (void)state;
-    const ent e[] = {
+    const sc_test_iges_ent e[] = {
         {128, "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,0.,4.,2.,"
               "1.,0.25,0.75,0.,0.5;"},
     };
@@ -312,7 +222,7 @@ static void test_bspline_surface_subrange(void **state)
 static void test_curves_only(void **state)
 {
     (void)state;
-    const ent e[] = {
+    const sc_test_iges_ent e[] = {
         {100, "100,0.,0.,0.,1.,0.,0.,1.;"},
         {110, "110,0.,0.,0.,1.,1.,1.;"},
         {116, "116,1.,2.,3.;"},
@@ -325,9 +235,9 @@ static void test_curves_only(void **state)
 }
 
 /* Opens a generated file for the internal curve converters. */
-static void open_entities(const ent *e, int n, iges_file *f, sc_error *err)
+static void open_entities(const sc_test_iges_ent *e, int n, iges_file *f, sc_error *err)
 {
-    char *s = iges_text(e, n, default_global, "\n");
+    char *s = sc_test_iges_text(e, n, sc_test_iges_global, "\n");
     const char *path = write_tmp(s, strlen(s));
     free(s);
     if (iges_file_open(f, path, err) != SC_OK)
@@ -343,7 +253,7 @@ static void open_entities(const ent *e, int n, iges_file *f, sc_error *err)
 static void test_spline_and_conic_curves(void **state)
 {
     (void)state;
-    const ent e[] = {
+    const sc_test_iges_ent e[] = {
         /* two segments on [0,2] and [2,3]; x = 1 + t - s^2 ..., continuous at t = 2 */
         {112, "112,3,2,3,2,0.,2.,3.,1.,1.,-1.,0.5,0.,2.,0.,-1.,3.,0.,0.,1.,"
               "3.,-1.,2.,0.,-4.,2.,0.,0.,11.,0.,3.,0.;"},
@@ -395,9 +305,9 @@ static void test_spline_and_conic_curves(void **state)
 static void test_line_ends(void **state)
 {
     (void)state;
-    const ent e[] = {{128,
-                      "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,"
-                      "0.,4.,2.,1.,0.,1.,0.,1.;"}};
+    const sc_test_iges_ent e[] = {
+        {128, "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,"
+              "0.,4.,2.,1.,0.,1.,0.,1.;"}};
     const char *eols[3] = {"\n", "\r\n", ""};
     double ref[12];
     for (int k = 0; k < 3; ++k) {
@@ -424,11 +334,11 @@ static void test_hollerith_and_numbers(void **state)
     /* Parameter delimiter '/', record delimiter '#'; the file name holds both and ','. */
     const char *global = "1H//1H#/4Htest/9Ha/b#c,d;e/3Hgen/3Hgen/32/38/6/308/15/4Htest/1.0/1/2HIN/1/1.0/"
                          "15H20261213.000000/1E-6/100.0/4Hauth/4Horgn/11/0/15H20261213.000000#";
-    const ent e[] = {
+    const sc_test_iges_ent e[] = {
         {406, "406/2/1/7Hx/y#z,w/3H a #comment with / and # and 4H"},
         {116, "116/1.5D0/ -2.5 d-1 /3.E+1# trailing words"},
     };
-    char *s = iges_text(e, 2, global, "\n");
+    char *s = sc_test_iges_text(e, 2, global, "\n");
     const char *path = write_tmp(s, strlen(s));
     free(s);
     iges_file f;
@@ -462,7 +372,7 @@ static void test_hollerith_and_numbers(void **state)
 static void test_transform_and_subfigure(void **state)
 {
     (void)state;
-    const ent e[] = {
+    const sc_test_iges_ent e[] = {
         {124, "124,0.,-1.,0.,1.,1.,0.,0.,0.,0.,0.,1.,0.;"}, /* 1: rotate 90 deg about z, move x+1 */
         {128,
          "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,0.,4.,2.,"
@@ -490,10 +400,10 @@ static void test_transform_and_subfigure(void **state)
 static void test_model_load(void **state)
 {
     (void)state;
-    const ent e[] = {{128,
-                      "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,"
-                      "0.,4.,2.,1.,0.,1.,0.,1.;"}};
-    char *s = iges_text(e, 1, default_global, "\n");
+    const sc_test_iges_ent e[] = {
+        {128, "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,"
+              "0.,4.,2.,1.,0.,1.,0.,1.;"}};
+    char *s = sc_test_iges_text(e, 1, sc_test_iges_global, "\n");
     char path[64];
     snprintf(path, sizeof path, "/tmp/sc_test_iges_%d.IGS", (int)getpid());
     FILE *fp = fopen(path, "wb");
@@ -521,7 +431,7 @@ static void test_model_load(void **state)
 static void test_colour(void **state)
 {
     (void)state;
-    const ent e[] = {
+    const sc_test_iges_ent e[] = {
         {314, "314,50.,25.,100.;"},
         {128,
          "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,0.,4.,2.,"
@@ -547,7 +457,7 @@ static void test_colour(void **state)
 
 /* --- bad input ------------------------------------------------------------------------------ */
 
-static void expect_error(const ent *e, int n, int entity, const char *needle)
+static void expect_error(const sc_test_iges_ent *e, int n, int entity, const char *needle)
 {
     sc_model m;
     sc_error err = {0};
@@ -562,41 +472,42 @@ static void expect_error(const ent *e, int n, int entity, const char *needle)
 static void test_bad_pointers_and_cycles(void **state)
 {
     (void)state;
-    const ent dangling[] = {{144, "144,999,1,0,0;"}};
+    const sc_test_iges_ent dangling[] = {{144, "144,999,1,0,0;"}};
     expect_error(dangling, 1, 1, "pointer 999");
-    const ent even[] = {{110, "110,0.,0.,0.,1.,0.,0.;"},
-                        {102, "102,1,2;"},
-                        {142, "142,0,0,0,3,2;"},
-                        {128,
-                         "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,"
-                         "2.,0.,4.,2.,1.,0.,1.,0.,1.;"},
-                        {144, "144,7,1,0,5;"}};
+    const sc_test_iges_ent even[] = {
+        {110, "110,0.,0.,0.,1.,0.,0.;"},
+        {102, "102,1,2;"},
+        {142, "142,0,0,0,3,2;"},
+        {128, "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,"
+              "2.,0.,4.,2.,1.,0.,1.,0.,1.;"},
+        {144, "144,7,1,0,5;"}};
     expect_error(even, 5, 3, "pointer 2");
     /* A composite curve containing itself, and a transform referring to itself. */
-    const ent self_curve[] = {
+    const sc_test_iges_ent self_curve[] = {
         {128, "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,0.,4.,2.,"
               "1.,0.,1.,0.,1.;"},
         {102, "102,1,3;"},
         {142, "142,0,1,3,0,1;"},
         {144, "144,1,1,0,5;"}};
     expect_error(self_curve, 4, 3, "cycle");
-    const ent self_transform[] = {{124, "124,1.,0.,0.,0.,0.,1.,0.,0.,0.,0.,1.,0.;", 0, 1},
-                                  {128,
-                                   "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,"
-                                   "0.,0.,2.,0.,4.,2.,1.,0.,1.,0.,1.;",
-                                   0, 1}};
+    const sc_test_iges_ent self_transform[] = {
+        {124, "124,1.,0.,0.,0.,0.,1.,0.,0.,0.,0.,1.,0.;", 0, 1},
+        {128,
+         "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,"
+         "0.,0.,2.,0.,4.,2.,1.,0.,1.,0.,1.;",
+         0, 1}};
     expect_error(self_transform, 2, 1, "cycle");
     /* Absurd counts must not allocate or read past the data. */
-    const ent huge[] = {{126, "126,2000000000,3,0,0,1,0,0.,1.;"}};
+    const sc_test_iges_ent huge[] = {{126, "126,2000000000,3,0,0,1,0,0.,1.;"}};
     sc_model m;
     sc_error err = {0};
     assert_int_equal(read_entities(huge, 1, "\n", &m, &err, NULL), SC_OK); /* a lone curve is not read */
     sc_model_free(&m);
-    const ent huge_face[] = {{128, "128,2000000000,3,3,3,0,0,1,0,0,0.,1.;"}};
+    const sc_test_iges_ent huge_face[] = {{128, "128,2000000000,3,3,3,0,0,1,0,0,0.,1.;"}};
     expect_error(huge_face, 1, 1, "do not fit");
-    const ent knots[] = {{128,
-                          "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,0.5,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,"
-                          "2.,0.,4.,2.,1.,0.,1.,0.,1.;"}};
+    const sc_test_iges_ent knots[] = {
+        {128, "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,0.5,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,"
+              "2.,0.,4.,2.,1.,0.,1.,0.,1.;"}};
     read_entities(knots, 1, "\n", &m, &err, NULL);
     sc_model_free(&m);
     assert_int_equal(err.status, SC_ERR_INVALID);
@@ -609,7 +520,7 @@ static void test_bad_pointers_and_cycles(void **state)
 static void test_truncated_and_flipped(void **state)
 {
     (void)state;
-    const ent e[] = {
+    const sc_test_iges_ent e[] = {
         {110, "110,0.,0.,0.,0.,0.,1.;"},
         {110, "110,2.,0.,0.,2.,0.,3.;"},
         {120, "120,1,3,0.,3.14159265358979;"},
@@ -621,7 +532,7 @@ static void test_truncated_and_flipped(void **state)
         {142, "142,1,5,15,0,1;"},
         {144, "144,5,1,0,17;"},
     };
-    char *s = iges_text(e, 10, default_global, "\n");
+    char *s = sc_test_iges_text(e, 10, sc_test_iges_global, "\n");
     size_t n = strlen(s);
     const uint64_t seed = 99;
     sc_rng rng = {seed};
@@ -682,7 +593,7 @@ static void test_truncated_and_flipped(void **state)
  * (144) is entity 25 or, with extra == NULL, entity 23. */
 static sc_status read_model_space_face(const char *extra, const char *loop, sc_model *m, sc_error *err)
 {
-    ent e[] = {
+    sc_test_iges_ent e[] = {
         {128, "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,2.,0.,4.,2.,"
               "1.,0.,1.,0.,1.;"},
         {110, "110,0.4,0.2,0.01,3.6,0.2,0.09;"}, /* 3: S(0.1..0.9, 0.1) */
@@ -739,18 +650,19 @@ static void test_numeric_hygiene(void **state)
                 bad[k].needle, st, err.file, err.line, err.message, err.entity);
     }
     /* A transform scaling finite data beyond the bound is caught in model space. */
-    const ent scaled[] = {{124, "124,1.D30,0.,0.,0.,0.,1.,0.,0.,0.,0.,1.,0.;"},
-                          {128,
-                           "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,"
-                           "0.,0.,2.,0.,4.,2.,1.,0.,1.,0.,1.;",
-                           0, 1}};
+    const sc_test_iges_ent scaled[] = {
+        {124, "124,1.D30,0.,0.,0.,0.,1.,0.,0.,0.,0.,1.,0.;"},
+        {128,
+         "128,1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,0.,0.,0.,4.,0.,"
+         "0.,0.,2.,0.,4.,2.,1.,0.,1.,0.,1.;",
+         0, 1}};
     err = (sc_error){0};
     assert_int_not_equal(read_entities(scaled, 2, "\n", &m, &err, NULL), SC_OK);
     sc_model_free(&m);
     assert_int_equal(err.entity, 3);
     assert_non_null(strstr(err.message, "beyond"));
     /* A caller's tolerance must be a finite length. */
-    char *s = iges_text(scaled + 1, 1, default_global, "\n");
+    char *s = sc_test_iges_text(scaled + 1, 1, sc_test_iges_global, "\n");
     const char *path = write_tmp(s, strlen(s));
     free(s);
     const double bad_tol[] = {INFINITY, NAN, -1.0};
@@ -771,7 +683,7 @@ static void test_numeric_hygiene(void **state)
 static void test_sphere_and_torus(void **state)
 {
     (void)state;
-    const ent e[] = {
+    const sc_test_iges_ent e[] = {
         {116, "116,1.,2.,3.;"},        /* 1 centre */
         {123, "123,0.,2.,0.;"},        /* 3 axis (not unit) */
         {123, "123,0.,0.,1.;"},        /* 5 reference */
@@ -874,7 +786,7 @@ static void test_parametric_spline_surface(void **state)
             }
         }
     sprintf(q, ";");
-    const ent e[] = {{114, p}};
+    const sc_test_iges_ent e[] = {{114, p}};
     iges_file f;
     sc_error err = {0};
     open_entities(e, 1, &f, &err);
@@ -922,14 +834,16 @@ static void test_parametric_spline_surface(void **state)
 static void test_copious_data(void **state)
 {
     (void)state;
-    const ent e[] = {
+    const sc_test_iges_ent e[] = {
         {106, "106,2,4,0.,0.,0.,3.,4.,0.,3.,4.,0.,3.,4.,12.;", 12}, /* 1 */
         {106, "106,1,3,2.5,0.,0.,1.,0.,1.,1.;", 63},                /* 3 */
         {106, "106,1,2,0.,0.,0.,1.,1.;", 1},                        /* 5 */
+        {106, "106,3,2,1.,2.,3.,0.,0.,1.,1.,2.,5.,0.,0.,1.;", 3},   /* 7 */
+        {106, "106,1,2,0.,0.,0.,1.,1.;", 4},                        /* 9 */
     };
     iges_file f;
     sc_error err = {0};
-    open_entities(e, 3, &f, &err);
+    open_entities(e, 5, &f, &err);
     f.err = &err;
     sc_curve_list l = {0};
     assert_int_equal(iges_curve_build(&f, 0, 0, &l, NULL), SC_OK);
@@ -945,13 +859,25 @@ static void test_copious_data(void **state)
     assert_int_equal(l.c[1].n_ctrl, 4);
     sc_assert_near(l.c[1].ctrl[9], 0, 0);
     sc_assert_near(l.c[1].ctrl[11], 2.5, 0);
-    assert_int_equal(iges_curve_build(&f, 2, 0, &l, NULL), SC_ERR_UNSUPPORTED);
-    assert_non_null(strstr(err.message, "form 1"));
+    /* Forms 1-3 (data points) are the polyline through the points, form 1 at z = ZT, form 3
+     * without its vectors; form 4 (a point set with vectors) is no curve. */
+    assert_int_equal(iges_curve_build(&f, 2, 0, &l, NULL), SC_OK);
+    assert_int_equal(l.c[2].n_ctrl, 2);
+    const double form1[6] = {0, 0, 0, 1, 1, 0};
+    for (int i = 0; i < 6; ++i)
+        sc_assert_near(l.c[2].ctrl[i], form1[i], 0);
+    assert_int_equal(iges_curve_build(&f, 3, 0, &l, NULL), SC_OK);
+    const double form3[6] = {1, 2, 3, 1, 2, 5};
+    for (int i = 0; i < 6; ++i)
+        sc_assert_near(l.c[3].ctrl[i], form3[i], 0);
+    sc_assert_near(l.c[3].knots[3], 2, 0); /* chord length */
+    assert_int_equal(iges_curve_build(&f, 4, 0, &l, NULL), SC_ERR_UNSUPPORTED);
+    assert_non_null(strstr(err.message, "form 4"));
     sc_curve_list_free(&l);
     iges_file_close(&f);
     /* A closed polyline on S(u,v) = (4u, 2v, uv) as the model-space outer loop of a face. */
-    const ent face[] = {
-        {128, GOOD_SURFACE},
+    const sc_test_iges_ent face[] = {
+        {128, SC_TEST_IGES_BILINEAR},
         {106, "106,2,5,0.4,0.2,0.01,3.6,0.2,0.09,3.6,1.6,0.72,0.4,1.6,0.08,0.4,0.2,0.01;", 12},
         {142, "142,0,1,0,3,2;"},
         {144, "144,1,1,0,5;"},
@@ -963,13 +889,261 @@ static void test_copious_data(void **state)
     sc_model_free(&m);
 }
 
+/* --- 192/194 cylinder and cone, 118 ruled surface ------------------------------------------ */
+
+static const sc_face *face_of(const sc_model *m, int entity)
+{
+    for (int i = 0; i < m->n_faces; ++i)
+        if (m->faces[i].entity == entity)
+            return &m->faces[i];
+    fail_msg("no face from entity %d", entity);
+    return NULL;
+}
+
+/* Every control point of the face's trim loops maps (through the surface) onto one of the
+ * expected corners: the parameter-space rectangle was mapped into the NURBS domain exactly. */
+static void check_corners(const sc_face *f, const double (*corner)[3], int n)
+{
+    for (int l = 0; l < f->n_loops; ++l)
+        for (int c = 0; c < f->loops[l].n_curves; ++c)
+            for (int k = 0; k < f->loops[l].curves[c].n_ctrl; ++k) {
+                const double *uv = f->loops[l].curves[c].ctrl + 2 * k;
+                double p[3], best = INFINITY;
+                sc_nurbs_surface_eval(&f->surface, uv[0], uv[1], p);
+                for (int i = 0; i < n; ++i)
+                    best = fmin(best,
+                                hypot(hypot(p[0] - corner[i][0], p[1] - corner[i][1]), p[2] - corner[i][2]));
+                if (best > 1e-9)
+                    fail_msg("loop point (%g, %g) -> (%g, %g, %g) is no corner", uv[0], uv[1], p[0], p[1],
+                             p[2]);
+            }
+}
+
+/* 192 and 194 are exact: over the whole (cut) domain the radius is R (cylinder) and 1 + z
+ * (cone of semi-angle 45 degrees, R = 1 at z = 0), to rounding; the rectangles given in the
+ * IGES parameters (u the angle, v along the axis) land on their closed-form corners; the
+ * unbounded v range is cut to the loops' (1 % margin); a model-space loop (arcs and lines)
+ * is fitted onto the cylinder; an untrimmed cylinder is skipped as unbounded. */
+static void test_cylinder_and_cone(void **state)
+{
+    (void)state;
+    const sc_test_iges_ent e[] = {
+        {116, "116,0.,0.,0.;"},                                                             /* 1 */
+        {123, "123,0.,0.,1.;"},                                                             /* 3 */
+        {123, "123,1.,0.,0.;"},                                                             /* 5 */
+        {192, "192,1,3,2.,5;", 1},                                                          /* 7 */
+        {106, "106,1,5,0.,0.,1.,3.14159265358979,1.,3.14159265358979,3.,0.,3.,0.,1.;", 11}, /* 9 */
+        {142, "142,1,7,9,0,1;"},                                                            /* 11 */
+        {144, "144,7,1,0,11;"},                                                             /* 13 */
+        {194, "194,1,3,1.,45.,5;", 1},                                                      /* 15 */
+        {106,
+         "106,1,5,0.,1.5707963267949,0.,3.14159265358979,0.,3.14159265358979,1.,1.5707963267949,"
+         "1.,1.5707963267949,0.;",
+         11},                                /* 17 */
+        {142, "142,1,15,17,0,1;"},           /* 19 */
+        {144, "144,15,1,0,19;"},             /* 21 */
+        {192, "192,1,3,2.,5;", 1},           /* 23 */
+        {100, "100,1.,0.,0.,2.,0.,-2.,0.;"}, /* 25 */
+        {110, "110,-2.,0.,1.,-2.,0.,3.;"},   /* 27 */
+        {100, "100,3.,0.,0.,2.,0.,-2.,0.;"}, /* 29 */
+        {110, "110,2.,0.,3.,2.,0.,1.;"},     /* 31 */
+        {102, "102,4,25,27,29,31;"},         /* 33 */
+        {142, "142,0,23,0,33,2;"},           /* 35 */
+        {144, "144,23,1,0,35;"},             /* 37 */
+        {192, "192,1,3,2.,5;", 1},           /* 39 */
+    };
+    sc_model m;
+    sc_error err = {0};
+    assert_int_equal(read_entities_opt(e, 20, "\n", NULL, &m, &err), SC_OK);
+    assert_int_equal(m.n_faces, 3);
+    assert_int_equal(m.n_skipped, 1);
+    assert_int_equal(m.skipped[0].entity, 39);
+    assert_non_null(strstr(m.skipped[0].why.message, "unbounded"));
+    const sc_face *cyl = face_of(&m, 13), *cone = face_of(&m, 21), *fitted = face_of(&m, 37);
+    const double cyl_c[4][3] = {{2, 0, 1}, {-2, 0, 1}, {-2, 0, 3}, {2, 0, 3}};
+    const double cone_c[4][3] = {{0, 1, 0}, {-1, 0, 0}, {-2, 0, 1}, {0, 2, 1}};
+    check_corners(cyl, cyl_c, 4);
+    check_corners(cone, cone_c, 4);
+    double u0, u1, v0, v1;
+    sc_nurbs_surface_domain(&cyl->surface, &u0, &u1, &v0, &v1);
+    sc_assert_near(v0, 0.98, 1e-12);
+    sc_assert_near(v1, 3.02, 1e-12);
+    sc_assert_near(u1 - u0, 2 * IGES_PI, 1e-12);
+    const sc_face *fs[2] = {cyl, cone};
+    for (int k = 0; k < 2; ++k) {
+        sc_nurbs_surface_domain(&fs[k]->surface, &u0, &u1, &v0, &v1);
+        for (int i = 0; i <= 16; ++i)
+            for (int j = 0; j <= 16; ++j) {
+                double p[3];
+                sc_nurbs_surface_eval(&fs[k]->surface, u0 + (u1 - u0) * i / 16, v0 + (v1 - v0) * j / 16, p);
+                sc_assert_near(hypot(p[0], p[1]), k ? 1 + p[2] : 2.0, 1e-12);
+                sc_assert_near(p[2], v0 + (v1 - v0) * j / 16, 1e-12); /* v is the axial coordinate */
+            }
+    }
+    sc_nurbs_surface_domain(&cone->surface, &u0, &u1, &v0, &v1);
+    sc_assert_near(v0, -0.01, 1e-12);
+    /* The model-space half band: its loop lies on the cylinder between z = 1 and 3, y >= 0. */
+    for (int c = 0; c < fitted->loops[0].n_curves; ++c) {
+        const sc_nurbs_curve *pc = &fitted->loops[0].curves[c];
+        double t0, t1;
+        sc_nurbs_curve_domain(pc, &t0, &t1);
+        for (int k = 0; k <= 32; ++k) {
+            double uv[2], p[3];
+            sc_nurbs_curve_eval(pc, t0 + (t1 - t0) * k / 32, uv);
+            sc_nurbs_surface_eval(&fitted->surface, uv[0], uv[1], p);
+            assert_true(p[2] > 1 - 1e-5 && p[2] < 3 + 1e-5 && p[1] > -1e-5);
+        }
+    }
+    sc_model_free(&m);
+}
+
+/* 118 is exact where the curves' parameters correspond affinely: between two quarter arcs
+ * (radius 1 at z = 0, 2 at z = 1) every point has z = v and radius 1 + v, a u line is one
+ * ruling (same angle at v = 0 and 1) and the IGES u maps to the angle u pi/2; between two
+ * lines with DIRFLG 1 (the second runs backwards), S(u, v) = (4u, 2v, v) exactly. Form 0 of a
+ * B-spline and an arc ruled to a line are skipped as not exactly representable. */
+static void test_ruled_surface(void **state)
+{
+    (void)state;
+    const sc_test_iges_ent e[] = {
+        {100, "100,0.,0.,0.,1.,0.,0.,1.;"},                                           /* 1 */
+        {100, "100,1.,0.,0.,2.,0.,0.,2.;"},                                           /* 3 */
+        {118, "118,1,3,0,0;", 1},                                                     /* 5 */
+        {110, "110,0.,0.,0.,4.,0.,0.;"},                                              /* 7 */
+        {110, "110,4.,2.,1.,0.,2.,1.;"},                                              /* 9 */
+        {118, "118,7,9,1,0;", 0},                                                     /* 11 */
+        {126, "126,1,1,1,0,1,0,0.,0.,1.,1.,1.,1.,0.,0.,0.,4.,0.,0.,0.,1.,0.,0.,1.;"}, /* 13 */
+        {118, "118,13,9,0,0;", 0},                                                    /* 15 */
+        {118, "118,1,7,0,0;", 1},                                                     /* 17 */
+    };
+    sc_model m;
+    sc_error err = {0};
+    assert_int_equal(read_entities_opt(e, 9, "\n", NULL, &m, &err), SC_OK);
+    assert_int_equal(m.n_faces, 2);
+    assert_int_equal(m.n_skipped, 2);
+    assert_non_null(strstr(m.skipped[0].why.message, "form 0"));
+    assert_non_null(strstr(m.skipped[1].why.message, "parametrised differently"));
+    const sc_face *fr = face_of(&m, 5), *pl = face_of(&m, 11);
+    double u0, u1, v0, v1;
+    sc_nurbs_surface_domain(&fr->surface, &u0, &u1, &v0, &v1);
+    const iges_param_map map = {IGES_MAP_UNIT_ARC, 0, 0.5 * IGES_PI, 1};
+    for (int i = 0; i <= 16; ++i) {
+        double a[3], b[3], ui = i / 16.0;
+        sc_nurbs_surface_eval(&fr->surface, iges_map_apply(&map, ui), 0, a);
+        sc_nurbs_surface_eval(&fr->surface, iges_map_apply(&map, ui), 1, b);
+        sc_assert_near(atan2(a[1], a[0]), ui * 0.5 * IGES_PI, 1e-12);
+        sc_assert_near(atan2(b[1], b[0]), ui * 0.5 * IGES_PI, 1e-12);
+        for (int j = 0; j <= 16; ++j) {
+            double p[3], q[3], v = j / 16.0;
+            sc_nurbs_surface_eval(&fr->surface, u0 + (u1 - u0) * ui, v, p);
+            sc_assert_near(p[2], v, 1e-12);
+            sc_assert_near(hypot(p[0], p[1]), 1 + v, 1e-12);
+            sc_nurbs_surface_eval(&pl->surface, ui, v, q);
+            sc_assert_near(q[0], 4 * ui, 1e-12);
+            sc_assert_near(q[1], 2 * v, 1e-12);
+            sc_assert_near(q[2], v, 1e-12);
+        }
+    }
+    sc_model_free(&m);
+}
+
+/* An MSBO B-rep (186 solid, 514 shell, 510 faces, 508 loops, 504 edges, 502 vertices) of the
+ * bilinear patch: the loop of its four boundary lines (model space only) becomes a trim loop
+ * on the domain's boundary through its four corners; a second face whose edge names a vertex
+ * outside its list is skipped alone, naming the edge list and the vertex. */
+static void test_msbo_brep(void **state)
+{
+    (void)state;
+    const sc_test_iges_ent e[] = {
+        {128, SC_TEST_IGES_BILINEAR},                                       /* 1 */
+        {110, "110,0.,0.,0.,4.,0.,0.;"},                                    /* 3 */
+        {110, "110,4.,0.,0.,4.,2.,1.;"},                                    /* 5 */
+        {110, "110,4.,2.,1.,0.,2.,0.;"},                                    /* 7 */
+        {110, "110,0.,2.,0.,0.,0.,0.;"},                                    /* 9 */
+        {502, "502,4,0.,0.,0.,4.,0.,0.,4.,2.,1.,0.,2.,0.;", 1},             /* 11 */
+        {504, "504,4,3,11,1,11,2,5,11,2,11,3,7,11,3,11,4,9,11,4,11,1;", 1}, /* 13 */
+        {508, "508,4,0,13,1,1,0,0,13,2,1,0,0,13,3,1,0,0,13,4,0,0;", 1},     /* 15 */
+        {510, "510,1,1,1,15;", 1},                                          /* 17 */
+        {504, "504,1,3,11,1,11,9;", 1},                                     /* 19 */
+        {508, "508,1,0,19,1,1,0;", 1},                                      /* 21 */
+        {510, "510,1,1,1,21;", 1},                                          /* 23 */
+        {514, "514,2,17,1,23,1;", 1},                                       /* 25 */
+        {186, "186,25,1,0;"},                                               /* 27 */
+    };
+    sc_model m;
+    sc_error err = {0};
+    assert_int_equal(read_entities_opt(e, 14, "\n", NULL, &m, &err), SC_OK);
+    assert_int_equal(m.n_faces, 1);
+    assert_int_equal(m.faces[0].entity, 17);
+    assert_int_equal(m.faces[0].n_loops, 1);
+    assert_int_equal(m.n_skipped, 1);
+    assert_int_equal(m.skipped[0].entity, 23);
+    assert_int_equal(m.skipped[0].why.entity, 19);
+    assert_non_null(strstr(m.skipped[0].why.message, "vertex 9 outside vertex list entity 11"));
+    const sc_trim_loop *l = &m.faces[0].loops[0];
+    int seen[4] = {0};
+    for (int c = 0; c < l->n_curves; ++c) {
+        double t0, t1;
+        sc_nurbs_curve_domain(&l->curves[c], &t0, &t1);
+        for (int k = 0; k <= 32; ++k) {
+            double uv[2];
+            sc_nurbs_curve_eval(&l->curves[c], t0 + (t1 - t0) * k / 32, uv);
+            double edge = fmin(fmin(fabs(uv[0]), fabs(1 - uv[0])), fmin(fabs(uv[1]), fabs(1 - uv[1])));
+            if (edge > 1e-6)
+                fail_msg("loop point (%g, %g) is off the domain boundary", uv[0], uv[1]);
+            for (int q = 0; q < 4; ++q)
+                seen[q] |= hypot(uv[0] - (q & 1), uv[1] - (q >> 1)) < 1e-6;
+        }
+    }
+    for (int q = 0; q < 4; ++q)
+        assert_true(seen[q]);
+    sc_model_free(&m);
+}
+
+/* A 402 group (form 7) becomes a named instance: its member faces come first, in member order,
+ * as one range, named by the 406 form 15 name property the group points to; a group of
+ * non-faces adds no instance; a face of two groups belongs to the first. */
+static void test_group_names(void **state)
+{
+    (void)state;
+    const sc_test_iges_ent e[] = {
+        {128, SC_TEST_IGES_BILINEAR},  /* 1 */
+        {128, SC_TEST_IGES_BILINEAR},  /* 3 */
+        {128, SC_TEST_IGES_BILINEAR},  /* 5 */
+        {406, "406,1,7HBracket;", 15}, /* 7 */
+        {402, "402,2,3,1,0,1,7;", 7},  /* 9 */
+        {116, "116,0.,0.,0.;"},        /* 11 */
+        {402, "402,1,11;", 7},         /* 13 */
+        {402, "402,2,5,3;", 7},        /* 15 */
+    };
+    sc_model m;
+    sc_error err = {0};
+    assert_int_equal(read_entities(e, 8, "\n", &m, &err, NULL), SC_OK);
+    assert_int_equal(m.n_faces, 3);
+    assert_int_equal(m.faces[0].entity, 3);
+    assert_int_equal(m.faces[1].entity, 1);
+    assert_int_equal(m.faces[2].entity, 5);
+    assert_int_equal(m.n_instances, 2);
+    assert_string_equal(m.instances[0].name, "Bracket");
+    /* The second group keeps only the face the first did not take; no name property, no label. */
+    assert_string_equal(m.instances[1].name, "");
+    assert_int_equal(m.instances[1].first_face, 2);
+    assert_int_equal(m.instances[1].n_faces, 1);
+    assert_int_equal(m.instances[0].first_face, 0);
+    assert_int_equal(m.instances[0].n_faces, 2);
+    assert_int_equal(m.instances[0].parent, -1);
+    sc_assert_near(m.instances[0].transform[0], 1, 0);
+    sc_assert_near(m.instances[0].transform[3], 0, 0);
+    sc_model_free(&m);
+}
+
 /* --- partial import ------------------------------------------------------------------------- */
 
 /* A good untrimmed face (1), a face whose trim curve is absurd (11, culprit 5), a CSG block
  * (13, not supported) and an unbounded plane (15). */
-static const ent partial_file[] = {
-    {128, GOOD_SURFACE},                                                                  /* 1 */
-    {128, GOOD_SURFACE},                                                                  /* 3 */
+static const sc_test_iges_ent partial_file[] = {
+    {128, SC_TEST_IGES_BILINEAR},                                                         /* 1 */
+    {128, SC_TEST_IGES_BILINEAR},                                                         /* 3 */
     {126, "126,1,1,1,0,1,0,0.,0.,1.,1.,1.,1.,1.D155,0.,0.,0.4,0.2,0.01,0.,1.,0.,0.,1.;"}, /* 5 */
     {102, "102,1,5;"},                                                                    /* 7 */
     {142, "142,0,3,0,7,2;"},                                                              /* 9 */
@@ -1020,10 +1194,10 @@ static void test_partial_import(void **state)
     assert_int_equal(err.entity, 5);
     sc_model_free(&m);
     /* Inside a subfigure only the failing member is skipped. */
-    ent sub[12];
+    sc_test_iges_ent sub[12];
     memcpy(sub, partial_file, sizeof partial_file);
-    sub[10] = (ent){308, "308,0,4Hpart,2,1,11;"}; /* 21 */
-    sub[11] = (ent){408, "408,21,10.,0.,0.,1.;"}; /* 23 */
+    sub[10] = (sc_test_iges_ent){308, "308,0,4Hpart,2,1,11;"}; /* 21 */
+    sub[11] = (sc_test_iges_ent){408, "408,21,10.,0.,0.,1.;"}; /* 23 */
     assert_int_equal(read_entities_opt(sub, 12, "\n", NULL, &m, &err), SC_OK);
     assert_int_equal(m.n_faces, 1);
     sc_assert_near(m.faces[0].surface.ctrl[0], 10.0, 0); /* the instance's move applies */
@@ -1037,7 +1211,7 @@ static void test_partial_import(void **state)
 static void test_partial_import_public(void **state)
 {
     (void)state;
-    char *s = iges_text(partial_file, 10, default_global, "\n");
+    char *s = sc_test_iges_text(partial_file, 10, sc_test_iges_global, "\n");
     const char *tmp = write_tmp(s, strlen(s));
     free(s);
     char path[80];
@@ -1085,6 +1259,10 @@ int main(void)
         cmocka_unit_test(test_sphere_and_torus),
         cmocka_unit_test(test_parametric_spline_surface),
         cmocka_unit_test(test_copious_data),
+        cmocka_unit_test(test_cylinder_and_cone),
+        cmocka_unit_test(test_ruled_surface),
+        cmocka_unit_test(test_msbo_brep),
+        cmocka_unit_test(test_group_names),
         cmocka_unit_test(test_partial_import),
         cmocka_unit_test(test_partial_import_public),
     };

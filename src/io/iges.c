@@ -13,7 +13,7 @@
 /* Model size before the import, for the default tolerance: the box of the control points and
  * end points of the B-spline, line and point entities, with their transforms. Entities that
  * fail to parse are skipped here; the import reports them. */
-static double estimate_size(iges_file *f)
+static double estimate_size(iges_file *f, double centre[3])
 {
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     sc_error *keep = f->err;
@@ -67,9 +67,11 @@ static double estimate_size(iges_file *f)
     }
     f->err = keep;
     double d = 0;
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 3; ++k) {
+        centre[k] = hi[k] >= lo[k] ? 0.5 * (lo[k] + hi[k]) : 0;
         if (hi[k] >= lo[k])
             d += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+    }
     return sqrt(d);
 }
 
@@ -84,7 +86,7 @@ static int independent_face(int type)
  * file using them loads without them and says so. */
 static int unsupported_geometry(int type)
 {
-    return (type >= 150 && type <= 184) || type == 430 || type == 118 ||
+    return (type >= 150 && type <= 184) || type == 430 ||
            (type >= 190 && type <= 199 && !iges_is_surface(type));
 }
 
@@ -92,6 +94,91 @@ static int unsupported_geometry(int type)
 static int faces_of(int type)
 {
     return type == 510 || type == 144 || type == 143 || iges_is_surface(type);
+}
+
+/* Imports independent entity i (not used by another) with its faces; a failure becomes a skip
+ * record unless strict. Entities that add no faces are passed over. */
+static sc_status import_entity(iges_file *f, int i, sc_model *out)
+{
+    int t = f->ent[i].type;
+    sc_status st;
+    if (unsupported_geometry(t))
+        st = iges_fail(f, i, SC_ERR_UNSUPPORTED, "entity type %d is not supported", t);
+    else if (!independent_face(t))
+        return SC_OK;
+    else if (t == 186 || t == 514)
+        st = iges_shell_build(f, i, out);
+    else if (t == 408)
+        st = iges_subfigure_build(f, i, out);
+    else
+        st = iges_face_build(f, i, 0, out);
+    return iges_skip(f, i, st, faces_of(t), out);
+}
+
+/* The name of group idx: that of a 406 form 15 (name property) among its property pointers
+ * (after the N members: NV back pointers, then NP property pointers, §2.2.4.5.2), else its
+ * directory label. Best effort: a group whose extra pointers do not parse keeps its label. */
+static void group_name(iges_file *f, int idx, int n, char *name, size_t cap)
+{
+    snprintf(name, cap, "%s", f->ent[idx].label);
+    sc_error *keep = f->err;
+    f->err = NULL;
+    int nv, np, np_at = n + 3, total = iges_n_params(f, idx);
+    if (n + 2 <= total && iges_int(f, idx, n + 2, &nv) == SC_OK && nv >= 0 && nv <= total &&
+        (np_at += nv) <= total && iges_int(f, idx, np_at, &np) == SC_OK && np >= 0 && np <= total)
+        for (int k = 0; k < np && np_at + 1 + k <= total; ++k) {
+            int p;
+            if (iges_ptr(f, idx, np_at + 1 + k, &p) == SC_OK && p >= 0 && f->ent[p].type == 406 &&
+                f->ent[p].form == 15 && iges_params(f, p) == SC_OK &&
+                iges_string(f, p, 2, name, cap) == SC_OK)
+                break;
+        }
+    f->err = keep;
+}
+
+/* 402 groups (§4.110, forms 1, 7, 14, 15: N, then the member pointers) become named instances
+ * of the model (sc_model_instance with the identity placement): their independent members are
+ * imported first, in member order, so that a group's faces are one range of the model. A
+ * member of two groups belongs to the first; members owned by a shell or subfigure are
+ * imported with their owner. */
+static sc_status import_groups(iges_file *f, sc_model *out)
+{
+    for (int g = 0; g < f->n_ent; ++g) {
+        int form = f->ent[g].form, n;
+        if (f->ent[g].type != 402 || (form != 1 && form != 7 && form != 14 && form != 15))
+            continue;
+        sc_status st = iges_params(f, g);
+        if (st == SC_OK && (st = iges_int(f, g, 1, &n)) == SC_OK && (n < 0 || n > iges_n_params(f, g) - 1))
+            st = iges_fail(f, g, SC_ERR_PARSE, "group with %d members but %d parameters", n,
+                           iges_n_params(f, g));
+        if (st != SC_OK) {
+            if ((st = iges_skip(f, g, st, 0, out)) != SC_OK)
+                return st;
+            continue;
+        }
+        int first = out->n_faces;
+        for (int j = 0; j < n; ++j) {
+            int e;
+            if ((st = iges_ptr(f, g, 2 + j, &e)) != SC_OK) {
+                if ((st = iges_skip(f, g, st, 0, out)) != SC_OK)
+                    return st;
+                break;
+            }
+            if (e < 0 || f->ent[e].used)
+                continue;
+            f->ent[e].used = 1; /* imported here, not again on its own */
+            if ((st = import_entity(f, e, out)) != SC_OK)
+                return st;
+        }
+        if (out->n_faces > first) {
+            sc_model_instance inst = {.first_face = first, .n_faces = out->n_faces - first, .parent = -1};
+            iges_matrix_identity(inst.transform);
+            group_name(f, g, n, inst.name, sizeof inst.name);
+            if (sc_model_add_instance(out, &inst) < 0)
+                return iges_fail(f, g, SC_ERR_NOMEM, "out of memory");
+        }
+    }
+    return SC_OK;
 }
 
 sc_status sc_iges_read(const char *path, const sc_iges_options *opt, sc_model *out, sc_error *err)
@@ -112,7 +199,8 @@ sc_status sc_iges_read(const char *path, const sc_iges_options *opt, sc_model *o
     f.strict = opt && opt->strict;
     sc_iges_stats stats = {.entities = f.n_ent, .max_deviation_entity = -1};
     f.stats = opt && opt->stats ? &stats : NULL;
-    double size = estimate_size(&f);
+    double size = estimate_size(&f, f.centre);
+    f.size = size > 0 ? size : 1.0;
     if (opt && opt->trim_tolerance != 0 &&
         !(opt->trim_tolerance > 0 && opt->trim_tolerance <= SC_COORD_MAX)) {
         iges_file_close(&f);
@@ -124,22 +212,10 @@ sc_status sc_iges_read(const char *path, const sc_iges_options *opt, sc_model *o
     out->unit_mm = f.unit_mm;
     for (int i = 0; i < f.n_ent; ++i)
         iges_mark_used(&f, i, 0);
-    for (int i = 0; st == SC_OK && i < f.n_ent; ++i) {
-        int t = f.ent[i].type;
-        if (f.ent[i].used)
-            continue;
-        if (unsupported_geometry(t))
-            st = iges_fail(&f, i, SC_ERR_UNSUPPORTED, "entity type %d is not supported", t);
-        else if (!independent_face(t))
-            continue;
-        else if (t == 186 || t == 514)
-            st = iges_shell_build(&f, i, out);
-        else if (t == 408)
-            st = iges_subfigure_build(&f, i, out);
-        else
-            st = iges_face_build(&f, i, 0, out);
-        st = iges_skip(&f, i, st, faces_of(t), out);
-    }
+    st = import_groups(&f, out);
+    for (int i = 0; st == SC_OK && i < f.n_ent; ++i)
+        if (!f.ent[i].used)
+            st = import_entity(&f, i, out);
     stats.faces = out->n_faces;
     stats.bridged_gaps = f.n_bridged;
     if (opt && opt->stats)

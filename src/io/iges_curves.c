@@ -1,5 +1,5 @@
 /* IGES curve entities as exact NURBS curves (IGES 5.3 §4.3–4.23): 100 circular arc, 102
- * composite curve, 104 conic arc, 106 copious data (piecewise linear forms 11-13, 63), 110 line,
+ * composite curve, 104 conic arc, 106 copious data (forms 1-3, 11-13, 63 as polylines), 110 line,
  * 112 parametric spline, 126 rational B-spline.
  * Every conversion is exact — rational quadratics for arcs and conics, Bézier form of each
  * cubic polynomial segment for 112 — so that model-space trim curves and the 3D edges they
@@ -29,8 +29,10 @@ int iges_is_curve(int type)
 
 double iges_map_apply(const iges_param_map *m, double t)
 {
-    if (m->kind != IGES_MAP_ARC)
+    if (m->kind == IGES_MAP_IDENTITY)
         return t;
+    if (m->kind == IGES_MAP_UNIT_ARC)
+        t = m->a0 + t * (m->a1 - m->a0);
     double step = (m->a1 - m->a0) / m->n_seg, q = floor((t - m->a0) / step);
     if (!isfinite(t))
         return t;
@@ -80,12 +82,14 @@ static sc_status circular_arc(iges_file *f, int idx, sc_nurbs_curve *c, iges_par
  * (after ZT), 2: x, y, z, 3: x, y, z, i, j, k) and 63 (closed planar curve, IP = 1): the
  * polyline through the points, parametrised by cumulative chord length (the spec leaves the
  * parametrisation open; trim curves of model space are projected, so it does not matter there).
- * Repeated points are dropped; form 63 is closed if its data is not. Forms 1-3 are point sets. */
+ * Repeated points are dropped; form 63 is closed if its data is not. Forms 1-3 (data points,
+ * same tuples) are read the same way: as the polyline through the points in their order,
+ * which is what a 106 used as a curve (a boundary, a ruled surface's rail) means. */
 static sc_status copious_data(iges_file *f, int idx, sc_nurbs_curve *c)
 {
     int ip, n, form = f->ent[idx].form;
     sc_status st;
-    if (form != 11 && form != 12 && form != 13 && form != 63)
+    if (!(form >= 1 && form <= 3) && form != 11 && form != 12 && form != 13 && form != 63)
         return iges_fail(f, idx, SC_ERR_UNSUPPORTED, "copious data form %d is not a curve", form);
     if ((st = iges_int(f, idx, 1, &ip)) || (st = iges_int(f, idx, 2, &n)))
         return st;

@@ -1,7 +1,7 @@
 /* IGES directory entries (IGES 5.3 §2.2.4.4): two 80-column D records per entity, twenty
  * 8-column integer fields. Only the fields the importer uses are kept: type, parameter pointer
- * and line count, transform pointer, colour and form. The status field is checked to be a
- * number but not used: which entities are owned by others follows from the references
+ * and line count, transform pointer, colour, form and the entity label (a group's name). The status field is
+ * checked to be a number but not used: which entities are owned by others follows from the references
  * (iges_mark_used), which files get right more often than the subordinate flags. */
 #include "io/iges_file.h"
 
@@ -77,6 +77,13 @@ sc_status iges_directory_parse(iges_file *f, const char *d, int n_d, int d_seq0)
         e->color = v[12];
         e->p_count = v[13];
         e->form = v[14];
+        const char *lab = r[1] + 8 * 7;
+        int a = 0, b = 8;
+        while (a < b && lab[a] == ' ')
+            ++a;
+        while (b > a && lab[b - 1] == ' ')
+            --b;
+        memcpy(e->label, lab + a, (size_t)(b - a));
     }
     return SC_OK;
 }

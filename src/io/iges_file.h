@@ -40,19 +40,21 @@ typedef struct iges_entity {
     int parsed;    /* parameters tokenised */
     size_t first_tok;
     int n_tok;
-    int used; /* referenced by a face or a subfigure: not imported on its own */
+    int used;      /* referenced by a face or a subfigure: not imported on its own */
+    char label[9]; /* directory entity label (field 18), blanks trimmed */
 } iges_entity;
 
 typedef struct iges_file {
     const char *path; /* as given to sc_iges_read, for messages */
     sc_error *err;
     char pdelim, rdelim;
-    double model_scale;   /* global 13 */
-    double unit_mm;       /* from global 14/15 */
-    double tol;           /* trim tolerance in model units (after the default is resolved) */
-    sc_iges_stats *stats; /* measurements requested by the caller, or NULL */
-    int strict;           /* 1: an entity that cannot be imported fails the import (no skips) */
-    int n_bridged;        /* loop gaps closed by a line */
+    double model_scale;     /* global 13 */
+    double unit_mm;         /* from global 14/15 */
+    double tol;             /* trim tolerance in model units (after the default is resolved) */
+    double size, centre[3]; /* estimated model size (box diagonal, > 0) and box centre */
+    sc_iges_stats *stats;   /* measurements requested by the caller, or NULL */
+    int strict;             /* 1: an entity that cannot be imported fails the import (no skips) */
+    int n_bridged;          /* loop gaps closed by a line */
 
     /* Records of the P section, columns 1..64 each (NUL-free copies), indexed by sequence-1. */
     char *p_text;
@@ -86,6 +88,8 @@ sc_status iges_real(iges_file *f, int idx, int i, double *out);
 sc_status iges_ptr(iges_file *f, int idx, int i, int *out);
 /* n reals starting at parameter i. */
 sc_status iges_reals(iges_file *f, int idx, int i, int n, double *out);
+/* A string parameter (Hollerith nH...) into out (truncated to cap - 1 bytes); empty reads "". */
+sc_status iges_string(iges_file *f, int idx, int i, char *out, size_t cap);
 /* Number of parameters the entity has (excluding the type). */
 int iges_n_params(iges_file *f, int idx);
 
@@ -124,12 +128,13 @@ int iges_matrix_is_identity(const double m[12]);
  * built from the curve (120 generatrix, 122 directrix), because trim curves use the IGES one. */
 typedef enum iges_map_kind {
     IGES_MAP_IDENTITY, /* NURBS parameter = IGES parameter */
-    IGES_MAP_ARC       /* IGES parameter = angle; NURBS = rational arc of n_seg equal segments */
+    IGES_MAP_ARC,      /* IGES parameter = angle; NURBS = rational arc of n_seg equal segments */
+    IGES_MAP_UNIT_ARC  /* IGES parameter t in [0, 1] is the angle a0 + t (a1 - a0) of IGES_MAP_ARC */
 } iges_map_kind;
 
 typedef struct iges_param_map {
     iges_map_kind kind;
-    double a0, a1; /* angle range for IGES_MAP_ARC (a1 > a0) */
+    double a0, a1; /* angle range for IGES_MAP_ARC and IGES_MAP_UNIT_ARC (a1 > a0) */
     int n_seg;
 } iges_param_map;
 
@@ -161,6 +166,7 @@ typedef struct iges_surface {
     iges_param_map map_u, map_v;
     double origin[3], ex[3], ey[3]; /* plane: P(u,v) = origin + u*ex + v*ey (model space) */
     sc_curve_list boundary;         /* 108 bounded plane: its bounding curve (model space) */
+    int unbounded_v; /* 192/194: v runs over a provisional range, to be cut to the trim loops */
 } iges_surface;
 
 int iges_is_surface(int type);

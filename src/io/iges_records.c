@@ -550,6 +550,22 @@ sc_status iges_int(iges_file *f, int idx, int i, int *out)
     return SC_OK;
 }
 
+sc_status iges_string(iges_file *f, int idx, int i, char *out, size_t cap)
+{
+    const iges_token *t;
+    sc_status st = token(f, idx, i, &t);
+    if (st != SC_OK)
+        return st;
+    size_t skip;
+    const char *s = f->ptext + t->off;
+    long h = t->len ? hollerith_count(s, (size_t)t->len, &skip) : 0;
+    if (t->len && (h < 0 || (size_t)h + skip > (size_t)t->len))
+        return iges_fail(f, idx, SC_ERR_PARSE, "parameter %d ('%.*s') is not a string", i,
+                         t->len > 24 ? 24 : t->len, s);
+    snprintf(out, cap, "%.*s", t->len ? (int)h : 0, t->len ? s + skip : "");
+    return SC_OK;
+}
+
 sc_status iges_reals(iges_file *f, int idx, int i, int n, double *out)
 {
     for (int k = 0; k < n; ++k) {

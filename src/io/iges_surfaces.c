@@ -10,6 +10,7 @@
 #include "io/iges_file.h"
 #include "math/nurbs_conic.h"
 #include "math/nurbs_restrict.h"
+#include "math/nurbs_ruled.h"
 
 #include "core/alloc.h"
 #include "model/fit.h"
@@ -20,8 +21,8 @@
 
 int iges_is_surface(int type)
 {
-    return type == 108 || type == 114 || type == 120 || type == 122 || type == 128 || type == 140 ||
-           type == 190 || type == 196 || type == 198;
+    return type == 108 || type == 114 || type == 118 || type == 120 || type == 122 || type == 128 ||
+           type == 140 || type == 190 || type == 192 || type == 194 || type == 196 || type == 198;
 }
 
 void iges_surface_free(iges_surface *s)
@@ -159,6 +160,55 @@ static sc_status revolve(const sc_nurbs_curve *gen, const double a[3], const dou
     sc_status st = sc_nurbs_revolve(gen, a, d, sa, ta, 0, &out->s);
     if (st == SC_OK)
         out->map_v = (iges_param_map){IGES_MAP_ARC, sa, ta, (out->s.n_v - 1) / 2};
+    return st;
+}
+
+/* 118 (§4.14) ruled surface: S(u,v) = (1 - v) C1(u) + v C2(u) (DIRFLG 1: C2 runs backwards),
+ * u, v in [0, 1], each curve's IGES parameter range mapped linearly onto u (form 1: equal
+ * relative parameter; form 0: equal relative arc length, the same for lines and circular arcs,
+ * whose IGES parameter is proportional to arc length). Exact (math/nurbs_ruled.h) where the
+ * two NURBS parameters correspond affinely: both curves polynomial-parametrised as in IGES, or
+ * arcs of the same sweep and segment count; the others have no exact NURBS form here. */
+static sc_status ruled_surface(iges_file *f, int idx, int depth, iges_surface *out)
+{
+    int ci[2], dirflg, form = f->ent[idx].form;
+    sc_status st;
+    if ((st = iges_ptr(f, idx, 1, &ci[0])) || (st = iges_ptr(f, idx, 2, &ci[1])) ||
+        (st = iges_int(f, idx, 3, &dirflg)))
+        return st;
+    sc_nurbs_curve c[2] = {{0}, {0}};
+    iges_param_map m[2];
+    st = single_curve(f, idx, ci[0], depth, &c[0], &m[0], "first curve");
+    if (st == SC_OK)
+        st = single_curve(f, idx, ci[1], depth, &c[1], &m[1], "second curve");
+    for (int k = 0; st == SC_OK && form == 0 && k < 2; ++k)
+        if (f->ent[ci[k]].type != 110 && f->ent[ci[k]].type != 100)
+            st = iges_fail(f, idx, SC_ERR_UNSUPPORTED,
+                           "form 0 (equal relative arc length) of a curve of type %d: only lines (110) and "
+                           "circular arcs (100) are supported",
+                           f->ent[ci[k]].type);
+    const int arcs = m[0].kind == IGES_MAP_ARC && m[1].kind == IGES_MAP_ARC && m[0].n_seg == m[1].n_seg &&
+                     fabs((m[0].a1 - m[0].a0) - (m[1].a1 - m[1].a0)) <= 1e-9 * (m[0].a1 - m[0].a0);
+    if (st == SC_OK && !arcs && (m[0].kind != IGES_MAP_IDENTITY || m[1].kind != IGES_MAP_IDENTITY))
+        st = iges_fail(f, idx, SC_ERR_UNSUPPORTED,
+                       "the curves are parametrised differently (an arc and another curve, or arcs of "
+                       "different sweep): no exact NURBS form");
+    if (st == SC_OK && dirflg == 1)
+        sc_nurbs_curve_reverse(&c[1]); /* an equal-segment arc reverses onto its own map */
+    if (st == SC_OK && (st = sc_nurbs_ruled(&c[0], &c[1], &out->s)) != SC_OK)
+        st = iges_fail(f, idx, st,
+                       st == SC_ERR_UNSUPPORTED ? "the curves' rational weights differ: no exact NURBS form"
+                                                : "cannot build the surface");
+    if (st == SC_OK && arcs)
+        out->map_u = (iges_param_map){IGES_MAP_UNIT_ARC, m[0].a0, m[0].a1, m[0].n_seg};
+    else if (st == SC_OK) {
+        /* Knots onto [0, 1]: then the NURBS u is the IGES u. */
+        sc_nurbs_surface *r = &out->s;
+        double u0 = r->knots_u[0], u1 = r->knots_u[r->n_u + r->degree_u];
+        for (int i = 0; i < r->n_u + r->degree_u + 1; ++i)
+            r->knots_u[i] = i <= r->degree_u ? 0 : i >= r->n_u ? 1 : (r->knots_u[i] - u0) / (u1 - u0);
+    }
+    sc_nurbs_curve_free(&c[0]), sc_nurbs_curve_free(&c[1]);
     return st;
 }
 
@@ -386,6 +436,46 @@ static sc_status sphere_or_torus(iges_file *f, int idx, iges_surface *out)
     return st == SC_OK ? SC_OK : iges_fail(f, idx, st, "cannot build the surface");
 }
 
+/* 192 (§4.31) right circular cylinder and 194 (§4.32) right circular cone, exactly: the
+ * generator line P + (R + v tan a) x + v z (a = 0 for the cylinder) revolved about the axis,
+ * u the angle (u in [0, 2 pi], mapped by map_u), v the IGES axial parameter itself (the line's
+ * knots are its v range). The surfaces are unbounded in v: v runs over a provisional range
+ * that covers the model (from the apex on for a cone) and is cut to the face's trim loops
+ * once they are known (iges_surface.unbounded_v). */
+static sc_status cylinder_or_cone(iges_file *f, int idx, iges_surface *out)
+{
+    int cone = f->ent[idx].type == 194, pi;
+    double p[3], x[3], y[3], z[3], r, deg = 0;
+    sc_status st;
+    if ((st = iges_ptr(f, idx, 1, &pi)) || (st = point_or_dir(f, idx, pi, 116, p)) ||
+        (st = iges_real(f, idx, 3, &r)) || (cone && (st = iges_real(f, idx, 4, &deg))) ||
+        (st = analytic_frame(f, idx, 2, cone ? 5 : 4, x, y, z)))
+        return st;
+    if (cone ? !(r >= 0 && r <= SC_COORD_MAX) : !(r > 0 && r <= SC_COORD_MAX))
+        return iges_fail(f, idx, SC_ERR_INVALID, "radius %g is not %s", r,
+                         cone ? "non-negative" : "positive");
+    if (cone && !(deg > 0 && deg < 90))
+        return iges_fail(f, idx, SC_ERR_INVALID, "semi-angle %g degrees is not in (0, 90)", deg);
+    double t = cone ? tan(deg * IGES_PI / 180) : 0, reach = f->size;
+    for (int k = 0; k < 3; ++k)
+        reach += fabs(p[k] - f->centre[k]);
+    double v0 = cone ? -r / t : -reach, v1 = reach > v0 ? reach : v0 + f->size;
+    double a[3], b[3];
+    for (int k = 0; k < 3; ++k)
+        a[k] = p[k] + (r + v0 * t) * x[k] + v0 * z[k], b[k] = p[k] + (r + v1 * t) * x[k] + v1 * z[k];
+    sc_nurbs_curve line = {0};
+    if (sc_nurbs_line(a, b, 3, &line) != SC_OK)
+        return iges_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+    line.knots[0] = line.knots[1] = v0, line.knots[2] = line.knots[3] = v1;
+    st = sc_nurbs_revolve(&line, p, z, 0, 2 * IGES_PI, 1, &out->s);
+    sc_nurbs_curve_free(&line);
+    if (st != SC_OK)
+        return iges_fail(f, idx, st, "cannot build the surface");
+    out->map_u = (iges_param_map){IGES_MAP_ARC, 0, 2 * IGES_PI, (out->s.n_u - 1) / 2};
+    out->unbounded_v = 1;
+    return SC_OK;
+}
+
 /* 140 (§4.22): the base surface offset by D along its normal, fitted within the tolerance. */
 static sc_status offset_surface(iges_file *f, int idx, int depth, iges_surface *out)
 {
@@ -411,6 +501,7 @@ static sc_status offset_surface(iges_file *f, int idx, int depth, iges_surface *
         st = sc_offset_surface_fit(&b.s, dist, tol, &out->s, &max_err, f->err);
     out->map_u = b.map_u;
     out->map_v = b.map_v;
+    out->unbounded_v = b.unbounded_v;
     iges_surface_free(&b);
     return st == SC_OK ? SC_OK : iges_blame(f, idx, st);
 }
@@ -430,12 +521,15 @@ sc_status iges_surface_build(iges_file *f, int idx, int depth, iges_surface *out
     switch (f->ent[idx].type) {
     case 128: st = bspline_surface(f, idx, &out->s); break;
     case 114: st = iges_spline_surface(f, idx, &out->s); break;
+    case 118: st = ruled_surface(f, idx, depth, out); break;
     case 120: st = revolution(f, idx, depth, out); break;
     case 122: st = tabulated_cylinder(f, idx, depth, out); break;
     case 108: st = plane(f, idx, out); break;
     case 190: st = plane_surface(f, idx, out); break;
     case 196:
     case 198: st = sphere_or_torus(f, idx, out); break;
+    case 192:
+    case 194: st = cylinder_or_cone(f, idx, out); break;
     case 140: st = offset_surface(f, idx, depth, out); break;
     default:
         return iges_fail(f, idx, SC_ERR_UNSUPPORTED, "entity type %d is not a supported surface",

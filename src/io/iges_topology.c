@@ -11,6 +11,7 @@
 #include "io/iges_file.h"
 
 #include "core/alloc.h"
+#include "math/nurbs_restrict.h"
 #include "model/fit.h"
 #include "model/loop_build.h"
 
@@ -293,6 +294,27 @@ static sc_status boundary(face_ctx *fc, int idx, sc_curve_list *loop)
     return SC_OK;
 }
 
+/* Checks vertex index ndx of a 502 vertex list (§4.145: N, then N points) that entity `from`
+ * references at parameter `at`: a loop's vertex edge (TYPE 1) or an edge's start or end. The
+ * loops are built from the edges' curves; the vertices are where those meet, so a reference
+ * outside the list is a corrupt B-rep. */
+static sc_status check_vertex(iges_file *f, int from, int vlist, int ndx, const char *role)
+{
+    int nv;
+    sc_status st;
+    if (vlist < 0 || f->ent[vlist].type != 502)
+        return iges_fail(f, from, SC_ERR_PARSE, "%s does not point to a vertex list (502)", role);
+    if ((st = iges_params(f, vlist)) || (st = iges_int(f, vlist, 1, &nv)))
+        return st;
+    if (nv < 1 || 1 + 3LL * nv > iges_n_params(f, vlist))
+        return iges_fail(f, vlist, SC_ERR_PARSE, "%d vertices do not fit the data (%d values)", nv,
+                         iges_n_params(f, vlist));
+    if (ndx < 1 || ndx > nv)
+        return iges_fail(f, from, SC_ERR_PARSE, "%s: vertex %d outside vertex list entity %d (1..%d)", role,
+                         ndx, 2 * vlist + 1, nv);
+    return SC_OK;
+}
+
 /* 508 (§4.146 LOOP): N, then per edge TYPE, EDGE (504), NDX, OF, K, (ISOP, CURV)*K. */
 static sc_status brep_loop(face_ctx *fc, int idx, sc_curve_list *loop)
 {
@@ -328,7 +350,16 @@ static sc_status brep_loop(face_ctx *fc, int idx, sc_curve_list *loop)
                                  2 * list + 1, ne);
             if ((st = iges_ptr(f, list, 2 + 5 * (ndx - 1), &crv)))
                 return st;
-        }
+            /* 504 (§4.147 EDGE): per edge CURV, SVP, SV, TVP, TV. */
+            for (int e = 0; e < 2; ++e) {
+                int vl, vi;
+                if ((st = iges_ptr(f, list, 3 + 2 * e + 5 * (ndx - 1), &vl)) ||
+                    (st = iges_int(f, list, 4 + 2 * e + 5 * (ndx - 1), &vi)) ||
+                    (st = check_vertex(f, list, vl, vi, e ? "edge end" : "edge start")))
+                    return st;
+            }
+        } else if (type == 1 && (st = check_vertex(f, idx, list, ndx, "vertex edge")))
+            return st;
         for (int j = 0; j < k; ++j) {
             int pc;
             if ((st = iges_ptr(f, idx, p + 6 + 2 * j, &pc)))
@@ -362,6 +393,9 @@ static sc_status finish_loop(face_ctx *fc, sc_curve_list *l, int outer, sc_face 
  * alone would be "inside" under the even-odd rule). */
 static sc_status domain_loop(face_ctx *fc, sc_face *face)
 {
+    if (fc->surf->unbounded_v)
+        return iges_fail(fc->f, fc->idx, SC_ERR_UNSUPPORTED,
+                         "outer boundary is the whole unbounded surface: no extent to draw");
     double u0, u1, v0, v1;
     sc_nurbs_surface_domain(&fc->lb.s, &u0, &u1, &v0, &v1);
     const double c[5][2] = {{u0, v0}, {u1, v0}, {u1, v1}, {u0, v1}, {u0, v0}};
@@ -419,6 +453,28 @@ static sc_status face_begin(iges_file *f, int idx, iges_surface *s, face_ctx *fc
     }
     if (sc_loop_builder_init_plane(&fc->lb, s->origin, s->ex, s->ey, f->tol) != SC_OK)
         return iges_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+    return SC_OK;
+}
+
+/* A surface unbounded in v (192, 194) is cut to the v range of the face's loops (with a 1 %
+ * margin); the parametrisation is kept (math/nurbs_restrict.h), so the loops stay valid. */
+static sc_status cut_unbounded(iges_file *f, int idx, sc_face *face)
+{
+    double lo = INFINITY, hi = -INFINITY, u0, u1, v0, v1;
+    for (int i = 0; i < face->n_loops; ++i)
+        for (int j = 0; j < face->loops[i].n_curves; ++j) {
+            const sc_nurbs_curve *c = &face->loops[i].curves[j];
+            for (int k = 0; k < c->n_ctrl; ++k)
+                lo = fmin(lo, c->ctrl[2 * k + 1]), hi = fmax(hi, c->ctrl[2 * k + 1]);
+        }
+    if (!(hi > lo))
+        return iges_fail(f, idx, SC_ERR_INVALID, "unbounded surface without a bounded trim region");
+    sc_nurbs_surface_domain(&face->surface, &u0, &u1, &v0, &v1);
+    double m = 0.01 * (hi - lo);
+    lo = fmax(lo - m, v0), hi = fmin(hi + m, v1);
+    if (!(hi > lo) || sc_nurbs_surface_restrict(&face->surface, u0, u1, lo, hi) != SC_OK)
+        return iges_fail(f, idx, SC_ERR_INVALID, "trim loops outside the surface's range [%g, %g] in v", v0,
+                         v1);
     return SC_OK;
 }
 
@@ -505,9 +561,9 @@ sc_status iges_face_build(iges_file *f, int idx, int reversed, sc_model *m)
     } else if (iges_is_surface(type)) {
         if ((st = iges_surface_build(f, idx, 0, &surf)))
             goto done;
-        if (surf.kind == IGES_SURF_PLANE && surf.boundary.n == 0) {
-            st = iges_fail(f, idx, SC_ERR_UNSUPPORTED,
-                           "unbounded plane (no face trims it): no extent to draw");
+        if ((surf.kind == IGES_SURF_PLANE && surf.boundary.n == 0) || surf.unbounded_v) {
+            st = iges_fail(f, idx, SC_ERR_UNSUPPORTED, "unbounded %s (no face trims it): no extent to draw",
+                           surf.unbounded_v ? "surface" : "plane");
             goto done;
         }
         if ((st = face_begin(f, idx, &surf, &fc)))
@@ -530,6 +586,8 @@ sc_status iges_face_build(iges_file *f, int idx, int reversed, sc_model *m)
     }
     if (st == SC_OK && (st = sc_loop_builder_take_surface(&fc.lb, &face, &face.surface, f->err)) != SC_OK)
         st = iges_blame(f, idx, st);
+    if (st == SC_OK && surf.unbounded_v)
+        st = cut_unbounded(f, idx, &face);
     if (st == SC_OK) {
         /* The face entity's colour, else its surface's (exporters put it on either). */
         int si = -1;
