@@ -4,7 +4,9 @@
  * fragment counts and A-buffer use) and PFM buffers of the image's size whose background is
  * depth 0 / face id -1 exactly where the other says so; `--camera out.json` reproduces the PNG
  * byte for byte; a missing file, a bad --size, a bad --aa and a malformed IGES file exit non-zero
- * with a message naming the problem. */
+ * with a message naming the problem; a partial import renders and warns with each skipped
+ * entity (--strict: exit 3). */
+#include "support/iges_gen.h"
 #include "support/test_util.h"
 
 #include <cjson/cJSON.h>
@@ -258,11 +260,33 @@ static void test_bad_inputs(void **state)
     assert_int_equal(access(bad, F_OK), -1); /* no image from a failed run */
 }
 
+/* A face and a CSG block (150, not supported): the face renders, the block is reported as
+ * `info` reports it (count, faces lost, then file:line, entity and reason). */
+static void test_partial_import_warnings(void **state)
+{
+    (void)state;
+    static char out[1 << 14];
+    char path[600], args[2048];
+    const sc_test_iges_ent e[] = {{128, SC_TEST_IGES_BILINEAR},
+                                  {150, "150,1.,1.,1.,0.,0.,0.,1.,0.,0.,0.,0.,1.;"}};
+    snprintf(path, sizeof path, "%s/partial.igs", g_dir);
+    assert_int_equal(sc_test_iges_write(path, e, 2), 0);
+    snprintf(args, sizeof args, "render %s -o %s/p.png --size 32x32", path, g_dir);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    print_message("partial import: %s", out);
+    assert_non_null(strstr(out, "partial.igs: partial import: 1 entities skipped (0 faces)"));
+    assert_non_null(strstr(out, "skipped entity 3 (type 150)"));
+    assert_non_null(strstr(out, "not supported"));
+    snprintf(args, sizeof args, "render %s -o %s/p.png --size 32x32 --strict", path, g_dir);
+    assert_int_equal(run(args, out, sizeof out), 3);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_render_outputs),
         cmocka_unit_test(test_bad_inputs),
+        cmocka_unit_test(test_partial_import_warnings),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -5,6 +5,7 @@
 #include "splinecast/sc_camera.h"
 #include "splinecast/sc_frame.h"
 #include "splinecast/sc_gpu.h"
+#include "splinecast/sc_model.h"
 #include "splinecast/sc_output.h"
 
 #include <stdio.h>
@@ -227,6 +228,29 @@ static sc_status make_camera(const sc_render_options *o, sc_scene *scene, sc_cam
     return SC_OK;
 }
 
+/* What a partial import left out of the image, as `info` reports it: per model the skipped
+ * entities and faces, then each skip (sc_model_warning: file:line, entity, reason). */
+static void warn_skipped(const sc_render_options *o, sc_scene *scene)
+{
+    sc_object_id ids[256];
+    const int n = sc_scene_objects(scene, ids, 256);
+    for (int i = 0; i < n && i < 256; ++i) {
+        const sc_model *m = sc_scene_object_model(scene, ids[i]);
+        sc_object_desc d;
+        if (!m || !sc_model_warning_count(m) || sc_scene_object_desc(scene, ids[i], &d, NULL) != SC_OK)
+            continue;
+        sc_cli_warn(o->cmd, "%s: partial import: %d entities skipped (%d faces)", d.file,
+                    sc_model_warning_count(m), sc_model_skipped_faces(m));
+        for (int k = 0; k < sc_model_warning_count(m); ++k) {
+            sc_error e;
+            char buf[1024];
+            sc_model_warning(m, k, &e);
+            sc_error_format(&e, buf, sizeof buf);
+            sc_cli_warn(o->cmd, "%s", buf);
+        }
+    }
+}
+
 /* Warnings a user wants before trusting the image: isovalues outside a field's range. */
 static void warn_isovalues(const sc_render_options *o, sc_scene *scene)
 {
@@ -272,6 +296,7 @@ int sc_render_run(const sc_render_options *o)
             volumes +=
                 sc_scene_object_info(scene, ids[i], &info, NULL) == SC_OK && info.kind == SC_OBJECT_VOLUME;
         }
+        warn_skipped(o, scene);
         warn_isovalues(o, scene);
         if (sc_camera_check(&cam) & SC_CAMERA_WARN_UP_PARALLEL)
             sc_cli_warn(o->cmd,

@@ -23,6 +23,7 @@
 
 #include "splinecast/sc_camera.h"
 #include "splinecast/sc_export.h"
+#include "splinecast/sc_model.h"
 #include "splinecast/sc_progress.h"
 #include "splinecast/sc_status.h"
 #include "splinecast/sc_vec.h"
@@ -127,6 +128,10 @@ SC_API sc_status sc_scene_object_desc(const sc_scene *scene, sc_object_id id, sc
                                       sc_error *err);
 /* Kind, bounds and counts; prepares the object first if needed. */
 SC_API sc_status sc_scene_object_info(sc_scene *scene, sc_object_id id, sc_object_info *out, sc_error *err);
+/* The imported model of a model object (SC_OBJECT_MODEL), for what sc_model.h reports about it
+ * (sc_model_warning: the entities a partial import skipped); NULL for another kind or an
+ * unknown id. Owned by the scene, valid until the object is removed. */
+SC_API const sc_model *sc_scene_object_model(const sc_scene *scene, sc_object_id id);
 /* The objects' ids in the order added; returns how many there are (writes at most max). */
 SC_API int sc_scene_objects(const sc_scene *scene, sc_object_id *ids, int max);
 

@@ -443,6 +443,12 @@ sc_status sc_scene_object_info(sc_scene *s, sc_object_id id, sc_object_info *out
     return SC_OK;
 }
 
+const sc_model *sc_scene_object_model(const sc_scene *s, sc_object_id id)
+{
+    sc_scene_object *o;
+    return find(s, id, &o, NULL) == SC_OK && o->kind == SC_OBJECT_MODEL ? o->model : NULL;
+}
+
 sc_status sc_scene_bounds(sc_scene *s, sc_box3 *out, sc_error *err)
 {
     sc_status st = sc_scene_prepare(s, err);
