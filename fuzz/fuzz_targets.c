@@ -15,6 +15,20 @@
 #include <string.h>
 #include <unistd.h>
 
+/* LeakSanitizer's built-in suppressions for every binary with the targets (fuzz_*, and
+ * test_fuzz_regressions under -DSC_SANITIZE=ON): libassimp 5.2's STL reader leaks the mesh it
+ * was building (2 allocations, 2464 bytes for tests/fuzz-regressions/stl/truncated-facet.stl)
+ * when a truncated ASCII file makes it throw; the scene it returns is NULL, so there is
+ * nothing of it the caller could free. The fast unwinder stops in libstdc++'s operator new
+ * (no frame pointers), so the report names only that frame: operator new is suppressed, which
+ * in these binaries is assimp alone (the project is C; assimp is the only C++ library it
+ * links). Leaks of the project's own allocations (malloc/calloc from C) are still reported. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void)
+{
+    return "leak:libassimp.so\nleak:libstdc++.so\n";
+}
+
 /* Writes the bytes to this process's temporary file ending in ext; NULL when it cannot. */
 static const char *temp_file(const uint8_t *data, size_t size, const char *ext)
 {
