@@ -25,6 +25,12 @@
 #define TABLE_MAX      8193
 /* Refits with a tighter 2D tolerance before giving up. */
 #define MAX_REFITS 8
+/* Global restarts (a grid search over the whole surface, hundreds of evaluations) one fit may
+ * make where the continuation misses the tolerance. A curve on its surface needs a few (the
+ * IGES corpus at most 2 per fit); a curve that wanders off it can ask for one at nearly every
+ * sample of every refinement (a fuzzed file: 7399 in one fit, 12 s under ASan). Past the
+ * budget a missed continuation is a miss: the fit fails with the distance found. */
+#define MAX_GRID_RESTARTS 64
 
 typedef struct pcurve_ctx {
     const sc_nurbs_surface *s;
@@ -36,6 +42,7 @@ typedef struct pcurve_ctx {
     double *uv;    /* n unwrapped parameter pairs, at t0 + (t1 - t0) * i / (n - 1) */
     double fail_t; /* first parameter where an inversion missed tol (NaN if none) */
     double fail_d;
+    int grid_restarts; /* made so far (MAX_GRID_RESTARTS) */
     /* Every value pcurve_fn computed, by the bits of t: the fit re-samples the same parameters
      * in every refinement round (the spans it did not split) and every refit starts from the
      * same breakpoints, so most samples are asked for many times. Open addressing, load <= 1/2;
@@ -91,12 +98,12 @@ static int free_param(const pcurve_ctx *pc, const double uv[2])
 }
 
 /* Inverts c3(t) starting from the unwrapped guess g; writes the unwrapped result. */
-static double invert_near(const pcurve_ctx *pc, const double p[3], const double *g, double uv[2])
+static double invert_near(pcurve_ctx *pc, const double p[3], const double *g, double uv[2])
 {
     double d = INFINITY;
     if (sc_surface_invert_topo(pc->s, &pc->topo, p, g, uv, &d) != SC_OK)
         return INFINITY;
-    if (g && !(d <= pc->tol)) {
+    if (g && !(d <= pc->tol) && pc->grid_restarts++ < MAX_GRID_RESTARTS) {
         /* The continuation lost the branch (or never had it): restart from the grid. */
         double uv2[2], d2;
         if (sc_surface_invert_topo(pc->s, &pc->topo, p, NULL, uv2, &d2) == SC_OK && d2 < d)
