@@ -1,7 +1,7 @@
 /* Replays every file of tests/fuzz-regressions/<target>/ — small inputs that once crashed, hung or tripped a
  * sanitizer in a fuzz target (fuzz/fuzz_targets.c), made by the project's own fuzzing — through
  * the same target with the project's normal compiler (and under ASan+UBSan in make test-asan).
- * Each must return (the target aborts on an error without a message); alarm() turns a
+ * Each must return (the target aborts on an error without a message); a CPU-time limit turns a
  * regression into a hang into a failure instead of a stuck suite. */
 #include "support/test_util.h"
 
@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/time.h>
 #include <unistd.h>
 
 static unsigned char *slurp(const char *path, size_t *size)
@@ -59,9 +60,13 @@ static void test_replay(void **state)
             unsigned char *data = slurp(path, &size);
             if (!data)
                 fail_msg("cannot read %s", path);
-            alarm(10); /* the inputs end in milliseconds; a hang ends the test */
+            /* A hang ends the test: 10 s of the process's CPU time (SIGPROF), not of the wall
+             * clock, which a loaded machine stretches many times over for the same work (the
+             * slowest input takes 1 s of CPU in the -O0 ASan build). */
+            struct itimerval limit = {.it_value = {.tv_sec = 10}}, off = {0};
+            setitimer(ITIMER_PROF, &limit, NULL);
             sc_fuzz_targets[t].run(data, size);
-            alarm(0);
+            setitimer(ITIMER_PROF, &off, NULL);
             free(data);
             ++n;
         }

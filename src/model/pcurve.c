@@ -28,9 +28,10 @@
 /* Global restarts (a grid search over the whole surface, hundreds of evaluations) one fit may
  * make where the continuation misses the tolerance. A curve on its surface needs a few (the
  * IGES corpus at most 2 per fit); a curve that wanders off it can ask for one at nearly every
- * sample of every refinement (a fuzzed file: 7399 in one fit, 12 s under ASan). Past the
- * budget a missed continuation is a miss: the fit fails with the distance found. */
-#define MAX_GRID_RESTARTS 64
+ * sample of every refinement (a fuzzed file: 7399 in one fit, 12 s under ASan; with this budget
+ * 0.1 s, 1 s CPU in the -O0 ASan build). Past the budget a missed continuation is a miss: the
+ * fit fails with the distance found. */
+#define MAX_GRID_RESTARTS 16
 
 typedef struct pcurve_ctx {
     const sc_nurbs_surface *s;
