@@ -77,7 +77,10 @@ run_one() {
   local regress=()
   [ -d tests/fuzz-regressions/"$t" ] && regress=(tests/fuzz-regressions/"$t"/*)
   if [ ${#regress[@]} -gt 0 ]; then
-    "$bin" -timeout=10 -rss_limit_mb=2048 "${regress[@]}" >"$work/replay.log" 2>&1 ||
+    # 10 s of CPU time per input, not of the wall clock: a loaded machine stretches the same work
+    # many times over (the slowest input, 1.5 s of CPU, took 18 s wall at load 18 on 2 cores).
+    (ulimit -t $((10 * ${#regress[@]})) && exec "$bin" -timeout=0 -rss_limit_mb=2048 "${regress[@]}") \
+      >"$work/replay.log" 2>&1 ||
       { echo "[$t] REGRESSION FAILED"; tail -30 "$work/replay.log"; rc=1; }
   fi
   seed "$t" "$work/corpus"
