@@ -25,9 +25,9 @@ demo: build
 
 # The whole suite: unit tests, then the real-data corpus tests (they skip with a message when
 # ../shared/data is absent), then the sanitizer build of the bad-input tests.
-# The timed fuzz run (ctest label "fuzz") is not part of it while the harnesses still find the open
-# STEP/IGES time-outs and the mesh-import leak (bench/RESULTS.md, fuzz section); `make fuzz` runs
-# it. The replay of tests/fuzz-regressions/ (test_fuzz_regressions) is.
+# The timed fuzz run (ctest label "fuzz") is not part of it while the STEP harness still finds the
+# open STEP time-out (the IGES time-out and the mesh-import leak are fixed: bench/RESULTS.md, fuzz
+# section); `make fuzz` runs it. The replay of tests/fuzz-regressions/ (test_fuzz_regressions) is.
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE fuzz
 
