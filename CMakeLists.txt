@@ -11,6 +11,9 @@ endif()
 
 option(SC_WERROR "Treat warnings as errors" ON)
 option(SC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The viewer (`splinecast view`) needs GLFW; the library never does. OFF, or no GLFW found: the
+# CLI is built without it and `view` says so.
+option(SC_VIEWER "Build the interactive viewer (needs GLFW 3)" ON)
 
 # Error messages are deliberately truncated to their fixed buffers, hence -Wno-format-truncation.
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers -Wno-format-truncation)
@@ -34,7 +37,12 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
-pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+if(SC_VIEWER)
+  pkg_check_modules(GLFW IMPORTED_TARGET glfw3)
+  if(NOT GLFW_FOUND)
+    message(STATUS "GLFW 3 not found: building without the viewer (splinecast view)")
+  endif()
+endif()
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(XML2 REQUIRED IMPORTED_TARGET libxml-2.0)
@@ -61,7 +69,7 @@ add_custom_command(
 # The library is compiled once (position-independent, symbols hidden unless a public header marks
 # them SC_API) into a static and a shared library. src/ is private to it: the apps and examples
 # see only include/splinecast/, so an #include of a src/ header there fails to compile.
-set(SC_DEPS PkgConfig::EPOXY PkgConfig::EGL PkgConfig::GLFW PkgConfig::PNG PkgConfig::CJSON PkgConfig::XML2
+set(SC_DEPS PkgConfig::EPOXY PkgConfig::EGL PkgConfig::PNG PkgConfig::CJSON PkgConfig::XML2
     PkgConfig::ASSIMP ${QHULL_R} Threads::Threads m)
 add_library(splinecast_objects OBJECT ${SC_SOURCES} ${SC_SHADER_C})
 set_target_properties(splinecast_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
@@ -88,11 +96,14 @@ target_compile_definitions(splinecast_cli PRIVATE SC_SOURCE_DIR="${CMAKE_SOURCE_
 
 # The viewer (`splinecast view`, docs/viewer.md): apps/viewer/*.c, on the public headers and GLFW.
 # A library of its own so that tests/test_view_*.c can check its input mapping and script parser.
-file(GLOB SC_VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/viewer/*.c)
-add_library(splinecast_viewer STATIC ${SC_VIEWER_SOURCES})
-target_include_directories(splinecast_viewer PUBLIC ${CMAKE_SOURCE_DIR}/apps/viewer)
-target_link_libraries(splinecast_viewer PUBLIC splinecast PkgConfig::GLFW)
-target_link_libraries(splinecast_cli PRIVATE splinecast_viewer)
+if(SC_VIEWER AND GLFW_FOUND)
+  file(GLOB SC_VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/viewer/*.c)
+  add_library(splinecast_viewer STATIC ${SC_VIEWER_SOURCES})
+  target_include_directories(splinecast_viewer PUBLIC ${CMAKE_SOURCE_DIR}/apps/viewer)
+  target_link_libraries(splinecast_viewer PUBLIC splinecast PkgConfig::GLFW)
+  target_link_libraries(splinecast_cli PRIVATE splinecast_viewer)
+  target_compile_definitions(splinecast_cli PRIVATE SC_HAVE_VIEWER=1)
+endif()
 
 # Sample generator (writes samples/*.igs with the project's own IGES writer).
 if(EXISTS ${CMAKE_SOURCE_DIR}/samples/gen_samples.c)
@@ -114,6 +125,9 @@ if(SC_TEST_SUPPORT)
 endif()
 foreach(t ${SC_TESTS})
   get_filename_component(name ${t} NAME_WE)
+  if(name MATCHES "^test_view" AND NOT TARGET splinecast_viewer)
+    continue() # built without the viewer
+  endif()
   add_executable(${name} ${t})
   target_link_libraries(${name} PRIVATE splinecast PkgConfig::CMOCKA)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)

@@ -22,6 +22,22 @@ foreach(f include/splinecast/sc_renderer.h lib/libsplinecast.a lib/libsplinecast
   endif()
 endforeach()
 
+# GLFW belongs to the viewer only: the library, its .pc and its CMake package must not need it.
+file(READ ${PREFIX}/lib/pkgconfig/splinecast.pc pc_text)
+file(READ ${PREFIX}/lib/cmake/Splinecast/SplinecastConfig.cmake config_text)
+file(GLOB target_files ${PREFIX}/lib/cmake/Splinecast/SplinecastTargets*.cmake)
+foreach(f ${target_files})
+  file(READ ${f} t)
+  string(APPEND config_text "${t}")
+endforeach()
+if(pc_text MATCHES "glfw" OR config_text MATCHES "[Gg][Ll][Ff][Ww]")
+  message(FATAL_ERROR "the installed splinecast.pc or CMake package requires GLFW")
+endif()
+run(readelf -d ${PREFIX}/lib/libsplinecast.so)
+if(OUT MATCHES "glfw")
+  message(FATAL_ERROR "libsplinecast.so links GLFW:\n${OUT}")
+endif()
+
 # 1. CMake package
 run(${CMAKE_COMMAND} -S ${SRC}/examples -B ${WORK}/cmake-build -DCMAKE_PREFIX_PATH=${PREFIX}
     -DCMAKE_BUILD_TYPE=RelWithDebInfo)

@@ -9,6 +9,7 @@
 #include "gpu/timer.h"
 
 #include <cjson/cJSON.h>
+#include <epoxy/egl.h>
 #include <epoxy/gl.h>
 
 #include <stdlib.h>
@@ -229,23 +230,57 @@ static void test_second_context_leaves_first_alive(void **state)
     sc_test_gpu_assert_clean(gpu);
 }
 
-/* A window context either works (a display is there) or fails with SC_ERR_GPU naming GLFW;
- * without a window system it must not crash. The group's context is current again afterwards. */
-static void test_window_mode_clear_failure(void **state)
+static int g_current_calls, g_swap_calls;
+static void count_current(void *user)
+{
+    (void)user;
+    ++g_current_calls;
+}
+static void count_swap(void *user)
+{
+    (void)user;
+    ++g_swap_calls;
+}
+
+/* SC_GPU_CURRENT adopts the context current on the thread (here the group's headless one, as an
+ * application's window context would be): same driver, the application's callbacks for make
+ * current and swap, and destroying it leaves the context itself alive. With no context current it
+ * fails with SC_ERR_GPU saying so, never crashes. */
+static void test_adopt_current_context(void **state)
 {
     sc_gpu_context *gpu = sc_test_gpu(state);
     sc_error err = {0};
-    sc_gpu_context *win = NULL;
-    sc_status st =
-        sc_gpu_context_create(&(sc_gpu_desc){.mode = SC_GPU_WINDOW, .width = 64, .height = 64}, &win, &err);
-    if (st == SC_OK) {
-        assert_string_equal(sc_gpu_context_caps(win)->platform, "glfw");
-        sc_gpu_context_destroy(win);
-    } else {
-        assert_int_equal(st, SC_ERR_GPU);
-        assert_null(win);
-        assert_non_null(strstr(err.message, "glfw"));
-    }
+    sc_gpu_context *adopted = NULL;
+    g_current_calls = g_swap_calls = 0;
+    assert_int_equal(
+        sc_gpu_context_create(
+            &(sc_gpu_desc){.mode = SC_GPU_CURRENT, .make_current = count_current, .swap = count_swap},
+            &adopted, &err),
+        SC_OK);
+    assert_string_equal(sc_gpu_context_caps(adopted)->platform, "current");
+    assert_string_equal(sc_gpu_context_caps(adopted)->renderer, sc_gpu_context_caps(gpu)->renderer);
+    assert_int_equal(sc_gpu_context_make_current(adopted, &err), SC_OK);
+    sc_gpu_context_swap(adopted);
+    assert_int_equal(g_current_calls, 1);
+    assert_int_equal(g_swap_calls, 1);
+    sc_gpu_context_destroy(adopted);
+    /* without callbacks: make_current is the owner's job, swap does nothing */
+    assert_int_equal(sc_gpu_context_create(&(sc_gpu_desc){.mode = SC_GPU_CURRENT}, &adopted, &err), SC_OK);
+    assert_int_equal(sc_gpu_context_make_current(adopted, &err), SC_ERR_INVALID);
+    sc_gpu_context_swap(adopted);
+    sc_gpu_context_destroy(adopted);
+    /* the adopted context was never destroyed: GL still works on it */
+    GLint major = 0;
+    glGetIntegerv(GL_MAJOR_VERSION, &major);
+    assert_true(major >= 4);
+
+    EGLDisplay display = eglGetCurrentDisplay();
+    assert_true(eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT));
+    adopted = NULL;
+    assert_int_equal(sc_gpu_context_create(&(sc_gpu_desc){.mode = SC_GPU_CURRENT}, &adopted, &err),
+                     SC_ERR_GPU);
+    assert_null(adopted);
+    assert_non_null(strstr(err.message, "no OpenGL context is current"));
     assert_int_equal(sc_gpu_context_make_current(gpu, &err), SC_OK);
     sc_test_gpu_assert_clean(gpu);
 }
@@ -259,7 +294,7 @@ int main(void)
         cmocka_unit_test(test_debug_errors_collected),
         cmocka_unit_test(test_buffer_validation),
         cmocka_unit_test(test_device_platform_clear_failure),
-        cmocka_unit_test(test_window_mode_clear_failure),
+        cmocka_unit_test(test_adopt_current_context),
         cmocka_unit_test(test_second_context_leaves_first_alive),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);

@@ -6,6 +6,7 @@
  * sidecar must carry render's matrices, the pick must name the face, (u,v) and depth that
  * render's buffers hold at that pixel, and the drag must have moved the camera away from the
  * default view (else the comparison would prove nothing). Skips when xvfb-run is missing.
+ * A scene file opens with its objects and camera and matches `render SCENE` the same way.
  * Without a display: a malformed script is an error naming its file and line before any window
  * opens, and a missing DISPLAY is a clear error, never a crash. */
 #include "support/output_read.h"
@@ -39,6 +40,30 @@ static int teardown(void **state)
 {
     (void)state;
     return sc_test_remove_dir(g_dir);
+}
+
+/* The two PNGs are w x h and differ by at most 1/255 on >= 99.9 % of the pixels. */
+static void assert_pixels_match(const char *a_path, const char *b_path, int w, int h, const char *what)
+{
+    int w1, h1, w2, h2;
+    uint8_t *a = sc_test_read_png(a_path, &w1, &h1), *b = sc_test_read_png(b_path, &w2, &h2);
+    assert_non_null(a);
+    assert_non_null(b);
+    assert_true(w1 == w && h1 == h && w2 == w && h2 == h);
+    int off = 0, maxd = 0;
+    for (int i = 0; i < w * h; ++i) {
+        int d = 0;
+        for (int c = 0; c < 3; ++c) {
+            int e = abs((int)a[4 * i + c] - (int)b[4 * i + c]);
+            d = e > d ? e : d;
+        }
+        off += d > 1;
+        maxd = d > maxd ? d : maxd;
+    }
+    print_message("%s: %d of %d pixels differ by more than 1/255 (max %d)\n", what, off, w * h, maxd);
+    assert_true(off * 1000 <= w * h); /* >= 99.9 % within 1/255 */
+    free(a);
+    free(b);
 }
 
 static void test_view_script_matches_render(void **state)
@@ -94,30 +119,10 @@ static void test_view_script_matches_render(void **state)
     if (sc_test_run(cmd, out, sizeof out) != 0)
         fail_msg("render failed: %s", out);
 
-    int w1, h1, w2, h2;
     snprintf(path, sizeof path, "%s/shot.png", g_dir);
-    uint8_t *shot = sc_test_read_png(path, &w1, &h1);
-    snprintf(path, sizeof path, "%s/ref.png", g_dir);
-    uint8_t *ref = sc_test_read_png(path, &w2, &h2);
-    assert_non_null(shot);
-    assert_non_null(ref);
-    assert_int_equal(w1, W);
-    assert_int_equal(h1, H);
-    assert_int_equal(w2, W);
-    assert_int_equal(h2, H);
-    int off = 0, maxd = 0;
-    for (int i = 0; i < W * H; ++i) {
-        int d = 0;
-        for (int c = 0; c < 3; ++c) {
-            int e = abs((int)shot[4 * i + c] - (int)ref[4 * i + c]);
-            d = e > d ? e : d;
-        }
-        off += d > 1;
-        maxd = d > maxd ? d : maxd;
-    }
-    print_message("screenshot vs render --camera: %d of %d pixels differ by more than 1/255 (max %d)\n", off,
-                  W * H, maxd);
-    assert_true(off * 1000 <= W * H); /* >= 99.9 % within 1/255 */
+    char ref_path[700];
+    snprintf(ref_path, sizeof ref_path, "%s/ref.png", g_dir);
+    assert_pixels_match(path, ref_path, W, H, "screenshot vs render --camera");
 
     /* The pick against render's buffers at that pixel. */
     int bw, bh, ch;
@@ -165,11 +170,54 @@ static void test_view_script_matches_render(void **state)
     cJSON_Delete(s);
     cJSON_Delete(r);
     cJSON_Delete(d);
-    free(shot);
-    free(ref);
     free(faceid);
     free(uv);
     free(dep);
+}
+
+/* A scene file (docs/scene.md) opens as `render` reads it: its two models and its camera (the
+ * window's size replaces the file's, as `render --size` does): the screenshot matches `render
+ * SCENE --size` and its sidecar carries the scene file's eye. */
+static void test_view_scene_file(void **state)
+{
+    (void)state;
+    if (system("command -v xvfb-run >/dev/null 2>&1") != 0) {
+        print_message("SKIP: xvfb-run not found (Debian package xvfb); viewer window test skipped\n");
+        skip();
+    }
+    enum { SW = 160, SH = 120 }; /* the scene camera's 4:3 */
+    static char out[1 << 16];
+    char script[700], shot[700], ref[700], cmd[4096];
+    snprintf(script, sizeof script, "%s/scene.txt", g_dir);
+    snprintf(shot, sizeof shot, "%s/scene-shot.png", g_dir);
+    snprintf(ref, sizeof ref, "%s/scene-ref.png", g_dir);
+    FILE *f = fopen(script, "w");
+    assert_non_null(f);
+    fprintf(f, "screenshot %s\n", shot);
+    fclose(f);
+    snprintf(
+        cmd, sizeof cmd,
+        "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" "
+        "xvfb-run -a -s '-screen 0 640x480x24' %s/splinecast view samples/scenes/models.json --size %dx%d "
+        "--script %s",
+        sc_test_bin_dir(), SW, SH, script);
+    if (sc_test_run(cmd, out, sizeof out) != 0)
+        fail_msg("view of a scene file failed: %s", out);
+    if (strstr(out, "the aspect follows the window") == NULL)
+        fail_msg("the scene's 512x384 camera should be noted as resized: %s", out);
+    snprintf(cmd, sizeof cmd, "%s/splinecast render samples/scenes/models.json --size %dx%d -o %s",
+             sc_test_bin_dir(), SW, SH, ref);
+    if (sc_test_run(cmd, out, sizeof out) != 0)
+        fail_msg("render failed: %s", out);
+    assert_pixels_match(shot, ref, SW, SH, "scene file: screenshot vs render");
+    char side[720];
+    snprintf(side, sizeof side, "%s/scene-shot.json", g_dir);
+    cJSON *j = sc_test_read_json(side);
+    const double want[3] = {300, -260, 220};
+    for (int i = 0; i < 3; ++i)
+        assert_true(cJSON_GetArrayItem(item(item(j, "camera"), "eye"), i)->valuedouble == want[i]);
+    assert_int_equal(cJSON_GetArraySize(item(j, "objects")), 2);
+    cJSON_Delete(j);
 }
 
 static void test_view_errors_without_display(void **state)
@@ -199,6 +247,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_view_script_matches_render),
+        cmocka_unit_test(test_view_scene_file),
         cmocka_unit_test(test_view_errors_without_display),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

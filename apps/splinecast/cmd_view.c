@@ -1,18 +1,32 @@
-/* splinecast view FILE... [options] — the interactive viewer (apps/viewer,
- * docs/viewer.md). This file only parses the command line. */
+/* splinecast view FILE...|scene.json [options] — the interactive viewer (apps/viewer,
+ * docs/viewer.md). This file only parses the command line. Built without GLFW (SC_HAVE_VIEWER
+ * undefined), the command says so. */
 #include "apps_cmd.h"
+
+#include <stdio.h>
+
+#ifndef SC_HAVE_VIEWER
+int sc_cmd_view(int argc, char **argv)
+{
+    (void)argc, (void)argv;
+    fprintf(stderr, "splinecast view: this splinecast was built without the viewer (GLFW 3 was not found "
+                    "when it was configured, or -DSC_VIEWER=OFF); install libglfw3-dev and reconfigure\n");
+    return 2;
+}
+#else
 #include "cli_util.h"
 
 #include "view_app.h"
 #include "view_controls.h"
 
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: splinecast view FILE... [options]   (IGES, STL, G+Smo XML, VTU; one scene)\n\n"
+    fprintf(f, "usage: splinecast view FILE...|scene.json [options]\n"
+               "  models (IGES, STL/OBJ/PLY/glTF meshes, G+Smo XML or VTU volumes) and scene files\n"
+               "  (docs/scene.md), all in one scene\n\n"
                "  --size WxH               window size in pixels (default 1280x720)\n"
                "  --camera FILE.json       start camera: a render sidecar or a saved camera\n"
                "  --view NAME              start view: iso (default), front, back, left, right, top, bottom\n"
@@ -125,3 +139,4 @@ int sc_cmd_view(int argc, char **argv)
     }
     return sc_view_run(&d);
 }
+#endif

@@ -10,8 +10,8 @@
 #include "view_window.h"
 
 #include "splinecast/sc_camera.h"
-#include "splinecast/sc_frame_files.h"
 #include "splinecast/sc_gpu.h"
+#include "splinecast/sc_output.h"
 #include "splinecast/sc_renderer.h"
 #include "splinecast/sc_scene.h"
 
@@ -28,7 +28,10 @@ typedef struct view_app {
     sc_view_window win;
     sc_view_controls ctl;
     sc_scene *scene;
-    sc_object_id volume; /* the first volume object with isosurfaces, 0 if none */
+    sc_object_id volume;    /* the first volume object with isosurfaces, 0 if none */
+    bool volumes;           /* the scene has a volume (the GPU context is told) */
+    sc_camera scene_camera; /* a scene file's camera, when has_scene_camera */
+    bool has_scene_camera;
     sc_renderer *renderer;
     const sc_frame *frame; /* the last rendered frame */
     sc_view_hud hud;
@@ -143,27 +146,47 @@ static int index_of(const char *name, const char *const *names)
     return 0;
 }
 
-/* Imports every input into the scene; the first volume becomes the one the sliders move. */
+static bool is_scene_file(const char *path)
+{
+    const size_t n = strlen(path);
+    return n > 5 && !strcmp(path + n - 5, ".json");
+}
+
+/* Imports every input into the scene — model files with the command line's volume options, scene
+ * files (docs/scene.md) as they describe; a scene file's camera becomes the start camera. The
+ * first volume with isovalues becomes the one the sliders move. */
 static sc_status load_scene(view_app *app, sc_error *err)
 {
     const sc_view_desc *d = app->desc;
     sc_status st = sc_scene_create(&(sc_scene_desc){0}, &app->scene, err);
     for (int i = 0; st == SC_OK && i < d->input_count; ++i) {
+        if (is_scene_file(d->inputs[i])) {
+            bool has_camera = false;
+            st = sc_scene_load_json(app->scene, d->inputs[i], &app->scene_camera, &has_camera, err);
+            app->has_scene_camera |= has_camera;
+            continue;
+        }
         sc_object_desc od = {.file = d->inputs[i], .field = d->field, .alpha = (float)d->alpha};
         for (int k = 0; k < d->iso_count && k < SC_SCENE_MAX_ISOVALUES; ++k)
             od.isovalues[k] = d->iso[k];
         od.n_isovalues = d->iso_count < SC_SCENE_MAX_ISOVALUES ? d->iso_count : SC_SCENE_MAX_ISOVALUES;
-        sc_object_id id = 0;
-        st = sc_scene_add(app->scene, &od, &id, err);
+        st = sc_scene_add(app->scene, &od, NULL, err);
+    }
+    sc_object_id ids[256];
+    const int n = st == SC_OK ? sc_scene_objects(app->scene, ids, 256) : 0;
+    for (int i = 0; st == SC_OK && i < n && i < 256; ++i) {
         sc_object_info info;
+        sc_object_desc od;
+        st = sc_scene_object_info(app->scene, ids[i], &info, err);
         if (st == SC_OK)
-            st = sc_scene_object_info(app->scene, id, &info, err);
+            st = sc_scene_object_desc(app->scene, ids[i], &od, err);
         if (st != SC_OK)
             break;
+        app->volumes |= info.kind == SC_OBJECT_VOLUME;
         if (info.kind == SC_OBJECT_MODEL)
             app->ctl.surfaces = true;
         if (info.kind == SC_OBJECT_VOLUME && !app->volume && od.n_isovalues > 0) {
-            app->volume = id;
+            app->volume = ids[i];
             app->ctl.iso_count = od.n_isovalues;
             for (int k = 0; k < od.n_isovalues; ++k)
                 app->ctl.iso[k] = od.isovalues[k];
@@ -278,10 +301,13 @@ static sc_status screenshot(view_app *app, const char *path, sc_error *err)
     char auto_path[1024];
     if (!path && !(path = next_name(app, ".png", auto_path, sizeof auto_path, err)))
         return SC_ERR_IO;
-    sc_status st =
-        sc_frame_write_files(app->frame, &app->ctl.camera, &(sc_frame_files_desc){.png = path}, err);
+    sc_output_files files;
+    sc_status st = sc_frame_write(app->frame, &(sc_output_desc){.png = path}, &files, err);
     if (st == SC_OK) {
-        printf("screenshot: wrote %s and its sidecar\n", path);
+        printf("screenshot: wrote");
+        for (int i = 0; i < files.count; ++i)
+            printf(" %s", files.paths[i]);
+        printf("\n");
         fflush(stdout);
     }
     return st;
@@ -427,24 +453,11 @@ static sc_status start(view_app *app, sc_error *err)
     sc_status st = load_scene(app, err);
     if (st != SC_OK)
         return st;
-    bool volumes = false;
-    sc_object_id ids[256];
-    int n = sc_scene_objects(app->scene, ids, 256);
-    for (int i = 0; i < n && i < 256; ++i) {
-        sc_object_info info;
-        if (sc_scene_object_info(app->scene, ids[i], &info, NULL) == SC_OK && info.kind == SC_OBJECT_VOLUME)
-            volumes = true;
-    }
-    st = sc_gpu_context_create(
-        &(sc_gpu_desc){
-            .mode = SC_GPU_WINDOW, .width = w, .height = h, .title = app->name, .volumes = volumes},
-        &app->gpu, err);
-    if (st != SC_OK)
-        return st;
-    /* The context made its window current: that is the window to listen to. */
     sc_view_input_cfg cfg;
     sc_view_input_defaults(&cfg);
-    sc_view_window_attach(&app->win, glfwGetCurrentContext(), &cfg);
+    st = sc_view_window_open(&app->win, w, h, app->name, &cfg, app->volumes, &app->gpu, err);
+    if (st != SC_OK)
+        return st;
     glfwGetFramebufferSize(app->win.glfw, &w, &h);
     app->ctl.aa = index_of(d->aa, sc_view_aa_names);
     app->ctl.trim = index_of(d->trim, sc_view_trim_names);
@@ -452,14 +465,21 @@ static sc_status start(view_app *app, sc_error *err)
     if (!sc_view_controls_view(&app->ctl, d->view ? d->view : "iso"))
         return sc_camera_view(d->view, (sc_vec3){0, 0, 0}, 1, w, h, &app->ctl.camera,
                               err); /* names the error */
+    /* --camera wins over a scene file's camera, as in `render`. */
+    const char *camera_from = d->camera_path          ? d->camera_path
+                              : app->has_scene_camera ? "the scene's camera"
+                                                      : NULL;
     if (d->camera_path) {
         st = sc_camera_load(d->camera_path, &app->ctl.camera, err);
         if (st != SC_OK)
             return st;
+    } else if (app->has_scene_camera)
+        app->ctl.camera = app->scene_camera;
+    if (camera_from) {
         if (app->ctl.camera.width != w || app->ctl.camera.height != h)
             fprintf(stderr,
                     "splinecast view: %s is for %dx%d, the window is %dx%d: the aspect follows the window\n",
-                    d->camera_path, app->ctl.camera.width, app->ctl.camera.height, w, h);
+                    camera_from, app->ctl.camera.width, app->ctl.camera.height, w, h);
         app->ctl.camera.width = w, app->ctl.camera.height = h;
     }
     sc_renderer_desc rd = renderer_desc(app, w, h);
@@ -496,5 +516,6 @@ int sc_view_run(const sc_view_desc *desc)
     sc_renderer_destroy(app.renderer);
     sc_scene_destroy(app.scene);
     sc_gpu_context_destroy(app.gpu);
+    sc_view_window_close(&app.win);
     return st == SC_OK ? 0 : fail(&err);
 }

@@ -122,6 +122,59 @@ void sc_view_window_attach(sc_view_window *w, GLFWwindow *glfw, const sc_view_in
     glfwSetWindowCloseCallback(glfw, on_close);
 }
 
+static void make_current(void *glfw)
+{
+    glfwMakeContextCurrent((GLFWwindow *)glfw);
+}
+
+static void swap(void *glfw)
+{
+    glfwSwapBuffers((GLFWwindow *)glfw);
+}
+
+sc_status sc_view_window_open(sc_view_window *w, int width, int height, const char *title,
+                              const sc_view_input_cfg *cfg, bool volumes, sc_gpu_context **gpu, sc_error *err)
+{
+    *gpu = NULL;
+    if (!glfwInit()) {
+        *err = (sc_error){
+            .status = SC_ERR_GPU, .entity = -1, .message = "glfw: no window system (is DISPLAY set?)"};
+        return SC_ERR_GPU;
+    }
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    GLFWwindow *glfw = glfwCreateWindow(width, height, title, NULL, NULL);
+    if (!glfw) {
+        glfwTerminate();
+        *err =
+            (sc_error){.status = SC_ERR_GPU, .entity = -1, .message = "glfw: no window with OpenGL 4.5 core"};
+        return SC_ERR_GPU;
+    }
+    glfwMakeContextCurrent(glfw);
+    sc_view_window_attach(w, glfw, cfg);
+    /* The library adopts the window's context; it needs no window system of its own. */
+    sc_status st = sc_gpu_context_create(&(sc_gpu_desc){.mode = SC_GPU_CURRENT,
+                                                        .make_current = make_current,
+                                                        .swap = swap,
+                                                        .user = glfw,
+                                                        .volumes = volumes},
+                                         gpu, err);
+    if (st != SC_OK)
+        sc_view_window_close(w);
+    return st;
+}
+
+void sc_view_window_close(sc_view_window *w)
+{
+    if (!w->glfw)
+        return;
+    glfwDestroyWindow(w->glfw);
+    glfwTerminate();
+    w->glfw = NULL;
+}
+
 void sc_view_window_wait(sc_view_window *w)
 {
     (void)w;

@@ -1,4 +1,5 @@
-/* The GPU context: one OpenGL 4.5 core context, headless through EGL or in a GLFW window, and the
+/* The GPU context: one OpenGL 4.5 core context, headless through EGL or adopted from the
+ * application (the context of its GLFW/SDL/Qt window, made current before the call), and the
  * capabilities probed on it (DESIGN.md "Runtime and portability").
  *
  *   sc_gpu_context *gpu = NULL;
@@ -13,6 +14,8 @@
 #ifndef SPLINECAST_SC_GPU_H
 #define SPLINECAST_SC_GPU_H
 
+#include "splinecast/sc_export.h"
+
 #include "splinecast/sc_status.h"
 
 #include <stdbool.h>
@@ -24,7 +27,8 @@ extern "C" {
 
 typedef enum sc_gpu_mode {
     SC_GPU_HEADLESS = 0, /* EGL, no window; render to framebuffer objects */
-    SC_GPU_WINDOW        /* GLFW window with a default framebuffer */
+    SC_GPU_CURRENT       /* the context current on this thread, owned by the application (a window's);
+                            the library never creates or destroys it */
 } sc_gpu_mode;
 
 /* Which EGL platform a headless context uses. AUTO prefers a hardware EGL device (the NVIDIA
@@ -39,9 +43,12 @@ typedef enum sc_gpu_platform {
 typedef struct sc_gpu_desc {
     sc_gpu_mode mode;         /* default headless */
     sc_gpu_platform platform; /* headless only; default AUTO */
-    int width, height;        /* window size in pixels (window mode); default 1280 x 720 */
-    const char *title;        /* window title; default "Splinecast" */
-    bool debug;               /* debug context with KHR_debug output collected (see below) */
+    /* SC_GPU_CURRENT: the application's own calls; NULL = sc_gpu_context_make_current fails and
+     * sc_gpu_context_swap does nothing (the application presents). user is passed back. */
+    void (*make_current)(void *user);
+    void (*swap)(void *user);
+    void *user;
+    bool debug; /* debug context with KHR_debug output collected (see below) */
     /* The context will run the isosurface ray caster. Its pass-3 shader takes llvmpipe's LLVM
      * optimiser minutes, unoptimised about a second, so the library sets GALLIVM_PERF=nopt before
      * the driver loads (llvmpipe only; a GALLIVM_PERF the user set wins). Mesa reads it once per
@@ -69,7 +76,7 @@ typedef enum sc_abuffer_insert {
 /* What the driver offers. Limits are the driver's GL_MAX_* values. */
 typedef struct sc_gpu_caps {
     char renderer[256], vendor[256], version[256], glsl_version[64];
-    char platform[32]; /* "egl-surfaceless", "egl-device" or "glfw" */
+    char platform[32]; /* "egl-surfaceless", "egl-device" or "current" (adopted) */
     int gl_major, gl_minor;
     bool software; /* llvmpipe / softpipe / swrast: slow but exact */
     int max_tess_gen_level;
@@ -90,33 +97,34 @@ typedef struct sc_gpu_caps {
 
 typedef struct sc_gpu_context sc_gpu_context;
 
-/* Creates the context and makes it current. Fails with SC_ERR_GPU naming what is missing (no EGL
- * platform, no GL 4.5 core, no window system) — never crashes without a GPU. */
-sc_status sc_gpu_context_create(const sc_gpu_desc *desc, sc_gpu_context **ctx, sc_error *err);
+/* Creates the context and makes it current (SC_GPU_CURRENT: adopts the current one). Fails with
+ * SC_ERR_GPU naming what is missing (no EGL platform, no GL 4.5 core, no current context) — never
+ * crashes without a GPU. */
+SC_API sc_status sc_gpu_context_create(const sc_gpu_desc *desc, sc_gpu_context **ctx, sc_error *err);
 /* Accepts NULL. */
-void sc_gpu_context_destroy(sc_gpu_context *ctx);
+SC_API void sc_gpu_context_destroy(sc_gpu_context *ctx);
 /* Makes ctx current on the calling thread again (after another context was used). */
-sc_status sc_gpu_context_make_current(sc_gpu_context *ctx, sc_error *err);
-/* Presents the back buffer (window mode; no-op headless). */
-void sc_gpu_context_swap(sc_gpu_context *ctx);
+SC_API sc_status sc_gpu_context_make_current(sc_gpu_context *ctx, sc_error *err);
+/* Presents the back buffer (SC_GPU_CURRENT with a swap callback; otherwise a no-op). */
+SC_API void sc_gpu_context_swap(sc_gpu_context *ctx);
 
-const sc_gpu_caps *sc_gpu_context_caps(const sc_gpu_context *ctx);
+SC_API const sc_gpu_caps *sc_gpu_context_caps(const sc_gpu_context *ctx);
 
 /* Debug output (desc.debug): every KHR_debug message of type ERROR or severity HIGH counts as an
  * error. Returns the errors collected since the last call and clears them; the first error's text
  * goes to err (if non-NULL and there was one). Tests call this after each GL step. */
-int sc_gpu_context_take_errors(sc_gpu_context *ctx, sc_error *err);
+SC_API int sc_gpu_context_take_errors(sc_gpu_context *ctx, sc_error *err);
 
 /* Prints caps as aligned "key: value" text. */
-void sc_gpu_caps_print(const sc_gpu_caps *caps, FILE *out);
+SC_API void sc_gpu_caps_print(const sc_gpu_caps *caps, FILE *out);
 /* caps as a JSON object (malloc'ed string, caller frees); NULL on allocation failure. */
-char *sc_gpu_caps_to_json(const sc_gpu_caps *caps);
+SC_API char *sc_gpu_caps_to_json(const sc_gpu_caps *caps);
 /* The thesis's name of a strategy ("PreSortCS", "PreSortLF32*", ...); "unknown" if out of range. */
-const char *sc_abuffer_insert_name(sc_abuffer_insert v);
+SC_API const char *sc_abuffer_insert_name(sc_abuffer_insert v);
 /* Looks a strategy up by that name (case-insensitive). SC_ERR_INVALID listing the names if none. */
-sc_status sc_abuffer_insert_parse(const char *name, sc_abuffer_insert *out, sc_error *err);
+SC_API sc_status sc_abuffer_insert_parse(const char *name, sc_abuffer_insert *out, sc_error *err);
 /* Whether the strategy runs on this driver (the 64-bit lock-free ones need int64_atomics). */
-bool sc_abuffer_insert_available(const sc_gpu_caps *caps, sc_abuffer_insert v);
+SC_API bool sc_abuffer_insert_available(const sc_gpu_caps *caps, sc_abuffer_insert v);
 
 #ifdef __cplusplus
 }

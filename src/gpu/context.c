@@ -1,6 +1,7 @@
-/* One GL 4.5 core context, made either headless through EGL (Mesa surfaceless or an EGL device,
- * rendering only into FBOs, no pbuffer) or in a GLFW window. Both paths end in the same
- * finish_context(): version check, debug output, capability probe.
+/* One GL 4.5 core context, made headless through EGL (Mesa surfaceless or an EGL device,
+ * rendering only into FBOs, no pbuffer), or adopted: the context an application made current on
+ * this thread, e.g. a GLFW window's, so that the library itself needs no window system library.
+ * Both paths end in the same finish_context(): version check, debug output, capability probe.
  *
  * EGL hands out one display per platform and device, shared by every context of the process,
  * and eglTerminate would pull it from under the others (EGL_KHR_display_reference, which would
@@ -14,8 +15,6 @@
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
 
-#include <GLFW/glfw3.h>
-
 #include <stdlib.h>
 #include <string.h>
 
@@ -23,7 +22,9 @@ struct sc_gpu_context {
     sc_gpu_mode mode;
     EGLDisplay display;
     EGLContext egl;
-    GLFWwindow *window;
+    void (*make_current)(void *user); /* SC_GPU_CURRENT: the application's callbacks */
+    void (*swap)(void *user);
+    void *user;
     sc_gpu_caps caps;
     bool debug;
     int error_count;
@@ -63,6 +64,9 @@ static void GLAPIENTRY on_debug_message(GLenum source, GLenum type, GLuint id, G
 
 static sc_status finish_context(sc_gpu_context *ctx, const char *platform, sc_error *err)
 {
+    if (!glGetString(GL_VERSION))
+        return sc_error_set(err, SC_ERR_GPU, NULL, 0, -1, "%s: no OpenGL context is current on this thread",
+                            platform);
     GLint major = 0, minor = 0;
     glGetIntegerv(GL_MAJOR_VERSION, &major);
     glGetIntegerv(GL_MINOR_VERSION, &minor);
@@ -196,24 +200,14 @@ static sc_status create_headless(sc_gpu_context *ctx, sc_gpu_platform platform, 
     return sc_error_set(err, SC_ERR_GPU, NULL, 0, -1, "no headless OpenGL 4.5 core context: %s", log.text);
 }
 
-static sc_status create_window(sc_gpu_context *ctx, const sc_gpu_desc *desc, sc_error *err)
+/* SC_GPU_CURRENT: whoever made the context (GLFW, SDL, Qt ...) keeps it; the library only checks
+ * it and probes its capabilities. */
+static sc_status adopt_current(sc_gpu_context *ctx, const sc_gpu_desc *desc, sc_error *err)
 {
-    if (!glfwInit())
-        return sc_error_set(err, SC_ERR_GPU, NULL, 0, -1, "glfw: no window system (is DISPLAY set?)");
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
-    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, desc->debug ? GLFW_TRUE : GLFW_FALSE);
-    ctx->window =
-        glfwCreateWindow(desc->width > 0 ? desc->width : 1280, desc->height > 0 ? desc->height : 720,
-                         desc->title ? desc->title : "Splinecast", NULL, NULL);
-    if (!ctx->window) {
-        glfwTerminate();
-        return sc_error_set(err, SC_ERR_GPU, NULL, 0, -1, "glfw: no window with OpenGL 4.5 core");
-    }
-    glfwMakeContextCurrent(ctx->window);
-    return finish_context(ctx, "glfw", err);
+    ctx->make_current = desc->make_current;
+    ctx->swap = desc->swap;
+    ctx->user = desc->user;
+    return finish_context(ctx, "current", err);
 }
 
 sc_status sc_gpu_context_create(const sc_gpu_desc *desc, sc_gpu_context **out, sc_error *err)
@@ -233,8 +227,8 @@ sc_status sc_gpu_context_create(const sc_gpu_desc *desc, sc_gpu_context **out, s
     ctx->display = EGL_NO_DISPLAY;
     ctx->egl = EGL_NO_CONTEXT;
     ctx->debug = desc->debug;
-    sc_status st = desc->mode == SC_GPU_WINDOW ? create_window(ctx, desc, err)
-                                               : create_headless(ctx, desc->platform, err);
+    sc_status st = desc->mode == SC_GPU_CURRENT ? adopt_current(ctx, desc, err)
+                                                : create_headless(ctx, desc->platform, err);
     if (st != SC_OK) {
         sc_gpu_context_destroy(ctx);
         return st;
@@ -247,10 +241,6 @@ void sc_gpu_context_destroy(sc_gpu_context *ctx)
 {
     if (!ctx)
         return;
-    if (ctx->window) {
-        glfwDestroyWindow(ctx->window);
-        glfwTerminate();
-    }
     if (ctx->display != EGL_NO_DISPLAY) {
         eglMakeCurrent(ctx->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         if (ctx->egl != EGL_NO_CONTEXT)
@@ -264,8 +254,12 @@ sc_status sc_gpu_context_make_current(sc_gpu_context *ctx, sc_error *err)
 {
     if (!ctx)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "no GPU context");
-    if (ctx->window) {
-        glfwMakeContextCurrent(ctx->window);
+    if (ctx->mode == SC_GPU_CURRENT) {
+        if (!ctx->make_current)
+            return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                                "an adopted context without a make_current callback is made current by "
+                                "its owner");
+        ctx->make_current(ctx->user);
         return SC_OK;
     }
     if (!eglMakeCurrent(ctx->display, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx->egl))
@@ -276,8 +270,8 @@ sc_status sc_gpu_context_make_current(sc_gpu_context *ctx, sc_error *err)
 
 void sc_gpu_context_swap(sc_gpu_context *ctx)
 {
-    if (ctx && ctx->window)
-        glfwSwapBuffers(ctx->window);
+    if (ctx && ctx->swap)
+        ctx->swap(ctx->user);
 }
 
 const sc_gpu_caps *sc_gpu_context_caps(const sc_gpu_context *ctx)

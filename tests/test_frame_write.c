@@ -1,4 +1,4 @@
-/* sc_frame_write_files (public API only): the bracket rendered offscreen and written with the
+/* sc_frame_write (sc_output.h, public API only): the bracket rendered offscreen and written with the
  * face-id, uv and depth channels. The PNG holds exactly sc_frame_read_rgba8's pixels, each PFM
  * exactly sc_frame_read_channel's floats (uv padded with 0 to 3 components), both read back by
  * independent readers (libpng, tests/support/image_read.c); the sidecar's camera, loaded with
@@ -10,8 +10,8 @@
 
 #include "splinecast/sc_camera.h"
 #include "splinecast/sc_frame.h"
-#include "splinecast/sc_frame_files.h"
 #include "splinecast/sc_gpu.h"
+#include "splinecast/sc_output.h"
 #include "splinecast/sc_renderer.h"
 #include "splinecast/sc_scene.h"
 
@@ -51,12 +51,21 @@ static void test_files_hold_the_frame(void **state)
     check(sc_renderer_render(r, scene, &cam, &frame, &err), &err);
 
     char dir[256], png[300], path[400];
-    assert_int_equal(sc_test_temp_dir("frame_files", dir, sizeof dir), 0);
+    assert_int_equal(sc_test_temp_dir("frame_write", dir, sizeof dir), 0);
     snprintf(png, sizeof png, "%s/a.png", dir);
-    const unsigned channels = SC_FRAME_FILE_CHANNEL(SC_CHANNEL_FACE) | SC_FRAME_FILE_CHANNEL(SC_CHANNEL_UV) |
-                              SC_FRAME_FILE_CHANNEL(SC_CHANNEL_DEPTH);
-    check(sc_frame_write_files(frame, &cam, &(sc_frame_files_desc){.png = png, .channels = channels}, &err),
-          &err);
+    const unsigned channels = SC_OUTPUT_CHANNEL(SC_CHANNEL_FACE) | SC_OUTPUT_CHANNEL(SC_CHANNEL_UV) |
+                              SC_OUTPUT_CHANNEL(SC_CHANNEL_DEPTH);
+    sc_output_files files;
+    check(sc_frame_write(frame, &(sc_output_desc){.png = png, .channels = channels}, &files, &err), &err);
+    /* the files listed, in order: image, channels in sc_channel order, sidecar */
+    assert_int_equal(files.count, 5);
+    assert_string_equal(files.paths[0], png);
+    snprintf(path, sizeof path, "%s/a.depth.pfm", dir);
+    assert_string_equal(files.paths[1], path);
+    snprintf(path, sizeof path, "%s/a.uv.pfm", dir);
+    assert_string_equal(files.paths[3], path);
+    snprintf(path, sizeof path, "%s/a.json", dir);
+    assert_string_equal(files.paths[4], path);
 
     int w, h;
     uint8_t *img = sc_test_read_png(png, &w, &h);
@@ -113,16 +122,11 @@ static void test_files_hold_the_frame(void **state)
 
     /* Bad paths. */
     sc_error e2 = {0};
-    assert_int_equal(sc_frame_write_files(frame, &cam, &(sc_frame_files_desc){.png = "out.jpg"}, &e2),
-                     SC_ERR_INVALID);
+    assert_int_equal(sc_frame_write(frame, &(sc_output_desc){.png = "out.jpg"}, NULL, &e2), SC_ERR_INVALID);
     assert_non_null(strstr(e2.message, ".png"));
-    assert_int_equal(
-        sc_frame_write_files(frame, &cam, &(sc_frame_files_desc){.png = "/nonexistent/dir/a.png"}, &e2),
-        SC_ERR_IO);
+    assert_int_equal(sc_frame_write(frame, &(sc_output_desc){.png = "/nonexistent/dir/a.png"}, NULL, &e2),
+                     SC_ERR_IO);
     assert_non_null(strstr(e2.file, "/nonexistent/dir/a"));
-    assert_int_equal(
-        sc_frame_write_files(frame, &cam, &(sc_frame_files_desc){.png = png, .extra_json = "[1]"}, &e2),
-        SC_ERR_INVALID);
 
     assert_int_equal(sc_test_remove_dir(dir), 0);
     sc_scene_destroy(scene);
