@@ -9,14 +9,6 @@
 
 #include <stdio.h>
 
-static int fail(const sc_error *err)
-{
-    char line[1024];
-    sc_error_format(err, line, sizeof line);
-    fprintf(stderr, "load_and_render: %s\n", line);
-    return 1;
-}
-
 int main(int argc, char **argv)
 {
     if (argc != 3) {
@@ -25,23 +17,23 @@ int main(int argc, char **argv)
     }
     sc_error err = {0};
     sc_scene *scene = NULL;
-    sc_gpu_context *gpu = NULL;
-    sc_renderer *renderer = NULL;
-    const sc_frame *frame = NULL;
     sc_camera cam;
     sc_box3 bounds;
-    sc_output_files files = {0};
     if (sc_scene_create(NULL, &scene, &err) != SC_OK ||
         sc_scene_add(scene, &(sc_object_desc){.file = argv[1]}, NULL, &err) != SC_OK ||
         sc_scene_bounds(scene, &bounds, &err) != SC_OK ||
         sc_camera_view("iso", (sc_vec3){0, 0, 0}, 1, 256, 256, &cam, &err) != SC_OK)
-        return fail(&err);
+        return sc_error_report("load_and_render", &err);
     sc_camera_fit_bounds(&cam, bounds);
+    sc_gpu_context *gpu = NULL;
+    sc_renderer *renderer = NULL;
+    const sc_frame *frame = NULL;
+    sc_output_files files = {0}; /* the paths written: OUT.png, OUT.json */
     if (sc_gpu_context_create(&(sc_gpu_desc){0}, &gpu, &err) != SC_OK ||
         sc_renderer_create(gpu, &(sc_renderer_desc){.width = 256, .height = 256}, &renderer, &err) != SC_OK ||
         sc_renderer_render(renderer, scene, &cam, &frame, &err) != SC_OK ||
         sc_frame_write(frame, &(sc_output_desc){.png = argv[2]}, &files, &err) != SC_OK)
-        return fail(&err);
+        return sc_error_report("load_and_render", &err);
     sc_frame_stats stats;
     sc_frame_get_stats(frame, &stats);
     printf("splinecast %s: %lld of %d pixels covered; wrote", sc_version(), stats.covered_pixels,

@@ -12,6 +12,8 @@
 #ifndef SPLINECAST_SC_MODEL_H
 #define SPLINECAST_SC_MODEL_H
 
+#include "splinecast/sc_export.h"
+
 #include "splinecast/sc_status.h"
 
 #ifdef __cplusplus
@@ -30,20 +32,20 @@ typedef struct sc_load_desc {
 
 /* Loads path into a new model (faces with Bézier patches extracted). desc may be NULL (defaults).
  * On failure *out is NULL and err (may be NULL) names file, line and entity. */
-sc_status sc_model_load(const char *path, const sc_load_desc *desc, sc_model **out, sc_error *err);
+SC_API sc_status sc_model_load(const char *path, const sc_load_desc *desc, sc_model **out, sc_error *err);
 
 /* Warnings of a partial import: one per skipped entity. sc_model_warning fills *out with
  * warning i (0 <= i < count): status and message (the reason, naming the entity that failed),
  * file, line and entity of the skipped face, shell or subfigure (IGES DE number, STEP #id);
  * SC_ERR_INVALID for i out of range. */
-int sc_model_warning_count(const sc_model *m);
-sc_status sc_model_warning(const sc_model *m, int i, sc_error *out);
+SC_API int sc_model_warning_count(const sc_model *m);
+SC_API sc_status sc_model_warning(const sc_model *m, int i, sc_error *out);
 /* Faces lost with the skipped entities (a skipped face counts 1; a shell whose own record is
  * unreadable counts 0, its faces being unknown). */
-int sc_model_skipped_faces(const sc_model *m);
+SC_API int sc_model_skipped_faces(const sc_model *m);
 
 /* Frees a model from sc_model_load; NULL is allowed. */
-void sc_model_destroy(sc_model *m);
+SC_API void sc_model_destroy(sc_model *m);
 
 #ifdef __cplusplus
 }

@@ -7,6 +7,8 @@
 #ifndef SPLINECAST_SC_STATUS_H
 #define SPLINECAST_SC_STATUS_H
 
+#include "splinecast/sc_export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -32,10 +34,15 @@ typedef struct sc_error {
 } sc_error;
 
 /* A short, stable name for a status ("ok", "parse error", ...). Never NULL. */
-const char *sc_status_name(sc_status status);
+SC_API const char *sc_status_name(sc_status status);
 
 /* Writes "file:line: message (entity N)" — the form the CLI prints — into buf. */
-void sc_error_format(const sc_error *err, char *buf, int size);
+SC_API void sc_error_format(const sc_error *err, char *buf, int size);
+/* Prints "prog: " and that form (the status name when the record is empty) as one line on
+ * stderr and returns 1, a program's exit status for it:
+ *   if (sc_scene_add(scene, &desc, &id, &err) != SC_OK)
+ *       return sc_error_report("myapp", &err); */
+SC_API int sc_error_report(const char *prog, const sc_error *err);
 
 #ifdef __cplusplus
 }

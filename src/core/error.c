@@ -67,3 +67,12 @@ void sc_error_format(const sc_error *err, char *buf, int size)
     else
         snprintf(buf, (size_t)size, "%s%s", where, err->message);
 }
+
+int sc_error_report(const char *prog, const sc_error *err)
+{
+    char line[1024];
+    sc_error_format(err, line, sizeof line);
+    fprintf(stderr, "%s: %s\n", prog ? prog : "splinecast",
+            line[0] ? line : sc_status_name(err ? err->status : SC_OK));
+    return 1;
+}
