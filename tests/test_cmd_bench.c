@@ -88,7 +88,12 @@ static void test_table_and_append(void **state)
     assert_int_equal(count(text, "- machine: "), 2);
     assert_int_equal(count(text, " cores\n"), 2);
     assert_int_equal(count(text, "- date: "), 2);
-    assert_int_equal(count(text, "- command: `splinecast bench trim --grid 16"), 2);
+    /* the command as it ran: the binary's path, then every argument */
+    char command[1024];
+    snprintf(command, sizeof command, "splinecast bench trim --grid 16 --append %s %s %s`", log, samples[0],
+             samples[1]);
+    assert_int_equal(count(text, "- command: `"), 2);
+    assert_int_equal(count(text, command), 2);
     assert_int_equal(count(text, "| kd | "), 2);
     unlink(log);
     clock_gettime(CLOCK_MONOTONIC, &w1);

@@ -3,6 +3,7 @@
 
 #include "core/error.h"
 
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -27,6 +28,27 @@ static void cpu_model(char *out, size_t cap)
     fclose(f);
 }
 
+/* The process's own command line as it was started (/proc/self/cmdline: NUL-separated arguments),
+ * an argument with a space in quotes; false when it cannot be read (not Linux). */
+static bool own_command_line(FILE *f)
+{
+    FILE *in = fopen("/proc/self/cmdline", "rb");
+    if (!in)
+        return false;
+    char buf[8192];
+    size_t n = fread(buf, 1, sizeof buf - 1, in);
+    fclose(in);
+    if (n == 0)
+        return false;
+    buf[n] = '\0';
+    for (size_t i = 0; i < n; i += strlen(buf + i) + 1) {
+        const char *arg = buf + i;
+        const char *quote = strchr(arg, ' ') ? "'" : "";
+        fprintf(f, "%s%s%s%s", i ? " " : "", quote, arg, quote);
+    }
+    return true;
+}
+
 sc_status sc_bench_append(const char *path, const char *title, const char *table, int argc, char *const *argv,
                           sc_error *err)
 {
@@ -48,10 +70,11 @@ sc_status sc_bench_append(const char *path, const char *title, const char *table
     struct tm tm;
     gmtime_r(&now, &tm);
     strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", &tm);
-    fprintf(f, "\n## %s\n\n- machine: %s, %ld cores\n- date: %s\n- command: `splinecast bench", title, cpu,
+    fprintf(f, "\n## %s\n\n- machine: %s, %ld cores\n- date: %s\n- command: `", title, cpu,
             sysconf(_SC_NPROCESSORS_ONLN), date);
-    for (int i = 0; i < argc; ++i)
-        fprintf(f, " %s", argv[i]);
+    if (!own_command_line(f))
+        for (int i = 0; i < argc; ++i)
+            fprintf(f, "%s%s", i ? " " : "", argv[i]);
     fprintf(f, "`\n\n%s", table);
     int bad = ferror(f);
     if (fclose(f) != 0 || bad)
