@@ -6,15 +6,22 @@
  *    (sc_camera_project, an independent path); on the opaque isosurface the picked field value
  *    equals the isovalue (the closed-form oracle of an isosurface);
  *  - changing one object's transform re-prepares only it; isovalue, visibility and removal
- *    re-prepare nothing else; a translation moves the bounds by exactly its offset. */
+ *    re-prepare nothing else; a translation moves the bounds by exactly its offset;
+ *  - a new isovalue is not even re-uploaded: the renderer's sidecar counts one GPU build of the
+ *    volume (the part, moved, is built again), and the field under the beam's pixels is the new
+ *    isovalue. */
 #include "support/test_util.h"
 
 #include "splinecast/sc_camera.h"
 #include "splinecast/sc_frame.h"
 #include "splinecast/sc_gpu.h"
+#include "splinecast/sc_output.h"
 #include "splinecast/sc_renderer.h"
 #include "splinecast/sc_scene.h"
 
+#include <cjson/cJSON.h>
+
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -167,23 +174,59 @@ static void test_part_and_volume_in_one_frame(void **state)
     assert_true(located >= 0.9 * n_beam);
 }
 
+/* How many times the renderer built the GPU data of object id (the sidecar's objects[].uploads). */
+static int uploads_of(const sc_frame *frame, sc_object_id id)
+{
+    char *text = sc_frame_sidecar(frame, NULL);
+    cJSON *root = cJSON_Parse(text);
+    free(text);
+    int n = -1;
+    const cJSON *objects = cJSON_GetObjectItem(root, "objects");
+    for (const cJSON *o = objects ? objects->child : NULL; o; o = o->next)
+        if (cJSON_GetObjectItem(o, "id")->valueint == (int)id)
+            n = cJSON_GetObjectItem(o, "uploads")->valueint;
+    cJSON_Delete(root);
+    if (n < 0)
+        fail_msg("object %u is not in the sidecar", id);
+    return n;
+}
+
 static void test_updates_reprepare_only_what_changed(void **state)
 {
     fixture *fx = *state;
     sc_error err = {0};
+    sc_camera cam;
+    camera_for(fx, &cam);
+    const sc_frame *frame = NULL;
+    check(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
+    const int part_uploads = uploads_of(frame, fx->part), beam_uploads = uploads_of(frame, fx->beam);
     sc_object_info p0, b0, p1, b1;
     check(sc_scene_object_info(fx->scene, fx->part, &p0, &err), &err);
     check(sc_scene_object_info(fx->scene, fx->beam, &b0, &err), &err);
-    /* move the part by (1, 2, 3) on top of its transform */
-    sc_object_desc pd;
-    check(sc_scene_object_desc(fx->scene, fx->part, &pd, &err), &err);
-    pd.transform[3] += 1, pd.transform[7] += 2, pd.transform[11] += 3;
-    check(sc_scene_update(fx->scene, fx->part, &pd, &err), &err);
-    /* new isovalue and hidden: nothing to re-prepare */
+    /* a new isovalue alone: the beam's GPU data stay (the isovalue is a uniform), the image shows it */
     sc_object_desc bd;
     check(sc_scene_object_desc(fx->scene, fx->beam, &bd, &err), &err);
     bd.isovalues[0] = b0.field_min + 0.6 * (b0.field_max - b0.field_min);
     check(sc_scene_update(fx->scene, fx->beam, &bd, &err), &err);
+    check(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
+    assert_int_equal(uploads_of(frame, fx->beam), beam_uploads);
+    assert_int_equal(uploads_of(frame, fx->part), part_uploads);
+    static float field[W * H], objs[W * H];
+    check(sc_frame_read_channel(frame, SC_CHANNEL_FIELD, field, W * H, &err), &err);
+    check(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, objs, W * H, &err), &err);
+    int on_new = 0, beam_px = 0;
+    for (int i = 0; i < W * H; ++i)
+        if (objs[i] == (float)fx->beam && !isnan(field[i])) {
+            ++beam_px;
+            on_new += fabs(field[i] - bd.isovalues[0]) <= 1e-3 * (b0.field_max - b0.field_min);
+        }
+    print_message("new isovalue: %d of %d beam pixels show it\n", on_new, beam_px);
+    assert_true(beam_px > 10 && on_new >= 0.9 * beam_px);
+    /* move the part by (1, 2, 3) on top of its transform: only the part is prepared again */
+    sc_object_desc pd;
+    check(sc_scene_object_desc(fx->scene, fx->part, &pd, &err), &err);
+    pd.transform[3] += 1, pd.transform[7] += 2, pd.transform[11] += 3;
+    check(sc_scene_update(fx->scene, fx->part, &pd, &err), &err);
     check(sc_scene_prepare(fx->scene, &err), &err);
     check(sc_scene_object_info(fx->scene, fx->part, &p1, &err), &err);
     check(sc_scene_object_info(fx->scene, fx->beam, &b1, &err), &err);
@@ -196,11 +239,10 @@ static void test_updates_reprepare_only_what_changed(void **state)
     sc_assert_near(p1.bounds.min.x, p0.bounds.min.x + 1, 1e-9 * size);
     sc_assert_near(p1.bounds.max.y, p0.bounds.max.y + 2, 1e-9 * size);
     sc_assert_near(p1.bounds.min.z, p0.bounds.min.z + 3, 1e-9 * size);
-    /* render, remove the part, render: the beam is not prepared again */
-    sc_camera cam;
-    camera_for(fx, &cam);
-    const sc_frame *frame = NULL;
+    /* render: the moved part is built again */
     check(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
+    assert_true(uploads_of(frame, fx->part) > part_uploads);
+    /* remove the part, render: the beam is not prepared again */
     check(sc_scene_remove(fx->scene, fx->part, &err), &err);
     assert_int_equal(sc_scene_object_info(fx->scene, fx->part, &p1, &err), SC_ERR_INVALID);
     check(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);

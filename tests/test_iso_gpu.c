@@ -13,6 +13,8 @@
  * hundredth of a pixel; depth is stored as float (1e-7 relative). 1e-3 x diag is ~1/15 pixel in
  * these views. The 0.5 % allowance covers silhouette pixels where the isosurface grazes the ray: the
  * two methods may then legitimately disagree on a hit within one march step.
+ * Orthographic cameras: the 2-patch comparison again, and the plane x = 0.3 of the field f = x in
+ * the unit box against its closed-form depth.
  * Every test but the interval-list one runs twice: with the GPU backend (pass 3 in GLSL) and
  * with the C backend (iso_cpu.c: the C reference on all cores, written by iso_cpu_write). */
 #include "support/iso_scene.h"
@@ -177,6 +179,84 @@ static void test_beam_vs_reference(void **state)
     iso_scene_free(&s);
 }
 
+/* The two-patch volume seen by an orthographic camera (parallel rays from the eye plane): the same
+ * agreement with the reference along sc_camera_ray's orthographic rays. */
+static void test_two_patch_ortho_vs_reference(void **state)
+{
+    iso_scene s;
+    two_patch_scene(&s);
+    const double iso = 0.5 * (s.cells->attr_min + s.cells->attr_max);
+    const sc_iso_renderer_desc d = {.values = &iso, .n_values = 1, .backend = g_backend};
+    sc_camera cam = iso_scene_camera(&s, "iso", W, H);
+    sc_error err = {0};
+    assert_int_equal(sc_camera_set_orthographic(&cam, 0, &err), SC_OK);
+    iso_image im;
+    render(state, &s, &d, &cam, &im);
+    compare_with_reference(&s, &cam, &im, iso, "2-patch orthographic");
+    iso_image_free(&im);
+    iso_scene_free(&s);
+}
+
+static double coord_x(const double x[3], void *ud)
+{
+    (void)ud;
+    return x[0];
+}
+
+/* Exact case: the unit box with field f = x (linear precision: the isosurface is exactly the plane
+ * x = 0.3), seen orthographically from an oblique direction. Every pixel whose ray crosses the plane
+ * inside the box (by more than 1e-6) shows it at the closed-form depth t = (0.3 - o.x) / d.x; every
+ * pixel whose ray misses the square by more than a hundredth of a pixel is background. */
+static void test_plane_ortho_exact(void **state)
+{
+    const int deg[3] = {2, 2, 2}, spans[3] = {2, 2, 2};
+    const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, iso = 0.3;
+    sc_nurbs_volume g, f;
+    assert_true(gen_box_volume(&g, deg, spans, lo, hi, 0, NULL, NULL));
+    assert_true(gen_field_at_ctrl(&g, coord_x, NULL, &f));
+    sc_volume_cells *cs = NULL;
+    sc_error err = {0};
+    if (sc_volume_cells_build(&g, &f, 1, &cs, &err) != SC_OK)
+        fail_msg("cells: %s", err.message);
+    sc_nurbs_volume_free(&g), sc_nurbs_volume_free(&f);
+    iso_scene s;
+    if (iso_scene_init(&s, cs, &err) != SC_OK)
+        fail_msg("scene: %s", err.message);
+    sc_camera cam = iso_scene_camera(&s, "right", W, H);
+    sc_camera_orbit(&cam, 25, 15);
+    assert_int_equal(sc_camera_set_orthographic(&cam, 0, &err), SC_OK);
+    const sc_iso_renderer_desc d = {.values = &iso, .n_values = 1, .backend = g_backend};
+    iso_image im;
+    render(state, &s, &d, &cam, &im);
+    const double pixel_world = cam.ortho_height / H;
+    int inside = 0, outside = 0;
+    double worst = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            sc_vec3 o, dir;
+            sc_camera_ray(&cam, x + 0.5, H - (y + 0.5), &o, &dir);
+            const double t = (iso - o.x) / dir.x, py = o.y + t * dir.y, pz = o.z + t * dir.z;
+            const double margin = fmin(fmin(py, 1 - py), fmin(pz, 1 - pz)); /* > 0: inside the square */
+            const float got = im.depth[y * W + x];
+            if (margin > 1e-6) {
+                ++inside;
+                if (!(got > 0))
+                    fail_msg("pixel %d %d: the plane is missing (margin %g)", x, y, margin);
+                worst = fmax(worst, fabs(got - t));
+            } else if (margin < -0.01 * pixel_world) {
+                ++outside;
+                if (got > 0)
+                    fail_msg("pixel %d %d: a hit at depth %g outside the square", x, y, got);
+            }
+        }
+    print_message("plane x = 0.3, orthographic: %d pixels on it, %d off it, worst depth error %.3g x diag\n",
+                  inside, outside, worst / s.diag);
+    assert_true(inside > W * H / 10 && outside > W * H / 10);
+    assert_true(worst <= 1e-5 * s.diag);
+    iso_image_free(&im);
+    iso_scene_free(&s);
+}
+
 /* A one-page interval-list budget overflows; pass 1 grows it, re-runs, and the image is the
  * same, byte for byte, as with a budget that never overflows. */
 static void test_overflow_identical(void **state)
@@ -307,6 +387,8 @@ CPU_VARIANT(test_two_patch_vs_reference)
 CPU_VARIANT(test_beam_vs_reference)
 CPU_VARIANT(test_transparent_layers)
 CPU_VARIANT(test_boundary_opaque)
+CPU_VARIANT(test_two_patch_ortho_vs_reference)
+CPU_VARIANT(test_plane_ortho_exact)
 
 int main(void)
 {
@@ -314,11 +396,19 @@ int main(void)
      * takes minutes; unoptimised it compiles in about a second (see iso_renderer.h). */
     setenv("GALLIVM_PERF", "nopt", 0);
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_two_patch_vs_reference), cmocka_unit_test(test_beam_vs_reference),
-        cmocka_unit_test(test_overflow_identical),     cmocka_unit_test(test_transparent_layers),
-        cmocka_unit_test(test_boundary_opaque),        cmocka_unit_test(test_two_patch_vs_reference_cpu),
-        cmocka_unit_test(test_beam_vs_reference_cpu),  cmocka_unit_test(test_transparent_layers_cpu),
+        cmocka_unit_test(test_two_patch_vs_reference),
+        cmocka_unit_test(test_beam_vs_reference),
+        cmocka_unit_test(test_overflow_identical),
+        cmocka_unit_test(test_transparent_layers),
+        cmocka_unit_test(test_boundary_opaque),
+        cmocka_unit_test(test_two_patch_vs_reference_cpu),
+        cmocka_unit_test(test_beam_vs_reference_cpu),
+        cmocka_unit_test(test_transparent_layers_cpu),
         cmocka_unit_test(test_boundary_opaque_cpu),
+        cmocka_unit_test(test_two_patch_ortho_vs_reference),
+        cmocka_unit_test(test_plane_ortho_exact),
+        cmocka_unit_test(test_two_patch_ortho_vs_reference_cpu),
+        cmocka_unit_test(test_plane_ortho_exact_cpu),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
 }

@@ -30,7 +30,7 @@ const char *sc_render_options_help(void)
            "  --camera FILE.json       a camera file or any sidecar OUT.json a command wrote\n"
            "  --fit                    fit the view to the scene (default without --camera)\n"
            "  --zoom Z                 Z times closer to the target\n"
-           "  --ortho                  orthographic projection (models and meshes)\n"
+           "  --ortho                  orthographic projection\n"
            "  --buffers LIST           depth,normal,albedo,objectid,faceid,uv,field -> OUT.<name>.pfm\n"
            "  --aa MODE                none | coverage (default) | fxaa | ss:K (K x K trim samples)\n"
            "  --trim METHOD            kd (default) | double-binary | curve-list\n"

@@ -81,8 +81,8 @@ SC_API void sc_renderer_destroy(sc_renderer *renderer);
 /* Changes size, AA, trimming or background; GPU data is rebuilt only where the change needs it. */
 SC_API sc_status sc_renderer_configure(sc_renderer *renderer, const sc_renderer_desc *desc, sc_error *err);
 /* Prepares the scene (sc_scene_prepare), uploads what changed, and renders the visible objects.
- * *frame (may be NULL) receives the frame. Volumes need a perspective camera
- * (SC_ERR_UNSUPPORTED otherwise). */
+ * *frame (may be NULL) receives the frame. Perspective and orthographic cameras both work for
+ * every kind of object (volumes: parallel rays from the eye plane). */
 SC_API sc_status sc_renderer_render(sc_renderer *renderer, sc_scene *scene, const sc_camera *camera,
                                     const sc_frame **frame, sc_error *err);
 

@@ -50,6 +50,7 @@ uniform ivec2 u_size;
 uniform ivec2 u_tile_origin;               // of the TILE x TILE block this dispatch covers
 uniform dvec3 u_eye, u_right, u_up, u_back; // camera frame (sc_camera_ray)
 uniform double u_tan_half_fov, u_aspect;
+uniform double u_ortho_half_height;         // > 0: orthographic, parallel rays from the eye plane
 uniform double u_pixel;                     // pixel footprint in world units
 uniform int u_n_layers;
 uniform double u_iso[MAX_LAYERS];
@@ -980,9 +981,15 @@ void main()
         return;
     g_slot = gl_GlobalInvocationID.y * uint(TILE) + gl_GlobalInvocationID.x;
     // sc_camera_ray at the pixel centre; GL rows are bottom-up, the camera's pixel y runs down.
-    double nx = (2.0LF * (double(px.x) + 0.5LF) / double(u_size.x) - 1.0LF) * u_tan_half_fov * u_aspect;
-    double ny = (2.0LF * (double(px.y) + 0.5LF) / double(u_size.y) - 1.0LF) * u_tan_half_fov;
-    g_fr = sc_volume_ray_frame(u_eye, nx * u_right + ny * u_up - u_back);
+    double sx = 2.0LF * (double(px.x) + 0.5LF) / double(u_size.x) - 1.0LF;
+    double sy = 2.0LF * (double(px.y) + 0.5LF) / double(u_size.y) - 1.0LF;
+    if (u_ortho_half_height > 0.0LF)
+        g_fr = sc_volume_ray_frame(u_eye + (sx * u_ortho_half_height * u_aspect) * u_right +
+                                       (sy * u_ortho_half_height) * u_up,
+                                   -u_back);
+    else
+        g_fr = sc_volume_ray_frame(u_eye, sx * u_tan_half_fov * u_aspect * u_right + sy * u_tan_half_fov * u_up -
+                                              u_back);
     double cos_view = -dot(g_fr.d, u_back); // eye depth = t cos_view
     g_boundary_seen = false;
     // Early termination at opaque geometry another renderer drew before.

@@ -21,7 +21,12 @@ typedef struct gpu_object {
     sc_object_id id;
     unsigned revision;
     sc_object_kind kind;
-    void *impl; /* sc_surface_renderer / sc_mesh_renderer / sc_iso_renderer */
+    void *impl;  /* sc_surface_renderer / sc_mesh_renderer / sc_iso_renderer; NULL once dropped */
+    int uploads; /* times this object's GPU data were built by this renderer (sidecar "uploads") */
+    /* volumes: what the iso renderer was made for beyond its isovalues and opacity */
+    int prepare_count;
+    sc_volume_boundary boundary;
+    float boundary_alpha;
 } gpu_object;
 
 struct sc_renderer {
@@ -51,11 +56,12 @@ static void destroy_impl(gpu_object *g)
     g->impl = NULL;
 }
 
+/* Destroys every object's GPU data; the entries stay (impl NULL) so that the next sync counts
+ * their uploads on. */
 static void drop_objects(sc_renderer *r)
 {
     for (int i = 0; i < r->n_objects; ++i)
         destroy_impl(&r->objects[i]);
-    r->n_objects = 0;
 }
 
 static sc_status normalise(const sc_renderer_desc *in, sc_renderer_desc *d, float bg[3], sc_error *err)
@@ -178,9 +184,31 @@ sc_status sc_renderer_configure(sc_renderer *r, const sc_renderer_desc *desc, sc
 static const gpu_object *find_gpu(const sc_renderer *r, sc_object_id id)
 {
     for (int i = 0; i < r->n_objects; ++i)
-        if (r->objects[i].id == id)
+        if (r->objects[i].id == id && r->objects[i].impl)
             return &r->objects[i];
     return NULL;
+}
+
+static void iso_alphas(const sc_scene_object *o, float alphas[SC_SCENE_MAX_ISOVALUES])
+{
+    for (int i = 0; i < o->desc.n_isovalues; ++i)
+        alphas[i] = o->desc.alpha > 0 ? o->desc.alpha : 1;
+}
+
+/* A volume whose update changed only its isovalues or opacity (same prepared cells, same boundary):
+ * its iso renderer takes the new values as uniforms — nothing is re-uploaded or recompiled. */
+static bool update_iso_values(gpu_object *g, const sc_scene_object *o, sc_error *err)
+{
+    if (g->kind != SC_OBJECT_VOLUME || o->prepare_count != g->prepare_count ||
+        o->desc.boundary != g->boundary || o->desc.boundary_alpha != g->boundary_alpha ||
+        o->desc.n_isovalues < 1)
+        return false;
+    float alphas[SC_SCENE_MAX_ISOVALUES];
+    iso_alphas(o, alphas);
+    if (sc_iso_renderer_set_values(g->impl, o->desc.isovalues, alphas, o->desc.n_isovalues, err) != SC_OK)
+        return false;
+    g->revision = o->revision;
+    return true;
 }
 
 static sc_status create_impl(sc_renderer *r, sc_scene *scene, const sc_scene_object *o, gpu_object *g,
@@ -210,8 +238,9 @@ static sc_status create_impl(sc_renderer *r, sc_scene *scene, const sc_scene_obj
         return sc_mesh_renderer_create(r->frame, &o->mesh, &d, (sc_mesh_renderer **)&g->impl, err);
     }
     float alphas[SC_SCENE_MAX_ISOVALUES];
-    for (int i = 0; i < o->desc.n_isovalues; ++i)
-        alphas[i] = o->desc.alpha > 0 ? o->desc.alpha : 1;
+    iso_alphas(o, alphas);
+    g->prepare_count = o->prepare_count, g->boundary = o->desc.boundary,
+    g->boundary_alpha = o->desc.boundary_alpha;
     static const sc_iso_boundary boundary[] = {SC_ISO_BOUNDARY_OFF, SC_ISO_BOUNDARY_OPAQUE,
                                                SC_ISO_BOUNDARY_TRANSPARENT};
     const sc_iso_renderer_desc d = {.values = o->desc.isovalues,
@@ -237,10 +266,9 @@ static sc_status sync(sc_renderer *r, sc_scene *scene, sc_error *err)
     for (int i = 0; i < r->n_objects; ++i) { /* keep what is unchanged, drop the rest */
         gpu_object *g = &r->objects[i];
         const sc_scene_object *o = sc_scene_object_find(scene, g->id);
-        if (o && o->revision == g->revision && scene == r->scene)
+        if (o && scene == r->scene && (o->revision == g->revision || update_iso_values(g, o, NULL)))
             continue;
-        destroy_impl(g);
-        g->id = 0;
+        destroy_impl(g); /* impl NULL: dropped; the id stays for its upload count */
     }
     int todo = 0, done = 0;
     for (int i = 0; i < n; ++i)
@@ -254,7 +282,12 @@ static sc_status sync(sc_renderer *r, sc_scene *scene, sc_error *err)
         }
         if (r->desc.progress)
             r->desc.progress(r->desc.progress_user, "upload", done, todo);
+        int uploads = 0;
+        for (int k = 0; k < r->n_objects; ++k)
+            if (r->objects[k].id == objs[i].id)
+                uploads = r->objects[k].uploads;
         st = create_impl(r, scene, &objs[i], &next[i], err);
+        next[i].uploads = uploads + 1;
         if (st != SC_OK)
             sc_error_prefix(err, "%s: ", objs[i].file);
         ++done;
@@ -264,8 +297,7 @@ static sc_status sync(sc_renderer *r, sc_scene *scene, sc_error *err)
             if (next[i].impl && !find_gpu(r, next[i].id))
                 destroy_impl(&next[i]);
         for (int i = 0; i < r->n_objects; ++i)
-            if (r->objects[i].id)
-                destroy_impl(&r->objects[i]);
+            destroy_impl(&r->objects[i]);
         free(r->objects);
         r->objects = NULL, r->n_objects = r->cap_objects = 0;
         free(next);
@@ -301,13 +333,6 @@ sc_status sc_renderer_render(sc_renderer *r, sc_scene *scene, const sc_camera *c
     sc_status st = sc_scene_bounds(scene, &box, err);
     if (st != SC_OK)
         return st;
-    int n = 0, volumes = 0;
-    const sc_scene_object *objs = sc_scene_object_list(scene, &n);
-    for (int i = 0; i < n; ++i)
-        volumes += objs[i].kind == SC_OBJECT_VOLUME && !objs[i].desc.hidden;
-    if (volumes && camera->projection != SC_PROJECTION_PERSPECTIVE)
-        return sc_error_set(err, SC_ERR_UNSUPPORTED, NULL, 0, -1,
-                            "the isosurface ray caster needs a perspective camera");
     /* The crack fill moves filled pixels closer by an object-space tolerance: 1e-4 of the scene,
      * as `splinecast render` has always used; a new frame only when the scene's size changed. */
     const double tol = box.min.x <= box.max.x ? 1e-4 * sc_box3_diag(box) : 0;
@@ -341,13 +366,14 @@ cJSON *sc_renderer_objects_json(const sc_renderer *r)
     for (int i = 0; a && r->scene && i < r->n_objects; ++i) {
         const gpu_object *g = &r->objects[i];
         const sc_scene_object *o = sc_scene_object_find(r->scene, g->id);
-        if (!o)
+        if (!o || !g->impl) /* dropped with a new frame, not rendered since */
             continue;
         cJSON *e = cJSON_CreateObject();
         cJSON_AddNumberToObject(e, "id", g->id);
         cJSON_AddStringToObject(e, "kind", kinds[g->kind]);
         cJSON_AddStringToObject(e, "file", o->file);
         cJSON_AddBoolToObject(e, "visible", !o->desc.hidden);
+        cJSON_AddNumberToObject(e, "uploads", g->uploads);
         if (g->kind == SC_OBJECT_MODEL) {
             const sc_surface_stats *s = sc_surface_renderer_stats(g->impl);
             cJSON_AddNumberToObject(e, "faces", o->model->n_faces);

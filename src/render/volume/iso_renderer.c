@@ -73,6 +73,8 @@ struct sc_iso_renderer {
 
 double sc_iso_renderer_pixel(const sc_camera *c, sc_box3 model_box)
 {
+    if (c->projection == SC_PROJECTION_ORTHOGRAPHIC) /* the same footprint at every depth */
+        return c->ortho_height / c->height;
     const sc_vec3 centre = sc_v3_scale(sc_v3_add(model_box.min, model_box.max), 0.5);
     const double dist = sc_v3_len(sc_v3_sub(centre, c->eye));
     return dist * 2 * tan(0.5 * c->fov_y_deg * 3.14159265358979323846 / 180.0) / c->height;
@@ -199,6 +201,36 @@ static sc_status make_program(const sc_frame *frame, const char *path, GLuint *p
     return sc_shader_program_create(&pd, program, err);
 }
 
+/* Isovalues, opacities and the face culling of §4.6.1.1 that depends on them: the faces whose
+ * cells' field range holds an isovalue (or every boundary face with the boundary shown). Pass 3
+ * reads the values as uniforms, pass 1 draws the visible list at every draw. */
+static void set_values(sc_iso_renderer *r, const double *values, const float *alphas, int n)
+{
+    r->desc.n_values = n;
+    for (int i = 0; i < n; ++i) {
+        r->values[i] = values[i];
+        r->alphas[i] = alphas ? fminf(fmaxf(alphas[i], 0.0f), 1.0f) : 1.0f;
+        r->layers[i] = (sc_iso_layer){.value = r->values[i], .opaque = r->alphas[i] >= 1.0f};
+    }
+    r->desc.values = r->values, r->desc.alphas = r->alphas;
+    const int boundary = r->desc.boundary != SC_ISO_BOUNDARY_OFF;
+    r->n_visible = 0;
+    for (int f = 0; f < r->faces->n_faces; ++f)
+        if (sc_volume_face_needed(r->faces, r->cells, f, r->values, n, boundary) && r->hulls[f].n_tris > 0)
+            r->visible[r->n_visible++] = (uint32_t)f;
+    r->stats.faces_drawn = (int)r->n_visible;
+    r->cpu_valid = 0; /* the C backend's cached hits were for the old values */
+}
+
+sc_status sc_iso_renderer_set_values(sc_iso_renderer *r, const double *values, const float *alphas, int n,
+                                     sc_error *err)
+{
+    if (n < 1 || n > SC_ISO_MAX_VALUES || !values)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "1..%d isovalues required", SC_ISO_MAX_VALUES);
+    set_values(r, values, alphas, n);
+    return SC_OK;
+}
+
 sc_status sc_iso_renderer_create(const sc_frame *frame, const sc_volume_cells *cells,
                                  const sc_volume_faces *faces, const sc_volume_hull *hulls,
                                  const sc_iso_renderer_desc *desc, sc_iso_renderer **out, sc_error *err)
@@ -212,13 +244,6 @@ sc_status sc_iso_renderer_create(const sc_frame *frame, const sc_volume_cells *c
     if (!r)
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for the iso renderer");
     r->desc = *desc;
-    for (int i = 0; i < desc->n_values; ++i) {
-        r->values[i] = desc->values[i];
-        r->alphas[i] = desc->alphas ? fminf(fmaxf(desc->alphas[i], 0.0f), 1.0f) : 1.0f;
-    }
-    r->desc.values = r->values, r->desc.alphas = r->alphas;
-    for (int i = 0; i < desc->n_values; ++i)
-        r->layers[i] = (sc_iso_layer){.value = r->values[i], .opaque = r->alphas[i] >= 1.0f};
     r->cells = cells, r->faces = faces, r->hulls = hulls;
     r->backend = desc->backend != SC_ISO_BACKEND_AUTO ? desc->backend
                  : sc_frame_caps(frame)->software     ? SC_ISO_BACKEND_CPU
@@ -235,12 +260,8 @@ sc_status sc_iso_renderer_create(const sc_frame *frame, const sc_volume_cells *c
     r->budget = desc->ilist_budget_pages;
     r->visible = sc_calloc((size_t)faces->n_faces, sizeof *r->visible);
     sc_status st = r->visible ? SC_OK : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
-    /* Culling of §4.6.1.1, once: the isovalues are fixed for the renderer. */
-    const int boundary = desc->boundary != SC_ISO_BOUNDARY_OFF;
-    for (int f = 0; st == SC_OK && f < faces->n_faces; ++f)
-        if (sc_volume_face_needed(faces, cells, f, r->values, desc->n_values, boundary) &&
-            hulls[f].n_tris > 0)
-            r->visible[r->n_visible++] = (uint32_t)f;
+    if (st == SC_OK)
+        set_values(r, desc->values, desc->alphas, desc->n_values);
     /* The C backend needs only its output program: no model on the GPU, no pass-3 compile
      * (on llvmpipe the slow part). */
     const int gpu = r->backend == SC_ISO_BACKEND_GPU;
@@ -263,7 +284,6 @@ sc_status sc_iso_renderer_create(const sc_frame *frame, const sc_volume_cells *c
         sc_iso_renderer_destroy(r);
         return st;
     }
-    r->stats.faces_drawn = (int)r->n_visible;
     r->stats.backend = r->backend;
     *out = r;
     return SC_OK;
@@ -357,6 +377,8 @@ static void set_uniforms(const sc_iso_renderer *r, const sc_camera *cam, int w, 
     glUniform1d(glGetUniformLocation(p, "u_tan_half_fov"),
                 tan(0.5 * cam->fov_y_deg * 3.14159265358979323846 / 180.0));
     glUniform1d(glGetUniformLocation(p, "u_aspect"), (double)cam->width / (double)cam->height);
+    glUniform1d(glGetUniformLocation(p, "u_ortho_half_height"),
+                cam->projection == SC_PROJECTION_ORTHOGRAPHIC ? 0.5 * cam->ortho_height : 0.0);
     glUniform1d(glGetUniformLocation(p, "u_pixel"), sc_iso_renderer_pixel(cam, r->aabb));
     glUniform1i(glGetUniformLocation(p, "u_n_layers"), r->desc.n_values);
     glUniform1dv(glGetUniformLocation(p, "u_iso"), r->desc.n_values, r->values);

@@ -92,6 +92,11 @@ sc_status sc_iso_renderer_create(const sc_frame *frame, const sc_volume_cells *c
                                  const sc_volume_faces *faces, const sc_volume_hull *hulls,
                                  const sc_iso_renderer_desc *desc, sc_iso_renderer **out, sc_error *err);
 void sc_iso_renderer_destroy(sc_iso_renderer *r);
+/* New isovalues and opacities (desc's values / alphas / n_values) for the next draws: only the
+ * face culling is redone on the CPU; the uploaded model, the hulls and the compiled pass-3
+ * program stay (the values are uniforms). */
+sc_status sc_iso_renderer_set_values(sc_iso_renderer *r, const double *values, const float *alphas, int n,
+                                     sc_error *err);
 /* An sc_geometry_draw_fn: pass it with the renderer to sc_frame_add_geometry. */
 sc_status sc_iso_renderer_draw(void *renderer, const sc_frame *frame, sc_error *err);
 void sc_iso_renderer_get_stats(const sc_iso_renderer *r, sc_iso_renderer_stats *stats);
@@ -104,7 +109,7 @@ sc_status sc_iso_renderer_check(const sc_iso_renderer *r, sc_error *warning);
 /* The backend draws will use (AUTO resolved against the frame's context). */
 sc_iso_backend sc_iso_renderer_backend(const sc_iso_renderer *r);
 /* Pixel footprint in world units the draw uses (t_min and the root-isolation offset): the
- * height of one pixel at the distance of the model centre. */
+ * height of one pixel at the distance of the model centre (orthographic: at every depth). */
 double sc_iso_renderer_pixel(const sc_camera *camera, sc_box3 model_box);
 
 #endif
