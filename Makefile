@@ -37,11 +37,13 @@ test-unit: build
 test-corpus: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L corpus
 
-# AddressSanitizer + UndefinedBehaviorSanitizer build of the same suite.
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the same suite (not part of `make test`).
+# TESTS=regex runs only the matching tests, e.g. TESTS='api|cmd|view|frame' (public API and CLI).
+TESTS ?= .
 test-asan: deps
 	cmake -S . -B $(BUILD_ASAN) -DSC_WERROR=ON -DSC_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug $(CMAKE_ARGS)
 	cmake --build $(BUILD_ASAN) -j $(JOBS)
-	cd $(BUILD_ASAN) && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS) -LE fuzz
+	cd $(BUILD_ASAN) && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS) -LE fuzz -R '$(TESTS)'
 
 # Thesis tables (3.3 on CPU and GPU, 3.4); each appends its table with machine and date.
 bench: build
