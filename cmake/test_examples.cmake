@@ -1,6 +1,7 @@
 # make test: installs the build into a temporary prefix, builds examples/ against the installed
-# package twice — with CMake (find_package(Splinecast)) and with pkg-config — and runs both
-# builds' programs on the samples, checking their outputs.
+# package three times — with CMake (find_package(Splinecast)), with pkg-config against the static
+# and against the shared library — and runs every build's programs on the samples, checking their
+# outputs.
 set(PREFIX ${BUILD}/examples-test/prefix)
 set(WORK ${BUILD}/examples-test)
 file(REMOVE_RECURSE ${WORK})
@@ -53,7 +54,18 @@ foreach(example load_and_render pick iso_volume)
       -Wl,-Bstatic -lsplinecast -Wl,-Bdynamic ${flags})
 endforeach()
 
-foreach(bin cmake-build pc-build)
+# 3. the shared library (pkg-config without --static): every function the examples call must be
+#    exported (SC_API), which the static builds cannot show.
+run(pkg-config --cflags --libs splinecast)
+string(STRIP "${OUT}" so_flags)
+separate_arguments(so_flags UNIX_COMMAND "${so_flags}")
+file(MAKE_DIRECTORY ${WORK}/so-build)
+foreach(example load_and_render pick iso_volume)
+  run(cc -std=c11 -Wall -Werror ${SRC}/examples/${example}.c -o ${WORK}/so-build/${example} ${so_flags}
+      -Wl,-rpath,${PREFIX}/lib)
+endforeach()
+
+foreach(bin cmake-build pc-build so-build)
   set(B ${WORK}/${bin})
   run(${B}/load_and_render ${SRC}/samples/bracket.igs ${WORK}/out/${bin}-bracket.png)
   if(NOT OUT MATCHES "wrote .*bracket.png .*bracket.json" OR OUT MATCHES " 0 of ")
