@@ -136,6 +136,9 @@ sc_status sc_view_window_open(sc_view_window *w, int width, int height, const ch
                               const sc_view_input_cfg *cfg, bool volumes, sc_gpu_context **gpu, sc_error *err)
 {
     *gpu = NULL;
+    const sc_gpu_desc gd = {
+        .mode = SC_GPU_CURRENT, .make_current = make_current, .swap = swap, .volumes = volumes};
+    sc_gpu_prepare_driver(&gd); /* before GLFW makes the driver load */
     if (!glfwInit()) {
         *err = (sc_error){
             .status = SC_ERR_GPU, .entity = -1, .message = "glfw: no window system (is DISPLAY set?)"};
@@ -155,12 +158,9 @@ sc_status sc_view_window_open(sc_view_window *w, int width, int height, const ch
     glfwMakeContextCurrent(glfw);
     sc_view_window_attach(w, glfw, cfg);
     /* The library adopts the window's context; it needs no window system of its own. */
-    sc_status st = sc_gpu_context_create(&(sc_gpu_desc){.mode = SC_GPU_CURRENT,
-                                                        .make_current = make_current,
-                                                        .swap = swap,
-                                                        .user = glfw,
-                                                        .volumes = volumes},
-                                         gpu, err);
+    sc_gpu_desc with_window = gd;
+    with_window.user = glfw;
+    sc_status st = sc_gpu_context_create(&with_window, gpu, err);
     if (st != SC_OK)
         sc_view_window_close(w);
     return st;

@@ -52,7 +52,8 @@ typedef struct sc_gpu_desc {
     /* The context will run the isosurface ray caster. Its pass-3 shader takes llvmpipe's LLVM
      * optimiser minutes, unoptimised about a second, so the library sets GALLIVM_PERF=nopt before
      * the driver loads (llvmpipe only; a GALLIVM_PERF the user set wins). Mesa reads it once per
-     * process, at the first context: set this on the first context a process creates. */
+     * process, at the first context: set this on the first context a process creates (with
+     * SC_GPU_CURRENT, the application's context exists already: see sc_gpu_prepare_driver). */
     bool volumes;
 } sc_gpu_desc;
 
@@ -101,6 +102,10 @@ typedef struct sc_gpu_context sc_gpu_context;
  * SC_ERR_GPU naming what is missing (no EGL platform, no GL 4.5 core, no current context) — never
  * crashes without a GPU. */
 SC_API sc_status sc_gpu_context_create(const sc_gpu_desc *desc, sc_gpu_context **ctx, sc_error *err);
+/* The process-wide driver settings desc asks for (.volumes), which a driver reads when it loads:
+ * sc_gpu_context_create applies them itself; with SC_GPU_CURRENT call this before the application
+ * creates its own context (e.g. before glfwInit). */
+SC_API void sc_gpu_prepare_driver(const sc_gpu_desc *desc);
 /* Accepts NULL. */
 SC_API void sc_gpu_context_destroy(sc_gpu_context *ctx);
 /* Makes ctx current on the calling thread again (after another context was used). */

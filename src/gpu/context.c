@@ -210,6 +210,12 @@ static sc_status adopt_current(sc_gpu_context *ctx, const sc_gpu_desc *desc, sc_
     return finish_context(ctx, "current", err);
 }
 
+void sc_gpu_prepare_driver(const sc_gpu_desc *desc)
+{
+    if (desc && desc->volumes)
+        setenv("GALLIVM_PERF", "nopt", 0); /* see sc_gpu_desc.volumes; other drivers ignore it */
+}
+
 sc_status sc_gpu_context_create(const sc_gpu_desc *desc, sc_gpu_context **out, sc_error *err)
 {
     const sc_gpu_desc defaults = {0};
@@ -218,8 +224,7 @@ sc_status sc_gpu_context_create(const sc_gpu_desc *desc, sc_gpu_context **out, s
     *out = NULL;
     if (!desc)
         desc = &defaults;
-    if (desc->volumes)
-        setenv("GALLIVM_PERF", "nopt", 0); /* see sc_gpu_desc.volumes; other drivers ignore it */
+    sc_gpu_prepare_driver(desc);
     sc_gpu_context *ctx = sc_calloc(1, sizeof *ctx);
     if (!ctx)
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for the GPU context");
