@@ -42,6 +42,21 @@ static int teardown(void **state)
     return sc_test_remove_dir(g_dir);
 }
 
+/* `splinecast view INPUT --size WxH --script SCRIPT` in a window on a virtual X display; stdout and
+ * stderr into out. Under the sanitizer build, Mesa's GLX driver, loaded and unloaded with the
+ * window, leaves 112 bytes that LeakSanitizer can only attribute to an "unknown module": leak
+ * checking is off for this child (the viewer's pure parts are leak-checked in
+ * test_view_input/_controls). */
+static int run_view(const char *input, int w, int h, const char *script, char *out, size_t cap)
+{
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd,
+             "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" "
+             "xvfb-run -a -s '-screen 0 640x480x24' %s/splinecast view %s --size %dx%d --script %s",
+             sc_test_bin_dir(), input, w, h, script);
+    return sc_test_run(cmd, out, cap);
+}
+
 /* The two PNGs are w x h and differ by at most 1/255 on >= 99.9 % of the pixels. */
 static void assert_pixels_match(const char *a_path, const char *b_path, int w, int h, const char *what)
 {
@@ -87,15 +102,7 @@ static void test_view_script_matches_render(void **state)
             "camera %s/cam.json\n",
             PICK_X, PICK_Y, g_dir, g_dir);
     fclose(f);
-    /* Under the sanitizer build, Mesa's GLX driver, loaded and unloaded with the window, leaves
-     * 112 bytes that LeakSanitizer can only attribute to an "unknown module": leak checking is
-     * off for this child (the viewer's pure parts are leak-checked in test_view_input/_controls). */
-    snprintf(cmd, sizeof cmd,
-             "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" "
-             "xvfb-run -a -s '-screen 0 640x480x24' %s/splinecast view samples/bracket.igs --size %dx%d "
-             "--script %s",
-             sc_test_bin_dir(), W, H, path);
-    if (sc_test_run(cmd, out, sizeof out) != 0)
+    if (run_view("samples/bracket.igs", W, H, path, out, sizeof out) != 0)
         fail_msg("view failed: %s", out);
     print_message("%s", out);
 
@@ -195,13 +202,7 @@ static void test_view_scene_file(void **state)
     assert_non_null(f);
     fprintf(f, "screenshot %s\n", shot);
     fclose(f);
-    snprintf(
-        cmd, sizeof cmd,
-        "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" "
-        "xvfb-run -a -s '-screen 0 640x480x24' %s/splinecast view samples/scenes/models.json --size %dx%d "
-        "--script %s",
-        sc_test_bin_dir(), SW, SH, script);
-    if (sc_test_run(cmd, out, sizeof out) != 0)
+    if (run_view("samples/scenes/models.json", SW, SH, script, out, sizeof out) != 0)
         fail_msg("view of a scene file failed: %s", out);
     if (strstr(out, "the aspect follows the window") == NULL)
         fail_msg("the scene's 512x384 camera should be noted as resized: %s", out);

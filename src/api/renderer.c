@@ -189,6 +189,15 @@ static const gpu_object *find_gpu(const sc_renderer *r, sc_object_id id)
     return NULL;
 }
 
+/* The ray caster's fraction of rays done -> the renderer's "render" stage in thousandths: a
+ * volume frame is the one that takes long. Called under the caster's progress lock. */
+static void iso_progress(void *user, double fraction)
+{
+    const sc_renderer *r = user;
+    if (r->desc.progress) /* sc_renderer_configure may have removed it since */
+        r->desc.progress(r->desc.progress_user, "render", (long long)(1000 * fraction), 1000);
+}
+
 static void iso_alphas(const sc_scene_object *o, float alphas[SC_SCENE_MAX_ISOVALUES])
 {
     for (int i = 0; i < o->desc.n_isovalues; ++i)
@@ -248,7 +257,9 @@ static sc_status create_impl(sc_renderer *r, sc_scene *scene, const sc_scene_obj
                                     .n_values = o->desc.n_isovalues,
                                     .boundary = boundary[o->desc.boundary],
                                     .boundary_alpha = o->desc.boundary_alpha,
-                                    .object_id = (int)o->id};
+                                    .object_id = (int)o->id,
+                                    .progress = r->desc.progress ? iso_progress : NULL,
+                                    .progress_user = r};
     return sc_iso_renderer_create(r->frame, o->cells, o->faces, o->hulls, &d, (sc_iso_renderer **)&g->impl,
                                   err);
 }
