@@ -36,14 +36,14 @@ static void test_bench_oit_runs(void **state)
     snprintf(md, sizeof md, "%s/sc_bench_oit_%ld.md", tmp, (long)getpid());
     snprintf(svg, sizeof svg, "%s/sc_bench_oit_%ld.svg", tmp, (long)getpid());
     unlink(md), unlink(svg);
-    char *argv[] = {"oit", "--size", "32"};
+    char *argv[] = {"splinecast", "bench", "oit", "--size", "32"};
     FILE *out = tmpfile(), *log = tmpfile();
     const sc_bench_oit_desc d = {.size = 32,
                                  .frames = 1,
                                  .max_planes = 4,
                                  .tubes = 60,
                                  .svg = svg,
-                                 .output = {.out = out, .log = log, .append = md, .argc = 3, .argv = argv}};
+                                 .output = {.out = out, .log = log, .append = md, .argc = 5, .argv = argv}};
     sc_error err = {0};
     if (sc_bench_oit_run(&d, &err) != SC_OK)
         fail_msg("bench oit: %s", err.message);

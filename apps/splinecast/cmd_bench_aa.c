@@ -44,8 +44,8 @@ static int parse_int(const char *s, int lo, int hi, int *out)
 
 int sc_bench_aa(int argc, char **argv)
 {
-    sc_bench_aa_desc d = {
-        .model = DEFAULT_MODEL, .samples_dir = SAMPLES_DIR, .output = {.argc = argc, .argv = argv}};
+    /* output.argc 0: the log records the real command line */
+    sc_bench_aa_desc d = {.model = DEFAULT_MODEL, .samples_dir = SAMPLES_DIR};
     for (int i = 1; i < argc; ++i) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int bad = 0;

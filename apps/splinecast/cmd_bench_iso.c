@@ -12,7 +12,7 @@
 
 int sc_bench_iso(int argc, char **argv)
 {
-    sc_bench_iso_desc d = {.output = {.argc = argc, .argv = argv}};
+    sc_bench_iso_desc d = {0}; /* output.argc 0: the log records the real command line */
     for (int i = 1; i < argc; ++i) {
         double v;
         if (!strcmp(argv[i], "--size") && i + 1 < argc &&

@@ -23,7 +23,7 @@ static void usage(FILE *f)
 
 int sc_bench_oit(int argc, char **argv)
 {
-    sc_bench_oit_desc d = {.output = {.argc = argc, .argv = argv}};
+    sc_bench_oit_desc d = {0}; /* output.argc 0: the log records the real command line */
     const struct {
         const char *name;
         int lo, hi, *out;

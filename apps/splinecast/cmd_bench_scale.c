@@ -64,7 +64,7 @@ static int reject(const char *option, const char *value)
 int sc_bench_scale(int argc, char **argv)
 {
     static int sizes[MAX_SIZES];
-    sc_bench_scale_desc d = {.output = {.argc = argc, .argv = argv}};
+    sc_bench_scale_desc d = {0}; /* output.argc 0: the log records the real command line */
     for (int i = 1; i < argc; ++i) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int bad = 0;

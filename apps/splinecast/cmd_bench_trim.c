@@ -21,7 +21,7 @@ static void usage(FILE *f)
 
 int sc_cmd_bench_trim(int argc, char **argv)
 {
-    sc_bench_trim_desc d = {.output = {.argc = argc, .argv = argv}};
+    sc_bench_trim_desc d = {0}; /* output.argc 0: the log records the real command line */
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             usage(stdout);

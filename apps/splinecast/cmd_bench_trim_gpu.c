@@ -20,7 +20,7 @@ static int usage(FILE *f, int status)
 
 int sc_bench_trim_gpu(int argc, char **argv)
 {
-    sc_bench_trim_gpu_desc d = {.output = {.argc = argc, .argv = argv}};
+    sc_bench_trim_gpu_desc d = {0}; /* output.argc 0: the log records the real command line */
     const char **files = calloc((size_t)argc, sizeof *files);
     if (!files)
         return 1;

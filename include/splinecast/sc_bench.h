@@ -31,11 +31,11 @@ typedef struct sc_bench_output {
     FILE *out;          /* tables as measured; NULL = stdout */
     FILE *log;          /* skipped models and notes; NULL = stderr */
     const char *append; /* Markdown log the tables are appended to; NULL = none */
-    int argc;           /* the command recorded in the log where the process's own command line */
-    char *const *argv;  /* cannot be read (/proc/self/cmdline, Linux); 0 = none */
+    int argc;           /* the command recorded in the log, verbatim, argv[0] the program; argc 0 = */
+    char *const *argv;  /* the process's own command line (/proc/self/cmdline) */
 } sc_bench_output;
 
-/* Appends "## title", machine, date, the command (the process's real command line, else argv) and
+/* Appends "## title", machine, date, the command (argv, else the process's real command line) and
  * `table` (Markdown) to the file path, creating it with a short header if it is missing. SC_ERR_IO names
  * the file when it cannot be written. */
 SC_API sc_status sc_bench_append(const char *path, const char *title, const char *table, int argc,

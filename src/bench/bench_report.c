@@ -72,9 +72,10 @@ sc_status sc_bench_append(const char *path, const char *title, const char *table
     strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", &tm);
     fprintf(f, "\n## %s\n\n- machine: %s, %ld cores\n- date: %s\n- command: `", title, cpu,
             sysconf(_SC_NPROCESSORS_ONLN), date);
-    if (!own_command_line(f))
-        for (int i = 0; i < argc; ++i)
-            fprintf(f, "%s%s", i ? " " : "", argv[i]);
+    for (int i = 0; i < argc; ++i)
+        fprintf(f, "%s%s", i ? " " : "", argv[i]);
+    if (argc <= 0 && !own_command_line(f))
+        fputs("(unknown)", f);
     fprintf(f, "`\n\n%s", table);
     int bad = ferror(f);
     if (fclose(f) != 0 || bad)
