@@ -136,14 +136,17 @@ static sc_status item(import *im, int idx, sc_model *m)
     step_file *f = r->f;
     int l;
     sc_status st = SC_OK;
+    /* BREP_WITH_VOIDS is a MANIFOLD_SOLID_BREP subtype: as a simple instance it carries the
+     * supertype's (name, outer) before its voids; in a complex instance its own part holds
+     * only the voids. */
+    int vl = step_params_of(r, idx, STEP_T_BREP_WITH_VOIDS),
+        simple_voids = vl >= 0 && f->ent[idx].n_parts == 1;
     if ((l = step_params_of(r, idx, STEP_T_MANIFOLD_SOLID_BREP)) >= 0 ||
-        (l = step_params_of(r, idx, STEP_T_FACETED_BREP)) >= 0) {
-        int sh;
+        (l = step_params_of(r, idx, STEP_T_FACETED_BREP)) >= 0 || (simple_voids && (l = vl) >= 0)) {
+        int sh, vn, nv;
         if ((st = step_ref(f, idx, l, 1, 0, &sh)) == SC_OK)
             st = shell(im, sh, 0, idx, 0, m);
-        int vl = step_params_of(r, idx, STEP_T_BREP_WITH_VOIDS), vn, nv;
-        if (st == SC_OK && vl >= 0 &&
-            (st = step_list(f, idx, vl, f->ent[idx].n_parts == 1 ? 2 : 0, &vn, &nv)) == SC_OK)
+        if (st == SC_OK && vl >= 0 && (st = step_list(f, idx, vl, simple_voids ? 2 : 0, &vn, &nv)) == SC_OK)
             for (int c = f->par[vn].u.list.first; st == SC_OK && c >= 0; c = f->par[c].next) {
                 int v;
                 if ((st = step_node_ref(f, idx, c, &v)) == SC_OK)
@@ -266,7 +269,7 @@ import im = {.r = & r, .opt = opt, .stats = & stats, .out = out };
     if (st == SC_OK && out->n_faces == 0 && stats.skipped_faces == 0) {
         /* No representation holds faces: the solids and shell models themselves. */
         for (int i = 0; st == SC_OK && i < f.n_ent; ++i)
-            if (step_has(&r, i, STEP_T_MANIFOLD_SOLID_BREP) ||
+            if (step_has(&r, i, STEP_T_MANIFOLD_SOLID_BREP) || step_has(&r, i, STEP_T_BREP_WITH_VOIDS) ||
                 step_has(&r, i, STEP_T_SHELL_BASED_SURFACE_MODEL) || step_has(&r, i, STEP_T_FACETED_BREP))
                 st = item(&im, i, out);
     }
@@ -284,6 +287,8 @@ import im = {.r = & r, .opt = opt, .stats = & stats, .out = out };
     stats.faces = out->n_faces;
     stats.bridged_gaps = r.n_bridged;
     stats.loosened_fits = r.loosened_fits;
+    stats.file_pcurves = r.file_pcurves;
+    stats.projected_pcurves = r.projected_pcurves;
     if (opt && opt->stats)
         *opt->stats = stats;
     step_file_close(&f);

@@ -318,21 +318,47 @@ static sc_status polyline(step_reader *r, int idx, int dim, sc_nurbs_curve *c)
 
 /* --- trimming by points -------------------------------------------------------------------- */
 
-/* Point of c at t, through surface s when c is a parameter-space curve on it (s non-NULL). */
-static void curve_point(const sc_nurbs_curve *c, const sc_nurbs_surface *s, double t, double q[3])
+/* The surface of a parameter-space curve: its points are S(map(c(t))). */
+typedef struct on_surface {
+    const sc_nurbs_surface *s;
+    const step_uv_map *map;
+} on_surface;
+
+/* Angle a (radians) to the parameter of an sc_nurbs_arc with segments of `step` from a0. A
+ * segment is the rational quadratic with weights 1, cos(h), 1 (h = step / 2); its parameter
+ * tau in [0, 1] and the angle phi from the segment's start are related by
+ * tan((phi - h) / 2) = (2 tau - 1) tan(h / 2): both sides are Moebius images of a parameter of
+ * the same conic (rational quadratic parametrisations differ by a Moebius map), and the map
+ * fixed by the segment's ends and its symmetric middle is this linear one. */
+static double arc_param(double a, double a0, double step)
 {
-    double uv[3] = {0, 0, 0};
-    if (!s) {
+    double x = (a - a0) / step, seg = floor(x), h = 0.5 * step;
+    double tau = 0.5 * (1 + tan(0.5 * ((x - seg) * step - h)) / tan(0.5 * h));
+    return a0 + (seg + tau) * step;
+}
+
+void step_uv_map_apply(const step_uv_map *m, const double file_uv[2], double uv[2])
+{
+    for (int k = 0; k < 2; ++k)
+        uv[k] = m && m->arc[k] ? arc_param(file_uv[k] * m->scale[k], m->a0[k], m->step[k]) : file_uv[k];
+}
+
+/* Point of c at t, through the surface when c is a parameter-space curve on it (on non-NULL). */
+static void curve_point(const sc_nurbs_curve *c, const on_surface *on, double t, double q[3])
+{
+    double fuv[3] = {0, 0, 0}, uv[2];
+    if (!on) {
         sc_nurbs_curve_eval(c, t, q);
         return;
     }
-    sc_nurbs_curve_eval(c, t, uv);
-    sc_nurbs_surface_eval(s, uv[0], uv[1], q);
+    sc_nurbs_curve_eval(c, t, fuv);
+    step_uv_map_apply(on->map, fuv, uv);
+    sc_nurbs_surface_eval(on->s, uv[0], uv[1], q);
 }
 
 /* Parameter of the point of c (on s, if given) nearest to p: the nearest of dense samples,
  * refined by golden-section search on the neighbouring sample intervals. */
-static double closest_param(const sc_nurbs_curve *c, const sc_nurbs_surface *s, const double *p, double *dist)
+static double closest_param(const sc_nurbs_curve *c, const on_surface *s, const double *p, double *dist)
 {
     double t0, t1, q[3] = {0, 0, 0};
     sc_nurbs_curve_domain(c, &t0, &t1);
@@ -389,7 +415,7 @@ static sc_status push_piece(step_reader *r, int idx, const sc_nurbs_curve *c, do
     return SC_OK;
 }
 
-static int curve_is_closed(const sc_nurbs_curve *c, const sc_nurbs_surface *s, double eps)
+static int curve_is_closed(const sc_nurbs_curve *c, const on_surface *s, double eps)
 {
     double t0, t1, a[3] = {0}, b[3] = {0};
     sc_nurbs_curve_domain(c, &t0, &t1);
@@ -400,7 +426,7 @@ static int curve_is_closed(const sc_nurbs_curve *c, const sc_nurbs_surface *s, d
 
 /* The pieces of a bounded NURBS c from pa to pb along it (wrapping around a closed curve);
  * with s, c is a parameter-space curve on s and pa, pb are model-space points. */
-static sc_status trim_nurbs(step_reader *r, int idx, const sc_nurbs_curve *c, const sc_nurbs_surface *s,
+static sc_status trim_nurbs(step_reader *r, int idx, const sc_nurbs_curve *c, const on_surface *s,
                             const double *pa, const double *pb, step_curves *out)
 {
     double t0, t1;
@@ -628,51 +654,128 @@ sc_status step_curve(step_reader *r, int idx, int depth, const double *p0, const
     return st;
 }
 
-sc_status step_pcurve(step_reader *r, int idx, const sc_nurbs_surface *s, const double *p0, const double *p1,
-                      int sense, step_curves *out)
+/* The 2D line o + t v over [t0, t1], parametrised by t. */
+static sc_status line_2d(const double o[2], const double v[2], double t0, double t1, sc_nurbs_curve *c)
+{
+    sc_status st = sc_nurbs_curve_init(c, 1, 2, 2);
+    if (st != SC_OK)
+        return st;
+    for (int k = 0; k < 2; ++k)
+        c->ctrl[k] = o[k] + t0 * v[k], c->ctrl[2 + k] = o[k] + t1 * v[k];
+    c->knots[0] = c->knots[1] = t0, c->knots[2] = c->knots[3] = t1;
+    return SC_OK;
+}
+
+/* The piece of an unbounded 2D LINE(name, pnt, VECTOR) between the vertices pa, pb (in the
+ * line's direction). In a periodic direction the line meets each vertex once per turn: pa is
+ * sought on the turn centred on the surface's domain, pb on the turn that follows pa (pb = pa
+ * is the whole turn: a circle edge). Otherwise both are sought on a stretch twice the domain's
+ * size around it. */
+static sc_status pcurve_line(step_reader *r, int idx, const on_surface *on, const double *pa,
+                             const double *pb, step_curves *out)
+{
+    step_file *f = r->f;
+    int l = own_params(r, idx), pi, vi;
+    double o[3], v[3];
+    sc_status st;
+    if ((st = step_ref(f, idx, l, 1, 0, &pi)) || (st = step_point(r, pi, o)) ||
+        (st = step_ref(f, idx, l, 2, 0, &vi)) || (st = vector(r, vi, v)))
+        return st;
+    double vv = v[0] * v[0] + v[1] * v[1];
+    if (!(vv > 0))
+        return step_fail(f, idx, SC_ERR_INVALID, "zero direction");
+    /* The domain in the file's parameters: the arc map is the identity at segment ends, so
+     * the NURBS domain's ends and centre are the file's, up to the angle unit. */
+    double lo[2], hi[2], centre[2], diag2 = 0, turn = INFINITY;
+    sc_nurbs_surface_domain(on->s, &lo[0], &hi[0], &lo[1], &hi[1]);
+    for (int k = 0; k < 2; ++k) {
+        double sc = on->map && on->map->arc[k] ? on->map->scale[k] : 1.0;
+        centre[k] = 0.5 * (lo[k] + hi[k]) / sc;
+        diag2 += (hi[k] - lo[k]) * (hi[k] - lo[k]) / (sc * sc);
+        if (on->map && on->map->period[k] > 0 && v[k] != 0)
+            turn = fmin(turn, on->map->period[k] / fabs(v[k]));
+    }
+    double tc = ((centre[0] - o[0]) * v[0] + (centre[1] - o[1]) * v[1]) / vv, ta, tb, da, db;
+    double w0 = isfinite(turn) ? tc - 0.5 * turn : tc - 2 * sqrt(diag2 / vv);
+    double w1 = isfinite(turn) ? tc + 0.5 * turn : tc + 2 * sqrt(diag2 / vv);
+    sc_nurbs_curve line;
+    if (line_2d(o, v, w0, w1, &line) != SC_OK)
+        return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+    ta = closest_param(&line, on, pa, &da);
+    if (isfinite(turn)) {
+        sc_nurbs_curve_free(&line);
+        if (line_2d(o, v, ta, ta + turn, &line) != SC_OK)
+            return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+        tb = dist3(pa, pb) <= 10 * r->tol ? (db = 0, ta + turn) : closest_param(&line, on, pb, &db);
+    } else
+        tb = closest_param(&line, on, pb, &db);
+    sc_nurbs_curve_free(&line);
+    if (fmax(da, db) > 100 * r->tol)
+        return step_fail(f, idx, SC_ERR_INVALID, "parameter line misses its edge's vertices by %g",
+                         fmax(da, db));
+    if (line_2d(o, v, ta, tb, &line) != SC_OK)
+        return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+    if (step_curves_push(out, &line) != SC_OK)
+        return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+    return SC_OK;
+}
+
+typedef struct mapped_curve {
+    const sc_nurbs_curve *c;
+    const step_uv_map *map;
+} mapped_curve;
+
+static void mapped_point(void *ctx, double t, double *uv)
+{
+    const mapped_curve *m = ctx;
+    double fuv[3] = {0, 0, 0};
+    sc_nurbs_curve_eval(m->c, t, fuv);
+    step_uv_map_apply(m->map, fuv, uv);
+}
+
+/* Carries the file-parameter pieces out->c[first..] into the NURBS's parameters: a line along
+ * one parameter direction by its end points (the map is monotone per direction, so its image
+ * is the segment between the images of the ends), anything else by a cubic fit within tol_uv. */
+static sc_status map_pieces(step_reader *r, int idx, const step_uv_map *map, double tol_uv, step_curves *out,
+                            int first)
+{
+    if (!map || (!map->arc[0] && !map->arc[1]))
+        return SC_OK;
+    for (int i = first; i < out->n; ++i) {
+        sc_nurbs_curve *c = &out->c[i];
+        if (c->degree == 1 && c->n_ctrl == 2 && (c->ctrl[0] == c->ctrl[2] || c->ctrl[1] == c->ctrl[3])) {
+            for (int j = 0; j < 2; ++j) {
+                double uv[2];
+                step_uv_map_apply(map, c->ctrl + 2 * j, uv);
+                c->ctrl[2 * j] = uv[0], c->ctrl[2 * j + 1] = uv[1];
+            }
+            continue;
+        }
+        double t0, t1, max_err;
+        sc_nurbs_curve_domain(c, &t0, &t1);
+        mapped_curve m = {c, map};
+        sc_nurbs_curve fit;
+        sc_status st = sc_fit_curve(mapped_point, &m, 2, t0, t1, 3, tol_uv, 1024, &fit, &max_err, r->f->err);
+        if (st != SC_OK)
+            return step_fail(r->f, idx, st, "parameter curve not mapped to the surface within %g (%g)",
+                             tol_uv, max_err);
+        sc_nurbs_curve_free(c);
+        *c = fit;
+    }
+    return SC_OK;
+}
+
+sc_status step_pcurve(step_reader *r, int idx, const sc_nurbs_surface *s, const step_uv_map *map,
+                      double tol_uv, const double *p0, const double *p1, int sense, step_curves *out)
 {
     step_file *f = r->f;
     const double *pa = sense ? p0 : p1, *pb = sense ? p1 : p0;
+    const on_surface on = {s, map};
     int first = out->n;
     sc_status st;
     if (step_has(r, idx, STEP_T_LINE)) {
-        /* An unbounded 2D line: its piece runs between the vertices' parameters on it. */
-        int l = own_params(r, idx), pi, vi;
-        double o[3], v[3], uv[2][2];
-        if ((st = step_ref(f, idx, l, 1, 0, &pi)) || (st = step_point(r, pi, o)) ||
-            (st = step_ref(f, idx, l, 2, 0, &vi)) || (st = vector(r, vi, v)))
+        if ((st = pcurve_line(r, idx, &on, pa, pb, out)))
             return st;
-        double vv = v[0] * v[0] + v[1] * v[1];
-        if (!(vv > 0))
-            return step_fail(f, idx, SC_ERR_INVALID, "zero direction");
-        const double *ends[2] = {pa, pb};
-        for (int e = 0; e < 2; ++e) {
-            double guess[2], t, d, q[3];
-            sc_nurbs_curve line;
-            if (sc_nurbs_curve_init(&line, 1, 2, 2) != SC_OK)
-                return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
-            /* Inverting through the surface: the line's own points are the guesses. */
-            double u0, u1, v0, v1;
-            sc_nurbs_surface_domain(s, &u0, &u1, &v0, &v1);
-            double span = 2 * hypot(u1 - u0, v1 - v0) / sqrt(vv);
-            line.ctrl[0] = o[0] - span * v[0], line.ctrl[1] = o[1] - span * v[1];
-            line.ctrl[2] = o[0] + span * v[0], line.ctrl[3] = o[1] + span * v[1];
-            line.knots[0] = line.knots[1] = -span, line.knots[2] = line.knots[3] = span;
-            t = closest_param(&line, s, ends[e], &d);
-            sc_nurbs_curve_free(&line);
-            if (d > 100 * r->tol)
-                return step_fail(f, idx, SC_ERR_INVALID, "parameter line misses its edge's vertex by %g", d);
-            guess[0] = o[0] + t * v[0], guess[1] = o[1] + t * v[1];
-            memcpy(uv[e], guess, sizeof guess);
-            (void)q;
-        }
-        sc_nurbs_curve c;
-        if (sc_nurbs_curve_init(&c, 1, 2, 2) != SC_OK)
-            return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
-        memcpy(c.ctrl, uv[0], sizeof uv[0]), memcpy(c.ctrl + 2, uv[1], sizeof uv[1]);
-        c.knots[0] = c.knots[1] = 0, c.knots[2] = c.knots[3] = 1;
-        if (step_curves_push(out, &c) != SC_OK)
-            return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
     } else if (step_has(r, idx, STEP_T_B_SPLINE_CURVE) ||
                step_has(r, idx, STEP_T_B_SPLINE_CURVE_WITH_KNOTS) || step_has(r, idx, STEP_T_BEZIER_CURVE) ||
                step_has(r, idx, STEP_T_UNIFORM_CURVE) || step_has(r, idx, STEP_T_QUASI_UNIFORM_CURVE) ||
@@ -680,12 +783,14 @@ sc_status step_pcurve(step_reader *r, int idx, const sc_nurbs_surface *s, const 
         sc_nurbs_curve c = {0};
         st = step_has(r, idx, STEP_T_POLYLINE) ? polyline(r, idx, 2, &c) : bspline_curve(r, idx, 2, &c);
         if (st == SC_OK)
-            st = trim_nurbs(r, idx, &c, s, pa, pb, out);
+            st = trim_nurbs(r, idx, &c, &on, pa, pb, out);
         sc_nurbs_curve_free(&c);
         if (st != SC_OK)
             return st;
     } else
         return step_fail(f, idx, SC_ERR_UNSUPPORTED, "parameter curve type %s", step_type_name(f, idx));
+    if ((st = map_pieces(r, idx, map, tol_uv, out, first)))
+        return st;
     if (!sense)
         reverse_pieces(out, first);
     return SC_OK;
@@ -1015,19 +1120,37 @@ sc_status step_surface_build(step_reader *r, int idx, int depth, const step_curv
         out->plane = 1;
         return st;
     }
-    if (step_has(r, idx, STEP_T_CYLINDRICAL_SURFACE) || step_has(r, idx, STEP_T_CONICAL_SURFACE))
+    /* u is the angle on all four (one turn from 0 in four quarter arcs, as revolve() builds
+     * it); v is the height along the axis on cylinders and cones, the latitude from -pi/2
+     * on spheres and the tube's angle from 0 on tori. */
+    const double turn = 2 * STEP_PI / r->angle_scale;
+    if (step_has(r, idx, STEP_T_CYLINDRICAL_SURFACE) || step_has(r, idx, STEP_T_CONICAL_SURFACE)) {
+        out->file_uv = 1;
+        out->map = (step_uv_map){
+            .arc = {1, 0}, .step = {0.5 * STEP_PI, 0}, .scale = {r->angle_scale, 1}, .period = {turn, 0}};
         return cylinder_or_cone(r, idx, bound, &out->s);
+    }
     if (step_has(r, idx, STEP_T_SPHERICAL_SURFACE) || step_has(r, idx, STEP_T_TOROIDAL_SURFACE) ||
-        step_has(r, idx, STEP_T_DEGENERATE_TOROIDAL_SURFACE))
+        step_has(r, idx, STEP_T_DEGENERATE_TOROIDAL_SURFACE)) {
+        int sphere = step_has(r, idx, STEP_T_SPHERICAL_SURFACE);
+        out->file_uv = 1;
+        out->map = (step_uv_map){.arc = {1, 1},
+                                 .a0 = {0, sphere ? -0.5 * STEP_PI : 0},
+                                 .step = {0.5 * STEP_PI, 0.5 * STEP_PI},
+                                 .scale = {r->angle_scale, r->angle_scale},
+                                 .period = {turn, sphere ? 0 : turn}};
         return sphere_or_torus(r, idx, &out->s);
+    }
     if (step_has(r, idx, STEP_T_SURFACE_OF_REVOLUTION))
         return revolution(r, idx, depth, bound, &out->s);
     if (step_has(r, idx, STEP_T_SURFACE_OF_LINEAR_EXTRUSION))
         return extrusion(r, idx, depth, bound, &out->s);
     if (step_has(r, idx, STEP_T_B_SPLINE_SURFACE) || step_has(r, idx, STEP_T_B_SPLINE_SURFACE_WITH_KNOTS) ||
         step_has(r, idx, STEP_T_BEZIER_SURFACE) || step_has(r, idx, STEP_T_UNIFORM_SURFACE) ||
-        step_has(r, idx, STEP_T_QUASI_UNIFORM_SURFACE))
+        step_has(r, idx, STEP_T_QUASI_UNIFORM_SURFACE)) {
+        out->file_uv = 1; /* the same parameters, no map */
         return bspline_surface(r, idx, &out->s);
+    }
     if (step_has(r, idx, STEP_T_RECTANGULAR_TRIMMED_SURFACE)) {
         /* The face's loops trim it; the basis alone is the geometry. */
         int basis;

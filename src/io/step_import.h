@@ -131,6 +131,7 @@ typedef struct step_reader {
     double tol;         /* model-space trim tolerance */
     double angle_scale; /* radians per plane-angle unit of the file */
     int n_bridged, loosened_fits;
+    int file_pcurves, projected_pcurves; /* edge uses trimmed by the file's PCURVE / by projection */
 } step_reader;
 
 /* Whether entity idx has a part of type t (a simple instance of it or a complex one with it). */
@@ -155,18 +156,40 @@ sc_status step_placement(step_reader *r, int idx, double o[3], double x[3], doub
 sc_status step_curve(step_reader *r, int idx, int depth, const double *p0, const double *p1, int sense,
                      step_curves *out);
 
+/* How a STEP surface's own parameters (the ones its PCURVEs use, ISO 10303-42 §4.4.4) map to
+ * those of its NURBS. Per direction either the same (B-splines; the height along a cylinder's
+ * or cone's axis) or an angle: the file's value times `scale` (the plane-angle unit) in
+ * radians, laid on sc_nurbs_arc segments of `step` radians from `a0` (a NURBS circle is not
+ * parametrised by angle inside a segment; step_uv_map_apply inverts that exactly). */
+typedef struct step_uv_map {
+    int arc[2];
+    double a0[2], step[2], scale[2];
+    double period[2]; /* of the file's parameter (0: not periodic) */
+} step_uv_map;
+
+/* NURBS parameters of the file's (u, v); an angle outside the arc's range continues
+ * periodically (u + one turn maps to u's image + one period), so curves stay continuous. */
+void step_uv_map_apply(const step_uv_map *m, const double file_uv[2], double uv[2]);
+
 /* The parameter-space pieces of 2D curve idx (a PCURVE's curve: LINE, B-spline, POLYLINE) on
- * NURBS surface s, cut at the model-space vertices p0, p1 like step_curve (found through s).
- * SC_ERR_INVALID when the curve misses a vertex by more than 100 x the tolerance. */
-sc_status step_pcurve(step_reader *r, int idx, const sc_nurbs_surface *s, const double *p0, const double *p1,
-                      int sense, step_curves *out);
+ * NURBS surface s, whose parameters are the file's mapped by map, cut at the model-space
+ * vertices p0, p1 like step_curve (found through s) and mapped into s's parameters (exactly for
+ * lines along a parameter direction, else fitted within tol_uv). A line in a periodic
+ * direction is cut to at most one turn. SC_ERR_INVALID when the curve misses a vertex by more
+ * than 100 x the tolerance or the mapped curve cannot be fitted. */
+sc_status step_pcurve(step_reader *r, int idx, const sc_nurbs_surface *s, const step_uv_map *map,
+                      double tol_uv, const double *p0, const double *p1, int sense, step_curves *out);
 
 /* A surface converted: a plane frame (the patch is made later over the face's loops) or a
- * NURBS surface parametrised like the STEP surface's normal: dS/du x dS/dv is STEP's normal. */
+ * NURBS surface parametrised like the STEP surface's normal: dS/du x dS/dv is STEP's normal.
+ * file_uv: the file's parameter curves apply to s through map (B-splines, cylinders, cones,
+ * spheres, tori); elsewhere trim curves are projected. */
 typedef struct step_surface {
     int plane;
     double origin[3], ex[3], ey[3];
     sc_nurbs_surface s;
+    int file_uv;
+    step_uv_map map;
 } step_surface;
 
 /* Converts surface idx. Unbounded analytic surfaces (cylinders, cones, extrusions) are cut to

@@ -192,19 +192,23 @@ static sc_status bound_pieces(step_reader *r, int idx, step_curves *out, edge_us
     return st;
 }
 
-/* The 2D curve of the file's PCURVE of edge geometry `curve` on surface entity si: the only
- * one on si among a SURFACE_CURVE's associated geometry (a SEAM_CURVE has two, one per side,
- * and is left to projection). -1 when there is none. */
+/* The 2D curve of the file's PCURVE of edge geometry `curve` on surface entity si, from a
+ * SURFACE_CURVE's or SEAM_CURVE's associated geometry; -1 when there is none. A SEAM_CURVE has
+ * two on si, one per side of the seam: the first is taken, and the loop builder moves it by a
+ * period where the loop runs along the other side. */
 static int file_pcurve(step_reader *r, int curve, int si)
 {
     step_file *f = r->f;
-    int l = step_params_of(r, curve, STEP_T_SURFACE_CURVE), an, n, found = -1, count = 0;
+    int l = step_params_of(r, curve, STEP_T_SURFACE_CURVE), an, n;
+    if (l < 0)
+        l = step_params_of(r, curve, STEP_T_SEAM_CURVE);
     if (l < 0)
         return -1;
     sc_error *keep = f->err;
     f->err = NULL;
+    int found = -1;
     if (step_list(f, curve, l, 2, &an, &n) == SC_OK)
-        for (int c = f->par[an].u.list.first; c >= 0; c = f->par[c].next) {
+        for (int c = f->par[an].u.list.first; found < 0 && c >= 0; c = f->par[c].next) {
             int pc, basis, dr, items, ni, c2;
             if (step_node_ref(f, curve, c, &pc) != SC_OK || !step_has(r, pc, STEP_T_PCURVE))
                 continue;
@@ -216,32 +220,27 @@ static int file_pcurve(step_reader *r, int curve, int si)
             if (dl < 0 || step_list(f, dr, dl, 1, &items, &ni) != SC_OK || ni < 1 ||
                 step_node_ref(f, dr, f->par[items].u.list.first, &c2) != SC_OK)
                 continue;
-            found = c2, count++;
+            found = c2;
         }
     f->err = keep;
-    return count == 1 ? found : -1;
-}
-
-static int is_bspline_surface(const step_reader *r, int si)
-{
-    return step_has(r, si, STEP_T_B_SPLINE_SURFACE) || step_has(r, si, STEP_T_B_SPLINE_SURFACE_WITH_KNOTS) ||
-           step_has(r, si, STEP_T_BEZIER_SURFACE) || step_has(r, si, STEP_T_UNIFORM_SURFACE) ||
-           step_has(r, si, STEP_T_QUASI_UNIFORM_SURFACE);
+    return found;
 }
 
 /* Parameter-space pieces of one edge use: the file's parameter curve where the surface's
- * parametrisation is the file's (B-splines) and the curve meets its vertices, else the
- * projection of the model-space pieces. */
-static sc_status use_pcurves(step_reader *r, sc_loop_builder *lb, int si, const edge_use *u,
-                             const step_curves *all, step_curves *uv)
+ * parameters are known (surf->file_uv) and the curve meets its vertices, else the projection
+ * of the model-space pieces (model/loop_build.h), which costs point inversions. */
+static sc_status use_pcurves(step_reader *r, sc_loop_builder *lb, int si, const step_surface *surf,
+                             const edge_use *u, const step_curves *all, step_curves *uv)
 {
     step_file *f = r->f;
-    int pc = !lb->plane && is_bspline_surface(r, si) ? file_pcurve(r, u->curve, si) : -1;
+    if (u->count == 0)
+        return SC_OK; /* a degenerate edge (a pole): the loop builder bridges it */
+    int pc = !lb->plane && surf->file_uv ? file_pcurve(r, u->curve, si) : -1;
     if (pc >= 0) {
         int first = uv->n;
         sc_error *keep = f->err;
         f->err = NULL;
-        sc_status st = step_pcurve(r, pc, &lb->s, u->p0, u->p1, u->same, uv);
+        sc_status st = step_pcurve(r, pc, &lb->s, &surf->map, lb->tol_uv, u->p0, u->p1, u->same, uv);
         f->err = keep;
         if (st == SC_OK) {
             if (u->backwards) {
@@ -252,11 +251,13 @@ static sc_status use_pcurves(step_reader *r, sc_loop_builder *lb, int si, const 
                 for (int i = first; i < uv->n; ++i)
                     sc_nurbs_curve_reverse(&uv->c[i]);
             }
+            r->file_pcurves++;
             return SC_OK;
         }
         while (uv->n > first)
             sc_nurbs_curve_free(&uv->c[--uv->n]);
     }
+    r->projected_pcurves++;
     for (int j = 0; j < u->count; ++j) {
         sc_nurbs_curve c = {0};
         sc_status st = sc_loop_pcurve(lb, &all->c[u->first + j], &c, f->err);
@@ -324,7 +325,7 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
         step_curves uv = {0};
         if (use_end[i] > ustart) {
             for (int j = ustart; st == SC_OK && j < use_end[i]; ++j)
-                if ((st = use_pcurves(r, &lb, si, &uses.e[j], &all, &uv)) != SC_OK)
+                if ((st = use_pcurves(r, &lb, si, &surf, &uses.e[j], &all, &uv)) != SC_OK)
                     st = step_blame(f, idx, st);
         } else
             /* A POLY_LOOP: its segments only. */
