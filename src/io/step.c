@@ -28,7 +28,8 @@ typedef struct import {
     float (*rgb)[4];
     group_cache *cache;
     int n_cache, cap_cache;
-    int *done; /* per entity: shell already imported in the current group */
+    int *done; /* per entity: the group that imported the shell (a shell is imported once per group) */
+    int group; /* the group being converted, from 1 */
 } import;
 
 /* Model size before the import, for the default tolerance: the box of all cartesian points. */
@@ -105,9 +106,9 @@ static sc_status shell(import *im, int idx, int reversed, int solid, int depth, 
         l = step_params_of(r, idx, STEP_T_OPEN_SHELL);
     if (l < 0)
         return step_fail(f, idx, SC_ERR_UNSUPPORTED, "%s is not a shell", step_type_name(f, idx));
-    if (im->done[idx])
+    if (im->done[idx] == im->group)
         return SC_OK;
-    im->done[idx] = 1;
+    im->done[idx] = im->group;
     int fn, n;
     sc_status st = step_list(f, idx, l, 1, &fn, &n);
     for (int c = st == SC_OK ? f->par[fn].u.list.first : -1; st == SC_OK && c >= 0; c = f->par[c].next) {
@@ -184,6 +185,7 @@ static sc_status group_faces(import *im, const int *reps, int n_reps, const sc_m
         return sc_error_set(f->err, SC_ERR_NOMEM, f->path, 0, -1, "out of memory");
     im->cap_cache = (int)cap;
     group_cache *g = &im->cache[im->n_cache++];
+    im->group++;
     g->key = reps[0];
     sc_model_init(&g->faces);
     sc_status st = SC_OK;
@@ -268,6 +270,7 @@ import im = {.r = & r, .opt = opt, .stats = & stats, .out = out };
         st = step_assembly_walk(&r, visit, &im, &roots);
     if (st == SC_OK && out->n_faces == 0 && stats.skipped_faces == 0) {
         /* No representation holds faces: the solids and shell models themselves. */
+        im.group++;
         for (int i = 0; st == SC_OK && i < f.n_ent; ++i)
             if (step_has(&r, i, STEP_T_MANIFOLD_SOLID_BREP) || step_has(&r, i, STEP_T_BREP_WITH_VOIDS) ||
                 step_has(&r, i, STEP_T_SHELL_BASED_SURFACE_MODEL) || step_has(&r, i, STEP_T_FACETED_BREP))

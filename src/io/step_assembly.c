@@ -344,12 +344,29 @@ sc_status step_assembly_walk(step_reader *r, step_visit_fn fn, void *ctx, int *n
             }
         free(fill);
     }
+    /* The roots are the product shapes (as OCCT's reader transfers them): groups with a
+     * representation that a SHAPE_DEFINITION_REPRESENTATION gives to a PRODUCT_DEFINITION_SHAPE.
+     * Others (validation properties' copies of a part's B-rep, drawings) are not placed;
+     * a file without product shapes places every group. */
+    int *product = sc_calloc((size_t)(f->n_ent ? f->n_ent : 1), sizeof *product), any_product = 0;
+    if (st == SC_OK && !product)
+        st = sc_error_set(f->err, SC_ERR_NOMEM, f->path, 0, -1, "out of memory");
+    for (int i = 0; st == SC_OK && i < f->n_ent; ++i) {
+        int l = step_params_of(r, i, STEP_T_SHAPE_DEFINITION_REPRESENTATION), pds, rep;
+        sc_error *keep = f->err;
+        f->err = NULL;
+        int ok = l >= 0 && step_ref(f, i, l, 0, 0, &pds) == SC_OK && step_ref(f, i, l, 1, 0, &rep) == SC_OK;
+        f->err = keep;
+        if (ok && g.rep_of[rep] >= 0 && step_has(r, pds, STEP_T_PRODUCT_DEFINITION_SHAPE))
+            product[find_root(&g, rep)] = 1, any_product = 1;
+    }
     double id[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
     for (int i = 0; st == SC_OK && i < f->n_ent; ++i)
-        if (g.rep_of[i] == i && !g.is_child[i]) {
+        if (g.rep_of[i] == i && !g.is_child[i] && (product[i] || !any_product)) {
             ++*n_roots;
             st = walk(&g, i, id, "", -1, 0, fn, ctx);
         }
+    free(product);
     free(g.rep_of), free(g.is_child), free(g.links), free(g.members), free(g.first), free(g.count);
     return st;
 }
