@@ -395,6 +395,11 @@ static double closest_param(const sc_nurbs_curve *c, const on_surface *s, const 
     return best;
 }
 
+double step_closest_param(const sc_nurbs_curve *c, const double p[3], double *dist)
+{
+    return closest_param(c, NULL, p, dist);
+}
+
 /* Appends the piece [a, b] of c (a copy, restricted; nothing if the piece is empty). */
 static sc_status push_piece(step_reader *r, int idx, const sc_nurbs_curve *c, double a, double b,
                             step_curves *out)

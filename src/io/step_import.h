@@ -171,6 +171,10 @@ typedef struct step_uv_map {
  * periodically (u + one turn maps to u's image + one period), so curves stay continuous. */
 void step_uv_map_apply(const step_uv_map *m, const double file_uv[2], double uv[2]);
 
+/* Parameter of the point of model-space curve c nearest to p (dense samples refined by a
+ * golden-section search); dist gets the distance. */
+double step_closest_param(const sc_nurbs_curve *c, const double p[3], double *dist);
+
 /* The parameter-space pieces of 2D curve idx (a PCURVE's curve: LINE, B-spline, POLYLINE) on
  * NURBS surface s, whose parameters are the file's mapped by map, cut at the model-space
  * vertices p0, p1 like step_curve (found through s) and mapped into s's parameters (exactly for

@@ -11,6 +11,8 @@
 #include "io/step_import.h"
 
 #include "core/alloc.h"
+#include "math/nurbs_restrict.h"
+#include "model/fit.h"
 #include "model/loop_build.h"
 
 #include <math.h>
@@ -124,8 +126,10 @@ static sc_status push_segment(step_reader *r, int idx, const double a[3], const 
     return SC_OK;
 }
 
-/* FACE_BOUND(name, bound, orientation) -> the loop's model-space pieces in order. */
-static sc_status bound_pieces(step_reader *r, int idx, step_curves *out, edge_uses *uses, int *outer)
+/* FACE_BOUND(name, bound, orientation) -> the loop's model-space pieces in order. A
+ * VERTEX_LOOP adds no piece; its point goes to `points` (it bounds the surface: a cone's apex). */
+static sc_status bound_pieces(step_reader *r, int idx, step_curves *out, edge_uses *uses, int *outer,
+                              step_curves *points)
 {
     step_file *f = r->f;
     int fo = step_has(r, idx, STEP_T_FACE_OUTER_BOUND);
@@ -138,8 +142,14 @@ static sc_status bound_pieces(step_reader *r, int idx, step_curves *out, edge_us
     if (!bool_param(r, idx, l, 2, &orient))
         return step_fail(f, idx, SC_ERR_PARSE, "orientation is not .T. or .F.");
     *outer = fo;
-    if (step_has(r, li, STEP_T_VERTEX_LOOP))
-        return SC_OK;
+    if (step_has(r, li, STEP_T_VERTEX_LOOP)) {
+        int vi;
+        double p[3];
+        if ((st = step_ref(f, li, step_params_of(r, li, STEP_T_VERTEX_LOOP), 1, 0, &vi)) ||
+            (st = vertex(r, li, vi, p)))
+            return st;
+        return push_segment(r, li, p, p, points);
+    }
     int first = out->n, first_use = uses->n;
     if (step_has(r, li, STEP_T_POLY_LOOP)) {
         int pn, n;
@@ -226,11 +236,65 @@ static int file_pcurve(step_reader *r, int curve, int si)
     return found;
 }
 
+/* The parameter of c's interior point at a pole of the surface (within 10 x tol), NAN if c
+ * does not pass through one. */
+static double pole_crossing(const step_reader *r, const sc_surface_topology *topo, const sc_nurbs_curve *c)
+{
+    double t0, t1;
+    sc_nurbs_curve_domain(c, &t0, &t1);
+    for (int e = 0; e < 4; ++e) {
+        if (!topo->degenerate[e])
+            continue;
+        double d, t = step_closest_param(c, topo->pole[e], &d);
+        if (d <= 10 * r->tol && t - t0 > 1e-6 * (t1 - t0) && t1 - t > 1e-6 * (t1 - t0))
+            return t;
+    }
+    return NAN;
+}
+
+/* Projects model-space piece c3 (model/loop_build.h) and appends its parameter curves. Across a
+ * pole the parameter curve jumps (the free parameter changes side: a meridian over a sphere's
+ * pole), which no fit can follow: the piece is cut there (twice at most, two poles), and the
+ * loop builder bridges the jump along the pole. */
+static sc_status project_piece(step_reader *r, sc_loop_builder *lb, const sc_surface_topology *topo,
+                               const sc_nurbs_curve *c3, step_curves *uv)
+{
+    step_file *f = r->f;
+    sc_nurbs_curve part[3];
+    int n = 1;
+    if (sc_nurbs_curve_copy(&part[0], c3) != SC_OK)
+        return sc_error_set(f->err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
+    while (n < 3) {
+        double t = pole_crossing(r, topo, &part[n - 1]), t0, t1;
+        if (isnan(t))
+            break;
+        sc_nurbs_curve_domain(&part[n - 1], &t0, &t1);
+        if (sc_nurbs_curve_copy(&part[n], &part[n - 1]) != SC_OK ||
+            sc_nurbs_curve_restrict(&part[n - 1], t0, t) != SC_OK ||
+            sc_nurbs_curve_restrict(&part[n], t, t1)) {
+            for (int i = 0; i <= n; ++i)
+                sc_nurbs_curve_free(&part[i]);
+            return sc_error_set(f->err, SC_ERR_NOMEM, NULL, 0, -1, "cannot cut an edge at a pole");
+        }
+        n++;
+    }
+    sc_status st = SC_OK;
+    for (int i = 0; i < n; ++i) {
+        sc_nurbs_curve c = {0};
+        if (st == SC_OK && (st = sc_loop_pcurve(lb, &part[i], &c, f->err)) == SC_OK &&
+            step_curves_push(uv, &c) != SC_OK)
+            st = sc_error_set(f->err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
+        sc_nurbs_curve_free(&part[i]);
+    }
+    return st;
+}
+
 /* Parameter-space pieces of one edge use: the file's parameter curve where the surface's
  * parameters are known (surf->file_uv) and the curve meets its vertices, else the projection
  * of the model-space pieces (model/loop_build.h), which costs point inversions. */
-static sc_status use_pcurves(step_reader *r, sc_loop_builder *lb, int si, const step_surface *surf,
-                             const edge_use *u, const step_curves *all, step_curves *uv)
+static sc_status use_pcurves(step_reader *r, sc_loop_builder *lb, const sc_surface_topology *topo, int si,
+                             const step_surface *surf, const edge_use *u, const step_curves *all,
+                             step_curves *uv)
 {
     step_file *f = r->f;
     if (u->count == 0)
@@ -259,12 +323,9 @@ static sc_status use_pcurves(step_reader *r, sc_loop_builder *lb, int si, const 
     }
     r->projected_pcurves++;
     for (int j = 0; j < u->count; ++j) {
-        sc_nurbs_curve c = {0};
-        sc_status st = sc_loop_pcurve(lb, &all->c[u->first + j], &c, f->err);
+        sc_status st = project_piece(r, lb, topo, &all->c[u->first + j], uv);
         if (st != SC_OK)
             return st;
-        if (step_curves_push(uv, &c) != SC_OK)
-            return sc_error_set(f->err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
     }
     return SC_OK;
 }
@@ -298,14 +359,21 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
         return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
     }
     int k = 0;
+    step_curves points = {0};
     for (int c = f->par[bn].u.list.first; st == SC_OK && c >= 0; c = f->par[c].next, ++k) {
         int b;
         if ((st = step_node_ref(f, idx, c, &b)) == SC_OK)
-            st = bound_pieces(r, b, &all, &uses, &loop_outer[k]);
+            st = bound_pieces(r, b, &all, &uses, &loop_outer[k], &points);
         loop_end[k] = all.n;
         use_end[k] = uses.n;
     }
+    /* Vertex loops' points bound the surface too; they follow every loop's pieces in `all`. */
+    for (int i = 0; st == SC_OK && i < points.n; ++i)
+        if (step_curves_push(&all, &points.c[i]) != SC_OK)
+            st = step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+    step_curves_free(&points);
     step_surface surf = {0};
+    sc_surface_topology topo = {0};
     sc_loop_builder lb;
     memset(&lb, 0, sizeof lb);
     if (st == SC_OK && (st = step_surface_build(r, si, 1, &all, &surf)) != SC_OK)
@@ -315,8 +383,10 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
             st = sc_loop_builder_init_plane(&lb, surf.origin, surf.ex, surf.ey, r->tol) == SC_OK
                      ? SC_OK
                      : step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
-        else
+        else {
             sc_loop_builder_init(&lb, &surf.s, r->tol);
+            sc_surface_detect_topology(&lb.s, &topo);
+        }
     }
     for (int i = 0, start = 0, ustart = 0; st == SC_OK && i < k;
          start = loop_end[i], ustart = use_end[i], ++i) {
@@ -325,7 +395,7 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
         step_curves uv = {0};
         if (use_end[i] > ustart) {
             for (int j = ustart; st == SC_OK && j < use_end[i]; ++j)
-                if ((st = use_pcurves(r, &lb, si, &surf, &uses.e[j], &all, &uv)) != SC_OK)
+                if ((st = use_pcurves(r, &lb, &topo, si, &surf, &uses.e[j], &all, &uv)) != SC_OK)
                     st = step_blame(f, idx, st);
         } else
             /* A POLY_LOOP: its segments only. */
