@@ -131,7 +131,7 @@ static sc_status shell(import *im, int idx, int reversed, int solid, int depth, 
 }
 
 /* A representation item that carries faces; other items (placements, curves) add none. */
-static sc_status item(import *im, int idx, sc_model *m)
+static sc_status item(import *im, int idx, int depth, sc_model *m)
 {
     step_reader *r = im->r;
     step_file *f = r->f;
@@ -167,6 +167,30 @@ static sc_status item(import *im, int idx, sc_model *m)
         st = shell(im, idx, 0, -1, 0, m);
     } else if (step_has(r, idx, STEP_T_ADVANCED_FACE) || step_has(r, idx, STEP_T_FACE_SURFACE)) {
         st = face(im, idx, 0, -1, -1, m);
+    } else if (step_has(r, idx, STEP_T_CURVE_BOUNDED_SURFACE)) {
+        /* Surface models list a bounded surface both as an item and in a GEOMETRIC_SET: once. */
+        if (im->done[idx] != im->group) {
+            im->done[idx] = im->group;
+            st = face(im, idx, 0, -1, -1, m);
+        }
+    } else if ((l = step_params_of(r, idx, STEP_T_GEOMETRIC_SET)) >= 0 ||
+               (l = step_params_of(r, idx, STEP_T_GEOMETRIC_CURVE_SET)) >= 0) {
+        /* GEOMETRIC_SET(name, elements): its surfaces (points and curves add no face). */
+        int en, n;
+        if (depth > 4)
+            return step_fail(f, idx, SC_ERR_PARSE, "geometric sets nested too deep");
+        if ((st = step_list(f, idx, l, 1, &en, &n)) == SC_OK)
+            for (int c = f->par[en].u.list.first; st == SC_OK && c >= 0; c = f->par[c].next) {
+                int e;
+                if (f->par[c].kind != STEP_P_REF || (e = step_find(f, f->par[c].u.i)) < 0)
+                    continue;
+                /* A bare B-spline surface in a set is a face over its domain (as OCCT reads it). */
+                if (step_is_bspline_surface(r, e) && im->done[e] != im->group) {
+                    im->done[e] = im->group;
+                    st = face(im, e, 0, -1, -1, m);
+                } else
+                    st = item(im, e, depth + 1, m);
+            }
     }
     return st;
 }
@@ -196,7 +220,7 @@ static sc_status group_faces(import *im, const int *reps, int n_reps, const sc_m
                 continue;
             int it = step_find(f, f->par[c].u.i);
             if (it >= 0)
-                st = item(im, it, &g->faces);
+                st = item(im, it, 0, &g->faces);
         }
     }
     *out = &g->faces;
@@ -274,7 +298,7 @@ import im = {.r = & r, .opt = opt, .stats = & stats, .out = out };
         for (int i = 0; st == SC_OK && i < f.n_ent; ++i)
             if (step_has(&r, i, STEP_T_MANIFOLD_SOLID_BREP) || step_has(&r, i, STEP_T_BREP_WITH_VOIDS) ||
                 step_has(&r, i, STEP_T_SHELL_BASED_SURFACE_MODEL) || step_has(&r, i, STEP_T_FACETED_BREP))
-                st = item(&im, i, out);
+                st = item(&im, i, 0, out);
     }
     for (int i = 0; i < im.n_cache; ++i)
         sc_model_free(&im.cache[i].faces);

@@ -597,8 +597,12 @@ sc_status step_curve(step_reader *r, int idx, int depth, const double *p0, const
     sc_status st = SC_OK;
     if (step_has(r, idx, STEP_T_SURFACE_CURVE) || step_has(r, idx, STEP_T_SEAM_CURVE) ||
         step_has(r, idx, STEP_T_INTERSECTION_CURVE) || step_has(r, idx, STEP_T_BOUNDED_SURFACE_CURVE)) {
-        int c3;
-        if ((st = step_ref(f, idx, l, 1, 0, &c3)))
+        /* In a complex instance the SURFACE_CURVE part starts at curve_3d (the name belongs to
+         * the REPRESENTATION_ITEM part). */
+        int c3, sl = step_params_of(r, idx, STEP_T_SURFACE_CURVE);
+        if (f->ent[idx].n_parts == 1 || sl < 0)
+            sl = -1;
+        if ((st = sl >= 0 ? step_ref(f, idx, sl, 0, 0, &c3) : step_ref(f, idx, l, 1, 0, &c3)))
             return st;
         return step_curve(r, c3, depth + 1, p0, p1, sense, out);
     }
@@ -738,11 +742,11 @@ static void mapped_point(void *ctx, double t, double *uv)
     step_uv_map_apply(m->map, fuv, uv);
 }
 
-/* Carries the file-parameter pieces out->c[first..] into the NURBS's parameters: a line along
+/* The file-parameter pieces out->c[first..] in the NURBS's parameters: a line along
  * one parameter direction by its end points (the map is monotone per direction, so its image
  * is the segment between the images of the ends), anything else by a cubic fit within tol_uv. */
-static sc_status map_pieces(step_reader *r, int idx, const step_uv_map *map, double tol_uv, step_curves *out,
-                            int first)
+sc_status step_map_pieces(step_reader *r, int idx, const step_uv_map *map, double tol_uv, step_curves *out,
+                          int first)
 {
     if (!map || (!map->arc[0] && !map->arc[1]))
         return SC_OK;
@@ -794,7 +798,7 @@ sc_status step_pcurve(step_reader *r, int idx, const sc_nurbs_surface *s, const 
             return st;
     } else
         return step_fail(f, idx, SC_ERR_UNSUPPORTED, "parameter curve type %s", step_type_name(f, idx));
-    if ((st = map_pieces(r, idx, map, tol_uv, out, first)))
+    if ((st = step_map_pieces(r, idx, map, tol_uv, out, first)))
         return st;
     if (!sense)
         reverse_pieces(out, first);
@@ -1109,6 +1113,13 @@ static sc_status extrusion(step_reader *r, int idx, int depth, const step_curves
     return SC_OK;
 }
 
+int step_is_bspline_surface(const step_reader *r, int idx)
+{
+    return step_has(r, idx, STEP_T_B_SPLINE_SURFACE) ||
+           step_has(r, idx, STEP_T_B_SPLINE_SURFACE_WITH_KNOTS) || step_has(r, idx, STEP_T_BEZIER_SURFACE) ||
+           step_has(r, idx, STEP_T_UNIFORM_SURFACE) || step_has(r, idx, STEP_T_QUASI_UNIFORM_SURFACE);
+}
+
 sc_status step_surface_build(step_reader *r, int idx, int depth, const step_curves *bound, step_surface *out)
 {
     step_file *f = r->f;
@@ -1150,9 +1161,7 @@ sc_status step_surface_build(step_reader *r, int idx, int depth, const step_curv
         return revolution(r, idx, depth, bound, &out->s);
     if (step_has(r, idx, STEP_T_SURFACE_OF_LINEAR_EXTRUSION))
         return extrusion(r, idx, depth, bound, &out->s);
-    if (step_has(r, idx, STEP_T_B_SPLINE_SURFACE) || step_has(r, idx, STEP_T_B_SPLINE_SURFACE_WITH_KNOTS) ||
-        step_has(r, idx, STEP_T_BEZIER_SURFACE) || step_has(r, idx, STEP_T_UNIFORM_SURFACE) ||
-        step_has(r, idx, STEP_T_QUASI_UNIFORM_SURFACE)) {
+    if (step_is_bspline_surface(r, idx)) {
         out->file_uv = 1; /* the same parameters, no map */
         return bspline_surface(r, idx, &out->s);
     }

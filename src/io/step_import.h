@@ -112,7 +112,13 @@
     X(PRODUCT)                                                                                               \
     X(NEXT_ASSEMBLY_USAGE_OCCURRENCE)                                                                        \
     X(REPRESENTATION)                                                                                        \
-    X(GEOMETRICALLY_BOUNDED_SURFACE_SHAPE_REPRESENTATION)
+    X(GEOMETRICALLY_BOUNDED_SURFACE_SHAPE_REPRESENTATION)                                                    \
+    X(GEOMETRIC_SET)                                                                                         \
+    X(GEOMETRIC_CURVE_SET)                                                                                   \
+    X(CURVE_BOUNDED_SURFACE)                                                                                 \
+    X(BOUNDARY_CURVE)                                                                                        \
+    X(OUTER_BOUNDARY_CURVE)                                                                                  \
+    X(COMPOSITE_CURVE_ON_SURFACE)
 /* clang-format on */
 
 #define STEP_TYPE_ENUM(name) STEP_T_##name,
@@ -224,7 +230,16 @@ int step_rep_items(step_reader *r, int rep, int *count);
 
 /* --- topology (step_topology.c) --------------------------------------------------------- */
 
-/* Converts face idx (ADVANCED_FACE, FACE_SURFACE) into *face (its own coordinates). */
+/* Carries parameter curves out->c[first..] in a surface's own parameters into its NURBS's
+ * (step_pcurve does this for edges; exact for lines along a parameter, else fitted). */
+sc_status step_map_pieces(step_reader *r, int idx, const step_uv_map *map, double tol_uv, step_curves *out,
+                          int first);
+
+/* Whether idx is a B-spline surface (a bounded one: of any B-spline subtype). */
+int step_is_bspline_surface(const step_reader *r, int idx);
+
+/* Converts face idx (ADVANCED_FACE, FACE_SURFACE, CURVE_BOUNDED_SURFACE, or a bare B-spline
+ * surface, whose domain is the face) into *face (its own coordinates). */
 sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face);
 
 #endif

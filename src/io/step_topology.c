@@ -217,7 +217,8 @@ static int file_pcurve(step_reader *r, int curve, int si)
     sc_error *keep = f->err;
     f->err = NULL;
     int found = -1;
-    if (step_list(f, curve, l, 2, &an, &n) == SC_OK)
+    /* (name, curve_3d, associated_geometry, master); a complex instance's part lacks the name. */
+    if (step_list(f, curve, l, f->ent[curve].n_parts == 1 ? 2 : 1, &an, &n) == SC_OK)
         for (int c = f->par[an].u.list.first; found < 0 && c >= 0; c = f->par[c].next) {
             int pc, basis, dr, items, ni, c2;
             if (step_node_ref(f, curve, c, &pc) != SC_OK || !step_has(r, pc, STEP_T_PCURVE))
@@ -226,8 +227,9 @@ static int file_pcurve(step_reader *r, int curve, int si)
             if (step_ref(f, pc, pl, 1, 0, &basis) != SC_OK || basis != si ||
                 step_ref(f, pc, pl, 2, 0, &dr) != SC_OK)
                 continue;
-            int dl = step_params_of(r, dr, STEP_T_DEFINITIONAL_REPRESENTATION);
-            if (dl < 0 || step_list(f, dr, dl, 1, &items, &ni) != SC_OK || ni < 1 ||
+            /* Its items: in a complex instance they are the REPRESENTATION part's. */
+            if (!step_has(r, dr, STEP_T_DEFINITIONAL_REPRESENTATION) ||
+                (items = step_rep_items(r, dr, &ni)) < 0 || ni < 1 ||
                 step_node_ref(f, dr, f->par[items].u.list.first, &c2) != SC_OK)
                 continue;
             found = c2;
@@ -330,10 +332,243 @@ static sc_status use_pcurves(step_reader *r, sc_loop_builder *lb, const sc_surfa
     return SC_OK;
 }
 
+/* One segment of a boundary: the 2D curve of its parent on the surface (a PCURVE's, or a
+ * SURFACE_CURVE's PCURVE on si), else -1 and the parent's 3D curve is projected. */
+typedef struct segment {
+    int c2d, parent, same;
+} segment;
+
+typedef struct segments {
+    segment *s;
+    int n, cap;
+} segments;
+
+/* A segment's parent: its 2D curve on si where it has one; its 3D curve (if any) goes to
+ * `model`, to bound the surface. */
+static sc_status add_segment(step_reader *r, int seg, int parent, int same, int si, segments *out,
+                             step_curves *model)
+{
+    step_file *f = r->f;
+    int c2d = -1;
+    sc_status st = SC_OK;
+    if (step_has(r, parent, STEP_T_PCURVE)) {
+        int pl = step_params_of(r, parent, STEP_T_PCURVE), basis, dr, items, ni;
+        if ((st = step_ref(f, parent, pl, 1, 0, &basis)) || (st = step_ref(f, parent, pl, 2, 0, &dr)))
+            return st;
+        if (basis != si || !step_has(r, dr, STEP_T_DEFINITIONAL_REPRESENTATION) ||
+            (items = step_rep_items(r, dr, &ni)) < 0 || ni < 1)
+            return step_fail(f, parent, SC_ERR_UNSUPPORTED,
+                             "parameter curve not on the bounded surface's basis");
+        if ((st = step_node_ref(f, dr, f->par[items].u.list.first, &c2d)))
+            return st;
+    } else {
+        c2d = file_pcurve(r, parent, si);
+        if ((st = step_curve(r, parent, 1, NULL, NULL, 1, model)))
+            return step_blame(f, seg, st);
+    }
+    size_t cap = (size_t)out->cap;
+    if (sc_grow((void **)&out->s, &cap, (size_t)out->n + 1, sizeof *out->s))
+        return step_fail(f, seg, SC_ERR_NOMEM, "out of memory");
+    out->cap = (int)cap;
+    out->s[out->n++] = (segment){c2d, parent, same};
+    return SC_OK;
+}
+
+/* The segments of a BOUNDARY_CURVE / OUTER_BOUNDARY_CURVE (name, segments, self_intersect), a
+ * composite curve on surface si, in order. */
+static sc_status boundary_segments(step_reader *r, int bc, int si, segments *out, step_curves *model)
+{
+    step_file *f = r->f;
+    int l = step_params_of(r, bc, STEP_T_OUTER_BOUNDARY_CURVE), segs, n;
+    if (l < 0)
+        l = step_params_of(r, bc, STEP_T_BOUNDARY_CURVE);
+    if (l < 0)
+        l = step_params_of(r, bc, STEP_T_COMPOSITE_CURVE_ON_SURFACE);
+    if (l < 0)
+        return step_fail(f, bc, SC_ERR_UNSUPPORTED, "%s is not a boundary curve", step_type_name(f, bc));
+    sc_status st = step_list(f, bc, l, 1, &segs, &n);
+    for (int c = st == SC_OK ? f->par[segs].u.list.first : -1; st == SC_OK && c >= 0; c = f->par[c].next) {
+        int seg, parent;
+        const char *same;
+        if ((st = step_node_ref(f, bc, c, &seg)))
+            break;
+        int sl = step_params_of(r, seg, STEP_T_COMPOSITE_CURVE_SEGMENT);
+        if (sl < 0)
+            return step_fail(f, seg, SC_ERR_PARSE, "expected a COMPOSITE_CURVE_SEGMENT");
+        if ((st = step_enum(f, seg, sl, 1, &same)) || (st = step_ref(f, seg, sl, 2, 0, &parent)))
+            break;
+        st = add_segment(r, seg, parent, strcmp(same, "F") != 0, si, out, model);
+    }
+    return st;
+}
+
+/* The 2D pieces (dim 3, z = 0) as dim-2 curves: the same knots and weights, x and y kept. */
+static sc_status drop_z(step_reader *r, int idx, step_curves *l, int first)
+{
+    for (int i = first; i < l->n; ++i) {
+        sc_nurbs_curve *c = &l->c[i], d;
+        if (sc_nurbs_curve_init(&d, c->degree, c->n_ctrl, 2) != SC_OK)
+            return step_fail(r->f, idx, SC_ERR_NOMEM, "out of memory");
+        memcpy(d.knots, c->knots, sizeof(double) * (size_t)(c->n_ctrl + c->degree + 1));
+        memcpy(d.weights, c->weights, sizeof(double) * (size_t)c->n_ctrl);
+        for (int j = 0; j < c->n_ctrl; ++j)
+            d.ctrl[2 * j] = c->ctrl[3 * j], d.ctrl[2 * j + 1] = c->ctrl[3 * j + 1];
+        sc_nurbs_curve_free(c);
+        *c = d;
+    }
+    return SC_OK;
+}
+
+/* The domain's boundary as an outer loop (a CURVE_BOUNDED_SURFACE with implicit_outer). */
+static sc_status domain_loop(step_reader *r, int idx, const sc_nurbs_surface *s, step_curves *uv)
+{
+    double u0, u1, v0, v1;
+    sc_nurbs_surface_domain(s, &u0, &u1, &v0, &v1);
+    const double c[5][2] = {{u0, v0}, {u1, v0}, {u1, v1}, {u0, v1}, {u0, v0}};
+    for (int i = 0; i < 4; ++i) {
+        sc_nurbs_curve e;
+        if (sc_nurbs_curve_init(&e, 1, 2, 2) != SC_OK)
+            return step_fail(r->f, idx, SC_ERR_NOMEM, "out of memory");
+        memcpy(e.ctrl, c[i], sizeof c[i]), memcpy(e.ctrl + 2, c[i + 1], sizeof c[i + 1]);
+        e.knots[0] = e.knots[1] = 0, e.knots[2] = e.knots[3] = 1;
+        if (step_curves_push(uv, &e) != SC_OK)
+            return step_fail(r->f, idx, SC_ERR_NOMEM, "out of memory");
+    }
+    return SC_OK;
+}
+
+/* CURVE_BOUNDED_SURFACE(name, basis_surface, boundaries, implicit_outer) (ISO 10303-42
+ * §4.4.?: a surface trimmed by composite curves on it, the geometric sets of AP203 cc2 /
+ * AP214 surface models): the boundaries' parameter curves are the trim loops directly; an
+ * OUTER_BOUNDARY_CURVE (else the first boundary, unless implicit_outer makes the domain's
+ * boundary the outer one) is the outer loop. */
+static sc_status curve_bounded_face(step_reader *r, int idx, int reversed, sc_face *face)
+{
+    step_file *f = r->f;
+    int l = step_params_of(r, idx, STEP_T_CURVE_BOUNDED_SURFACE), si, bn, nb, implicit = 0;
+    sc_status st;
+    if ((st = step_ref(f, idx, l, 1, 0, &si)) || (st = step_list(f, idx, l, 2, &bn, &nb)))
+        return st;
+    if (!bool_param(r, idx, l, 3, &implicit))
+        return step_fail(f, idx, SC_ERR_PARSE, "implicit_outer is not .T. or .F.");
+    memset(face, 0, sizeof *face);
+    face->entity = f->ent[idx].id;
+    face->reversed = reversed;
+    /* All boundaries' segments first: their 3D curves bound an unbounded basis. */
+    segments segs = {0};
+    step_curves model = {0};
+    int *end = calloc((size_t)nb + 1, sizeof *end), *outer = calloc((size_t)nb + 1, sizeof *outer), k = 0;
+    if (!end || !outer)
+        st = step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+    for (int c = st == SC_OK ? f->par[bn].u.list.first : -1; st == SC_OK && c >= 0; c = f->par[c].next, ++k) {
+        int b;
+        if ((st = step_node_ref(f, idx, c, &b)) == SC_OK)
+            st = boundary_segments(r, b, si, &segs, &model);
+        end[k] = segs.n;
+        outer[k] = step_has(r, b, STEP_T_OUTER_BOUNDARY_CURVE);
+    }
+    step_surface surf = {0};
+    sc_surface_topology topo = {0};
+    sc_loop_builder lb;
+    memset(&lb, 0, sizeof lb);
+    if (st == SC_OK && (st = step_surface_build(r, si, 1, &model, &surf)) != SC_OK)
+        st = step_blame(f, idx, st);
+    if (st == SC_OK) {
+        if (surf.plane)
+            st = sc_loop_builder_init_plane(&lb, surf.origin, surf.ex, surf.ey, r->tol) == SC_OK
+                     ? SC_OK
+                     : step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+        else {
+            sc_loop_builder_init(&lb, &surf.s, r->tol);
+            sc_surface_detect_topology(&lb.s, &topo);
+        }
+    }
+    int any_outer = 0;
+    for (int i = 0; i < k; ++i)
+        any_outer |= outer[i];
+    if (st == SC_OK && implicit && !surf.plane) {
+        step_curves dl = {0};
+        if ((st = domain_loop(r, idx, &lb.s, &dl)) == SC_OK &&
+            (st = sc_loop_finish(&lb, dl.c, dl.n, 1, face, f->err)) != SC_OK)
+            st = step_blame(f, idx, st);
+        step_curves_free(&dl);
+        any_outer = 1;
+    }
+    for (int i = 0, start = 0; st == SC_OK && i < k; start = end[i], ++i) {
+        step_curves uv = {0};
+        for (int j = start; st == SC_OK && j < end[i]; ++j) {
+            const segment *sg = &segs.s[j];
+            int first = uv.n;
+            /* The file's parameter curve where the surface's parameters are known (a plane's
+             * are its frame's), else the projection of the 3D curve. */
+            if (sg->c2d >= 0 && (surf.plane || surf.file_uv)) {
+                if ((st = step_curve(r, sg->c2d, 1, NULL, NULL, sg->same, &uv)) == SC_OK &&
+                    (st = drop_z(r, idx, &uv, first)) == SC_OK && !surf.plane)
+                    st = step_map_pieces(r, idx, &surf.map, lb.tol_uv, &uv, first);
+            } else {
+                step_curves c3 = {0};
+                st = step_curve(r, sg->parent, 1, NULL, NULL, sg->same, &c3);
+                for (int m = 0; st == SC_OK && m < c3.n; ++m)
+                    st = project_piece(r, &lb, &topo, &c3.c[m], &uv);
+                step_curves_free(&c3);
+            }
+        }
+        if (st != SC_OK)
+            st = step_blame(f, idx, st);
+        else if (uv.n > 0 && (st = sc_loop_finish(&lb, uv.c, uv.n, outer[i] || (!any_outer && i == 0), face,
+                                                  f->err)) != SC_OK)
+            st = step_blame(f, idx, st);
+        step_curves_free(&uv);
+    }
+    if (st == SC_OK && (st = sc_loop_builder_take_surface(&lb, face, &face->surface, f->err)) != SC_OK)
+        st = step_blame(f, idx, st);
+    r->n_bridged += lb.n_bridged;
+    r->loosened_fits += lb.loosened_fits;
+    sc_loop_builder_free(&lb);
+    step_surface_free(&surf);
+    step_curves_free(&model);
+    free(segs.s), free(end), free(outer);
+    if (st != SC_OK)
+        sc_face_free(face);
+    return st;
+}
+
+/* A bounded surface by itself (an element of a GEOMETRIC_SET): its whole domain is the face. */
+static sc_status natural_face(step_reader *r, int idx, int reversed, sc_face *face)
+{
+    step_file *f = r->f;
+    memset(face, 0, sizeof *face);
+    face->entity = f->ent[idx].id;
+    face->reversed = reversed;
+    step_surface surf = {0};
+    sc_loop_builder lb;
+    memset(&lb, 0, sizeof lb);
+    sc_status st = step_surface_build(r, idx, 1, NULL, &surf);
+    if (st == SC_OK && surf.plane)
+        st = step_fail(f, idx, SC_ERR_UNSUPPORTED, "an unbounded plane is not a face");
+    step_curves dl = {0};
+    if (st == SC_OK) {
+        sc_loop_builder_init(&lb, &surf.s, r->tol);
+        if ((st = domain_loop(r, idx, &lb.s, &dl)) == SC_OK &&
+            (st = sc_loop_finish(&lb, dl.c, dl.n, 1, face, f->err)) == SC_OK)
+            st = sc_loop_builder_take_surface(&lb, face, &face->surface, f->err);
+    }
+    step_curves_free(&dl);
+    sc_loop_builder_free(&lb);
+    step_surface_free(&surf);
+    if (st != SC_OK)
+        sc_face_free(face);
+    return st;
+}
+
 /* ADVANCED_FACE / FACE_SURFACE(name, bounds, face_geometry, same_sense). */
 sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
 {
     step_file *f = r->f;
+    if (step_has(r, idx, STEP_T_CURVE_BOUNDED_SURFACE))
+        return curve_bounded_face(r, idx, reversed, face);
+    if (step_is_bspline_surface(r, idx))
+        return natural_face(r, idx, reversed, face);
     int adv = step_has(r, idx, STEP_T_ADVANCED_FACE);
     int l = step_params_of(r, idx, adv ? STEP_T_ADVANCED_FACE : STEP_T_FACE_SURFACE);
     if (l < 0)
