@@ -5,10 +5,14 @@
  * is exactly the cylinder (rational NURBS evaluated against the radius), the trim loops keep
  * exactly the points with 0 < z < 3 (even-odd rule over the sampled loops, checked on a grid
  * against the closed form), the assembly gives each placement its transform and product name,
- * units and colours arrive, and broken references fail naming the #id and line. */
+ * units and colours arrive, and broken references fail naming the #id and line. The same band
+ * with the PCURVEs of its edges is trimmed by them (none projected), and the map from STEP's
+ * angles to a NURBS circle's parameter is checked against cos/sin. */
 #include "support/test_util.h"
 
 #include "io/step.h"
+#include "io/step_import.h"
+#include "math/nurbs_conic.h"
 #include "model/model.h"
 
 #include <math.h>
@@ -32,8 +36,6 @@ static void cylinder_part(char *out, size_t cap, int seam, int inch)
         "#8=VERTEX_POINT('',#6);\n#9=VERTEX_POINT('',#7);\n"
         "#10=CIRCLE('',#4,2.);\n#11=CARTESIAN_POINT('',(0.,0.,3.));\n#12=AXIS2_PLACEMENT_3D('',#11,#2,#3);\n"
         "#13=CIRCLE('',#12,2.);\n#14=VECTOR('',#2,1.);\n#15=LINE('',#6,#14);\n"
-        "#20=EDGE_CURVE('',#8,#8,#10,.T.);\n#21=EDGE_CURVE('',#9,#9,#13,.T.);\n"
-        "#22=SEAM_CURVE('',#15,(#5,#5),.CURVE_3D.);\n#23=EDGE_CURVE('',#8,#9,#22,.T.);\n"
         "#24=ORIENTED_EDGE('',*,*,#20,.T.);\n#25=ORIENTED_EDGE('',*,*,#23,.T.);\n"
         "#26=ORIENTED_EDGE('',*,*,#21,.F.);\n#27=ORIENTED_EDGE('',*,*,#23,.F.);\n";
     const char *one = "#30=EDGE_LOOP('',(#24,#25,#26,#27));\n#31=FACE_OUTER_BOUND('',#30,.T.);\n"
@@ -51,7 +53,30 @@ static void cylinder_part(char *out, size_t cap, int seam, int inch)
                        "REPRESENTATION_CONTEXT('',''));\n"
                        "#50=OPEN_SHELL('',(#40));\n#51=SHELL_BASED_SURFACE_MODEL('',(#50));\n"
                        "#52=MANIFOLD_SURFACE_SHAPE_REPRESENTATION('',(#51,#4),#92);\n";
-    snprintf(out, cap, "%s%s%s%s", common, seam ? one : two, inch ? units_in : units_mm, rest);
+    /* seam 2: the seam loop with the PCURVEs exporters write (lines in STEP's (angle, height)
+     * parameters of #5), wrapping the circles and the seam line. */
+    const char *pcurves =
+        "#100=CARTESIAN_POINT('',(0.,0.));\n#101=CARTESIAN_POINT('',(0.,3.));\n"
+        "#102=CARTESIAN_POINT('',(6.28318530717959,0.));\n#103=DIRECTION('',(1.,0.));\n"
+        "#104=DIRECTION('',(0.,1.));\n#105=VECTOR('',#103,1.);\n#106=VECTOR('',#104,1.);\n"
+        "#107=LINE('',#100,#105);\n#108=LINE('',#101,#105);\n#109=LINE('',#100,#106);\n#110=LINE('',#102,#"
+        "106);\n"
+        "#111=(GEOMETRIC_REPRESENTATION_CONTEXT(2)PARAMETRIC_REPRESENTATION_CONTEXT()REPRESENTATION_CONTEXT('"
+        "',''));\n"
+        "#112=DEFINITIONAL_REPRESENTATION('',(#107),#111);\n#113=DEFINITIONAL_REPRESENTATION('',(#108),#111);"
+        "\n"
+        "#114=DEFINITIONAL_REPRESENTATION('',(#109),#111);\n#115=DEFINITIONAL_REPRESENTATION('',(#110),#111);"
+        "\n"
+        "#116=PCURVE('',#5,#112);\n#117=PCURVE('',#5,#113);\n#118=PCURVE('',#5,#114);\n#119=PCURVE('',#5,#"
+        "115);\n"
+        "#120=SURFACE_CURVE('',#10,(#116),.PCURVE_S1.);\n#121=SURFACE_CURVE('',#13,(#117),.PCURVE_S1.);\n"
+        "#122=SEAM_CURVE('',#15,(#118,#119),.PCURVE_S1.);\n"
+        "#20=EDGE_CURVE('',#8,#8,#120,.T.);\n#21=EDGE_CURVE('',#9,#9,#121,.T.);\n"
+        "#23=EDGE_CURVE('',#8,#9,#122,.T.);\n";
+    const char *edges = "#20=EDGE_CURVE('',#8,#8,#10,.T.);\n#21=EDGE_CURVE('',#9,#9,#13,.T.);\n"
+                        "#22=SEAM_CURVE('',#15,(#5,#5),.CURVE_3D.);\n#23=EDGE_CURVE('',#8,#9,#22,.T.);\n";
+    snprintf(out, cap, "%s%s%s%s%s", common, seam == 2 ? pcurves : edges, seam ? one : two,
+             inch ? units_in : units_mm, rest);
 }
 
 static char *write_file(const char *data)
@@ -113,7 +138,7 @@ static void test_cylinder(void **state)
 {
     (void)state;
     char data[8192];
-    for (int seam = 0; seam < 2; ++seam) {
+    for (int seam = 0; seam < 3; ++seam) {
         cylinder_part(data, sizeof data, seam, 0);
         char *path = write_file(data);
         sc_model m;
@@ -126,7 +151,11 @@ static void test_cylinder(void **state)
         assert_int_equal(m.n_faces, 1);
         assert_int_equal(m.faces[0].entity, 40);
         assert_true(m.unit_mm == 1.0);
-        print_message("seam %d: %d loops\n", seam, m.faces[0].n_loops);
+        print_message("seam %d: %d loops, %d file pcurves, %d projected\n", seam, m.faces[0].n_loops,
+                      stats.file_pcurves, stats.projected_pcurves);
+        /* With PCURVEs the four edge uses take them (no projection); without, all are projected. */
+        assert_int_equal(stats.file_pcurves, seam == 2 ? 4 : 0);
+        assert_int_equal(stats.projected_pcurves, seam == 2 ? 0 : (seam ? 4 : 2));
         check_band(&m.faces[0], 1.0);
         sc_model_free(&m);
         unlink(path);
@@ -253,10 +282,45 @@ static void test_errors(void **state)
     unlink(path);
 }
 
+/* step_uv_map_apply against the closed form: an angle mapped onto sc_nurbs_arc's parameter
+ * gives the point at that angle, for the four quarter arcs of a cylinder's u (also one turn
+ * over: the periodic continuation) and the two of a sphere's latitude from -pi/2, in radians
+ * and in degrees (a file's plane-angle unit). */
+static void test_arc_map(void **state)
+{
+    (void)state;
+    const double pi = 3.14159265358979323846, o[3] = {0, 0, 0}, x[3] = {1, 0, 0}, y[3] = {0, 1, 0};
+    for (int sphere = 0; sphere < 2; ++sphere)
+        for (int deg = 0; deg < 2; ++deg) {
+            double a0 = sphere ? -0.5 * pi : 0, a1 = sphere ? 0.5 * pi : 2 * pi, scale = deg ? pi / 180 : 1;
+            sc_nurbs_curve arc;
+            assert_int_equal(sc_nurbs_arc(o, x, y, 1, 1, a0, a1, &arc, NULL), SC_OK);
+            step_uv_map m = {.arc = {0, 1}, .a0 = {0, a0}, .step = {0, 0.5 * pi}, .scale = {1, scale}};
+            double worst = 0, prev = -INFINITY;
+            for (int i = 0; i <= 1000; ++i) {
+                double a = a0 + (a1 - a0) * i / 1000, file[2] = {0.25, a / scale}, uv[2], p[3];
+                step_uv_map_apply(&m, file, uv);
+                assert_true(uv[0] == 0.25 && uv[1] > prev); /* the other direction untouched; monotone */
+                prev = uv[1];
+                sc_nurbs_curve_eval(&arc, uv[1], p);
+                worst = fmax(worst, hypot(p[0] - cos(a), p[1] - sin(a)));
+                if (!sphere) {
+                    double over[2] = {0.25, (a + 2 * pi) / scale}, uv2[2];
+                    step_uv_map_apply(&m, over, uv2);
+                    assert_true(fabs(uv2[1] - (uv[1] + 2 * pi)) < 1e-12);
+                }
+            }
+            print_message("arc map (sphere %d, degrees %d): max error %.3g\n", sphere, deg, worst);
+            assert_true(worst < 1e-12);
+            sc_nurbs_curve_free(&arc);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cylinder),
+        cmocka_unit_test(test_arc_map),
         cmocka_unit_test(test_assembly_units_colour),
         cmocka_unit_test(test_errors),
     };

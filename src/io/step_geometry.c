@@ -693,20 +693,31 @@ static sc_status pcurve_line(step_reader *r, int idx, const on_surface *on, cons
     double vv = v[0] * v[0] + v[1] * v[1];
     if (!(vv > 0))
         return step_fail(f, idx, SC_ERR_INVALID, "zero direction");
-    /* The domain in the file's parameters: the arc map is the identity at segment ends, so
-     * the NURBS domain's ends and centre are the file's, up to the angle unit. */
-    double lo[2], hi[2], centre[2], diag2 = 0, turn = INFINITY;
+    /* The domain in the file's parameters (the arc map is the identity at segment ends, so
+     * the NURBS domain's ends are the file's, up to the angle unit). The line is sought where
+     * it crosses the domain in its bounded directions; in a periodic one over a turn. */
+    double lo[2], hi[2], centre[2], turn = INFINITY, w0 = -INFINITY, w1 = INFINITY;
     sc_nurbs_surface_domain(on->s, &lo[0], &hi[0], &lo[1], &hi[1]);
     for (int k = 0; k < 2; ++k) {
         double sc = on->map && on->map->arc[k] ? on->map->scale[k] : 1.0;
-        centre[k] = 0.5 * (lo[k] + hi[k]) / sc;
-        diag2 += (hi[k] - lo[k]) * (hi[k] - lo[k]) / (sc * sc);
-        if (on->map && on->map->period[k] > 0 && v[k] != 0)
+        lo[k] /= sc, hi[k] /= sc, centre[k] = 0.5 * (lo[k] + hi[k]);
+        if (v[k] == 0)
+            continue;
+        if (on->map && on->map->period[k] > 0)
             turn = fmin(turn, on->map->period[k] / fabs(v[k]));
+        else {
+            double a = (lo[k] - o[k]) / v[k], b = (hi[k] - o[k]) / v[k];
+            w0 = fmax(w0, fmin(a, b)), w1 = fmin(w1, fmax(a, b));
+        }
     }
-    double tc = ((centre[0] - o[0]) * v[0] + (centre[1] - o[1]) * v[1]) / vv, ta, tb, da, db;
-    double w0 = isfinite(turn) ? tc - 0.5 * turn : tc - 2 * sqrt(diag2 / vv);
-    double w1 = isfinite(turn) ? tc + 0.5 * turn : tc + 2 * sqrt(diag2 / vv);
+    if (!isfinite(w0)) {
+        /* Only periodic directions: the turn centred on the domain. */
+        double tc = ((centre[0] - o[0]) * v[0] + (centre[1] - o[1]) * v[1]) / vv;
+        w0 = tc - 0.5 * turn, w1 = tc + 0.5 * turn;
+    }
+    if (!(w1 > w0) || !isfinite(w1 - w0))
+        return step_fail(f, idx, SC_ERR_INVALID, "parameter line does not cross the surface's domain");
+    double ta, tb, da, db;
     sc_nurbs_curve line;
     if (line_2d(o, v, w0, w1, &line) != SC_OK)
         return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
