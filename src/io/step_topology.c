@@ -291,6 +291,36 @@ static sc_status project_piece(step_reader *r, sc_loop_builder *lb, const sc_sur
     return st;
 }
 
+/* Whether the mapped file pcurves uv->c[first..] are finite and run from p0 to p1 on the surface
+ * (within 100 x tol; a periodic direction is wrapped into the domain first): a guard against
+ * files whose parameter curves do not follow the standard's parametrisation of their surface. */
+static int pcurves_meet(const step_reader *r, const sc_loop_builder *lb, const step_uv_map *map,
+                        const step_curves *uv, int first, const double p0[3], const double p1[3])
+{
+    if (uv->n <= first)
+        return 0;
+    for (int i = first; i < uv->n; ++i)
+        for (int j = 0; j < 2 * uv->c[i].n_ctrl; ++j)
+            if (!isfinite(uv->c[i].ctrl[j]))
+                return 0;
+    double lo[2], hi[2];
+    sc_nurbs_surface_domain(&lb->s, &lo[0], &hi[0], &lo[1], &hi[1]);
+    for (int e = 0; e < 2; ++e) {
+        const sc_nurbs_curve *c = &uv->c[e ? uv->n - 1 : first];
+        double t0, t1, w[2], q[3];
+        sc_nurbs_curve_domain(c, &t0, &t1);
+        sc_nurbs_curve_eval(c, e ? t1 : t0, w);
+        for (int k = 0; k < 2; ++k)
+            if (map->period[k] > 0)
+                w[k] -= (hi[k] - lo[k]) * floor((w[k] - lo[k]) / (hi[k] - lo[k]));
+        sc_nurbs_surface_eval(&lb->s, w[0], w[1], q);
+        const double *p = e ? p1 : p0;
+        if (!(hypot(hypot(q[0] - p[0], q[1] - p[1]), q[2] - p[2]) <= 100 * r->tol))
+            return 0;
+    }
+    return 1;
+}
+
 /* Parameter-space pieces of one edge use: the file's parameter curve where the surface's
  * parameters are known (surf->file_uv) and the curve meets its vertices, else the projection
  * of the model-space pieces (model/loop_build.h), which costs point inversions. */
@@ -308,7 +338,7 @@ static sc_status use_pcurves(step_reader *r, sc_loop_builder *lb, const sc_surfa
         f->err = NULL;
         sc_status st = step_pcurve(r, pc, &lb->s, &surf->map, lb->tol_uv, u->p0, u->p1, u->same, uv);
         f->err = keep;
-        if (st == SC_OK) {
+        if (st == SC_OK && pcurves_meet(r, lb, &surf->map, uv, first, u->p0, u->p1)) {
             if (u->backwards) {
                 for (int i = first, j = uv->n - 1; i < j; ++i, --j) {
                     sc_nurbs_curve t = uv->c[i];
