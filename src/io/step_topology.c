@@ -238,55 +238,51 @@ static int file_pcurve(step_reader *r, int curve, int si)
     return found;
 }
 
-/* The parameter of c's interior point at a pole of the surface (within 10 x tol), NAN if c
- * does not pass through one. */
-static double pole_crossing(const step_reader *r, const sc_surface_topology *topo, const sc_nurbs_curve *c)
+/* Parameters of c's interior points at the surface's poles (within 10 x tol), increasing:
+ * at most one per pole (a meridian passes both of a sphere's). Returns their number. */
+static int pole_crossings(const step_reader *r, const sc_surface_topology *topo, const sc_nurbs_curve *c,
+                          double t[4])
 {
     double t0, t1;
+    int n = 0;
     sc_nurbs_curve_domain(c, &t0, &t1);
     for (int e = 0; e < 4; ++e) {
         if (!topo->degenerate[e])
             continue;
-        double d, t = step_closest_param(c, topo->pole[e], &d);
-        if (d <= 10 * r->tol && t - t0 > 1e-6 * (t1 - t0) && t1 - t > 1e-6 * (t1 - t0))
-            return t;
+        double d, x = step_closest_param(c, topo->pole[e], &d);
+        if (!(d <= 10 * r->tol) || !(x - t0 > 1e-6 * (t1 - t0)) || !(t1 - x > 1e-6 * (t1 - t0)))
+            continue;
+        int i = n++;
+        for (; i > 0 && t[i - 1] > x; --i)
+            t[i] = t[i - 1];
+        t[i] = x;
     }
-    return NAN;
+    return n;
 }
 
 /* Projects model-space piece c3 (model/loop_build.h) and appends its parameter curves. Across a
  * pole the parameter curve jumps (the free parameter changes side: a meridian over a sphere's
- * pole), which no fit can follow: the piece is cut there (twice at most, two poles), and the
- * loop builder bridges the jump along the pole. */
+ * pole), which no fit can follow: the piece is cut there, and the loop builder bridges the jump
+ * along the pole. */
 static sc_status project_piece(step_reader *r, sc_loop_builder *lb, const sc_surface_topology *topo,
                                const sc_nurbs_curve *c3, step_curves *uv)
 {
     step_file *f = r->f;
-    sc_nurbs_curve part[3];
-    int n = 1;
-    if (sc_nurbs_curve_copy(&part[0], c3) != SC_OK)
-        return sc_error_set(f->err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
-    while (n < 3) {
-        double t = pole_crossing(r, topo, &part[n - 1]), t0, t1;
-        if (isnan(t))
-            break;
-        sc_nurbs_curve_domain(&part[n - 1], &t0, &t1);
-        if (sc_nurbs_curve_copy(&part[n], &part[n - 1]) != SC_OK ||
-            sc_nurbs_curve_restrict(&part[n - 1], t0, t) != SC_OK ||
-            sc_nurbs_curve_restrict(&part[n], t, t1)) {
-            for (int i = 0; i <= n; ++i)
-                sc_nurbs_curve_free(&part[i]);
-            return sc_error_set(f->err, SC_ERR_NOMEM, NULL, 0, -1, "cannot cut an edge at a pole");
-        }
-        n++;
-    }
+    double cut[6], t0, t1;
+    sc_nurbs_curve_domain(c3, &t0, &t1);
+    int n = pole_crossings(r, topo, c3, cut + 1) + 1;
+    cut[0] = t0, cut[n] = t1;
     sc_status st = SC_OK;
-    for (int i = 0; i < n; ++i) {
-        sc_nurbs_curve c = {0};
-        if (st == SC_OK && (st = sc_loop_pcurve(lb, &part[i], &c, f->err)) == SC_OK &&
+    for (int i = 0; st == SC_OK && i < n; ++i) {
+        sc_nurbs_curve part, c = {0};
+        if (sc_nurbs_curve_copy(&part, c3) != SC_OK)
+            return sc_error_set(f->err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
+        if (n > 1 && sc_nurbs_curve_restrict(&part, cut[i], cut[i + 1]) != SC_OK)
+            st = sc_error_set(f->err, SC_ERR_INVALID, NULL, 0, -1, "cannot cut an edge at a pole");
+        if (st == SC_OK && (st = sc_loop_pcurve(lb, &part, &c, f->err)) == SC_OK &&
             step_curves_push(uv, &c) != SC_OK)
             st = sc_error_set(f->err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
-        sc_nurbs_curve_free(&part[i]);
+        sc_nurbs_curve_free(&part);
     }
     return st;
 }
