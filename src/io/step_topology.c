@@ -105,10 +105,10 @@ static sc_status oriented_edge(step_reader *r, int idx, step_curves *out, edge_u
             sc_nurbs_curve_reverse(&pieces.c[k]);
         if (piece_size(&pieces.c[k]) <= r->tol)
             continue;
-        if (step_curves_push(out, &pieces.c[k]) != SC_OK)
+        if (sc_curve_list_push(out, &pieces.c[k]) != SC_OK)
             st = step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
     }
-    step_curves_free(&pieces);
+    sc_curve_list_free(&pieces);
     uses->e[uses->n - 1].count = out->n - uses->e[uses->n - 1].first;
     return st;
 }
@@ -121,7 +121,7 @@ static sc_status push_segment(step_reader *r, int idx, const double a[3], const 
         return step_fail(r->f, idx, SC_ERR_NOMEM, "out of memory");
     memcpy(s.ctrl, a, 3 * sizeof *a), memcpy(s.ctrl + 3, b, 3 * sizeof *b);
     s.knots[0] = s.knots[1] = 0, s.knots[2] = s.knots[3] = 1;
-    if (step_curves_push(out, &s) != SC_OK)
+    if (sc_curve_list_push(out, &s) != SC_OK)
         return step_fail(r->f, idx, SC_ERR_NOMEM, "out of memory");
     return SC_OK;
 }
@@ -280,7 +280,7 @@ static sc_status project_piece(step_reader *r, sc_loop_builder *lb, const sc_sur
         if (n > 1 && sc_nurbs_curve_restrict(&part, cut[i], cut[i + 1]) != SC_OK)
             st = sc_error_set(f->err, SC_ERR_INVALID, NULL, 0, -1, "cannot cut an edge at a pole");
         if (st == SC_OK && (st = sc_loop_pcurve(lb, &part, &c, f->err)) == SC_OK &&
-            step_curves_push(uv, &c) != SC_OK)
+            sc_curve_list_push(uv, &c) != SC_OK)
             st = sc_error_set(f->err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
         sc_nurbs_curve_free(&part);
     }
@@ -457,7 +457,7 @@ static sc_status domain_loop(step_reader *r, int idx, const sc_nurbs_surface *s,
             return step_fail(r->f, idx, SC_ERR_NOMEM, "out of memory");
         memcpy(e.ctrl, c[i], sizeof c[i]), memcpy(e.ctrl + 2, c[i + 1], sizeof c[i + 1]);
         e.knots[0] = e.knots[1] = 0, e.knots[2] = e.knots[3] = 1;
-        if (step_curves_push(uv, &e) != SC_OK)
+        if (sc_curve_list_push(uv, &e) != SC_OK)
             return step_fail(r->f, idx, SC_ERR_NOMEM, "out of memory");
     }
     return SC_OK;
@@ -517,7 +517,7 @@ static sc_status curve_bounded_face(step_reader *r, int idx, int reversed, sc_fa
         if ((st = domain_loop(r, idx, &lb.s, &dl)) == SC_OK &&
             (st = sc_loop_finish(&lb, dl.c, dl.n, 1, face, f->err)) != SC_OK)
             st = step_blame(f, idx, st);
-        step_curves_free(&dl);
+        sc_curve_list_free(&dl);
         any_outer = 1;
     }
     for (int i = 0, start = 0; st == SC_OK && i < k; start = end[i], ++i) {
@@ -536,7 +536,7 @@ static sc_status curve_bounded_face(step_reader *r, int idx, int reversed, sc_fa
                 st = step_curve(r, sg->parent, 1, NULL, NULL, sg->same, &c3);
                 for (int m = 0; st == SC_OK && m < c3.n; ++m)
                     st = project_piece(r, &lb, &topo, &c3.c[m], &uv);
-                step_curves_free(&c3);
+                sc_curve_list_free(&c3);
             }
         }
         if (st != SC_OK)
@@ -544,7 +544,7 @@ static sc_status curve_bounded_face(step_reader *r, int idx, int reversed, sc_fa
         else if (uv.n > 0 && (st = sc_loop_finish(&lb, uv.c, uv.n, outer[i] || (!any_outer && i == 0), face,
                                                   f->err)) != SC_OK)
             st = step_blame(f, idx, st);
-        step_curves_free(&uv);
+        sc_curve_list_free(&uv);
     }
     if (st == SC_OK && (st = sc_loop_builder_take_surface(&lb, face, &face->surface, f->err)) != SC_OK)
         st = step_blame(f, idx, st);
@@ -552,7 +552,7 @@ static sc_status curve_bounded_face(step_reader *r, int idx, int reversed, sc_fa
     r->loosened_fits += lb.loosened_fits;
     sc_loop_builder_free(&lb);
     step_surface_free(&surf);
-    step_curves_free(&model);
+    sc_curve_list_free(&model);
     free(segs.s), free(end), free(outer);
     if (st != SC_OK)
         sc_face_free(face);
@@ -579,7 +579,7 @@ static sc_status natural_face(step_reader *r, int idx, int reversed, sc_face *fa
             (st = sc_loop_finish(&lb, dl.c, dl.n, 1, face, f->err)) == SC_OK)
             st = sc_loop_builder_take_surface(&lb, face, &face->surface, f->err);
     }
-    step_curves_free(&dl);
+    sc_curve_list_free(&dl);
     sc_loop_builder_free(&lb);
     step_surface_free(&surf);
     if (st != SC_OK)
@@ -630,9 +630,9 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
     }
     /* Vertex loops' points bound the surface too; they follow every loop's pieces in `all`. */
     for (int i = 0; st == SC_OK && i < points.n; ++i)
-        if (step_curves_push(&all, &points.c[i]) != SC_OK)
+        if (sc_curve_list_push(&all, &points.c[i]) != SC_OK)
             st = step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
-    step_curves_free(&points);
+    sc_curve_list_free(&points);
     step_surface surf = {0};
     sc_surface_topology topo = {0};
     sc_loop_builder lb;
@@ -664,7 +664,7 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
                 sc_nurbs_curve c = {0};
                 if ((st = sc_loop_pcurve(&lb, &all.c[j], &c, f->err)) != SC_OK)
                     st = step_blame(f, idx, st);
-                else if (step_curves_push(&uv, &c) != SC_OK)
+                else if (sc_curve_list_push(&uv, &c) != SC_OK)
                     st = step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
             }
         if (st == SC_OK && uv.n > 0) {
@@ -674,7 +674,7 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
             if (st != SC_OK)
                 st = step_blame(f, idx, st);
         }
-        step_curves_free(&uv);
+        sc_curve_list_free(&uv);
     }
     if (st == SC_OK && (st = sc_loop_builder_take_surface(&lb, face, &face->surface, f->err)) != SC_OK)
         st = step_blame(f, idx, st);
@@ -682,7 +682,7 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
     r->loosened_fits += lb.loosened_fits;
     sc_loop_builder_free(&lb);
     step_surface_free(&surf);
-    step_curves_free(&all);
+    sc_curve_list_free(&all);
     free(uses.e);
     free(loop_end), free(loop_outer), free(use_end);
     if (st != SC_OK)
