@@ -357,7 +357,14 @@ sc_status step_assembly_walk(step_reader *r, step_visit_fn fn, void *ctx, int *n
         f->err = NULL;
         int ok = l >= 0 && step_ref(f, i, l, 0, 0, &pds) == SC_OK && step_ref(f, i, l, 1, 0, &rep) == SC_OK;
         f->err = keep;
-        if (ok && g.rep_of[rep] >= 0 && step_has(r, pds, STEP_T_PRODUCT_DEFINITION_SHAPE))
+        /* A product's shape, not an occurrence's (a PDS of a NAUO: placed through its
+         * assembly, not a root of its own). */
+        int pl = ok ? step_params_of(r, pds, STEP_T_PRODUCT_DEFINITION_SHAPE) : -1, def;
+        f->err = NULL;
+        ok = ok && pl >= 0 && step_ref(f, pds, pl, 2, 0, &def) == SC_OK &&
+             !step_has(r, def, STEP_T_NEXT_ASSEMBLY_USAGE_OCCURRENCE);
+        f->err = keep;
+        if (ok && g.rep_of[rep] >= 0)
             product[find_root(&g, rep)] = 1, any_product = 1;
     }
     double id[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
