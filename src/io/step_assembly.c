@@ -357,12 +357,14 @@ sc_status step_assembly_walk(step_reader *r, step_visit_fn fn, void *ctx, int *n
         f->err = NULL;
         int ok = l >= 0 && step_ref(f, i, l, 0, 0, &pds) == SC_OK && step_ref(f, i, l, 1, 0, &rep) == SC_OK;
         f->err = keep;
-        /* A product's shape, not an occurrence's (a PDS of a NAUO: placed through its
-         * assembly, not a root of its own). */
+        /* A product's shape: a PDS of a PRODUCT_DEFINITION, not of an occurrence (a NAUO's is
+         * placed through its assembly) or of a shape aspect (a feature's geometry repeats the
+         * part's). */
         int pl = ok ? step_params_of(r, pds, STEP_T_PRODUCT_DEFINITION_SHAPE) : -1, def;
         f->err = NULL;
         ok = ok && pl >= 0 && step_ref(f, pds, pl, 2, 0, &def) == SC_OK &&
-             !step_has(r, def, STEP_T_NEXT_ASSEMBLY_USAGE_OCCURRENCE);
+             (step_has(r, def, STEP_T_PRODUCT_DEFINITION) ||
+              step_has(r, def, STEP_T_PRODUCT_DEFINITION_WITH_ASSOCIATED_DOCUMENTS));
         f->err = keep;
         if (ok && g.rep_of[rep] >= 0)
             product[find_root(&g, rep)] = 1, any_product = 1;

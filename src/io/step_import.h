@@ -108,6 +108,7 @@
     X(REPRESENTATION_MAP)                                                                                    \
     X(PRODUCT_DEFINITION_SHAPE)                                                                              \
     X(PRODUCT_DEFINITION)                                                                                    \
+    X(PRODUCT_DEFINITION_WITH_ASSOCIATED_DOCUMENTS)                                                          \
     X(PRODUCT_DEFINITION_FORMATION)                                                                          \
     X(PRODUCT_DEFINITION_FORMATION_WITH_SPECIFIED_SOURCE)                                                    \
     X(PRODUCT)                                                                                               \
