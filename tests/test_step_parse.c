@@ -115,35 +115,44 @@ static void test_instances(void **state)
     step_file_close(&f);
 }
 
+/* An unreadable instance is skipped (counted, the first reason kept with its line and #id) and
+ * the parse resumes at the next line that starts an instance; `kept` instances survive. */
 typedef struct bad_case {
     const char *data;
     int line, id;
     const char *what;
+    int kept;
 } bad_case;
 
 static void test_errors(void **state)
 {
     (void)state;
     const bad_case cases[] = {
-        {"#1=A(1);\n#2=B('unterminated);\n", 9, 2, "unterminated"},
-        {"#1=A(1);\n#2=B(1,,2);\n", 9, 2, "parameter"},
-        {"#1=A(1)\n#2=B(1);\n", 9, 1, "';'"},
-        {"#1=A(1);\n\n#7=B(#99);\n#7 C(1);\n", 11, 7, "'='"},
-        {"#1=A(.X);\n", 8, 1, "enumeration"},
-        {"#1=A(1 /* never closed\n);\n", 8, 1, "comment"},
-        {"#1=A(\\X2\\GG\\X0\\);\n", 8, 1, "character"},
-        {"#1=(A(1) 5);\n", 8, 1, "complex"},
+        {"#1=A(1);\n#2=B('unterminated);\n", 9, 2, "unterminated", 1},
+        {"#1=A(1);\n#2=B(1,,2);\n", 9, 2, "parameter", 1},
+        {"#1=A(1)\n#2=B(1);\n", 9, 1, "';'", 1},
+        {"#1=A(1);\n\n#7=B(#99);\n#7 C(1);\n", 11, 7, "'='", 2},
+        {"#1=A(.X);\n", 8, 1, "enumeration", 0},
+        {"#1=A(1 /* never closed\n);\n", 8, 1, "comment", 0},
+        {"#1=A(\\X2\\GG\\X0\\);\n", 8, 1, "character", 0},
+        {"#1=(A(1) 5);\n", 8, 1, "complex", 0},
+        /* A string broken across instances: the parse resumes at #3. */
+        {"#1=A('x');\n#2=B('broken);\n#3=C(1);\n#4=D(2);\n", 9, 2, "unterminated", 3},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         step_file f;
         sc_error err = {0};
-        sc_status st = parse(cases[i].data, &f, &err);
-        print_message("case %zu: %s:%d: %s\n", i, err.file, err.line, err.message);
-        assert_int_equal(st, SC_ERR_PARSE);
-        assert_int_equal(err.line, cases[i].line);
-        assert_int_equal(err.entity, cases[i].id);
-        assert_non_null(strstr(err.message, cases[i].what));
-        assert_string_equal(err.file, "mem.stp");
+        assert_int_equal(parse(cases[i].data, &f, &err), SC_OK);
+        const sc_error *bad = &f.first_bad;
+        print_message("case %zu: %s:%d: %s (%d skipped, %d kept)\n", i, bad->file, bad->line, bad->message,
+                      f.n_bad, f.n_ent);
+        assert_int_equal(f.n_bad, 1);
+        assert_int_equal(bad->status, SC_ERR_PARSE);
+        assert_int_equal(bad->line, cases[i].line);
+        assert_int_equal(bad->entity, cases[i].id);
+        assert_non_null(strstr(bad->message, cases[i].what));
+        assert_string_equal(bad->file, "mem.stp");
+        assert_int_equal(f.n_ent, cases[i].kept);
         step_file_close(&f);
     }
     /* Not a STEP file at all, and no DATA section. */

@@ -113,8 +113,16 @@ static sc_status shell(import *im, int idx, int reversed, int solid, int depth, 
     sc_status st = step_list(f, idx, l, 1, &fn, &n);
     for (int c = st == SC_OK ? f->par[fn].u.list.first : -1; st == SC_OK && c >= 0; c = f->par[c].next) {
         int fi;
-        if ((st = step_node_ref(f, idx, c, &fi)))
-            break;
+        if ((st = step_node_ref(f, idx, c, &fi))) {
+            /* A face the file does not define (an unreadable instance): skipped like one that
+             * cannot be converted. */
+            if ((im->opt && im->opt->strict) || st == SC_ERR_NOMEM)
+                break;
+            if (im->stats && im->stats->skipped_faces++ == 0 && f->err)
+                im->stats->first_skip = *f->err;
+            st = SC_OK;
+            continue;
+        }
         int rev = reversed;
         int of = step_params_of(r, fi, STEP_T_ORIENTED_FACE);
         if (of >= 0) {
@@ -278,7 +286,18 @@ sc_status sc_step_read(const char *path, const sc_step_options *opt, sc_model *o
 #define STEP_TYPE_NAME(name) r.t[STEP_T_##name] = step_name_index(&f, #name);
     STEP_TYPES(STEP_TYPE_NAME)
 #undef STEP_TYPE_NAME
-    sc_step_stats stats = {.entities = f.n_ent, .duplicate_ids = f.n_duplicates};
+    sc_step_stats stats = {.entities = f.n_ent,
+                           .duplicate_ids = f.n_duplicates,
+                           .skipped_instances = f.n_bad,
+                           .first_bad_instance = f.first_bad};
+    if (f.n_bad > 0 && opt && opt->strict) {
+        /* Strict: an unreadable instance fails the import. */
+        sc_status bad = f.first_bad.status ? f.first_bad.status : SC_ERR_PARSE;
+        if (err)
+            *err = f.first_bad;
+        step_file_close(&f);
+        return bad;
+    }
     step_units(&r, &out->unit_mm);
     double size = estimate_size(&r);
     r.tol = opt && opt->trim_tolerance > 0 ? opt->trim_tolerance : 1e-6 * (size > 0 ? size : 1.0);
@@ -305,6 +324,12 @@ import im = {.r = & r, .opt = opt, .stats = & stats, .out = out };
     free(im.cache);
     free(im.rgb);
     free(im.done);
+    /* Nothing imported and instances unreadable: the file failed to parse, for the first. */
+    if (st == SC_OK && out->n_faces == 0 && stats.skipped_faces == 0 && stats.skipped_instances > 0) {
+        st = f.first_bad.status ? f.first_bad.status : SC_ERR_PARSE;
+        if (err)
+            *err = f.first_bad;
+    }
     /* Nothing imported although faces were there: the import failed, for the first reason. */
     if (st == SC_OK && out->n_faces == 0 && stats.skipped_faces > 0) {
         st = stats.first_skip.status;

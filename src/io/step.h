@@ -8,17 +8,19 @@
 
 /* What an import measured; filled when sc_step_options.stats is set. */
 typedef struct sc_step_stats {
-    int entities;          /* instances in the DATA sections */
-    int faces;             /* faces imported (every placement of a part counts) */
-    int skipped_faces;     /* faces that could not be converted (not strict) */
-    sc_error first_skip;   /* why the first skipped face was skipped */
-    int bridged_gaps;      /* trim-loop gaps above the tolerance closed by a line segment */
-    int loosened_fits;     /* trim curves that met only a looser tolerance than trim_tolerance */
-    int duplicate_ids;     /* instances whose #id was defined before (the first one is used) */
-    int instances;         /* placements of parts (1 for a file without assembly) */
-    int file_pcurves;      /* edge uses trimmed by the file's PCURVE (mapped to the NURBS) */
-    int projected_pcurves; /* edge uses whose trim curve was projected (no usable PCURVE) */
-    double tolerance;      /* trim tolerance used (model units) */
+    int entities;                /* instances in the DATA sections */
+    int faces;                   /* faces imported (every placement of a part counts) */
+    int skipped_faces;           /* faces that could not be converted (not strict) */
+    sc_error first_skip;         /* why the first skipped face was skipped */
+    int bridged_gaps;            /* trim-loop gaps above the tolerance closed by a line segment */
+    int loosened_fits;           /* trim curves that met only a looser tolerance than trim_tolerance */
+    int duplicate_ids;           /* instances whose #id was defined before (the first one is used) */
+    int skipped_instances;       /* unreadable instances skipped by the parser (not strict) */
+    sc_error first_bad_instance; /* why the first one was skipped */
+    int instances;               /* placements of parts (1 for a file without assembly) */
+    int file_pcurves;            /* edge uses trimmed by the file's PCURVE (mapped to the NURBS) */
+    int projected_pcurves;       /* edge uses whose trim curve was projected (no usable PCURVE) */
+    double tolerance;            /* trim tolerance used (model units) */
 } sc_step_stats;
 
 typedef struct sc_step_options {

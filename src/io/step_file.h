@@ -123,8 +123,10 @@ typedef struct step_file {
     int *id_hash; /* open addressing over #ids: entity index + 1, 0 = empty */
     int id_hash_cap;
 
-    char schema[128]; /* first FILE_SCHEMA name */
-    int n_duplicates; /* instances whose #id was already defined (the first one is used) */
+    char schema[128];   /* first FILE_SCHEMA name */
+    int n_duplicates;   /* instances whose #id was already defined (the first one is used) */
+    int n_bad;          /* instances skipped as unreadable (the parse resumed at the next line's #id =) */
+    sc_error first_bad; /* why the first one was skipped */
 } step_file;
 
 /* Reads and parses path. On failure err names the file and line (and #id where known). */

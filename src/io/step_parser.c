@@ -397,6 +397,35 @@ int step_find(const step_file *f, long long id)
     return -1;
 }
 
+/* Moves the lexer to the first line after `from` that starts with "#digits =" (or ENDSEC), or
+ * to the end; lines are counted on the way. Each call moves past at least one line end. */
+static void resync(step_lexer *lx, const char *from, int line)
+{
+    const char *p = from;
+    while (p < lx->end) {
+        if (*p++ != '\n')
+            continue;
+        line++;
+        const char *q = p;
+        while (q < lx->end && (*q == ' ' || *q == '\t' || *q == '\r'))
+            q++;
+        if (q + 6 <= lx->end && strncmp(q, "ENDSEC", 6) == 0)
+            break;
+        if (q < lx->end && *q == '#') {
+            const char *d = q + 1;
+            while (d < lx->end && *d >= '0' && *d <= '9')
+                d++;
+            while (d < lx->end && (*d == ' ' || *d == '\t'))
+                d++;
+            if (d > q + 1 && d < lx->end && *d == '=')
+                break;
+        }
+    }
+    lx->p = p < lx->end ? p : lx->end;
+    lx->line = line;
+    lx->tok = STEP_TOK_SEMI; /* as after a complete instance */
+}
+
 sc_status step_file_parse(step_file *f, const char *path, const char *buf, size_t len, sc_error *err)
 {
     memset(f, 0, sizeof *f);
@@ -450,8 +479,27 @@ sc_status step_file_parse(step_file *f, const char *path, const char *buf, size_
         for (;;) {
             step_lexer_next(lx);
             if (lx->tok == STEP_TOK_REF) {
-                if ((st = parse_instance(&ps)) != SC_OK)
+                /* An unreadable instance (a corrupt string, a damaged name) is skipped: the parse
+                 * resumes at the next line that starts an instance. A reference to it fails
+                 * where it is used, naming it. */
+                const char *start = lx->p;
+                int start_line = lx->tok_line;
+                sc_error *keep = f->err, local = {0};
+                f->err = &local;
+                st = parse_instance(&ps);
+                f->err = keep;
+                if (st == SC_OK)
+                    continue;
+                if (st != SC_ERR_PARSE || lx->nomem) {
+                    if (keep)
+                        *keep = local;
                     break;
+                }
+                if (f->n_bad++ == 0)
+                    f->first_bad = local;
+                st = SC_OK;
+                ps.cur_id = -1;
+                resync(lx, start, start_line);
                 continue;
             }
             if (lx->tok == STEP_TOK_KEYWORD && strcmp(lx->text, "ENDSEC") == 0) {
@@ -459,8 +507,18 @@ sc_status step_file_parse(step_file *f, const char *path, const char *buf, size_
                     st = tok_error(&ps, "';' after ENDSEC");
                 break;
             }
-            st = tok_error(&ps, "an instance (#id = ...) or ENDSEC");
-            break;
+            if (lx->tok == STEP_TOK_EOF || lx->nomem) {
+                st = tok_error(&ps, "an instance (#id = ...) or ENDSEC");
+                break;
+            }
+            /* Text that is no instance: skipped like an unreadable one. */
+            sc_error *keep = f->err, local = {0};
+            f->err = &local;
+            tok_error(&ps, "an instance (#id = ...) or ENDSEC");
+            f->err = keep;
+            if (f->n_bad++ == 0)
+                f->first_bad = local;
+            resync(lx, lx->p, lx->line);
         }
     }
     if (st == SC_OK && lx->nomem)
