@@ -6,11 +6,11 @@
  * mismatches are listed with both counts and, where faces were skipped, our reason. Faces are
  * counted per placement on both sides.
  *
- * Issue #11 asks for >= 95 % equal counts; the reader is not there yet (about 69 % with a 20 s
- * budget per file). The assertion is a regression floor at what the reader reaches today, and
- * the test prints the measured share beside the target. Each file is imported in a child process
- * with a CPU-time limit, so the few files whose edge projection is still slow (bench/RESULTS.md)
- * cannot push the suite past its time budget; they count as mismatches. */
+ * Issue #11 asks for >= 95 % equal counts; the reader is not there yet (about 90 %, the residue
+ * by category in bench/RESULTS.md). The assertion is a regression floor a little below what the
+ * reader reaches, and the test prints the measured share beside the target. Each file is
+ * imported in a child process with a CPU-time limit, so a file whose import is slow cannot push
+ * the suite past its time budget; it counts as a mismatch. */
 #include "support/test_util.h"
 
 #include "io/step.h"
@@ -26,7 +26,7 @@
 #include <unistd.h>
 
 enum { FILE_CPU_SECONDS = 3 };
-#define FACE_COUNT_FLOOR 0.60 /* regression floor; the target is 0.95 */
+#define FACE_COUNT_FLOOR 0.85 /* regression floor (about 0.90 reached); the target is 0.95 */
 
 typedef struct result {
     int ok;

@@ -358,6 +358,39 @@ static sc_status use_pcurves(step_reader *r, sc_loop_builder *lb, const sc_surfa
     return SC_OK;
 }
 
+/* The surface of face idx (entity si, bounded by `bound`'s model-space curves where it is
+ * unbounded) with its loop builder and, for a NURBS, its seams and poles. */
+static sc_status face_surface(step_reader *r, int idx, int si, const step_curves *bound, step_surface *surf,
+                              sc_loop_builder *lb, sc_surface_topology *topo)
+{
+    sc_status st = step_surface_build(r, si, 1, bound, surf);
+    if (st != SC_OK)
+        return step_blame(r->f, idx, st);
+    if (surf->plane)
+        return sc_loop_builder_init_plane(lb, surf->origin, surf->ex, surf->ey, r->tol) == SC_OK
+                   ? SC_OK
+                   : step_fail(r->f, idx, SC_ERR_NOMEM, "out of memory");
+    sc_loop_builder_init(lb, &surf->s, r->tol);
+    sc_surface_detect_topology(&lb->s, topo);
+    return SC_OK;
+}
+
+/* The end of a face's conversion: the builder's surface (a plane's patch) into face, its
+ * counters into r, everything freed; on failure the face too. */
+static sc_status face_finish(step_reader *r, int idx, sc_status st, sc_loop_builder *lb, step_surface *surf,
+                             sc_face *face)
+{
+    if (st == SC_OK && (st = sc_loop_builder_take_surface(lb, face, &face->surface, r->f->err)) != SC_OK)
+        st = step_blame(r->f, idx, st);
+    r->n_bridged += lb->n_bridged;
+    r->loosened_fits += lb->loosened_fits;
+    sc_loop_builder_free(lb);
+    step_surface_free(surf);
+    if (st != SC_OK)
+        sc_face_free(face);
+    return st;
+}
+
 /* One segment of a boundary: the 2D curve of its parent on the surface (a PCURVE's, or a
  * SURFACE_CURVE's PCURVE on si), else -1 and the parent's 3D curve is projected. */
 typedef struct segment {
@@ -497,18 +530,8 @@ static sc_status curve_bounded_face(step_reader *r, int idx, int reversed, sc_fa
     sc_surface_topology topo = {0};
     sc_loop_builder lb;
     memset(&lb, 0, sizeof lb);
-    if (st == SC_OK && (st = step_surface_build(r, si, 1, &model, &surf)) != SC_OK)
-        st = step_blame(f, idx, st);
-    if (st == SC_OK) {
-        if (surf.plane)
-            st = sc_loop_builder_init_plane(&lb, surf.origin, surf.ex, surf.ey, r->tol) == SC_OK
-                     ? SC_OK
-                     : step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
-        else {
-            sc_loop_builder_init(&lb, &surf.s, r->tol);
-            sc_surface_detect_topology(&lb.s, &topo);
-        }
-    }
+    if (st == SC_OK)
+        st = face_surface(r, idx, si, &model, &surf, &lb, &topo);
     int any_outer = 0;
     for (int i = 0; i < k; ++i)
         any_outer |= outer[i];
@@ -546,16 +569,9 @@ static sc_status curve_bounded_face(step_reader *r, int idx, int reversed, sc_fa
             st = step_blame(f, idx, st);
         sc_curve_list_free(&uv);
     }
-    if (st == SC_OK && (st = sc_loop_builder_take_surface(&lb, face, &face->surface, f->err)) != SC_OK)
-        st = step_blame(f, idx, st);
-    r->n_bridged += lb.n_bridged;
-    r->loosened_fits += lb.loosened_fits;
-    sc_loop_builder_free(&lb);
-    step_surface_free(&surf);
+    st = face_finish(r, idx, st, &lb, &surf, face);
     sc_curve_list_free(&model);
     free(segs.s), free(end), free(outer);
-    if (st != SC_OK)
-        sc_face_free(face);
     return st;
 }
 
@@ -575,16 +591,11 @@ static sc_status natural_face(step_reader *r, int idx, int reversed, sc_face *fa
     step_curves dl = {0};
     if (st == SC_OK) {
         sc_loop_builder_init(&lb, &surf.s, r->tol);
-        if ((st = domain_loop(r, idx, &lb.s, &dl)) == SC_OK &&
-            (st = sc_loop_finish(&lb, dl.c, dl.n, 1, face, f->err)) == SC_OK)
-            st = sc_loop_builder_take_surface(&lb, face, &face->surface, f->err);
+        if ((st = domain_loop(r, idx, &lb.s, &dl)) == SC_OK)
+            st = sc_loop_finish(&lb, dl.c, dl.n, 1, face, f->err);
     }
     sc_curve_list_free(&dl);
-    sc_loop_builder_free(&lb);
-    step_surface_free(&surf);
-    if (st != SC_OK)
-        sc_face_free(face);
-    return st;
+    return face_finish(r, idx, st, &lb, &surf, face);
 }
 
 /* ADVANCED_FACE / FACE_SURFACE(name, bounds, face_geometry, same_sense). */
@@ -637,18 +648,8 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
     sc_surface_topology topo = {0};
     sc_loop_builder lb;
     memset(&lb, 0, sizeof lb);
-    if (st == SC_OK && (st = step_surface_build(r, si, 1, &all, &surf)) != SC_OK)
-        st = step_blame(f, idx, st);
-    if (st == SC_OK) {
-        if (surf.plane)
-            st = sc_loop_builder_init_plane(&lb, surf.origin, surf.ex, surf.ey, r->tol) == SC_OK
-                     ? SC_OK
-                     : step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
-        else {
-            sc_loop_builder_init(&lb, &surf.s, r->tol);
-            sc_surface_detect_topology(&lb.s, &topo);
-        }
-    }
+    if (st == SC_OK)
+        st = face_surface(r, idx, si, &all, &surf, &lb, &topo);
     for (int i = 0, start = 0, ustart = 0; st == SC_OK && i < k;
          start = loop_end[i], ustart = use_end[i], ++i) {
         if (loop_end[i] == start && use_end[i] == ustart)
@@ -676,16 +677,9 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
         }
         sc_curve_list_free(&uv);
     }
-    if (st == SC_OK && (st = sc_loop_builder_take_surface(&lb, face, &face->surface, f->err)) != SC_OK)
-        st = step_blame(f, idx, st);
-    r->n_bridged += lb.n_bridged;
-    r->loosened_fits += lb.loosened_fits;
-    sc_loop_builder_free(&lb);
-    step_surface_free(&surf);
+    st = face_finish(r, idx, st, &lb, &surf, face);
     sc_curve_list_free(&all);
     free(uses.e);
     free(loop_end), free(loop_outer), free(use_end);
-    if (st != SC_OK)
-        sc_face_free(face);
     return st;
 }
