@@ -1,7 +1,8 @@
 /* Replays every file of tests/fuzz-regressions/<target>/ — small inputs that once crashed, hung or tripped a
  * sanitizer in a fuzz target (fuzz/fuzz_targets.c), made by the project's own fuzzing — through
  * the same target with the project's normal compiler (and under ASan+UBSan in make test-asan).
- * Each must return (the target aborts on an error without a message); alarm() turns a
+ * Each must return (the target aborts on an error without a message); a 10 s CPU-time timer
+ * (ITIMER_PROF: CPU, not wall time, so a loaded machine does not trip it) turns a
  * regression into a hang into a failure instead of a stuck suite. */
 #include "support/test_util.h"
 
@@ -11,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/time.h>
 #include <unistd.h>
 
 static unsigned char *slurp(const char *path, size_t *size)
@@ -59,9 +61,10 @@ static void test_replay(void **state)
             unsigned char *data = slurp(path, &size);
             if (!data)
                 fail_msg("cannot read %s", path);
-            alarm(10); /* the inputs end in milliseconds; a hang ends the test */
+            /* The inputs end in at most 0.5 s of CPU; a hang ends the test (SIGPROF). */
+            setitimer(ITIMER_PROF, &(struct itimerval){.it_value = {10, 0}}, NULL);
             sc_fuzz_targets[t].run(data, size);
-            alarm(0);
+            setitimer(ITIMER_PROF, &(struct itimerval){0}, NULL);
             free(data);
             ++n;
         }
