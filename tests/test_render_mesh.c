@@ -77,7 +77,7 @@ static void scene_begin(scene *s, sc_gpu_context *gpu, const sc_frame_desc *desc
     sc_frame_set_camera(s->frame, &cam);
 }
 
-static void scene_add(scene *s, const float corners[12], sc_material mat, int object_id)
+static void scene_add(scene *s, const float corners[12], sc_constant_material mat, int object_id)
 {
     sc_error err = {0};
     quad(&s->meshes[s->count], corners);
@@ -108,9 +108,9 @@ static void scene_end(scene *s)
     sc_frame_destroy(s->frame);
 }
 
-static sc_material flat(float r, float g, float b, float a)
+static sc_constant_material flat(float r, float g, float b, float a)
 {
-    return (sc_material){{r, g, b}, a, 0.5f, 0.0f};
+    return (sc_constant_material){{r, g, b}, a, 0.5f, 0.0f};
 }
 
 /* Plane z = -2.5 + 0.5 x (a tilted quad): every covered pixel's depth is the ray parameter
@@ -479,7 +479,7 @@ static void test_fxaa_touches_only_edges(void **state)
         &s, gpu,
         &(sc_frame_desc){.width = W, .height = H, .no_fxaa = true, .background = {0.05f, 0.05f, 0.05f}});
     const float tri[12] = {-0.9f, -0.8f, -2.4f, 0.85f, -0.3f, -1.8f, 0.1f, 0.9f, -2.1f, 0.1f, 0.9f, -2.1f};
-    scene_add(&s, tri, (sc_material){{1.0f, 0.9f, 0.7f}, 1.0f, 0.3f, 0.5f}, 5);
+    scene_add(&s, tri, (sc_constant_material){{1.0f, 0.9f, 0.7f}, 1.0f, 0.3f, 0.5f}, 5);
     uint8_t *plain = malloc(W * H * 4), *aa = malloc(W * H * 4);
     int *ids = malloc(W * H * 8);
     scene_render(&s, plain, W, H);
@@ -530,7 +530,7 @@ static void test_lit_shading_matches_reference(void **state)
     scene s;
     scene_begin(&s, gpu, &(sc_frame_desc){.width = W, .height = H, .no_fxaa = true});
     const float tilted[12] = {-1, -1, -3, 1, -1, -2, 1, 1, -2, -1, 1, -3};
-    scene_add(&s, tilted, (sc_material){{0.8f, 0.6f, 0.2f}, 1.0f, 0.4f, 0.2f}, 4);
+    scene_add(&s, tilted, (sc_constant_material){{0.8f, 0.6f, 0.2f}, 1.0f, 0.4f, 0.2f}, 4);
     uint8_t *img = malloc(W * H * 4);
     int *ids = malloc(W * H * 8);
     scene_render(&s, img, W, H);

@@ -11,16 +11,12 @@
 #ifndef SC_MATERIAL_TRANSPARENT
 #define SC_MATERIAL_TRANSPARENT 1
 #endif
+// SC_MATERIAL_DISCARDS 0: the material never discards, so the shader keeps no discard for it.
+#ifndef SC_MATERIAL_DISCARDS
+#define SC_MATERIAL_DISCARDS 1
+#endif
 
-vec3 sc_position = vec3(0.0, 0.0, -1.0); // eye space
-vec3 sc_normal = vec3(0.0, 0.0, 1.0);    // eye space, any length and orientation (submit makes it face the eye)
-vec3 sc_albedo = vec3(0.8);  // linear
-float sc_roughness = 0.5;
-float sc_metalness = 0.0;
-float sc_alpha = 1.0;      // opacity times pixel coverage
-int sc_object_id = 0;
-int sc_face_id = 0;
-vec2 sc_uv = vec2(0.0);    // surface parameters
+#include "common/material_interface.glsl"
 
 layout(location = 0) out float sc_out_depth;
 layout(location = 1) out vec4 sc_out_normal;
@@ -35,6 +31,10 @@ layout(location = 5) out vec2 sc_out_uv;
 
 void submit_fragment()
 {
+#if SC_MATERIAL_DISCARDS
+    if (sc_material_discarded)
+        discard;
+#endif
     vec3 n = normalize(sc_normal);
     if (dot(n, sc_position) > 0.0)
         n = -n; // two-sided: CAD and mesh data rarely agree on orientation

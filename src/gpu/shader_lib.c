@@ -124,20 +124,27 @@ static sc_status do_include(composer *c, int id, int line, const char *s, const 
     return process(c, child, source, depth + 1);
 }
 
-/* Splices a multi-line value on lines of its own, attributed to the pseudo-file "@name@" so that
- * errors inside spliced material code point into the value. */
-static sc_status splice_block(composer *c, const char *at, size_t n, const char *v)
+/* Splices a multi-line value on lines of its own, attributed to the pseudo-file "@name@" (or,
+ * line by line, to map->file) so that errors inside spliced material code point into the value. */
+static sc_status splice_block(composer *c, const char *at, size_t n, const char *v,
+                              const sc_shader_line_map *map)
 {
     int pid = find_name(c, at, n + 2);
     if (pid < 0 && (pid = add_name(c, at, n + 2)) < 0)
+        return nomem(c);
+    int fid = -1;
+    if (map && map->file && (fid = find_name(c, map->file, strlen(map->file))) < 0 &&
+        (fid = add_name(c, map->file, strlen(map->file))) < 0)
         return nomem(c);
     sc_status st = SC_OK;
     for (int k = 1; st == SC_OK && *v; ++k) {
         const char *e = strchr(v, '\n');
         size_t len = e ? (size_t)(e - v) : strlen(v);
         st = append(c, v, len);
-        if (st == SC_OK)
-            st = newline(c, pid, k);
+        if (st == SC_OK) {
+            const int orig = fid >= 0 && k <= map->line_count ? map->lines[k - 1] : 0;
+            st = orig > 0 ? newline(c, fid, orig) : newline(c, pid, k);
+        }
         v += len + (e ? 1 : 0);
     }
     return st;
@@ -170,7 +177,9 @@ static sc_status splice_line(composer *c, int id, int line, const char *s, const
         if (st == SC_OK && !strchr(v, '\n'))
             st = append(c, v, strlen(v));
         else if (st == SC_OK && (st = newline(c, id, line)) == SC_OK)
-            st = splice_block(c, a, n, v);
+            st = splice_block(
+                c, a, n, v,
+                c->desc->placeholder_maps ? &c->desc->placeholder_maps[ph - c->desc->placeholders] : NULL);
         s = b + 1;
     }
     if (st == SC_OK)

@@ -27,10 +27,22 @@ typedef struct sc_shader_define {
     const char *value;
 } sc_shader_define;
 
+/* Where a multi-line placeholder value came from: its line k (1-based) is line lines[k-1] of
+ * `file`, or generated text where lines[k-1] is 0 (then, like a value without a map, the
+ * pseudo-file "@name@" at line k). Material code spliced from a JSON file thus reports errors
+ * against that file (src/render/material/). */
+typedef struct sc_shader_line_map {
+    const char *file;
+    const int *lines; /* one per line of the value */
+    int line_count;
+} sc_shader_line_map;
+
 typedef struct sc_shader_compose_desc {
     const sc_embedded_shader *files;      /* file table; NULL = sc_embedded_shaders */
     const sc_shader_define *placeholders; /* @name@ -> value; unknown placeholders are errors */
     int placeholder_count;
+    /* NULL, or one per placeholder (entries with file NULL: no map). */
+    const sc_shader_line_map *placeholder_maps;
     const sc_shader_define *defines; /* emitted as "#define name value" after #version */
     int define_count;
 } sc_shader_compose_desc;

@@ -253,6 +253,15 @@ void sc_camera_gl_matrices(const sc_camera *c, const double origin[3], float mod
         }
 }
 
+void sc_camera_gl_projection(const sc_camera *c, float projection[16])
+{
+    double p[16];
+    sc_camera_projection_matrix(c, p);
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            projection[4 * j + i] = (float)p[4 * i + j];
+}
+
 int sc_camera_project(const sc_camera *c, sc_vec3 q, double *px, double *py, double *depth)
 {
     sc_vec3 r, u, b;

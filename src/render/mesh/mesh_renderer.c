@@ -3,6 +3,7 @@
 #include "core/alloc.h"
 #include "core/error.h"
 #include "gpu/gl_error.h"
+#include "render/material/material_splice.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -22,6 +23,7 @@ struct sc_mesh_renderer {
     double origin[3];                               /* uploaded positions are relative to this */
     sc_gpu_buffer positions, indices, normals, uvs; /* normals, uvs: id 0 when the mesh has none */
     GLuint program, vao;
+    sc_material_gpu material;
 };
 
 static bool all_zero(const void *p, size_t n)
@@ -50,7 +52,7 @@ sc_status sc_mesh_renderer_create(const sc_frame *frame, const sc_mesh *mesh,
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a mesh renderer");
     r->desc = desc ? *desc : (sc_mesh_renderer_desc){0};
     if (all_zero(&r->desc.material, sizeof r->desc.material))
-        r->desc.material = sc_material_default();
+        r->desc.material = sc_constant_material_default();
     r->triangles = mesh->triangle_count;
     float *local = sc_calloc(3 * mesh->vertex_count, sizeof(float));
     if (!local) {
@@ -76,30 +78,28 @@ sc_status sc_mesh_renderer_create(const sc_frame *frame, const sc_mesh *mesh,
     if (st == SC_OK && mesh->uvs)
         st = sc_gpu_buffer_create(&r->uvs, 2 * mesh->vertex_count * sizeof(float), mesh->uvs, err);
     if (st == SC_OK) {
-        sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT + 7];
-        sc_frame_shader_defines(frame, defines);
-        defines[SC_ABUFFER_DEFINE_COUNT] =
-            (sc_shader_define){"SC_MESH_BINDING_POSITIONS", STR(BINDING_POSITIONS)};
-        defines[SC_ABUFFER_DEFINE_COUNT + 1] =
-            (sc_shader_define){"SC_MESH_BINDING_INDICES", STR(BINDING_INDICES)};
-        defines[SC_ABUFFER_DEFINE_COUNT + 2] = (sc_shader_define){
-            "SC_MATERIAL_TRANSPARENT", sc_material_transparent(&r->desc.material) ? "1" : "0"};
-        defines[SC_ABUFFER_DEFINE_COUNT + 3] =
-            (sc_shader_define){"SC_MESH_BINDING_NORMALS", STR(BINDING_NORMALS)};
-        defines[SC_ABUFFER_DEFINE_COUNT + 4] = (sc_shader_define){"SC_MESH_BINDING_UVS", STR(BINDING_UVS)};
-        defines[SC_ABUFFER_DEFINE_COUNT + 5] =
-            (sc_shader_define){"SC_MESH_HAS_NORMALS", mesh->normals ? "1" : "0"};
-        defines[SC_ABUFFER_DEFINE_COUNT + 6] = (sc_shader_define){"SC_MESH_HAS_UVS", mesh->uvs ? "1" : "0"};
-        sc_shader_define placeholders[SC_MATERIAL_PLACEHOLDER_COUNT];
-        sc_material_placeholders(placeholders);
-        st = sc_shader_program_create(
-            &(sc_program_desc){.vertex = "mesh/vertex.glsl",
-                               .fragment = "mesh/fragment.glsl",
-                               .compose = {.defines = defines,
-                                           .define_count = SC_ABUFFER_DEFINE_COUNT + 7,
-                                           .placeholders = placeholders,
-                                           .placeholder_count = SC_MATERIAL_PLACEHOLDER_COUNT}},
-            &r->program, err);
+        sc_material_splice splice;
+        st = sc_material_splice_build(
+            &(sc_material_splice_desc){.constant = &r->desc.material, .program = r->desc.program}, &splice,
+            err);
+        if (st == SC_OK) {
+            enum { OWN = 6, N = SC_ABUFFER_DEFINE_COUNT + OWN + SC_MATERIAL_DEFINE_COUNT };
+            sc_shader_define defines[N] = {
+                [SC_ABUFFER_DEFINE_COUNT] = {"SC_MESH_BINDING_POSITIONS", STR(BINDING_POSITIONS)},
+                {"SC_MESH_BINDING_INDICES", STR(BINDING_INDICES)},
+                {"SC_MESH_BINDING_NORMALS", STR(BINDING_NORMALS)},
+                {"SC_MESH_BINDING_UVS", STR(BINDING_UVS)},
+                {"SC_MESH_HAS_NORMALS", mesh->normals ? "1" : "0"},
+                {"SC_MESH_HAS_UVS", mesh->uvs ? "1" : "0"}};
+            sc_frame_shader_defines(frame, defines);
+            memcpy(defines + SC_ABUFFER_DEFINE_COUNT + OWN, splice.defines, sizeof splice.defines);
+            sc_program_desc pd = {.vertex = "mesh/vertex.glsl",
+                                  .fragment = "mesh/fragment.glsl",
+                                  .compose = {.defines = defines, .define_count = N}};
+            sc_material_splice_compose(&splice, &pd.compose);
+            st = sc_shader_program_create(&pd, &r->program, err);
+            sc_material_splice_free(&splice);
+        }
     }
     if (st != SC_OK) {
         sc_mesh_renderer_destroy(r);
@@ -118,6 +118,7 @@ void sc_mesh_renderer_destroy(sc_mesh_renderer *r)
     sc_gpu_buffer_destroy(&r->indices);
     sc_gpu_buffer_destroy(&r->normals);
     sc_gpu_buffer_destroy(&r->uvs);
+    sc_material_gpu_destroy(&r->material);
     if (r->program)
         glDeleteProgram(r->program);
     if (r->vao)
@@ -134,13 +135,19 @@ sc_status sc_mesh_renderer_draw(void *renderer, const sc_frame *frame, sc_error 
 {
     sc_mesh_renderer *r = renderer;
     const sc_camera *cam = sc_frame_camera(frame);
-    float model_view[16], mvp[16];
+    float model_view[16], mvp[16], projection[16];
     sc_camera_gl_matrices(cam, r->origin, model_view, mvp);
+    sc_camera_gl_projection(cam, projection);
     glUseProgram(r->program);
     glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_model_view"), 1, GL_FALSE, model_view);
     glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_mvp"), 1, GL_FALSE, mvp);
     glUniform1i(glGetUniformLocation(r->program, "sc_mesh_object_id"), r->desc.object_id);
-    sc_material_apply(&r->desc.material, r->program);
+    glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_projection"), 1, GL_FALSE, projection);
+    sc_constant_material_apply(&r->desc.material, r->program);
+    sc_status st = sc_material_gpu_bind(&r->material, r->desc.program, r->program, cam->width, cam->height,
+                                        cam->projection == SC_PROJECTION_ORTHOGRAPHIC, err);
+    if (st != SC_OK)
+        return st;
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_POSITIONS, r->positions.id);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_INDICES, r->indices.id);
     if (r->normals.id)

@@ -1,18 +1,22 @@
 /* Triangle-mesh renderer: the simplest geometry on the shared shader interface. Vertex pulling
  * from SSBOs (positions, indices), exact flat face normals from gl_PrimitiveID, face id =
- * triangle index, one constant material per mesh; transparent materials go to the A-buffer.
- * Positions are uploaded recentred on the mesh's bounding-box centre (DESIGN.md: GPU data in
+ * triangle index, one constant and optionally one programmable material per mesh; transparent materials go to
+ * the A-buffer. Positions are uploaded recentred on the mesh's bounding-box centre (DESIGN.md: GPU data in
  * float, recentred per object). */
 #ifndef SC_RENDER_MESH_MESH_RENDERER_H
 #define SC_RENDER_MESH_MESH_RENDERER_H
 
 #include "model/mesh.h"
 #include "render/frame.h"
-#include "render/material.h"
+#include "render/material/material_constant.h"
+#include "render/material/material_gpu.h"
 
 typedef struct sc_mesh_renderer_desc {
-    sc_material material; /* all zero = sc_material_default() */
-    int object_id;        /* written to the G-/A-buffer ids */
+    sc_constant_material material; /* all zero = sc_constant_material_default() */
+    /* A programmable material (sc_material.h) run after the constant one, or NULL; the caller
+     * keeps it alive while the renderer exists. */
+    const sc_material *program;
+    int object_id; /* written to the G-/A-buffer ids */
 } sc_mesh_renderer_desc;
 
 typedef struct sc_mesh_renderer sc_mesh_renderer;

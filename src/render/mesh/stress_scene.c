@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static sc_status add_object(sc_stress_scene *s, size_t vertices, size_t triangles, sc_material m,
+static sc_status add_object(sc_stress_scene *s, size_t vertices, size_t triangles, sc_constant_material m,
                             sc_error *err)
 {
     sc_stress_object *o = sc_realloc_array(s->objects, s->count + 1, sizeof *o);
@@ -76,7 +76,7 @@ sc_status sc_stress_planes(sc_stress_scene *s, int n, float alpha, bool front_to
         /* 10 % wider than the view at that depth (tan 30 deg = 0.577). */
         float ey = 1.1f * 0.57735f * -z, ex = (float)(ey * aspect);
         const float c[12] = {-ex, -ey, z, ex, -ey, z, ex, ey, z, -ex, ey, z};
-        sc_material m = {{colours[k & 1][0], colours[k & 1][1], colours[k & 1][2]}, alpha, 0.5f, 0.0f};
+        sc_constant_material m = {{colours[k & 1][0], colours[k & 1][1], colours[k & 1][2]}, alpha, 0.5f, 0.0f};
         st = add_object(s, 4, 2, m, err);
         if (st == SC_OK) {
             put_quad(&s->objects[s->count - 1].mesh, 0, c);
@@ -107,7 +107,7 @@ sc_status sc_stress_hairball(sc_stress_scene *s, int tubes, float alpha, unsigne
     size_t rings = TUBE_SEGMENTS + 1;
     if (st == SC_OK)
         st = add_object(s, (size_t)tubes * rings * TUBE_SIDES, (size_t)tubes * TUBE_SEGMENTS * TUBE_SIDES * 2,
-                        (sc_material){{0.8f, 0.55f, 0.3f}, alpha, 0.4f, 0.0f}, err);
+                        (sc_constant_material){{0.8f, 0.55f, 0.3f}, alpha, 0.4f, 0.0f}, err);
     if (st != SC_OK) {
         sc_stress_scene_free(s);
         return st;
@@ -166,7 +166,7 @@ sc_status sc_stress_gallery(sc_stress_scene *s, int rows, float alpha, int width
         st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "scene gallery: %d rows, 1..64", rows);
     /* Room x in [-2, 2], y in [0, 3], z in [-8, 0]: floor, ceiling, two side walls, far wall. */
     if (st == SC_OK)
-        st = add_object(s, 20, 10, (sc_material){{0.75f, 0.72f, 0.65f}, 1.0f, 0.8f, 0.0f}, err);
+        st = add_object(s, 20, 10, (sc_constant_material){{0.75f, 0.72f, 0.65f}, 1.0f, 0.8f, 0.0f}, err);
     if (st == SC_OK) {
         sc_mesh *m = &s->objects[0].mesh;
         const float walls[5][12] = {
@@ -177,7 +177,7 @@ sc_status sc_stress_gallery(sc_stress_scene *s, int rows, float alpha, int width
         for (size_t q = 0; q < 5; ++q)
             put_quad(m, q, walls[q]);
         st = add_object(s, (size_t)rows * 24, (size_t)rows * 12,
-                        (sc_material){{0.55f, 0.8f, 0.75f}, alpha, 0.1f, 0.0f}, err);
+                        (sc_constant_material){{0.55f, 0.8f, 0.75f}, alpha, 0.1f, 0.0f}, err);
     }
     if (st != SC_OK) {
         sc_stress_scene_free(s);

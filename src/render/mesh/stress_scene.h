@@ -13,14 +13,14 @@
 #include "model/mesh.h"
 #include "render/camera.h"
 #include "render/frame.h"
-#include "render/material.h"
+#include "render/material/material_constant.h"
 #include "render/mesh/mesh_renderer.h"
 
 #include <stdbool.h>
 
 typedef struct sc_stress_object {
     sc_mesh mesh;
-    sc_material material;
+    sc_constant_material material;
     int object_id;
 } sc_stress_object;
 

@@ -1,0 +1,25 @@
+/* A material's state on the GPU for one renderer: its sampler2D images as textures (uploaded
+ * again when sc_material_set_texture replaced one) and its uniform values, set on the renderer's
+ * program before each draw — so changing a uniform never recompiles. Texture units
+ * SC_MATERIAL_FIRST_UNIT.. stay clear of the G-buffer's (0..5) and the coverage table's (8). */
+#ifndef SC_RENDER_MATERIAL_GPU_H
+#define SC_RENDER_MATERIAL_GPU_H
+
+#include "render/material/material.h"
+
+#include <epoxy/gl.h>
+
+enum { SC_MATERIAL_FIRST_UNIT = 10 };
+
+typedef struct sc_material_gpu {
+    GLuint textures[SC_MATERIAL_MAX_UNIFORMS];
+    unsigned revisions[SC_MATERIAL_MAX_UNIFORMS];
+} sc_material_gpu;
+
+/* Sets the program's (in use) material uniforms: the viewport and projection kind every
+ * material sees, then m's values (m may be NULL), binding its textures. */
+sc_status sc_material_gpu_bind(sc_material_gpu *g, const sc_material *m, GLuint program, int width,
+                               int height, bool orthographic, sc_error *err);
+void sc_material_gpu_destroy(sc_material_gpu *g);
+
+#endif
