@@ -502,6 +502,65 @@ static void write_model(void (*build)(sc_model *), const char *dir, const char *
     sc_model_free(&m);
 }
 
+/* A (2,3) torus knot swept by a circle: the triangle mesh of the materials scene (x-ray), as an
+ * OBJ with exact vertex normals of the tube, written with fixed precision so that it is
+ * reproducible. The frame follows the curve by its centre-relative normal, which never vanishes
+ * on this knot. */
+static void write_knot_obj(const char *dir)
+{
+    enum { NU = 96, NV = 10 };
+    const double pi = 3.14159265358979323846, R = 20, r = 8, tube = 3.2;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/knot.obj", dir);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        fprintf(stderr, "gen_samples: cannot write %s\n", path);
+        exit(1);
+    }
+    fprintf(f, "# Splinecast sample knot: (2,3) torus knot tube, %d x %d quads (gen_samples.c)\n", NU, NV);
+    for (int i = 0; i < NU; ++i) {
+        const double t = 2 * pi * i / NU, h = 1e-4;
+        double c[3], d[3];
+        for (int k = 0; k < 2; ++k) {
+            const double tt = t + k * h, rr = R + r * cos(3 * tt);
+            const double p[3] = {rr * cos(2 * tt), rr * sin(2 * tt), r * sin(3 * tt)};
+            for (int a = 0; a < 3; ++a) {
+                if (k)
+                    d[a] = (p[a] - c[a]) / h;
+                else
+                    c[a] = p[a];
+            }
+        }
+        /* Frame: tangent T, N = the centre direction made orthogonal to T, B = T x N. */
+        const double lt = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        const double T[3] = {d[0] / lt, d[1] / lt, d[2] / lt};
+        double N[3] = {-c[0], -c[1], -c[2]};
+        const double nt = N[0] * T[0] + N[1] * T[1] + N[2] * T[2];
+        for (int a = 0; a < 3; ++a)
+            N[a] -= nt * T[a];
+        const double ln = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+        for (int a = 0; a < 3; ++a)
+            N[a] /= ln;
+        const double B[3] = {T[1] * N[2] - T[2] * N[1], T[2] * N[0] - T[0] * N[2], T[0] * N[1] - T[1] * N[0]};
+        for (int j = 0; j < NV; ++j) {
+            const double a = 2 * pi * j / NV;
+            double n[3];
+            for (int k = 0; k < 3; ++k)
+                n[k] = cos(a) * N[k] + sin(a) * B[k];
+            fprintf(f, "v %.4f %.4f %.4f\nvn %.4f %.4f %.4f\n", c[0] + tube * n[0], c[1] + tube * n[1],
+                    c[2] + tube * n[2], n[0], n[1], n[2]);
+        }
+    }
+    for (int i = 0; i < NU; ++i)
+        for (int j = 0; j < NV; ++j) {
+            const int a = i * NV + j + 1, b = i * NV + (j + 1) % NV + 1, c = ((i + 1) % NU) * NV + j + 1,
+                      e = ((i + 1) % NU) * NV + (j + 1) % NV + 1;
+            fprintf(f, "f %d//%d %d//%d %d//%d\nf %d//%d %d//%d %d//%d\n", a, a, c, c, e, e, a, a, e, e, b,
+                    b);
+        }
+    fclose(f);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -520,5 +579,6 @@ int main(int argc, char **argv)
                 "Splinecast sample sphere: exact half circle revolved by an exact circle.");
     write_model(build_torus, argv[1], "torus.igs",
                 "Splinecast sample torus: exact circle revolved by an exact circle.");
+    write_knot_obj(argv[1]);
     return 0;
 }

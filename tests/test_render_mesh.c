@@ -427,19 +427,6 @@ static void test_vertex_normals_interpolated(void **state)
 }
 
 /* Whether the program has an active shader-storage block of that name. */
-static bool has_ssbo(GLuint program, const char *name)
-{
-    GLint n = 0;
-    glGetProgramInterfaceiv(program, GL_SHADER_STORAGE_BLOCK, GL_ACTIVE_RESOURCES, &n);
-    for (GLint i = 0; i < n; ++i) {
-        char buf[128];
-        glGetProgramResourceName(program, GL_SHADER_STORAGE_BLOCK, (GLuint)i, sizeof buf, NULL, buf);
-        if (!strcmp(buf, name))
-            return true;
-    }
-    return false;
-}
-
 static void test_opaque_material_compiles_without_abuffer(void **state)
 {
     sc_gpu_context *gpu = sc_test_gpu(state);
@@ -455,11 +442,12 @@ static void test_opaque_material_compiles_without_abuffer(void **state)
         GLuint opaque = sc_mesh_renderer_program(s.renderers[0]),
                glass = sc_mesh_renderer_program(s.renderers[1]);
         /* The vertex-pulling buffers are there in both: the query itself works. */
-        assert_true(has_ssbo(opaque, "sc_mesh_indices") && has_ssbo(glass, "sc_mesh_indices"));
+        assert_true(sc_test_program_has_ssbo(opaque, "sc_mesh_indices") &&
+                    sc_test_program_has_ssbo(glass, "sc_mesh_indices"));
         const char *blocks[] = {"sc_abuffer_pixels", "sc_abuffer_nodes", "sc_abuffer_counters"};
         for (int b = 0; b < 3; ++b)
-            assert_false(has_ssbo(opaque, blocks[b]));
-        assert_true(has_ssbo(glass, "sc_abuffer_nodes"));
+            assert_false(sc_test_program_has_ssbo(opaque, blocks[b]));
+        assert_true(sc_test_program_has_ssbo(glass, "sc_abuffer_nodes"));
         scene_render(&s, NULL, 16, 16);
         scene_end(&s);
     }

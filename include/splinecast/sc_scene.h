@@ -23,6 +23,7 @@
 
 #include "splinecast/sc_camera.h"
 #include "splinecast/sc_export.h"
+#include "splinecast/sc_material.h"
 #include "splinecast/sc_progress.h"
 #include "splinecast/sc_status.h"
 #include "splinecast/sc_vec.h"
@@ -91,6 +92,11 @@ typedef struct sc_material_desc {
     float alpha;     /* opacity (0, 1]; 0 = 1 */
     float roughness; /* 0 = 0.5 */
     float metalness; /* 0..1 */
+    /* A programmable material (sc_material.h) whose stages run after the values above, or NULL.
+     * With one and color all zero, models keep their files' colours as the default albedo. The
+     * scene does not own it: keep it alive while the scene uses it (sc_scene_load_json's
+     * materials from files are the scene's own). */
+    sc_material *program;
 } sc_material_desc;
 
 typedef enum sc_light_space {
@@ -139,6 +145,10 @@ SC_API sc_status sc_scene_add_material(sc_scene *scene, const sc_material_desc *
                                        sc_error *err);
 SC_API sc_status sc_scene_update_material(sc_scene *scene, sc_material_id id, const sc_material_desc *desc,
                                           sc_error *err);
+/* The material's current description (its program, if any, is the one the scene file loaded or
+ * the caller gave: uniforms set on it show in the next frame). */
+SC_API sc_status sc_scene_material_desc(const sc_scene *scene, sc_material_id id, sc_material_desc *out,
+                                        sc_error *err);
 
 /* Without lights the scene is lit by the default camera rig (headlight, key, fill). */
 SC_API sc_status sc_scene_add_light(sc_scene *scene, const sc_light_desc *desc, sc_light_id *id,

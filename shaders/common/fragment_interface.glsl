@@ -27,6 +27,7 @@ layout(location = 5) out vec2 sc_out_uv;
 
 #if SC_MATERIAL_TRANSPARENT
 #include "common/abuffer.glsl"
+#include "common/interface_record.glsl"
 #endif
 
 void submit_fragment()
@@ -41,15 +42,7 @@ void submit_fragment()
 #if SC_MATERIAL_TRANSPARENT
     if (sc_alpha < 1.0) {
         if (sc_alpha > 0.0) {
-            sc_fragment_record rec;
-            rec.depth = -sc_position.z;
-            rec.next = 0u;
-            rec.albedo_alpha = packUnorm4x8(vec4(sc_albedo, sc_alpha));
-            rec.normal = packSnorm2x16(sc_oct_encode(n));
-            rec.material = packUnorm4x8(vec4(sc_roughness, sc_metalness, 0.0, 0.0));
-            rec.object_id = sc_object_id;
-            rec.face_id = sc_face_id;
-            rec.uv = packHalf2x16(sc_uv);
+            sc_fragment_record rec = sc_interface_record(n);
             // Fig. 5.6: a fragment the saturated pixel rejects is written to the G-buffer as
             // opaque; the compositor ends the pixel with it.
             if (sc_abuffer_insert(ivec2(gl_FragCoord.xy), rec))

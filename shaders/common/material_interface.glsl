@@ -14,6 +14,9 @@ int sc_object_id = 0;
 int sc_face_id = 0;
 vec2 sc_uv = vec2(0.0);    // surface parameters or texture coordinates
 vec2 sc_pixel = vec2(0.0); // window coordinates of the pixel centre (gl_FragCoord.xy)
+// The eye sees the surface's back (its own orientation: mesh winding, NURBS face normal) — for
+// section caps; sc_normal itself may have been turned towards the eye.
+bool sc_back_facing = false;
 // Set by a material's `discard` (spliced as "sc_material_discarded = true; return;", which compute
 // stages can run too); the submit step then drops the fragment.
 bool sc_material_discarded = false;

@@ -33,6 +33,7 @@ void main()
     sc_object_id = sc_mesh_object_id;
     sc_face_id = gl_PrimitiveID;
     sc_pixel = gl_FragCoord.xy;
+    sc_back_facing = !gl_FrontFacing;
     @invoke_material@
     submit_fragment();
 }

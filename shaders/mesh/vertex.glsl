@@ -9,9 +9,7 @@ out vec3 v_eye_position;
 out vec3 v_eye_normal; // the file's vertex normal in eye space (SC_MESH_HAS_NORMALS)
 out vec2 v_uv;
 
-// What a displacement stage may read and move (eye space).
-vec3 sc_position, sc_normal;
-vec2 sc_uv;
+#include "common/vertex_interface.glsl"
 
 @material_uniforms@
 @material_displacement@

@@ -3,7 +3,8 @@
 // shaded and blended front to back (eq. 5.1), then the G-buffer surface (or the background)
 // behind them. common/abuffer_traverse.glsl delivers the fragments in depth order for every
 // insertion strategy. The C reference of the blend (termination rules included) is
-// src/render/abuffer_reference.c.
+// src/render/abuffer_reference.c. SC_COMPOSITE_ABUFFER 0: a frame of opaque geometry only, which
+// neither cleared nor wrote the A-buffer — its lists are not read (src/render/frame.c).
 #include "common/abuffer.glsl"
 #include "common/shading.glsl"
 
@@ -97,7 +98,9 @@ void main()
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     bool opaque = texelFetch(sc_gb_ids, pixel, 0).x >= 0;
     float opaque_depth = opaque ? texelFetch(sc_gb_depth, pixel, 0).x : 1.0 / 0.0;
+#if SC_COMPOSITE_ABUFFER
     sc_abuffer_traverse(sc_abuffer_pixel(pixel), opaque_depth);
+#endif
     vec3 back = sc_background;
     if (opaque)
         back = shade(opaque_depth, texelFetch(sc_gb_normal, pixel, 0).xyz, texelFetch(sc_gb_albedo, pixel, 0).rgb,

@@ -2,8 +2,9 @@
 // Tessellation pass, fragment stage (thesis §3.6.2): the fragment's face-domain (u,v) is
 // classified against the face's trim data (§3.5.3) and its pixel coverage estimated (§3.5.4),
 // with --aa coverage times its coverage by the surface's own silhouette (silhouette.glsl); the
-// shared shader interface then routes it — covered → G-buffer, partially covered →
-// A-buffer, trimmed → discarded.
+// object's material (its visibility stage, spliced at @invoke_material@; it multiplies the
+// coverage into sc_alpha) runs, and the shared shader interface routes the fragment — covered
+// and opaque → G-buffer, partially covered or transparent → A-buffer, trimmed → discarded.
 //
 // Compile-time choices (defines from src/render/surface/surface_renderer.c):
 //   SC_TRIM_METHOD  0 kd-tree (ours), 1 SF2009 double-binary, 2 curve list   (Table 3.3)
@@ -36,6 +37,9 @@ uniform int u_object_id;
 
 #include "surface/vertex.glsl"
 in sc_surface_vertex vtx;
+
+@material_uniforms@
+@material_methods@
 
 // Fraction of the pixel covered by the face's kept region.
 float trim_coverage(uint face_offset, vec2 p, mat2 J)
@@ -84,5 +88,8 @@ void main()
     // Coverage within float noise of 1 counts as fully covered, so interior fragments keep the
     // G-buffer path (and early depth) instead of filling the A-buffer.
     sc_alpha = coverage >= 0.999 ? 1.0 : coverage;
+    sc_pixel = gl_FragCoord.xy;
+    sc_back_facing = dot(vtx.normal, vtx.position) > 0.0;
+    @invoke_material@
     submit_fragment();
 }

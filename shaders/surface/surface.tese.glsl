@@ -1,7 +1,7 @@
 #version 450
 // Tessellation pass, evaluation stage: Horner evaluation of the rational Bézier patch with both
 // partial derivatives (§2.1.4.2) at the sub-patch's domain point; passes the face-domain (u,v)
-// on for per-fragment trimming.
+// on for per-fragment trimming; then the material's displacement stage (thesis §5.5.1.1).
 layout(quads, equal_spacing, ccw) in;
 
 #include "surface/patch.glsl"
@@ -11,10 +11,15 @@ layout(std430, binding = SC_SURFACE_BINDING_SUBPATCHES) readonly buffer sc_sub_b
 
 uniform mat4 u_mvp;
 uniform mat4 u_model_view;
+uniform mat4 u_projection;
 
 flat in uint c_sub[];
 #include "surface/vertex.glsl"
 out sc_surface_vertex vtx;
+
+#include "common/vertex_interface.glsl"
+@material_uniforms@
+@material_displacement@
 
 void main()
 {
@@ -34,4 +39,10 @@ void main()
     vtx.face = P.info.z;
     vtx.flags = P.info.w;
     vtx.edge = vec3(0.0, 0.0, 1.0); // no silhouette edge (surface.geom.glsl sets them)
+#if SC_MATERIAL_DISPLACEMENT
+    sc_position = vtx.position, sc_normal = vtx.normal, sc_uv = vtx.uv;
+    @invoke_displacement@
+    vtx.position = sc_position, vtx.normal = sc_normal; // uv stays the trim domain's
+    gl_Position = u_projection * vec4(sc_position, 1.0);
+#endif
 }

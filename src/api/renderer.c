@@ -196,13 +196,16 @@ static sc_status create_impl(sc_renderer *r, sc_scene *scene, const sc_scene_obj
                                             .aa_samples = r->desc.aa_samples,
                                             .single_pass = r->desc.single_pass,
                                             .pixels_per_segment = r->desc.pixels_per_segment,
-                                            .object_id = (int)o->id};
+                                            .object_id = (int)o->id,
+                                            .program = m ? m->program : NULL};
         return sc_surface_renderer_create(r->frame, o->model, &d, (sc_surface_renderer **)&g->impl, err);
     }
     if (o->kind == SC_OBJECT_MESH) {
-        sc_mesh_renderer_desc d = {.object_id = (int)o->id};
+        sc_mesh_renderer_desc d = {.object_id = (int)o->id, .program = m ? m->program : NULL};
         if (m) {
-            memcpy(d.material.albedo, m->color, sizeof d.material.albedo);
+            const sc_constant_material grey = sc_constant_material_default();
+            const bool no_color = m->program && !m->color[0] && !m->color[1] && !m->color[2];
+            memcpy(d.material.albedo, no_color ? grey.albedo : m->color, sizeof d.material.albedo);
             d.material.alpha = m->alpha > 0 ? m->alpha : 1;
             d.material.roughness = m->roughness > 0 ? m->roughness : 0.5f;
             d.material.metalness = m->metalness;
@@ -219,7 +222,8 @@ static sc_status create_impl(sc_renderer *r, sc_scene *scene, const sc_scene_obj
                                     .n_values = o->desc.n_isovalues,
                                     .boundary = boundary[o->desc.boundary],
                                     .boundary_alpha = o->desc.boundary_alpha,
-                                    .object_id = (int)o->id};
+                                    .object_id = (int)o->id,
+                                    .program = m ? m->program : NULL};
     return sc_iso_renderer_create(r->frame, o->cells, o->faces, o->hulls, &d, (sc_iso_renderer **)&g->impl,
                                   err);
 }
@@ -280,11 +284,16 @@ static sc_status sync(sc_renderer *r, sc_scene *scene, sc_error *err)
             const gpu_object *g = &r->objects[i];
             if (objs[i].desc.hidden || (g->kind == SC_OBJECT_VOLUME) != (pass == 1))
                 continue;
-            st = sc_frame_add_geometry(r->frame,
-                                       g->kind == SC_OBJECT_MODEL  ? sc_surface_renderer_draw
-                                       : g->kind == SC_OBJECT_MESH ? sc_mesh_renderer_draw
-                                                                   : sc_iso_renderer_draw,
-                                       g->impl, err);
+            /* Volumes always may write the A-buffer (pass 3 includes it for transparent layers). */
+            const bool transparent = g->kind == SC_OBJECT_MODEL  ? sc_surface_renderer_transparent(g->impl)
+                                     : g->kind == SC_OBJECT_MESH ? sc_mesh_renderer_transparent(g->impl)
+                                                                 : true;
+            st = (transparent ? sc_frame_add_geometry : sc_frame_add_opaque_geometry)(
+                r->frame,
+                g->kind == SC_OBJECT_MODEL  ? sc_surface_renderer_draw
+                : g->kind == SC_OBJECT_MESH ? sc_mesh_renderer_draw
+                                            : sc_iso_renderer_draw,
+                g->impl, err);
         }
     return st;
 }

@@ -31,6 +31,8 @@ struct sc_scene {
     int n_objects, cap_objects;
     material *materials;
     int n_materials;
+    sc_material **owned; /* programmable materials the scene file loaded */
+    int n_owned;
     light lights[SC_SCENE_MAX_LIGHTS];
     int n_lights;
     float ambient;
@@ -86,7 +88,22 @@ void sc_scene_destroy(sc_scene *s)
         free_object(&s->objects[i]);
     free(s->objects);
     free(s->materials);
+    for (int i = 0; i < s->n_owned; ++i)
+        sc_material_destroy(s->owned[i]);
+    free(s->owned);
     free(s);
+}
+
+sc_status sc_scene_own_material(sc_scene *s, sc_material *m, sc_error *err)
+{
+    sc_material **grown = realloc(s->owned, (size_t)(s->n_owned + 1) * sizeof *grown);
+    if (!grown) {
+        sc_material_destroy(m);
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a material");
+    }
+    s->owned = grown;
+    s->owned[s->n_owned++] = m;
+    return SC_OK;
 }
 
 sc_scene_object *sc_scene_object_list(sc_scene *s, int *n)
@@ -280,6 +297,8 @@ static void apply_material(const sc_scene *s, sc_scene_object *o)
     if (o->kind != SC_OBJECT_MODEL)
         return;
     const sc_material_desc *m = sc_scene_material(s, o->desc.material);
+    if (m && m->program && !m->color[0] && !m->color[1] && !m->color[2])
+        m = NULL; /* the programmable material starts from the file's colours */
     for (int i = 0; i < o->model->n_faces; ++i) {
         sc_face *f = &o->model->faces[i];
         memcpy(f->color, m ? m->color : o->file_colors + 4 * i, 3 * sizeof(float));
@@ -503,6 +522,15 @@ sc_status sc_scene_update_material(sc_scene *s, sc_material_id id, const sc_mate
         }
     return st == SC_OK ? sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "no material %u in the scene", id)
                        : st;
+}
+
+sc_status sc_scene_material_desc(const sc_scene *s, sc_material_id id, sc_material_desc *out, sc_error *err)
+{
+    const sc_material_desc *d = sc_scene_material(s, id);
+    if (!d || !out)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "no material %u in the scene", id);
+    *out = *d;
+    return SC_OK;
 }
 
 sc_status sc_scene_add_light(sc_scene *s, const sc_light_desc *d, sc_light_id *id, sc_error *err)

@@ -69,9 +69,56 @@ typedef struct named_material {
     sc_material_id id;
 } named_material;
 
+/* A material entry's "file" (a material JSON file, relative to the scene's folder) and its
+ * "uniforms" overrides {name: number | [numbers] | "texture.png"}; the scene owns the result. */
+static sc_status load_program(const ctx *c, sc_scene *s, const cJSON *e, const char *where, sc_material **out)
+{
+    const cJSON *file = cJSON_GetObjectItemCaseSensitive(e, "file");
+    const cJSON *uniforms = cJSON_GetObjectItemCaseSensitive(e, "uniforms");
+    if (!file)
+        return uniforms ? bad(c, where, "'uniforms' needs a material 'file'") : SC_OK;
+    if (!cJSON_IsString(file))
+        return bad(c, where, "'file' must be a path to a material JSON file");
+    char path[2048];
+    snprintf(path, sizeof path, "%s%s", file->valuestring[0] == '/' ? "" : c->dir, file->valuestring);
+    sc_material *m = NULL;
+    sc_status st = sc_material_load(path, &m, c->err);
+    if (st != SC_OK) {
+        sc_error_prefix(c->err, "%s: ", where);
+        return st;
+    }
+    if ((st = sc_scene_own_material(s, m, c->err)) != SC_OK)
+        return st;
+    if (uniforms && !cJSON_IsObject(uniforms))
+        return bad(c, where, "'uniforms' must be an object {name: value}");
+    for (const cJSON *u = uniforms ? uniforms->child : NULL; st == SC_OK && u; u = u->next) {
+        float v[4] = {0};
+        int n = 0;
+        if (cJSON_IsString(u)) {
+            snprintf(path, sizeof path, "%s%s", u->valuestring[0] == '/' ? "" : c->dir, u->valuestring);
+            st = sc_material_set_texture(m, u->string, path, c->err);
+        } else if (cJSON_IsBool(u)) {
+            v[0] = cJSON_IsTrue(u) ? 1.0f : 0.0f;
+            st = sc_material_set(m, u->string, v, 1, c->err);
+        } else {
+            double d[4] = {0};
+            st = cJSON_IsNumber(u) ? number(c, u, where, d) : numbers(c, u, where, d, 2, 4, &n);
+            n = n ? n : 1;
+            for (int i = 0; i < n; ++i)
+                v[i] = (float)d[i];
+            if (st == SC_OK)
+                st = sc_material_set(m, u->string, v, n, c->err);
+        }
+        if (st != SC_OK)
+            sc_error_prefix(c->err, "%s.uniforms.%s: ", where, u->string);
+    }
+    *out = m;
+    return st;
+}
+
 static sc_status load_materials(const ctx *c, sc_scene *s, const cJSON *m, named_material *out, int *n)
 {
-    static const char *const keys[] = {"color", "alpha", "roughness", "metalness", NULL};
+    static const char *const keys[] = {"color", "alpha", "roughness", "metalness", "file", "uniforms", NULL};
     *n = 0;
     if (!cJSON_IsObject(m))
         return bad(c, "materials", "expected an object of named materials");
@@ -96,6 +143,8 @@ static sc_status load_materials(const ctx *c, sc_scene *s, const cJSON *m, named
         if (st == SC_OK && (k = cJSON_GetObjectItemCaseSensitive(e, "metalness")) &&
             (st = number(c, k, where, &x)) == SC_OK)
             d.metalness = (float)x;
+        if (st == SC_OK)
+            st = load_program(c, s, e, where, &d.program);
         if (st == SC_OK && *n == 64)
             st = bad(c, "materials", "more than 64 materials");
         if (st == SC_OK)

@@ -38,6 +38,9 @@ sc_scene_object *sc_scene_object_list(sc_scene *scene, int *n);
 sc_scene_object *sc_scene_object_find(sc_scene *scene, sc_object_id id);
 /* The material an object refers to, or NULL (its own colours). */
 const sc_material_desc *sc_scene_material(const sc_scene *scene, sc_material_id id);
+/* Makes the scene destroy m with itself (materials loaded from a scene file); on failure m is
+ * destroyed at once. */
+sc_status sc_scene_own_material(sc_scene *scene, sc_material *m, sc_error *err);
 /* The lights as the compositor's rig for this camera (the default rig when there are none). */
 sc_light_rig sc_scene_light_rig(const sc_scene *scene, const sc_camera *camera);
 /* Counts revisions of lights and ambient, so that renderers know when the rig changed. */

@@ -27,6 +27,7 @@
 typedef struct oit_times {
     double first, second; /* ms: geometry, composite */
     unsigned stored;      /* nodes the frame needed */
+    double total;         /* ms: every pass of the frame */
 } oit_times;
 
 static double pass_ms(sc_pipeline *pl, const char *name)
@@ -50,9 +51,10 @@ static sc_status measure(sc_gpu_context *gpu, sc_stress_scene *s, sc_abuffer_ins
                         .shading = SC_SHADING_UNLIT,
                         .max_restarts = 4,
                         .background = {0.1f, 0.1f, 0.1f}};
-    double *t1 = calloc((size_t)frames, sizeof *t1), *t2 = calloc((size_t)frames, sizeof *t2);
-    sc_status st = t1 && t2 ? sc_frame_create(gpu, &fd, &frame, err)
-                            : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
+    double *t1 = calloc((size_t)frames, sizeof *t1), *t2 = calloc((size_t)frames, sizeof *t2),
+           *t3 = calloc((size_t)frames, sizeof *t3);
+    sc_status st = t1 && t2 && t3 ? sc_frame_create(gpu, &fd, &frame, err)
+                                  : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
     if (st == SC_OK)
         st = sc_stress_scene_attach(s, frame, err);
     if (st == SC_OK)
@@ -61,11 +63,15 @@ static sc_status measure(sc_gpu_context *gpu, sc_stress_scene *s, sc_abuffer_ins
         st = sc_frame_render(frame, err);
         t1[f] = pass_ms(sc_frame_pipeline(frame), "geometry");
         t2[f] = pass_ms(sc_frame_pipeline(frame), "composite");
+        sc_pipeline *pl = sc_frame_pipeline(frame);
+        for (int i = 0; i < sc_pipeline_pass_count(pl); ++i)
+            t3[f] += sc_pipeline_pass_enabled(pl, i) ? sc_pipeline_pass_ms(pl, i) : 0;
     }
     if (st == SC_OK)
         *out = (oit_times){sc_bench_median(t1, frames), sc_bench_median(t2, frames),
-                           sc_frame_abuffer(frame)->last_needed};
-    free(t1), free(t2);
+                           sc_frame_abuffer(frame)->last_needed, sc_bench_median(t3, frames)};
+    free(t1), free(t2), free(t3);
+    sc_stress_scene_detach(s); /* its renderers' programs go back to the frame's cache */
     sc_frame_destroy(frame);
     if (st != SC_OK)
         sc_error_prefix(err, "bench oit, %s, %s", s->name, sc_abuffer_insert_name(insert));
@@ -141,6 +147,44 @@ static void write_svg(const char *path, const sweep *sw, const char *strategy, i
     }
     fprintf(f, "</svg>\n");
     fclose(f);
+}
+
+/* §5.6's opaque-only overhead: the glass gallery with every pane opaque, drawn (a) with a
+ * material that forces alpha to 1.0 — it assigns sc_alpha, so the A-buffer path is compiled in
+ * and the frame clears, resolves and walks the A-buffer — and (b) with the constant material,
+ * whose programs have no A-buffer path and whose frame skips the A-buffer. Whole-frame GPU time,
+ * median of the frames, alternating a and b three times to spread the machine's load. */
+static sc_status opaque_overhead(sc_gpu_context *gpu, const sc_bench_oit_desc *a, FILE *out, FILE *log,
+                                 sc_error *err)
+{
+    sc_material *forced = NULL;
+    sc_status st = sc_material_parse("{\"name\": \"alpha_forced\", \"visibility\": [\"sc_alpha *= 1.0;\"]}",
+                                     "bench-oit-forced-alpha", NULL, &forced, err);
+    sc_stress_scene s = {0};
+    if (st == SC_OK)
+        st = sc_stress_gallery(&s, 8, 1.0f, a->size, a->size, err);
+    double ms[2][3] = {{0}};
+    unsigned stored[2] = {0};
+    for (int round = 0; st == SC_OK && round < 3; ++round)
+        for (int k = 0; st == SC_OK && k < 2; ++k) {
+            s.program = k == 0 ? forced : NULL;
+            oit_times r = {0};
+            st = measure(gpu, &s, SC_ABUFFER_INSERT_CRITICAL_SECTION, 0.98f, a->size, a->frames, &r, err);
+            ms[k][round] = r.total, stored[k] = r.stored;
+        }
+    if (st == SC_OK) {
+        const double forced_ms = sc_bench_median(ms[0], 3), out_ms = sc_bench_median(ms[1], 3);
+        emit(out, log,
+             "\nOpaque-only overhead (§5.6), gallery with opaque panes, %zu triangles, PreSortCS, whole "
+             "frame:\n\n| variant | frame ms | A-buffer nodes |\n|---|---|---|\n| alpha forced 1.0 (A-buffer "
+             "path compiled in) | %.2f | %u |\n| compiled out (frame skips the A-buffer) | %.2f | %u |\n| "
+             "overhead | %+.1f %% | |\n",
+             sc_stress_scene_triangles(&s), forced_ms, stored[0], out_ms, stored[1],
+             out_ms > 0 ? 100.0 * (forced_ms / out_ms - 1.0) : 0.0);
+    }
+    sc_stress_scene_free(&s);
+    sc_material_destroy(forced);
+    return st;
 }
 
 sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
@@ -229,6 +273,8 @@ sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
     }
     for (int k = 0; k < N_SCENES; ++k)
         sc_stress_scene_free(&scenes[k]);
+    if (st == SC_OK)
+        st = opaque_overhead(gpu, &a, out, log, err);
     /* Fig. 5.10. */
     sweep sw = {0};
     for (int n = 1; sw.count < MAX_SWEEP && n <= a.max_planes; n = n < 8 ? n * 2 : n + (n < 32 ? 8 : 16))

@@ -9,15 +9,22 @@
 sc_status sc_composite_create(sc_composite *c, const sc_abuffer *ab, sc_error *err)
 {
     memset(c, 0, sizeof *c);
-    sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT];
+    sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT + 1];
     sc_abuffer_defines(ab, defines);
-    sc_status st = sc_shader_program_create(
-        &(sc_program_desc){.vertex = "render/fullscreen.glsl",
-                           .fragment = "render/composite.glsl",
-                           .compose = {.defines = defines, .define_count = SC_ABUFFER_DEFINE_COUNT}},
-        &c->program, err);
-    if (st != SC_OK)
+    sc_status st = SC_OK;
+    for (int k = 0; k < 2 && st == SC_OK; ++k) {
+        defines[SC_ABUFFER_DEFINE_COUNT] =
+            (sc_shader_define){.name = "SC_COMPOSITE_ABUFFER", .value = k ? "0" : "1"};
+        st = sc_shader_program_create(
+            &(sc_program_desc){.vertex = "render/fullscreen.glsl",
+                               .fragment = "render/composite.glsl",
+                               .compose = {.defines = defines, .define_count = SC_ABUFFER_DEFINE_COUNT + 1}},
+            k ? &c->program_opaque : &c->program, err);
+    }
+    if (st != SC_OK) {
+        sc_composite_destroy(c);
         return st;
+    }
     glCreateVertexArrays(1, &c->vao);
     return SC_OK;
 }
@@ -28,6 +35,8 @@ void sc_composite_destroy(sc_composite *c)
         return;
     if (c->program)
         glDeleteProgram(c->program);
+    if (c->program_opaque)
+        glDeleteProgram(c->program_opaque);
     if (c->vao)
         glDeleteVertexArrays(1, &c->vao);
     memset(c, 0, sizeof *c);
@@ -55,24 +64,26 @@ sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc
 {
     /* The geometry pass wrote the A-buffer with SSBO stores and the G-buffer as render targets. */
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
-    glUseProgram(c->program);
+    const GLuint p = ab ? c->program : c->program_opaque;
+    glUseProgram(p);
     float inv[16];
     inverse_projection(camera, inv);
-    glUniformMatrix4fv(glGetUniformLocation(c->program, "sc_inverse_projection"), 1, GL_FALSE, inv);
-    glUniform2f(glGetUniformLocation(c->program, "sc_viewport"), (float)gb->width, (float)gb->height);
-    glUniform3fv(glGetUniformLocation(c->program, "sc_background"), 1, background);
-    glUniform1i(glGetUniformLocation(c->program, "sc_unlit"), shading == SC_SHADING_UNLIT);
+    glUniformMatrix4fv(glGetUniformLocation(p, "sc_inverse_projection"), 1, GL_FALSE, inv);
+    glUniform2f(glGetUniformLocation(p, "sc_viewport"), (float)gb->width, (float)gb->height);
+    glUniform3fv(glGetUniformLocation(p, "sc_background"), 1, background);
+    glUniform1i(glGetUniformLocation(p, "sc_unlit"), shading == SC_SHADING_UNLIT);
     const sc_light_rig rig = light_rig ? *light_rig : sc_light_rig_default();
     float dir[3 * SC_LIGHT_COUNT], intensity[SC_LIGHT_COUNT];
     for (int i = 0; i < SC_LIGHT_COUNT; ++i) {
         dir[3 * i] = (float)rig.direction[i].x, dir[3 * i + 1] = (float)rig.direction[i].y;
         dir[3 * i + 2] = (float)rig.direction[i].z, intensity[i] = (float)rig.intensity[i];
     }
-    glUniform3fv(glGetUniformLocation(c->program, "sc_light_direction"), SC_LIGHT_COUNT, dir);
-    glUniform1fv(glGetUniformLocation(c->program, "sc_light_intensity"), SC_LIGHT_COUNT, intensity);
-    glUniform1f(glGetUniformLocation(c->program, "sc_light_ambient"), (float)rig.ambient);
+    glUniform3fv(glGetUniformLocation(p, "sc_light_direction"), SC_LIGHT_COUNT, dir);
+    glUniform1fv(glGetUniformLocation(p, "sc_light_intensity"), SC_LIGHT_COUNT, intensity);
+    glUniform1f(glGetUniformLocation(p, "sc_light_ambient"), (float)rig.ambient);
     sc_gbuffer_bind_textures(gb, 0);
-    sc_abuffer_bind(ab);
+    if (ab)
+        sc_abuffer_bind(ab);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
     glBindVertexArray(c->vao);

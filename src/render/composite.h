@@ -15,14 +15,16 @@ typedef enum sc_shading {
 
 typedef struct sc_composite {
     GLuint program;
-    GLuint vao; /* empty: the full-screen triangle has no attributes */
+    GLuint program_opaque; /* without the A-buffer traversal: frames of opaque geometry only */
+    GLuint vao;            /* empty: the full-screen triangle has no attributes */
 } sc_composite;
 
-/* The program is compiled for the A-buffer's insertion variant. */
+/* The programs are compiled for the A-buffer's insertion variant. */
 sc_status sc_composite_create(sc_composite *c, const sc_abuffer *ab, sc_error *err);
 void sc_composite_destroy(sc_composite *c);
 /* Draws into the bound framebuffer (viewport = G-buffer size). background is linear RGB; rig
- * (eye space) lights the surfaces, NULL = sc_light_rig_default(). */
+ * (eye space) lights the surfaces, NULL = sc_light_rig_default(). ab NULL: the frame wrote no
+ * A-buffer fragments (and did not clear it), so the G-buffer alone is shaded. */
 sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc_abuffer *ab,
                            const sc_camera *camera, sc_shading shading, const float background[3],
                            const sc_light_rig *rig, sc_error *err);

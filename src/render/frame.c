@@ -10,6 +10,7 @@
 typedef struct geometry {
     sc_geometry_draw_fn draw;
     void *renderer;
+    bool transparent; /* its programs may write the A-buffer */
 } geometry;
 
 struct sc_frame {
@@ -29,13 +30,30 @@ struct sc_frame {
     const sc_gpu_texture *output; /* what the last frame ended in */
     sc_light_rig lights;
     void *owner;
+    bool abuffer_used; /* the last frame had geometry that may write the A-buffer */
+    sc_program_cache *programs;
 };
+
+/* Thesis §5.6's opaque-only case: when no geometry can write the A-buffer, the frame neither
+ * clears nor resolves it and the compositor does not walk its lists. */
+static bool uses_abuffer(const sc_frame *f)
+{
+    for (size_t i = 0; i < f->geometry_count; ++i)
+        if (f->geometries[i].transparent)
+            return true;
+    return false;
+}
 
 static sc_status pass_clear(void *user, bool *restart, sc_error *err)
 {
     (void)restart;
     sc_frame *f = user;
     sc_gbuffer_clear(&f->gbuffer);
+    f->abuffer_used = uses_abuffer(f);
+    if (!f->abuffer_used) {
+        f->abuffer.last_needed = f->abuffer.last_rejected = f->abuffer.last_truncated = 0;
+        return SC_OK;
+    }
     return sc_abuffer_clear(&f->abuffer, err);
 }
 
@@ -62,7 +80,7 @@ static sc_status pass_geometry(void *user, bool *restart, sc_error *err)
 static sc_status pass_abuffer(void *user, bool *restart, sc_error *err)
 {
     sc_frame *f = user;
-    return sc_abuffer_resolve(&f->abuffer, restart, err);
+    return f->abuffer_used ? sc_abuffer_resolve(&f->abuffer, restart, err) : SC_OK;
 }
 
 static sc_status pass_crackfill(void *user, bool *restart, sc_error *err)
@@ -79,10 +97,10 @@ static sc_status pass_composite(void *user, bool *restart, sc_error *err)
     sc_frame *f = user;
     glBindFramebuffer(GL_FRAMEBUFFER, f->color_fbo);
     glViewport(0, 0, f->desc.width, f->desc.height);
-    sc_status st = sc_composite_run(&f->composite, &f->gbuffer, &f->abuffer, &f->camera, f->desc.shading,
-                                    f->desc.background, &f->lights, err);
+    sc_status st = sc_composite_run(&f->composite, &f->gbuffer, f->abuffer_used ? &f->abuffer : NULL,
+                                    &f->camera, f->desc.shading, f->desc.background, &f->lights, err);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    if (st == SC_OK && f->abuffer.insert == SC_ABUFFER_INSERT_POST_SORT)
+    if (st == SC_OK && f->abuffer_used && f->abuffer.insert == SC_ABUFFER_INSERT_POST_SORT)
         st = sc_abuffer_read_truncated(&f->abuffer, err);
     f->output = &f->color;
     return st;
@@ -155,6 +173,8 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
         st = target(&f->final, &f->final_fbo, desc->width, desc->height, err);
     if (st == SC_OK)
         st = sc_pipeline_create(f->desc.max_restarts, &f->pipeline, err);
+    if (st == SC_OK)
+        st = sc_program_cache_create(&f->programs, err);
     const sc_pass_desc passes[] = {
         {"clear", pass_clear, f, false},         {"geometry", pass_geometry, f, false},
         {"abuffer", pass_abuffer, f, false},     {"crackfill", pass_crackfill, f, !desc->crack_fill},
@@ -186,18 +206,34 @@ void sc_frame_destroy(sc_frame *f)
     sc_composite_destroy(&f->composite);
     sc_abuffer_destroy(&f->abuffer);
     sc_gbuffer_destroy(&f->gbuffer);
+    sc_program_cache_destroy(f->programs);
     free(f->geometries);
     free(f);
 }
 
-sc_status sc_frame_add_geometry(sc_frame *f, sc_geometry_draw_fn draw, void *renderer, sc_error *err)
+static sc_status add(sc_frame *f, sc_geometry_draw_fn draw, void *renderer, bool transparent, sc_error *err)
 {
     if (!draw)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "geometry without a draw function");
     if (sc_grow((void **)&f->geometries, &f->geometry_capacity, f->geometry_count + 1, sizeof(geometry)))
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory adding geometry");
-    f->geometries[f->geometry_count++] = (geometry){draw, renderer};
+    f->geometries[f->geometry_count++] = (geometry){draw, renderer, transparent};
     return SC_OK;
+}
+
+sc_status sc_frame_add_geometry(sc_frame *f, sc_geometry_draw_fn draw, void *renderer, sc_error *err)
+{
+    return add(f, draw, renderer, true, err);
+}
+
+sc_status sc_frame_add_opaque_geometry(sc_frame *f, sc_geometry_draw_fn draw, void *renderer, sc_error *err)
+{
+    return add(f, draw, renderer, false, err);
+}
+
+bool sc_frame_abuffer_used(const sc_frame *f)
+{
+    return f->abuffer_used;
 }
 
 void sc_frame_clear_geometry(sc_frame *f)
@@ -265,6 +301,11 @@ sc_status sc_frame_read_color(const sc_frame *f, uint8_t *rgba, size_t size, sc_
 void sc_frame_shader_defines(const sc_frame *f, sc_shader_define out[SC_ABUFFER_DEFINE_COUNT])
 {
     sc_abuffer_defines(&f->abuffer, out);
+}
+
+sc_program_cache *sc_frame_program_cache(const sc_frame *f)
+{
+    return f->programs;
 }
 
 sc_pipeline *sc_frame_pipeline(sc_frame *f)

@@ -12,6 +12,7 @@
 #include "render/crackfill.h"
 #include "render/fxaa.h"
 #include "render/gbuffer.h"
+#include "render/material/material_cache.h"
 #include "render/pass.h"
 #include "render/shading.h"
 #include "splinecast/sc_frame.h"
@@ -48,6 +49,13 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
 void sc_frame_destroy(sc_frame *frame);
 /* Adds a renderer drawn in the geometry pass (in the order added). The frame does not own it. */
 sc_status sc_frame_add_geometry(sc_frame *frame, sc_geometry_draw_fn draw, void *renderer, sc_error *err);
+/* The same for a renderer whose programs were compiled without the A-buffer path
+ * (SC_MATERIAL_TRANSPARENT 0): a frame of such geometry only skips the A-buffer's clear, resolve
+ * and traversal (thesis §5.6, opaque-only). */
+sc_status sc_frame_add_opaque_geometry(sc_frame *frame, sc_geometry_draw_fn draw, void *renderer,
+                                       sc_error *err);
+/* Whether the last frame cleared, resolved and composited the A-buffer. */
+bool sc_frame_abuffer_used(const sc_frame *frame);
 /* Drops every renderer added (the renderers themselves stay the caller's). */
 void sc_frame_clear_geometry(sc_frame *frame);
 void sc_frame_set_camera(sc_frame *frame, const sc_camera *camera);
@@ -69,6 +77,9 @@ sc_status sc_frame_read_color(const sc_frame *frame, uint8_t *rgba, size_t size,
 void sc_frame_shader_defines(const sc_frame *frame, sc_shader_define out[SC_ABUFFER_DEFINE_COUNT]);
 
 sc_pipeline *sc_frame_pipeline(sc_frame *frame);
+/* The frame's cache of renderer programs (material_cache.h); renderers created for the frame get
+ * their material-spliced programs from it and release them before the frame is destroyed. */
+sc_program_cache *sc_frame_program_cache(const sc_frame *frame);
 /* Pixels the crack fill filled in the last frame (0 when it is disabled). */
 unsigned sc_frame_cracks_filled(const sc_frame *frame);
 const sc_gbuffer *sc_frame_gbuffer(const sc_frame *frame);

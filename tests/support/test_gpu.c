@@ -4,6 +4,8 @@
 
 #include "test_util.h"
 
+#include <epoxy/gl.h>
+
 #include <dlfcn.h>
 #include <link.h>
 #include <stdio.h>
@@ -55,4 +57,17 @@ void sc_test_gpu_assert_clean(sc_gpu_context *gpu)
     sc_error err = {0};
     if (sc_gpu_context_take_errors(gpu, &err) > 0)
         fail_msg("%s", err.message);
+}
+
+bool sc_test_program_has_ssbo(unsigned program, const char *name)
+{
+    GLint n = 0;
+    glGetProgramInterfaceiv(program, GL_SHADER_STORAGE_BLOCK, GL_ACTIVE_RESOURCES, &n);
+    for (GLint i = 0; i < n; ++i) {
+        char buf[128];
+        glGetProgramResourceName(program, GL_SHADER_STORAGE_BLOCK, (GLuint)i, sizeof buf, NULL, buf);
+        if (!strcmp(buf, name))
+            return true;
+    }
+    return false;
 }

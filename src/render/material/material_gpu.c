@@ -25,11 +25,21 @@ static void upload(sc_material_gpu *g, int i, const sc_material_uniform *u)
     g->revisions[i] = u->revision;
 }
 
-sc_status sc_material_gpu_bind(sc_material_gpu *g, const sc_material *m, GLuint p, int width, int height,
-                               bool orthographic, sc_error *err)
+sc_status sc_material_gpu_bind(sc_material_gpu *g, const sc_material *m, GLuint p, const sc_camera *cam,
+                               int width, int height, sc_error *err)
 {
     glUniform2f(glGetUniformLocation(p, "sc_material_viewport"), (float)width, (float)height);
-    glUniform1i(glGetUniformLocation(p, "sc_material_orthographic"), orthographic);
+    glUniform1i(glGetUniformLocation(p, "sc_material_orthographic"),
+                cam->projection == SC_PROJECTION_ORTHOGRAPHIC);
+    /* The view matrix is rigid (rows right, up, back; eye at cam->eye): its inverse is the
+     * transpose plus the eye, column-major for GL. */
+    double v[16];
+    sc_camera_view_matrix(cam, v);
+    const float eye_to_world[16] = {(float)v[0],       (float)v[1],       (float)v[2],       0,
+                                    (float)v[4],       (float)v[5],       (float)v[6],       0,
+                                    (float)v[8],       (float)v[9],       (float)v[10],      0,
+                                    (float)cam->eye.x, (float)cam->eye.y, (float)cam->eye.z, 1};
+    glUniformMatrix4fv(glGetUniformLocation(p, "sc_material_eye_to_world"), 1, GL_FALSE, eye_to_world);
     int unit = SC_MATERIAL_FIRST_UNIT;
     for (int i = 0; m && i < m->n_uniforms; ++i) {
         const sc_material_uniform *u = &m->uniforms[i];

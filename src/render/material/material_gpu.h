@@ -6,6 +6,7 @@
 #define SC_RENDER_MATERIAL_GPU_H
 
 #include "render/material/material.h"
+#include "splinecast/sc_camera.h"
 
 #include <epoxy/gl.h>
 
@@ -16,10 +17,11 @@ typedef struct sc_material_gpu {
     unsigned revisions[SC_MATERIAL_MAX_UNIFORMS];
 } sc_material_gpu;
 
-/* Sets the program's (in use) material uniforms: the viewport and projection kind every
- * material sees, then m's values (m may be NULL), binding its textures. */
-sc_status sc_material_gpu_bind(sc_material_gpu *g, const sc_material *m, GLuint program, int width,
-                               int height, bool orthographic, sc_error *err);
+/* Sets the program's (in use) material uniforms: what every material sees of the camera (the
+ * viewport of width x height pixels, the projection kind, eye-to-world), then m's values (m may
+ * be NULL), binding its textures. */
+sc_status sc_material_gpu_bind(sc_material_gpu *g, const sc_material *m, GLuint program,
+                               const sc_camera *camera, int width, int height, sc_error *err);
 void sc_material_gpu_destroy(sc_material_gpu *g);
 
 #endif

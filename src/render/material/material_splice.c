@@ -187,7 +187,8 @@ sc_status sc_material_splice_build(const sc_material_splice_desc *d, sc_material
     char line[160];
 
     emit(&b[PH_UNIFORMS], "uniform vec2 sc_material_viewport; // pixels\n"
-                          "uniform int sc_material_orthographic;");
+                          "uniform int sc_material_orthographic;\n"
+                          "uniform mat4 sc_material_eye_to_world;");
     if (d->constant)
         emit(&b[PH_UNIFORMS], sc_constant_material_uniforms);
     for (int i = 0; m && i < m->n_uniforms; ++i) {
@@ -200,6 +201,10 @@ sc_status sc_material_splice_build(const sc_material_splice_desc *d, sc_material
          "vec3 sc_view_dir()\n"
          "{\n"
          "    return sc_material_orthographic != 0 ? vec3(0.0, 0.0, 1.0) : -normalize(sc_position);\n"
+         "}\n"
+         "vec3 sc_world_position()\n"
+         "{\n"
+         "    return (sc_material_eye_to_world * vec4(sc_position, 1.0)).xyz;\n"
          "}");
     if (d->constant)
         emit(&b[PH_METHODS], sc_constant_material_method);

@@ -24,6 +24,8 @@ struct sc_mesh_renderer {
     sc_gpu_buffer positions, indices, normals, uvs; /* normals, uvs: id 0 when the mesh has none */
     GLuint program, vao;
     sc_material_gpu material;
+    bool transparent;           /* compiled with the A-buffer path */
+    sc_program_cache *programs; /* program comes from (and goes back to) the frame's cache */
 };
 
 static bool all_zero(const void *p, size_t n)
@@ -97,7 +99,9 @@ sc_status sc_mesh_renderer_create(const sc_frame *frame, const sc_mesh *mesh,
                                   .fragment = "mesh/fragment.glsl",
                                   .compose = {.defines = defines, .define_count = N}};
             sc_material_splice_compose(&splice, &pd.compose);
-            st = sc_shader_program_create(&pd, &r->program, err);
+            r->programs = sc_frame_program_cache(frame);
+            st = sc_program_cache_get(r->programs, &pd, &r->program, err);
+            r->transparent = splice.transparent;
             sc_material_splice_free(&splice);
         }
     }
@@ -120,7 +124,7 @@ void sc_mesh_renderer_destroy(sc_mesh_renderer *r)
     sc_gpu_buffer_destroy(&r->uvs);
     sc_material_gpu_destroy(&r->material);
     if (r->program)
-        glDeleteProgram(r->program);
+        sc_program_cache_release(r->programs, r->program);
     if (r->vao)
         glDeleteVertexArrays(1, &r->vao);
     free(r);
@@ -129,6 +133,11 @@ void sc_mesh_renderer_destroy(sc_mesh_renderer *r)
 GLuint sc_mesh_renderer_program(const sc_mesh_renderer *r)
 {
     return r->program;
+}
+
+bool sc_mesh_renderer_transparent(const sc_mesh_renderer *r)
+{
+    return r->transparent;
 }
 
 sc_status sc_mesh_renderer_draw(void *renderer, const sc_frame *frame, sc_error *err)
@@ -144,8 +153,8 @@ sc_status sc_mesh_renderer_draw(void *renderer, const sc_frame *frame, sc_error 
     glUniform1i(glGetUniformLocation(r->program, "sc_mesh_object_id"), r->desc.object_id);
     glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_projection"), 1, GL_FALSE, projection);
     sc_constant_material_apply(&r->desc.material, r->program);
-    sc_status st = sc_material_gpu_bind(&r->material, r->desc.program, r->program, cam->width, cam->height,
-                                        cam->projection == SC_PROJECTION_ORTHOGRAPHIC, err);
+    sc_status st =
+        sc_material_gpu_bind(&r->material, r->desc.program, r->program, cam, cam->width, cam->height, err);
     if (st != SC_OK)
         return st;
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_POSITIONS, r->positions.id);

@@ -28,6 +28,8 @@ sc_status sc_mesh_renderer_create(const sc_frame *frame, const sc_mesh *mesh,
 void sc_mesh_renderer_destroy(sc_mesh_renderer *renderer);
 /* The renderer's GL program (tests inspect its active resources). */
 GLuint sc_mesh_renderer_program(const sc_mesh_renderer *renderer);
+/* Whether its program has the A-buffer path (else add it with sc_frame_add_opaque_geometry). */
+bool sc_mesh_renderer_transparent(const sc_mesh_renderer *renderer);
 /* An sc_geometry_draw_fn: pass it with the renderer to sc_frame_add_geometry. */
 sc_status sc_mesh_renderer_draw(void *renderer, const sc_frame *frame, sc_error *err);
 

@@ -76,7 +76,8 @@ sc_status sc_stress_planes(sc_stress_scene *s, int n, float alpha, bool front_to
         /* 10 % wider than the view at that depth (tan 30 deg = 0.577). */
         float ey = 1.1f * 0.57735f * -z, ex = (float)(ey * aspect);
         const float c[12] = {-ex, -ey, z, ex, -ey, z, ex, ey, z, -ex, ey, z};
-        sc_constant_material m = {{colours[k & 1][0], colours[k & 1][1], colours[k & 1][2]}, alpha, 0.5f, 0.0f};
+        sc_constant_material m = {
+            {colours[k & 1][0], colours[k & 1][1], colours[k & 1][2]}, alpha, 0.5f, 0.0f};
         st = add_object(s, 4, 2, m, err);
         if (st == SC_OK) {
             put_quad(&s->objects[s->count - 1].mesh, 0, c);
@@ -203,7 +204,7 @@ sc_status sc_stress_gallery(sc_stress_scene *s, int rows, float alpha, int width
     return SC_OK;
 }
 
-static void detach(sc_stress_scene *s)
+void sc_stress_scene_detach(sc_stress_scene *s)
 {
     for (size_t i = 0; s->renderers && i < s->count; ++i)
         sc_mesh_renderer_destroy(s->renderers[i]);
@@ -215,7 +216,7 @@ void sc_stress_scene_free(sc_stress_scene *s)
 {
     if (!s)
         return;
-    detach(s);
+    sc_stress_scene_detach(s);
     for (size_t i = 0; i < s->count; ++i)
         sc_mesh_free(&s->objects[i].mesh);
     free(s->objects);
@@ -224,15 +225,18 @@ void sc_stress_scene_free(sc_stress_scene *s)
 
 sc_status sc_stress_scene_attach(sc_stress_scene *s, sc_frame *frame, sc_error *err)
 {
-    detach(s);
+    sc_stress_scene_detach(s);
     s->renderers = sc_calloc(s->count ? s->count : 1, sizeof *s->renderers);
     if (!s->renderers)
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for scene %s", s->name);
     for (size_t i = 0; i < s->count; ++i) {
-        sc_mesh_renderer_desc d = {.material = s->objects[i].material, .object_id = s->objects[i].object_id};
+        sc_mesh_renderer_desc d = {
+            .material = s->objects[i].material, .program = s->program, .object_id = s->objects[i].object_id};
         sc_status st = sc_mesh_renderer_create(frame, &s->objects[i].mesh, &d, &s->renderers[i], err);
         if (st == SC_OK)
-            st = sc_frame_add_geometry(frame, sc_mesh_renderer_draw, s->renderers[i], err);
+            st = (sc_mesh_renderer_transparent(s->renderers[i])
+                      ? sc_frame_add_geometry
+                      : sc_frame_add_opaque_geometry)(frame, sc_mesh_renderer_draw, s->renderers[i], err);
         if (st != SC_OK) {
             sc_error_prefix(err, "scene %s, object %zu", s->name, i);
             return st;

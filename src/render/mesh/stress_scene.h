@@ -30,6 +30,7 @@ typedef struct sc_stress_scene {
     size_t count;
     sc_camera camera;
     sc_mesh_renderer **renderers; /* sc_stress_scene_attach */
+    const sc_material *program;   /* programmable material of every object at attach; NULL = none */
 } sc_stress_scene;
 
 /* n in [1, 4096] planes of opacity alpha in (0, 1], depths 2 + 0.05 k, k = 0..n-1. */
@@ -48,6 +49,8 @@ void sc_stress_scene_free(sc_stress_scene *s);
  * (so one scene can be drawn by frames of several strategies, one after the other — the earlier
  * frame must not render again); sc_stress_scene_free destroys them too. */
 sc_status sc_stress_scene_attach(sc_stress_scene *s, sc_frame *frame, sc_error *err);
+/* Destroys the renderers of the last attach (before their frame goes). */
+void sc_stress_scene_detach(sc_stress_scene *s);
 /* Total triangle count. */
 size_t sc_stress_scene_triangles(const sc_stress_scene *s);
 

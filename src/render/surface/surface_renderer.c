@@ -6,6 +6,7 @@
 #include "gpu/gl_error.h"
 #include "gpu/shader_lib.h"
 #include "gpu/timer.h"
+#include "render/material/material_splice.h"
 #include "render/surface/estimate.h"
 #include "render/surface/patch_buffer.h"
 #include "trim/coverage.h"
@@ -45,6 +46,9 @@ struct sc_surface_renderer {
     sc_gpu_texture coverage;
     GLuint estimate_program, tess_program, vao;
     sc_gpu_timer *timer;
+    sc_material_gpu material;
+    bool transparent;           /* tessellation program compiled with the A-buffer path */
+    sc_program_cache *programs; /* the tessellation program comes from the frame's cache */
 };
 
 void sc_surface_renderer_destroy(sc_surface_renderer *r)
@@ -56,10 +60,11 @@ void sc_surface_renderer_destroy(sc_surface_renderer *r)
     for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; ++i)
         sc_gpu_buffer_destroy(bufs[i]);
     sc_gpu_texture_destroy(&r->coverage);
+    sc_material_gpu_destroy(&r->material);
     if (r->estimate_program)
         glDeleteProgram(r->estimate_program);
     if (r->tess_program)
-        glDeleteProgram(r->tess_program);
+        sc_program_cache_release(r->programs, r->tess_program);
     if (r->vao)
         glDeleteVertexArrays(1, &r->vao);
     sc_gpu_timer_destroy(r->timer);
@@ -69,6 +74,11 @@ void sc_surface_renderer_destroy(sc_surface_renderer *r)
 const sc_surface_stats *sc_surface_renderer_stats(const sc_surface_renderer *r)
 {
     return &r->stats;
+}
+
+bool sc_surface_renderer_transparent(const sc_surface_renderer *r)
+{
+    return r->transparent;
 }
 
 void sc_surface_renderer_origin(const sc_surface_renderer *r, double origin[3])
@@ -143,20 +153,32 @@ static sc_status compile(sc_surface_renderer *r, const sc_frame *frame, sc_error
     int aa_mode = r->desc.aa == SC_AA_COVERAGE ? 1 : r->desc.aa == SC_AA_SUPERSAMPLE ? 2 : 0;
     snprintf(aa, sizeof aa, "%d", aa_mode);
     snprintf(samples, sizeof samples, "%d", r->desc.aa_samples);
-    sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT + 3];
+    /* Coverage and supersampled trimming make partially covered fragments of any material. */
+    sc_material_splice splice;
+    st = sc_material_splice_build(
+        &(sc_material_splice_desc){.program = r->desc.program, .renderer_transparent = aa_mode != 0}, &splice,
+        err);
+    if (st != SC_OK)
+        return st;
+    enum { N = SC_ABUFFER_DEFINE_COUNT + 3 + SC_MATERIAL_DEFINE_COUNT };
+    sc_shader_define defines[N] = {[SC_ABUFFER_DEFINE_COUNT] = {"SC_TRIM_METHOD", method},
+                                   {"SC_AA_MODE", aa},
+                                   {"SC_AA_SAMPLES", samples}};
     sc_frame_shader_defines(frame, defines);
-    defines[SC_ABUFFER_DEFINE_COUNT] = (sc_shader_define){"SC_TRIM_METHOD", method};
-    defines[SC_ABUFFER_DEFINE_COUNT + 1] = (sc_shader_define){"SC_AA_MODE", aa};
-    defines[SC_ABUFFER_DEFINE_COUNT + 2] = (sc_shader_define){"SC_AA_SAMPLES", samples};
-    return sc_shader_program_create(
-        &(sc_program_desc){.vertex = "surface/surface.vert.glsl",
-                           .tess_control = "surface/surface.tesc.glsl",
-                           .tess_eval = "surface/surface.tese.glsl",
-                           /* coverage AA: one-pixel fins along silhouettes (surface.geom.glsl) */
-                           .geometry = aa_mode == 1 ? "surface/surface.geom.glsl" : NULL,
-                           .fragment = "surface/surface.frag.glsl",
-                           .compose = {.defines = defines, .define_count = SC_ABUFFER_DEFINE_COUNT + 3}},
-        &r->tess_program, err);
+    memcpy(defines + SC_ABUFFER_DEFINE_COUNT + 3, splice.defines, sizeof splice.defines);
+    sc_program_desc pd = {.vertex = "surface/surface.vert.glsl",
+                          .tess_control = "surface/surface.tesc.glsl",
+                          .tess_eval = "surface/surface.tese.glsl",
+                          /* coverage AA: one-pixel fins along silhouettes (surface.geom.glsl) */
+                          .geometry = aa_mode == 1 ? "surface/surface.geom.glsl" : NULL,
+                          .fragment = "surface/surface.frag.glsl",
+                          .compose = {.defines = defines, .define_count = N}};
+    sc_material_splice_compose(&splice, &pd.compose);
+    r->programs = sc_frame_program_cache(frame);
+    st = sc_program_cache_get(r->programs, &pd, &r->tess_program, err);
+    r->transparent = splice.transparent;
+    sc_material_splice_free(&splice);
+    return st;
 }
 
 sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *model,
@@ -289,8 +311,10 @@ sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_err
     if (r->n_patches == 0)
         return SC_OK;
     const sc_gbuffer *gb = sc_frame_gbuffer(frame);
-    float mv[16], mvp[16]; /* double-precision composition with the recentring offset */
-    sc_camera_gl_matrices(sc_frame_camera(frame), r->origin, mv, mvp);
+    const sc_camera *cam = sc_frame_camera(frame);
+    float mv[16], mvp[16], projection[16]; /* double-precision composition with the recentring offset */
+    sc_camera_gl_matrices(cam, r->origin, mv, mvp);
+    sc_camera_gl_projection(cam, projection);
     uint32_t drawn = 0;
     sc_gpu_timer_begin(r->timer, 0);
     sc_status st = estimate(r, mvp, gb->width, gb->height, &drawn, err);
@@ -305,6 +329,10 @@ sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_err
     glUseProgram(p);
     glUniformMatrix4fv(glGetUniformLocation(p, "u_mvp"), 1, GL_FALSE, mvp);
     glUniformMatrix4fv(glGetUniformLocation(p, "u_model_view"), 1, GL_FALSE, mv);
+    glUniformMatrix4fv(glGetUniformLocation(p, "u_projection"), 1, GL_FALSE, projection);
+    st = sc_material_gpu_bind(&r->material, r->desc.program, p, cam, gb->width, gb->height, err);
+    if (st != SC_OK)
+        return st;
     glUniform1i(glGetUniformLocation(p, "u_coverage_table"), COVERAGE_UNIT);
     glUniform1i(glGetUniformLocation(p, "u_object_id"), r->desc.object_id);
     glUniform2f(glGetUniformLocation(p, "u_viewport"), (float)gb->width, (float)gb->height);

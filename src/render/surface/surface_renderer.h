@@ -14,6 +14,7 @@
 
 #include "model/model.h"
 #include "render/frame.h"
+#include "render/material/material_gpu.h"
 #include "trim/partition.h"
 
 #include <stddef.h>
@@ -34,6 +35,9 @@ typedef struct sc_surface_renderer_desc {
     size_t subpatch_budget;    /* initial sub-patch list capacity; grown on overflow */
     int object_id;             /* written to the G-/A-buffer ids */
     int no_cull;               /* 1: no view-frustum culling in the estimation (its test's reference) */
+    /* A programmable material (sc_material.h) after the face colours, or NULL; the caller keeps
+     * it alive while the renderer exists. */
+    const sc_material *program;
 } sc_surface_renderer_desc;
 
 /* What the last draw did (for --json and the benchmarks). */
@@ -53,6 +57,9 @@ sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *mode
                                      const sc_surface_renderer_desc *desc, sc_surface_renderer **out,
                                      sc_error *err);
 void sc_surface_renderer_destroy(sc_surface_renderer *r);
+/* Whether its program has the A-buffer path: with coverage or supersampled anti-aliasing, or a
+ * material that writes alpha (else add it with sc_frame_add_opaque_geometry). */
+bool sc_surface_renderer_transparent(const sc_surface_renderer *r);
 /* An sc_geometry_draw_fn: pass it with the renderer to sc_frame_add_geometry. */
 sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_error *err);
 const sc_surface_stats *sc_surface_renderer_stats(const sc_surface_renderer *r);

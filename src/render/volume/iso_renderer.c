@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "gpu/gl_error.h"
 #include "gpu/timer.h"
+#include "render/material/material_splice.h"
 #include "render/volume/pass1.h"
 #include "volume/folds.h"
 #include "volume/ray_intervals.h"
@@ -69,6 +70,8 @@ struct sc_iso_renderer {
     GLuint program;
     sc_gpu_timer *timer;
     sc_iso_renderer_stats stats;
+    sc_material_gpu material;
+    sc_program_cache *programs; /* program / write_program come from the frame's cache */
 };
 
 double sc_iso_renderer_pixel(const sc_camera *c, sc_box3 model_box)
@@ -181,10 +184,18 @@ done:
     return st;
 }
 
-/* Compiles `path` with the frame's A-buffer defines, the A-buffer moved to bindings 8-10. */
-static sc_status make_program(const sc_frame *frame, const char *path, GLuint *program, sc_error *err)
+/* Compiles `path` with the frame's A-buffer defines, the A-buffer moved to bindings 8-10, and
+ * the object's material spliced into volume/iso_output.glsl. */
+static sc_status make_program(const sc_frame *frame, const sc_material *material, const char *path,
+                              GLuint *program, sc_error *err)
 {
-    sc_shader_define defs[SC_ABUFFER_DEFINE_COUNT];
+    sc_material_splice splice;
+    sc_status st = sc_material_splice_build(
+        &(sc_material_splice_desc){.program = material, .renderer_transparent = true}, &splice, err);
+    if (st != SC_OK)
+        return st;
+    enum { N = SC_ABUFFER_DEFINE_COUNT + SC_MATERIAL_DEFINE_COUNT };
+    sc_shader_define defs[N];
     sc_frame_shader_defines(frame, defs);
     for (int i = 0; i < SC_ABUFFER_DEFINE_COUNT; ++i) {
         if (!strcmp(defs[i].name, "SC_ABUFFER_BINDING_PIXELS"))
@@ -194,9 +205,12 @@ static sc_status make_program(const sc_frame *frame, const char *path, GLuint *p
         else if (!strcmp(defs[i].name, "SC_ABUFFER_BINDING_COUNTERS"))
             defs[i].value = STR(BINDING_AB_CNT);
     }
-    const sc_program_desc pd = {.compute = path,
-                                .compose = {.defines = defs, .define_count = SC_ABUFFER_DEFINE_COUNT}};
-    return sc_shader_program_create(&pd, program, err);
+    memcpy(defs + SC_ABUFFER_DEFINE_COUNT, splice.defines, sizeof splice.defines);
+    sc_program_desc pd = {.compute = path, .compose = {.defines = defs, .define_count = N}};
+    sc_material_splice_compose(&splice, &pd.compose);
+    st = sc_program_cache_get(sc_frame_program_cache(frame), &pd, program, err);
+    sc_material_splice_free(&splice);
+    return st;
 }
 
 sc_status sc_iso_renderer_create(const sc_frame *frame, const sc_volume_cells *cells,
@@ -212,6 +226,7 @@ sc_status sc_iso_renderer_create(const sc_frame *frame, const sc_volume_cells *c
     if (!r)
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for the iso renderer");
     r->desc = *desc;
+    r->programs = sc_frame_program_cache(frame);
     for (int i = 0; i < desc->n_values; ++i) {
         r->values[i] = desc->values[i];
         r->alphas[i] = desc->alphas ? fminf(fmaxf(desc->alphas[i], 0.0f), 1.0f) : 1.0f;
@@ -257,8 +272,9 @@ sc_status sc_iso_renderer_create(const sc_frame *frame, const sc_volume_cells *c
     for (int i = 0; st == SC_OK && gpu && i < 4; ++i)
         st = sc_gpu_buffer_create(&r->scratch[i], k_scratch_bytes[i] * TILE * TILE, NULL, err);
     if (st == SC_OK)
-        st = gpu ? make_program(frame, "volume/pass3_raycast.comp.glsl", &r->program, err)
-                 : make_program(frame, "volume/iso_cpu_write.comp.glsl", &r->write_program, err);
+        st = gpu ? make_program(frame, desc->program, "volume/pass3_raycast.comp.glsl", &r->program, err)
+                 : make_program(frame, desc->program, "volume/iso_cpu_write.comp.glsl", &r->write_program,
+                                err);
     if (st != SC_OK) {
         sc_iso_renderer_destroy(r);
         return st;
@@ -278,13 +294,12 @@ void sc_iso_renderer_destroy(sc_iso_renderer *r)
     for (int i = 0; i < 4; ++i)
         sc_gpu_buffer_destroy(&r->scratch[i]);
     sc_hull_mesh_destroy(r->mesh);
+    sc_material_gpu_destroy(&r->material);
     sc_pass1_destroy(r->pass1), sc_pass2_destroy(r->pass2);
     sc_ilist_destroy(r->list);
     sc_gpu_timer_destroy(r->timer);
-    if (r->program)
-        glDeleteProgram(r->program);
-    if (r->write_program)
-        glDeleteProgram(r->write_program);
+    sc_program_cache_release(r->programs, r->program);
+    sc_program_cache_release(r->programs, r->write_program);
     sc_gpu_buffer_destroy(&r->cpu_pixels), sc_gpu_buffer_destroy(&r->cpu_records);
     free(r->visible);
     free(r);
@@ -336,15 +351,19 @@ static sc_status ensure_list(sc_iso_renderer *r, int w, int h, sc_error *err)
     return sc_ilist_create(&d, &r->list, err);
 }
 
-/* The uniforms of volume/iso_output.glsl. */
-static void set_output_uniforms(const sc_iso_renderer *r, GLuint p)
+/* The uniforms of volume/iso_output.glsl and of the object's material. */
+static sc_status set_output_uniforms(sc_iso_renderer *r, GLuint p, const sc_camera *cam, int w, int h,
+                                     sc_error *err)
 {
     glUniform1i(glGetUniformLocation(p, "u_object_id"), r->desc.object_id);
     glUniform1f(glGetUniformLocation(p, "u_roughness"), 0.45f);
     glUniform1f(glGetUniformLocation(p, "u_metalness"), 0.0f);
+    const double t = tan(0.5 * cam->fov_y_deg * 3.14159265358979323846 / 180.0);
+    glUniform2f(glGetUniformLocation(p, "u_eye_per_depth"), (float)(t * w / h), (float)t);
+    return sc_material_gpu_bind(&r->material, r->desc.program, p, cam, w, h, err);
 }
 
-static void set_uniforms(const sc_iso_renderer *r, const sc_camera *cam, int w, int h)
+static sc_status set_uniforms(sc_iso_renderer *r, const sc_camera *cam, int w, int h, sc_error *err)
 {
     const GLuint p = r->program;
     double view[16];
@@ -368,13 +387,14 @@ static void set_uniforms(const sc_iso_renderer *r, const sc_camera *cam, int w, 
     glUniform1i(glGetUniformLocation(p, "u_face_method"), (int)r->desc.face_method);
     glUniform1i(glGetUniformLocation(p, "u_iso_method"), (int)r->desc.iso_method);
     glUniform1d(glGetUniformLocation(p, "u_equidistant_step"), r->desc.equidistant_step);
-    set_output_uniforms(r, p);
+    sc_status st = set_output_uniforms(r, p, cam, w, h, err);
     /* The iteration limits of the C references' defaults (point_eval.h, ray_face.h, iso_search.h). */
     glUniform1i(glGetUniformLocation(p, "u_point_eval_iters"), 24);
     glUniform1i(glGetUniformLocation(p, "u_newton_iters"), 16);
     glUniform1i(glGetUniformLocation(p, "u_face_samples"), 64);
     glUniform1i(glGetUniformLocation(p, "u_iso_samples"), 4096);
     glUniform1i(glGetUniformLocation(p, "u_guess_tries"), 2);
+    return st;
 }
 
 /* The A-buffer at pass 3's bindings and the G-buffer channels as images 0-5. */
@@ -422,7 +442,9 @@ static sc_status draw_gpu(sc_iso_renderer *r, const sc_frame *frame, sc_error *e
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_POINTS, r->points.id);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_FACES, r->faces_gpu.id);
     bind_outputs(gb, ab);
-    set_uniforms(r, cam, gb->width, gb->height);
+    st = set_uniforms(r, cam, gb->width, gb->height, err);
+    if (st != SC_OK)
+        return st;
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
                     GL_FRAMEBUFFER_BARRIER_BIT);
     for (int i = 0; i < 4; ++i)
@@ -507,7 +529,9 @@ static sc_status draw_cpu(sc_iso_renderer *r, const sc_frame *frame, sc_error *e
     glUniform2i(glGetUniformLocation(p, "u_size"), gb->width, gb->height);
     glUniform1fv(glGetUniformLocation(p, "u_alpha"), r->desc.n_values, r->alphas);
     glUniform1f(glGetUniformLocation(p, "u_boundary_alpha"), r->desc.boundary_alpha);
-    set_output_uniforms(r, p);
+    sc_status st = set_output_uniforms(r, p, &cam, gb->width, gb->height, err);
+    if (st != SC_OK)
+        return st;
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
                     GL_FRAMEBUFFER_BARRIER_BIT);
     glDispatchCompute((GLuint)(gb->width + 7) / 8, (GLuint)(gb->height + 7) / 8, 1);

@@ -30,6 +30,7 @@
 #define SC_RENDER_VOLUME_ISO_RENDERER_H
 
 #include "render/frame.h"
+#include "render/material/material_gpu.h"
 #include "render/volume/interval_list.h"
 #include "render/volume/iso_cpu.h"
 #include "render/volume/pass2.h"
@@ -68,6 +69,10 @@ typedef struct sc_iso_renderer_desc {
     sc_iso_progress_fn progress; /* fraction of the frame's rays done, NULL = none; the GPU
                                     backend reports per row of pass-3 tiles */
     void *progress_user;
+    /* A programmable material (sc_material.h) run on every hit, isosurfaces and boundary, after
+     * the transfer function's colour; NULL = none. Its displacement stage does not apply (no
+     * vertices). The caller keeps it alive while the renderer exists. */
+    const sc_material *program;
 } sc_iso_renderer_desc;
 
 /* What the last draw did (for `bench iso` and the tests). */

@@ -1,0 +1,259 @@
+/* Programmable materials through the public API (sc_material.h, sc_scene.h, docs/materials.md),
+ * on the trimmed-NURBS and isosurface renderers:
+ *  - a scene file's named material with a "file" and "uniforms" overrides: the section plane of
+ *    materials/clip.json on samples/bracket.igs and on the von Mises isosurface of
+ *    samples/beam_stress.xml leaves no picked world point beyond the plane (closed form), while
+ *    the same scene without the material has points there;
+ *  - a GLSL error in a material used by a NURBS model is reported against the material file and
+ *    line, not the spliced shader;
+ *  - a uniform changed on the scene's material takes effect in the next frame. */
+#include "support/test_util.h"
+
+#include "splinecast/sc_camera.h"
+#include "splinecast/sc_frame.h"
+#include "splinecast/sc_gpu.h"
+#include "splinecast/sc_material.h"
+#include "splinecast/sc_renderer.h"
+#include "splinecast/sc_scene.h"
+
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+enum { W = 80, H = 64 };
+
+static double diag(sc_box3 b)
+{
+    const double dx = b.max.x - b.min.x, dy = b.max.y - b.min.y, dz = b.max.z - b.min.z;
+    return sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+static void check(sc_status st, const sc_error *err)
+{
+    if (st != SC_OK)
+        fail_msg("%s:%d: %s", err->file, err->line, err->message);
+}
+
+typedef struct fixture {
+    sc_gpu_context *gpu;
+    sc_renderer *renderer;
+    char root[PATH_MAX];
+} fixture;
+
+static int setup(void **state)
+{
+    static fixture fx;
+    sc_error err = {0};
+    if (!getcwd(fx.root, sizeof fx.root))
+        return -1;
+    if (sc_gpu_context_create(&(sc_gpu_desc){.volumes = true}, &fx.gpu, &err) != SC_OK ||
+        sc_renderer_create(fx.gpu, &(sc_renderer_desc){.width = W, .height = H}, &fx.renderer, &err) !=
+            SC_OK) {
+        print_message("no renderer: %s\n", err.message);
+        return -1;
+    }
+    *state = &fx;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    fixture *fx = *state;
+    sc_renderer_destroy(fx->renderer);
+    sc_gpu_context_destroy(fx->gpu);
+    return 0;
+}
+
+/* Writes text to a temporary file; returns its path (static buffer per slot). */
+static const char *temp_file(int slot, const char *text)
+{
+    static char paths[3][64];
+    snprintf(paths[slot], sizeof paths[slot], "/tmp/sc_api_material_%d_XXXXXX", slot);
+    int fd = mkstemp(paths[slot]);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    fputs(text, f);
+    fclose(f);
+    return paths[slot];
+}
+
+/* Loads a scene of the part (scaled to the beam's length) over the beam, as
+ * samples/scenes/part_and_volume.json, each with material `material` (NULL: none). */
+static sc_scene *load_scene(const fixture *fx, const char *materials, const char *material, sc_error *err,
+                            sc_status *st)
+{
+    char json[4096];
+    char use[128] = "";
+    if (material)
+        snprintf(use, sizeof use, ", \"material\": \"%s\"", material);
+    snprintf(
+        json, sizeof json,
+        "{\"materials\": {%s},\n"
+        " \"objects\": [\n"
+        "  {\"file\": \"%s/samples/beam_stress.xml\", \"field\": \"von_mises\", \"isovalues\": [12]%s},\n"
+        "  {\"file\": \"%s/samples/bracket.igs\"%s,\n"
+        "   \"transform\": [0.07, 0, 0, 0,  0, 0.07, 0, 0.25,  0, 0, 0.07, 3.2,  0, 0, 0, 1]}\n"
+        " ]}\n",
+        materials, fx->root, use, fx->root, use);
+    const char *path = temp_file(0, json);
+    sc_scene *scene = NULL;
+    check(sc_scene_create(NULL, &scene, err), err);
+    *st = sc_scene_load_json(scene, path, NULL, NULL, err);
+    remove(path);
+    return scene;
+}
+
+static void camera_for(sc_scene *scene, sc_camera *cam)
+{
+    sc_error err = {0};
+    sc_box3 box;
+    check(sc_scene_bounds(scene, &box, &err), &err);
+    check(sc_camera_view("iso", (sc_vec3){0, 0, 0}, 1, W, H, cam, &err), &err);
+    sc_camera_fit_bounds(cam, box);
+}
+
+/* Picked world points: how many lie beyond x = c (by more than tol), and how many were hit. */
+static void count_beyond(const sc_frame *frame, double c, double tol, int *beyond, int *hits)
+{
+    sc_error err = {0};
+    *beyond = *hits = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            sc_pick p;
+            check(sc_frame_pick(frame, x, y, &p, &err), &err);
+            if (!p.hit)
+                continue;
+            ++*hits;
+            *beyond += p.position.x > c + tol;
+        }
+}
+
+/* The plane through the middle of the scene's x range; picked positions come from float depth:
+ * 1e-4 of the scene's size. Pixels on a cut that the section turns into a back-face view still
+ * lie on the kept side. */
+static void test_clip_plane_on_nurbs_and_isosurface(void **state)
+{
+    fixture *fx = *state;
+    sc_error err = {0};
+    sc_status st;
+    sc_scene *plain = load_scene(fx, "", NULL, &err, &st);
+    check(st, &err);
+    sc_box3 box;
+    check(sc_scene_bounds(plain, &box, &err), &err);
+    const double c = 0.5 * (box.min.x + box.max.x), tol = 1e-4 * diag(box);
+    sc_camera cam;
+    camera_for(plain, &cam);
+    const sc_frame *frame = NULL;
+    check(sc_renderer_render(fx->renderer, plain, &cam, &frame, &err), &err);
+    int beyond = 0, hits = 0;
+    count_beyond(frame, c, tol, &beyond, &hits);
+    print_message("without the material: %d of %d hits beyond x = %g\n", beyond, hits, c);
+    assert_true(beyond > 50);
+    sc_scene_destroy(plain);
+
+    char materials[1024];
+    snprintf(materials, sizeof materials,
+             "\"cut\": {\"file\": \"%s/materials/clip.json\", \"uniforms\": {\"plane\": [1, 0, 0, %.17g]}}",
+             fx->root, c);
+    sc_scene *cut = load_scene(fx, materials, "cut", &err, &st);
+    check(st, &err);
+    check(sc_renderer_render(fx->renderer, cut, &cam, &frame, &err), &err);
+    int beyond_cut = 0, hits_cut = 0;
+    count_beyond(frame, c, tol, &beyond_cut, &hits_cut);
+    print_message("with the clip material: %d of %d hits beyond\n", beyond_cut, hits_cut);
+    assert_int_equal(beyond_cut, 0);
+    assert_true(hits_cut > 50);
+    /* Both renderers ran the material: each object keeps pixels on the kept side. */
+    static float obj[W * H];
+    check(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, obj, W * H, &err), &err);
+    sc_object_id ids[2];
+    assert_int_equal(sc_scene_objects(cut, ids, 2), 2);
+    int pixels[2] = {0};
+    for (int i = 0; i < W * H; ++i)
+        for (int k = 0; k < 2; ++k)
+            pixels[k] += obj[i] == (float)ids[k];
+    print_message("kept pixels: beam %d, part %d\n", pixels[0], pixels[1]);
+    assert_true(pixels[0] > 10 && pixels[1] > 10);
+    sc_scene_destroy(cut);
+}
+
+static void test_glsl_error_on_nurbs_names_material_line(void **state)
+{
+    fixture *fx = *state;
+    const char *mat = temp_file(1, "{\n"
+                                   "  \"name\": \"broken\",\n"
+                                   "  \"visibility\": [\n"
+                                   "    \"sc_alpha *= 0.5;\",\n"
+                                   "    \"sc_albedo = undefined_colour;\"\n"
+                                   "  ]\n"
+                                   "}\n");
+    char materials[512];
+    snprintf(materials, sizeof materials, "\"broken\": {\"file\": \"%s\"}", mat);
+    sc_error err = {0};
+    sc_status st;
+    sc_scene *scene = load_scene(fx, materials, "broken", &err, &st);
+    check(st, &err);
+    sc_camera cam;
+    camera_for(scene, &cam);
+    const sc_frame *frame = NULL;
+    st = sc_renderer_render(fx->renderer, scene, &cam, &frame, &err);
+    remove(mat);
+    assert_int_equal(st, SC_ERR_GPU);
+    if (strcmp(err.file, mat) || err.line != 5)
+        fail_msg("reported at %s:%d: %s", err.file, err.line, err.message);
+    sc_error log = {0};
+    sc_gpu_context_take_errors(fx->gpu, &log); /* the compile error also went to the debug log */
+    sc_scene_destroy(scene);
+}
+
+/* Moving the plane of the scene's own material (reached through sc_scene_material_desc): the
+ * next frame cuts at the new place. */
+static void test_uniform_change_next_frame(void **state)
+{
+    fixture *fx = *state;
+    char materials[1024];
+    snprintf(materials, sizeof materials, "\"cut\": {\"file\": \"%s/materials/clip.json\"}", fx->root);
+    sc_error err = {0};
+    sc_status st;
+    sc_scene *scene = load_scene(fx, materials, "cut", &err, &st);
+    check(st, &err);
+    sc_box3 box;
+    check(sc_scene_bounds(scene, &box, &err), &err);
+    const double tol = 1e-4 * diag(box);
+    sc_camera cam;
+    camera_for(scene, &cam);
+    sc_object_id ids[2];
+    assert_int_equal(sc_scene_objects(scene, ids, 2), 2);
+    sc_object_desc od;
+    check(sc_scene_object_desc(scene, ids[1], &od, &err), &err);
+    sc_material_desc md;
+    check(sc_scene_material_desc(scene, od.material, &md, &err), &err);
+    sc_material *m = md.program;
+    assert_non_null(m);
+    const double cuts[2] = {box.min.x + 0.3 * (box.max.x - box.min.x),
+                            box.min.x + 0.7 * (box.max.x - box.min.x)};
+    int hits[2] = {0};
+    for (int k = 0; k < 2; ++k) {
+        check(sc_material_set(m, "plane", (const float[]){1, 0, 0, (float)cuts[k]}, 4, &err), &err);
+        const sc_frame *frame = NULL;
+        check(sc_renderer_render(fx->renderer, scene, &cam, &frame, &err), &err);
+        int beyond = 0;
+        count_beyond(frame, cuts[k], tol + 1e-6 * fabs(cuts[k]), &beyond, &hits[k]);
+        assert_int_equal(beyond, 0);
+    }
+    assert_true(hits[1] > hits[0]); /* the later plane keeps more */
+    sc_scene_destroy(scene);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_clip_plane_on_nurbs_and_isosurface),
+        cmocka_unit_test(test_glsl_error_on_nurbs_names_material_line),
+        cmocka_unit_test(test_uniform_change_next_frame),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
