@@ -6,9 +6,11 @@
  *    the same scene without the material has points there;
  *  - a GLSL error in a material used by a NURBS model is reported against the material file and
  *    line, not the spliced shader;
- *  - a uniform changed on the scene's material takes effect in the next frame. */
+ *  - a uniform changed on the scene's material takes effect in the next frame;
+ *  - an OBJ's MTL base-colour texture (assimp) is sampled through the sampler2D path. */
 #include "support/test_util.h"
 
+#include "io/png_write.h"
 #include "splinecast/sc_camera.h"
 #include "splinecast/sc_frame.h"
 #include "splinecast/sc_gpu.h"
@@ -65,6 +67,20 @@ static int teardown(void **state)
     sc_renderer_destroy(fx->renderer);
     sc_gpu_context_destroy(fx->gpu);
     return 0;
+}
+
+/* A renderer per test: sc_renderer keeps an object's GPU data while the scene pointer, object id
+ * and revision match, so a new scene allocated where a destroyed one was would be taken for it
+ * (noted in the report; here each test's scenes stay alive while they are drawn). */
+static int fresh_renderer(void **state)
+{
+    fixture *fx = *state;
+    sc_error err = {0};
+    sc_renderer_destroy(fx->renderer);
+    fx->renderer = NULL;
+    return sc_renderer_create(fx->gpu, &(sc_renderer_desc){.width = W, .height = H}, &fx->renderer, &err) == SC_OK
+               ? 0
+               : -1;
 }
 
 /* Writes text to a temporary file; returns its path (static buffer per slot). */
@@ -152,7 +168,6 @@ static void test_clip_plane_on_nurbs_and_isosurface(void **state)
     count_beyond(frame, c, tol, &beyond, &hits);
     print_message("without the material: %d of %d hits beyond x = %g\n", beyond, hits, c);
     assert_true(beyond > 50);
-    sc_scene_destroy(plain);
 
     char materials[1024];
     snprintf(materials, sizeof materials,
@@ -177,6 +192,7 @@ static void test_clip_plane_on_nurbs_and_isosurface(void **state)
             pixels[k] += obj[i] == (float)ids[k];
     print_message("kept pixels: beam %d, part %d\n", pixels[0], pixels[1]);
     assert_true(pixels[0] > 10 && pixels[1] > 10);
+    sc_scene_destroy(plain); /* only now: a new scene must not take its address (above) */
     sc_scene_destroy(cut);
 }
 
@@ -248,12 +264,71 @@ static void test_uniform_change_next_frame(void **state)
     sc_scene_destroy(scene);
 }
 
+/* A mesh's own base-colour texture (OBJ + MTL map_Kd, imported through assimp) goes through the
+ * sampler2D path: a 2 x 2 texture of one colour, Kd white, gives every covered pixel of the
+ * quad that colour sRGB-decoded in the albedo channel (8-bit storage: 1/255 + the decode). A
+ * texture that were ignored would leave the default grey (0.6). */
+static void test_mesh_base_color_texture(void **state)
+{
+    fixture *fx = *state;
+    char dir[] = "/tmp/sc_api_texture_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char obj[128], mtl[128], png[128];
+    snprintf(obj, sizeof obj, "%s/quad.obj", dir);
+    snprintf(mtl, sizeof mtl, "%s/quad.mtl", dir);
+    snprintf(png, sizeof png, "%s/tex.png", dir);
+    FILE *f = fopen(mtl, "w");
+    fputs("newmtl textured\nKd 1 1 1\nd 1\nmap_Kd tex.png\n", f);
+    fclose(f);
+    f = fopen(obj, "w");
+    fputs("mtllib quad.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+          "usemtl textured\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n",
+          f);
+    fclose(f);
+    const unsigned char texel[4] = {200, 120, 40, 255};
+    unsigned char pixels[16];
+    for (int i = 0; i < 4; ++i)
+        memcpy(pixels + 4 * i, texel, 4);
+    sc_error err = {0};
+    check(sc_png_write(png, 2, 2, 4, pixels, false, &err), &err); /* the library's writer (a test may) */
+    sc_scene *scene = NULL;
+    check(sc_scene_create(NULL, &scene, &err), &err);
+    sc_object_id id = 0;
+    check(sc_scene_add(scene, &(sc_object_desc){.file = obj}, &id, &err), &err);
+    sc_camera cam;
+    check(sc_camera_view("top", (sc_vec3){0, 0, 0}, 1, W, H, &cam, &err), &err); /* onto the quad z = 0 */
+    sc_box3 box;
+    check(sc_scene_bounds(scene, &box, &err), &err);
+    sc_camera_fit_bounds(&cam, box);
+    const sc_frame *frame = NULL;
+    check(sc_renderer_render(fx->renderer, scene, &cam, &frame, &err), &err);
+    static float albedo[3 * W * H], object[W * H];
+    check(sc_frame_read_channel(frame, SC_CHANNEL_ALBEDO, albedo, 3 * W * H, &err), &err);
+    check(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, object, W * H, &err), &err);
+    int covered = 0;
+    for (int i = 0; i < W * H; ++i) {
+        if (object[i] != (float)id)
+            continue;
+        ++covered;
+        for (int c = 0; c < 3; ++c) {
+            const double s = texel[c] / 255.0;
+            const double want = s <= 0.04045 ? s / 12.92 : pow((s + 0.055) / 1.055, 2.4);
+            if (fabs(albedo[3 * i + c] - want) > 1.5 / 255)
+                fail_msg("pixel %d channel %d: albedo %.4f, want %.4f", i, c, albedo[3 * i + c], want);
+        }
+    }
+    assert_true(covered > 100);
+    sc_scene_destroy(scene);
+    remove(obj), remove(mtl), remove(png), rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_clip_plane_on_nurbs_and_isosurface),
-        cmocka_unit_test(test_glsl_error_on_nurbs_names_material_line),
-        cmocka_unit_test(test_uniform_change_next_frame),
+        cmocka_unit_test_setup(test_clip_plane_on_nurbs_and_isosurface, fresh_renderer),
+        cmocka_unit_test_setup(test_glsl_error_on_nurbs_names_material_line, fresh_renderer),
+        cmocka_unit_test_setup(test_uniform_change_next_frame, fresh_renderer),
+        cmocka_unit_test_setup(test_mesh_base_color_texture, fresh_renderer),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

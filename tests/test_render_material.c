@@ -15,6 +15,7 @@
  *  - programs are cached per (renderer, material); uniform values stay per object;
  *  - sampler2D from a PNG: a 2 x 2 texture on a quad gives every covered pixel the C bilinear
  *    lookup at its uv, sRGB-decoded, in the albedo channel. */
+#include "support/eye_camera.h"
 #include "support/test_gpu.h"
 #include "support/test_util.h"
 
@@ -30,26 +31,16 @@
 #include <unistd.h>
 
 enum { W = 96, H = 96 };
-static const double TAN_HALF_FOV = 0.57735026918962576; /* 60 degrees vertical */
 static const double k_pi = 3.14159265358979323846;
 
 static sc_camera eye_camera(void)
 {
-    return (sc_camera){.eye = sc_v3(0, 0, 0),
-                       .target = sc_v3(0, 0, -1),
-                       .up = sc_v3(0, 1, 0),
-                       .fov_y_deg = 60,
-                       .near_plane = 0.1,
-                       .far_plane = 100,
-                       .width = W,
-                       .height = H};
+    return sc_test_eye_camera(W, H);
 }
 
-/* Eye-space ray (z = -1) through the centre of pixel (x, y), GL rows. */
 static sc_vec3 pixel_ray(int x, int y)
 {
-    return sc_v3((2.0 * (x + 0.5) / W - 1.0) * TAN_HALF_FOV * W / H,
-                 (2.0 * (y + 0.5) / H - 1.0) * TAN_HALF_FOV, -1.0);
+    return sc_test_pixel_ray(x, y, W, H);
 }
 
 static sc_material *material(const char *json, const char *name)

@@ -12,6 +12,7 @@
  *    active resources, thesis §5.6), a transparent one with it, for every strategy;
  *  - a real STL model (imported through assimp) renders without GL errors at depths inside its bounding
  * sphere. */
+#include "support/eye_camera.h"
 #include "support/test_gpu.h"
 #include "support/test_util.h"
 
@@ -36,30 +37,6 @@ static void quad(sc_mesh *m, const float corners[12])
     memcpy(m->indices, idx, sizeof idx);
 }
 
-/* Camera at the origin looking down -z: eye space = world space. */
-static sc_camera eye_camera(int w, int h)
-{
-    return (sc_camera){.eye = sc_v3(0, 0, 0),
-                       .target = sc_v3(0, 0, -1),
-                       .up = sc_v3(0, 1, 0),
-                       .fov_y_deg = 60,
-                       .near_plane = 0.1,
-                       .far_plane = 100,
-                       .width = w,
-                       .height = h};
-}
-
-/* tan(30 degrees): half the vertical field of view of eye_camera. */
-static const double TAN_HALF_FOV = 0.57735026918962576;
-
-/* Eye-space direction (z = -1) of the ray through the centre of pixel (x, y), GL row order
- * (y = 0 at the bottom), for a camera like eye_camera. */
-static sc_vec3 pixel_ray(int x, int y, int w, int h)
-{
-    double nx = 2.0 * (x + 0.5) / w - 1.0, ny = 2.0 * (y + 0.5) / h - 1.0;
-    return sc_v3(nx * TAN_HALF_FOV * w / h, ny * TAN_HALF_FOV, -1.0);
-}
-
 typedef struct scene {
     sc_frame *frame;
     sc_mesh meshes[4];
@@ -73,7 +50,7 @@ static void scene_begin(scene *s, sc_gpu_context *gpu, const sc_frame_desc *desc
     sc_error err = {0};
     if (sc_frame_create(gpu, desc, &s->frame, &err) != SC_OK)
         fail_msg("frame: %s", err.message);
-    sc_camera cam = eye_camera(desc->width, desc->height);
+    sc_camera cam = sc_test_eye_camera(desc->width, desc->height);
     sc_frame_set_camera(s->frame, &cam);
 }
 
@@ -149,7 +126,7 @@ static void test_gbuffer_depth_and_normal(void **state)
             if (ids[2 * i] != 3)
                 continue;
             ++covered;
-            sc_vec3 d = pixel_ray(x, y, W, H);
+            sc_vec3 d = sc_test_pixel_ray(x, y, W, H);
             double t = 2.5 / (1.0 + 0.5 * d.x);
             worst_depth = fmax(worst_depth, fabs(depth[i] - t));
             worst_normal =
@@ -221,8 +198,8 @@ static void test_face_ids(void **state)
     double px[4][2];
     for (int k = 0; k < 4; ++k) {
         double z = -q[3 * k + 2];
-        px[k][0] = (q[3 * k] / (z * TAN_HALF_FOV) + 1) * 0.5 * W;
-        px[k][1] = (q[3 * k + 1] / (z * TAN_HALF_FOV) + 1) * 0.5 * H;
+        px[k][0] = (q[3 * k] / (z * SC_TEST_TAN_HALF_FOV) + 1) * 0.5 * W;
+        px[k][1] = (q[3 * k + 1] / (z * SC_TEST_TAN_HALF_FOV) + 1) * 0.5 * H;
     }
     int counted[2] = {0, 0};
     for (int y = 0; y < H; ++y)
@@ -416,7 +393,7 @@ static void test_vertex_normals_interpolated(void **state)
         if (ids[2 * i] != 4)
             continue;
         /* Eye x of the pixel centre on the plane z = -2, and the interpolated normal there. */
-        double ex = (2.0 * (x + 0.5) / W - 1.0) * TAN_HALF_FOV * 2.0, nx = 0.6 * ex, nz = 0.8;
+        double ex = (2.0 * (x + 0.5) / W - 1.0) * SC_TEST_TAN_HALF_FOV * 2.0, nx = 0.6 * ex, nz = 0.8;
         sc_assert_near(normal[3 * i], nx / sqrt(nx * nx + nz * nz), 3e-3);
         ++checked;
     }
@@ -535,7 +512,7 @@ static void test_lit_shading_matches_reference(void **state)
                     interior = interior && ids[2 * ((y + dy) * W + x + dx)] == 4;
             if (!interior)
                 continue;
-            sc_vec3 d = pixel_ray(x, y, W, H);
+            sc_vec3 d = sc_test_pixel_ray(x, y, W, H);
             sc_vec3 p = sc_v3_scale(d, 2.5 / (1.0 + 0.5 * d.x));
             sc_vec3 c = sc_shade(&rig, p, n, sc_v3(0.8, 0.6, 0.2), 0.4, 0.2);
             const double want[3] = {c.x, c.y, c.z};

@@ -201,7 +201,9 @@ static sc_status create_impl(sc_renderer *r, sc_scene *scene, const sc_scene_obj
         return sc_surface_renderer_create(r->frame, o->model, &d, (sc_surface_renderer **)&g->impl, err);
     }
     if (o->kind == SC_OBJECT_MESH) {
-        sc_mesh_renderer_desc d = {.object_id = (int)o->id, .program = m ? m->program : NULL};
+        /* A scene material's program replaces the file's texture material. */
+        sc_mesh_renderer_desc d = {.object_id = (int)o->id,
+                                   .program = m && m->program ? m->program : o->file_material};
         if (m) {
             const sc_constant_material grey = sc_constant_material_default();
             const bool no_color = m->program && !m->color[0] && !m->color[1] && !m->color[2];

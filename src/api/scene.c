@@ -9,6 +9,7 @@
 #include "io/text_file.h"
 #include "io/vtu.h"
 #include "math/affine.h"
+#include "render/material/material_texture.h"
 #include "splinecast/sc_model.h"
 
 #include <stdio.h>
@@ -73,6 +74,7 @@ static void free_object(sc_scene_object *o)
     sc_volume_model_destroy(o->volume);
     sc_model_destroy(o->model);
     sc_mesh_free(&o->mesh);
+    sc_material_destroy(o->file_material);
     free(o->file_positions);
     free(o->file_colors);
     free(o->file);
@@ -206,6 +208,15 @@ static sc_status import(sc_scene_object *o, sc_error *err)
         sc_status st = sc_mesh_import_file(f, &im, err);
         if (st == SC_OK)
             st = sc_mesh_import_merge(&im, &o->mesh, err);
+        /* The merged mesh draws one material: the first part's texture, relative to the file. */
+        if (st == SC_OK && im.count && im.parts[0].base_color_texture[0] && o->mesh.uvs) {
+            const char *tex = im.parts[0].base_color_texture, *slash = strrchr(f, '/');
+            char path[2048];
+            snprintf(path, sizeof path, "%.*s%s", tex[0] == '/' || !slash ? 0 : (int)(slash - f + 1), f, tex);
+            st = sc_material_texture_create(path, im.parts[0].base_color, &o->file_material, err);
+            if (st != SC_OK)
+                sc_error_prefix(err, "%s: ", f);
+        }
         sc_mesh_import_free(&im);
         if (st != SC_OK)
             return st;

@@ -23,12 +23,13 @@ typedef struct sc_scene_object {
     int prepare_count;
     unsigned revision;
     sc_box3 bounds;
-    sc_model *model;         /* models: faces in world space (applied), Bézier patches extracted */
-    float *file_colors;      /* models: 4 per face, the file's colour and has_color */
-    sc_mesh mesh;            /* meshes: world positions */
-    float *file_positions;   /* meshes: as read */
-    sc_volume_model *volume; /* volumes: patch geometry in world space */
-    sc_volume_cells *cells;  /* volumes, prepared: cells, faces, hulls of the field */
+    sc_model *model;            /* models: faces in world space (applied), Bézier patches extracted */
+    float *file_colors;         /* models: 4 per face, the file's colour and has_color */
+    sc_mesh mesh;               /* meshes: world positions */
+    float *file_positions;      /* meshes: as read */
+    sc_material *file_material; /* meshes: the file's base-colour texture (material_texture.h), or NULL */
+    sc_volume_model *volume;    /* volumes: patch geometry in world space */
+    sc_volume_cells *cells;     /* volumes, prepared: cells, faces, hulls of the field */
     sc_volume_faces *faces;
     sc_volume_hull *hulls;
 } sc_scene_object;
