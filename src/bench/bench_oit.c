@@ -149,40 +149,44 @@ static void write_svg(const char *path, const sweep *sw, const char *strategy, i
     fclose(f);
 }
 
-/* §5.6's opaque-only overhead: the glass gallery with every pane opaque, drawn (a) with a
- * material that forces alpha to 1.0 — it assigns sc_alpha, so the A-buffer path is compiled in
- * and the frame clears, resolves and walks the A-buffer — and (b) with the constant material,
- * whose programs have no A-buffer path and whose frame skips the A-buffer. Whole-frame GPU time,
- * median of the frames, alternating a and b three times to spread the machine's load. */
+/* §5.6's opaque-only overhead: a scene with every surface opaque, drawn (a) with a material that
+ * forces alpha to 1.0 — it assigns sc_alpha, so the A-buffer path is compiled in and the frame
+ * clears, resolves and walks the A-buffer — and (b) with the constant material, whose programs
+ * have no A-buffer path and whose frame skips the A-buffer. Whole-frame GPU time, median of the
+ * frames, a and b alternated three times to spread the machine's load. Two scenes: the glass
+ * gallery with opaque panes (little geometry: the per-pixel costs show) and the hairball with
+ * opaque tubes (geometry-bound). */
 static sc_status opaque_overhead(sc_gpu_context *gpu, const sc_bench_oit_desc *a, FILE *out, FILE *log,
                                  sc_error *err)
 {
     sc_material *forced = NULL;
     sc_status st = sc_material_parse("{\"name\": \"alpha_forced\", \"visibility\": [\"sc_alpha *= 1.0;\"]}",
                                      "bench-oit-forced-alpha", NULL, &forced, err);
-    sc_stress_scene s = {0};
     if (st == SC_OK)
-        st = sc_stress_gallery(&s, 8, 1.0f, a->size, a->size, err);
-    double ms[2][3] = {{0}};
-    unsigned stored[2] = {0};
-    for (int round = 0; st == SC_OK && round < 3; ++round)
-        for (int k = 0; st == SC_OK && k < 2; ++k) {
-            s.program = k == 0 ? forced : NULL;
-            oit_times r = {0};
-            st = measure(gpu, &s, SC_ABUFFER_INSERT_CRITICAL_SECTION, 0.98f, a->size, a->frames, &r, err);
-            ms[k][round] = r.total, stored[k] = r.stored;
-        }
-    if (st == SC_OK) {
-        const double forced_ms = sc_bench_median(ms[0], 3), out_ms = sc_bench_median(ms[1], 3);
         emit(out, log,
-             "\nOpaque-only overhead (§5.6), gallery with opaque panes, %zu triangles, PreSortCS, whole "
-             "frame:\n\n| variant | frame ms | A-buffer nodes |\n|---|---|---|\n| alpha forced 1.0 (A-buffer "
-             "path compiled in) | %.2f | %u |\n| compiled out (frame skips the A-buffer) | %.2f | %u |\n| "
-             "overhead | %+.1f %% | |\n",
-             sc_stress_scene_triangles(&s), forced_ms, stored[0], out_ms, stored[1],
-             out_ms > 0 ? 100.0 * (forced_ms / out_ms - 1.0) : 0.0);
+             "\nOpaque-only overhead (§5.6), PreSortCS, whole frame (median of 3 alternating runs):\n\n| "
+             "scene | "
+             "triangles | alpha forced 1.0 (A-buffer path compiled in) ms | compiled out (frame skips the "
+             "A-buffer) ms | overhead |\n|---|---|---|---|---|\n");
+    for (int scene = 0; st == SC_OK && scene < 2; ++scene) {
+        sc_stress_scene s = {0};
+        st = scene == 0 ? sc_stress_gallery(&s, 8, 1.0f, a->size, a->size, err)
+                        : sc_stress_hairball(&s, a->tubes, 1.0f, 1, a->size, a->size, err);
+        double ms[2][3] = {{0}};
+        for (int round = 0; st == SC_OK && round < 3; ++round)
+            for (int k = 0; st == SC_OK && k < 2; ++k) {
+                s.program = k == 0 ? forced : NULL;
+                oit_times r = {0};
+                st = measure(gpu, &s, SC_ABUFFER_INSERT_CRITICAL_SECTION, 0.98f, a->size, a->frames, &r, err);
+                ms[k][round] = r.total;
+            }
+        if (st == SC_OK) {
+            const double forced_ms = sc_bench_median(ms[0], 3), out_ms = sc_bench_median(ms[1], 3);
+            emit(out, log, "| %s | %zu | %.2f | %.2f | %+.1f %% |\n", s.name, sc_stress_scene_triangles(&s),
+                 forced_ms, out_ms, out_ms > 0 ? 100.0 * (forced_ms / out_ms - 1.0) : 0.0);
+        }
+        sc_stress_scene_free(&s);
     }
-    sc_stress_scene_free(&s);
     sc_material_destroy(forced);
     return st;
 }
