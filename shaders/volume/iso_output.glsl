@@ -18,7 +18,8 @@ layout(rg32f, binding = 5) uniform image2D gb_uv;
 
 uniform float u_roughness, u_metalness;
 uniform int u_object_id;
-uniform vec2 u_eye_per_depth; // eye-space x, y per unit of depth at the image corner (1, 1) in NDC
+uniform vec2 u_eye_per_depth; // eye-space x, y at the image corner (1, 1) in NDC: per unit of depth,
+uniform int u_eye_orthographic; // or, when this is 1, at every depth
 
 #include "common/material_interface.glsl"
 #include "common/interface_record.glsl"
@@ -49,7 +50,7 @@ bool iso_shade(ivec2 px, float depth, vec3 normal, float colour, float alpha, in
 {
     sc_pixel = vec2(px) + 0.5;
     vec2 ndc = 2.0 * sc_pixel / sc_material_viewport - 1.0;
-    sc_position = vec3(ndc * u_eye_per_depth * depth, -depth);
+    sc_position = vec3(ndc * u_eye_per_depth * (u_eye_orthographic != 0 ? 1.0 : depth), -depth);
     sc_normal = normal;
     sc_albedo = iso_transfer(colour);
     sc_roughness = u_roughness;
