@@ -9,6 +9,7 @@
 #include "io/text_file.h"
 #include "io/vtu.h"
 #include "math/affine.h"
+#include "render/material/material_texture.h"
 #include "splinecast/sc_model.h"
 
 #include <stdio.h>
@@ -31,6 +32,8 @@ struct sc_scene {
     int n_objects, cap_objects;
     material *materials;
     int n_materials;
+    sc_material **owned; /* programmable materials the scene file loaded */
+    int n_owned;
     light lights[SC_SCENE_MAX_LIGHTS];
     int n_lights;
     float ambient;
@@ -71,6 +74,7 @@ static void free_object(sc_scene_object *o)
     sc_volume_model_destroy(o->volume);
     sc_model_destroy(o->model);
     sc_mesh_free(&o->mesh);
+    sc_material_destroy(o->file_material);
     free(o->file_positions);
     free(o->file_colors);
     free(o->file);
@@ -86,7 +90,22 @@ void sc_scene_destroy(sc_scene *s)
         free_object(&s->objects[i]);
     free(s->objects);
     free(s->materials);
+    for (int i = 0; i < s->n_owned; ++i)
+        sc_material_destroy(s->owned[i]);
+    free(s->owned);
     free(s);
+}
+
+sc_status sc_scene_own_material(sc_scene *s, sc_material *m, sc_error *err)
+{
+    sc_material **grown = realloc(s->owned, (size_t)(s->n_owned + 1) * sizeof *grown);
+    if (!grown) {
+        sc_material_destroy(m);
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a material");
+    }
+    s->owned = grown;
+    s->owned[s->n_owned++] = m;
+    return SC_OK;
 }
 
 sc_scene_object *sc_scene_object_list(sc_scene *s, int *n)
@@ -189,6 +208,15 @@ static sc_status import(sc_scene_object *o, sc_error *err)
         sc_status st = sc_mesh_import_file(f, &im, err);
         if (st == SC_OK)
             st = sc_mesh_import_merge(&im, &o->mesh, err);
+        /* The merged mesh draws one material: the first part's texture, relative to the file. */
+        if (st == SC_OK && im.count && im.parts[0].base_color_texture[0] && o->mesh.uvs) {
+            const char *tex = im.parts[0].base_color_texture, *slash = strrchr(f, '/');
+            char path[2048];
+            snprintf(path, sizeof path, "%.*s%s", tex[0] == '/' || !slash ? 0 : (int)(slash - f + 1), f, tex);
+            st = sc_material_texture_create(path, im.parts[0].base_color, &o->file_material, err);
+            if (st != SC_OK)
+                sc_error_prefix(err, "%s: ", f);
+        }
         sc_mesh_import_free(&im);
         if (st != SC_OK)
             return st;
@@ -280,6 +308,8 @@ static void apply_material(const sc_scene *s, sc_scene_object *o)
     if (o->kind != SC_OBJECT_MODEL)
         return;
     const sc_material_desc *m = sc_scene_material(s, o->desc.material);
+    if (m && m->program && !m->color[0] && !m->color[1] && !m->color[2])
+        m = NULL; /* the programmable material starts from the file's colours */
     for (int i = 0; i < o->model->n_faces; ++i) {
         sc_face *f = &o->model->faces[i];
         memcpy(f->color, m ? m->color : o->file_colors + 4 * i, 3 * sizeof(float));
@@ -509,6 +539,15 @@ sc_status sc_scene_update_material(sc_scene *s, sc_material_id id, const sc_mate
         }
     return st == SC_OK ? sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "no material %u in the scene", id)
                        : st;
+}
+
+sc_status sc_scene_material_desc(const sc_scene *s, sc_material_id id, sc_material_desc *out, sc_error *err)
+{
+    const sc_material_desc *d = sc_scene_material(s, id);
+    if (!d || !out)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "no material %u in the scene", id);
+    *out = *d;
+    return SC_OK;
 }
 
 sc_status sc_scene_add_light(sc_scene *s, const sc_light_desc *d, sc_light_id *id, sc_error *err)

@@ -23,12 +23,13 @@ typedef struct sc_scene_object {
     int prepare_count;
     unsigned revision;
     sc_box3 bounds;
-    sc_model *model;         /* models: faces in world space (applied), Bézier patches extracted */
-    float *file_colors;      /* models: 4 per face, the file's colour and has_color */
-    sc_mesh mesh;            /* meshes: world positions */
-    float *file_positions;   /* meshes: as read */
-    sc_volume_model *volume; /* volumes: patch geometry in world space */
-    sc_volume_cells *cells;  /* volumes, prepared: cells, faces, hulls of the field */
+    sc_model *model;            /* models: faces in world space (applied), Bézier patches extracted */
+    float *file_colors;         /* models: 4 per face, the file's colour and has_color */
+    sc_mesh mesh;               /* meshes: world positions */
+    float *file_positions;      /* meshes: as read */
+    sc_material *file_material; /* meshes: the file's base-colour texture (material_texture.h), or NULL */
+    sc_volume_model *volume;    /* volumes: patch geometry in world space */
+    sc_volume_cells *cells;     /* volumes, prepared: cells, faces, hulls of the field */
     sc_volume_faces *faces;
     sc_volume_hull *hulls;
 } sc_scene_object;
@@ -38,6 +39,9 @@ sc_scene_object *sc_scene_object_list(sc_scene *scene, int *n);
 sc_scene_object *sc_scene_object_find(sc_scene *scene, sc_object_id id);
 /* The material an object refers to, or NULL (its own colours). */
 const sc_material_desc *sc_scene_material(const sc_scene *scene, sc_material_id id);
+/* Makes the scene destroy m with itself (materials loaded from a scene file); on failure m is
+ * destroyed at once. */
+sc_status sc_scene_own_material(sc_scene *scene, sc_material *m, sc_error *err);
 /* The lights as the compositor's rig for this camera (the default rig when there are none). */
 sc_light_rig sc_scene_light_rig(const sc_scene *scene, const sc_camera *camera);
 /* Counts revisions of lights and ambient, so that renderers know when the rig changed. */

@@ -6,6 +6,7 @@
 #include "gpu/gl_error.h"
 #include "gpu/shader_lib.h"
 #include "gpu/timer.h"
+#include "render/material/material_splice.h"
 #include "render/surface/estimate.h"
 #include "render/surface/patch_buffer.h"
 #include "trim/coverage.h"
@@ -47,8 +48,12 @@ struct sc_surface_renderer {
     sc_gpu_texture coverage;
     GLuint estimate_program, vao;
     GLuint tess_program[SC_SURFACE_BINS]; /* per bin, compiled when the bin is first drawn */
-    sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT + 4];
+    sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT + 4 + SC_MATERIAL_DEFINE_COUNT];
     char define_values[4][8];
+    sc_material_splice splice; /* the object's material, spliced into every bin's program */
+    sc_material_gpu material;
+    bool transparent;           /* tessellation programs compiled with the A-buffer path */
+    sc_program_cache *programs; /* the tessellation programs come from the frame's cache */
     sc_gpu_timer *timer;
 };
 
@@ -65,7 +70,9 @@ void sc_surface_renderer_destroy(sc_surface_renderer *r)
         glDeleteProgram(r->estimate_program);
     for (int b = 0; b < SC_SURFACE_BINS; ++b)
         if (r->tess_program[b])
-            glDeleteProgram(r->tess_program[b]);
+            sc_program_cache_release(r->programs, r->tess_program[b]);
+    sc_material_splice_free(&r->splice);
+    sc_material_gpu_destroy(&r->material);
     if (r->vao)
         glDeleteVertexArrays(1, &r->vao);
     sc_gpu_timer_destroy(r->timer);
@@ -75,6 +82,11 @@ void sc_surface_renderer_destroy(sc_surface_renderer *r)
 const sc_surface_stats *sc_surface_renderer_stats(const sc_surface_renderer *r)
 {
     return &r->stats;
+}
+
+bool sc_surface_renderer_transparent(const sc_surface_renderer *r)
+{
+    return r->transparent;
 }
 
 void sc_surface_renderer_origin(const sc_surface_renderer *r, double origin[3])
@@ -154,6 +166,15 @@ static sc_status compile(sc_surface_renderer *r, const sc_frame *frame, sc_error
     r->defines[SC_ABUFFER_DEFINE_COUNT] = (sc_shader_define){"SC_TRIM_METHOD", r->define_values[0]};
     r->defines[SC_ABUFFER_DEFINE_COUNT + 1] = (sc_shader_define){"SC_AA_MODE", r->define_values[1]};
     r->defines[SC_ABUFFER_DEFINE_COUNT + 2] = (sc_shader_define){"SC_AA_SAMPLES", r->define_values[2]};
+    /* Coverage and supersampled trimming make partially covered fragments of any material. */
+    sc_status st = sc_material_splice_build(
+        &(sc_material_splice_desc){.program = r->desc.program, .renderer_transparent = aa_mode(r) != 0},
+        &r->splice, err);
+    if (st != SC_OK)
+        return st;
+    memcpy(r->defines + SC_ABUFFER_DEFINE_COUNT + 4, r->splice.defines, sizeof r->splice.defines);
+    r->transparent = r->splice.transparent;
+    r->programs = sc_frame_program_cache(frame);
     return sc_shader_program_create(&(sc_program_desc){.compute = "surface/estimate.comp.glsl"},
                                     &r->estimate_program, err);
 }
@@ -166,15 +187,17 @@ static sc_status bin_program(sc_surface_renderer *r, unsigned b, sc_error *err)
         return SC_OK;
     snprintf(r->define_values[3], sizeof r->define_values[3], "%u", b & 1u);
     r->defines[SC_ABUFFER_DEFINE_COUNT + 3] = (sc_shader_define){"SC_TRIMMED", r->define_values[3]};
-    return sc_shader_program_create(
-        &(sc_program_desc){.vertex = "surface/surface.vert.glsl",
-                           .tess_control = "surface/surface.tesc.glsl",
-                           .tess_eval = "surface/surface.tese.glsl",
-                           /* coverage AA: one-pixel fins along silhouettes (surface.geom.glsl) */
-                           .geometry = (b & 2u) ? "surface/surface.geom.glsl" : NULL,
-                           .fragment = "surface/surface.frag.glsl",
-                           .compose = {.defines = r->defines, .define_count = SC_ABUFFER_DEFINE_COUNT + 4}},
-        &r->tess_program[b], err);
+    sc_program_desc pd = {
+        .vertex = "surface/surface.vert.glsl",
+        .tess_control = "surface/surface.tesc.glsl",
+        .tess_eval = "surface/surface.tese.glsl",
+        /* coverage AA: one-pixel fins along silhouettes (surface.geom.glsl) */
+        .geometry = (b & 2u) ? "surface/surface.geom.glsl" : NULL,
+        .fragment = "surface/surface.frag.glsl",
+        .compose = {.defines = r->defines,
+                    .define_count = SC_ABUFFER_DEFINE_COUNT + 4 + SC_MATERIAL_DEFINE_COUNT}};
+    sc_material_splice_compose(&r->splice, &pd.compose);
+    return sc_program_cache_get(r->programs, &pd, &r->tess_program[b], err);
 }
 
 sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *model,
@@ -342,8 +365,10 @@ sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_err
     if (r->n_patches == 0)
         return SC_OK;
     const sc_gbuffer *gb = sc_frame_gbuffer(frame);
-    float mv[16], mvp[16]; /* double-precision composition with the recentring offset */
-    sc_camera_gl_matrices(sc_frame_camera(frame), r->origin, mv, mvp);
+    const sc_camera *cam = sc_frame_camera(frame);
+    float mv[16], mvp[16], projection[16]; /* double-precision composition with the recentring offset */
+    sc_camera_gl_matrices(cam, r->origin, mv, mvp);
+    sc_camera_gl_projection(cam, projection);
     uint32_t drawn[SC_SURFACE_BINS] = {0};
     sc_gpu_timer_begin(r->timer, 0);
     sc_status st = estimate(r, mvp, gb->width, gb->height, drawn, err);
@@ -378,6 +403,10 @@ sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_err
         glUseProgram(p);
         glUniformMatrix4fv(glGetUniformLocation(p, "u_mvp"), 1, GL_FALSE, mvp);
         glUniformMatrix4fv(glGetUniformLocation(p, "u_model_view"), 1, GL_FALSE, mv);
+        glUniformMatrix4fv(glGetUniformLocation(p, "u_projection"), 1, GL_FALSE, projection);
+        if ((st = sc_material_gpu_bind(&r->material, r->desc.program, p, cam, gb->width, gb->height, err)) !=
+            SC_OK)
+            return st;
         glUniform1i(glGetUniformLocation(p, "u_coverage_table"), COVERAGE_UNIT);
         glUniform1i(glGetUniformLocation(p, "u_object_id"), r->desc.object_id);
         glUniform2f(glGetUniformLocation(p, "u_viewport"), (float)gb->width, (float)gb->height);
