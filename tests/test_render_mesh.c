@@ -12,6 +12,7 @@
  *    active resources, thesis §5.6), a transparent one with it, for every strategy;
  *  - a real STL model (imported through assimp) renders without GL errors at depths inside its bounding
  * sphere. */
+#include "support/eye_camera.h"
 #include "support/test_gpu.h"
 #include "support/test_util.h"
 
@@ -36,30 +37,6 @@ static void quad(sc_mesh *m, const float corners[12])
     memcpy(m->indices, idx, sizeof idx);
 }
 
-/* Camera at the origin looking down -z: eye space = world space. */
-static sc_camera eye_camera(int w, int h)
-{
-    return (sc_camera){.eye = sc_v3(0, 0, 0),
-                       .target = sc_v3(0, 0, -1),
-                       .up = sc_v3(0, 1, 0),
-                       .fov_y_deg = 60,
-                       .near_plane = 0.1,
-                       .far_plane = 100,
-                       .width = w,
-                       .height = h};
-}
-
-/* tan(30 degrees): half the vertical field of view of eye_camera. */
-static const double TAN_HALF_FOV = 0.57735026918962576;
-
-/* Eye-space direction (z = -1) of the ray through the centre of pixel (x, y), GL row order
- * (y = 0 at the bottom), for a camera like eye_camera. */
-static sc_vec3 pixel_ray(int x, int y, int w, int h)
-{
-    double nx = 2.0 * (x + 0.5) / w - 1.0, ny = 2.0 * (y + 0.5) / h - 1.0;
-    return sc_v3(nx * TAN_HALF_FOV * w / h, ny * TAN_HALF_FOV, -1.0);
-}
-
 typedef struct scene {
     sc_frame *frame;
     sc_mesh meshes[4];
@@ -73,11 +50,11 @@ static void scene_begin(scene *s, sc_gpu_context *gpu, const sc_frame_desc *desc
     sc_error err = {0};
     if (sc_frame_create(gpu, desc, &s->frame, &err) != SC_OK)
         fail_msg("frame: %s", err.message);
-    sc_camera cam = eye_camera(desc->width, desc->height);
+    sc_camera cam = sc_test_eye_camera(desc->width, desc->height);
     sc_frame_set_camera(s->frame, &cam);
 }
 
-static void scene_add(scene *s, const float corners[12], sc_material mat, int object_id)
+static void scene_add(scene *s, const float corners[12], sc_constant_material mat, int object_id)
 {
     sc_error err = {0};
     quad(&s->meshes[s->count], corners);
@@ -108,9 +85,9 @@ static void scene_end(scene *s)
     sc_frame_destroy(s->frame);
 }
 
-static sc_material flat(float r, float g, float b, float a)
+static sc_constant_material flat(float r, float g, float b, float a)
 {
-    return (sc_material){{r, g, b}, a, 0.5f, 0.0f};
+    return (sc_constant_material){{r, g, b}, a, 0.5f, 0.0f};
 }
 
 /* Plane z = -2.5 + 0.5 x (a tilted quad): every covered pixel's depth is the ray parameter
@@ -149,7 +126,7 @@ static void test_gbuffer_depth_and_normal(void **state)
             if (ids[2 * i] != 3)
                 continue;
             ++covered;
-            sc_vec3 d = pixel_ray(x, y, W, H);
+            sc_vec3 d = sc_test_pixel_ray(x, y, W, H);
             double t = 2.5 / (1.0 + 0.5 * d.x);
             worst_depth = fmax(worst_depth, fabs(depth[i] - t));
             worst_normal =
@@ -221,8 +198,8 @@ static void test_face_ids(void **state)
     double px[4][2];
     for (int k = 0; k < 4; ++k) {
         double z = -q[3 * k + 2];
-        px[k][0] = (q[3 * k] / (z * TAN_HALF_FOV) + 1) * 0.5 * W;
-        px[k][1] = (q[3 * k + 1] / (z * TAN_HALF_FOV) + 1) * 0.5 * H;
+        px[k][0] = (q[3 * k] / (z * SC_TEST_TAN_HALF_FOV) + 1) * 0.5 * W;
+        px[k][1] = (q[3 * k + 1] / (z * SC_TEST_TAN_HALF_FOV) + 1) * 0.5 * H;
     }
     int counted[2] = {0, 0};
     for (int y = 0; y < H; ++y)
@@ -416,7 +393,7 @@ static void test_vertex_normals_interpolated(void **state)
         if (ids[2 * i] != 4)
             continue;
         /* Eye x of the pixel centre on the plane z = -2, and the interpolated normal there. */
-        double ex = (2.0 * (x + 0.5) / W - 1.0) * TAN_HALF_FOV * 2.0, nx = 0.6 * ex, nz = 0.8;
+        double ex = (2.0 * (x + 0.5) / W - 1.0) * SC_TEST_TAN_HALF_FOV * 2.0, nx = 0.6 * ex, nz = 0.8;
         sc_assert_near(normal[3 * i], nx / sqrt(nx * nx + nz * nz), 3e-3);
         ++checked;
     }
@@ -427,19 +404,6 @@ static void test_vertex_normals_interpolated(void **state)
 }
 
 /* Whether the program has an active shader-storage block of that name. */
-static bool has_ssbo(GLuint program, const char *name)
-{
-    GLint n = 0;
-    glGetProgramInterfaceiv(program, GL_SHADER_STORAGE_BLOCK, GL_ACTIVE_RESOURCES, &n);
-    for (GLint i = 0; i < n; ++i) {
-        char buf[128];
-        glGetProgramResourceName(program, GL_SHADER_STORAGE_BLOCK, (GLuint)i, sizeof buf, NULL, buf);
-        if (!strcmp(buf, name))
-            return true;
-    }
-    return false;
-}
-
 static void test_opaque_material_compiles_without_abuffer(void **state)
 {
     sc_gpu_context *gpu = sc_test_gpu(state);
@@ -455,11 +419,12 @@ static void test_opaque_material_compiles_without_abuffer(void **state)
         GLuint opaque = sc_mesh_renderer_program(s.renderers[0]),
                glass = sc_mesh_renderer_program(s.renderers[1]);
         /* The vertex-pulling buffers are there in both: the query itself works. */
-        assert_true(has_ssbo(opaque, "sc_mesh_indices") && has_ssbo(glass, "sc_mesh_indices"));
+        assert_true(sc_test_program_has_ssbo(opaque, "sc_mesh_indices") &&
+                    sc_test_program_has_ssbo(glass, "sc_mesh_indices"));
         const char *blocks[] = {"sc_abuffer_pixels", "sc_abuffer_nodes", "sc_abuffer_counters"};
         for (int b = 0; b < 3; ++b)
-            assert_false(has_ssbo(opaque, blocks[b]));
-        assert_true(has_ssbo(glass, "sc_abuffer_nodes"));
+            assert_false(sc_test_program_has_ssbo(opaque, blocks[b]));
+        assert_true(sc_test_program_has_ssbo(glass, "sc_abuffer_nodes"));
         scene_render(&s, NULL, 16, 16);
         scene_end(&s);
     }
@@ -479,7 +444,7 @@ static void test_fxaa_touches_only_edges(void **state)
         &s, gpu,
         &(sc_frame_desc){.width = W, .height = H, .no_fxaa = true, .background = {0.05f, 0.05f, 0.05f}});
     const float tri[12] = {-0.9f, -0.8f, -2.4f, 0.85f, -0.3f, -1.8f, 0.1f, 0.9f, -2.1f, 0.1f, 0.9f, -2.1f};
-    scene_add(&s, tri, (sc_material){{1.0f, 0.9f, 0.7f}, 1.0f, 0.3f, 0.5f}, 5);
+    scene_add(&s, tri, (sc_constant_material){{1.0f, 0.9f, 0.7f}, 1.0f, 0.3f, 0.5f}, 5);
     uint8_t *plain = malloc(W * H * 4), *aa = malloc(W * H * 4);
     int *ids = malloc(W * H * 8);
     scene_render(&s, plain, W, H);
@@ -530,7 +495,7 @@ static void test_lit_shading_matches_reference(void **state)
     scene s;
     scene_begin(&s, gpu, &(sc_frame_desc){.width = W, .height = H, .no_fxaa = true});
     const float tilted[12] = {-1, -1, -3, 1, -1, -2, 1, 1, -2, -1, 1, -3};
-    scene_add(&s, tilted, (sc_material){{0.8f, 0.6f, 0.2f}, 1.0f, 0.4f, 0.2f}, 4);
+    scene_add(&s, tilted, (sc_constant_material){{0.8f, 0.6f, 0.2f}, 1.0f, 0.4f, 0.2f}, 4);
     uint8_t *img = malloc(W * H * 4);
     int *ids = malloc(W * H * 8);
     scene_render(&s, img, W, H);
@@ -547,7 +512,7 @@ static void test_lit_shading_matches_reference(void **state)
                     interior = interior && ids[2 * ((y + dy) * W + x + dx)] == 4;
             if (!interior)
                 continue;
-            sc_vec3 d = pixel_ray(x, y, W, H);
+            sc_vec3 d = sc_test_pixel_ray(x, y, W, H);
             sc_vec3 p = sc_v3_scale(d, 2.5 / (1.0 + 0.5 * d.x));
             sc_vec3 c = sc_shade(&rig, p, n, sc_v3(0.8, 0.6, 0.2), 0.4, 0.2);
             const double want[3] = {c.x, c.y, c.z};

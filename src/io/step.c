@@ -28,7 +28,8 @@ typedef struct import {
     float (*rgb)[4];
     group_cache *cache;
     int n_cache, cap_cache;
-    int *done; /* per entity: shell already imported in the current group */
+    int *done; /* per entity: the group that imported the shell (a shell is imported once per group) */
+    int group; /* the group being converted, from 1 */
 } import;
 
 /* Model size before the import, for the default tolerance: the box of all cartesian points. */
@@ -105,15 +106,23 @@ static sc_status shell(import *im, int idx, int reversed, int solid, int depth, 
         l = step_params_of(r, idx, STEP_T_OPEN_SHELL);
     if (l < 0)
         return step_fail(f, idx, SC_ERR_UNSUPPORTED, "%s is not a shell", step_type_name(f, idx));
-    if (im->done[idx])
+    if (im->done[idx] == im->group)
         return SC_OK;
-    im->done[idx] = 1;
+    im->done[idx] = im->group;
     int fn, n;
     sc_status st = step_list(f, idx, l, 1, &fn, &n);
     for (int c = st == SC_OK ? f->par[fn].u.list.first : -1; st == SC_OK && c >= 0; c = f->par[c].next) {
         int fi;
-        if ((st = step_node_ref(f, idx, c, &fi)))
-            break;
+        if ((st = step_node_ref(f, idx, c, &fi))) {
+            /* A face the file does not define (an unreadable instance): skipped like one that
+             * cannot be converted. */
+            if ((im->opt && im->opt->strict) || st == SC_ERR_NOMEM)
+                break;
+            if (im->stats && im->stats->skipped_faces++ == 0 && f->err)
+                im->stats->first_skip = *f->err;
+            st = SC_OK;
+            continue;
+        }
         int rev = reversed;
         int of = step_params_of(r, fi, STEP_T_ORIENTED_FACE);
         if (of >= 0) {
@@ -130,20 +139,23 @@ static sc_status shell(import *im, int idx, int reversed, int solid, int depth, 
 }
 
 /* A representation item that carries faces; other items (placements, curves) add none. */
-static sc_status item(import *im, int idx, sc_model *m)
+static sc_status item(import *im, int idx, int depth, sc_model *m)
 {
     step_reader *r = im->r;
     step_file *f = r->f;
     int l;
     sc_status st = SC_OK;
+    /* BREP_WITH_VOIDS is a MANIFOLD_SOLID_BREP subtype: as a simple instance it carries the
+     * supertype's (name, outer) before its voids; in a complex instance its own part holds
+     * only the voids. */
+    int vl = step_params_of(r, idx, STEP_T_BREP_WITH_VOIDS),
+        simple_voids = vl >= 0 && f->ent[idx].n_parts == 1;
     if ((l = step_params_of(r, idx, STEP_T_MANIFOLD_SOLID_BREP)) >= 0 ||
-        (l = step_params_of(r, idx, STEP_T_FACETED_BREP)) >= 0) {
-        int sh;
+        (l = step_params_of(r, idx, STEP_T_FACETED_BREP)) >= 0 || (simple_voids && (l = vl) >= 0)) {
+        int sh, vn, nv;
         if ((st = step_ref(f, idx, l, 1, 0, &sh)) == SC_OK)
             st = shell(im, sh, 0, idx, 0, m);
-        int vl = step_params_of(r, idx, STEP_T_BREP_WITH_VOIDS), vn, nv;
-        if (st == SC_OK && vl >= 0 &&
-            (st = step_list(f, idx, vl, f->ent[idx].n_parts == 1 ? 2 : 0, &vn, &nv)) == SC_OK)
+        if (st == SC_OK && vl >= 0 && (st = step_list(f, idx, vl, simple_voids ? 2 : 0, &vn, &nv)) == SC_OK)
             for (int c = f->par[vn].u.list.first; st == SC_OK && c >= 0; c = f->par[c].next) {
                 int v;
                 if ((st = step_node_ref(f, idx, c, &v)) == SC_OK)
@@ -163,6 +175,30 @@ static sc_status item(import *im, int idx, sc_model *m)
         st = shell(im, idx, 0, -1, 0, m);
     } else if (step_has(r, idx, STEP_T_ADVANCED_FACE) || step_has(r, idx, STEP_T_FACE_SURFACE)) {
         st = face(im, idx, 0, -1, -1, m);
+    } else if (step_has(r, idx, STEP_T_CURVE_BOUNDED_SURFACE)) {
+        /* Surface models list a bounded surface both as an item and in a GEOMETRIC_SET: once. */
+        if (im->done[idx] != im->group) {
+            im->done[idx] = im->group;
+            st = face(im, idx, 0, -1, -1, m);
+        }
+    } else if ((l = step_params_of(r, idx, STEP_T_GEOMETRIC_SET)) >= 0 ||
+               (l = step_params_of(r, idx, STEP_T_GEOMETRIC_CURVE_SET)) >= 0) {
+        /* GEOMETRIC_SET(name, elements): its surfaces (points and curves add no face). */
+        int en, n;
+        if (depth > 4)
+            return step_fail(f, idx, SC_ERR_PARSE, "geometric sets nested too deep");
+        if ((st = step_list(f, idx, l, 1, &en, &n)) == SC_OK)
+            for (int c = f->par[en].u.list.first; st == SC_OK && c >= 0; c = f->par[c].next) {
+                int e;
+                if (f->par[c].kind != STEP_P_REF || (e = step_find(f, f->par[c].u.i)) < 0)
+                    continue;
+                /* A bare B-spline surface in a set is a face over its domain (as OCCT reads it). */
+                if (step_is_bspline_surface(r, e) && im->done[e] != im->group) {
+                    im->done[e] = im->group;
+                    st = face(im, e, 0, -1, -1, m);
+                } else
+                    st = item(im, e, depth + 1, m);
+            }
     }
     return st;
 }
@@ -181,6 +217,7 @@ static sc_status group_faces(import *im, const int *reps, int n_reps, const sc_m
         return sc_error_set(f->err, SC_ERR_NOMEM, f->path, 0, -1, "out of memory");
     im->cap_cache = (int)cap;
     group_cache *g = &im->cache[im->n_cache++];
+    im->group++;
     g->key = reps[0];
     sc_model_init(&g->faces);
     sc_status st = SC_OK;
@@ -191,7 +228,7 @@ static sc_status group_faces(import *im, const int *reps, int n_reps, const sc_m
                 continue;
             int it = step_find(f, f->par[c].u.i);
             if (it >= 0)
-                st = item(im, it, &g->faces);
+                st = item(im, it, 0, &g->faces);
         }
     }
     *out = &g->faces;
@@ -249,7 +286,18 @@ sc_status sc_step_read(const char *path, const sc_step_options *opt, sc_model *o
 #define STEP_TYPE_NAME(name) r.t[STEP_T_##name] = step_name_index(&f, #name);
     STEP_TYPES(STEP_TYPE_NAME)
 #undef STEP_TYPE_NAME
-    sc_step_stats stats = {.entities = f.n_ent, .duplicate_ids = f.n_duplicates};
+    sc_step_stats stats = {.entities = f.n_ent,
+                           .duplicate_ids = f.n_duplicates,
+                           .skipped_instances = f.n_bad,
+                           .first_bad_instance = f.first_bad};
+    if (f.n_bad > 0 && opt && opt->strict) {
+        /* Strict: an unreadable instance fails the import. */
+        sc_status bad = f.first_bad.status ? f.first_bad.status : SC_ERR_PARSE;
+        if (err)
+            *err = f.first_bad;
+        step_file_close(&f);
+        return bad;
+    }
     step_units(&r, &out->unit_mm);
     double size = estimate_size(&r);
     r.tol = opt && opt->trim_tolerance > 0 ? opt->trim_tolerance : 1e-6 * (size > 0 ? size : 1.0);
@@ -265,16 +313,23 @@ import im = {.r = & r, .opt = opt, .stats = & stats, .out = out };
         st = step_assembly_walk(&r, visit, &im, &roots);
     if (st == SC_OK && out->n_faces == 0 && stats.skipped_faces == 0) {
         /* No representation holds faces: the solids and shell models themselves. */
+        im.group++;
         for (int i = 0; st == SC_OK && i < f.n_ent; ++i)
-            if (step_has(&r, i, STEP_T_MANIFOLD_SOLID_BREP) ||
+            if (step_has(&r, i, STEP_T_MANIFOLD_SOLID_BREP) || step_has(&r, i, STEP_T_BREP_WITH_VOIDS) ||
                 step_has(&r, i, STEP_T_SHELL_BASED_SURFACE_MODEL) || step_has(&r, i, STEP_T_FACETED_BREP))
-                st = item(&im, i, out);
+                st = item(&im, i, 0, out);
     }
     for (int i = 0; i < im.n_cache; ++i)
         sc_model_free(&im.cache[i].faces);
     free(im.cache);
     free(im.rgb);
     free(im.done);
+    /* Nothing imported and instances unreadable: the file failed to parse, for the first. */
+    if (st == SC_OK && out->n_faces == 0 && stats.skipped_faces == 0 && stats.skipped_instances > 0) {
+        st = f.first_bad.status ? f.first_bad.status : SC_ERR_PARSE;
+        if (err)
+            *err = f.first_bad;
+    }
     /* Nothing imported although faces were there: the import failed, for the first reason. */
     if (st == SC_OK && out->n_faces == 0 && stats.skipped_faces > 0) {
         st = stats.first_skip.status;
@@ -284,6 +339,8 @@ import im = {.r = & r, .opt = opt, .stats = & stats, .out = out };
     stats.faces = out->n_faces;
     stats.bridged_gaps = r.n_bridged;
     stats.loosened_fits = r.loosened_fits;
+    stats.file_pcurves = r.file_pcurves;
+    stats.projected_pcurves = r.projected_pcurves;
     if (opt && opt->stats)
         *opt->stats = stats;
     step_file_close(&f);

@@ -108,12 +108,19 @@
     X(REPRESENTATION_MAP)                                                                                    \
     X(PRODUCT_DEFINITION_SHAPE)                                                                              \
     X(PRODUCT_DEFINITION)                                                                                    \
+    X(PRODUCT_DEFINITION_WITH_ASSOCIATED_DOCUMENTS)                                                          \
     X(PRODUCT_DEFINITION_FORMATION)                                                                          \
     X(PRODUCT_DEFINITION_FORMATION_WITH_SPECIFIED_SOURCE)                                                    \
     X(PRODUCT)                                                                                               \
     X(NEXT_ASSEMBLY_USAGE_OCCURRENCE)                                                                        \
     X(REPRESENTATION)                                                                                        \
-    X(GEOMETRICALLY_BOUNDED_SURFACE_SHAPE_REPRESENTATION)
+    X(GEOMETRICALLY_BOUNDED_SURFACE_SHAPE_REPRESENTATION)                                                    \
+    X(GEOMETRIC_SET)                                                                                         \
+    X(GEOMETRIC_CURVE_SET)                                                                                   \
+    X(CURVE_BOUNDED_SURFACE)                                                                                 \
+    X(BOUNDARY_CURVE)                                                                                        \
+    X(OUTER_BOUNDARY_CURVE)                                                                                  \
+    X(COMPOSITE_CURVE_ON_SURFACE)
 /* clang-format on */
 
 #define STEP_TYPE_ENUM(name) STEP_T_##name,
@@ -129,6 +136,7 @@ typedef struct step_reader {
     double tol;         /* model-space trim tolerance */
     double angle_scale; /* radians per plane-angle unit of the file */
     int n_bridged, loosened_fits;
+    int file_pcurves, projected_pcurves; /* edge uses trimmed by the file's PCURVE / by projection */
 } step_reader;
 
 /* Whether entity idx has a part of type t (a simple instance of it or a complex one with it). */
@@ -150,18 +158,44 @@ sc_status step_placement(step_reader *r, int idx, double o[3], double x[3], doub
 sc_status step_curve(step_reader *r, int idx, int depth, const double *p0, const double *p1, int sense,
                      step_curves *out);
 
+/* How a STEP surface's own parameters (the ones its PCURVEs use, ISO 10303-42 §4.4.4) map to
+ * those of its NURBS. Per direction either the same (B-splines; the height along a cylinder's
+ * or cone's axis) or an angle: the file's value times `scale` (the plane-angle unit) in
+ * radians, laid on sc_nurbs_arc segments of `step` radians from `a0` (a NURBS circle is not
+ * parametrised by angle inside a segment; step_uv_map_apply inverts that exactly). */
+typedef struct step_uv_map {
+    int arc[2];
+    double a0[2], step[2], scale[2];
+    double period[2]; /* of the file's parameter (0: not periodic) */
+} step_uv_map;
+
+/* NURBS parameters of the file's (u, v); an angle outside the arc's range continues
+ * periodically (u + one turn maps to u's image + one period), so curves stay continuous. */
+void step_uv_map_apply(const step_uv_map *m, const double file_uv[2], double uv[2]);
+
+/* Parameter of the point of model-space curve c nearest to p (dense samples refined by a
+ * golden-section search); dist gets the distance. */
+double step_closest_param(const sc_nurbs_curve *c, const double p[3], double *dist);
+
 /* The parameter-space pieces of 2D curve idx (a PCURVE's curve: LINE, B-spline, POLYLINE) on
- * NURBS surface s, cut at the model-space vertices p0, p1 like step_curve (found through s).
- * SC_ERR_INVALID when the curve misses a vertex by more than 100 x the tolerance. */
-sc_status step_pcurve(step_reader *r, int idx, const sc_nurbs_surface *s, const double *p0, const double *p1,
-                      int sense, step_curves *out);
+ * NURBS surface s, whose parameters are the file's mapped by map, cut at the model-space
+ * vertices p0, p1 like step_curve (found through s) and mapped into s's parameters (exactly for
+ * lines along a parameter direction, else fitted within tol_uv). A line in a periodic
+ * direction is cut to at most one turn. SC_ERR_INVALID when the curve misses a vertex by more
+ * than 100 x the tolerance or the mapped curve cannot be fitted. */
+sc_status step_pcurve(step_reader *r, int idx, const sc_nurbs_surface *s, const step_uv_map *map,
+                      double tol_uv, const double *p0, const double *p1, int sense, step_curves *out);
 
 /* A surface converted: a plane frame (the patch is made later over the face's loops) or a
- * NURBS surface parametrised like the STEP surface's normal: dS/du x dS/dv is STEP's normal. */
+ * NURBS surface parametrised like the STEP surface's normal: dS/du x dS/dv is STEP's normal.
+ * file_uv: the file's parameter curves apply to s through map (B-splines, cylinders, cones,
+ * spheres, tori); elsewhere trim curves are projected. */
 typedef struct step_surface {
     int plane;
     double origin[3], ex[3], ey[3];
     sc_nurbs_surface s;
+    int file_uv;
+    step_uv_map map;
 } step_surface;
 
 /* Converts surface idx. Unbounded analytic surfaces (cylinders, cones, extrusions) are cut to
@@ -192,7 +226,16 @@ int step_rep_items(step_reader *r, int rep, int *count);
 
 /* --- topology (step_topology.c) --------------------------------------------------------- */
 
-/* Converts face idx (ADVANCED_FACE, FACE_SURFACE) into *face (its own coordinates). */
+/* Carries parameter curves out->c[first..] in a surface's own parameters into its NURBS's
+ * (step_pcurve does this for edges; exact for lines along a parameter, else fitted). */
+sc_status step_map_pieces(step_reader *r, int idx, const step_uv_map *map, double tol_uv, step_curves *out,
+                          int first);
+
+/* Whether idx is a B-spline surface (a bounded one: of any B-spline subtype). */
+int step_is_bspline_surface(const step_reader *r, int idx);
+
+/* Converts face idx (ADVANCED_FACE, FACE_SURFACE, CURVE_BOUNDED_SURFACE, or a bare B-spline
+ * surface, whose domain is the face) into *face (its own coordinates). */
 sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face);
 
 #endif
