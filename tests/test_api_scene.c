@@ -9,7 +9,11 @@
  *    re-prepare nothing else; a translation moves the bounds by exactly its offset;
  *  - a new isovalue is not even re-uploaded: the renderer's sidecar counts one GPU build of the
  *    volume (the part, moved, is built again), and the field under the beam's pixels is the new
- *    isovalue. */
+ *    isovalue;
+ *  - a scene created after the renderer's last scene was destroyed gets its own GPU objects,
+ *    although its first object has the id of the old scene's volume (the renderer recognised
+ *    scenes by address, so an allocator that hands the old address back showed the old volume;
+ *    glibc's calloc does not here, the test prints which case it ran). */
 #include "support/test_util.h"
 
 #include "splinecast/sc_camera.h"
@@ -267,11 +271,53 @@ static void test_updates_reprepare_only_what_changed(void **state)
     assert_non_null(strstr(err.message, "von_mises"));
 }
 
+/* The kind the sidecar gives object id ("model", "mesh" or "volume"), copied into kind. */
+static void kind_of(const sc_frame *frame, sc_object_id id, char kind[16])
+{
+    char *text = sc_frame_sidecar(frame, NULL);
+    cJSON *root = cJSON_Parse(text);
+    free(text);
+    kind[0] = 0;
+    const cJSON *objects = cJSON_GetObjectItem(root, "objects");
+    for (const cJSON *o = objects ? objects->child : NULL; o; o = o->next)
+        if (cJSON_GetObjectItem(o, "id")->valueint == (int)id)
+            snprintf(kind, 16, "%s", cJSON_GetObjectItem(o, "kind")->valuestring);
+    cJSON_Delete(root);
+}
+
+static void test_new_scene_after_destroy(void **state)
+{
+    fixture *fx = *state;
+    sc_error err = {0};
+    sc_scene_destroy(fx->scene);
+    const void *old = fx->scene;
+    check(sc_scene_create(NULL, &fx->scene, &err), &err);
+    print_message("new scene %s the old one's address\n",
+                  (void *)fx->scene == old ? "reuses" : "does not reuse");
+    sc_object_id id;
+    check(sc_scene_add(fx->scene, &(sc_object_desc){.file = "samples/bracket.igs"}, &id, &err), &err);
+    assert_int_equal(id, fx->beam); /* the same id the destroyed scene's volume had */
+    sc_camera cam;
+    camera_for(fx, &cam);
+    const sc_frame *frame = NULL;
+    check(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
+    char kind[16];
+    kind_of(frame, id, kind);
+    assert_string_equal(kind, "model");
+    static float obj[W * H];
+    check(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, obj, W * H, &err), &err);
+    int n = 0;
+    for (int i = 0; i < W * H; ++i)
+        n += obj[i] == (float)id;
+    assert_true(n > 10);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_part_and_volume_in_one_frame),
         cmocka_unit_test(test_updates_reprepare_only_what_changed),
+        cmocka_unit_test(test_new_scene_after_destroy),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -38,6 +38,7 @@ struct sc_renderer {
     gpu_object *objects;
     int n_objects, cap_objects;
     sc_scene *scene;
+    unsigned long long scene_serial; /* of `scene` when it was synchronised */
 };
 
 sc_scene *sc_renderer_scene(const sc_renderer *r)
@@ -287,7 +288,8 @@ static sc_status sync(sc_renderer *r, sc_scene *scene, sc_error *err)
     for (int i = 0; i < r->n_objects; ++i) { /* keep what is unchanged, drop the rest */
         gpu_object *g = &r->objects[i];
         const sc_scene_object *o = sc_scene_object_find(scene, g->id);
-        if (o && scene == r->scene && (o->revision == g->revision || update_iso_values(g, o, NULL)))
+        if (o && sc_scene_serial(scene) == r->scene_serial &&
+            (o->revision == g->revision || update_iso_values(g, o, NULL)))
             continue;
         destroy_impl(g); /* impl NULL: dropped; the id stays for its upload count */
     }
@@ -327,6 +329,7 @@ static sc_status sync(sc_renderer *r, sc_scene *scene, sc_error *err)
     free(r->objects);
     r->objects = next, r->n_objects = n, r->cap_objects = n + 1;
     r->scene = scene;
+    r->scene_serial = sc_scene_serial(scene);
     sc_frame_clear_geometry(r->frame);
     for (int pass = 0; pass < 2 && st == SC_OK; ++pass)
         for (int i = 0; i < n && st == SC_OK; ++i) {

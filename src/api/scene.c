@@ -12,6 +12,7 @@
 #include "render/material/material_texture.h"
 #include "splinecast/sc_model.h"
 
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,6 +39,7 @@ struct sc_scene {
     int n_lights;
     float ambient;
     unsigned next_id, light_revision;
+    unsigned long long serial; /* sc_scene_serial */
 };
 
 static void progress(const sc_scene *s, const char *stage, long long done, long long total)
@@ -56,6 +58,8 @@ sc_status sc_scene_create(const sc_scene_desc *desc, sc_scene **out, sc_error *e
     if (desc)
         s->desc = *desc;
     s->ambient = 0.06f;
+    static atomic_ullong scenes_created;
+    s->serial = atomic_fetch_add(&scenes_created, 1) + 1;
     return SC_OK;
 }
 
@@ -583,6 +587,11 @@ void sc_scene_set_ambient(sc_scene *s, float ambient)
 {
     s->ambient = ambient >= 0 ? ambient : 0;
     s->light_revision++;
+}
+
+unsigned long long sc_scene_serial(const sc_scene *s)
+{
+    return s->serial;
 }
 
 unsigned sc_scene_light_revision(const sc_scene *s)

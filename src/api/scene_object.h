@@ -44,6 +44,10 @@ const sc_material_desc *sc_scene_material(const sc_scene *scene, sc_material_id 
 sc_status sc_scene_own_material(sc_scene *scene, sc_material *m, sc_error *err);
 /* The lights as the compositor's rig for this camera (the default rig when there are none). */
 sc_light_rig sc_scene_light_rig(const sc_scene *scene, const sc_camera *camera);
+/* A number no other scene of this process has had: a renderer recognises the scene it last
+ * synchronised by it, not by its address, which a later scene may reuse after sc_scene_destroy. */
+unsigned long long sc_scene_serial(const sc_scene *scene);
+
 /* Counts revisions of lights and ambient, so that renderers know when the rig changed. */
 unsigned sc_scene_light_revision(const sc_scene *scene);
 
