@@ -208,12 +208,42 @@ static void test_sphere_against_supersampling(void **state)
     sc_model_destroy(m);
 }
 
+/* Fins only where a contour is possible (normal_cone.h): the faces of trimtest.igs seen from the
+ * top get none; of the sphere's 8 patches in the iso view those the contour can cross get them
+ * (the image is the same as with fins everywhere: bench aa's PSNR did not change); the count is
+ * the renderer's own (stats.finned). */
+static void test_fins_only_where_a_contour_is_possible(void **state)
+{
+    static const struct {
+        const char *model, *view;
+        int finned;
+    } cases[] = {{"samples/trimtest.igs", "top", 0}, {"samples/sphere.igs", "iso", 1}};
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        sc_error err = {0};
+        sc_model *m = NULL;
+        if (sc_model_load(cases[k].model, NULL, &m, &err) != SC_OK)
+            fail_msg("%s:%d: %s", err.file, err.line, err.message);
+        sc_camera cam = sc_test_scene_camera(m, cases[k].view, 64, 64, 1);
+        sc_test_scene s;
+        render_rgba(state, m, &cam, SC_AA_COVERAGE, &s);
+        print_message("%s, %s view: %u of %u sub-patches drawn with fins\n", cases[k].model, cases[k].view,
+                      s.stats.finned, s.stats.subpatches);
+        if (cases[k].finned)
+            assert_true(s.stats.finned > 0);
+        else
+            assert_int_equal(s.stats.finned, 0);
+        sc_test_scene_free(&s);
+        sc_model_destroy(m);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_glsl_matches_c),
         cmocka_unit_test(test_contour_edge_and_coverage),
         cmocka_unit_test(test_sphere_against_supersampling),
+        cmocka_unit_test(test_fins_only_where_a_contour_is_possible),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
 }

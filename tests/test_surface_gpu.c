@@ -8,9 +8,11 @@
 #include "model/model.h"
 #include "render/camera.h"
 #include "render/surface/estimate.h"
+#include "render/surface/normal_cone.h"
 #include "render/surface/patch_buffer.h"
 #include "splinecast/sc_gpu.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -49,8 +51,12 @@ static void random_model(sc_model *m, int n, uint64_t seed)
         for (int i = 0; i <= 2 * dv + 1; ++i)
             face.surface.knots_v[i] = i <= dv ? 0.0 : 1.0;
         for (int i = 0; i < (du + 1) * (dv + 1); ++i) {
+            /* every other face a gently bumped grid: a narrow normal cone */
+            const double grid[3] = {(double)(i % (du + 1)) / du, (double)(i / (du + 1)) / dv, 0};
             for (int c = 0; c < 3; ++c)
-                face.surface.ctrl[3 * i + c] = sc_rng_range(&rng, -1, 1) + (c == 0 ? 3.0 * f : 0.0);
+                face.surface.ctrl[3 * i + c] =
+                    (f % 2 ? grid[c] + 0.05 * sc_rng_range(&rng, -1, 1) : sc_rng_range(&rng, -1, 1)) +
+                    (c == 0 ? 3.0 * f : 0.0);
             face.surface.weights[i] = sc_rng_range(&rng, 0.5, 2.0);
         }
         face.entity = -1;
@@ -161,8 +167,9 @@ static void test_glsl_estimate_matches_c(void **state)
     sc_error err = {0};
     assert_int_equal(sc_patch_buffer_build(&m, &pb, &err), SC_OK);
     GLuint prog = compile("surface/estimate.comp.glsl");
-    sc_gpu_buffer bp, bq, bsub, bdraw;
+    sc_gpu_buffer bp, bq, bsub, bdraw, bcones;
     bind_patches(&pb, &bp, &bq);
+    assert_int_equal(sc_gpu_buffer_create(&bcones, 16 * (size_t)pb.n_patches, pb.cones, &err), SC_OK);
     enum { CAP = 1 << 16 };
     assert_int_equal(sc_gpu_buffer_create(&bsub, sizeof(sc_subpatch) * CAP, NULL, &err), SC_OK);
     assert_int_equal(sc_gpu_buffer_create(&bdraw, (2 * SC_SURFACE_BINS + 1) * sizeof(uint32_t), NULL, &err),
@@ -203,14 +210,19 @@ static void test_glsl_estimate_matches_c(void **state)
             first[b] = (GLuint)(b * (CAP / SC_SURFACE_BINS)), capacity[b] = CAP / SC_SURFACE_BINS;
         glUniform1uiv(glGetUniformLocation(prog, "u_bin_first"), SC_SURFACE_BINS, first);
         glUniform1uiv(glGetUniformLocation(prog, "u_bin_capacity"), SC_SURFACE_BINS, capacity);
-        glUniform1i(glGetUniformLocation(prog, "u_fins"), 0);
+        /* the fins' bin as in coverage AA: the contour test per patch (normal_cone.h) */
+        const float eye[4] = {(float)(cam.eye.x - pb.origin[0]), (float)(cam.eye.y - pb.origin[1]),
+                              (float)(cam.eye.z - pb.origin[2]), 1};
+        glUniform1i(glGetUniformLocation(prog, "u_fins"), 1);
+        glUniform4fv(glGetUniformLocation(prog, "u_eye"), 1, eye);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 14, bcones.id);
         glDispatchCompute((GLuint)(pb.n_patches + 63) / 64, 1, 1);
         glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
         uint32_t draw[2 * SC_SURFACE_BINS + 1]; /* count and needed per bin, culled */
         assert_int_equal(sc_gpu_buffer_read(&bdraw, 0, sizeof draw, draw, &err), SC_OK);
         /* the frustum culling counts what C culls */
         assert_int_equal((int)draw[2 * SC_SURFACE_BINS], culled_cpu);
-        int n_gpu = 0;
+        int n_gpu = 0, contour_bins = 0;
         for (int b = 0; b < SC_SURFACE_BINS; ++b) {
             assert_int_equal(draw[b], draw[SC_SURFACE_BINS + b]);
             assert_true(n_gpu + (int)draw[b] <= n_cpu);
@@ -218,11 +230,25 @@ static void test_glsl_estimate_matches_c(void **state)
                 assert_int_equal(sc_gpu_buffer_read(&bsub, first[b] * sizeof(sc_subpatch),
                                                     sizeof(sc_subpatch) * draw[b], gpu + n_gpu, &err),
                                  SC_OK);
-            for (uint32_t k = 0; k < draw[b]; ++k) /* each in its patch's bin */
-                assert_int_equal(sc_surface_bin(pb.patches[gpu[n_gpu + k].patch].flags, 0), (unsigned)b);
+            for (uint32_t k = 0; k < draw[b]; ++k) { /* each in its patch's bin */
+                const sc_gpu_patch *g = &pb.patches[gpu[n_gpu + k].patch];
+                float half[3];
+                for (int a = 0; a < 3; ++a)
+                    half[a] =
+                        sqrtf(g->obb_axis[a][0] * g->obb_axis[a][0] + g->obb_axis[a][1] * g->obb_axis[a][1] +
+                              g->obb_axis[a][2] * g->obb_axis[a][2]);
+                const float radius = sqrtf(half[0] * half[0] + half[1] * half[1] + half[2] * half[2]);
+                const bool contour = sc_patch_may_show_contour(pb.cones + 4 * gpu[n_gpu + k].patch,
+                                                               g->obb_center, radius, eye);
+                assert_int_equal(sc_surface_bin(g->flags, contour), (unsigned)b);
+                contour_bins += contour;
+            }
             n_gpu += (int)draw[b];
         }
         assert_int_equal(n_gpu, n_cpu);
+        print_message("run %d: %d of %d sub-patches may show a contour\n", run, contour_bins, n_gpu);
+        if (run == 0) /* the bumped grids face the iso view: some bins without fins */
+            assert_true(contour_bins < n_gpu);
         qsort(gpu, (size_t)n_cpu, sizeof *gpu, cmp_sub);
         qsort(cpu, (size_t)n_cpu, sizeof *cpu, cmp_sub);
         int max_level_seen = 0;
@@ -248,6 +274,7 @@ static void test_glsl_estimate_matches_c(void **state)
     }
     assert_int_equal(sc_gpu_context_take_errors(g_gpu, &err), 0);
     free(gpu), free(cpu);
+    sc_gpu_buffer_destroy(&bcones);
     sc_gpu_buffer_destroy(&bsub), sc_gpu_buffer_destroy(&bdraw), sc_gpu_buffer_destroy(&bp),
         sc_gpu_buffer_destroy(&bq);
     glDeleteProgram(prog);

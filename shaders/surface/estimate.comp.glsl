@@ -28,7 +28,30 @@ uniform bool u_pretessellate;
 uniform uint u_patch_count;
 uniform uint u_bin_first[SC_SURFACE_BINS];
 uniform uint u_bin_capacity[SC_SURFACE_BINS];
-uniform bool u_fins;    // coverage AA: the patch may show a silhouette (its bin gets the fins)
+uniform bool u_fins;    // coverage AA: patches that may show a silhouette get the fins' bin
+uniform vec4 u_eye;     // recentred model space: the eye (w = 1), or towards the viewer (w = 0, ortho)
+
+// Per patch: unit axis of its normal cone, cosine of the half-angle (< -1: no cone).
+layout(std430, binding = SC_SURFACE_BINDING_CONES) readonly buffer sc_cones_buf { vec4 sc_patch_cone[]; };
+
+#define SC_NORMAL_CONE_MARGIN 0.02
+
+// Whether n.v = 0 is possible on the patch (src/render/surface/normal_cone.h has the argument):
+// the view vectors to the bounding sphere lie within phi of e - c, the normals within theta of
+// the axis, so a contour needs the angle between them within theta + phi of 90 degrees.
+bool sc_patch_may_show_contour(vec4 axis_cos, vec3 centre, float radius, vec4 eye)
+{
+    if (axis_cos.w < -1.0)
+        return true;
+    vec3 w = eye.w != 0.0 ? eye.xyz - centre : eye.xyz;
+    float d = length(w);
+    if (!(d > 0.0) || (eye.w != 0.0 && !(d > radius))) // the eye inside the sphere
+        return true;
+    float phi = eye.w != 0.0 ? asin(radius / d) : 0.0;
+    float theta = acos(min(1.0, axis_cos.w));
+    float beta = acos(clamp(dot(axis_cos.xyz, w) / d, -1.0, 1.0));
+    return abs(beta - 0.5 * 3.14159265358979) < theta + phi + SC_NORMAL_CONE_MARGIN;
+}
 uniform bool u_no_cull; // draw patches outside the frustum too (the culling test's reference)
 
 // Screen area of the projected box. A convex solid projects onto its silhouette exactly twice
@@ -99,7 +122,9 @@ void main()
     }
     float fu = min(tu / float(ku), u_max_level), fv = min(tv / float(kv), u_max_level);
     uint n = uint(ku * kv);
-    uint bin = sc_surface_bin(P.info.w, u_fins);
+    float radius = length(vec3(length(P.obb_axis[0].xyz), length(P.obb_axis[1].xyz), length(P.obb_axis[2].xyz)));
+    bool contour = u_fins && sc_patch_may_show_contour(sc_patch_cone[index], P.obb_center_eu.xyz, radius, u_eye);
+    uint bin = sc_surface_bin(P.info.w, contour);
     uint first = atomicAdd(bin_needed[bin], n);
     if (first + n > u_bin_capacity[bin])
         return; // host sees needed > capacity, grows the bin and reruns

@@ -23,6 +23,7 @@ struct sc_subpatch {
 #define SC_SURFACE_BINDING_DRAW 6
 #define SC_SURFACE_BINDING_TRIM_FACES 8
 #define SC_SURFACE_BINDING_FACE_COLORS 9
+#define SC_SURFACE_BINDING_CONES 14
 // trim/curve_words.glsl reads the trim words at SC_TRIM_WORDS_BINDING.
 #define SC_TRIM_WORDS_BINDING 7
 

@@ -3,6 +3,7 @@
 #include "core/alloc.h"
 #include "core/error.h"
 #include "math/bbox.h"
+#include "render/surface/normal_cone.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -38,6 +39,7 @@ void sc_patch_buffer_free(sc_patch_buffer *b)
         return;
     free(b->patches);
     free(b->points);
+    free(b->cones);
     memset(b, 0, sizeof *b);
 }
 
@@ -59,7 +61,8 @@ sc_status sc_patch_buffer_build(const sc_model *m, sc_patch_buffer *out, sc_erro
         return sc_error_set(err, SC_ERR_NOMEM, m->source, 0, -1, "model too large for the GPU patch buffer");
     out->patches = sc_calloc(n_patches, sizeof *out->patches);
     out->points = sc_calloc(n_points, 4 * sizeof(float));
-    if (!out->patches || !out->points) {
+    out->cones = sc_calloc(n_patches, 4 * sizeof(float));
+    if (!out->patches || !out->points || !out->cones) {
         sc_patch_buffer_free(out);
         return sc_error_set(err, SC_ERR_NOMEM, m->source, 0, -1, "cannot allocate %zu patches", n_patches);
     }
@@ -108,6 +111,12 @@ sc_status sc_patch_buffer_build(const sc_model *m, sc_patch_buffer *out, sc_erro
             g->flags = (face->reversed ? 1u : 0u) | (face->n_loops > 0 ? 2u : 0u);
             g->domain[0] = (float)p->u0, g->domain[1] = (float)p->u1;
             g->domain[2] = (float)p->v0, g->domain[3] = (float)p->v1;
+            double axis[3], cos_half = -2;
+            sc_patch_normal_cone(p, axis, &cos_half);
+            for (int a = 0; a < 3; ++a)
+                out->cones[4 * pi + a] = (float)axis[a];
+            /* rounded down to float: the float cone is never narrower than the double one */
+            out->cones[4 * pi + 3] = cos_half < -1 ? -2.0f : nextafterf((float)cos_half, -2.0f);
             pt += np;
         }
     }

@@ -29,6 +29,9 @@ typedef struct sc_patch_buffer {
     sc_gpu_patch *patches;
     size_t n_points;
     float *points;    /* n_points * 4: [w*x, w*y, w*z, w], recentred */
+    float *cones;     /* n_patches * 4: unit axis of the normal cone, cosine of its half-angle; the
+                         cosine is -2 where no cone narrower than a half-space holds the normals
+                         (normal_cone.h) */
     double origin[3]; /* what was subtracted from every position */
     double radius;    /* half the diagonal of the model's control-point box */
 } sc_patch_buffer;

@@ -23,6 +23,7 @@ enum {
     BINDING_TRIM_WORDS = 7,
     BINDING_TRIM_FACES = 8,
     BINDING_FACE_COLORS = 9,
+    BINDING_CONES = 14,
     COVERAGE_UNIT = 8 /* above the G-buffer's units 0..5 used by compositing */
 };
 
@@ -43,7 +44,7 @@ struct sc_surface_renderer {
     size_t bin_capacity[SC_SURFACE_BINS], subpatch_max;
     /* Sub-patches per tessellation draw; 0: one draw per bin. */
     uint32_t draw_batch;
-    sc_gpu_buffer patches, points, subpatches, draw, trim_words, trim_faces, face_colors;
+    sc_gpu_buffer patches, points, cones, subpatches, draw, trim_words, trim_faces, face_colors;
     sc_gpu_texture coverage;
     GLuint estimate_program, vao;
     GLuint tess_program[SC_SURFACE_BINS]; /* per bin, compiled when the bin is first drawn */
@@ -56,8 +57,8 @@ void sc_surface_renderer_destroy(sc_surface_renderer *r)
 {
     if (!r)
         return;
-    sc_gpu_buffer *bufs[] = {&r->patches,    &r->points,     &r->subpatches, &r->draw,
-                             &r->trim_words, &r->trim_faces, &r->face_colors};
+    sc_gpu_buffer *bufs[] = {&r->cones, &r->patches,    &r->points,     &r->subpatches,
+                             &r->draw,  &r->trim_words, &r->trim_faces, &r->face_colors};
     for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; ++i)
         sc_gpu_buffer_destroy(bufs[i]);
     sc_gpu_texture_destroy(&r->coverage);
@@ -229,6 +230,9 @@ sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *mode
     st = sc_gpu_buffer_create(&r->patches, n_patch_bytes, pb.n_patches ? pb.patches : NULL, err);
     if (st == SC_OK)
         st = sc_gpu_buffer_create(&r->points, n_point_bytes, pb.n_points ? pb.points : NULL, err);
+    if (st == SC_OK)
+        st = sc_gpu_buffer_create(&r->cones, 16 * (size_t)(pb.n_patches ? pb.n_patches : 1),
+                                  pb.n_patches ? pb.cones : NULL, err);
     sc_patch_buffer_free(&pb);
     /* the initial budget split over the bins; a bin that overflows grows alone */
     size_t budget = r->desc.subpatch_budget ? r->desc.subpatch_budget : 4 * (size_t)(r->n_patches + 1);
@@ -263,6 +267,22 @@ sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *mode
     return SC_OK;
 }
 
+/* The eye in the renderer's recentred model space (w = 1), or for an orthographic view the
+ * direction towards the viewer (w = 0): mv maps it to the eye-space origin, resp. to +z. */
+static void model_eye(const float mv[16], int perspective, float eye[4])
+{
+    const double a = mv[0], b = mv[4], c = mv[8], d = mv[1], e = mv[5], f = mv[9], g = mv[2], h = mv[6],
+                 i = mv[10];
+    const double det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+    const double inv[9] = {(e * i - f * h) / det, (c * h - b * i) / det, (b * f - c * e) / det,
+                           (f * g - d * i) / det, (a * i - c * g) / det, (c * d - a * f) / det,
+                           (d * h - e * g) / det, (b * g - a * h) / det, (a * e - b * d) / det};
+    const double rhs[3] = {perspective ? -mv[12] : 0, perspective ? -mv[13] : 0, perspective ? -mv[14] : 1};
+    for (int k = 0; k < 3; ++k)
+        eye[k] = (float)(inv[3 * k] * rhs[0] + inv[3 * k + 1] * rhs[1] + inv[3 * k + 2] * rhs[2]);
+    eye[3] = perspective ? 1.0f : 0.0f;
+}
+
 /* First slot of each bin in the sub-patch list. */
 static void bin_first(const sc_surface_renderer *r, GLuint first[SC_SURFACE_BINS])
 {
@@ -272,8 +292,8 @@ static void bin_first(const sc_surface_renderer *r, GLuint first[SC_SURFACE_BINS
 }
 
 /* Estimation pass; grows the bins of the sub-patch list until everything the view needs fits. */
-static sc_status estimate(sc_surface_renderer *r, const float mvp[16], int width, int height,
-                          uint32_t drawn[SC_SURFACE_BINS], sc_error *err)
+static sc_status estimate(sc_surface_renderer *r, const float mvp[16], const float eye[4], int width,
+                          int height, uint32_t drawn[SC_SURFACE_BINS], sc_error *err)
 {
     for (int attempt = 0;; ++attempt) {
         const draw_record zero = {{0}, {0}, 0};
@@ -295,11 +315,13 @@ static sc_status estimate(sc_surface_renderer *r, const float mvp[16], int width
         glUniform1uiv(glGetUniformLocation(p, "u_bin_first"), SC_SURFACE_BINS, first);
         glUniform1uiv(glGetUniformLocation(p, "u_bin_capacity"), SC_SURFACE_BINS, capacity);
         glUniform1i(glGetUniformLocation(p, "u_fins"), aa_mode(r) == 1);
+        glUniform4fv(glGetUniformLocation(p, "u_eye"), 1, eye);
         glUniform1i(glGetUniformLocation(p, "u_no_cull"), r->desc.no_cull != 0);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_PATCHES, r->patches.id);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_POINTS, r->points.id);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_SUBPATCHES, r->subpatches.id);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_DRAW, r->draw.id);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_CONES, r->cones.id);
         glDispatchCompute((GLuint)(r->n_patches + 63) / 64, 1, 1);
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_COMMAND_BARRIER_BIT |
                         GL_BUFFER_UPDATE_BARRIER_BIT);
@@ -345,14 +367,17 @@ sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_err
     float mv[16], mvp[16]; /* double-precision composition with the recentring offset */
     sc_camera_gl_matrices(sc_frame_camera(frame), r->origin, mv, mvp);
     uint32_t drawn[SC_SURFACE_BINS] = {0};
+    float eye[4];
+    model_eye(mv, sc_frame_camera(frame)->projection == SC_PROJECTION_PERSPECTIVE, eye);
     sc_gpu_timer_begin(r->timer, 0);
-    sc_status st = estimate(r, mvp, gb->width, gb->height, drawn, err);
+    sc_status st = estimate(r, mvp, eye, gb->width, gb->height, drawn, err);
     sc_gpu_timer_end(r->timer, 0);
     if (st != SC_OK)
         return st;
-    r->stats.subpatches = 0;
+    r->stats.subpatches = r->stats.finned = 0;
     for (int b = 0; b < SC_SURFACE_BINS; ++b) {
         r->stats.subpatches += drawn[b];
+        r->stats.finned += (b & 2) ? drawn[b] : 0;
         if (drawn[b] && (st = bin_program(r, (unsigned)b, err)) != SC_OK)
             return st;
     }

@@ -42,6 +42,7 @@ typedef struct sc_surface_renderer_desc {
 typedef struct sc_surface_stats {
     int patches;
     unsigned subpatches; /* drawn in the last frame */
+    unsigned finned;     /* of them, drawn with the silhouette fins (a contour possible) */
     unsigned culled;     /* patches the estimation culled against the view frustum, last frame */
     int subpatch_grows;  /* times the sub-patch list overflowed and was grown */
     double estimate_ms, tessellate_ms;
