@@ -160,10 +160,12 @@ static void *worker(void *arg)
         row_out *ro = &j->rows[y];
         for (int x = 0; x < w && !ro->failed; ++x)
             trace_pixel(j, x, y, iv, ro);
-        const int done = atomic_fetch_add(&j->rows_done, 1) + 1;
+        atomic_fetch_add(&j->rows_done, 1);
         if (j->desc->progress) {
+            /* The count is read under the lock: a count taken before it could reach the callback
+             * after a larger one from another thread, and progress would run backwards. */
             pthread_mutex_lock(&j->progress_lock);
-            j->desc->progress(j->desc->progress_user, (double)done / h);
+            j->desc->progress(j->desc->progress_user, (double)atomic_load(&j->rows_done) / h);
             pthread_mutex_unlock(&j->progress_lock);
         }
     }
