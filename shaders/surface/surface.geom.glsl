@@ -25,7 +25,9 @@ uniform vec2 u_viewport; // pixels
 // |d| < sqrt(2)/2 (coverage.h), so one pixel reaches every partially covered centre.
 #define SC_FIN_PIXELS 1.0
 
-vec3 edge; // the contour edge line the emitted vertices carry (silhouette.glsl)
+// The contour edge line the emitted vertices carry (silhouette.glsl). main sets it before every
+// emit; the initialiser only keeps Mesa from warning that emit may read it uninitialised.
+vec3 edge = vec3(0.0, 0.0, 1.0);
 
 void emit(vec3 w) // w: perspective-correct barycentric weights, summing to 1
 {
