@@ -12,6 +12,7 @@
  * descriptor. */
 #include "splinecast/sc_bench.h"
 
+#include "bench/bench_emit.h"
 #include "bench/bench_median.h"
 #include "core/error.h"
 #include "render/frame.h"
@@ -19,7 +20,6 @@
 #include "splinecast/sc_gpu.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -76,20 +76,6 @@ static sc_status measure(sc_gpu_context *gpu, sc_stress_scene *s, sc_abuffer_ins
     if (st != SC_OK)
         sc_error_prefix(err, "bench oit, %s, %s", s->name, sc_abuffer_insert_name(insert));
     return st;
-}
-
-/* Both to the terminal and to the log buffer. */
-static void emit(FILE *out, FILE *log, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void emit(FILE *out, FILE *log, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vfprintf(out, fmt, ap);
-    va_end(ap);
-    va_start(ap, fmt);
-    vfprintf(log, fmt, ap);
-    va_end(ap);
-    fflush(out);
 }
 
 enum { N_SCENES = 3, MAX_SWEEP = 16 };
@@ -163,11 +149,12 @@ static sc_status opaque_overhead(sc_gpu_context *gpu, const sc_bench_oit_desc *a
     sc_status st = sc_material_parse("{\"name\": \"alpha_forced\", \"visibility\": [\"sc_alpha *= 1.0;\"]}",
                                      "bench-oit-forced-alpha", NULL, &forced, err);
     if (st == SC_OK)
-        emit(out, log,
-             "\nOpaque-only overhead (§5.6), PreSortCS, whole frame (median of 3 alternating runs):\n\n| "
-             "scene | "
-             "triangles | alpha forced 1.0 (A-buffer path compiled in) ms | compiled out (frame skips the "
-             "A-buffer) ms | overhead |\n|---|---|---|---|---|\n");
+        sc_bench_emit(
+            out, log,
+            "\nOpaque-only overhead (§5.6), PreSortCS, whole frame (median of 3 alternating runs):\n\n| "
+            "scene | "
+            "triangles | alpha forced 1.0 (A-buffer path compiled in) ms | compiled out (frame skips the "
+            "A-buffer) ms | overhead |\n|---|---|---|---|---|\n");
     for (int scene = 0; st == SC_OK && scene < 2; ++scene) {
         sc_stress_scene s = {0};
         st = scene == 0 ? sc_stress_gallery(&s, 8, 1.0f, a->size, a->size, err)
@@ -182,8 +169,9 @@ static sc_status opaque_overhead(sc_gpu_context *gpu, const sc_bench_oit_desc *a
             }
         if (st == SC_OK) {
             const double forced_ms = sc_bench_median(ms[0], 3), out_ms = sc_bench_median(ms[1], 3);
-            emit(out, log, "| %s | %zu | %.2f | %.2f | %+.1f %% |\n", s.name, sc_stress_scene_triangles(&s),
-                 forced_ms, out_ms, out_ms > 0 ? 100.0 * (forced_ms / out_ms - 1.0) : 0.0);
+            sc_bench_emit(out, log, "| %s | %zu | %.2f | %.2f | %+.1f %% |\n", s.name,
+                          sc_stress_scene_triangles(&s), forced_ms, out_ms,
+                          out_ms > 0 ? 100.0 * (forced_ms / out_ms - 1.0) : 0.0);
         }
         sc_stress_scene_free(&s);
     }
@@ -225,17 +213,19 @@ sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
     oit_times t[SC_ABUFFER_INSERT_COUNT][N_SCENES];
     memset(t, 0, sizeof t);
     if (st == SC_OK) {
-        emit(out, log,
-             "GL renderer: %s (%s); %dx%d, unlit, opacity 0.5, saturation 0.98, median of %d frames\n\n",
-             caps->renderer, caps->version, a.size, a.size, a.frames);
-        emit(out, log,
-             "Table 5.1 — GPU ms per stage (1st = geometry pass, 2nd = composite pass)\n\n| strategy |");
+        sc_bench_emit(
+            out, log,
+            "GL renderer: %s (%s); %dx%d, unlit, opacity 0.5, saturation 0.98, median of %d frames\n\n",
+            caps->renderer, caps->version, a.size, a.size, a.frames);
+        sc_bench_emit(
+            out, log,
+            "Table 5.1 — GPU ms per stage (1st = geometry pass, 2nd = composite pass)\n\n| strategy |");
         for (int k = 0; k < N_SCENES; ++k)
-            emit(out, log, " %s 1st | 2nd | total | stored |", scenes[k].name);
-        emit(out, log, "\n|---|");
+            sc_bench_emit(out, log, " %s 1st | 2nd | total | stored |", scenes[k].name);
+        sc_bench_emit(out, log, "\n|---|");
         for (int k = 0; k < N_SCENES; ++k)
-            emit(out, log, "---|---|---|---|");
-        emit(out, log, "\n");
+            sc_bench_emit(out, log, "---|---|---|---|");
+        sc_bench_emit(out, log, "\n");
     }
     for (int v = 0; st == SC_OK && v < SC_ABUFFER_INSERT_COUNT; ++v) {
         if (!sc_abuffer_insert_available(caps, (sc_abuffer_insert)v)) {
@@ -243,37 +233,38 @@ sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
                     caps->renderer);
             continue;
         }
-        emit(out, log, "| %s |", sc_abuffer_insert_name(v));
+        sc_bench_emit(out, log, "| %s |", sc_abuffer_insert_name(v));
         for (int k = 0; st == SC_OK && k < N_SCENES; ++k) {
             st = measure(gpu, &scenes[k], (sc_abuffer_insert)v, 0.98f, a.size, a.frames, &t[v][k], err);
             if (st == SC_OK)
-                emit(out, log, " %.1f | %.1f | %.1f | %u |", t[v][k].first, t[v][k].second,
-                     t[v][k].first + t[v][k].second, t[v][k].stored);
+                sc_bench_emit(out, log, " %.1f | %.1f | %.1f | %u |", t[v][k].first, t[v][k].second,
+                              t[v][k].first + t[v][k].second, t[v][k].stored);
         }
-        emit(out, log, "\n");
+        sc_bench_emit(out, log, "\n");
     }
     if (st == SC_OK) {
-        emit(out, log, "| fragments (all, = PostSort stored) |");
+        sc_bench_emit(out, log, "| fragments (all, = PostSort stored) |");
         for (int k = 0; k < N_SCENES; ++k)
-            emit(out, log, " %u | | | |", t[SC_ABUFFER_INSERT_POST_SORT][k].stored);
-        emit(out, log, "\n| triangles |");
+            sc_bench_emit(out, log, " %u | | | |", t[SC_ABUFFER_INSERT_POST_SORT][k].stored);
+        sc_bench_emit(out, log, "\n| triangles |");
         for (int k = 0; k < N_SCENES; ++k)
-            emit(out, log, " %zu | | | |", sc_stress_scene_triangles(&scenes[k]));
+            sc_bench_emit(out, log, " %zu | | | |", sc_stress_scene_triangles(&scenes[k]));
         const oit_times *post = &t[SC_ABUFFER_INSERT_POST_SORT][2];
         double post_total = post->first + post->second;
-        emit(out, log,
-             "\nHairball, pre-sort with early termination vs PostSort (thesis: PreSortLF* 58.0 ms / PostSort "
-             "780.4 ms = 0.074):\n\n| strategy | total ms | / PostSort |\n|---|---|---|\n");
+        sc_bench_emit(
+            out, log,
+            "\nHairball, pre-sort with early termination vs PostSort (thesis: PreSortLF* 58.0 ms / PostSort "
+            "780.4 ms = 0.074):\n\n| strategy | total ms | / PostSort |\n|---|---|---|\n");
         const sc_abuffer_insert et[] = {SC_ABUFFER_INSERT_LOCK_FREE_ET, SC_ABUFFER_INSERT_LOCK_FREE32_ET,
                                         SC_ABUFFER_INSERT_CRITICAL_SECTION_ET};
         for (int i = 0; i < 3; ++i) {
             if (!sc_abuffer_insert_available(caps, et[i]))
                 continue;
             double tot = t[et[i]][2].first + t[et[i]][2].second;
-            emit(out, log, "| %s | %.1f | %.3f |\n", sc_abuffer_insert_name(et[i]), tot,
-                 post_total > 0 ? tot / post_total : 0);
+            sc_bench_emit(out, log, "| %s | %.1f | %.3f |\n", sc_abuffer_insert_name(et[i]), tot,
+                          post_total > 0 ? tot / post_total : 0);
         }
-        emit(out, log, "| PostSort | %.1f | 1 |\n", post_total);
+        sc_bench_emit(out, log, "| PostSort | %.1f | 1 |\n", post_total);
     }
     for (int k = 0; k < N_SCENES; ++k)
         sc_stress_scene_free(&scenes[k]);
@@ -287,13 +278,14 @@ sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
         sw.n[sw.count++] = a.max_planes;
     sc_abuffer_insert presort = st == SC_OK ? caps->abuffer_insert : SC_ABUFFER_INSERT_CRITICAL_SECTION;
     if (st == SC_OK)
-        emit(out, log,
-             "\nFig. 5.10 — geometry pass ms, n view-filling planes, %s, saturation 0.99\n\n| planes | 0.3 "
-             "back-to-front | 0.3 front-to-back | 0.6 back-to-front | 0.6 front-to-back "
-             "|\n|---|---|---|---|---|\n",
-             sc_abuffer_insert_name(presort));
+        sc_bench_emit(
+            out, log,
+            "\nFig. 5.10 — geometry pass ms, n view-filling planes, %s, saturation 0.99\n\n| planes | 0.3 "
+            "back-to-front | 0.3 front-to-back | 0.6 back-to-front | 0.6 front-to-back "
+            "|\n|---|---|---|---|---|\n",
+            sc_abuffer_insert_name(presort));
     for (int i = 0; st == SC_OK && i < sw.count; ++i) {
-        emit(out, log, "| %d |", sw.n[i]);
+        sc_bench_emit(out, log, "| %d |", sw.n[i]);
         for (int o = 0; st == SC_OK && o < 2; ++o)
             for (int d = 0; st == SC_OK && d < 2; ++d) {
                 sc_stress_scene s;
@@ -304,13 +296,13 @@ sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
                 sc_stress_scene_free(&s);
                 sw.ms[o][d][i] = r.first;
                 if (st == SC_OK)
-                    emit(out, log, " %.2f |", r.first);
+                    sc_bench_emit(out, log, " %.2f |", r.first);
             }
-        emit(out, log, "\n");
+        sc_bench_emit(out, log, "\n");
     }
     if (st == SC_OK && a.svg) {
         write_svg(a.svg, &sw, sc_abuffer_insert_name(presort), a.size, note);
-        emit(out, log, "\nPlot: %s\n", a.svg);
+        sc_bench_emit(out, log, "\nPlot: %s\n", a.svg);
     }
     fclose(log);
     if (st == SC_OK && a.output.append)

@@ -6,6 +6,7 @@
  * ../shared/data is absent), the hairball tube tangle and the glass-window gallery of
  * src/render/mesh/stress_scene.c (their transparency is warped at the opaque depth: §6.6.3 is not
  * implemented). */
+#include "bench/bench_emit.h"
 #include "core/clock.h"
 #include "core/error.h"
 #include "render/frame.h"
@@ -20,7 +21,6 @@
 #include "splinecast/sc_scene.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -176,19 +176,6 @@ static double ssim_pair(const sc_stereo_pair *a, const sc_stereo_pair *b, float 
     return s;
 }
 
-static void emit(FILE *out, FILE *log, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void emit(FILE *out, FILE *log, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vfprintf(out, fmt, ap);
-    va_end(ap);
-    va_start(ap, fmt);
-    vfprintf(log, fmt, ap);
-    va_end(ap);
-    fflush(out);
-}
-
 /* One scene's rows of the three tables. */
 static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, double sep, FILE *out, FILE *log,
                          char *rows[3], size_t len[3], sc_error *err)
@@ -233,8 +220,8 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, double sep, FIL
         fprintf(t[0], "| %s | %s | %.0f | %.3f | %.1f | %.1f | %.1f | %.1f | %.2f | %.4f |\n", s->name,
                 grid_names[g], tris, didyk_tris > 0 ? tris / didyk_tris : 0, c.quadtree_ms,
                 pair.stats.quadtree_ms, c.preprocess_ms - c.quadtree_ms, c.warp_ms / 2, p, q);
-        emit(out, log, "%s, %s: %.0f triangles per eye, PSNR %.2f dB, SSIM %.4f\n", s->name, grid_names[g],
-             tris, p, q);
+        sc_bench_emit(out, log, "%s, %s: %.0f triangles per eye, PSNR %.2f dB, SSIM %.4f\n", s->name,
+                      grid_names[g], tris, p, q);
         if (g == N_GRIDS - 1)
             warp_eye = (c.preprocess_ms + c.warp_ms + c.fill_ms) / 2;
         sc_stereo_pair_free(&pair);
@@ -252,7 +239,7 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, double sep, FIL
         const double p = psnr_pair(&pair, &truth), q = ssim_pair(&pair, &truth, la, lb);
         fprintf(t[1], "| %s | %s | %ld | %.2f | %.4f | %.1f |\n", s->name, fill_names[f],
                 pair.stats.holes / 2, p, q, pair.stats.fill_ms / 2);
-        emit(out, log, "%s, %s: PSNR %.2f dB, SSIM %.4f\n", s->name, fill_names[f], p, q);
+        sc_bench_emit(out, log, "%s, %s: PSNR %.2f dB, SSIM %.4f\n", s->name, fill_names[f], p, q);
         sc_stereo_pair_free(&pair);
     }
     if (st == SC_OK)
@@ -299,34 +286,35 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
     char *rows[3][3] = {{0}};
     size_t lens[3][3] = {{0}};
     if (st == SC_OK)
-        emit(out, log,
-             "GL renderer: %s; %dx%d per eye, eye separation %.4g of the convergence distance, cyclops warp; "
-             "times are wall-clock ms of the CPU warp (C) and of the GLSL quadtree pass with read-back\n\n",
-             sc_gpu_context_caps(gpu)->renderer, w, h, sep);
+        sc_bench_emit(
+            out, log,
+            "GL renderer: %s; %dx%d per eye, eye separation %.4g of the convergence distance, cyclops warp; "
+            "times are wall-clock ms of the CPU warp (C) and of the GLSL quadtree pass with read-back\n\n",
+            sc_gpu_context_caps(gpu)->renderer, w, h, sep);
     for (int k = 0; st == SC_OK && k < 3; ++k)
         st = measure(&scenes[k], k ? render_stress : render_public, sep, out, log, rows[k], lens[k], err);
     if (st == SC_OK) {
-        emit(
+        sc_bench_emit(
             out, log,
             "\nTable 6.1 / Fig. 6.13 — warp grids (pyramid hole filling; quadtree C | GLSL, grid and warp ms "
             "per eye)\n\n| scene | reduction | triangles/eye | / Didyk | quadtree C ms | quadtree GLSL ms | "
             "grid ms "
             "| warp ms | PSNR dB | SSIM |\n|---|---|---|---|---|---|---|---|---|---|\n");
         for (int k = 0; k < 3; ++k)
-            emit(out, log, "%s", rows[k][0]);
-        emit(out, log,
-             "\nTable 6.2 — hole filling (irregular grid)\n\n| scene | method | holes/eye | PSNR "
-             "dB | "
-             "SSIM | fill ms/eye |\n|---|---|---|---|---|---|\n");
+            sc_bench_emit(out, log, "%s", rows[k][0]);
+        sc_bench_emit(out, log,
+                      "\nTable 6.2 — hole filling (irregular grid)\n\n| scene | method | holes/eye | PSNR "
+                      "dB | "
+                      "SSIM | fill ms/eye |\n|---|---|---|---|---|---|\n");
         for (int k = 0; k < 3; ++k)
-            emit(out, log, "%s", rows[k][1]);
-        emit(
+            sc_bench_emit(out, log, "%s", rows[k][1]);
+        sc_bench_emit(
             out, log,
             "\nWarp vs render, one eye (render: symmetric wider frustum + read-back; warp: quadtree + grid + "
             "warp + fill, C, half the cyclops cost)\n\n| scene | render ms | warp ms | warp / render |\n"
             "|---|---|---|---|\n");
         for (int k = 0; k < 3; ++k)
-            emit(out, log, "%s", rows[k][2]);
+            sc_bench_emit(out, log, "%s", rows[k][2]);
     }
     for (int k = 0; k < 3; ++k) {
         for (int j = 0; j < 3; ++j)
