@@ -8,7 +8,8 @@
  *  - our hole filling at least as good as stretch inpainting on the same warp;
  *  - layouts: side by side, top-bottom and anaglyph built from the eyes' pixels;
  *  - errors: an orthographic camera, a separation beyond the convergence distance, unknown names;
- *  - the CLI: --stereo pair writes OUT.left.png and OUT.right.png, a bad --warp exits 2. */
+ *  - the CLI: --stereo pair writes OUT.left.png and OUT.right.png, a bad --warp exits 2, and so
+ *    does --warp without --stereo. */
 #include "support/test_util.h"
 
 #include "render/image_metrics.h"
@@ -228,6 +229,11 @@ static void test_cli_pair(void **state)
     }
     snprintf(args, sizeof args, "render samples/bracket.igs -o %s/s.png --stereo sbs --warp sideways", dir);
     assert_int_equal(sc_test_run_cli(args, out, sizeof out), 2);
+    assert_non_null(strstr(out, "--warp"));
+    /* a warp option alone would be ignored: an error naming it, not a single view */
+    snprintf(args, sizeof args, "render samples/bracket.igs -o %s/m.png --size 64x48 --warp cyclops", dir);
+    assert_int_equal(sc_test_run_cli(args, out, sizeof out), 2);
+    assert_non_null(strstr(out, "--stereo"));
     assert_non_null(strstr(out, "--warp"));
     sc_test_remove_dir(dir);
 }

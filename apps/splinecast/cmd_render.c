@@ -45,6 +45,8 @@ static int parse(sc_render_options *o, int argc, char **argv, void (*use)(FILE *
         return sc_cli_usage_error(o->cmd, "an input FILE is required", NULL, use);
     if (!o->output)
         return sc_cli_usage_error(o->cmd, "-o OUT.png is required", NULL, use);
+    if (o->stereo_option && !o->stereo) /* it would be ignored: say so rather than draw one view */
+        return sc_cli_usage_error(o->cmd, "a stereo option without --stereo LAYOUT", o->stereo_option, use);
     return -1;
 }
 

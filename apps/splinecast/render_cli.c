@@ -108,6 +108,8 @@ static int parse_stereo(sc_render_options *o, const char *a, const char *v, cons
         *why = "option needs a value";
         return 1;
     }
+    if (strcmp(a, "--stereo") && !o->stereo_option)
+        o->stereo_option = a;
     if (!strcmp(a, "--stereo")) {
         o->stereo = 1;
         if (sc_stereo_layout_parse(v, &o->stereo_layout, NULL) != SC_OK)

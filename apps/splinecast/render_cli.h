@@ -32,6 +32,7 @@ typedef struct sc_render_options {
     sc_volume_boundary boundary; /* --boundary MODE */
     /* --stereo LAYOUT (and --eye-separation, --convergence, --warp, --grid, --fill) */
     int stereo;
+    const char *stereo_option; /* the first of the others given: an error without --stereo */
     sc_stereo_layout stereo_layout;
     sc_stereo_desc stereo_desc;
 } sc_render_options;
