@@ -78,7 +78,8 @@ static int fresh_renderer(void **state)
     sc_error err = {0};
     sc_renderer_destroy(fx->renderer);
     fx->renderer = NULL;
-    return sc_renderer_create(fx->gpu, &(sc_renderer_desc){.width = W, .height = H}, &fx->renderer, &err) == SC_OK
+    return sc_renderer_create(fx->gpu, &(sc_renderer_desc){.width = W, .height = H}, &fx->renderer, &err) ==
+                   SC_OK
                ? 0
                : -1;
 }

@@ -14,7 +14,8 @@ static const sc_cmd benches[] = {
      sc_bench_oit},
     {"scale", "thesis Table 3.1 sizes: generated 10k-146k-face models, import, preprocessing, frame, memory",
      sc_bench_scale},
-    {"warp", "thesis Tables 6.1, 6.2: stereo warp grids, hole filling, warp vs render (CAD, hairball, gallery)",
+    {"warp",
+     "thesis Tables 6.1, 6.2: stereo warp grids, hole filling, warp vs render (CAD, hairball, gallery)",
      sc_bench_warp},
 };
 

@@ -1,6 +1,6 @@
-/* Readers for the files a frame is written to (sc_output.h: `render -o`, the viewer's screenshots), for tests that
- * compare them: PNG as RGBA8 and PFM (1 or 3 channels), both returned top row first like the
- * pixel coordinates of a pick, and the JSON sidecar. */
+/* Readers for the files a frame is written to (sc_output.h: `render -o`, the viewer's screenshots), for tests
+ * that compare them: PNG as RGBA8 and PFM (1 or 3 channels), both returned top row first like the pixel
+ * coordinates of a pick, and the JSON sidecar. */
 #ifndef SC_TEST_OUTPUT_READ_H
 #define SC_TEST_OUTPUT_READ_H
 
