@@ -33,12 +33,6 @@ static double diag(sc_box3 b)
     return sqrt(dx * dx + dy * dy + dz * dz);
 }
 
-static void check(sc_status st, const sc_error *err)
-{
-    if (st != SC_OK)
-        fail_msg("%s:%d: %s", err->file, err->line, err->message);
-}
-
 typedef struct fixture {
     sc_gpu_context *gpu;
     sc_renderer *renderer;
@@ -117,7 +111,7 @@ static sc_scene *load_scene(const fixture *fx, const char *materials, const char
         materials, fx->root, use, fx->root, use);
     const char *path = temp_file(0, json);
     sc_scene *scene = NULL;
-    check(sc_scene_create(NULL, &scene, err), err);
+    sc_test_ok(sc_scene_create(NULL, &scene, err), err);
     *st = sc_scene_load_json(scene, path, NULL, NULL, err);
     remove(path);
     return scene;
@@ -127,8 +121,8 @@ static void camera_for(sc_scene *scene, sc_camera *cam)
 {
     sc_error err = {0};
     sc_box3 box;
-    check(sc_scene_bounds(scene, &box, &err), &err);
-    check(sc_camera_view("iso", (sc_vec3){0, 0, 0}, 1, W, H, cam, &err), &err);
+    sc_test_ok(sc_scene_bounds(scene, &box, &err), &err);
+    sc_test_ok(sc_camera_view("iso", (sc_vec3){0, 0, 0}, 1, W, H, cam, &err), &err);
     sc_camera_fit_bounds(cam, box);
 }
 
@@ -140,7 +134,7 @@ static void count_beyond(const sc_frame *frame, double c, double tol, int *beyon
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
             sc_pick p;
-            check(sc_frame_pick(frame, x, y, &p, &err), &err);
+            sc_test_ok(sc_frame_pick(frame, x, y, &p, &err), &err);
             if (!p.hit)
                 continue;
             ++*hits;
@@ -157,14 +151,14 @@ static void test_clip_plane_on_nurbs_and_isosurface(void **state)
     sc_error err = {0};
     sc_status st;
     sc_scene *plain = load_scene(fx, "", NULL, &err, &st);
-    check(st, &err);
+    sc_test_ok(st, &err);
     sc_box3 box;
-    check(sc_scene_bounds(plain, &box, &err), &err);
+    sc_test_ok(sc_scene_bounds(plain, &box, &err), &err);
     const double c = 0.5 * (box.min.x + box.max.x), tol = 1e-4 * diag(box);
     sc_camera cam;
     camera_for(plain, &cam);
     const sc_frame *frame = NULL;
-    check(sc_renderer_render(fx->renderer, plain, &cam, &frame, &err), &err);
+    sc_test_ok(sc_renderer_render(fx->renderer, plain, &cam, &frame, &err), &err);
     int beyond = 0, hits = 0;
     count_beyond(frame, c, tol, &beyond, &hits);
     print_message("without the material: %d of %d hits beyond x = %g\n", beyond, hits, c);
@@ -175,8 +169,8 @@ static void test_clip_plane_on_nurbs_and_isosurface(void **state)
              "\"cut\": {\"file\": \"%s/materials/clip.json\", \"uniforms\": {\"plane\": [1, 0, 0, %.17g]}}",
              fx->root, c);
     sc_scene *cut = load_scene(fx, materials, "cut", &err, &st);
-    check(st, &err);
-    check(sc_renderer_render(fx->renderer, cut, &cam, &frame, &err), &err);
+    sc_test_ok(st, &err);
+    sc_test_ok(sc_renderer_render(fx->renderer, cut, &cam, &frame, &err), &err);
     int beyond_cut = 0, hits_cut = 0;
     count_beyond(frame, c, tol, &beyond_cut, &hits_cut);
     print_message("with the clip material: %d of %d hits beyond\n", beyond_cut, hits_cut);
@@ -184,7 +178,7 @@ static void test_clip_plane_on_nurbs_and_isosurface(void **state)
     assert_true(hits_cut > 50);
     /* Both renderers ran the material: each object keeps pixels on the kept side. */
     static float obj[W * H];
-    check(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, obj, W * H, &err), &err);
+    sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, obj, W * H, &err), &err);
     sc_object_id ids[2];
     assert_int_equal(sc_scene_objects(cut, ids, 2), 2);
     int pixels[2] = {0};
@@ -212,7 +206,7 @@ static void test_glsl_error_on_nurbs_names_material_line(void **state)
     sc_error err = {0};
     sc_status st;
     sc_scene *scene = load_scene(fx, materials, "broken", &err, &st);
-    check(st, &err);
+    sc_test_ok(st, &err);
     sc_camera cam;
     camera_for(scene, &cam);
     const sc_frame *frame = NULL;
@@ -236,27 +230,27 @@ static void test_uniform_change_next_frame(void **state)
     sc_error err = {0};
     sc_status st;
     sc_scene *scene = load_scene(fx, materials, "cut", &err, &st);
-    check(st, &err);
+    sc_test_ok(st, &err);
     sc_box3 box;
-    check(sc_scene_bounds(scene, &box, &err), &err);
+    sc_test_ok(sc_scene_bounds(scene, &box, &err), &err);
     const double tol = 1e-4 * diag(box);
     sc_camera cam;
     camera_for(scene, &cam);
     sc_object_id ids[2];
     assert_int_equal(sc_scene_objects(scene, ids, 2), 2);
     sc_object_desc od;
-    check(sc_scene_object_desc(scene, ids[1], &od, &err), &err);
+    sc_test_ok(sc_scene_object_desc(scene, ids[1], &od, &err), &err);
     sc_material_desc md;
-    check(sc_scene_material_desc(scene, od.material, &md, &err), &err);
+    sc_test_ok(sc_scene_material_desc(scene, od.material, &md, &err), &err);
     sc_material *m = md.program;
     assert_non_null(m);
     const double cuts[2] = {box.min.x + 0.3 * (box.max.x - box.min.x),
                             box.min.x + 0.7 * (box.max.x - box.min.x)};
     int hits[2] = {0};
     for (int k = 0; k < 2; ++k) {
-        check(sc_material_set(m, "plane", (const float[]){1, 0, 0, (float)cuts[k]}, 4, &err), &err);
+        sc_test_ok(sc_material_set(m, "plane", (const float[]){1, 0, 0, (float)cuts[k]}, 4, &err), &err);
         const sc_frame *frame = NULL;
-        check(sc_renderer_render(fx->renderer, scene, &cam, &frame, &err), &err);
+        sc_test_ok(sc_renderer_render(fx->renderer, scene, &cam, &frame, &err), &err);
         int beyond = 0;
         count_beyond(frame, cuts[k], tol + 1e-6 * fabs(cuts[k]), &beyond, &hits[k]);
         assert_int_equal(beyond, 0);
@@ -291,21 +285,22 @@ static void test_mesh_base_color_texture(void **state)
     for (int i = 0; i < 4; ++i)
         memcpy(pixels + 4 * i, texel, 4);
     sc_error err = {0};
-    check(sc_png_write(png, 2, 2, 4, pixels, false, &err), &err); /* the library's writer (a test may) */
+    sc_test_ok(sc_png_write(png, 2, 2, 4, pixels, false, &err), &err); /* the library's writer (a test may) */
     sc_scene *scene = NULL;
-    check(sc_scene_create(NULL, &scene, &err), &err);
+    sc_test_ok(sc_scene_create(NULL, &scene, &err), &err);
     sc_object_id id = 0;
-    check(sc_scene_add(scene, &(sc_object_desc){.file = obj}, &id, &err), &err);
+    sc_test_ok(sc_scene_add(scene, &(sc_object_desc){.file = obj}, &id, &err), &err);
     sc_camera cam;
-    check(sc_camera_view("top", (sc_vec3){0, 0, 0}, 1, W, H, &cam, &err), &err); /* onto the quad z = 0 */
+    sc_test_ok(sc_camera_view("top", (sc_vec3){0, 0, 0}, 1, W, H, &cam, &err),
+               &err); /* onto the quad z = 0 */
     sc_box3 box;
-    check(sc_scene_bounds(scene, &box, &err), &err);
+    sc_test_ok(sc_scene_bounds(scene, &box, &err), &err);
     sc_camera_fit_bounds(&cam, box);
     const sc_frame *frame = NULL;
-    check(sc_renderer_render(fx->renderer, scene, &cam, &frame, &err), &err);
+    sc_test_ok(sc_renderer_render(fx->renderer, scene, &cam, &frame, &err), &err);
     static float albedo[3 * W * H], object[W * H];
-    check(sc_frame_read_channel(frame, SC_CHANNEL_ALBEDO, albedo, 3 * W * H, &err), &err);
-    check(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, object, W * H, &err), &err);
+    sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_ALBEDO, albedo, 3 * W * H, &err), &err);
+    sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, object, W * H, &err), &err);
     int covered = 0;
     for (int i = 0; i < W * H; ++i) {
         if (object[i] != (float)id)

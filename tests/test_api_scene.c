@@ -39,12 +39,6 @@ typedef struct fixture {
     sc_object_id part, beam;
 } fixture;
 
-static void check(sc_status st, const sc_error *err)
-{
-    if (st != SC_OK)
-        fail_msg("%s:%d: %s", err->file, err->line, err->message);
-}
-
 static int setup(void **state)
 {
     static fixture fx;
@@ -77,14 +71,15 @@ static void add_objects(fixture *fx)
 {
     sc_error err = {0};
     sc_object_desc beam = {.file = "samples/beam_stress.xml", .field = "von_mises", .n_isovalues = 1};
-    check(sc_scene_add(fx->scene, &beam, &fx->beam, &err), &err);
+    sc_test_ok(sc_scene_add(fx->scene, &beam, &fx->beam, &err), &err);
     sc_object_info bi;
-    check(sc_scene_object_info(fx->scene, fx->beam, &bi, &err), &err);
+    sc_test_ok(sc_scene_object_info(fx->scene, fx->beam, &bi, &err), &err);
     beam.isovalues[0] = bi.field_min + 0.5 * (bi.field_max - bi.field_min);
-    check(sc_scene_update(fx->scene, fx->beam, &beam, &err), &err);
-    check(sc_scene_add(fx->scene, &(sc_object_desc){.file = "samples/bracket.igs"}, &fx->part, &err), &err);
+    sc_test_ok(sc_scene_update(fx->scene, fx->beam, &beam, &err), &err);
+    sc_test_ok(sc_scene_add(fx->scene, &(sc_object_desc){.file = "samples/bracket.igs"}, &fx->part, &err),
+               &err);
     sc_object_info pi;
-    check(sc_scene_object_info(fx->scene, fx->part, &pi, &err), &err);
+    sc_test_ok(sc_scene_object_info(fx->scene, fx->part, &pi, &err), &err);
     /* scale the part to the beam's length and stand it on top of the beam */
     const double s = (bi.bounds.max.x - bi.bounds.min.x) / (pi.bounds.max.x - pi.bounds.min.x);
     sc_object_desc pd = {.file = "samples/bracket.igs"};
@@ -93,15 +88,15 @@ static void add_objects(fixture *fx)
     const double m[16] = {s, 0, 0, bi.bounds.min.x - s * pi.bounds.min.x,       0, s, 0, cy,
                           0, 0, s, bi.bounds.max.z + 0.2 - s * pi.bounds.min.z, 0, 0, 0, 1};
     memcpy(pd.transform, m, sizeof m);
-    check(sc_scene_update(fx->scene, fx->part, &pd, &err), &err);
+    sc_test_ok(sc_scene_update(fx->scene, fx->part, &pd, &err), &err);
 }
 
 static void camera_for(fixture *fx, sc_camera *cam)
 {
     sc_error err = {0};
     sc_box3 box;
-    check(sc_scene_bounds(fx->scene, &box, &err), &err);
-    check(sc_camera_view("front", (sc_vec3){0, 0, 0}, 1, W, H, cam, &err), &err);
+    sc_test_ok(sc_scene_bounds(fx->scene, &box, &err), &err);
+    sc_test_ok(sc_camera_view("front", (sc_vec3){0, 0, 0}, 1, W, H, cam, &err), &err);
     sc_camera_orbit(cam, 10, 10);
     sc_camera_fit_bounds(cam, box);
     sc_camera_zoom(cam, 1.4);
@@ -115,12 +110,12 @@ static void test_part_and_volume_in_one_frame(void **state)
     sc_camera cam;
     camera_for(fx, &cam);
     const sc_frame *frame = NULL;
-    check(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
+    sc_test_ok(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
     static float obj[W * H], face[W * H], depth[W * H], uv[2 * W * H];
-    check(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, obj, W * H, &err), &err);
-    check(sc_frame_read_channel(frame, SC_CHANNEL_FACE, face, W * H, &err), &err);
-    check(sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, W * H, &err), &err);
-    check(sc_frame_read_channel(frame, SC_CHANNEL_UV, uv, 2 * W * H, &err), &err);
+    sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, obj, W * H, &err), &err);
+    sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_FACE, face, W * H, &err), &err);
+    sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, W * H, &err), &err);
+    sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_UV, uv, 2 * W * H, &err), &err);
     int n_part = 0, n_beam = 0;
     for (int i = 0; i < W * H; ++i)
         n_part += obj[i] == (float)fx->part, n_beam += obj[i] == (float)fx->beam;
@@ -137,7 +132,7 @@ static void test_part_and_volume_in_one_frame(void **state)
         for (int x = 1; x < W; x += 2) {
             const int i = y * W + x;
             sc_pick p;
-            check(sc_frame_pick(frame, x, y, &p, &err), &err);
+            sc_test_ok(sc_frame_pick(frame, x, y, &p, &err), &err);
             assert_int_equal(p.hit, depth[i] > 0);
             if (!p.hit)
                 continue;
@@ -154,10 +149,10 @@ static void test_part_and_volume_in_one_frame(void **state)
             assert_int_equal(p.has_field, p.object == fx->beam);
             if (p.has_field) {
                 sc_object_desc bd;
-                check(sc_scene_object_desc(fx->scene, fx->beam, &bd, &err), &err);
+                sc_test_ok(sc_scene_object_desc(fx->scene, fx->beam, &bd, &err), &err);
                 /* depth is a float: the located point is off the surface by ~1e-7 relative */
                 sc_object_info bi;
-                check(sc_scene_object_info(fx->scene, fx->beam, &bi, &err), &err);
+                sc_test_ok(sc_scene_object_info(fx->scene, fx->beam, &bi, &err), &err);
                 sc_assert_near(p.field, bd.isovalues[0], 1e-3 * (bi.field_max - bi.field_min));
                 ++fields;
             }
@@ -165,7 +160,7 @@ static void test_part_and_volume_in_one_frame(void **state)
     print_message("picked %d pixels, %d on the isosurface\n", picked, fields);
     assert_true(fields > 3);
     static float field[W * H];
-    check(sc_frame_read_channel(frame, SC_CHANNEL_FIELD, field, W * H, &err), &err);
+    sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_FIELD, field, W * H, &err), &err);
     /* a value exactly on the volume's pixels; a silhouette pixel whose float depth puts the point
      * just outside every cell may have none */
     int located = 0;
@@ -202,22 +197,22 @@ static void test_updates_reprepare_only_what_changed(void **state)
     sc_camera cam;
     camera_for(fx, &cam);
     const sc_frame *frame = NULL;
-    check(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
+    sc_test_ok(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
     const int part_uploads = uploads_of(frame, fx->part), beam_uploads = uploads_of(frame, fx->beam);
     sc_object_info p0, b0, p1, b1;
-    check(sc_scene_object_info(fx->scene, fx->part, &p0, &err), &err);
-    check(sc_scene_object_info(fx->scene, fx->beam, &b0, &err), &err);
+    sc_test_ok(sc_scene_object_info(fx->scene, fx->part, &p0, &err), &err);
+    sc_test_ok(sc_scene_object_info(fx->scene, fx->beam, &b0, &err), &err);
     /* a new isovalue alone: the beam's GPU data stay (the isovalue is a uniform), the image shows it */
     sc_object_desc bd;
-    check(sc_scene_object_desc(fx->scene, fx->beam, &bd, &err), &err);
+    sc_test_ok(sc_scene_object_desc(fx->scene, fx->beam, &bd, &err), &err);
     bd.isovalues[0] = b0.field_min + 0.6 * (b0.field_max - b0.field_min);
-    check(sc_scene_update(fx->scene, fx->beam, &bd, &err), &err);
-    check(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
+    sc_test_ok(sc_scene_update(fx->scene, fx->beam, &bd, &err), &err);
+    sc_test_ok(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
     assert_int_equal(uploads_of(frame, fx->beam), beam_uploads);
     assert_int_equal(uploads_of(frame, fx->part), part_uploads);
     static float field[W * H], objs[W * H];
-    check(sc_frame_read_channel(frame, SC_CHANNEL_FIELD, field, W * H, &err), &err);
-    check(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, objs, W * H, &err), &err);
+    sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_FIELD, field, W * H, &err), &err);
+    sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, objs, W * H, &err), &err);
     int on_new = 0, beam_px = 0;
     for (int i = 0; i < W * H; ++i)
         if (objs[i] == (float)fx->beam && !isnan(field[i])) {
@@ -228,12 +223,12 @@ static void test_updates_reprepare_only_what_changed(void **state)
     assert_true(beam_px > 10 && on_new >= 0.9 * beam_px);
     /* move the part by (1, 2, 3) on top of its transform: only the part is prepared again */
     sc_object_desc pd;
-    check(sc_scene_object_desc(fx->scene, fx->part, &pd, &err), &err);
+    sc_test_ok(sc_scene_object_desc(fx->scene, fx->part, &pd, &err), &err);
     pd.transform[3] += 1, pd.transform[7] += 2, pd.transform[11] += 3;
-    check(sc_scene_update(fx->scene, fx->part, &pd, &err), &err);
-    check(sc_scene_prepare(fx->scene, &err), &err);
-    check(sc_scene_object_info(fx->scene, fx->part, &p1, &err), &err);
-    check(sc_scene_object_info(fx->scene, fx->beam, &b1, &err), &err);
+    sc_test_ok(sc_scene_update(fx->scene, fx->part, &pd, &err), &err);
+    sc_test_ok(sc_scene_prepare(fx->scene, &err), &err);
+    sc_test_ok(sc_scene_object_info(fx->scene, fx->part, &p1, &err), &err);
+    sc_test_ok(sc_scene_object_info(fx->scene, fx->beam, &b1, &err), &err);
     assert_int_equal(p1.prepare_count, p0.prepare_count + 1);
     assert_int_equal(b1.prepare_count, b0.prepare_count);
     assert_true(b1.revision > b0.revision);
@@ -244,16 +239,16 @@ static void test_updates_reprepare_only_what_changed(void **state)
     sc_assert_near(p1.bounds.max.y, p0.bounds.max.y + 2, 1e-9 * size);
     sc_assert_near(p1.bounds.min.z, p0.bounds.min.z + 3, 1e-9 * size);
     /* render: the moved part is built again */
-    check(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
+    sc_test_ok(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
     assert_true(uploads_of(frame, fx->part) > part_uploads);
     /* remove the part, render: the beam is not prepared again */
-    check(sc_scene_remove(fx->scene, fx->part, &err), &err);
+    sc_test_ok(sc_scene_remove(fx->scene, fx->part, &err), &err);
     assert_int_equal(sc_scene_object_info(fx->scene, fx->part, &p1, &err), SC_ERR_INVALID);
-    check(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
-    check(sc_scene_object_info(fx->scene, fx->beam, &b1, &err), &err);
+    sc_test_ok(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
+    sc_test_ok(sc_scene_object_info(fx->scene, fx->beam, &b1, &err), &err);
     assert_int_equal(b1.prepare_count, b0.prepare_count);
     static float obj[W * H];
-    check(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, obj, W * H, &err), &err);
+    sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, obj, W * H, &err), &err);
     int n_beam = 0;
     for (int i = 0; i < W * H; ++i) {
         assert_true(obj[i] == 0 || obj[i] == (float)fx->beam);
@@ -291,21 +286,21 @@ static void test_new_scene_after_destroy(void **state)
     sc_error err = {0};
     sc_scene_destroy(fx->scene);
     const void *old = fx->scene;
-    check(sc_scene_create(NULL, &fx->scene, &err), &err);
+    sc_test_ok(sc_scene_create(NULL, &fx->scene, &err), &err);
     print_message("new scene %s the old one's address\n",
                   (void *)fx->scene == old ? "reuses" : "does not reuse");
     sc_object_id id;
-    check(sc_scene_add(fx->scene, &(sc_object_desc){.file = "samples/bracket.igs"}, &id, &err), &err);
+    sc_test_ok(sc_scene_add(fx->scene, &(sc_object_desc){.file = "samples/bracket.igs"}, &id, &err), &err);
     assert_int_equal(id, fx->beam); /* the same id the destroyed scene's volume had */
     sc_camera cam;
     camera_for(fx, &cam);
     const sc_frame *frame = NULL;
-    check(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
+    sc_test_ok(sc_renderer_render(fx->renderer, fx->scene, &cam, &frame, &err), &err);
     char kind[16];
     kind_of(frame, id, kind);
     assert_string_equal(kind, "model");
     static float obj[W * H];
-    check(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, obj, W * H, &err), &err);
+    sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_OBJECT, obj, W * H, &err), &err);
     int n = 0;
     for (int i = 0; i < W * H; ++i)
         n += obj[i] == (float)id;

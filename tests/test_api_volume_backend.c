@@ -38,18 +38,12 @@ static void on_progress(void *user, const char *stage, long long done, long long
     p->last_done = done, p->last_total = total;
 }
 
-static void check(sc_status st, const sc_error *err)
-{
-    if (st != SC_OK)
-        fail_msg("%s:%d: %s", err->file, err->line, err->message);
-}
-
 static void render(sc_renderer *r, sc_scene *scene, const sc_camera *cam, uint8_t *rgba)
 {
     sc_error err = {0};
     const sc_frame *frame = NULL;
-    check(sc_renderer_render(r, scene, cam, &frame, &err), &err);
-    check(sc_frame_read_rgba8(frame, rgba, 4 * W * H, &err), &err);
+    sc_test_ok(sc_renderer_render(r, scene, cam, &frame, &err), &err);
+    sc_test_ok(sc_frame_read_rgba8(frame, rgba, 4 * W * H, &err), &err);
 }
 
 static void test_backend_and_progress(void **state)
@@ -60,32 +54,32 @@ static void test_backend_and_progress(void **state)
     if (sc_gpu_context_create(&(sc_gpu_desc){.volumes = true}, &gpu, &err) != SC_OK)
         skip();
     sc_scene *scene = NULL;
-    check(sc_scene_create(NULL, &scene, &err), &err);
+    sc_test_ok(sc_scene_create(NULL, &scene, &err), &err);
     sc_object_desc beam = {.file = "samples/beam_stress.xml", .field = "von_mises", .n_isovalues = 1};
     sc_object_id id = 0;
-    check(sc_scene_add(scene, &beam, &id, &err), &err);
+    sc_test_ok(sc_scene_add(scene, &beam, &id, &err), &err);
     sc_object_info bi;
-    check(sc_scene_object_info(scene, id, &bi, &err), &err);
+    sc_test_ok(sc_scene_object_info(scene, id, &bi, &err), &err);
     beam.isovalues[0] = bi.field_min + 0.5 * (bi.field_max - bi.field_min);
-    check(sc_scene_update(scene, id, &beam, &err), &err);
+    sc_test_ok(sc_scene_update(scene, id, &beam, &err), &err);
     sc_camera cam;
-    check(sc_camera_view("iso", (sc_vec3){0, 0, 0}, 1, W, H, &cam, &err), &err);
+    sc_test_ok(sc_camera_view("iso", (sc_vec3){0, 0, 0}, 1, W, H, &cam, &err), &err);
     sc_camera_fit_bounds(&cam, bi.bounds);
 
     sc_renderer *r = NULL;
-    check(sc_renderer_create(gpu, &(sc_renderer_desc){.width = W, .height = H}, &r, &err), &err);
+    sc_test_ok(sc_renderer_create(gpu, &(sc_renderer_desc){.width = W, .height = H}, &r, &err), &err);
     uint8_t *auto_img = malloc(4 * W * H), *cpu_img = malloc(4 * W * H);
     render(r, scene, &cam, auto_img);
 
     progress_log log = {0};
-    check(sc_renderer_configure(r,
-                                &(sc_renderer_desc){.width = W,
-                                                    .height = H,
-                                                    .volume_backend = SC_VOLUME_BACKEND_CPU,
-                                                    .progress = on_progress,
-                                                    .progress_user = &log},
-                                &err),
-          &err);
+    sc_test_ok(sc_renderer_configure(r,
+                                     &(sc_renderer_desc){.width = W,
+                                                         .height = H,
+                                                         .volume_backend = SC_VOLUME_BACKEND_CPU,
+                                                         .progress = on_progress,
+                                                         .progress_user = &log},
+                                     &err),
+               &err);
     render(r, scene, &cam, cpu_img);
     print_message("render progress: %d calls, %d with rays (max %lld of 1000), last %lld of %lld\n",
                   log.render_calls, log.ray_calls, log.max_rays, log.last_done, log.last_total);

@@ -23,12 +23,6 @@
 
 enum { W = 80, H = 64 };
 
-static void check(sc_status st, const sc_error *err)
-{
-    if (st != SC_OK)
-        fail_msg("%s:%d: %s", err->file, err->line, err->message);
-}
-
 static void test_files_hold_the_frame(void **state)
 {
     (void)state;
@@ -37,18 +31,18 @@ static void test_files_hold_the_frame(void **state)
     sc_renderer *r = NULL;
     sc_scene *scene = NULL;
     sc_object_id id = 0;
-    check(sc_gpu_context_create(NULL, &gpu, &err), &err);
-    check(sc_renderer_create(gpu, &(sc_renderer_desc){.width = W, .height = H}, &r, &err), &err);
-    check(sc_scene_create(NULL, &scene, &err), &err);
-    check(sc_scene_add(scene, &(sc_object_desc){.file = "samples/bracket.igs"}, &id, &err), &err);
+    sc_test_ok(sc_gpu_context_create(NULL, &gpu, &err), &err);
+    sc_test_ok(sc_renderer_create(gpu, &(sc_renderer_desc){.width = W, .height = H}, &r, &err), &err);
+    sc_test_ok(sc_scene_create(NULL, &scene, &err), &err);
+    sc_test_ok(sc_scene_add(scene, &(sc_object_desc){.file = "samples/bracket.igs"}, &id, &err), &err);
     sc_box3 b;
-    check(sc_scene_bounds(scene, &b, &err), &err);
+    sc_test_ok(sc_scene_bounds(scene, &b, &err), &err);
     sc_camera cam;
-    check(sc_camera_view("front", (sc_vec3){0, 0, 0}, 1, W, H, &cam, &err), &err);
+    sc_test_ok(sc_camera_view("front", (sc_vec3){0, 0, 0}, 1, W, H, &cam, &err), &err);
     sc_camera_fit_bounds(&cam, b);
     sc_camera_orbit(&cam, 25, 20);
     const sc_frame *frame = NULL;
-    check(sc_renderer_render(r, scene, &cam, &frame, &err), &err);
+    sc_test_ok(sc_renderer_render(r, scene, &cam, &frame, &err), &err);
 
     char dir[256], png[300], path[400];
     assert_int_equal(sc_test_temp_dir("frame_write", dir, sizeof dir), 0);
@@ -56,7 +50,8 @@ static void test_files_hold_the_frame(void **state)
     const unsigned channels = SC_OUTPUT_CHANNEL(SC_CHANNEL_FACE) | SC_OUTPUT_CHANNEL(SC_CHANNEL_UV) |
                               SC_OUTPUT_CHANNEL(SC_CHANNEL_DEPTH);
     sc_output_files files;
-    check(sc_frame_write(frame, &(sc_output_desc){.png = png, .channels = channels}, &files, &err), &err);
+    sc_test_ok(sc_frame_write(frame, &(sc_output_desc){.png = png, .channels = channels}, &files, &err),
+               &err);
     /* the files listed, in order: image, channels in sc_channel order, sidecar */
     assert_int_equal(files.count, 5);
     assert_string_equal(files.paths[0], png);
@@ -72,7 +67,7 @@ static void test_files_hold_the_frame(void **state)
     assert_non_null(img);
     assert_true(w == W && h == H);
     static uint8_t rgba[W * H * 4];
-    check(sc_frame_read_rgba8(frame, rgba, sizeof rgba, &err), &err);
+    sc_test_ok(sc_frame_read_rgba8(frame, rgba, sizeof rgba, &err), &err);
     assert_memory_equal(img, rgba, sizeof rgba);
     free(img);
 
@@ -81,7 +76,7 @@ static void test_files_hold_the_frame(void **state)
     for (int c = 0; c < 3; ++c) {
         int k = sc_channel_components(chans[c]), pw, ph, pk;
         static float want[W * H * 3];
-        check(sc_frame_read_channel(frame, chans[c], want, (size_t)W * H * k, &err), &err);
+        sc_test_ok(sc_frame_read_channel(frame, chans[c], want, (size_t)W * H * k, &err), &err);
         snprintf(path, sizeof path, "%s/a.%s.pfm", dir, sc_channel_name(chans[c]));
         float *got = sc_test_read_pfm(path, &pw, &ph, &pk);
         assert_non_null(got);
@@ -101,7 +96,7 @@ static void test_files_hold_the_frame(void **state)
 
     snprintf(path, sizeof path, "%s/a.json", dir);
     sc_camera back = {0};
-    check(sc_camera_load(path, &back, &err), &err);
+    sc_test_ok(sc_camera_load(path, &back, &err), &err);
     double m0[16], m1[16], p0[16], p1[16];
     sc_camera_view_matrix(&cam, m0), sc_camera_view_matrix(&back, m1);
     sc_camera_projection_matrix(&cam, p0), sc_camera_projection_matrix(&back, p1);

@@ -34,12 +34,6 @@ typedef struct fixture {
     double separation;
 } fixture;
 
-static void check(sc_status st, const sc_error *err)
-{
-    if (st != SC_OK)
-        fail_msg("%s:%d: %s", err->file, err->line, err->message);
-}
-
 static int setup(void **state)
 {
     static fixture fx;
@@ -111,17 +105,17 @@ static void test_ground_truth_crops_wide_render(void **state)
     wide.width = W + 2 * s;
     sc_renderer_desc d = fx->desc;
     d.width = wide.width;
-    check(sc_renderer_configure(fx->renderer, &d, &err), &err);
+    sc_test_ok(sc_renderer_configure(fx->renderer, &d, &err), &err);
     const sc_frame *frame = NULL;
-    check(sc_renderer_render(fx->renderer, fx->scene, &wide, &frame, &err), &err);
+    sc_test_ok(sc_renderer_render(fx->renderer, fx->scene, &wide, &frame, &err), &err);
     uint8_t *img = malloc(4 * (size_t)wide.width * H);
-    check(sc_frame_read_rgba8(frame, img, 4 * (size_t)wide.width * H, &err), &err);
+    sc_test_ok(sc_frame_read_rgba8(frame, img, 4 * (size_t)wide.width * H, &err), &err);
     /* off-axis shift -s: the eye's column x is the wide image's column x + 2 s */
     for (int y = 0; y < H; ++y)
         assert_memory_equal(fx->truth.left + 4 * (size_t)y * W, img + 4 * ((size_t)y * wide.width + 2 * s),
                             4 * W);
     free(img);
-    check(sc_renderer_configure(fx->renderer, &fx->desc, &err), &err);
+    sc_test_ok(sc_renderer_configure(fx->renderer, &fx->desc, &err), &err);
 }
 
 static void test_warps_match_ground_truth(void **state)
@@ -129,9 +123,9 @@ static void test_warps_match_ground_truth(void **state)
     fixture *fx = *state;
     sc_error err = {0};
     const sc_frame *frame = NULL;
-    check(sc_renderer_render(fx->renderer, fx->scene, &fx->camera, &frame, &err), &err);
+    sc_test_ok(sc_renderer_render(fx->renderer, fx->scene, &fx->camera, &frame, &err), &err);
     static uint8_t centre[4 * W * H];
-    check(sc_frame_read_rgba8(frame, centre, sizeof centre, &err), &err);
+    sc_test_ok(sc_frame_read_rgba8(frame, centre, sizeof centre, &err), &err);
     /* the baselines: the source view shown to the eye (centre for cyclops, left for alternate) */
     const double bases[2] = {0.5 * (psnr(centre, fx->truth.left) + psnr(centre, fx->truth.right)),
                              psnr(fx->truth.left, fx->truth.right)};
@@ -140,13 +134,13 @@ static void test_warps_match_ground_truth(void **state)
     for (int k = 0; k < 2; ++k)
         for (int f = 0; f < 2; ++f) {
             sc_stereo_pair pair = {0};
-            check(sc_stereo_render(
-                      fx->renderer, &fx->desc, fx->scene, &fx->camera,
-                      &(sc_stereo_desc){.eye_separation = fx->separation,
-                                        .warp = warps[k],
-                                        .fill = f ? SC_STEREO_FILL_STRETCH : SC_STEREO_FILL_PYRAMID},
-                      &pair, &err),
-                  &err);
+            sc_test_ok(sc_stereo_render(
+                           fx->renderer, &fx->desc, fx->scene, &fx->camera,
+                           &(sc_stereo_desc){.eye_separation = fx->separation,
+                                             .warp = warps[k],
+                                             .fill = f ? SC_STEREO_FILL_STRETCH : SC_STEREO_FILL_PYRAMID},
+                           &pair, &err),
+                       &err);
             const double pl = psnr(pair.left, fx->truth.left), pr = psnr(pair.right, fx->truth.right);
             const double sl = ssim(pair.left, fx->truth.left), sr = ssim(pair.right, fx->truth.right);
             print_message("%s fill %s: PSNR %.2f / %.2f dB, SSIM %.4f / %.4f (no warp: %.2f dB); %zu cells, "
@@ -196,7 +190,7 @@ static void test_errors(void **state)
     sc_error err = {0};
     sc_stereo_pair pair = {0};
     sc_camera ortho = fx->camera;
-    check(sc_camera_set_orthographic(&ortho, 0, &err), &err);
+    sc_test_ok(sc_camera_set_orthographic(&ortho, 0, &err), &err);
     assert_int_equal(sc_stereo_render(fx->renderer, &fx->desc, fx->scene, &ortho, NULL, &pair, &err),
                      SC_ERR_UNSUPPORTED);
     assert_int_equal(sc_stereo_render(fx->renderer, &fx->desc, fx->scene, &fx->camera,

@@ -9,17 +9,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef struct public_renderer {
-    sc_renderer *renderer;
-    const sc_renderer_desc *desc;
-    sc_scene *scene;
-} public_renderer;
-
 /* The renderer resized to the camera (an eye renders wider than the output). */
-static sc_status render_public(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
-                               sc_error *err)
+sc_status sc_stereo_render_public(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
+                                  sc_error *err)
 {
-    const public_renderer *p = user;
+    const sc_stereo_public_renderer *p = user;
     sc_renderer_desc d = *p->desc;
     d.width = camera->width, d.height = camera->height;
     const sc_frame *frame = NULL;
@@ -38,8 +32,8 @@ sc_status sc_stereo_render(sc_renderer *renderer, const sc_renderer_desc *render
                            const sc_camera *camera, const sc_stereo_desc *desc, sc_stereo_pair *out,
                            sc_error *err)
 {
-    public_renderer p = {renderer, renderer_desc, scene};
-    sc_status st = sc_stereo_run(camera, desc, render_public, &p, out, err);
+    sc_stereo_public_renderer p = {renderer, renderer_desc, scene};
+    sc_status st = sc_stereo_run(camera, desc, sc_stereo_render_public, &p, out, err);
     sc_renderer_desc back = *renderer_desc;
     back.width = camera->width, back.height = camera->height;
     const sc_status st2 = sc_renderer_configure(renderer, &back, st == SC_OK ? err : NULL);

@@ -46,28 +46,11 @@ typedef struct bench_scene {
     sc_renderer *renderer;
     sc_renderer_desc rdesc;
     sc_scene *scene;
+    sc_stereo_public_renderer pub; /* the three above, as the pipeline's callback takes them */
     /* stress */
     sc_gpu_context *gpu;
     sc_stress_scene stress;
 } bench_scene;
-
-static sc_status render_public(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
-                               sc_error *err)
-{
-    bench_scene *s = user;
-    sc_renderer_desc d = s->rdesc;
-    d.width = camera->width, d.height = camera->height;
-    const size_t n = (size_t)camera->width * (size_t)camera->height;
-    const sc_frame *frame = NULL;
-    sc_status st = sc_renderer_configure(s->renderer, &d, err);
-    if (st == SC_OK)
-        st = sc_renderer_render(s->renderer, s->scene, camera, &frame, err);
-    if (st == SC_OK)
-        st = sc_frame_read_rgba8(frame, rgba, 4 * n, err);
-    if (st == SC_OK && depth)
-        st = sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, n, err);
-    return st;
-}
 
 /* A frame of the camera's size per render (the stress scenes draw through the internal frame). */
 static sc_status render_stress(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
@@ -154,6 +137,7 @@ static sc_status cad_scene(bench_scene *s, const sc_bench_warp_desc *d, int w, i
     s->rdesc = (sc_renderer_desc){.width = w, .height = h};
     if (st == SC_OK)
         st = sc_renderer_create(s->gpu, &s->rdesc, &s->renderer, err);
+    s->pub = (sc_stereo_public_renderer){s->renderer, &s->rdesc, s->scene};
     return st;
 }
 
@@ -177,7 +161,7 @@ static double ssim_pair(const sc_stereo_pair *a, const sc_stereo_pair *b, float 
 }
 
 /* One scene's rows of the three tables. */
-static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, double sep, FILE *out, FILE *log,
+static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, void *user, double sep, FILE *out, FILE *log,
                          char *rows[3], size_t len[3], sc_error *err)
 {
     FILE *t[3];
@@ -190,7 +174,7 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, double sep, FIL
     sc_stereo_pair truth = {0}, pair = {0};
     const size_t n = (size_t)s->camera.width * (size_t)s->camera.height;
     float *la = malloc(sizeof(float) * n), *lb = malloc(sizeof(float) * n);
-    sc_status st = la && lb ? sc_stereo_run(&s->camera, &base, fn, s, &truth, err)
+    sc_status st = la && lb ? sc_stereo_run(&s->camera, &base, fn, user, &truth, err)
                             : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
     const double render_eye = truth.stats.render_ms / 2;
     static const char *const grid_names[N_GRIDS] = {"Didyk min/max", "cross kernel", "partial cross kernel",
@@ -201,14 +185,14 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, double sep, FIL
     for (int g = 0; st == SC_OK && g < N_GRIDS; ++g) {
         sc_stereo_desc d = base;
         d.warp = SC_STEREO_WARP_CYCLOPS, d.grid = grids[g];
-        st = sc_stereo_run(&s->camera, &d, fn, s, &pair, err);
+        st = sc_stereo_run(&s->camera, &d, fn, user, &pair, err);
         if (st != SC_OK)
             break;
         const sc_stereo_stats c = pair.stats;
         const double p = psnr_pair(&pair, &truth), q = ssim_pair(&pair, &truth, la, lb);
         sc_stereo_pair_free(&pair);
         d.gpu_quadtree = true;
-        st = sc_stereo_run(&s->camera, &d, fn, s, &pair, err);
+        st = sc_stereo_run(&s->camera, &d, fn, user, &pair, err);
         if (st != SC_OK)
             break;
         if (pair.stats.cells != c.cells)
@@ -233,7 +217,7 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, double sep, FIL
     for (int f = 0; st == SC_OK && f < N_FILLS; ++f) {
         sc_stereo_desc d = base;
         d.warp = SC_STEREO_WARP_CYCLOPS, d.fill = fills[f];
-        st = sc_stereo_run(&s->camera, &d, fn, s, &pair, err);
+        st = sc_stereo_run(&s->camera, &d, fn, user, &pair, err);
         if (st != SC_OK)
             break;
         const double p = psnr_pair(&pair, &truth), q = ssim_pair(&pair, &truth, la, lb);
@@ -292,7 +276,8 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
             "times are wall-clock ms of the CPU warp (C) and of the GLSL quadtree pass with read-back\n\n",
             sc_gpu_context_caps(gpu)->renderer, w, h, sep);
     for (int k = 0; st == SC_OK && k < 3; ++k)
-        st = measure(&scenes[k], k ? render_stress : render_public, sep, out, log, rows[k], lens[k], err);
+        st = measure(&scenes[k], k ? render_stress : sc_stereo_render_public,
+                     k ? (void *)&scenes[k] : &scenes[k].pub, sep, out, log, rows[k], lens[k], err);
     if (st == SC_OK) {
         sc_bench_emit(
             out, log,

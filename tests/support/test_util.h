@@ -43,6 +43,14 @@ int sc_test_remove_dir(const char *dir);
  * of its output into out (NUL-terminated) and returns its exit status (-1 if it did not exit). */
 int sc_test_run_cli(const char *args, char *out, size_t cap);
 
+/* Fails the running test with the library's error (where it was raised, and why) unless the
+ * sc_status expression st is SC_OK (0); err points at the sc_error the call filled. */
+#define sc_test_ok(st, err)                                                                                  \
+    do {                                                                                                     \
+        if ((st) != 0)                                                                                       \
+            fail_msg("%s:%d: %s", (err)->file, (err)->line, (err)->message);                                 \
+    } while (0)
+
 /* xorshift64* with an explicit state, so each test prints and reuses its seed. */
 typedef struct sc_rng {
     uint64_t s;
