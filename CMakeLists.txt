@@ -24,12 +24,17 @@ if(SC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
-# Fuzzing (fuzz/README.md): everything instrumented for libFuzzer's coverage, with ASan+UBSan.
+# Fuzzing (fuzz/README.md): everything instrumented for libFuzzer's coverage, with ASan+UBSan;
+# SC_FUZZ_SANITIZE=OFF keeps only the coverage instrumentation, for long campaigns that need
+# many executions (findings are then replayed in the sanitized build).
 option(SC_FUZZ "Instrument for libFuzzer and define the fuzz_* harnesses (clang)" OFF)
-if(SC_FUZZ)
+option(SC_FUZZ_SANITIZE "With SC_FUZZ: also ASan+UBSan" ON)
+if(SC_FUZZ AND SC_FUZZ_SANITIZE)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined -Wno-unknown-warning-option)
   add_link_options(-fsanitize=address,undefined)
+elseif(SC_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link -Wno-unknown-warning-option)
 endif()
 # POSIX for clock_gettime, strdup, getline.
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
@@ -211,7 +216,7 @@ endif()
 # per target (build only those; build-fuzz/ is shared by make fuzz and the ctest test). The
 # replay of tests/fuzz-regressions/ runs in every build (test_fuzz_regressions); the timed run of
 # every harness is the ctest test fuzz_harnesses (skipped with a message without clang).
-set(SC_FUZZ_TARGETS iges step gismo vtu stl camera)
+set(SC_FUZZ_TARGETS iges step gismo vtu stl camera material scene)
 if(SC_FUZZ)
   foreach(f ${SC_FUZZ_TARGETS})
     add_executable(fuzz_${f} ${CMAKE_SOURCE_DIR}/fuzz/fuzz_main.c ${CMAKE_SOURCE_DIR}/fuzz/fuzz_targets.c)
@@ -225,7 +230,7 @@ if(TARGET test_fuzz_regressions)
   target_sources(test_fuzz_regressions PRIVATE ${CMAKE_SOURCE_DIR}/fuzz/fuzz_targets.c)
   target_include_directories(test_fuzz_regressions PRIVATE ${CMAKE_SOURCE_DIR}/fuzz)
 endif()
-add_test(NAME fuzz_harnesses COMMAND ${CMAKE_SOURCE_DIR}/scripts/fuzz.sh --seconds 20 --build
+add_test(NAME fuzz_harnesses COMMAND ${CMAKE_SOURCE_DIR}/scripts/fuzz.sh --seconds 20 --seed 1 --build
                                      ${CMAKE_SOURCE_DIR}/build-fuzz WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(fuzz_harnesses PROPERTIES LABELS fuzz TIMEOUT 2400 SKIP_RETURN_CODE 77
                                                 ENVIRONMENT "SC_BIN_DIR=${CMAKE_BINARY_DIR}")

@@ -23,13 +23,12 @@ demo: build
 	@mkdir -p out
 	./$(BUILD)/splinecast demo -o out/demo.png
 
-# The whole suite: unit tests, then the real-data corpus tests (they skip with a message when
-# ../shared/data is absent), then the sanitizer build of the bad-input tests.
-# The timed fuzz run (ctest label "fuzz") is not part of it while the STEP harness still finds the
-# open STEP time-out (the IGES time-out and the mesh-import leak are fixed: bench/RESULTS.md, fuzz
-# section); `make fuzz` runs it. The replay of tests/fuzz-regressions/ (test_fuzz_regressions) is.
+# The whole suite: unit tests, the real-data corpus tests (they skip with a message when
+# ../shared/data is absent), the replay of tests/fuzz-regressions/ and the timed fuzz run of every
+# parser (ctest fuzz_harnesses: 20 s per harness under ASan+UBSan with a fixed seed, skipped with a
+# message without clang; fuzz/README.md).
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE fuzz
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 test-unit: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L unit

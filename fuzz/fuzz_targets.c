@@ -8,7 +8,9 @@
 #include "io/mesh_import.h"
 #include "io/vtu.h"
 #include "render/camera.h"
+#include "splinecast/sc_material.h"
 #include "splinecast/sc_model.h"
+#include "splinecast/sc_scene.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -139,9 +141,49 @@ static int run_camera(const uint8_t *data, size_t size)
     return 0;
 }
 
+/* Material JSON (sc_material_parse: typed uniforms, GLSL stages; PNG paths resolve against a folder
+ * with no PNG in it, so a sampler2D default is a located I/O error, not a read of real files). */
+static int run_material(const uint8_t *data, size_t size)
+{
+    char *text = malloc(size + 1);
+    if (!text)
+        return 0;
+    memcpy(text, data, size);
+    text[size] = '\0';
+    sc_material *m = NULL;
+    sc_error err = {0};
+    sc_status st = sc_material_parse(text, "fuzz.json", "/nonexistent", &m, &err);
+    check_error(st != SC_OK, &err);
+    sc_material_destroy(m);
+    free(text);
+    return 0;
+}
+
+/* Scene JSON (docs/scene.md) through the public loader: objects, materials, lights, ambient,
+ * camera. Object paths are relative to the temporary file's folder, where no model lies, so
+ * what is fuzzed is the scene reader and its error paths, not the model readers again. */
+static int run_scene(const uint8_t *data, size_t size)
+{
+    const char *path = temp_file(data, size, ".json");
+    if (!path)
+        return 0;
+    sc_scene *s = NULL;
+    sc_error err = {0};
+    if (sc_scene_create(&(sc_scene_desc){0}, &s, &err) != SC_OK)
+        abort();
+    sc_camera cam;
+    bool has_camera = false;
+    sc_status st = sc_scene_load_json(s, path, &cam, &has_camera, &err);
+    check_error(st != SC_OK, &err);
+    sc_scene_destroy(s);
+    unlink(path);
+    return 0;
+}
+
 const sc_fuzz_target sc_fuzz_targets[] = {
     {"iges", run_iges}, {"step", run_step}, {"gismo", run_gismo},
     {"vtu", run_vtu},   {"stl", run_stl},   {"camera", run_camera},
+    {"material", run_material}, {"scene", run_scene},
 };
 const int sc_fuzz_target_count = (int)(sizeof sc_fuzz_targets / sizeof *sc_fuzz_targets);
 

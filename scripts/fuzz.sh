@@ -3,25 +3,32 @@
 # regressions of tests/fuzz-regressions/<target>/ through each, then fuzzes each target for
 # --seconds from a seed corpus copied into a temporary directory at run time (never committed):
 # files of ../shared/data and samples/, VTU files written by the project's own writer, a camera.
-#   scripts/fuzz.sh [--seconds N] [--jobs J] [--build DIR] [--keep DIR] [TARGET...]
+#   scripts/fuzz.sh [--seconds N] [--jobs J] [--build DIR] [--keep DIR] [--seed S] [--fast] [TARGET...]
+# --fast builds without ASan/UBSan (coverage only, build-fuzz-fast/ unless --build): several times
+# the executions per second, for the long runs of bench/RESULTS.md; replay what it finds here.
+# --seed fixes libFuzzer's random seed (make test uses one, so a CI run replays a mutation sequence
+# the project has run before: a finding there is reproducible, not luck); default: a new seed each run.
 # Exit status: 0 all clean, 1 a crash/hang/sanitizer report (the input is saved under the
 # --keep directory, default build-fuzz/artifacts, to be added to tests/fuzz-regressions/),
 # 77 skipped (no clang with libFuzzer: apt-get install clang). Final libFuzzer statistics
 # (executions, coverage) are printed per target.
 set -uo pipefail
 
-SECONDS_PER=20 JOBS=2 BUILD=build-fuzz KEEP="" TARGETS=()
+SECONDS_PER=20 JOBS=2 BUILD="" KEEP="" SEED=0 SANITIZE=ON TARGETS=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) SECONDS_PER="$2"; shift 2 ;;
     --jobs) JOBS="$2"; shift 2 ;;
     --build) BUILD="$2"; shift 2 ;;
     --keep) KEEP="$2"; shift 2 ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    --seed) SEED="$2"; shift 2 ;;
+    --fast) SANITIZE=OFF; shift ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) TARGETS+=("$1"); shift ;;
   esac
 done
-[ ${#TARGETS[@]} -eq 0 ] && TARGETS=(iges step gismo vtu stl camera)
+[ ${#TARGETS[@]} -eq 0 ] && TARGETS=(iges step gismo vtu stl camera material scene)
+[ -z "$BUILD" ] && { [ $SANITIZE = ON ] && BUILD=build-fuzz || BUILD=build-fuzz-fast; }
 KEEP="${KEEP:-$BUILD/artifacts}"
 DATA="${SC_DATA_DIR:-../shared/data}"
 
@@ -34,7 +41,7 @@ if ! command -v clang >/dev/null 2>&1 || ! clang -fsanitize=fuzzer,address,undef
   exit 77
 fi
 
-cmake -S . -B "$BUILD" -DCMAKE_C_COMPILER=clang -DSC_FUZZ=ON -DSC_WERROR=OFF -DSC_SANITIZE=OFF \
+cmake -S . -B "$BUILD" -DCMAKE_C_COMPILER=clang -DSC_FUZZ=ON -DSC_FUZZ_SANITIZE=$SANITIZE -DSC_WERROR=OFF -DSC_SANITIZE=OFF \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo >"$probe/cmake.log" 2>&1 || { cat "$probe/cmake.log"; exit 1; }
 cmake --build "$BUILD" -j "$JOBS" --target $(printf 'fuzz_%s ' "${TARGETS[@]}") >"$probe/build.log" 2>&1 ||
   { tail -50 "$probe/build.log"; exit 1; }
@@ -60,6 +67,8 @@ seed() {
     camera)
       printf '{"eye":[1,2,3],"target":[0,0,0],"up":[0,0,1],"fov_y_deg":40,"near":0.1,"far":100,"width":64,"height":48}\n' >"$dir/cam.json"
       printf '{"camera":{"eye":[0,0,5],"target":[0,0,0]}}\n' >"$dir/sidecar.json" ;;
+    material) cp materials/*.json "$dir"/ 2>/dev/null ;;
+    scene) cp samples/scenes/*.json "$dir"/ 2>/dev/null ;;
   esac
   find "$dir" -type f -size +4M -delete # libFuzzer reads each seed whole
 }
@@ -67,7 +76,7 @@ seed() {
 # Inputs stay small so that each run is fast (a whole corpus IGES import takes ~0.5 s); longer
 # seeds are cut to this length when loaded.
 max_len() {
-  case "$1" in iges) echo 8192 ;; camera) echo 4096 ;; *) echo 16384 ;; esac
+  case "$1" in iges) echo 8192 ;; camera | material | scene) echo 4096 ;; *) echo 16384 ;; esac
 }
 
 run_one() {
@@ -84,7 +93,7 @@ run_one() {
       { echo "[$t] REGRESSION FAILED"; tail -30 "$work/replay.log"; rc=1; }
   fi
   seed "$t" "$work/corpus"
-  "$bin" "$work/corpus" -max_total_time="$SECONDS_PER" -timeout=10 -rss_limit_mb=2048 -max_len="$(max_len "$t")" \
+  "$bin" "$work/corpus" -seed="$SEED" -max_total_time="$SECONDS_PER" -timeout=10 -rss_limit_mb=2048 -max_len="$(max_len "$t")" \
     -print_final_stats=1 -artifact_prefix="$KEEP/$t-" -close_fd_mask=1 >"$work/fuzz.log" 2>&1 ||
     { echo "[$t] FOUND A PROBLEM (input saved under $KEEP/$t-*)"; grep -A25 -m1 "ERROR\|timeout\|deadly" "$work/fuzz.log"; rc=1; }
   local execs cov ft
