@@ -33,7 +33,9 @@ const char *sc_render_options_help(void)
            "  --zoom Z                 Z times closer to the target\n"
            "  --ortho                  orthographic projection\n"
            "  --buffers LIST           depth,normal,albedo,objectid,faceid,uv,field -> OUT.<name>.pfm\n"
-           "  --aa MODE                none | coverage (default) | fxaa | ss:K (K x K trim samples)\n"
+           "  --aa MODE                none | coverage (default: trim edges and silhouettes) | fxaa |\n"
+           "                           ss:K (K x K trim samples per pixel; silhouettes stay aliased) |\n"
+           "                           ssaa:K (the whole image at K x the size, box-filtered)\n"
            "  --trim METHOD            kd (default) | double-binary | curve-list\n"
            "  --single-pass            no pre-tessellation: levels clamp at the hardware limit\n"
            "  --pixels-per-segment P   tessellation target (default 4)\n"
@@ -71,11 +73,12 @@ static int parse_aa(const char *v, sc_renderer_desc *d)
             d->aa = (sc_antialias)k;
             return 0;
         }
+    const int whole = !strncmp(v, "ssaa:", 5), skip = whole ? 5 : 3;
     char *end;
-    long k = strncmp(v, "ss:", 3) ? 0 : strtol(v + 3, &end, 10);
+    long k = whole || !strncmp(v, "ss:", 3) ? strtol(v + skip, &end, 10) : 0;
     if (k < 2 || k > 8 || *end)
         return -1;
-    d->aa = SC_ANTIALIAS_SUPERSAMPLE;
+    d->aa = whole ? SC_ANTIALIAS_SSAA : SC_ANTIALIAS_SUPERSAMPLE;
     d->aa_samples = (int)k;
     return 0;
 }
@@ -180,7 +183,7 @@ int sc_render_options_parse(sc_render_options *o, int argc, char **argv, int *i,
             why = "--buffers: expected names of depth, normal, albedo, objectid, faceid, uv, field";
     } else if (!strcmp(a, "--aa")) {
         if (parse_aa(v, &o->renderer))
-            why = "--aa: expected none, coverage, fxaa or ss:K (K 2..8)";
+            why = "--aa: expected none, coverage, fxaa, ss:K or ssaa:K (K 2..8)";
     } else if (!strcmp(a, "--trim")) {
         static const char *const names[] = {"kd", "double-binary", "curve-list"};
         why = "--trim: expected kd, double-binary or curve-list";

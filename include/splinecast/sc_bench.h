@@ -64,9 +64,10 @@ SC_API sc_status sc_bench_trim_gpu_run(const sc_bench_trim_gpu_desc *desc, sc_er
 
 /* Thesis Table 3.4 extended to silhouettes: a top-view close-up of trimtest (trim edges) and the
  * sphere and torus samples and corpus hammer.iges in the iso view (silhouettes; the corpus part
- * is skipped when ../shared/data is absent), each rendered with none / fxaa / ss:2 / ss:4 /
- * coverage anti-aliasing against a reference x reference supersampled render of the whole image:
- * RMSE, PSNR, SSIM, median GPU ms and its ratio to none. */
+ * is skipped when ../shared/data is absent), each rendered with none / fxaa / ss:2 / ss:4 (trim
+ * supersampling) / ssaa:2 / ssaa:4 (whole-image supersampling) / coverage anti-aliasing against a
+ * reference x reference supersampled render of the whole image: RMSE, PSNR, SSIM, median GPU ms
+ * and its ratio to none; under each table coverage against ssaa:4 (issue #12's target). */
 typedef struct sc_bench_aa_desc {
     const char *model; /* trim-edge scene; NULL = samples/trimtest.igs (scene paths relative to the cwd) */
     int size;          /* image side in pixels; 0 = 128 (16..4096) */

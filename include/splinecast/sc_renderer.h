@@ -34,12 +34,16 @@
 extern "C" {
 #endif
 
-/* Anti-aliasing of trimmed edges (thesis Table 3.4). */
+/* Anti-aliasing (thesis Table 3.4, plus whole-image supersampling). */
 typedef enum sc_antialias {
-    SC_ANTIALIAS_COVERAGE = 0, /* coverage estimation of §3.5.4 (default) */
+    SC_ANTIALIAS_COVERAGE = 0, /* coverage estimation of §3.5.4 for trim edges and silhouettes (default) */
     SC_ANTIALIAS_NONE,         /* binary trimming at the pixel centre */
     SC_ANTIALIAS_FXAA,         /* binary trimming and an FXAA post pass */
-    SC_ANTIALIAS_SUPERSAMPLE   /* aa_samples x aa_samples trim classifications per pixel */
+    SC_ANTIALIAS_SUPERSAMPLE,  /* aa_samples x aa_samples trim classifications per pixel (the thesis's
+                                  shader "MSAA": trim edges only, silhouettes stay aliased) */
+    SC_ANTIALIAS_SSAA          /* the whole image rendered at aa_samples x the size (no other AA) and
+                                  box-filtered in linear light: silhouettes, trim edges, shading. G-buffer
+                                  reads (channels, picking) give each pixel's middle sample */
 } sc_antialias;
 
 /* Trim classification (thesis Table 3.3). */
@@ -65,7 +69,7 @@ typedef enum sc_render_target {
 typedef struct sc_renderer_desc {
     int width, height;         /* pixels; 0 = 512 x 512 */
     sc_antialias aa;           /* zero = coverage */
-    int aa_samples;            /* SC_ANTIALIAS_SUPERSAMPLE: 2..8; 0 = 4 */
+    int aa_samples;            /* SC_ANTIALIAS_SUPERSAMPLE, SC_ANTIALIAS_SSAA: 2..8; 0 = 4 */
     sc_trimming trimming;      /* zero = kd */
     bool no_crack_fill;        /* skip the 2.5D crack detection and fill (§3.6.3) */
     bool single_pass;          /* no pre-tessellation: levels clamp at the hardware limit (Fig. 3.9) */

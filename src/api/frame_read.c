@@ -38,11 +38,7 @@ int sc_channel_components(sc_channel c)
 
 void sc_frame_size(const sc_frame *f, int *w, int *h)
 {
-    const sc_gbuffer *gb = sc_frame_gbuffer(f);
-    if (w)
-        *w = gb->width;
-    if (h)
-        *h = gb->height;
+    sc_frame_image_size(f, w, h);
 }
 
 /* Reverses the row order of an image of `row` bytes per row in place. */
@@ -126,23 +122,18 @@ static sc_status read_field(const sc_frame *f, float *out, sc_error *err)
         double v;
         const int ok =
             depth[i] > 0 && field_at(o, ids[2 * i + 1], position_at(sc_frame_camera(f), x, y, depth[i]), &v);
-        out[(size_t)y * (size_t)gb->width + (size_t)x] = ok ? (float)v : NAN; /* top row first */
+        out[i] = ok ? (float)v : NAN;
     }
     free(ids);
     free(depth);
     return st;
 }
 
-sc_status sc_frame_read_channel(const sc_frame *f, sc_channel ch, float *out, size_t count, sc_error *err)
+/* One channel at the G-buffer's size, bottom row first. */
+static sc_status read_samples(const sc_frame *f, sc_channel ch, int comps, float *out, sc_error *err)
 {
     const sc_gbuffer *gb = sc_frame_gbuffer(f);
     const size_t n = (size_t)gb->width * (size_t)gb->height;
-    const int comps = sc_channel_components(ch);
-    if (!comps)
-        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "unknown channel %d", (int)ch);
-    if (!out || count < (size_t)comps * n)
-        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "buffer smaller than %d x %d x %d floats",
-                            comps, gb->width, gb->height);
     sc_status st = SC_OK;
     if (ch == SC_CHANNEL_OBJECT || ch == SC_CHANNEL_FACE) {
         int *ids = NULL;
@@ -168,8 +159,35 @@ sc_status sc_frame_read_channel(const sc_frame *f, sc_channel ch, float *out, si
                                                                : SC_GBUFFER_UV;
         st = sc_gbuffer_read(gb, g, out, n * (size_t)comps * sizeof(float), err);
     }
-    if (st == SC_OK && ch != SC_CHANNEL_FIELD) /* the field is computed top row first */
-        flip_rows(out, gb->height, (size_t)comps * (size_t)gb->width * sizeof(float));
+    return st;
+}
+
+sc_status sc_frame_read_channel(const sc_frame *f, sc_channel ch, float *out, size_t count, sc_error *err)
+{
+    const sc_gbuffer *gb = sc_frame_gbuffer(f);
+    const int comps = sc_channel_components(ch), k = sc_frame_supersample(f);
+    int w, h;
+    sc_frame_size(f, &w, &h);
+    if (!comps)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "unknown channel %d", (int)ch);
+    if (!out || count < (size_t)comps * (size_t)w * (size_t)h)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "buffer smaller than %d x %d x %d floats",
+                            comps, w, h);
+    /* Supersampled: each pixel's value is its middle sample (x k + k/2, y k + k/2): ids and
+     * depths are not averaged, so they stay those of a real surface point. */
+    float *samples = k == 1 ? out : sc_calloc((size_t)gb->width * (size_t)gb->height, comps * sizeof(float));
+    sc_status st = samples ? read_samples(f, ch, comps, samples, err)
+                           : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
+    for (int y = 0; st == SC_OK && k > 1 && y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            memcpy(out + (size_t)comps * ((size_t)y * (size_t)w + (size_t)x),
+                   samples + (size_t)comps *
+                                 ((size_t)(y * k + k / 2) * (size_t)gb->width + (size_t)(x * k + k / 2)),
+                   (size_t)comps * sizeof(float));
+    if (samples != out)
+        free(samples);
+    if (st == SC_OK)
+        flip_rows(out, h, (size_t)comps * (size_t)w * sizeof(float));
     return st;
 }
 
@@ -178,10 +196,15 @@ sc_status sc_frame_pick(const sc_frame *f, int x, int y, sc_pick *out, sc_error 
     const sc_gbuffer *gb = sc_frame_gbuffer(f);
     memset(out, 0, sizeof *out);
     out->face = -1;
-    if (x < 0 || y < 0 || x >= gb->width || y >= gb->height)
+    int w, h;
+    sc_frame_size(f, &w, &h);
+    if (x < 0 || y < 0 || x >= w || y >= h)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "pixel (%d, %d) outside the %dx%d frame", x, y,
-                            gb->width, gb->height);
-    /* One pixel of each channel: a 1x1 read of the G-buffer's textures (bottom-up rows). */
+                            w, h);
+    /* One pixel of each channel: a 1x1 read of the G-buffer's textures (bottom-up rows); when
+     * supersampled, of the pixel's middle sample (as sc_frame_read_channel). */
+    const int k = sc_frame_supersample(f);
+    x = x * k + k / 2, y = y * k + k / 2;
     const int gy = gb->height - 1 - y;
     int ids[2] = {0, -1};
     float depth = 0, uv[2] = {0, 0};
@@ -217,7 +240,7 @@ void sc_frame_get_stats(const sc_frame *f, sc_frame_stats *out)
     out->cracks_filled = sc_frame_cracks_filled(f);
     const size_t n = (size_t)out->width * (size_t)out->height;
     float *d = sc_calloc(n, sizeof *d);
-    if (d && sc_gbuffer_read(sc_frame_gbuffer(f), SC_GBUFFER_DEPTH, d, n * sizeof *d, NULL) == SC_OK)
+    if (d && sc_frame_read_channel(f, SC_CHANNEL_DEPTH, d, n, NULL) == SC_OK)
         for (size_t i = 0; i < n; ++i)
             out->covered_pixels += d[i] > 0;
     free(d);

@@ -25,7 +25,8 @@ void sc_output_path(const char *png, const char *suffix, char *out, int size)
 
 char *sc_frame_sidecar(const sc_frame *f, const char *extra)
 {
-    const sc_camera *cam = sc_frame_camera(f);
+    sc_camera image_cam = *sc_frame_camera(f), *cam = &image_cam;
+    sc_frame_size(f, &image_cam.width, &image_cam.height); /* the image's, also when supersampled */
     cJSON *root = cJSON_CreateObject();
     char *cam_text = sc_camera_to_json(cam);
     /* raw, so that the camera's exact numbers are not re-printed by cJSON */

@@ -77,8 +77,7 @@ static sc_status normalise(const sc_renderer_desc *in, sc_renderer_desc *d, floa
     if (d->width < 1 || d->height < 1 || d->width > 16384 || d->height > 16384)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "renderer size %dx%d out of range (1..16384)",
                             d->width, d->height);
-    if (d->aa < SC_ANTIALIAS_COVERAGE || d->aa > SC_ANTIALIAS_SUPERSAMPLE || d->aa_samples < 2 ||
-        d->aa_samples > 8)
+    if (d->aa < SC_ANTIALIAS_COVERAGE || d->aa > SC_ANTIALIAS_SSAA || d->aa_samples < 2 || d->aa_samples > 8)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
                             "unknown anti-aliasing mode or samples not 2..8");
     if (d->trimming < SC_TRIMMING_KD || d->trimming > SC_TRIMMING_CURVE_LIST)
@@ -109,6 +108,7 @@ static sc_status make_frame(sc_renderer *r, double crack_tolerance, sc_error *er
     const sc_frame_desc fd = {.width = r->desc.width,
                               .height = r->desc.height,
                               .no_fxaa = r->desc.aa != SC_ANTIALIAS_FXAA,
+                              .supersample = r->desc.aa == SC_ANTIALIAS_SSAA ? r->desc.aa_samples : 0,
                               .crack_fill = !r->desc.no_crack_fill,
                               .crack_tolerance = crack_tolerance,
                               .background = {r->bg[0], r->bg[1], r->bg[2]},
@@ -169,7 +169,9 @@ sc_status sc_renderer_configure(sc_renderer *r, const sc_renderer_desc *desc, sc
     const int frame_changed =
         d.width != old.width || d.height != old.height || d.no_crack_fill != old.no_crack_fill ||
         (d.aa == SC_ANTIALIAS_FXAA) != (old.aa == SC_ANTIALIAS_FXAA) || memcmp(bg, r->bg, sizeof bg) ||
-        d.abuffer != old.abuffer || d.abuffer_saturation != old.abuffer_saturation;
+        (d.aa == SC_ANTIALIAS_SSAA) != (old.aa == SC_ANTIALIAS_SSAA) ||
+        (d.aa == SC_ANTIALIAS_SSAA && d.aa_samples != old.aa_samples) || d.abuffer != old.abuffer ||
+        d.abuffer_saturation != old.abuffer_saturation;
     const int surfaces_changed = d.aa != old.aa || d.aa_samples != old.aa_samples ||
                                  d.trimming != old.trimming || d.single_pass != old.single_pass ||
                                  d.pixels_per_segment != old.pixels_per_segment;
@@ -229,7 +231,9 @@ static sc_status create_impl(sc_renderer *r, sc_scene *scene, const sc_scene_obj
     g->id = o->id, g->revision = o->revision, g->kind = o->kind, g->impl = NULL;
     const sc_material_desc *m = sc_scene_material(scene, o->desc.material);
     if (o->kind == SC_OBJECT_MODEL) {
-        static const sc_aa_mode aa[] = {SC_AA_COVERAGE, SC_AA_NONE, SC_AA_FXAA, SC_AA_SUPERSAMPLE};
+        /* SSAA is the frame's: its surfaces are drawn as without AA, at the samples' size */
+        static const sc_aa_mode aa[] = {SC_AA_COVERAGE, SC_AA_NONE, SC_AA_FXAA, SC_AA_SUPERSAMPLE,
+                                        SC_AA_NONE};
         static const sc_trim_method trim[] = {SC_TRIM_KD, SC_TRIM_DOUBLE_BINARY, SC_TRIM_CURVE_LIST};
         const sc_surface_renderer_desc d = {.trim = trim[r->desc.trimming],
                                             .aa = aa[r->desc.aa],

@@ -1,16 +1,19 @@
 /* splinecast bench aa — thesis Table 3.4 extended to silhouettes (issue #12 §1, #13 §2): image
- * quality and frame time of each anti-aliasing mode (none / fxaa / ss:2 / ss:4 / coverage) on
+ * quality and frame time of each anti-aliasing mode (none / fxaa / ss:2 / ss:4 / ssaa:2 / ssaa:4 /
+ * coverage) on
  * four scenes: the top-view close-up of trimtest.igs (trim edges, the thesis's scene), the
  * sphere and torus samples and a corpus part (hammer.iges, skipped when ../shared/data is absent)
  * in the iso view (silhouettes). Every scene is compared with a K x K supersampled render of the
  * WHOLE image (default 16 x 16): the scene drawn at K times the size without AA and box-filtered
- * in linear light (image_metrics.h) — silhouettes, shading and trim edges alike; ss:k
- * supersamples only the trim classification (§3.5.4's "MSAA" baseline), not silhouettes.
+ * in linear light (image_metrics.h) — silhouettes, shading and trim edges alike. ss:k
+ * supersamples only the trim classification (§3.5.4's "MSAA" baseline, Table 3.4), not
+ * silhouettes; ssaa:k is whole-image supersampling (the frame at k x the size, box-filtered on the
+ * GPU by render/downsample.h), the baseline for silhouettes.
  *   RMSE  over the R, G, B values of the final 8-bit image scaled to [0,1];
  *   PSNR  20 log10(1 / RMSE) dB;
  *   SSIM  Wang et al. 2004 on luma (src/render/image_metrics.c has window and constants);
  *   ms    GPU time of the frame's passes after the clear (geometry = estimation + tessellation
- *         with trimming, A-buffer resolve, composite, and FXAA where enabled), median of
+ *         with trimming, A-buffer resolve, composite, and FXAA or the SSAA downsample), median of
  *         `frames` frames after one warm-up frame; "x none" is that median over none's.
  * Crack filling is off: it is the same for every mode and would only add noise to the times.
  * `splinecast bench aa` (apps/splinecast/cmd_bench_aa.c) parses its arguments into the descriptor. */
@@ -35,11 +38,13 @@ typedef struct aa_mode {
     const char *name;
     sc_aa_mode aa;
     int samples;
+    int supersample; /* the frame's whole-image supersampling (ssaa:k), 0 = off */
 } aa_mode;
 
 static const aa_mode k_modes[] = {
-    {"none", SC_AA_NONE, 0},        {"fxaa", SC_AA_FXAA, 0},         {"ss:2", SC_AA_SUPERSAMPLE, 2},
-    {"ss:4", SC_AA_SUPERSAMPLE, 4}, {"coverage", SC_AA_COVERAGE, 0},
+    {"none", SC_AA_NONE, 0, 0},         {"fxaa", SC_AA_FXAA, 0, 0},   {"ss:2", SC_AA_SUPERSAMPLE, 2, 0},
+    {"ss:4", SC_AA_SUPERSAMPLE, 4, 0},  {"ssaa:2", SC_AA_NONE, 0, 2}, {"ssaa:4", SC_AA_NONE, 0, 4},
+    {"coverage", SC_AA_COVERAGE, 0, 0},
 };
 
 /* The scenes: a model, its view and zoom; the first is the thesis's trim-edge close-up. */
@@ -62,6 +67,7 @@ static sc_status render_mode(sc_gpu_context *gpu, const sc_model *model, const s
     sc_frame_desc fd = {.width = cam->width,
                         .height = cam->height,
                         .no_fxaa = m->aa != SC_AA_FXAA,
+                        .supersample = m->supersample,
                         .background = {0.92f, 0.93f, 0.95f},
                         /* without AA nothing is partial: the supersampled reference needs no pool
                          * of 4 fragments per pixel (it grows on overflow anyway) */
@@ -108,6 +114,14 @@ static aa_row compare(const uint8_t *img, const uint8_t *ref, int w, int h, doub
     return r;
 }
 
+static int mode_index(const char *name)
+{
+    int m = 0;
+    while (m < N_MODES - 1 && strcmp(k_modes[m].name, name))
+        ++m;
+    return m;
+}
+
 static void print_table(FILE *f, const sc_bench_aa_desc *a, const aa_scene *sc, const aa_row *rows,
                         double ref_ms)
 {
@@ -120,6 +134,9 @@ static void print_table(FILE *f, const sc_bench_aa_desc *a, const aa_scene *sc, 
                 rows[m].ssim, rows[m].ms, rows[0].ms > 0 ? rows[m].ms / rows[0].ms : 0.0);
     fprintf(f, "| %dx%d supersampled (reference) | 0 | inf | 1 | %.2f | |\n\n", a->reference, a->reference,
             ref_ms);
+    const aa_row *cov = &rows[mode_index("coverage")], *ss4 = &rows[mode_index("ssaa:4")];
+    fprintf(f, "coverage against ssaa:4: %+.2f dB PSNR, %.2f x the time (target: >= 0 dB at < 0.5 x)\n\n",
+            cov->psnr - ss4->psnr, ss4->ms > 0 ? cov->ms / ss4->ms : 0.0);
 }
 
 /* One scene: the reference, then every mode; prints its table (and adds it to `log`). */

@@ -1,5 +1,7 @@
 #include "render/frame.h"
 
+#include "render/downsample.h"
+
 #include "core/alloc.h"
 #include "core/error.h"
 #include "gpu/gl_error.h"
@@ -22,10 +24,12 @@ struct sc_frame {
     sc_composite composite;
     sc_fxaa fxaa;
     sc_crackfill_gpu crackfill;
+    sc_downsample downsample;
     sc_pipeline *pipeline;
     geometry *geometries;
     size_t geometry_count, geometry_capacity;
-    sc_gpu_texture color, final; /* composite output, FXAA output */
+    int k, sample_w, sample_h;   /* supersampling; the G-buffer's size (k x the image's) */
+    sc_gpu_texture color, final; /* composite output (sample size), FXAA / downsample output */
     GLuint color_fbo, final_fbo;
     const sc_gpu_texture *output; /* what the last frame ended in */
     sc_light_rig lights;
@@ -96,7 +100,7 @@ static sc_status pass_composite(void *user, bool *restart, sc_error *err)
     (void)restart;
     sc_frame *f = user;
     glBindFramebuffer(GL_FRAMEBUFFER, f->color_fbo);
-    glViewport(0, 0, f->desc.width, f->desc.height);
+    glViewport(0, 0, f->sample_w, f->sample_h);
     sc_status st = sc_composite_run(&f->composite, &f->gbuffer, f->abuffer_used ? &f->abuffer : NULL,
                                     &f->camera, f->desc.shading, f->desc.background, &f->lights, err);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -113,6 +117,18 @@ static sc_status pass_fxaa(void *user, bool *restart, sc_error *err)
     glBindFramebuffer(GL_FRAMEBUFFER, f->final_fbo);
     glViewport(0, 0, f->desc.width, f->desc.height);
     sc_status st = sc_fxaa_run(&f->fxaa, &f->color, err);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    f->output = &f->final;
+    return st;
+}
+
+static sc_status pass_downsample(void *user, bool *restart, sc_error *err)
+{
+    (void)restart;
+    sc_frame *f = user;
+    glBindFramebuffer(GL_FRAMEBUFFER, f->final_fbo);
+    glViewport(0, 0, f->desc.width, f->desc.height);
+    sc_status st = sc_downsample_run(&f->downsample, &f->color, f->k, err);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     f->output = &f->final;
     return st;
@@ -135,11 +151,17 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
     *out = NULL;
     if (!gpu || !desc || desc->width <= 0 || desc->height <= 0)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "a frame needs a GPU context and a size");
+    const int k = desc->supersample > 1 ? desc->supersample : 1;
+    if (k > 8 || (long)desc->width * k > 16384 || (long)desc->height * k > 16384)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                            "supersampling %d x of %dx%d: at most 8 x and 16384 samples a side", k,
+                            desc->width, desc->height);
     sc_frame *f = sc_calloc(1, sizeof *f);
     if (!f)
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a frame");
     f->gpu = gpu;
     f->desc = *desc;
+    f->k = k, f->sample_w = desc->width * k, f->sample_h = desc->height * k;
     f->lights = sc_light_rig_default();
     if (!f->desc.max_restarts)
         f->desc.max_restarts = 2;
@@ -150,25 +172,27 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
                             .fov_y_deg = 60,
                             .near_plane = 0.1,
                             .far_plane = 100,
-                            .width = desc->width,
-                            .height = desc->height};
-    sc_abuffer_desc ad = {.width = desc->width,
-                          .height = desc->height,
+                            .width = f->sample_w,
+                            .height = f->sample_h};
+    sc_abuffer_desc ad = {.width = f->sample_w,
+                          .height = f->sample_h,
                           .budget = desc->abuffer_budget,
                           .max_budget = desc->abuffer_max_budget,
                           .insert = desc->insert,
                           .saturation = desc->abuffer_saturation};
-    sc_status st = sc_gbuffer_create(&f->gbuffer, desc->width, desc->height, err);
+    sc_status st = sc_gbuffer_create(&f->gbuffer, f->sample_w, f->sample_h, err);
     if (st == SC_OK)
         st = sc_abuffer_create(&f->abuffer, &ad, sc_gpu_context_caps(gpu), err);
     if (st == SC_OK)
         st = sc_composite_create(&f->composite, &f->abuffer, err);
     if (st == SC_OK)
         st = sc_fxaa_create(&f->fxaa, err);
+    if (st == SC_OK && k > 1)
+        st = sc_downsample_create(&f->downsample, err);
     if (st == SC_OK && desc->crack_fill)
-        st = sc_crackfill_gpu_create(&f->crackfill, desc->width, desc->height, err);
+        st = sc_crackfill_gpu_create(&f->crackfill, f->sample_w, f->sample_h, err);
     if (st == SC_OK)
-        st = target(&f->color, &f->color_fbo, desc->width, desc->height, err);
+        st = target(&f->color, &f->color_fbo, f->sample_w, f->sample_h, err);
     if (st == SC_OK)
         st = target(&f->final, &f->final_fbo, desc->width, desc->height, err);
     if (st == SC_OK)
@@ -176,9 +200,13 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
     if (st == SC_OK)
         st = sc_program_cache_create(&f->programs, err);
     const sc_pass_desc passes[] = {
-        {"clear", pass_clear, f, false},         {"geometry", pass_geometry, f, false},
-        {"abuffer", pass_abuffer, f, false},     {"crackfill", pass_crackfill, f, !desc->crack_fill},
-        {"composite", pass_composite, f, false}, {"fxaa", pass_fxaa, f, desc->no_fxaa},
+        {"clear", pass_clear, f, false},
+        {"geometry", pass_geometry, f, false},
+        {"abuffer", pass_abuffer, f, false},
+        {"crackfill", pass_crackfill, f, !desc->crack_fill},
+        {"composite", pass_composite, f, false},
+        {"fxaa", pass_fxaa, f, desc->no_fxaa || k > 1},
+        {"downsample", pass_downsample, f, k == 1},
     };
     for (size_t i = 0; st == SC_OK && i < sizeof passes / sizeof passes[0]; ++i)
         st = sc_pipeline_add(f->pipeline, &passes[i], err);
@@ -202,6 +230,7 @@ void sc_frame_destroy(sc_frame *f)
     sc_gpu_texture_destroy(&f->color);
     sc_gpu_texture_destroy(&f->final);
     sc_fxaa_destroy(&f->fxaa);
+    sc_downsample_destroy(&f->downsample);
     sc_crackfill_gpu_destroy(&f->crackfill);
     sc_composite_destroy(&f->composite);
     sc_abuffer_destroy(&f->abuffer);
@@ -244,6 +273,9 @@ void sc_frame_clear_geometry(sc_frame *f)
 void sc_frame_set_camera(sc_frame *f, const sc_camera *camera)
 {
     f->camera = *camera;
+    /* the projection depends on the aspect only, which this keeps; pixel-based quantities
+     * (tessellation targets, the ray caster's rays) follow the samples */
+    f->camera.width *= f->k, f->camera.height *= f->k;
 }
 
 void sc_frame_set_lights(sc_frame *f, const sc_light_rig *rig)
@@ -278,6 +310,19 @@ unsigned sc_frame_cracks_filled(const sc_frame *f)
 const sc_camera *sc_frame_camera(const sc_frame *f)
 {
     return &f->camera;
+}
+
+int sc_frame_supersample(const sc_frame *f)
+{
+    return f->k;
+}
+
+void sc_frame_image_size(const sc_frame *f, int *width, int *height)
+{
+    if (width)
+        *width = f->desc.width;
+    if (height)
+        *height = f->desc.height;
 }
 void sc_frame_set_shading(sc_frame *f, sc_shading shading)
 {

@@ -1,6 +1,7 @@
 /* One frame (DESIGN.md "Data flow of one frame"): the G-buffer, the A-buffer, the geometry
  * renderers and the pass pipeline
- *     clear -> geometry -> abuffer (overflow check: grow + restart) -> composite -> fxaa
+ *     clear -> geometry -> abuffer (overflow check: grow + restart) -> crackfill -> composite
+ *     -> fxaa | downsample (whole-image supersampling)
  * with per-pass GPU timings. Renderers register a draw callback and compile their programs with
  * sc_frame_shader_defines so that they write the A-buffer variant this frame uses. */
 #ifndef SC_RENDER_FRAME_H
@@ -32,6 +33,11 @@ typedef struct sc_frame_desc {
     int max_restarts;          /* overflow re-renders per frame; default 2 */
     bool crack_fill;           /* 2.5D crack detection + 3x3 fill on the G-buffer (thesis §3.6.3) */
     double crack_tolerance;    /* object-space tolerance the fill is moved closer by, model units */
+    /* Whole-image supersampling (SSAA): every buffer, the camera the renderers see and every pass
+     * up to the composite run at supersample x the size, and a last pass box-filters each
+     * supersample x supersample block in linear light into the width x height image
+     * (render/downsample.h). 0 or 1 = off; at most 8. FXAA is not run on a supersampled frame. */
+    int supersample;
 } sc_frame_desc;
 
 /* The light grey background every command renders on (`render`, `iso`), as an initialiser. */
@@ -67,10 +73,16 @@ void *sc_frame_owner(const sc_frame *frame);
 /* Copies the last frame's final image into the default framebuffer of the current context
  * (window mode), at the lower left corner. */
 sc_status sc_frame_present(const sc_frame *frame, sc_error *err);
+/* The camera the renderers draw with: the one set, at the G-buffer's size (supersample x it). */
 const sc_camera *sc_frame_camera(const sc_frame *frame);
+/* G-buffer samples per image pixel along x and y (1 without supersampling). */
+int sc_frame_supersample(const sc_frame *frame);
+/* The final image's size (the G-buffer's divided by the supersampling). */
+void sc_frame_image_size(const sc_frame *frame, int *width, int *height);
 /* Renders one frame through the enabled passes. */
 sc_status sc_frame_render(sc_frame *frame, sc_error *err);
-/* The final image (after the last enabled of composite / fxaa) as RGBA8, rows bottom-up. */
+/* The final image (after the last enabled of composite / fxaa / downsample) as RGBA8, rows
+ * bottom-up, at the frame's width x height. */
 sc_status sc_frame_read_color(const sc_frame *frame, uint8_t *rgba, size_t size, sc_error *err);
 
 /* Defines for renderer programs: the A-buffer bindings and insertion variant. */
