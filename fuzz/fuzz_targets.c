@@ -181,9 +181,8 @@ static int run_scene(const uint8_t *data, size_t size)
 }
 
 const sc_fuzz_target sc_fuzz_targets[] = {
-    {"iges", run_iges}, {"step", run_step}, {"gismo", run_gismo},
-    {"vtu", run_vtu},   {"stl", run_stl},   {"camera", run_camera},
-    {"material", run_material}, {"scene", run_scene},
+    {"iges", run_iges}, {"step", run_step},     {"gismo", run_gismo},       {"vtu", run_vtu},
+    {"stl", run_stl},   {"camera", run_camera}, {"material", run_material}, {"scene", run_scene},
 };
 const int sc_fuzz_target_count = (int)(sizeof sc_fuzz_targets / sizeof *sc_fuzz_targets);
 

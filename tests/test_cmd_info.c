@@ -4,7 +4,8 @@
  * faces (not through sc_model_compute_stats), curve sets and kd nodes summed from
  * sc_trim_kd_serialize_stats face by face (not through sc_trim_buffer.stats), partition bytes of
  * each method built here. A truncated file gives exit status 1 and a message naming file:line; a
- * missing file names the path; bad usage gives 2. */
+ * missing file names the path; bad usage gives 2. Partial import: a face with one bad trim curve is
+ * skipped and reported by entity and line; with --strict the same entity fails the command. */
 #include "support/test_util.h"
 
 #include "model/model.h"
@@ -181,9 +182,32 @@ static void test_errors(void **state)
     assert_int_equal(run("info " SAMPLE " --frobnicate", out, sizeof out), 2);
 }
 
+/* A committed fuzz input whose only face uses a trim curve with a control point at 1e155 (the
+ * input that once made the trim tolerance infinite): non-strict, the face is skipped and named;
+ * --strict turns that skip into the command's error, with the same file:line and entity. */
+static void test_partial_and_strict(void **state)
+{
+    (void)state;
+    static char out[8192];
+    const char *file = "tests/fuzz-regressions/iges/inf-coordinate-in-face.igs";
+    char args[600];
+    snprintf(args, sizeof args, "info %s", file);
+    assert_int_equal(run(args, out, sizeof out), 0);
+    if (!strstr(out, "skipped                1 entities (1 faces)") || !strstr(out, "entity 17 (type 126)") ||
+        !strstr(out, "1e+155"))
+        fail_msg("partial import not reported: %s", out);
+    snprintf(args, sizeof args, "info %s --strict", file);
+    assert_int_equal(run(args, out, sizeof out), 1);
+    char where[600];
+    snprintf(where, sizeof where, "%s:32:", file); /* the curve entity 17 itself */
+    if (!strstr(out, where) || !strstr(out, "1e+155") || strstr(out, "faces   "))
+        fail_msg("--strict did not fail naming the entity: %s", out);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(test_json_matches_model),
-                                       cmocka_unit_test(test_errors)};
+                                       cmocka_unit_test(test_errors),
+                                       cmocka_unit_test(test_partial_and_strict)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -43,6 +43,11 @@ int sc_cli_json(void)
     return g_cli.json;
 }
 
+int sc_cli_strict(void)
+{
+    return g_cli.strict;
+}
+
 /* s as a JSON string body (quotes and control characters escaped) into out. */
 static void json_escape(const char *s, char *out, size_t cap)
 {

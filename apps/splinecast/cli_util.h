@@ -11,6 +11,8 @@
  * was one. */
 int sc_cli_common_option(const char *arg);
 int sc_cli_json(void);
+/* Whether --strict was given: warnings (skipped entities, isovalues out of range) become errors. */
+int sc_cli_strict(void);
 /* Monotonic wall-clock seconds. */
 double sc_cli_now(void);
 /* Prints the error ("splinecast CMD: file:line: message (entity N)", or a JSON object on stdout

@@ -1,4 +1,4 @@
-/* splinecast info FILE [--json] — what a model or volume file holds (sc_info.h); `info --gpu
+/* splinecast info FILE [--json] [--strict] — what a model or volume file holds (sc_info.h); `info --gpu
  * [--json]` — the GPU capabilities (cmd_info_gpu.c). */
 #include "apps_cmd.h"
 #include "cli_util.h"
@@ -11,11 +11,13 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: splinecast info FILE [--json]\n"
+    fprintf(f, "usage: splinecast info FILE [--json] [--strict]\n"
                "       splinecast info --gpu [--json]\n\n"
-               "IGES models: faces, surfaces by maximal degree, trim curves by degree, loops, curve sets,\n"
-               "kd-tree nodes, partition bytes per trimming method, import time (parsing and Bezier\n"
-               "extraction) and preprocessing time (the kd method's trim structures, thesis 3.5).\n"
+               "IGES and STEP models: faces, surfaces by maximal degree, trim curves by degree, loops,\n"
+               "curve sets, kd-tree nodes, partition bytes per trimming method, import time (parsing and\n"
+               "Bezier extraction), preprocessing time (the kd method's trim structures, thesis 3.5) and\n"
+               "the entities partial import skipped, with the reason for each. --strict: the first\n"
+               "entity that would be skipped is an error (exit 1) naming it.\n"
                "Volumes (.xml, .vtu): as `splinecast volume info`.\n");
 }
 
@@ -48,6 +50,7 @@ int sc_cmd_info(int argc, char **argv)
         return sc_cli_usage_error("info", "FILE is required", NULL, usage);
     sc_error err = {0};
     const sc_status st = is_volume(path) ? sc_info_volume(path, sc_cli_json(), stdout, &err)
-                                         : sc_info_model(path, sc_cli_json(), stdout, &err);
+                                         : sc_info_model(path, &(sc_load_desc){.strict = sc_cli_strict()},
+                                                         sc_cli_json(), stdout, &err);
     return st == SC_OK ? 0 : sc_cli_fail("info", &err);
 }

@@ -1,7 +1,7 @@
 /* Reports on model files, as `splinecast info` and `splinecast volume info` print them, and the
  * one volume edit the CLI offers (a field from an expression).
  *
- *   sc_info_model("part.igs", false, stdout, &err);
+ *   sc_info_model("part.igs", NULL, false, stdout, &err);
  *   sc_info_volume("beam.xml", true, stdout, &err);   // JSON
  *
  * Reports go to out (NULL = stdout). Errors name the file; a missing file says so. */
@@ -9,6 +9,7 @@
 #define SPLINECAST_SC_INFO_H
 
 #include "splinecast/sc_export.h"
+#include "splinecast/sc_model.h"
 #include "splinecast/sc_status.h"
 
 #include <stdbool.h>
@@ -18,10 +19,12 @@
 extern "C" {
 #endif
 
-/* A trimmed model (IGES): faces, patches, surfaces and trim curves by degree, loops, curve sets,
- * kd-tree nodes, partition bytes of every trim method (thesis Tables 3.1-3.3), import and
- * preprocessing times. json: one JSON object instead of text. */
-SC_API sc_status sc_info_model(const char *path, bool json, FILE *out, sc_error *err);
+/* A trimmed model (IGES, STEP): faces, patches, surfaces and trim curves by degree, loops, curve
+ * sets, kd-tree nodes, partition bytes of every trim method (thesis Tables 3.1-3.3), import and
+ * preprocessing times, and the entities a partial import skipped. load: the import options (NULL =
+ * defaults; strict makes the first skipped entity the error). json: one JSON object instead of text. */
+SC_API sc_status sc_info_model(const char *path, const sc_load_desc *load, bool json, FILE *out,
+                               sc_error *err);
 /* A volume (.xml G+Smo, .vtu): patches with degrees and cells, the bounding box, interfaces,
  * every field with its components and range (sampled and bounds of the coefficients). */
 SC_API sc_status sc_info_volume(const char *path, bool json, FILE *out, sc_error *err);

@@ -140,14 +140,14 @@ static sc_status preprocess(const sc_model *m, info_result *r, sc_error *err)
     return SC_OK;
 }
 
-sc_status sc_info_model(const char *path, bool json, FILE *out, sc_error *err)
+sc_status sc_info_model(const char *path, const sc_load_desc *load, bool json, FILE *out, sc_error *err)
 {
     info_result r = {0};
     sc_model *m = NULL;
     double t0 = sc_clock_now();
     sc_status st = sc_file_check_readable(path, err); /* "does not exist" before "unknown format" */
     if (st == SC_OK)
-        st = sc_model_load(path, NULL, &m, err);
+        st = sc_model_load(path, load, &m, err);
     if (st != SC_OK)
         return st;
     r.import_s = sc_clock_now() - t0;
