@@ -2,6 +2,7 @@
  * verifies the parameter's kind and reports a mismatch naming the #id, its line, its type and
  * the parameter's position, so that converters can read an entity in a few lines. */
 #include "io/step_file.h"
+#include "math/nurbs.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -130,8 +131,10 @@ sc_status step_node_real(step_file *f, int idx, int node, double *out)
     else
         return step_fail(f, idx, SC_ERR_PARSE, "%s where a number is expected",
                          node < 0 ? "nothing" : kind_name(f->par[node].kind));
-    if (!isfinite(*out) || fabs(*out) > 1e100)
-        return step_fail(f, idx, SC_ERR_INVALID, "number %g is not finite or absurdly large", *out);
+    /* The IGES reader's bound (SC_COORD_MAX): no coordinate, knot, radius or weight of a real
+     * model comes near it, and the model size (and tolerance) derived from the points stays finite. */
+    if (!(fabs(*out) <= SC_COORD_MAX))
+        return step_fail(f, idx, SC_ERR_INVALID, "number %g is not finite or beyond %g", *out, SC_COORD_MAX);
     return SC_OK;
 }
 

@@ -480,9 +480,12 @@ static sc_status conic(step_reader *r, int idx, const double *pa, const double *
                db[3] = {pb[0] - o[0], pb[1] - o[1], pb[2] - o[2]};
         a0 = atan2(dot3(da, y) / ry, dot3(da, x) / rx);
         a1 = atan2(dot3(db, y) / ry, dot3(db, x) / rx);
-        /* Closed edge (same vertex) is the full turn; a tiny sweep below the tolerance too. */
-        double arc_tol = r->tol / fmax(rx, ry);
-        while (a1 <= a0 + arc_tol)
+        /* Closed edge (same vertex) is the full turn; a tiny sweep below the tolerance too. The
+         * angular tolerance is capped at a quarter turn: for a radius far below the tolerance it
+         * would be huge (or inf), and an unbounded "add a turn until past it" never ends. With
+         * a0, a1 in [-pi, pi] two turns always suffice. */
+        double arc_tol = fmin(r->tol / fmax(rx, ry), 0.5 * STEP_PI);
+        for (int turn = 0; turn < 2 && a1 <= a0 + arc_tol; ++turn)
             a1 += 2 * STEP_PI;
         if (a1 - a0 > 2 * STEP_PI)
             a1 -= 2 * STEP_PI;
