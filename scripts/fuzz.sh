@@ -3,7 +3,10 @@
 # regressions of tests/fuzz-regressions/<target>/ through each, then fuzzes each target for
 # --seconds from a seed corpus copied into a temporary directory at run time (never committed):
 # files of ../shared/data and samples/, VTU files written by the project's own writer, a camera.
-#   scripts/fuzz.sh [--seconds N] [--jobs J] [--build DIR] [--keep DIR] [--seed S] [--fast] [TARGET...]
+#   scripts/fuzz.sh [--seconds N] [--runs R] [--timeout T] [--jobs J] [--build DIR] [--keep DIR] [--seed S]
+#                   [--fast] [TARGET...]
+# --runs stops a target after R executions (or --seconds, whichever comes first); --timeout is
+# libFuzzer's per-input limit in wall-clock seconds (default 10; raise it on a loaded machine).
 # --fast builds without ASan/UBSan (coverage only, build-fuzz-fast/ unless --build): several times
 # the executions per second, for the long runs of bench/RESULTS.md; replay what it finds here.
 # --seed fixes libFuzzer's random seed (make test uses one, so a CI run replays a mutation sequence
@@ -14,7 +17,7 @@
 # (executions, coverage) are printed per target.
 set -uo pipefail
 
-SECONDS_PER=20 JOBS=2 BUILD="" KEEP="" SEED=0 SANITIZE=ON TARGETS=()
+SECONDS_PER=20 RUNS=-1 TIMEOUT=10 JOBS=2 BUILD="" KEEP="" SEED=0 SANITIZE=ON TARGETS=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) SECONDS_PER="$2"; shift 2 ;;
@@ -22,8 +25,10 @@ while [ $# -gt 0 ]; do
     --build) BUILD="$2"; shift 2 ;;
     --keep) KEEP="$2"; shift 2 ;;
     --seed) SEED="$2"; shift 2 ;;
+    --runs) RUNS="$2"; shift 2 ;;
+    --timeout) TIMEOUT="$2"; shift 2 ;;
     --fast) SANITIZE=OFF; shift ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) TARGETS+=("$1"); shift ;;
   esac
 done
@@ -93,7 +98,7 @@ run_one() {
       { echo "[$t] REGRESSION FAILED"; tail -30 "$work/replay.log"; rc=1; }
   fi
   seed "$t" "$work/corpus"
-  "$bin" "$work/corpus" -seed="$SEED" -max_total_time="$SECONDS_PER" -timeout=10 -rss_limit_mb=2048 -max_len="$(max_len "$t")" \
+  "$bin" "$work/corpus" -seed="$SEED" -runs="$RUNS" -max_total_time="$SECONDS_PER" -timeout="$TIMEOUT" -rss_limit_mb=2048 -max_len="$(max_len "$t")" \
     -print_final_stats=1 -artifact_prefix="$KEEP/$t-" -close_fd_mask=1 >"$work/fuzz.log" 2>&1 ||
     { echo "[$t] FOUND A PROBLEM (input saved under $KEEP/$t-*)"; grep -A25 -m1 "ERROR\|timeout\|deadly" "$work/fuzz.log"; rc=1; }
   local execs cov ft
