@@ -438,7 +438,8 @@ static void test_program_cache(void **state)
     }
     assert_int_equal(sc_mesh_renderer_program(r[0]), sc_mesh_renderer_program(r[1]));
     assert_int_not_equal(sc_mesh_renderer_program(r[0]), sc_mesh_renderer_program(r[2]));
-    assert_int_equal(sc_program_cache_compiles(cache) - before, 2);
+    /* x-ray writes alpha: its program and its opaque-speculative twin (frame.c); pbr: one. */
+    assert_int_equal(sc_program_cache_compiles(cache) - before, 3);
     const GLuint shared = sc_mesh_renderer_program(r[1]);
     sc_mesh_renderer_destroy(r[1]);
     assert_int_equal(sc_mesh_renderer_create(
@@ -447,7 +448,7 @@ static void test_program_cache(void **state)
                          &r[1], &err),
                      SC_OK);
     assert_int_equal(sc_mesh_renderer_program(r[1]), shared);
-    assert_int_equal(sc_program_cache_compiles(cache) - before, 2);
+    assert_int_equal(sc_program_cache_compiles(cache) - before, 3);
     /* Side by side: the x-ray (default blue tint) and its red twin keep their own tints. */
     sc_mesh_free(&meshes[0]), sc_mesh_free(&meshes[1]);
     const float left[12] = {-1, -0.5f, -3, -0.1f, -0.5f, -3, -0.1f, 0.5f, -3, -1, 0.5f, -3};

@@ -12,12 +12,14 @@
 static void usage(FILE *f)
 {
     fprintf(f, "usage: splinecast bench oit [--size N] [--frames N] [--planes N] [--tubes N] [--svg FILE]\n"
-               "                            [--append FILE]\n"
+               "                            [--only table|overhead|planes] [--append FILE]\n"
                "  --size N        N x N pixels (default 128)\n"
                "  --frames N      timed frames per row, median reported (default 3)\n"
                "  --planes N      Fig. 5.10 sweep up to N planes (default 64)\n"
                "  --tubes N       hairball tubes (default 1500)\n"
                "  --svg FILE      write the Fig. 5.10 plot as SVG\n"
+               "  --only SECTION  run one section: table (Table 5.1), overhead (opaque-only, §5.6),\n"
+               "                  planes (Fig. 5.10); repeatable; default all\n"
                "  --append FILE   append the tables with machine, date and GL renderer\n");
 }
 
@@ -54,7 +56,19 @@ int sc_bench_oit(int argc, char **argv)
             }
         if (!strcmp(o, "--svg"))
             d.svg = v, known = true;
-        else if (!strcmp(o, "--append"))
+        else if (!strcmp(o, "--only")) {
+            static const char *const names[] = {"table", "overhead", "planes"};
+            unsigned bit = 0;
+            for (unsigned k = 0; k < 3; ++k)
+                if (!strcmp(v, names[k]))
+                    bit = 1u << k; /* SC_BENCH_OIT_TABLE, _OVERHEAD, _PLANES */
+            if (!bit) {
+                fprintf(stderr, "splinecast bench oit: --only wants table, overhead or planes, got '%s'\n",
+                        v);
+                return 2;
+            }
+            d.sections |= bit, known = true;
+        } else if (!strcmp(o, "--append"))
             d.output.append = v, known = true;
         if (!known) {
             fprintf(stderr, "splinecast bench oit: unknown option '%s'\n", o);

@@ -104,13 +104,17 @@ SC_API sc_status sc_bench_iso_run(const sc_bench_iso_desc *desc, sc_error *err);
  * early-terminating pre-sort — as a table and an SVG plot; then the hairball ratio pre-sort with
  * early termination / PostSort (thesis 58.0 / 780.4 ms). */
 typedef struct sc_bench_oit_desc {
-    int size;        /* square frame side in pixels; 0 = 128 (16..1024) */
-    int frames;      /* timed frames per row, the median is reported; 0 = 3 */
-    int max_planes;  /* Fig. 5.10 sweep up to this many planes; 0 = 64 (2..512) */
-    int tubes;       /* hairball tubes; 0 = 1500 */
-    const char *svg; /* Fig. 5.10 plot written here; NULL = none */
+    int size;          /* square frame side in pixels; 0 = 128 (16..1024) */
+    int frames;        /* timed frames per row, the median is reported; 0 = 3 */
+    int max_planes;    /* Fig. 5.10 sweep up to this many planes; 0 = 64 (2..512) */
+    int tubes;         /* hairball tubes; 0 = 1500 */
+    const char *svg;   /* Fig. 5.10 plot written here; NULL = none */
+    unsigned sections; /* SC_BENCH_OIT_* bits; 0 = all */
     sc_bench_output output;
 } sc_bench_oit_desc;
+/* sc_bench_oit_desc.sections: Table 5.1 with the hairball ratio, §5.6's opaque-only overhead,
+ * Fig. 5.10's plane sweep. */
+enum { SC_BENCH_OIT_TABLE = 1u, SC_BENCH_OIT_OVERHEAD = 2u, SC_BENCH_OIT_PLANES = 4u };
 SC_API sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err);
 
 /* Thesis-size models (Table 3.1 class): for each size a model generated from the project's own

@@ -100,6 +100,8 @@ layout(std430, binding = SC_ABUFFER_BINDING_COUNTERS) coherent buffer sc_abuffer
     uint sc_abuffer_height;
     float sc_saturation; // early-termination threshold on the accumulated opacity (default 0.98)
     uint sc_rejected;    // fragments early termination or the cull depth kept out of the lists
+    uint sc_speculation_missed; // transparent fragments an opaque-speculative program met (then
+                                // the frame is drawn again with the A-buffer path)
 };
 
 vec2 sc_oct_encode(vec3 n)

@@ -15,6 +15,20 @@
 #ifndef SC_MATERIAL_DISCARDS
 #define SC_MATERIAL_DISCARDS 1
 #endif
+// SC_MATERIAL_SPECULATIVE 1 (with SC_MATERIAL_TRANSPARENT 1, SC_MATERIAL_DISCARDS 0 and a
+// renderer that never discards): the opaque-speculative twin of a program whose material may
+// write alpha (src/render/frame.c). SSBO writes in a fragment shader turn early depth testing
+// off even when never executed (thesis §5.5.2), and the thesis's own remedy, discarding against
+// the bound depth, still runs every hidden fragment's shader. This twin keeps early depth tests
+// (legal: it never discards, so a fragment that passes is a fragment that is written) and
+// writes every fragment to the G-buffer; one with alpha < 1 is only counted, after which the
+// frame is drawn again with the A-buffer path, so no image ever shows the speculation.
+#ifndef SC_MATERIAL_SPECULATIVE
+#define SC_MATERIAL_SPECULATIVE 0
+#endif
+#if SC_MATERIAL_SPECULATIVE
+layout(early_fragment_tests) in;
+#endif
 
 #include "common/material_interface.glsl"
 
@@ -39,7 +53,10 @@ void submit_fragment()
     vec3 n = normalize(sc_normal);
     if (dot(n, sc_position) > 0.0)
         n = -n; // two-sided: CAD and mesh data rarely agree on orientation
-#if SC_MATERIAL_TRANSPARENT
+#if SC_MATERIAL_SPECULATIVE
+    if (sc_alpha < 1.0)
+        atomicAdd(sc_speculation_missed, 1u);
+#elif SC_MATERIAL_TRANSPARENT
     if (sc_alpha < 1.0) {
         if (sc_alpha > 0.0) {
             sc_fragment_record rec = sc_interface_record(n);

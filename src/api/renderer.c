@@ -336,15 +336,15 @@ static sc_status sync(sc_renderer *r, sc_scene *scene, sc_error *err)
             const gpu_object *g = &r->objects[i];
             if (objs[i].desc.hidden || (g->kind == SC_OBJECT_VOLUME) != (pass == 1))
                 continue;
+            if (g->kind == SC_OBJECT_MESH) {
+                st = sc_mesh_renderer_add_to_frame(g->impl, r->frame, err);
+                continue;
+            }
             /* Volumes always may write the A-buffer (pass 3 includes it for transparent layers). */
-            const bool transparent = g->kind == SC_OBJECT_MODEL  ? sc_surface_renderer_transparent(g->impl)
-                                     : g->kind == SC_OBJECT_MESH ? sc_mesh_renderer_transparent(g->impl)
-                                                                 : true;
+            const bool transparent =
+                g->kind == SC_OBJECT_MODEL ? sc_surface_renderer_transparent(g->impl) : true;
             st = (transparent ? sc_frame_add_geometry : sc_frame_add_opaque_geometry)(
-                r->frame,
-                g->kind == SC_OBJECT_MODEL  ? sc_surface_renderer_draw
-                : g->kind == SC_OBJECT_MESH ? sc_mesh_renderer_draw
-                                            : sc_iso_renderer_draw,
+                r->frame, g->kind == SC_OBJECT_MODEL ? sc_surface_renderer_draw : sc_iso_renderer_draw,
                 g->impl, err);
         }
     return st;

@@ -14,10 +14,13 @@
 
 #include "bench/bench_emit.h"
 #include "bench/bench_median.h"
+#include "core/clock.h"
 #include "core/error.h"
 #include "render/frame.h"
 #include "render/mesh/stress_scene.h"
+
 #include "splinecast/sc_gpu.h"
+#include <epoxy/gl.h>
 
 #include <math.h>
 #include <stdio.h>
@@ -25,9 +28,11 @@
 #include <string.h>
 
 typedef struct oit_times {
-    double first, second; /* ms: geometry, composite */
-    unsigned stored;      /* nodes the frame needed */
-    double total;         /* ms: every pass of the frame */
+    double first, second;  /* ms: geometry, composite */
+    double clear, resolve; /* ms: A-buffer clear (with the G-buffer's), overflow check */
+    unsigned stored;       /* nodes the frame needed */
+    double total;          /* ms: every pass of the frame (sum of the GPU timers) */
+    double wall;           /* ms: CPU wall time of the frame to glFinish */
 } oit_times;
 
 static double pass_ms(sc_pipeline *pl, const char *name)
@@ -51,26 +56,39 @@ static sc_status measure(sc_gpu_context *gpu, sc_stress_scene *s, sc_abuffer_ins
                         .shading = SC_SHADING_UNLIT,
                         .max_restarts = 4,
                         .background = {0.1f, 0.1f, 0.1f}};
-    double *t1 = calloc((size_t)frames, sizeof *t1), *t2 = calloc((size_t)frames, sizeof *t2),
-           *t3 = calloc((size_t)frames, sizeof *t3);
-    sc_status st = t1 && t2 && t3 ? sc_frame_create(gpu, &fd, &frame, err)
-                                  : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
+    enum { CLEAR, GEOMETRY, RESOLVE, COMPOSITE, TOTAL, WALL, N_T };
+    static const char *const names[TOTAL] = {"clear", "geometry", "abuffer", "composite"};
+    double *t = calloc((size_t)frames * N_T, sizeof *t);
+    sc_status st = t ? sc_frame_create(gpu, &fd, &frame, err)
+                     : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
     if (st == SC_OK)
         st = sc_stress_scene_attach(s, frame, err);
     if (st == SC_OK)
         st = sc_frame_render(frame, err);
     for (int f = 0; st == SC_OK && f < frames; ++f) {
+        /* llvmpipe runs a pass's vertex stage when it is issued and rasterises when the scene is
+         * flushed, so its timestamps split the work between passes only roughly; the wall time
+         * to glFinish is the whole frame's cost. */
+        glFinish();
+        const double t0 = sc_clock_now();
         st = sc_frame_render(frame, err);
-        t1[f] = pass_ms(sc_frame_pipeline(frame), "geometry");
-        t2[f] = pass_ms(sc_frame_pipeline(frame), "composite");
+        glFinish();
+        t[WALL * frames + f] = 1e3 * (sc_clock_now() - t0);
         sc_pipeline *pl = sc_frame_pipeline(frame);
+        for (int k = 0; k < TOTAL; ++k)
+            t[k * frames + f] = pass_ms(pl, names[k]);
         for (int i = 0; i < sc_pipeline_pass_count(pl); ++i)
-            t3[f] += sc_pipeline_pass_enabled(pl, i) ? sc_pipeline_pass_ms(pl, i) : 0;
+            t[TOTAL * frames + f] += sc_pipeline_pass_enabled(pl, i) ? sc_pipeline_pass_ms(pl, i) : 0;
     }
     if (st == SC_OK)
-        *out = (oit_times){sc_bench_median(t1, frames), sc_bench_median(t2, frames),
-                           sc_frame_abuffer(frame)->last_needed, sc_bench_median(t3, frames)};
-    free(t1), free(t2), free(t3);
+        *out = (oit_times){.first = sc_bench_median(t + GEOMETRY * frames, frames),
+                           .second = sc_bench_median(t + COMPOSITE * frames, frames),
+                           .clear = sc_bench_median(t + CLEAR * frames, frames),
+                           .resolve = sc_bench_median(t + RESOLVE * frames, frames),
+                           .stored = sc_frame_abuffer(frame)->last_needed,
+                           .total = sc_bench_median(t + TOTAL * frames, frames),
+                           .wall = sc_bench_median(t + WALL * frames, frames)};
+    free(t);
     sc_stress_scene_detach(s); /* its renderers' programs go back to the frame's cache */
     sc_frame_destroy(frame);
     if (st != SC_OK)
@@ -151,72 +169,59 @@ static sc_status opaque_overhead(sc_gpu_context *gpu, const sc_bench_oit_desc *a
     if (st == SC_OK)
         sc_bench_emit(
             out, log,
-            "\nOpaque-only overhead (§5.6), PreSortCS, whole frame (median of 3 alternating runs):\n\n| "
-            "scene | "
-            "triangles | alpha forced 1.0 (A-buffer path compiled in) ms | compiled out (frame skips the "
-            "A-buffer) ms | overhead |\n|---|---|---|---|---|\n");
+            "\nOpaque-only overhead (§5.6), PreSortCS, whole frame and per pass (ms, median of %d "
+            "frames, median of 3 alternating runs):\n\n| scene | triangles | variant | clear | "
+            "geometry | abuffer | composite | GPU sum | wall |\n|---|---|---|---|---|---|---|---|---|\n",
+            a->frames);
     for (int scene = 0; st == SC_OK && scene < 2; ++scene) {
         sc_stress_scene s = {0};
         st = scene == 0 ? sc_stress_gallery(&s, 8, 1.0f, a->size, a->size, err)
                         : sc_stress_hairball(&s, a->tubes, 1.0f, 1, a->size, a->size, err);
-        double ms[2][3] = {{0}};
-        for (int round = 0; st == SC_OK && round < 3; ++round)
+        enum { ROUNDS = 3 };
+        double ms[2][6][ROUNDS] = {{{0}}}; /* [forced, compiled out][clear .. wall][round] */
+        for (int round = 0; st == SC_OK && round < ROUNDS; ++round)
             for (int k = 0; st == SC_OK && k < 2; ++k) {
                 s.program = k == 0 ? forced : NULL;
                 oit_times r = {0};
                 st = measure(gpu, &s, SC_ABUFFER_INSERT_CRITICAL_SECTION, 0.98f, a->size, a->frames, &r, err);
-                ms[k][round] = r.total;
+                const double v[6] = {r.clear, r.first, r.resolve, r.second, r.total, r.wall};
+                for (int c = 0; c < 6; ++c)
+                    ms[k][c][round] = v[c];
             }
-        if (st == SC_OK) {
-            const double forced_ms = sc_bench_median(ms[0], 3), out_ms = sc_bench_median(ms[1], 3);
-            sc_bench_emit(out, log, "| %s | %zu | %.2f | %.2f | %+.1f %% |\n", s.name,
-                          sc_stress_scene_triangles(&s), forced_ms, out_ms,
-                          out_ms > 0 ? 100.0 * (forced_ms / out_ms - 1.0) : 0.0);
-        }
+        double med[2][6];
+        for (int k = 0; st == SC_OK && k < 2; ++k)
+            for (int c = 0; c < 6; ++c)
+                med[k][c] = sc_bench_median(ms[k][c], ROUNDS);
+        for (int k = 0; st == SC_OK && k < 2; ++k)
+            sc_bench_emit(out, log, "| %s | %zu | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", s.name,
+                          sc_stress_scene_triangles(&s),
+                          k == 0 ? "alpha forced 1.0 (A-buffer path compiled in)" : "compiled out", med[k][0],
+                          med[k][1], med[k][2], med[k][3], med[k][4], med[k][5]);
+        if (st == SC_OK)
+            sc_bench_emit(out, log, "| %s | | overhead of the whole frame | | | | | %+.1f %% | %+.1f %% |\n",
+                          s.name, med[1][4] > 0 ? 100.0 * (med[0][4] / med[1][4] - 1.0) : 0.0,
+                          med[1][5] > 0 ? 100.0 * (med[0][5] / med[1][5] - 1.0) : 0.0);
         sc_stress_scene_free(&s);
     }
     sc_material_destroy(forced);
     return st;
 }
 
-sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
+/* Table 5.1: every available strategy on the three scenes, and the hairball ratio. */
+static sc_status table51(sc_gpu_context *gpu, const sc_bench_oit_desc *a, FILE *out, FILE *log, FILE *note,
+                         sc_error *err)
 {
-    sc_bench_oit_desc a = desc ? *desc : (sc_bench_oit_desc){0};
-    a.size = a.size ? a.size : 128;
-    a.frames = a.frames ? a.frames : 3;
-    a.max_planes = a.max_planes ? a.max_planes : 64;
-    a.tubes = a.tubes ? a.tubes : 1500;
-    FILE *out = a.output.out ? a.output.out : stdout, *note = a.output.log ? a.output.log : stderr;
-    if (a.size < 16 || a.size > 1024 || a.frames < 1 || a.frames > 1000 || a.max_planes < 2 ||
-        a.max_planes > 512 || a.tubes < 1 || a.tubes > 100000)
-        return sc_error_set(
-            err, SC_ERR_INVALID, NULL, 0, -1,
-            "bench oit: size %d (16..1024), frames %d (1..1000), planes %d (2..512) or tubes %d "
-            "(1..100000) out of range",
-            a.size, a.frames, a.max_planes, a.tubes);
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *log = open_memstream(&buf, &len);
-    if (!log)
-        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
-    sc_gpu_context *gpu = NULL;
-    sc_status st = sc_gpu_context_create(&(sc_gpu_desc){0}, &gpu, err);
+    const sc_gpu_caps *caps = sc_gpu_context_caps(gpu);
     sc_stress_scene scenes[N_SCENES];
     memset(scenes, 0, sizeof scenes);
+    sc_status st = sc_stress_planes(&scenes[0], 32, 0.5f, true, a->size, a->size, err);
     if (st == SC_OK)
-        st = sc_stress_planes(&scenes[0], 32, 0.5f, true, a.size, a.size, err);
+        st = sc_stress_gallery(&scenes[1], 8, 0.5f, a->size, a->size, err);
     if (st == SC_OK)
-        st = sc_stress_gallery(&scenes[1], 8, 0.5f, a.size, a.size, err);
-    if (st == SC_OK)
-        st = sc_stress_hairball(&scenes[2], a.tubes, 0.5f, 1, a.size, a.size, err);
-    const sc_gpu_caps *caps = st == SC_OK ? sc_gpu_context_caps(gpu) : NULL;
+        st = sc_stress_hairball(&scenes[2], a->tubes, 0.5f, 1, a->size, a->size, err);
     oit_times t[SC_ABUFFER_INSERT_COUNT][N_SCENES];
     memset(t, 0, sizeof t);
     if (st == SC_OK) {
-        sc_bench_emit(
-            out, log,
-            "GL renderer: %s (%s); %dx%d, unlit, opacity 0.5, saturation 0.98, median of %d frames\n\n",
-            caps->renderer, caps->version, a.size, a.size, a.frames);
         sc_bench_emit(
             out, log,
             "Table 5.1 — GPU ms per stage (1st = geometry pass, 2nd = composite pass)\n\n| strategy |");
@@ -235,7 +240,7 @@ sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
         }
         sc_bench_emit(out, log, "| %s |", sc_abuffer_insert_name(v));
         for (int k = 0; st == SC_OK && k < N_SCENES; ++k) {
-            st = measure(gpu, &scenes[k], (sc_abuffer_insert)v, 0.98f, a.size, a.frames, &t[v][k], err);
+            st = measure(gpu, &scenes[k], (sc_abuffer_insert)v, 0.98f, a->size, a->frames, &t[v][k], err);
             if (st == SC_OK)
                 sc_bench_emit(out, log, " %.1f | %.1f | %.1f | %u |", t[v][k].first, t[v][k].second,
                               t[v][k].first + t[v][k].second, t[v][k].stored);
@@ -268,31 +273,36 @@ sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
     }
     for (int k = 0; k < N_SCENES; ++k)
         sc_stress_scene_free(&scenes[k]);
-    if (st == SC_OK)
-        st = opaque_overhead(gpu, &a, out, log, err);
-    /* Fig. 5.10. */
+    return st;
+}
+
+/* Fig. 5.10: geometry-pass ms against the number of planes, both orders, two opacities. */
+static sc_status planes_sweep(sc_gpu_context *gpu, const sc_bench_oit_desc *a, FILE *out, FILE *log,
+                              FILE *note, sc_error *err)
+{
+    sc_status st = SC_OK;
+    const sc_gpu_caps *caps = sc_gpu_context_caps(gpu);
     sweep sw = {0};
-    for (int n = 1; sw.count < MAX_SWEEP && n <= a.max_planes; n = n < 8 ? n * 2 : n + (n < 32 ? 8 : 16))
+    for (int n = 1; sw.count < MAX_SWEEP && n <= a->max_planes; n = n < 8 ? n * 2 : n + (n < 32 ? 8 : 16))
         sw.n[sw.count++] = n;
-    if (st == SC_OK && sw.n[sw.count - 1] != a.max_planes && sw.count < MAX_SWEEP)
-        sw.n[sw.count++] = a.max_planes;
-    sc_abuffer_insert presort = st == SC_OK ? caps->abuffer_insert : SC_ABUFFER_INSERT_CRITICAL_SECTION;
-    if (st == SC_OK)
-        sc_bench_emit(
-            out, log,
-            "\nFig. 5.10 — geometry pass ms, n view-filling planes, %s, saturation 0.99\n\n| planes | 0.3 "
-            "back-to-front | 0.3 front-to-back | 0.6 back-to-front | 0.6 front-to-back "
-            "|\n|---|---|---|---|---|\n",
-            sc_abuffer_insert_name(presort));
+    if (sw.n[sw.count - 1] != a->max_planes && sw.count < MAX_SWEEP)
+        sw.n[sw.count++] = a->max_planes;
+    const sc_abuffer_insert presort = caps->abuffer_insert;
+    sc_bench_emit(
+        out, log,
+        "\nFig. 5.10 — geometry pass ms, n view-filling planes, %s, saturation 0.99\n\n| planes | 0.3 "
+        "back-to-front | 0.3 front-to-back | 0.6 back-to-front | 0.6 front-to-back "
+        "|\n|---|---|---|---|---|\n",
+        sc_abuffer_insert_name(presort));
     for (int i = 0; st == SC_OK && i < sw.count; ++i) {
         sc_bench_emit(out, log, "| %d |", sw.n[i]);
         for (int o = 0; st == SC_OK && o < 2; ++o)
             for (int d = 0; st == SC_OK && d < 2; ++d) {
                 sc_stress_scene s;
                 oit_times r = {0};
-                st = sc_stress_planes(&s, sw.n[i], o ? 0.6f : 0.3f, d == 1, a.size, a.size, err);
+                st = sc_stress_planes(&s, sw.n[i], o ? 0.6f : 0.3f, d == 1, a->size, a->size, err);
                 if (st == SC_OK)
-                    st = measure(gpu, &s, presort, 0.99f, a.size, a.frames, &r, err);
+                    st = measure(gpu, &s, presort, 0.99f, a->size, a->frames, &r, err);
                 sc_stress_scene_free(&s);
                 sw.ms[o][d][i] = r.first;
                 if (st == SC_OK)
@@ -300,10 +310,49 @@ sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
             }
         sc_bench_emit(out, log, "\n");
     }
-    if (st == SC_OK && a.svg) {
-        write_svg(a.svg, &sw, sc_abuffer_insert_name(presort), a.size, note);
-        sc_bench_emit(out, log, "\nPlot: %s\n", a.svg);
+    if (st == SC_OK && a->svg) {
+        write_svg(a->svg, &sw, sc_abuffer_insert_name(presort), a->size, note);
+        sc_bench_emit(out, log, "\nPlot: %s\n", a->svg);
     }
+    return st;
+}
+
+sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
+{
+    sc_bench_oit_desc a = desc ? *desc : (sc_bench_oit_desc){0};
+    a.size = a.size ? a.size : 128;
+    a.frames = a.frames ? a.frames : 3;
+    a.max_planes = a.max_planes ? a.max_planes : 64;
+    a.tubes = a.tubes ? a.tubes : 1500;
+    FILE *out = a.output.out ? a.output.out : stdout, *note = a.output.log ? a.output.log : stderr;
+    if (a.size < 16 || a.size > 1024 || a.frames < 1 || a.frames > 1000 || a.max_planes < 2 ||
+        a.max_planes > 512 || a.tubes < 1 || a.tubes > 100000)
+        return sc_error_set(
+            err, SC_ERR_INVALID, NULL, 0, -1,
+            "bench oit: size %d (16..1024), frames %d (1..1000), planes %d (2..512) or tubes %d "
+            "(1..100000) out of range",
+            a.size, a.frames, a.max_planes, a.tubes);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *log = open_memstream(&buf, &len);
+    if (!log)
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
+    sc_gpu_context *gpu = NULL;
+    sc_status st = sc_gpu_context_create(&(sc_gpu_desc){0}, &gpu, err);
+    if (st == SC_OK) {
+        const sc_gpu_caps *caps = sc_gpu_context_caps(gpu);
+        sc_bench_emit(
+            out, log,
+            "GL renderer: %s (%s); %dx%d, unlit, opacity 0.5, saturation 0.98, median of %d frames\n\n",
+            caps->renderer, caps->version, a.size, a.size, a.frames);
+    }
+    const unsigned sections = a.sections ? a.sections : ~0u;
+    if (st == SC_OK && (sections & SC_BENCH_OIT_TABLE))
+        st = table51(gpu, &a, out, log, note, err);
+    if (st == SC_OK && (sections & SC_BENCH_OIT_OVERHEAD))
+        st = opaque_overhead(gpu, &a, out, log, err);
+    if (st == SC_OK && (sections & SC_BENCH_OIT_PLANES))
+        st = planes_sweep(gpu, &a, out, log, note, err);
     fclose(log);
     if (st == SC_OK && a.output.append)
         st = sc_bench_append(a.output.append, "bench oit (thesis Table 5.1, Fig. 5.10)", buf, a.output.argc,

@@ -22,6 +22,7 @@ enum {
     C_HEIGHT,
     C_SATURATION,
     C_REJECTED,
+    C_MISSED,
     C_COUNT
 };
 
@@ -105,6 +106,11 @@ void sc_abuffer_destroy(sc_abuffer *ab)
 sc_status sc_abuffer_clear(sc_abuffer *ab, sc_error *err)
 {
     sc_gpu_buffer_fill_u32(&ab->pixels, 0);
+    return sc_abuffer_reset_counters(ab, err);
+}
+
+sc_status sc_abuffer_reset_counters(sc_abuffer *ab, sc_error *err)
+{
     uint32_t counters[C_COUNT] = {0, 0, (uint32_t)ab->capacity, 0, (uint32_t)ab->width, (uint32_t)ab->height};
     memcpy(&counters[C_SATURATION], &ab->saturation, sizeof(float));
     return sc_gpu_buffer_upload(&ab->counters, 0, sizeof counters, counters, err);
@@ -140,6 +146,7 @@ sc_status sc_abuffer_resolve(sc_abuffer *ab, bool *rerender, sc_error *err)
                             "%u A-buffer insertions timed out waiting for a pixel lock", c[C_LOCK_TIMEOUTS]);
     ab->last_needed = c[C_ALLOCATED];
     ab->last_rejected = c[C_REJECTED];
+    ab->last_missed = c[C_MISSED];
     if (c[C_ALLOCATED] <= ab->capacity)
         return SC_OK;
     /* allocated counts every attempt, also those past the end: exactly what this frame needs.
@@ -158,11 +165,20 @@ sc_status sc_abuffer_resolve(sc_abuffer *ab, bool *rerender, sc_error *err)
     return SC_OK;
 }
 
-sc_status sc_abuffer_read_truncated(sc_abuffer *ab, sc_error *err)
+static sc_status read_counter(sc_abuffer *ab, int which, uint32_t *out, sc_error *err)
 {
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-    return sc_gpu_buffer_read(&ab->counters, C_TRUNCATED * sizeof(uint32_t), sizeof ab->last_truncated,
-                              &ab->last_truncated, err);
+    return sc_gpu_buffer_read(&ab->counters, (size_t)which * sizeof(uint32_t), sizeof *out, out, err);
+}
+
+sc_status sc_abuffer_read_truncated(sc_abuffer *ab, sc_error *err)
+{
+    return read_counter(ab, C_TRUNCATED, &ab->last_truncated, err);
+}
+
+sc_status sc_abuffer_read_missed(sc_abuffer *ab, sc_error *err)
+{
+    return read_counter(ab, C_MISSED, &ab->last_missed, err);
 }
 
 sc_status sc_abuffer_read_lists(const sc_abuffer *ab, uint32_t **heads, sc_abuffer_record **nodes,

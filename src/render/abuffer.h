@@ -4,7 +4,8 @@
  *            64-bit links); all zero = empty lists, unlocked, nothing culled
  *   nodes    the pool: `capacity` fixed records {next, depth, albedo|alpha, normal,
  *            roughness|metalness, object id, face id, uv}, 32 bytes (40 with 64-bit links)
- *   counters {allocated, lock timeouts, capacity, truncated, width, height, saturation, rejected}
+ *   counters {allocated, lock timeouts, capacity, truncated, width, height, saturation, rejected,
+ *            speculation missed}
  * (shaders/common/abuffer.glsl; docs/abuffer.md).
  *
  * Every insertion takes a node with atomicAdd(allocated); one past capacity is not written but
@@ -57,6 +58,7 @@ typedef struct sc_abuffer {
     uint32_t last_needed;    /* nodes the last resolved frame needed */
     uint32_t last_truncated; /* fragments the compositor could not hold (PostSort only) */
     uint32_t last_rejected;  /* fragments early termination / the cull depth kept out */
+    uint32_t last_missed;    /* transparent fragments of opaque-speculative programs (frame.c) */
 } sc_abuffer;
 
 sc_status sc_abuffer_create(sc_abuffer *ab, const sc_abuffer_desc *desc, const sc_gpu_caps *caps,
@@ -64,6 +66,8 @@ sc_status sc_abuffer_create(sc_abuffer *ab, const sc_abuffer_desc *desc, const s
 void sc_abuffer_destroy(sc_abuffer *ab);
 /* Empties all lists and resets the counters (start of the geometry pass). */
 sc_status sc_abuffer_clear(sc_abuffer *ab, sc_error *err);
+/* Resets only the counters: for a frame that finds the lists still empty (src/render/frame.c). */
+sc_status sc_abuffer_reset_counters(sc_abuffer *ab, sc_error *err);
 /* Binds the three SSBOs at the binding points named by the defines. */
 void sc_abuffer_bind(const sc_abuffer *ab);
 /* The #defines every shader that includes common/abuffer.glsl needs (bindings and variant). */
@@ -73,6 +77,8 @@ void sc_abuffer_defines(const sc_abuffer *ab, sc_shader_define out[SC_ABUFFER_DE
 sc_status sc_abuffer_resolve(sc_abuffer *ab, bool *rerender, sc_error *err);
 /* After compositing: reads how many fragments the PostSort compositor had to drop. */
 sc_status sc_abuffer_read_truncated(sc_abuffer *ab, sc_error *err);
+/* Reads only last_missed (a frame that drew no A-buffer program needs no other counter). */
+sc_status sc_abuffer_read_missed(sc_abuffer *ab, sc_error *err);
 /* Reads the lists back after a frame: heads[pixel] = first node + 1, nodes[0 .. *node_count)
  * with *node_count = min(last_needed, capacity). 32-bit-link strategies only (SC_ERR_UNSUPPORTED
  * otherwise). Arrays malloc'ed, caller frees. */

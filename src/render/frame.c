@@ -11,6 +11,7 @@ typedef struct geometry {
     sc_geometry_draw_fn draw;
     void *renderer;
     bool transparent; /* its programs may write the A-buffer */
+    bool speculative; /* it has opaque-speculative twins of them (sc_frame_speculating) */
 } geometry;
 
 struct sc_frame {
@@ -30,9 +31,45 @@ struct sc_frame {
     const sc_gpu_texture *output; /* what the last frame ended in */
     sc_light_rig lights;
     void *owner;
-    bool abuffer_used; /* the last frame had geometry that may write the A-buffer */
+    bool abuffer_used; /* the last frame drew programs that may write the A-buffer */
     sc_program_cache *programs;
+    /* Opaque speculation (below): whether this frame draws speculative geometry with its
+     * opaque twins; frames to wait before trying again after a miss, and that wait doubled
+     * per miss (bounded); whether the lists may hold anything (else the clear is skipped). */
+    bool speculating, redrawing; /* redrawing: this frame missed and is being drawn again */
+    int speculation_wait, speculation_backoff;
+    unsigned speculation_misses;
+    bool abuffer_dirty;
 };
+
+/* Opaque speculation. A material that may write alpha < 1 (a uniform, a texture, the view angle
+ * decides) needs the A-buffer path, and the mere presence of SSBO writes costs every fragment
+ * its early depth test — on llvmpipe +66 % for an opaque hairball and more for a light scene,
+ * where the thesis's GPU lost 4 % (§5.6). So such geometry is drawn with an opaque twin of its
+ * program (common/fragment_interface.glsl: early depth tests, every fragment to the G-buffer,
+ * alpha < 1 only counted) whenever the last frames saw no transparent fragment from it; the
+ * A-buffer resolve reads the count with the counters it reads anyway, and a frame that met one
+ * is drawn again at once with the A-buffer programs, so the speculation never shows. After a miss
+ * the frame waits 1, 2, 4 .. SPECULATION_MAX_WAIT frames before it speculates again: a scene
+ * that stays transparent pays one extra geometry pass in that many frames. */
+#define SPECULATION_MAX_WAIT 64
+
+static bool has_speculative(const sc_frame *f)
+{
+    for (size_t i = 0; i < f->geometry_count; ++i)
+        if (f->geometries[i].speculative)
+            return true;
+    return false;
+}
+
+/* Whether this frame draws any program with the A-buffer path. */
+static bool draws_abuffer_programs(const sc_frame *f)
+{
+    for (size_t i = 0; i < f->geometry_count; ++i)
+        if (f->geometries[i].transparent && !(f->speculating && f->geometries[i].speculative))
+            return true;
+    return false;
+}
 
 /* Thesis §5.6's opaque-only case: when no geometry can write the A-buffer, the frame neither
  * clears nor resolves it and the compositor does not walk its lists. */
@@ -49,11 +86,20 @@ static sc_status pass_clear(void *user, bool *restart, sc_error *err)
     (void)restart;
     sc_frame *f = user;
     sc_gbuffer_clear(&f->gbuffer);
-    f->abuffer_used = uses_abuffer(f);
-    if (!f->abuffer_used) {
+    f->speculating = f->speculation_wait == 0 && has_speculative(f);
+    f->abuffer_used = draws_abuffer_programs(f);
+    if (!uses_abuffer(f)) {
         f->abuffer.last_needed = f->abuffer.last_rejected = f->abuffer.last_truncated = 0;
+        f->abuffer.last_missed = 0;
         return SC_OK;
     }
+    if (!f->abuffer_used) {
+        f->abuffer.last_needed = f->abuffer.last_rejected = 0; /* nothing can insert */
+        return sc_abuffer_reset_counters(&f->abuffer, err);
+    }
+    if (!f->abuffer_dirty)
+        return sc_abuffer_reset_counters(&f->abuffer, err); /* the lists are empty already */
+    f->abuffer_dirty = false;
     return sc_abuffer_clear(&f->abuffer, err);
 }
 
@@ -77,10 +123,44 @@ static sc_status pass_geometry(void *user, bool *restart, sc_error *err)
     return sc_gl_check("geometry pass", err);
 }
 
+/* After a speculative frame: a transparent fragment went to the G-buffer if the count is not
+ * zero; then the frame is drawn again at once, properly, and speculation waits (doubling). */
+static void speculation_check(sc_frame *f, bool *restart)
+{
+    if (f->abuffer.last_missed) {
+        f->speculation_misses++;
+        f->speculation_backoff = f->speculation_backoff ? 2 * f->speculation_backoff : 1;
+        if (f->speculation_backoff > SPECULATION_MAX_WAIT)
+            f->speculation_backoff = SPECULATION_MAX_WAIT;
+        f->speculation_wait = f->speculation_backoff;
+        f->redrawing = true;
+        *restart = true;
+    } else if (!*restart) {
+        f->speculation_backoff = 0;
+    }
+}
+
 static sc_status pass_abuffer(void *user, bool *restart, sc_error *err)
 {
     sc_frame *f = user;
-    return f->abuffer_used ? sc_abuffer_resolve(&f->abuffer, restart, err) : SC_OK;
+    /* Only A-buffer programs insert: without them there is nothing to resolve, and a
+     * speculative frame's count is read at its end (pass_composite), where the wait costs no
+     * overlap of the CPU with the GPU within the frame. */
+    if (!f->abuffer_used)
+        return SC_OK;
+    f->abuffer_dirty = true; /* locks, cull depths and links */
+    sc_status st = sc_abuffer_resolve(&f->abuffer, restart, err);
+    if (st != SC_OK)
+        return st;
+    if (f->speculating) {
+        speculation_check(f, restart);
+    } else if (!*restart && !f->redrawing && has_speculative(f)) {
+        /* The first frame, or waiting after a miss; a frame with no transparent fragment at
+         * all (nothing allocated or rejected) ends the wait at once. */
+        const bool none = f->abuffer.last_needed == 0 && f->abuffer.last_rejected == 0;
+        f->speculation_wait = none ? 0 : f->speculation_wait - 1;
+    }
+    return SC_OK;
 }
 
 static sc_status pass_crackfill(void *user, bool *restart, sc_error *err)
@@ -93,15 +173,22 @@ static sc_status pass_crackfill(void *user, bool *restart, sc_error *err)
 
 static sc_status pass_composite(void *user, bool *restart, sc_error *err)
 {
-    (void)restart;
     sc_frame *f = user;
     glBindFramebuffer(GL_FRAMEBUFFER, f->color_fbo);
     glViewport(0, 0, f->desc.width, f->desc.height);
-    sc_status st = sc_composite_run(&f->composite, &f->gbuffer, f->abuffer_used ? &f->abuffer : NULL,
-                                    &f->camera, f->desc.shading, f->desc.background, &f->lights, err);
+    /* Lists into which nothing was inserted need no traversal: the G-buffer alone is the image. */
+    const bool lists = f->abuffer_used && f->abuffer.last_needed > 0;
+    sc_status st = sc_composite_run(&f->composite, &f->gbuffer, lists ? &f->abuffer : NULL, &f->camera,
+                                    f->desc.shading, f->desc.background, &f->lights, err);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    if (st == SC_OK && f->abuffer_used && f->abuffer.insert == SC_ABUFFER_INSERT_POST_SORT)
+    f->abuffer.last_truncated = 0;
+    if (st == SC_OK && lists && f->abuffer.insert == SC_ABUFFER_INSERT_POST_SORT)
         st = sc_abuffer_read_truncated(&f->abuffer, err);
+    if (st == SC_OK && f->speculating && !f->abuffer_used) {
+        st = sc_abuffer_read_missed(&f->abuffer, err);
+        if (st == SC_OK)
+            speculation_check(f, restart);
+    }
     f->output = &f->color;
     return st;
 }
@@ -143,6 +230,8 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
     f->lights = sc_light_rig_default();
     if (!f->desc.max_restarts)
         f->desc.max_restarts = 2;
+    f->speculation_wait = 1; /* the first frame learns whether there is any transparency */
+    f->abuffer_dirty = true;
     /* Until the caller sets one: at (0, 0, 1) looking at the origin. */
     f->camera = (sc_camera){.eye = sc_v3(0, 0, 1),
                             .target = sc_v3(0, 0, 0),
@@ -172,7 +261,7 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
     if (st == SC_OK)
         st = target(&f->final, &f->final_fbo, desc->width, desc->height, err);
     if (st == SC_OK)
-        st = sc_pipeline_create(f->desc.max_restarts, &f->pipeline, err);
+        st = sc_pipeline_create(f->desc.max_restarts + 1, &f->pipeline, err); /* + a speculation miss */
     if (st == SC_OK)
         st = sc_program_cache_create(&f->programs, err);
     const sc_pass_desc passes[] = {
@@ -211,24 +300,41 @@ void sc_frame_destroy(sc_frame *f)
     free(f);
 }
 
-static sc_status add(sc_frame *f, sc_geometry_draw_fn draw, void *renderer, bool transparent, sc_error *err)
+static sc_status add(sc_frame *f, sc_geometry_draw_fn draw, void *renderer, bool transparent,
+                     bool speculative, sc_error *err)
 {
     if (!draw)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "geometry without a draw function");
     if (sc_grow((void **)&f->geometries, &f->geometry_capacity, f->geometry_count + 1, sizeof(geometry)))
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory adding geometry");
-    f->geometries[f->geometry_count++] = (geometry){draw, renderer, transparent};
+    f->geometries[f->geometry_count++] = (geometry){draw, renderer, transparent, speculative};
     return SC_OK;
 }
 
 sc_status sc_frame_add_geometry(sc_frame *f, sc_geometry_draw_fn draw, void *renderer, sc_error *err)
 {
-    return add(f, draw, renderer, true, err);
+    return add(f, draw, renderer, true, false, err);
+}
+
+sc_status sc_frame_add_speculative_geometry(sc_frame *f, sc_geometry_draw_fn draw, void *renderer,
+                                            sc_error *err)
+{
+    return add(f, draw, renderer, true, true, err);
+}
+
+bool sc_frame_speculating(const sc_frame *f)
+{
+    return f->speculating;
+}
+
+unsigned sc_frame_speculation_misses(const sc_frame *f)
+{
+    return f->speculation_misses;
 }
 
 sc_status sc_frame_add_opaque_geometry(sc_frame *f, sc_geometry_draw_fn draw, void *renderer, sc_error *err)
 {
-    return add(f, draw, renderer, false, err);
+    return add(f, draw, renderer, false, false, err);
 }
 
 bool sc_frame_abuffer_used(const sc_frame *f)
@@ -287,6 +393,7 @@ void sc_frame_set_shading(sc_frame *f, sc_shading shading)
 sc_status sc_frame_render(sc_frame *f, sc_error *err)
 {
     f->output = NULL;
+    f->redrawing = false;
     return sc_pipeline_run(f->pipeline, err);
 }
 

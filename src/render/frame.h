@@ -54,7 +54,17 @@ sc_status sc_frame_add_geometry(sc_frame *frame, sc_geometry_draw_fn draw, void 
  * and traversal (thesis §5.6, opaque-only). */
 sc_status sc_frame_add_opaque_geometry(sc_frame *frame, sc_geometry_draw_fn draw, void *renderer,
                                        sc_error *err);
-/* Whether the last frame cleared, resolved and composited the A-buffer. */
+/* The same for a renderer whose programs have the A-buffer path and an opaque-speculative twin
+ * (SC_MATERIAL_SPECULATIVE 1): it draws the twin while sc_frame_speculating (frame.c). */
+sc_status sc_frame_add_speculative_geometry(sc_frame *frame, sc_geometry_draw_fn draw, void *renderer,
+                                            sc_error *err);
+/* During the geometry pass: whether speculative geometry draws its opaque twin; afterwards:
+ * whether the last frame was drawn so (false after a miss, which drew it again). */
+bool sc_frame_speculating(const sc_frame *frame);
+/* Frames drawn again because speculative geometry met a transparent fragment, since creation. */
+unsigned sc_frame_speculation_misses(const sc_frame *frame);
+/* Whether the last frame drew programs with the A-buffer path (so cleared it where needed,
+ * resolved it and, if anything was inserted, composited its lists). */
 bool sc_frame_abuffer_used(const sc_frame *frame);
 /* Drops every renderer added (the renderers themselves stay the caller's). */
 void sc_frame_clear_geometry(sc_frame *frame);

@@ -247,7 +247,17 @@ sc_status sc_material_splice_build(const sc_material_splice_desc *d, sc_material
     out->defines[1] = (sc_shader_define){.name = "SC_MATERIAL_DISPLACEMENT", .value = displaced ? "1" : "0"};
     const bool discards = m && has_identifier(m->stage[SC_STAGE_VISIBILITY].text, "discard");
     out->defines[2] = (sc_shader_define){.name = "SC_MATERIAL_DISCARDS", .value = discards ? "1" : "0"};
+    out->defines[3] = (sc_shader_define){.name = "SC_MATERIAL_SPECULATIVE", .value = "0"};
+    /* Worth a speculative twin only where alpha < 1 is a run-time outcome: not for a constant
+     * alpha below 1 or renderer coverage, which would make every frame miss. */
+    out->speculative = out->transparent && !discards && !d->renderer_transparent &&
+                       !(d->constant && sc_constant_material_transparent(d->constant));
     return SC_OK;
+}
+
+void sc_material_splice_speculate(sc_material_splice *s)
+{
+    s->defines[3].value = "1";
 }
 
 void sc_material_splice_compose(const sc_material_splice *s, sc_shader_compose_desc *compose)

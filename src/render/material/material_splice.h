@@ -5,8 +5,9 @@
  *   @invoke_material@        runs them (fragment stage, or the ray caster's hit)
  *   @material_displacement@  sc_material_displacement() (vertex-level stage)
  *   @invoke_displacement@    runs it
- * — and the defines SC_MATERIAL_TRANSPARENT (0: no A-buffer path), SC_MATERIAL_DISPLACEMENT and
- * SC_MATERIAL_DISCARDS (0: no discard, so early depth testing stays possible).
+ * — and the defines SC_MATERIAL_TRANSPARENT (0: no A-buffer path), SC_MATERIAL_DISPLACEMENT,
+ * SC_MATERIAL_DISCARDS (0: no discard, so early depth testing stays possible) and
+ * SC_MATERIAL_SPECULATIVE (1: the opaque-speculative twin, common/fragment_interface.glsl).
  * Material lines keep their material file's line numbers through the composer's line maps, so a
  * GLSL error is reported as "material.json:LINE". `discard` in a visibility stage becomes
  * "sc_material_discarded = true; return;", which fragment and compute stages alike can honour
@@ -20,7 +21,7 @@
 
 #include <stdbool.h>
 
-enum { SC_MATERIAL_PLACEHOLDER_COUNT = 5, SC_MATERIAL_DEFINE_COUNT = 3 };
+enum { SC_MATERIAL_PLACEHOLDER_COUNT = 5, SC_MATERIAL_DEFINE_COUNT = 4 };
 
 typedef struct sc_material_splice_desc {
     const sc_constant_material *constant; /* NULL: the renderer sets albedo etc. itself */
@@ -34,6 +35,9 @@ typedef struct sc_material_splice {
     sc_shader_line_map maps[SC_MATERIAL_PLACEHOLDER_COUNT];
     sc_shader_define defines[SC_MATERIAL_DEFINE_COUNT];
     bool transparent; /* the A-buffer path is compiled in */
+    /* The material may write alpha < 1 but need not: a renderer that never discards by itself
+     * may compile an opaque-speculative twin (sc_material_splice_speculate, frame.c). */
+    bool speculative;
     char *text[SC_MATERIAL_PLACEHOLDER_COUNT];
     int *lines[SC_MATERIAL_PLACEHOLDER_COUNT];
 } sc_material_splice;
@@ -41,6 +45,8 @@ typedef struct sc_material_splice {
 sc_status sc_material_splice_build(const sc_material_splice_desc *desc, sc_material_splice *out,
                                    sc_error *err);
 void sc_material_splice_free(sc_material_splice *s);
+/* Switches the defines to the opaque-speculative twin (only where s->speculative). */
+void sc_material_splice_speculate(sc_material_splice *s);
 /* Fills a compose desc's placeholders (and maps) from the splice. */
 void sc_material_splice_compose(const sc_material_splice *s, sc_shader_compose_desc *compose);
 

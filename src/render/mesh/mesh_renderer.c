@@ -23,6 +23,7 @@ struct sc_mesh_renderer {
     double origin[3];                               /* uploaded positions are relative to this */
     sc_gpu_buffer positions, indices, normals, uvs; /* normals, uvs: id 0 when the mesh has none */
     GLuint program, vao;
+    GLuint program_speculative; /* opaque-speculative twin (frame.c); 0 = none */
     sc_material_gpu material;
     bool transparent;           /* compiled with the A-buffer path */
     sc_program_cache *programs; /* program comes from (and goes back to) the frame's cache */
@@ -102,6 +103,11 @@ sc_status sc_mesh_renderer_create(const sc_frame *frame, const sc_mesh *mesh,
             r->programs = sc_frame_program_cache(frame);
             st = sc_program_cache_get(r->programs, &pd, &r->program, err);
             r->transparent = splice.transparent;
+            if (st == SC_OK && splice.speculative) {
+                sc_material_splice_speculate(&splice);
+                memcpy(defines + SC_ABUFFER_DEFINE_COUNT + OWN, splice.defines, sizeof splice.defines);
+                st = sc_program_cache_get(r->programs, &pd, &r->program_speculative, err);
+            }
             sc_material_splice_free(&splice);
         }
     }
@@ -125,6 +131,8 @@ void sc_mesh_renderer_destroy(sc_mesh_renderer *r)
     sc_material_gpu_destroy(&r->material);
     if (r->program)
         sc_program_cache_release(r->programs, r->program);
+    if (r->program_speculative)
+        sc_program_cache_release(r->programs, r->program_speculative);
     if (r->vao)
         glDeleteVertexArrays(1, &r->vao);
     free(r);
@@ -140,6 +148,19 @@ bool sc_mesh_renderer_transparent(const sc_mesh_renderer *r)
     return r->transparent;
 }
 
+bool sc_mesh_renderer_speculative(const sc_mesh_renderer *r)
+{
+    return r->program_speculative != 0;
+}
+
+sc_status sc_mesh_renderer_add_to_frame(sc_mesh_renderer *r, sc_frame *frame, sc_error *err)
+{
+    if (r->program_speculative)
+        return sc_frame_add_speculative_geometry(frame, sc_mesh_renderer_draw, r, err);
+    return (r->transparent ? sc_frame_add_geometry
+                           : sc_frame_add_opaque_geometry)(frame, sc_mesh_renderer_draw, r, err);
+}
+
 sc_status sc_mesh_renderer_draw(void *renderer, const sc_frame *frame, sc_error *err)
 {
     sc_mesh_renderer *r = renderer;
@@ -147,14 +168,15 @@ sc_status sc_mesh_renderer_draw(void *renderer, const sc_frame *frame, sc_error 
     float model_view[16], mvp[16], projection[16];
     sc_camera_gl_matrices(cam, r->origin, model_view, mvp);
     sc_camera_gl_projection(cam, projection);
-    glUseProgram(r->program);
-    glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_model_view"), 1, GL_FALSE, model_view);
-    glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_mvp"), 1, GL_FALSE, mvp);
-    glUniform1i(glGetUniformLocation(r->program, "sc_mesh_object_id"), r->desc.object_id);
-    glUniformMatrix4fv(glGetUniformLocation(r->program, "sc_projection"), 1, GL_FALSE, projection);
-    sc_constant_material_apply(&r->desc.material, r->program);
-    sc_status st =
-        sc_material_gpu_bind(&r->material, r->desc.program, r->program, cam, cam->width, cam->height, err);
+    const GLuint p =
+        r->program_speculative && sc_frame_speculating(frame) ? r->program_speculative : r->program;
+    glUseProgram(p);
+    glUniformMatrix4fv(glGetUniformLocation(p, "sc_model_view"), 1, GL_FALSE, model_view);
+    glUniformMatrix4fv(glGetUniformLocation(p, "sc_mvp"), 1, GL_FALSE, mvp);
+    glUniform1i(glGetUniformLocation(p, "sc_mesh_object_id"), r->desc.object_id);
+    glUniformMatrix4fv(glGetUniformLocation(p, "sc_projection"), 1, GL_FALSE, projection);
+    sc_constant_material_apply(&r->desc.material, p);
+    sc_status st = sc_material_gpu_bind(&r->material, r->desc.program, p, cam, cam->width, cam->height, err);
     if (st != SC_OK)
         return st;
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_POSITIONS, r->positions.id);

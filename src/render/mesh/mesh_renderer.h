@@ -30,6 +30,11 @@ void sc_mesh_renderer_destroy(sc_mesh_renderer *renderer);
 GLuint sc_mesh_renderer_program(const sc_mesh_renderer *renderer);
 /* Whether its program has the A-buffer path (else add it with sc_frame_add_opaque_geometry). */
 bool sc_mesh_renderer_transparent(const sc_mesh_renderer *renderer);
+/* Whether it has an opaque-speculative twin of its program (src/render/frame.c): its material
+ * may write alpha < 1 but need not. */
+bool sc_mesh_renderer_speculative(const sc_mesh_renderer *renderer);
+/* Adds it to the frame the way its programs need: speculative, A-buffer or opaque geometry. */
+sc_status sc_mesh_renderer_add_to_frame(sc_mesh_renderer *renderer, sc_frame *frame, sc_error *err);
 /* An sc_geometry_draw_fn: pass it with the renderer to sc_frame_add_geometry. */
 sc_status sc_mesh_renderer_draw(void *renderer, const sc_frame *frame, sc_error *err);
 

@@ -234,9 +234,7 @@ sc_status sc_stress_scene_attach(sc_stress_scene *s, sc_frame *frame, sc_error *
             .material = s->objects[i].material, .program = s->program, .object_id = s->objects[i].object_id};
         sc_status st = sc_mesh_renderer_create(frame, &s->objects[i].mesh, &d, &s->renderers[i], err);
         if (st == SC_OK)
-            st = (sc_mesh_renderer_transparent(s->renderers[i])
-                      ? sc_frame_add_geometry
-                      : sc_frame_add_opaque_geometry)(frame, sc_mesh_renderer_draw, s->renderers[i], err);
+            st = sc_mesh_renderer_add_to_frame(s->renderers[i], frame, err);
         if (st != SC_OK) {
             sc_error_prefix(err, "scene %s, object %zu", s->name, i);
             return st;

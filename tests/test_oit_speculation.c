@@ -1,0 +1,194 @@
+/* Opaque speculation (src/render/frame.c, common/fragment_interface.glsl SC_MATERIAL_SPECULATIVE):
+ * a material that may write alpha (here `sc_alpha *= opacity`, a uniform) is drawn with an
+ * opaque twin of its program while the frames see no transparent fragment, and a frame that
+ * meets one is drawn again with the A-buffer path. Checked on the mesh renderer at 64 x 64, unlit,
+ * a quad with that material in front of an opaque one:
+ *  - the first frame takes the A-buffer path, the second speculates (no A-buffer program drawn,
+ *    no miss) and gives the same image byte for byte;
+ *  - with opacity 0.5 the next frame misses, is drawn again and equals, within 1/255, a frame in
+ *    which the quad has a constant 50 % material (no speculation anywhere), and differs from the
+ *    opaque image where the quads overlap;
+ *  - after a miss speculation waits 1, then 2 frames (misses counted per frame), and a frame
+ *    without transparent fragments ends the wait;
+ *  - no twin where speculation cannot pay or is not legal: a constant alpha below 1, a material
+ *    that discards (early depth tests would write the depth of discarded fragments), a material
+ *    that never writes alpha. */
+#include "support/eye_camera.h"
+#include "support/test_gpu.h"
+#include "support/test_util.h"
+
+#include "render/frame.h"
+#include "render/material/material.h"
+#include "render/mesh/mesh_renderer.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+enum { W = 64, H = 64, BYTES = W * H * 4 };
+
+static const sc_constant_material k_red = {{0.9f, 0.2f, 0.1f}, 1.0f, 0.5f, 0.0f};
+static const sc_constant_material k_white = {{1.0f, 1.0f, 1.0f}, 1.0f, 0.5f, 0.0f};
+
+static sc_material *material(const char *json)
+{
+    sc_error err = {0};
+    sc_material *m = NULL;
+    if (sc_material_parse(json, "test-opacity", NULL, &m, &err) != SC_OK)
+        fail_msg("%s:%d: %s", err.file, err.line, err.message);
+    return m;
+}
+
+/* A quad at z with half-size h, counter-clockwise towards the eye. */
+static void quad(sc_mesh *m, double z, double h)
+{
+    assert_int_equal(sc_mesh_init(m, 4, 2, NULL), SC_OK);
+    const float p[12] = {(float)-h, (float)-h, (float)z, (float)h,  (float)-h, (float)z,
+                         (float)h,  (float)h,  (float)z, (float)-h, (float)h,  (float)z};
+    memcpy(m->positions, p, sizeof p);
+    const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+    memcpy(m->indices, idx, sizeof idx);
+}
+
+typedef struct scene {
+    sc_frame *frame;
+    sc_mesh front, back;
+    sc_mesh_renderer *front_r, *back_r;
+} scene;
+
+/* The front quad (z = -2, half 0.6) with `front` material or constant `base`, over an opaque
+ * white quad (z = -3, half 1.2). */
+static void scene_begin(scene *s, sc_gpu_context *gpu, const sc_material *front, sc_constant_material base)
+{
+    sc_error err = {0};
+    memset(s, 0, sizeof *s);
+    const sc_frame_desc fd = {.width = W, .height = H, .no_fxaa = true, .shading = SC_SHADING_UNLIT};
+    assert_int_equal(sc_frame_create(gpu, &fd, &s->frame, &err), SC_OK);
+    const sc_camera cam = sc_test_eye_camera(W, H);
+    sc_frame_set_camera(s->frame, &cam);
+    quad(&s->front, -2, 0.6);
+    quad(&s->back, -3, 1.2);
+    assert_int_equal(
+        sc_mesh_renderer_create(s->frame, &s->front,
+                                &(sc_mesh_renderer_desc){.material = base, .program = front, .object_id = 1},
+                                &s->front_r, &err),
+        SC_OK);
+    assert_int_equal(sc_mesh_renderer_create(s->frame, &s->back,
+                                             &(sc_mesh_renderer_desc){.material = k_white, .object_id = 2},
+                                             &s->back_r, &err),
+                     SC_OK);
+    /* Front first: the hidden quad's fragments meet the early depth test. */
+    assert_int_equal(sc_mesh_renderer_add_to_frame(s->front_r, s->frame, &err), SC_OK);
+    assert_int_equal(sc_mesh_renderer_add_to_frame(s->back_r, s->frame, &err), SC_OK);
+}
+
+static void scene_end(scene *s)
+{
+    sc_mesh_renderer_destroy(s->front_r), sc_mesh_renderer_destroy(s->back_r);
+    sc_frame_destroy(s->frame);
+    sc_mesh_free(&s->front), sc_mesh_free(&s->back);
+}
+
+static void render(scene *s, uint8_t *rgba)
+{
+    sc_error err = {0};
+    if (sc_frame_render(s->frame, &err) != SC_OK)
+        fail_msg("render: %s", err.message);
+    assert_int_equal(sc_frame_read_color(s->frame, rgba, BYTES, &err), SC_OK);
+}
+
+static int max_diff(const uint8_t *a, const uint8_t *b)
+{
+    int worst = 0;
+    for (int i = 0; i < BYTES; ++i)
+        worst = abs(a[i] - b[i]) > worst ? abs(a[i] - b[i]) : worst;
+    return worst;
+}
+
+static void test_speculation(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    sc_error err = {0};
+    sc_material *m =
+        material("{\"name\": \"opacity\", \"uniforms\": [{\"name\": \"opacity\", \"type\": \"float\", "
+                 "\"value\": 1.0}], \"visibility\": [\"sc_alpha *= opacity;\"]}");
+    scene s;
+    scene_begin(&s, gpu, m, k_red);
+    assert_true(sc_mesh_renderer_transparent(s.front_r) && sc_mesh_renderer_speculative(s.front_r));
+    assert_false(sc_mesh_renderer_speculative(s.back_r));
+    uint8_t *first = malloc(BYTES), *img = malloc(BYTES), *ref = malloc(BYTES);
+
+    render(&s, first);
+    assert_false(sc_frame_speculating(s.frame));
+    assert_true(sc_frame_abuffer_used(s.frame));
+    render(&s, img);
+    assert_true(sc_frame_speculating(s.frame));
+    assert_false(sc_frame_abuffer_used(s.frame));
+    assert_int_equal(sc_frame_speculation_misses(s.frame), 0);
+    assert_memory_equal(first, img, BYTES);
+
+    /* Transparent now: the speculative frame misses and is drawn again. */
+    assert_int_equal(sc_material_set(m, "opacity", (const float[]){0.5f}, 1, &err), SC_OK);
+    render(&s, img);
+    assert_int_equal(sc_frame_speculation_misses(s.frame), 1);
+    assert_false(sc_frame_speculating(s.frame));
+    assert_true(sc_frame_abuffer(s.frame)->last_needed > 100);
+
+    scene r;
+    scene_begin(&r, gpu, NULL, (sc_constant_material){{0.9f, 0.2f, 0.1f}, 0.5f, 0.5f, 0.0f});
+    assert_false(sc_mesh_renderer_speculative(r.front_r));
+    render(&r, ref);
+    print_message("speculation miss vs constant 50 %%: max diff %d / 255; vs opaque %d / 255\n",
+                  max_diff(img, ref), max_diff(img, first));
+    assert_true(max_diff(img, ref) <= 1);
+    assert_true(max_diff(img, first) > 40); /* red over white at 50 % vs opaque red */
+
+    /* Waits 1 frame, misses, waits 2, misses; every image the A-buffer's. */
+    const unsigned misses[5] = {1, 2, 2, 2, 3};
+    for (int k = 0; k < 5; ++k) {
+        render(&s, img);
+        assert_int_equal(sc_frame_speculation_misses(s.frame), misses[k]);
+        assert_false(sc_frame_speculating(s.frame)); /* a missed frame ends drawn properly */
+        assert_true(max_diff(img, ref) <= 1);
+    }
+    /* Opaque again: the next frame sees no transparent fragment, which ends the wait. */
+    assert_int_equal(sc_material_set(m, "opacity", (const float[]){1.0f}, 1, &err), SC_OK);
+    render(&s, img);
+    assert_false(sc_frame_speculating(s.frame));
+    render(&s, img);
+    assert_true(sc_frame_speculating(s.frame));
+    assert_int_equal(sc_frame_speculation_misses(s.frame), 3);
+    assert_memory_equal(first, img, BYTES);
+
+    free(first), free(img), free(ref);
+    scene_end(&s), scene_end(&r);
+    sc_material_destroy(m);
+    sc_test_gpu_assert_clean(gpu);
+}
+
+static void test_no_twin(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    sc_material *clip =
+        material("{\"name\": \"cut\", \"uniforms\": [{\"name\": \"opacity\", \"type\": "
+                 "\"float\", \"value\": 1.0}], \"visibility\": [\"if (sc_position.x > 0.0) discard;\", "
+                 "\"sc_alpha *= opacity;\"]}");
+    sc_material *opaque = material("{\"name\": \"tint\", \"visibility\": [\"sc_albedo *= 0.5;\"]}");
+    scene s;
+    scene_begin(&s, gpu, clip, k_red);
+    assert_true(sc_mesh_renderer_transparent(s.front_r) && !sc_mesh_renderer_speculative(s.front_r));
+    scene_end(&s);
+    scene_begin(&s, gpu, opaque, k_red);
+    assert_false(sc_mesh_renderer_transparent(s.front_r) || sc_mesh_renderer_speculative(s.front_r));
+    scene_end(&s);
+    sc_material_destroy(clip), sc_material_destroy(opaque);
+    sc_test_gpu_assert_clean(gpu);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_speculation),
+        cmocka_unit_test(test_no_twin),
+    };
+    return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
+}
