@@ -9,6 +9,8 @@
  *    eq. 5.1 (and the saturated variant), independent of the C reference; early termination
  *    stores fewer fragments front to back;
  *  - a deliberately small budget grows and re-renders to the same bytes, for every strategy;
+ *  - Fig. 5.6's saturation rule: the fragment that fails insertion in a saturated pixel is in
+ *    the G-buffer (depth, object id), those behind it are culled;
  *  - names parse, and a strategy the driver cannot run is refused with a message. */
 #include "support/test_gpu.h"
 #include "support/test_util.h"
@@ -322,6 +324,62 @@ static void test_overflow_regrows_every_strategy(void **state)
     sc_test_gpu_assert_clean(gpu);
 }
 
+/* Fig. 5.6: 16 view-filling planes of opacity 0.5 (rank k at eye depth 2 + 0.05 k) front to back,
+ * saturation 0.98: ranks 0..5 fill the list (1 - 0.5^6 = 0.984), rank 6 fails insertion because
+ * the pixel is saturated and is written to the G-buffer instead — its depth and object id in every
+ * pixel — and ranks 7.. are culled against that depth before any list walk. Back to front nothing
+ * saturates during insertion (each plane goes to the front), so the G-buffer stays empty. */
+static void test_saturation_writes_depth(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    const sc_gpu_caps *caps = sc_gpu_context_caps(gpu);
+    enum { N = 16, SATURATING = 6 };
+    int ids[S * S * 2];
+    float depth[S * S];
+    uint8_t img[S * S * 4];
+    int checked = 0;
+    for (int v = 0; v < SC_ABUFFER_INSERT_COUNT; ++v) {
+        const sc_abuffer_insert insert = (sc_abuffer_insert)v;
+        if (!sc_abuffer_insert_early_termination(insert) || !sc_abuffer_insert_available(caps, insert))
+            continue;
+        for (int f2b = 0; f2b < 2; ++f2b) {
+            sc_stress_scene s;
+            sc_error err = {0};
+            assert_int_equal(sc_stress_planes(&s, N, 0.5f, f2b, S, S, &err), SC_OK);
+            sc_frame *frame = NULL;
+            run_info info = {0};
+            if (render(gpu, &s, insert, 64 * S * S, 0, img, &info, &frame, &err) != SC_OK)
+                fail_msg("%s: %s", sc_abuffer_insert_name(insert), err.message);
+            const sc_gbuffer *gb = sc_frame_gbuffer(frame);
+            assert_int_equal(sc_gbuffer_read(gb, SC_GBUFFER_IDS, ids, sizeof ids, &err), SC_OK);
+            assert_int_equal(sc_gbuffer_read(gb, SC_GBUFFER_DEPTH, depth, sizeof depth, &err), SC_OK);
+            for (int i = 0; i < S * S; ++i) {
+                if (!f2b) {
+                    if (ids[2 * i] != -1)
+                        fail_msg("%s back to front: pixel %d has G-buffer object %d",
+                                 sc_abuffer_insert_name(insert), i, ids[2 * i]);
+                    continue;
+                }
+                if (ids[2 * i] != SATURATING + 1 || fabsf(depth[i] - (2.0f + 0.05f * SATURATING)) > 1e-4f)
+                    fail_msg("%s: pixel %d has G-buffer object %d at depth %.5f, want %d at %.5f",
+                             sc_abuffer_insert_name(insert), i, ids[2 * i], (double)depth[i], SATURATING + 1,
+                             2.0 + 0.05 * SATURATING);
+            }
+            if (f2b) {
+                assert_int_equal(info.needed, (unsigned)SATURATING * S * S);
+                assert_int_equal(info.rejected, (unsigned)(N - SATURATING) * S * S);
+            } else {
+                assert_int_equal(info.needed, (unsigned)N * S * S);
+            }
+            ++checked;
+            sc_frame_destroy(frame);
+            sc_stress_scene_free(&s);
+        }
+    }
+    assert_true(checked >= 4); /* PreSortCS* and PreSortLF32* exist everywhere */
+    sc_test_gpu_assert_clean(gpu);
+}
+
 static void test_names_and_availability(void **state)
 {
     sc_gpu_context *gpu = sc_test_gpu(state);
@@ -362,6 +420,7 @@ int main(void)
         cmocka_unit_test(test_strategies_match_reference),
         cmocka_unit_test(test_planes_closed_form),
         cmocka_unit_test(test_overflow_regrows_every_strategy),
+        cmocka_unit_test(test_saturation_writes_depth),
         cmocka_unit_test(test_names_and_availability),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);

@@ -7,7 +7,11 @@
  *  - a GLSL error in a material used by a NURBS model is reported against the material file and
  *    line, not the spliced shader;
  *  - a uniform changed on the scene's material takes effect in the next frame;
- *  - an OBJ's MTL base-colour texture (assimp) is sampled through the sampler2D path. */
+ *  - an OBJ's MTL base-colour texture (assimp) is sampled through the sampler2D path;
+ *  - per-face materials (scene "faces"): on samples/bracket.igs the most visible face gets a red
+ *    material — every pixel of it has that albedo, every other pixel the albedo it had without;
+ *    with alpha 0.5 that face's fragments leave the G-buffer (A-buffer); a range past the model's
+ *    faces or a face material with a program is refused with a message. */
 #include "support/test_util.h"
 
 #include "io/png_write.h"
@@ -318,6 +322,95 @@ static void test_mesh_base_color_texture(void **state)
     remove(obj), remove(mtl), remove(png), rmdir(dir);
 }
 
+/* The bracket alone with `extra` inside its object (e.g. a "faces" entry); st gets the load's status. */
+static sc_scene *bracket_scene(const fixture *fx, const char *extra, sc_error *err, sc_status *st)
+{
+    char json[2048];
+    snprintf(json, sizeof json,
+             "{\"materials\": {\"red\": {\"color\": [1, 0, 0]}, \"half\": {\"color\": [0, 0, 1], \"alpha\": "
+             "0.5},\n"
+             "  \"cut\": {\"file\": \"%s/materials/clip.json\"}},\n"
+             " \"objects\": [{\"file\": \"%s/samples/bracket.igs\"%s}]}\n",
+             fx->root, fx->root, extra);
+    const char *path = temp_file(1, json);
+    sc_scene *scene = NULL;
+    sc_test_ok(sc_scene_create(NULL, &scene, err), err);
+    *st = sc_scene_load_json(scene, path, NULL, NULL, err);
+    remove(path);
+    return scene;
+}
+
+static void render_faces(fixture *fx, sc_scene *scene, const sc_camera *cam, float *face, float *albedo)
+{
+    sc_error err = {0};
+    const sc_frame *frame = NULL;
+    sc_test_ok(sc_renderer_render(fx->renderer, scene, cam, &frame, &err), &err);
+    sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_FACE, face, W * H, &err), &err);
+    if (albedo)
+        sc_test_ok(sc_frame_read_channel(frame, SC_CHANNEL_ALBEDO, albedo, 3 * W * H, &err), &err);
+}
+
+static void test_per_face_material(void **state)
+{
+    fixture *fx = *state;
+    sc_error err = {0};
+    sc_status st;
+    float face0[W * H], albedo0[3 * W * H], face[W * H], albedo[3 * W * H];
+    sc_scene *plain = bracket_scene(fx, "", &err, &st);
+    sc_test_ok(st, &err);
+    sc_camera cam;
+    camera_for(plain, &cam);
+    render_faces(fx, plain, &cam, face0, albedo0);
+    /* The face covering most pixels. */
+    int count[4096] = {0}, best = -1;
+    for (int i = 0; i < W * H; ++i)
+        if (face0[i] >= 0 && face0[i] < 4096 && ++count[(int)face0[i]] > (best < 0 ? 0 : count[best]))
+            best = (int)face0[i];
+    assert_true(best >= 0 && count[best] > 50);
+    char extra[128];
+    snprintf(extra, sizeof extra, ", \"faces\": [{\"first\": %d, \"material\": \"red\"}]", best);
+    sc_scene *red = bracket_scene(fx, extra, &err, &st);
+    sc_test_ok(st, &err);
+    render_faces(fx, red, &cam, face, albedo);
+    int judged = 0;
+    for (int i = 0; i < W * H; ++i) {
+        if (face[i] != face0[i])
+            continue; /* same geometry and camera: only where crack filling differs */
+        const float want[3] = {1, 0, 0};
+        for (int c = 0; c < 3; ++c) {
+            const float w = (int)face[i] == best ? want[c] : albedo0[3 * i + c];
+            if (fabsf(albedo[3 * i + c] - w) > 1.5f / 255)
+                fail_msg("pixel %d (face %d) channel %d: albedo %.4f, want %.4f", i, (int)face[i], c,
+                         (double)albedo[3 * i + c], (double)w);
+        }
+        judged += (int)face[i] == best;
+    }
+    assert_true(judged > 50);
+    /* Half transparent: the face's fragments go to the A-buffer, the G-buffer shows what is behind. */
+    snprintf(extra, sizeof extra, ", \"faces\": [{\"first\": %d, \"last\": %d, \"material\": \"half\"}]",
+             best, best);
+    sc_scene *half = bracket_scene(fx, extra, &err, &st);
+    sc_test_ok(st, &err);
+    render_faces(fx, half, &cam, face, NULL);
+    int left = 0;
+    for (int i = 0; i < W * H; ++i)
+        left += (int)face[i] == best;
+    print_message("per-face: face %d, %d pixels red; with alpha 0.5, %d still in the G-buffer\n", best,
+                  judged, left);
+    assert_int_equal(left, 0);
+    /* Refused: faces past the model's, a program per face. */
+    sc_scene *bad = bracket_scene(
+        fx, ", \"faces\": [{\"first\": 0, \"last\": 100000, \"material\": \"red\"}]", &err, &st);
+    assert_int_equal(st, SC_ERR_INVALID);
+    assert_non_null(strstr(err.message, "faces 0..100000"));
+    sc_scene_destroy(bad);
+    bad = bracket_scene(fx, ", \"faces\": [{\"first\": 0, \"material\": \"cut\"}]", &err, &st);
+    assert_int_equal(st, SC_ERR_UNSUPPORTED);
+    assert_non_null(strstr(err.message, "program"));
+    sc_scene_destroy(bad);
+    sc_scene_destroy(plain), sc_scene_destroy(red), sc_scene_destroy(half);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -325,6 +418,7 @@ int main(void)
         cmocka_unit_test_setup(test_glsl_error_on_nurbs_names_material_line, fresh_renderer),
         cmocka_unit_test_setup(test_uniform_change_next_frame, fresh_renderer),
         cmocka_unit_test_setup(test_mesh_base_color_texture, fresh_renderer),
+        cmocka_unit_test_setup(test_per_face_material, fresh_renderer),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

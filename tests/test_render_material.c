@@ -6,8 +6,11 @@
  *  - displacement: a quad at z = -3 moved by `offset` towards the eye has depth 3 - offset and
  *    covers exactly the pixels whose rays meet it there; a new uniform value takes effect
  *    without recompiling;
- *  - x-ray (materials/xray.json) on a sphere: the front fragment's alpha in the A-buffer equals
- *    mix(edge, centre, |n.v|) with n, v of the exact ray/sphere hit (C, closed form);
+ *  - x-ray, glass and fade (materials/) on a sphere: the front fragment's alpha in the A-buffer
+ *    equals, with n, v, p of the exact ray/sphere hit (C, closed forms), x-ray's
+ *    mix(edge, centre, |n.v|), glass's Schlick Fresnel term, fade's smoothstep of |p|;
+ *  - see-through lens (materials/lens.json): inside the screen circle the quad behind shows,
+ *    outside the lens quad itself;
  *  - a JSON material that never assigns sc_alpha compiles without the A-buffer (no A-buffer
  *    SSBO among the program's active resources), one that does with it;
  *  - a frame of opaque geometry only skips the A-buffer's clear and traversal (stale lists of the
@@ -266,17 +269,20 @@ static void test_displacement_and_uniform_update(void **state)
  * the faceted surface's hit and interpolated normal differ from the exact sphere's by < 1e-3
  * in |n.v|, which moves alpha by < 1e-3; alpha is stored as 8 bits (0.5/255). 0.01 fails a
  * material using n.v squared or the normal of the wrong side by far (errors > 0.05). */
-static void test_xray_alpha_on_sphere(void **state)
+/* Renders a unit sphere at (0, 0, -4) with material m (A-buffer path) and checks the alpha of
+ * each covered pixel's front fragment against want(p, |n.v|) of the exact ray/sphere hit p with
+ * normal n and view direction v (closed forms in C). Pixels at grazing angles (|n.v| < 0.2,
+ * where the tessellation's normals stray) and where want leaves (0.02, 0.98) (the fragment is
+ * then discarded or opaque) are skipped. Returns the number checked. */
+static int check_sphere_alpha(sc_gpu_context *gpu, const sc_material *m, double (*want)(sc_vec3 p, double nv),
+                              const char *name)
 {
-    sc_gpu_context *gpu = sc_test_gpu(state);
-    sc_material *x = builtin("materials/xray.json");
-    const float edge = 0.9f, centre = 0.05f;
     sc_mesh mesh;
     const sc_vec3 c = sc_v3(0, 0, -4);
     sphere(&mesh, c, 1.0, 96, 48);
     rig g;
     sc_error err = {0};
-    assert_int_equal(rig_begin(&g, gpu, mesh, x, k_white, &err), SC_OK);
+    assert_int_equal(rig_begin(&g, gpu, mesh, m, k_white, &err), SC_OK);
     rig_render(&g, NULL, NULL);
     uint32_t *heads = NULL;
     sc_abuffer_record *nodes = NULL;
@@ -292,8 +298,8 @@ static void test_xray_alpha_on_sphere(void **state)
             if (disc <= 0)
                 continue;
             const sc_vec3 p = sc_v3_scale(d, b - sqrt(disc));
-            const double nv = fabs(sc_v3_dot(sc_v3_sub(p, c), d));
-            if (nv < 0.2)
+            const double nv = fabs(sc_v3_dot(sc_v3_sub(p, c), d)), w = want(p, nv);
+            if (nv < 0.2 || w <= 0.02 || w >= 0.98)
                 continue;
             /* The front fragment: the smallest depth in the pixel's list. */
             float best = INFINITY;
@@ -302,18 +308,108 @@ static void test_xray_alpha_on_sphere(void **state)
                 if (nodes[k - 1].depth < best)
                     best = nodes[k - 1].depth, rgba = nodes[k - 1].albedo_alpha;
             if (!(best < INFINITY))
-                fail_msg("pixel (%d, %d) on the sphere has no A-buffer fragment", xx, y);
-            const double alpha = (rgba >> 24) / 255.0, want = edge + (centre - edge) * nv;
-            worst = fmax(worst, fabs(alpha - want));
-            if (fabs(alpha - want) > 0.01)
-                fail_msg("pixel (%d, %d): alpha %.4f, want %.4f (|n.v| = %.4f)", xx, y, alpha, want, nv);
+                fail_msg("%s: pixel (%d, %d) on the sphere has no A-buffer fragment", name, xx, y);
+            const double alpha = (rgba >> 24) / 255.0;
+            worst = fmax(worst, fabs(alpha - w));
+            if (fabs(alpha - w) > 0.01)
+                fail_msg("%s: pixel (%d, %d): alpha %.4f, want %.4f (|n.v| = %.4f)", name, xx, y, alpha, w,
+                         nv);
             ++checked;
         }
-    print_message("x-ray: %d pixels, worst |alpha - closed form| %.4f\n", checked, worst);
-    assert_true(checked > 500);
+    print_message("%s: %d pixels, worst |alpha - closed form| %.4f\n", name, checked, worst);
     free(heads), free(nodes);
     rig_end(&g);
-    sc_material_destroy(x);
+    return checked;
+}
+
+static double xray_alpha(sc_vec3 p, double nv)
+{
+    (void)p;
+    const double edge = 0.9, centre = 0.05; /* materials/xray.json's defaults */
+    return edge + (centre - edge) * nv;
+}
+
+/* Schlick's approximation with F0 from ior 1.5, base_alpha 0.08 (materials/glass.json). */
+static double glass_alpha(sc_vec3 p, double nv)
+{
+    (void)p;
+    const double ior = 1.5, base = 0.08, f0 = pow((ior - 1) / (ior + 1), 2);
+    const double fresnel = f0 + (1 - f0) * pow(1 - nv, 5);
+    return fmin(fmax(base + (1 - base) * fresnel, 0), 1);
+}
+
+/* smoothstep(3.2, 3.8, |p|), the uniforms the fade test sets. */
+static double fade_alpha(sc_vec3 p, double nv)
+{
+    (void)nv;
+    const double t = fmin(fmax((sc_v3_len(p) - 3.2) / (3.8 - 3.2), 0), 1);
+    return t * t * (3 - 2 * t);
+}
+
+/* See-through lens (materials/lens.json), centre moved to (0.3, 0.6) as the viewer does with the
+ * mouse: over an opaque quad (object 2), a view-filling quad with the lens (object 1) leaves
+ * every pixel whose centre lies inside the screen circle (radius - rim, in viewport heights)
+ * showing the quad behind it, and keeps every pixel outside the radius itself (a one-pixel band
+ * at the rim is not judged). */
+static void test_lens(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    sc_error err = {0};
+    sc_material *lens = builtin("materials/lens.json");
+    const float centre[2] = {0.3f, 0.6f}, radius = 0.25f, rim = 0.02f;
+    assert_int_equal(sc_material_set(lens, "centre", centre, 2, &err), SC_OK);
+    sc_mesh front, back;
+    quad(&front, -2, 1.5);
+    quad(&back, -3, 2.5);
+    rig g;
+    assert_int_equal(rig_begin(&g, gpu, front, lens, k_white, &err), SC_OK);
+    sc_mesh_renderer *behind = NULL;
+    assert_int_equal(sc_mesh_renderer_create(g.frame, &back,
+                                             &(sc_mesh_renderer_desc){.material = k_white, .object_id = 2},
+                                             &behind, &err),
+                     SC_OK);
+    assert_int_equal(sc_frame_add_opaque_geometry(g.frame, sc_mesh_renderer_draw, behind, &err), SC_OK);
+    int *ids = malloc(W * H * 2 * sizeof(int));
+    rig_render(&g, NULL, ids);
+    int inside = 0, outside = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const double dx = (x + 0.5 - centre[0] * W) / H, dy = (y + 0.5 - centre[1] * H) / H;
+            const double r = sqrt(dx * dx + dy * dy);
+            const int id = ids[2 * (y * W + x)];
+            if (r < radius - rim - 1.0 / H) {
+                if (id != 2)
+                    fail_msg("pixel (%d, %d) inside the lens (r = %.3f) shows object %d, not the one behind",
+                             x, y, r, id);
+                ++inside;
+            } else if (r > radius + 1.0 / H) {
+                if (id != 1)
+                    fail_msg("pixel (%d, %d) outside the lens (r = %.3f) shows object %d", x, y, r, id);
+                ++outside;
+            }
+        }
+    print_message("lens: %d pixels inside, %d outside\n", inside, outside);
+    assert_true(inside > 1000 && outside > 3000);
+    free(ids);
+    sc_mesh_renderer_destroy(behind);
+    sc_mesh_free(&back);
+    rig_end(&g);
+    sc_material_destroy(lens);
+    sc_test_gpu_assert_clean(gpu);
+}
+
+static void test_alpha_on_sphere(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    sc_error err = {0};
+    sc_material *x = builtin("materials/xray.json"), *glass = builtin("materials/glass.json");
+    sc_material *fade = builtin("materials/fade.json");
+    assert_int_equal(sc_material_set(fade, "fade_start", (const float[]){3.2f}, 1, &err), SC_OK);
+    assert_int_equal(sc_material_set(fade, "fade_end", (const float[]){3.8f}, 1, &err), SC_OK);
+    assert_true(check_sphere_alpha(gpu, x, xray_alpha, "x-ray") > 500);
+    assert_true(check_sphere_alpha(gpu, glass, glass_alpha, "glass") > 500);
+    assert_true(check_sphere_alpha(gpu, fade, fade_alpha, "fade") > 200);
+    sc_material_destroy(x), sc_material_destroy(glass), sc_material_destroy(fade);
     sc_test_gpu_assert_clean(gpu);
 }
 
@@ -569,7 +665,8 @@ int main(void)
         cmocka_unit_test(test_glsl_error_names_material_line),
         cmocka_unit_test(test_clip_plane),
         cmocka_unit_test(test_displacement_and_uniform_update),
-        cmocka_unit_test(test_xray_alpha_on_sphere),
+        cmocka_unit_test(test_alpha_on_sphere),
+        cmocka_unit_test(test_lens),
         cmocka_unit_test(test_opaque_json_material_has_no_abuffer),
         cmocka_unit_test(test_opaque_frame_skips_abuffer),
         cmocka_unit_test(test_program_cache),

@@ -59,6 +59,17 @@ typedef enum sc_volume_boundary {
     SC_BOUNDARY_TRANSPARENT /* drawn with boundary_alpha */
 } sc_volume_boundary;
 
+/* A material for a range of a model's faces (thesis §5.5.1: materials per object and per face):
+ * faces first..last (0-based, in the model's order — the G-buffer's face ids, `info` lists them),
+ * overriding the object's material there; a later entry wins where ranges overlap. Its colour,
+ * alpha, roughness and metalness apply (colour all zero: the file's colour); a material with a
+ * program is refused here (SC_ERR_UNSUPPORTED): programs are compiled per object. */
+typedef struct sc_face_material {
+    int first, last;
+    sc_material_id material;
+} sc_face_material;
+enum { SC_SCENE_MAX_FACE_MATERIALS = 16 };
+
 typedef struct sc_object_desc {
     const char *file; /* required by sc_scene_add; the extension selects the kind */
     /* Row-major model-to-world transform, affine (last row 0 0 0 1, invertible); all zero =
@@ -67,6 +78,9 @@ typedef struct sc_object_desc {
     bool hidden;             /* zero = visible */
     sc_material_id material; /* 0: the file's colours (models), grey (meshes), the field's colour
                                 map (volumes) */
+    /* Models only: per-face materials, n_face_materials of them. */
+    sc_face_material face_materials[SC_SCENE_MAX_FACE_MATERIALS];
+    int n_face_materials;
     /* Volumes only. */
     const char *field;                        /* field name; NULL = the file's first field */
     double isovalues[SC_SCENE_MAX_ISOVALUES]; /* n_isovalues of them (0 = only the boundary) */

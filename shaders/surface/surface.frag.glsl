@@ -32,7 +32,9 @@
 #include "surface/silhouette.glsl"
 
 layout(std430, binding = SC_SURFACE_BINDING_TRIM_FACES) readonly buffer sc_trim_faces_buf { uint sc_trim_face_offset[]; };
-layout(std430, binding = SC_SURFACE_BINDING_FACE_COLORS) readonly buffer sc_face_colors_buf { vec4 sc_face_color[]; };
+layout(std430, binding = SC_SURFACE_BINDING_FACE_COLORS) readonly buffer sc_face_colors_buf {
+    vec4 sc_face_color[]; // per face: (albedo, alpha), (roughness, metalness, 0, 0) — per-face materials
+};
 uniform sampler2D u_coverage_table;
 uniform int u_object_id;
 
@@ -86,10 +88,14 @@ void main()
     sc_uv = vtx.uv;
     sc_face_id = int(vtx.face);
     sc_object_id = u_object_id;
-    sc_albedo = sc_face_color[vtx.face].rgb;
+    const int face = 2 * int(vtx.face);
+    const vec4 face_albedo = sc_face_color[face], face_material = sc_face_color[face + 1];
+    sc_albedo = face_albedo.rgb;
+    sc_roughness = face_material.x;
+    sc_metalness = face_material.y;
     // Coverage within float noise of 1 counts as fully covered, so interior fragments keep the
     // G-buffer path (and early depth) instead of filling the A-buffer.
-    sc_alpha = coverage >= 0.999 ? 1.0 : coverage;
+    sc_alpha = (coverage >= 0.999 ? 1.0 : coverage) * face_albedo.a;
     sc_pixel = gl_FragCoord.xy;
     sc_back_facing = dot(vtx.normal, vtx.position) > 0.0;
     @invoke_material@

@@ -223,6 +223,37 @@ static bool update_iso_values(gpu_object *g, const sc_scene_object *o, sc_error 
     return true;
 }
 
+static sc_surface_face_material face_material(const sc_material_desc *m)
+{
+    return m ? (sc_surface_face_material){m->alpha > 0 ? m->alpha : 1, m->roughness > 0 ? m->roughness : 0.5f,
+                                          m->metalness}
+             : (sc_surface_face_material){1, 0.5f, 0};
+}
+
+/* A model's alpha, roughness and metalness per face: the object material's, then its face
+ * materials' (the scene checked their ranges; their colours are in the model's faces). NULL
+ * where the model has no faces. */
+static sc_status face_materials(const sc_scene *scene, const sc_scene_object *o, const sc_material_desc *m,
+                                sc_surface_face_material **out, sc_error *err)
+{
+    *out = NULL;
+    const int n = o->model->n_faces;
+    if (n <= 0)
+        return SC_OK;
+    sc_surface_face_material *f = sc_calloc((size_t)n, sizeof *f);
+    if (!f)
+        return sc_error_set(err, SC_ERR_NOMEM, o->file, 0, -1, "out of memory for face materials");
+    for (int i = 0; i < n; ++i)
+        f[i] = face_material(m);
+    for (int k = 0; k < o->desc.n_face_materials; ++k) {
+        const sc_face_material *fm = &o->desc.face_materials[k];
+        for (int i = fm->first; i <= fm->last && i < n; ++i)
+            f[i] = face_material(sc_scene_material(scene, fm->material));
+    }
+    *out = f;
+    return SC_OK;
+}
+
 static sc_status create_impl(sc_renderer *r, sc_scene *scene, const sc_scene_object *o, gpu_object *g,
                              sc_error *err)
 {
@@ -231,14 +262,21 @@ static sc_status create_impl(sc_renderer *r, sc_scene *scene, const sc_scene_obj
     if (o->kind == SC_OBJECT_MODEL) {
         static const sc_aa_mode aa[] = {SC_AA_COVERAGE, SC_AA_NONE, SC_AA_FXAA, SC_AA_SUPERSAMPLE};
         static const sc_trim_method trim[] = {SC_TRIM_KD, SC_TRIM_DOUBLE_BINARY, SC_TRIM_CURVE_LIST};
+        sc_surface_face_material *faces = NULL;
+        sc_status st = face_materials(scene, o, m, &faces, err);
+        if (st != SC_OK)
+            return st;
         const sc_surface_renderer_desc d = {.trim = trim[r->desc.trimming],
                                             .aa = aa[r->desc.aa],
                                             .aa_samples = r->desc.aa_samples,
                                             .single_pass = r->desc.single_pass,
                                             .pixels_per_segment = r->desc.pixels_per_segment,
                                             .object_id = (int)o->id,
-                                            .program = m ? m->program : NULL};
-        return sc_surface_renderer_create(r->frame, o->model, &d, (sc_surface_renderer **)&g->impl, err);
+                                            .program = m ? m->program : NULL,
+                                            .faces = faces};
+        st = sc_surface_renderer_create(r->frame, o->model, &d, (sc_surface_renderer **)&g->impl, err);
+        free(faces);
+        return st;
     }
     if (o->kind == SC_OBJECT_MESH) {
         /* A scene material's program replaces the file's texture material. */

@@ -140,6 +140,41 @@ const sc_material_desc *sc_scene_material(const sc_scene *s, sc_material_id id)
     return NULL;
 }
 
+/* Per-face materials name existing constant materials and faces the model has. */
+static sc_status check_faces(const sc_scene *s, const sc_scene_object *o, const sc_object_desc *d,
+                             sc_error *err)
+{
+    if (d->n_face_materials < 0 || d->n_face_materials > SC_SCENE_MAX_FACE_MATERIALS)
+        return sc_error_set(err, SC_ERR_INVALID, o->file, 0, -1, "%d face materials (0..%d)",
+                            d->n_face_materials, SC_SCENE_MAX_FACE_MATERIALS);
+    if (d->n_face_materials && o->kind != SC_OBJECT_MODEL)
+        return sc_error_set(err, SC_ERR_INVALID, o->file, 0, -1, "face materials apply to NURBS models only");
+    for (int i = 0; i < d->n_face_materials; ++i) {
+        const sc_face_material *f = &d->face_materials[i];
+        const sc_material_desc *m = sc_scene_material(s, f->material);
+        if (f->first < 0 || f->last < f->first || f->last >= o->model->n_faces)
+            return sc_error_set(err, SC_ERR_INVALID, o->file, 0, -1,
+                                "face material %d: faces %d..%d, the model has faces 0..%d", i, f->first,
+                                f->last, o->model->n_faces - 1);
+        if (!m)
+            return sc_error_set(err, SC_ERR_INVALID, o->file, 0, -1,
+                                "face material %d: no material %u in the scene", i, f->material);
+        if (m->program)
+            return sc_error_set(err, SC_ERR_UNSUPPORTED, o->file, 0, -1,
+                                "face material %d: material %u has a program; programs apply per object", i,
+                                f->material);
+    }
+    return SC_OK;
+}
+
+static bool uses_face_material(const sc_scene_object *o, sc_material_id id)
+{
+    for (int i = 0; i < o->desc.n_face_materials; ++i)
+        if (o->desc.face_materials[i].material == id)
+            return true;
+    return false;
+}
+
 /* The field the object shows: desc.field or the model's first; SC_ERR_INVALID lists the fields. */
 static sc_status pick_field(sc_scene_object *o, const char *want, sc_error *err)
 {
@@ -281,6 +316,8 @@ sc_status sc_scene_add(sc_scene *s, const sc_object_desc *d, sc_object_id *id, s
     if (st == SC_OK)
         st = import(&o, err);
     if (st == SC_OK)
+        st = check_faces(s, &o, d, err);
+    if (st == SC_OK)
         st = set_desc(&o, d, err);
     if (st != SC_OK) {
         free_object(&o);
@@ -319,6 +356,16 @@ static void apply_material(const sc_scene *s, sc_scene_object *o)
         memcpy(f->color, m ? m->color : o->file_colors + 4 * i, 3 * sizeof(float));
         f->has_color = m ? 1 : (int)o->file_colors[4 * i + 3];
     }
+    for (int k = 0; k < o->desc.n_face_materials; ++k) {
+        const sc_face_material *fm = &o->desc.face_materials[k];
+        const sc_material_desc *fd = sc_scene_material(s, fm->material);
+        if (!fd || (!fd->color[0] && !fd->color[1] && !fd->color[2]))
+            continue; /* no colour of its own: the file's (or the object material's) stays */
+        for (int i = fm->first; i <= fm->last && i < o->model->n_faces; ++i) {
+            memcpy(o->model->faces[i].color, fd->color, 3 * sizeof(float));
+            o->model->faces[i].has_color = 1;
+        }
+    }
 }
 
 sc_status sc_scene_update(sc_scene *s, sc_object_id id, const sc_object_desc *d, sc_error *err)
@@ -336,6 +383,8 @@ sc_status sc_scene_update(sc_scene *s, sc_object_id id, const sc_object_desc *d,
         return sc_error_set(err, SC_ERR_NOMEM, o->file, 0, -1, "out of memory");
     if (o->kind == SC_OBJECT_VOLUME && d->field && strcmp(d->field, o->field))
         st = pick_field(o, d->field, err);
+    if (st == SC_OK)
+        st = check_faces(s, o, d, err);
     if (st == SC_OK)
         st = set_desc(o, d, err);
     if (st == SC_OK) {
@@ -531,11 +580,15 @@ sc_status sc_scene_update_material(sc_scene *s, sc_material_id id, const sc_mate
 {
     sc_status st =
         d ? check_material(d, err) : sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "desc is NULL");
+    for (int k = 0; st == SC_OK && d->program && k < s->n_objects; ++k)
+        if (uses_face_material(&s->objects[k], id))
+            st = sc_error_set(err, SC_ERR_UNSUPPORTED, s->objects[k].file, 0, -1,
+                              "material %u is a face material there; programs apply per object", id);
     for (int i = 0; st == SC_OK && i < s->n_materials; ++i)
         if (s->materials[i].id == id) {
             s->materials[i].desc = *d;
             for (int k = 0; k < s->n_objects; ++k)
-                if (s->objects[k].desc.material == id) {
+                if (s->objects[k].desc.material == id || uses_face_material(&s->objects[k], id)) {
                     s->objects[k].revision++;
                     apply_material(s, &s->objects[k]);
                 }

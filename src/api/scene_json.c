@@ -156,11 +156,49 @@ static sc_status load_materials(const ctx *c, sc_scene *s, const cJSON *m, named
     return SC_OK;
 }
 
+static sc_material_id material_named(const cJSON *k, const named_material *mats, int n_mats)
+{
+    for (int i = 0; cJSON_IsString(k) && i < n_mats; ++i)
+        if (!strcmp(mats[i].name, k->valuestring))
+            return mats[i].id;
+    return 0;
+}
+
+/* "faces": [{"first": F, "last": L, "material": NAME}, ...] — per-face materials of a model
+ * ("last" defaults to "first"). */
+static sc_status load_faces(const ctx *c, const cJSON *a, const char *where, const named_material *mats,
+                            int n_mats, sc_object_desc *d)
+{
+    if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) > SC_SCENE_MAX_FACE_MATERIALS)
+        return bad(c, where, "'faces' must be an array of at most 16 {first, last, material}");
+    static const char *const keys[] = {"first", "last", "material", NULL};
+    const cJSON *e;
+    cJSON_ArrayForEach(e, a)
+    {
+        sc_face_material *f = &d->face_materials[d->n_face_materials];
+        sc_status st = cJSON_IsObject(e) ? unknown_keys(c, e, where, keys)
+                                         : bad(c, where, "each of 'faces' must be an object");
+        const cJSON *first = cJSON_GetObjectItemCaseSensitive(e, "first"),
+                    *last = cJSON_GetObjectItemCaseSensitive(e, "last");
+        if (st == SC_OK && (!cJSON_IsNumber(first) || (last && !cJSON_IsNumber(last))))
+            st = bad(c, where, "'faces' entries need a face number 'first' (and optional 'last')");
+        if (st != SC_OK)
+            return st;
+        f->first = first->valueint;
+        f->last = last ? last->valueint : f->first;
+        if (!(f->material = material_named(cJSON_GetObjectItemCaseSensitive(e, "material"), mats, n_mats)))
+            return bad(c, where, "a 'faces' entry's 'material' names no entry of \"materials\"");
+        d->n_face_materials++;
+    }
+    return SC_OK;
+}
+
 static sc_status load_object(const ctx *c, sc_scene *s, const cJSON *o, int index, const named_material *mats,
                              int n_mats)
 {
-    static const char *const keys[] = {"file",      "transform", "visible",  "material",       "field",
-                                       "isovalues", "alpha",     "boundary", "boundary_alpha", NULL};
+    static const char *const keys[] = {"file",     "transform",      "visible",   "material",
+                                       "faces",    "field",          "isovalues", "alpha",
+                                       "boundary", "boundary_alpha", NULL};
     char where[64];
     snprintf(where, sizeof where, "objects[%d]", index);
     if (!cJSON_IsObject(o))
@@ -184,12 +222,13 @@ static sc_status load_object(const ctx *c, sc_scene *s, const cJSON *o, int inde
         d.hidden = cJSON_IsFalse(k);
     }
     if ((k = cJSON_GetObjectItemCaseSensitive(o, "material"))) {
-        for (int i = 0; cJSON_IsString(k) && i < n_mats && !d.material; ++i)
-            if (!strcmp(mats[i].name, k->valuestring))
-                d.material = mats[i].id;
+        d.material = material_named(k, mats, n_mats);
         if (!d.material)
             return bad(c, where, "'material' names no entry of \"materials\"");
     }
+    if ((k = cJSON_GetObjectItemCaseSensitive(o, "faces")) &&
+        (st = load_faces(c, k, where, mats, n_mats, &d)))
+        return st;
     if ((k = cJSON_GetObjectItemCaseSensitive(o, "field"))) {
         if (!cJSON_IsString(k))
             return bad(c, where, "'field' must be a string");

@@ -115,19 +115,27 @@ static sc_status upload_trim(sc_surface_renderer *r, const sc_model *m, sc_error
     return st;
 }
 
-static sc_status upload_colors(sc_surface_renderer *r, const sc_model *m, sc_error *err)
+/* Two vec4 per face (shaders/surface/surface.frag.glsl): albedo and alpha, roughness and
+ * metalness. Returns in *transparent whether a face has alpha < 1. */
+static sc_status upload_colors(sc_surface_renderer *r, const sc_model *m, bool *transparent, sc_error *err)
 {
+    *transparent = false;
     size_t n = m->n_faces ? (size_t)m->n_faces : 1;
-    float *c = sc_calloc(n, 4 * sizeof(float));
+    float *c = sc_calloc(n, 8 * sizeof(float));
     if (!c)
         return sc_error_set(err, SC_ERR_NOMEM, m->source, 0, -1, "out of memory for face colours");
     for (int f = 0; f < m->n_faces; ++f) {
         static const float grey[3] = {0.62f, 0.64f, 0.68f};
         const float *src = m->faces[f].has_color ? m->faces[f].color : grey;
-        memcpy(c + 4 * f, src, 3 * sizeof(float));
-        c[4 * f + 3] = 1.0f;
+        const sc_surface_face_material fm =
+            r->desc.faces ? r->desc.faces[f] : (sc_surface_face_material){1.0f, 0.5f, 0.0f};
+        memcpy(c + 8 * f, src, 3 * sizeof(float));
+        c[8 * f + 3] = fm.alpha;
+        c[8 * f + 4] = fm.roughness;
+        c[8 * f + 5] = fm.metalness;
+        *transparent |= fm.alpha < 1.0f;
     }
-    sc_status st = sc_gpu_buffer_create(&r->face_colors, n * 4 * sizeof(float), c, err);
+    sc_status st = sc_gpu_buffer_create(&r->face_colors, n * 8 * sizeof(float), c, err);
     free(c);
     return st;
 }
@@ -158,7 +166,7 @@ static int aa_mode(const sc_surface_renderer *r)
 
 /* The estimation program, and the defines of the tessellation programs (the frame's A-buffer
  * variant, trim method, AA mode and samples; SC_TRIMMED is set per bin). */
-static sc_status compile(sc_surface_renderer *r, const sc_frame *frame, sc_error *err)
+static sc_status compile(sc_surface_renderer *r, const sc_frame *frame, bool faces_transparent, sc_error *err)
 {
     snprintf(r->define_values[0], sizeof r->define_values[0], "%d", (int)r->desc.trim);
     snprintf(r->define_values[1], sizeof r->define_values[1], "%d", aa_mode(r));
@@ -167,9 +175,11 @@ static sc_status compile(sc_surface_renderer *r, const sc_frame *frame, sc_error
     r->defines[SC_ABUFFER_DEFINE_COUNT] = (sc_shader_define){"SC_TRIM_METHOD", r->define_values[0]};
     r->defines[SC_ABUFFER_DEFINE_COUNT + 1] = (sc_shader_define){"SC_AA_MODE", r->define_values[1]};
     r->defines[SC_ABUFFER_DEFINE_COUNT + 2] = (sc_shader_define){"SC_AA_SAMPLES", r->define_values[2]};
-    /* Coverage and supersampled trimming make partially covered fragments of any material. */
+    /* Coverage and supersampled trimming make partially covered fragments of any material, and
+     * so do faces of a transparent material. */
     sc_status st = sc_material_splice_build(
-        &(sc_material_splice_desc){.program = r->desc.program, .renderer_transparent = aa_mode(r) != 0},
+        &(sc_material_splice_desc){.program = r->desc.program,
+                                   .renderer_transparent = aa_mode(r) != 0 || faces_transparent},
         &r->splice, err);
     if (st != SC_OK)
         return st;
@@ -268,12 +278,14 @@ sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *mode
         st = sc_gpu_buffer_create(&r->draw, sizeof(draw_record), NULL, err);
     if (st == SC_OK)
         st = upload_trim(r, model, err);
+    bool faces_transparent = false;
     if (st == SC_OK)
-        st = upload_colors(r, model, err);
+        st = upload_colors(r, model, &faces_transparent, err);
+    r->desc.faces = NULL; /* uploaded; the caller's array need not outlive the call */
     if (st == SC_OK)
         st = upload_coverage_table(r, err);
     if (st == SC_OK)
-        st = compile(r, frame, err);
+        st = compile(r, frame, faces_transparent, err);
     /* the bins the model's patches can fall into, compiled now so that a shader error shows at
      * creation (bins a view never needs are not compiled) */
     for (int b = 0; st == SC_OK && b < SC_SURFACE_BINS; ++b)

@@ -28,6 +28,12 @@ typedef enum sc_aa_mode {
     SC_AA_SUPERSAMPLE /* k x k trim classifications per pixel (the thesis's shader MSAA) */
 } sc_aa_mode;
 
+/* A face's constant material beyond its colour (the model's face colours are the albedo). */
+typedef struct sc_surface_face_material {
+    float alpha; /* opacity (0, 1]; < 1 compiles the A-buffer path */
+    float roughness, metalness;
+} sc_surface_face_material;
+
 typedef struct sc_surface_renderer_desc {
     sc_trim_method trim;       /* default SC_TRIM_KD */
     sc_aa_mode aa;             /* default SC_AA_COVERAGE (0 is NONE: set it explicitly) */
@@ -40,6 +46,9 @@ typedef struct sc_surface_renderer_desc {
     /* A programmable material (sc_material.h) after the face colours, or NULL; the caller keeps
      * it alive while the renderer exists. */
     const sc_material *program;
+    /* Per face of the model (per-face materials), copied at creation; NULL = opaque, roughness
+     * 0.5, metalness 0 for every face. */
+    const sc_surface_face_material *faces;
 } sc_surface_renderer_desc;
 
 /* What the last draw did (for --json and the benchmarks). */
