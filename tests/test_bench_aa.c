@@ -1,7 +1,8 @@
 /* sc_bench_aa_run (src/bench/bench_aa.c, behind `splinecast bench aa`) on a small close-up: it runs, prints
  * the table, appends it with machine / date / GL renderer to --append FILE, and the coverage estimation
  * (§3.5.4) is closer to the 8x8 supersampled reference than binary trimming — PSNR(coverage) > PSNR(none),
- * the claim of Table 3.4 that does not depend on timing. */
+ * the claim of Table 3.4 that does not depend on timing; whole-image supersampling gains at least 3 dB
+ * from none to ssaa:2 and from ssaa:2 to ssaa:4. */
 #include "support/test_util.h"
 
 #include "splinecast/sc_bench.h"
@@ -54,6 +55,11 @@ static void test_bench_aa_runs(void **state)
     print_message("PSNR vs 8x8 supersampling: none %.2f dB, ss:2 %.2f dB, coverage %.2f dB\n", none, ss2,
                   coverage);
     assert_true(coverage > none);
+    /* whole-image supersampling converges on the reference: each doubling of k gains */
+    const double ssaa2 = psnr_of(text, "ssaa:2"), ssaa4 = psnr_of(text, "ssaa:4");
+    print_message("ssaa:2 %.2f dB, ssaa:4 %.2f dB\n", ssaa2, ssaa4);
+    assert_true(ssaa2 > none + 3 && ssaa4 > ssaa2 + 3);
+    assert_non_null(strstr(text, "coverage against ssaa:4: "));
 }
 
 static void test_bench_aa_usage(void **state)
