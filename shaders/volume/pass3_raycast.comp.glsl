@@ -773,20 +773,34 @@ void iso_step(int cell, double iso, double eps, iso_sample a, double dt, double 
     }
 }
 
-// Bisection of a bracketed crossing down to eps_t, then the regula-falsi point of the last bracket.
-sc_iso_hit bisect(int cell, double iso, double eps, iso_sample lo, iso_sample hi, double eps_t)
+// Refinement of a bracketed crossing down to eps_t (iso_search.c refine_crossing): Newton steps
+// from the bracket end with the smaller |f|, aimed eps_t / 4 past the predicted root, the midpoint
+// where Newton leaves the bracket or after a step that did not halve it; then the regula-falsi
+// point of the last bracket.
+sc_iso_hit refine_crossing(int cell, double iso, double eps, iso_sample lo, iso_sample hi, double eps_t)
 {
+    bool slow = false;
     for (int it = 0; it < 64; ++it) {
         if (!(hi.t - lo.t > eps_t))
             break;
+        double width = hi.t - lo.t, mid = 0.5LF * (lo.t + hi.t);
+        bool from_lo = abs(lo.f) <= abs(hi.f);
+        iso_sample base = from_lo ? lo : hi;
+        double t = mid;
+        if (!slow && base.df != 0.0LF) {
+            double tn = base.t - base.f / base.df + (from_lo ? 0.25LF : -0.25LF) * eps_t;
+            if (tn > lo.t && tn < hi.t)
+                t = tn;
+        }
         iso_sample m;
-        iso_eval_from(cell, iso, eps, lo, 0.5LF * (lo.t + hi.t), m);
+        iso_eval_from(cell, iso, eps, base, t, m);
         if (!m.valid)
             break;
         if ((m.f > 0.0LF) == (lo.f > 0.0LF))
             lo = m;
         else
             hi = m;
+        slow = t != mid && hi.t - lo.t > 0.5LF * width;
     }
     sc_iso_hit hit;
     double lam = lo.f / (lo.f - hi.f);
@@ -840,7 +854,7 @@ int search(sc_ray_segment seg, double iso, bool equidistant, double t_min, doubl
             }
         }
         if ((a.f > 0.0LF) != (b.f > 0.0LF)) {
-            g_iso_hits(first + n) = bisect(cell, iso, eps, a, b, eps_t);
+            g_iso_hits(first + n) = refine_crossing(cell, iso, eps, a, b, eps_t);
             ++n;
         }
         a = b;

@@ -12,6 +12,7 @@
 #include "math/bezier.h"
 #include "math/vec.h"
 #include "model/volume.h"
+#include "volume/cell_eval.h"
 
 typedef struct sc_volume_cell {
     sc_bezier_volume geom;     /* dim 3; cell-local parameters uvw in [0,1]^3 */
@@ -46,7 +47,7 @@ void sc_volume_cells_destroy(sc_volume_cells *c);
 static inline double sc_volume_cell_attr(const sc_volume_cell *c, const double uvw[3], double grad[3])
 {
     double v;
-    sc_bezier_volume_eval(&c->attr, uvw, &v, grad);
+    sc_volume_bezier_eval(&c->attr, uvw, &v, grad);
     return v;
 }
 

@@ -1,7 +1,8 @@
-/* Adaptive isosurface sampling with bisection (thesis §4.6.5, eq. 4.9–4.15) and the equidistant
+/* Adaptive isosurface sampling with bracketed refinement (thesis §4.6.5, eq. 4.9–4.15) and the equidistant
  * baseline (Fig. 4.15). */
 #include "volume/iso_search.h"
 
+#include "volume/cell_eval.h"
 #include "volume/hermite.h"
 
 #include <math.h>
@@ -47,7 +48,7 @@ static void iso_eval(const iso_ctx *c, double t, const double guess[3], iso_samp
 int sc_volume_iso_normal(const sc_volume_cell *cell, const double uvw[3], const double d[3], double n[3])
 {
     double x[3], jac[9], grad[3], jt[9];
-    sc_bezier_volume_eval(&cell->geom, uvw, x, jac);
+    sc_volume_bezier_eval(&cell->geom, uvw, x, jac);
     sc_volume_cell_attr(cell, uvw, grad);
     for (int r = 0; r < 3; ++r)
         for (int k = 0; k < 3; ++k)
@@ -74,19 +75,36 @@ static void iso_eval_from(const iso_ctx *c, const iso_sample *a, double t, iso_s
 {
     double guess[3];
     for (int k = 0; k < 3; ++k)
-        guess[k] = fmin(fmax(a->uvw[k] + (t - a->t) * a->dudt[k], 0.0), 1.0);
+        guess[k] = sc_volume_clamp(a->uvw[k] + (t - a->t) * a->dudt[k], 0.0, 1.0);
     iso_eval(c, t, guess, s);
     if (!s->valid)
         iso_eval(c, t, a->uvw, s);
 }
 
-/* Bisection of a bracketed crossing down to eps_t, then the regula-falsi point of the last
- * bracket; one point evaluation per halving. */
-static void bisect(const iso_ctx *c, iso_sample lo, iso_sample hi, double eps_t, sc_iso_hit *hit)
+/* Refines a bracketed crossing (lo.f and hi.f of opposite signs) until the bracket is at most
+ * eps_t wide, then takes the regula-falsi point of the last bracket. Each step is a Newton step on
+ * f(t) from the bracket end with the smaller |f| (df from eq. 4.12), aimed eps_t / 4 past the
+ * predicted root towards the other end: once Newton is that accurate, every sample lands across
+ * the root and two steps close the bracket to about eps_t / 2, where bisection needs
+ * log2(width / eps_t) ~ 7-10 halvings. A Newton point outside the bracket, or a step that did not
+ * halve it after the previous one did not either, is replaced by the midpoint, so the bracket at
+ * least halves every second step. The certificate is the bisection's: two evaluated samples of
+ * opposite sign at most eps_t apart. One point evaluation per step. */
+static void refine_crossing(const iso_ctx *c, iso_sample lo, iso_sample hi, double eps_t, sc_iso_hit *hit)
 {
+    int slow = 0; /* the previous step did not halve the bracket */
     for (int it = 0; it < 64 && hi.t - lo.t > eps_t; ++it) {
+        const double width = hi.t - lo.t, mid = 0.5 * (lo.t + hi.t);
+        const iso_sample *base = fabs(lo.f) <= fabs(hi.f) ? &lo : &hi;
+        const double toward = base == &lo ? 1 : -1; /* from base towards the other end */
+        double t = mid;
+        if (!slow && base->df != 0) {
+            const double tn = base->t - base->f / base->df + toward * 0.25 * eps_t;
+            if (tn > lo.t && tn < hi.t)
+                t = tn;
+        }
         iso_sample m;
-        iso_eval_from(c, &lo, 0.5 * (lo.t + hi.t), &m);
+        iso_eval_from(c, base, t, &m);
         if (c->stats)
             ++c->stats->bisect_evals;
         if (!m.valid)
@@ -95,6 +113,7 @@ static void bisect(const iso_ctx *c, iso_sample lo, iso_sample hi, double eps_t,
             lo = m;
         else
             hi = m;
+        slow = t != mid && hi.t - lo.t > 0.5 * width;
     }
     const double lam = lo.f / (lo.f - hi.f);
     hit->t = lo.t + lam * (hi.t - lo.t);
@@ -162,7 +181,7 @@ static int search(const sc_volume_cell *cell, const sc_ray_frame *fr, const sc_r
             }
         }
         if ((a.f > 0) != (b.f > 0)) {
-            bisect(&c, a, b, eps_t, &hits[n]);
+            refine_crossing(&c, a, b, eps_t, &hits[n]);
             hits[n].cell = seg->cell;
             ++n;
         }

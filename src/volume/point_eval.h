@@ -31,6 +31,13 @@ typedef struct sc_point_eval {
     int inside;     /* converged and uvw in [0,1]^3 up to inside_tol */
 } sc_point_eval;
 
+/* x limited to [lo, hi] (x finite): a comparison, where fmin/fmax are library calls that glibc
+ * does not inline, 8 % of a frame in the Newton loops before. */
+static inline double sc_volume_clamp(double x, double lo, double hi)
+{
+    return x < lo ? lo : x > hi ? hi : x;
+}
+
 /* Frame of the ray o + t d (d is normalised here; returns 0 for a zero direction). */
 int sc_volume_ray_frame(const double o[3], const double d[3], sc_ray_frame *fr);
 

@@ -2,6 +2,7 @@
  * two-intersection heuristic it is compared with (Fig. 4.12). */
 #include "volume/ray_face.h"
 
+#include "volume/cell_eval.h"
 #include "volume/hermite.h"
 
 #include <math.h>
@@ -70,7 +71,7 @@ static int refine(const face_ctx *c, double uv[2], double t, sc_face_hit *hit)
             const double tol = 1e-7;
             if (uv[0] < -tol || uv[0] > 1 + tol || uv[1] < -tol || uv[1] > 1 + tol)
                 return 0;
-            uv[0] = fmin(fmax(uv[0], 0), 1), uv[1] = fmin(fmax(uv[1], 0), 1);
+            uv[0] = sc_volume_clamp(uv[0], 0, 1), uv[1] = sc_volume_clamp(uv[1], 0, 1);
             hit->t = t, hit->face = c->face_index;
             sc_volume_face_to_cell(c->face->side, uv, hit->uvw);
             return 1;
@@ -79,8 +80,8 @@ static int refine(const face_ctx *c, double uv[2], double t, sc_face_hit *hit)
             return 0;
         if (c->stats)
             ++c->stats->newton;
-        uv[0] = fmin(fmax(uv[0] - fmin(fmax(step[0], -0.5), 0.5), -1.0), 2.0);
-        uv[1] = fmin(fmax(uv[1] - fmin(fmax(step[1], -0.5), 0.5), -1.0), 2.0);
+        uv[0] = sc_volume_clamp(uv[0] - sc_volume_clamp(step[0], -0.5, 0.5), -1.0, 2.0);
+        uv[1] = sc_volume_clamp(uv[1] - sc_volume_clamp(step[1], -0.5, 0.5), -1.0, 2.0);
         t -= step[2];
     }
     return 0;
@@ -90,7 +91,7 @@ static int refine(const face_ctx *c, double uv[2], double t, sc_face_hit *hit)
 static int entering_at(const face_ctx *c, const double uvw[3])
 {
     double x[3], jac[9], dudt[3];
-    sc_bezier_volume_eval(c->geom, uvw, x, jac);
+    sc_volume_bezier_eval(c->geom, uvw, x, jac);
     if (!sc_volume_param_velocity(jac, c->fr->d, dudt))
         return 0;
     return c->value ? dudt[c->dir] < 0 : dudt[c->dir] > 0;

@@ -1,6 +1,7 @@
 /* Pass 3 for one ray: face hits, segment classification, isosurface search (thesis Fig. 4.3). */
 #include "volume/raycast_cpu.h"
 
+#include "volume/cell_eval.h"
 #include "volume/ray_intervals.h"
 
 #include <math.h>
@@ -49,7 +50,7 @@ void sc_volume_boundary_hit(const sc_volume_cells *cells, const sc_volume_faces 
     const sc_volume_face *f = &faces->faces[b->face];
     const sc_volume_cell *c = &cells->cells[f->cell];
     double x[3], jac[9], grad[3];
-    sc_bezier_volume_eval(&c->geom, b->uvw, x, jac);
+    sc_volume_bezier_eval(&c->geom, b->uvw, x, jac);
     /* The face's tangents are the Jacobian columns of the two directions other than its own. */
     const int dir = f->side >> 1, ia = dir == 0 ? 1 : 0, ib = dir == 2 ? 1 : 2;
     const double ta[3] = {jac[ia], jac[3 + ia], jac[6 + ia]}, tb[3] = {jac[ib], jac[3 + ib], jac[6 + ib]};

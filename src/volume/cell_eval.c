@@ -1,0 +1,92 @@
+/* One-pass value + Jacobian of a rational Bézier cell (see cell_eval.h). */
+#include "volume/cell_eval.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#define MAX_NC (SC_MAX_DIM + 1)
+
+/* The last two de Casteljau points of the degree-n curve pw[i*stride], i = 0..n (nc components):
+ * b0 = C[p_0..p_{n-1}](t), b1 = C[p_1..p_n](t) by Horner in Bernstein form over the shared inner
+ * points. For n = 0 both are p_0, so value u b0 + t b1 = p_0 and derivative n (b1 - b0) = 0. */
+static void last_two(const double *pw, size_t stride, int n, int nc, double t, double *b0, double *b1)
+{
+    if (n <= 1) {
+        const double *p1 = pw + (n ? stride : 0);
+        for (int c = 0; c < nc; ++c)
+            b0[c] = pw[c], b1[c] = p1[c];
+        return;
+    }
+    const int q = n - 1;
+    const double u = 1.0 - t;
+    double tn = 1.0, bc = 1.0;
+    for (int c = 0; c < nc; ++c)
+        b0[c] = u * pw[c], b1[c] = u * pw[stride + (size_t)c];
+    for (int i = 1; i < q; ++i) {
+        tn *= t;
+        bc = bc * (double)(q - i + 1) / (double)i;
+        const double f = tn * bc;
+        const double *x0 = pw + (size_t)i * stride, *x1 = x0 + stride;
+        for (int c = 0; c < nc; ++c)
+            b0[c] = (b0[c] + f * x0[c]) * u, b1[c] = (b1[c] + f * x1[c]) * u;
+    }
+    const double f = tn * t;
+    const double *x0 = pw + (size_t)q * stride, *x1 = x0 + stride;
+    for (int c = 0; c < nc; ++c)
+        b0[c] += f * x0[c], b1[c] += f * x1[c];
+}
+
+/* Value val and, if der is not NULL, derivative der of the curve (homogeneous, nc components). */
+static void curve(const double *pw, size_t stride, int n, int nc, double t, double *val, double *der)
+{
+    double b0[MAX_NC], b1[MAX_NC];
+    last_two(pw, stride, n, nc, t, b0, b1);
+    const double u = 1.0 - t;
+    for (int c = 0; c < nc; ++c) {
+        val[c] = u * b0[c] + t * b1[c];
+        if (der)
+            der[c] = (double)n * (b1[c] - b0[c]);
+    }
+}
+
+void sc_volume_bezier_eval(const sc_bezier_volume *v, const double uvw[3], double *x, double *jac)
+{
+    const int *deg = v->degree, nc = v->dim + 1;
+    int ok = v->pw && v->dim >= 1 && v->dim <= SC_MAX_DIM;
+    for (int k = 0; k < 3; ++k)
+        ok = ok && deg[k] >= 1 && deg[k] <= SC_MAX_DEGREE;
+    if (!ok) {
+        for (int c = 0; c < v->dim && c < SC_MAX_DIM; ++c) {
+            x[c] = NAN;
+            if (jac)
+                jac[3 * c] = jac[3 * c + 1] = jac[3 * c + 2] = NAN;
+        }
+        return;
+    }
+    const size_t s0 = (size_t)nc, s1 = (size_t)(deg[0] + 1) * s0, s2 = (size_t)(deg[1] + 1) * s1;
+    /* Per u index i: the (v, w)-reduced value, its v derivative and its w derivative. */
+    double hv[(SC_MAX_DEGREE + 1) * MAX_NC], dv[(SC_MAX_DEGREE + 1) * MAX_NC],
+        dw[(SC_MAX_DEGREE + 1) * MAX_NC];
+    for (int i = 0; i <= deg[0]; ++i) {
+        double hw[(SC_MAX_DEGREE + 1) * MAX_NC], dww[(SC_MAX_DEGREE + 1) * MAX_NC];
+        for (int j = 0; j <= deg[1]; ++j)
+            curve(v->pw + (size_t)i * s0 + (size_t)j * s1, s2, deg[2], nc, uvw[2], hw + (size_t)j * s0,
+                  jac ? dww + (size_t)j * s0 : NULL);
+        curve(hw, s0, deg[1], nc, uvw[1], hv + (size_t)i * s0, jac ? dv + (size_t)i * s0 : NULL);
+        if (jac)
+            curve(dww, s0, deg[1], nc, uvw[1], dw + (size_t)i * s0, NULL);
+    }
+    double h[MAX_NC], du[MAX_NC], dvv[MAX_NC], dwv[MAX_NC];
+    curve(hv, s0, deg[0], nc, uvw[0], h, jac ? du : NULL);
+    const double W = h[nc - 1];
+    for (int c = 0; c < nc - 1; ++c)
+        x[c] = h[c] / W;
+    if (!jac)
+        return;
+    curve(dv, s0, deg[0], nc, uvw[0], dvv, NULL);
+    curve(dw, s0, deg[0], nc, uvw[0], dwv, NULL);
+    const double *d[3] = {du, dvv, dwv};
+    for (int c = 0; c < nc - 1; ++c)
+        for (int k = 0; k < 3; ++k)
+            jac[3 * c + k] = (d[k][c] - x[c] * d[k][nc - 1]) / W;
+}
