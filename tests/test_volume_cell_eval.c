@@ -66,6 +66,30 @@ static void test_matches_tensor_reduction(void **state)
     assert_true(worst_fd < 1e-5);
 }
 
+/* Face surfaces: the same against sc_bezier_surface_eval. */
+static void test_surface_matches(void **state)
+{
+    (void)state;
+    sc_rng rng = {7};
+    double pw[6 * 6 * 4];
+    double worst = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        const int deg[3] = {1 + (int)(sc_rng_uniform(&rng) * 5), 1 + (int)(sc_rng_uniform(&rng) * 5), 1};
+        sc_bezier_volume v;
+        random_net(&rng, deg, 3, &v, pw); /* one w layer of it: a surface net */
+        const sc_bezier_surface s = {.degree_u = deg[0], .degree_v = deg[1], .pw = pw};
+        const double u = sc_rng_range(&rng, -0.2, 1.2), w = sc_rng_uniform(&rng);
+        double S[3], Su[3], Sv[3], R[3], Ru[3], Rv[3];
+        sc_volume_surface_eval(&s, u, w, S, Su, Sv);
+        sc_bezier_surface_eval(&s, u, w, R, Ru, Rv);
+        for (int c = 0; c < 3; ++c)
+            worst = fmax(worst, fmax(fabs(S[c] - R[c]), fmax(fabs(Su[c] - Ru[c]) / (1 + fabs(Ru[c])),
+                                                             fabs(Sv[c] - Rv[c]) / (1 + fabs(Rv[c])))));
+    }
+    print_message("surface eval vs tensor reduction: %.1e\n", worst);
+    assert_true(worst < 1e-10);
+}
+
 /* Outside the supported degrees the result is NaN, as sc_bezier_volume_eval's. */
 static void test_bad_degree_is_nan(void **state)
 {
@@ -80,6 +104,7 @@ static void test_bad_degree_is_nan(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(test_matches_tensor_reduction),
+                                       cmocka_unit_test(test_surface_matches),
                                        cmocka_unit_test(test_bad_degree_is_nan)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -256,6 +256,7 @@ bool sc_volume_point_eval(int cell, sc_ray_frame fr, double t, dvec3 uvw0, doubl
     dvec3 u = uvw0;
     pe.converged = false, pe.inside = false, pe.iterations = 0;
     pe.uvw = u, pe.x = dvec3(0.0LF), pe.jac = dmat3(1.0LF);
+    int pinned_run = 0;
     for (int it = 0; it <= max_iter; ++it) {
         double fv;
         dvec3 gv;
@@ -279,8 +280,14 @@ bool sc_volume_point_eval(int cell, sc_ray_frame fr, double t, dvec3 uvw0, doubl
         dvec3 step;
         if (!sc_volume_solve3(J, f, step))
             return false;
-        // eq. 4.3, with the step and the iterate limited.
-        u = clamp(u - clamp(step, dvec3(-0.5LF), dvec3(0.5LF)), dvec3(-1.0LF), dvec3(2.0LF));
+        // eq. 4.3, with the step and the iterate limited; SC_POINT_EVAL_MAX_PINNED (6) steps in
+        // a row pushed out of the clamp box end it (point_eval.h).
+        dvec3 next = u - clamp(step, dvec3(-0.5LF), dvec3(0.5LF));
+        bool pinned = any(lessThan(next, dvec3(-1.0LF))) || any(greaterThan(next, dvec3(2.0LF)));
+        u = clamp(next, dvec3(-1.0LF), dvec3(2.0LF));
+        pinned_run = pinned ? pinned_run + 1 : 0;
+        if (pinned_run >= 6)
+            return false;
         pe.iterations = it + 1;
     }
     return false;

@@ -18,4 +18,9 @@
  * sc_bezier_volume_eval accepts them (NaN outside). */
 void sc_volume_bezier_eval(const sc_bezier_volume *v, const double uvw[3], double *x, double *jac);
 
+/* The same for a face surface (rational, 3D): S(u, v) and its partials, for the (u, v, t) Newton of
+ * ray-face refinement (sc_bezier_surface_eval takes one reduction per partial). */
+void sc_volume_surface_eval(const sc_bezier_surface *s, double u, double v, double S[3], double Su[3],
+                            double Sv[3]);
+
 #endif

@@ -78,6 +78,7 @@ int sc_volume_point_eval(const sc_bezier_volume *geom, const sc_ray_frame *fr, d
     double u[3] = {uvw0[0], uvw0[1], uvw0[2]};
     out->converged = out->inside = 0;
     out->iterations = 0;
+    int pinned_run = 0;
     for (int it = 0; it <= max_iter; ++it) {
         sc_volume_bezier_eval(geom, u, out->x, out->jac);
         /* eq. 4.4: distances of C(u) to the three planes through the sample point. */
@@ -107,8 +108,17 @@ int sc_volume_point_eval(const sc_bezier_volume *geom, const sc_ray_frame *fr, d
         if (!sc_volume_solve3(J, f, step))
             return 0;
         /* eq. 4.3, with the step and the iterate limited (see header). */
-        for (int c = 0; c < 3; ++c)
-            u[c] = sc_volume_clamp(u[c] - sc_volume_clamp(step[c], -0.5, 0.5), -1.0, 2.0);
+        int pinned = 0;
+        for (int c = 0; c < 3; ++c) {
+            const double next = u[c] - sc_volume_clamp(step[c], -0.5, 0.5);
+            pinned |= next < -1.0 || next > 2.0;
+            u[c] = sc_volume_clamp(next, -1.0, 2.0);
+        }
+        /* An iterate that Newton keeps pushing out of the clamp box has no preimage there: give up
+         * after SC_POINT_EVAL_MAX_PINNED such steps in a row instead of running to max_iter. */
+        pinned_run = pinned ? pinned_run + 1 : 0;
+        if (pinned_run >= SC_POINT_EVAL_MAX_PINNED)
+            return 0;
         out->iterations = it + 1;
     }
     return 0;

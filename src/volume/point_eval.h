@@ -41,9 +41,16 @@ static inline double sc_volume_clamp(double x, double lo, double hi)
 /* Frame of the ray o + t d (d is normalised here; returns 0 for a zero direction). */
 int sc_volume_ray_frame(const double o[3], const double d[3], sc_ray_frame *fr);
 
+/* Consecutive Newton steps pushed out of the clamp box after which the evaluation fails early.
+ * Measured on the corpus volumes (5 models, 64^2, 197 k converged evaluations): no evaluation that
+ * converged had more than 2 such steps in a row, while 99.6 % of the 9.4 k that ran to max_iter
+ * had 20 or more; they cost a fifth of the Newton iterations of a frame before. */
+#define SC_POINT_EVAL_MAX_PINNED 6
+
 /* Solves C(uvw) = o + t d for uvw starting from uvw0 (typically the previous sample's result or
  * the hull's interpolated guess). Returns out->converged. Steps are limited to 0.5 per coordinate
- * and the iterate to [-1, 2]^3 so that a poor guess cannot run off where the polynomial explodes;
+ * and the iterate to [-1, 2]^3 so that a poor guess cannot run off where the polynomial explodes
+ * (SC_POINT_EVAL_MAX_PINNED steps in a row against that box end it);
  * a point outside the cell usually converges outside [0,1]^3 (inside = 0), which is how ray-face
  * root isolation classifies it (§4.6.3). */
 int sc_volume_point_eval(const sc_bezier_volume *geom, const sc_ray_frame *fr, double t, const double uvw0[3],

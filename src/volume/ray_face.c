@@ -59,7 +59,7 @@ static int refine(const face_ctx *c, double uv[2], double t, sc_face_hit *hit)
     const double *o = c->fr->o, *d = c->fr->d;
     for (int it = 0; it <= c->max_newton; ++it) {
         double S[3], Su[3], Sv[3];
-        sc_bezier_surface_eval(&c->face->surf, uv[0], uv[1], S, Su, Sv);
+        sc_volume_surface_eval(&c->face->surf, uv[0], uv[1], S, Su, Sv);
         double F[3], J[9], step[3];
         for (int r = 0; r < 3; ++r) {
             F[r] = S[r] - o[r] - t * d[r];
