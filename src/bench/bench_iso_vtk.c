@@ -29,6 +29,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #define FRACTION       0.5137 /* of the x range: not at a knot, where the plane could be an interface */
@@ -45,7 +46,7 @@ typedef struct accuracy {
 typedef struct vtk_row {
     char name[64];
     int cells, threads;
-    double ms_ours;
+    double ms_ours, cpu_ms_ours; /* wall, and CPU of all its threads */
     accuracy ours;
     double ms_vtk[N_LEVELS]; /* Tessellate + Contour */
     long tris_vtk[N_LEVELS];
@@ -202,8 +203,10 @@ static sc_status vtk_model(const char *path, const char *python, int size, vtk_r
         .camera = &cam, .layers = &layer, .n_layers = 1, .pixel = sc_iso_renderer_pixel(&cam, cells->aabb)};
     sc_iso_cpu_image im;
     const double t0 = 1e3 * sc_clock_now();
+    const clock_t c0 = clock(); /* process CPU: nothing else of the bench runs meanwhile */
     st = sc_iso_cpu_render(cells, faces, hulls, &d, &im, err);
     row->ms_ours = 1e3 * sc_clock_now() - t0;
+    row->cpu_ms_ours = 1e3 * (double)(clock() - c0) / CLOCKS_PER_SEC;
     if (st != SC_OK)
         goto done;
     row->threads = im.threads;
@@ -240,25 +243,28 @@ static void print_header(FILE *f, int size)
     fprintf(
         f,
         "Isosurface x = c (c at 0.5137 of the x range) at %dx%d, \"iso\" view. ours: C backend "
-        "(iso_cpu.c), wall ms of passes 1-3 on all cores; VTK: Tessellate (vtkTessellatorFilter, level L, "
+        "(iso_cpu.c), wall ms of passes 1-3 on all cores and the CPU ms of its threads (on a loaded "
+        "machine wall time is mostly waiting for a core, CPU ms is what a core did); VTK: Tessellate "
+        "(vtkTessellatorFilter, level L, "
         "chord error 1e-3) + Contour, ms of the two filters only (reading, rendering not counted). wrong: "
         "pixels whose coverage differs from the exact section (closed-form plane point, inside by parity "
         "of a Cox-de Boor boundary mesh); err: median eye-depth error / model diagonal.\n\n"
-        "| model | cells | ours ms | threads | wrong | err | VTK L2 ms | tris | wrong | err | VTK L3 ms | "
+        "| model | cells | ours ms | CPU ms | threads | wrong | err | VTK L2 ms | tris | wrong | err | VTK "
+        "L3 ms | "
         "tris | "
         "wrong | err | VTK L2 / ours |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         size, size);
 }
 
 static void print_row(FILE *f, const vtk_row *r)
 {
-    fprintf(
-        f,
-        "| %s | %d | %.0f | %d | %ld | %.1e | %.0f | %ld | %ld | %.1e | %.0f | %ld | %ld | %.1e | %.2f |\n",
-        r->name, r->cells, r->ms_ours, r->threads, r->ours.wrong, r->ours.median_err, r->ms_vtk[0],
-        r->tris_vtk[0], r->vtk[0].wrong, r->vtk[0].median_err, r->ms_vtk[1], r->tris_vtk[1], r->vtk[1].wrong,
-        r->vtk[1].median_err, r->ms_ours > 0 ? r->ms_vtk[0] / r->ms_ours : 0);
+    fprintf(f,
+            "| %s | %d | %.0f | %.0f | %d | %ld | %.1e | %.0f | %ld | %ld | %.1e | %.0f | %ld | %ld | %.1e | "
+            "%.2f |\n",
+            r->name, r->cells, r->ms_ours, r->cpu_ms_ours, r->threads, r->ours.wrong, r->ours.median_err,
+            r->ms_vtk[0], r->tris_vtk[0], r->vtk[0].wrong, r->vtk[0].median_err, r->ms_vtk[1], r->tris_vtk[1],
+            r->vtk[1].wrong, r->vtk[1].median_err, r->ms_ours > 0 ? r->ms_vtk[0] / r->ms_ours : 0);
 }
 
 sc_status sc_bench_iso_vtk_run(const sc_bench_iso_desc *desc, char **paths, int n_paths, sc_error *err)
