@@ -362,20 +362,14 @@ static void make_polar_curve(const polar_curve *pc, sc_nurbs_curve *c3)
     assert_int_equal(sc_fit_curve(polar_fn, (void *)pc, 3, 0, 1, 3, 1e-10, 4000, c3, &e, NULL), SC_OK);
 }
 
-/* Independent check of a pcurve: 3D deviation on random parameters (u wrapped by the period on
- * the closed surfaces),
- * continuity (no jump between 4000 consecutive samples beyond what the curve's speed allows),
- * and the unwrapped u range. */
-static void check_pcurve(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, const sc_nurbs_curve *pc,
-                         double tol, uint64_t seed, int closed_u, double *u_min, double *u_max)
+/* 3D deviation of a pcurve from c3 on 5000 random parameters (u wrapped by the period on a
+ * closed surface); fails above tol. */
+static double pcurve_deviation(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, const sc_nurbs_curve *pc,
+                               double tol, uint64_t seed, int closed_u)
 {
     double u0, u1, v0, v1, t0, t1;
     sc_nurbs_surface_domain(s, &u0, &u1, &v0, &v1);
     sc_nurbs_curve_domain(c3, &t0, &t1);
-    double t0p, t1p;
-    sc_nurbs_curve_domain(pc, &t0p, &t1p);
-    sc_assert_near(t0p, t0, 0);
-    sc_assert_near(t1p, t1, 0);
     sc_rng rng = {seed};
     double e = 0;
     for (int k = 0; k < 5000; ++k) {
@@ -391,6 +385,24 @@ static void check_pcurve(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, co
     }
     if (!(e <= tol))
         fail_msg("seed %#llx: pcurve 3D deviation %.3g > %.3g", (unsigned long long)seed, e, tol);
+    return e;
+}
+
+/* Independent check of a pcurve: 3D deviation on random parameters (u wrapped by the period on
+ * the closed surfaces),
+ * continuity (no jump between 4000 consecutive samples beyond what the curve's speed allows),
+ * and the unwrapped u range. */
+static void check_pcurve(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, const sc_nurbs_curve *pc,
+                         double tol, uint64_t seed, int closed_u, double *u_min, double *u_max)
+{
+    double u0, u1, v0, v1, t0, t1;
+    sc_nurbs_surface_domain(s, &u0, &u1, &v0, &v1);
+    sc_nurbs_curve_domain(c3, &t0, &t1);
+    double t0p, t1p;
+    sc_nurbs_curve_domain(pc, &t0p, &t1p);
+    sc_assert_near(t0p, t0, 0);
+    sc_assert_near(t1p, t1, 0);
+    double e = pcurve_deviation(s, c3, pc, tol, seed, closed_u);
     double prev[2];
     *u_min = INFINITY, *u_max = -INFINITY;
     for (int k = 0; k <= 4000; ++k) {
@@ -499,6 +511,38 @@ static void test_pcurve_off_surface(void **state)
     assert_true(e >= 0.3 * tol && e <= tol); /* the offset is seen, the tolerance met */
     check_pcurve(&cyl, &c3, &pc, tol, 0x0ff5, 1, &umin, &umax);
     sc_nurbs_curve_free(&pc), sc_nurbs_curve_free(&c3), sc_nurbs_surface_free(&cyl);
+}
+
+/* A great circle of the sphere passing delta (radians) from the north pole: p(theta) =
+ * r (cos theta e1 + sin theta e2), e1 = (0,1,0), e2 = (sin delta, 0, cos delta). */
+static void near_pole_fn(void *ctx, double t, double *out)
+{
+    const double *rd = ctx, r = rd[0], delta = rd[1], th = 0.3 + 2.5 * t;
+    out[0] = r * sin(th) * sin(delta), out[1] = r * cos(th), out[2] = r * sin(th) * cos(delta);
+}
+
+/* Passing near a pole, the inverted u turns by half a turn within a parameter interval of about
+ * delta (here across the seam u = 0 as well), while the surface point hardly moves with u. A fit
+ * held to a uniform 2D tolerance (the 3D one over the largest parametric speed) cannot follow
+ * that turn with few control points (here 620 for a c3 of 259; on bug33398.step such fits ran
+ * to their limit of 1024); measured in model space it needs 377. The count bound is what fails
+ * if the deviation were measured in (u,v) again. */
+static void test_pcurve_near_pole(void **state)
+{
+    (void)state;
+    sc_nurbs_surface sph;
+    sc_nurbs_curve c3, pc;
+    make_sphere(&sph, 1.5);
+    const double rd[2] = {1.5, 1e-4}, tol = 1e-6;
+    double e;
+    assert_int_equal(sc_fit_curve(near_pole_fn, (void *)rd, 3, 0, 1, 3, 1e-10, 4000, &c3, &e, NULL), SC_OK);
+    sc_error err = {0};
+    assert_int_equal(sc_pcurve_fit(&sph, &c3, tol, &pc, &e, &err), SC_OK);
+    assert_true(e <= tol);
+    e = pcurve_deviation(&sph, &c3, &pc, tol, 0x901e, 1);
+    print_message("near the pole: %d control points (c3 %d), 3D deviation %.3g\n", pc.n_ctrl, c3.n_ctrl, e);
+    assert_true(pc.n_ctrl <= 2 * c3.n_ctrl);
+    sc_nurbs_curve_free(&pc), sc_nurbs_curve_free(&c3), sc_nurbs_surface_free(&sph);
 }
 
 static void test_pcurve_bad_input(void **state)
@@ -727,13 +771,21 @@ static void test_offset_bad_input(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_fit_cos_sin),        cmocka_unit_test(test_fit_rational_circle),
-        cmocka_unit_test(test_fit_breaks),         cmocka_unit_test(test_fit_impossible),
-        cmocka_unit_test(test_fit_bad_input),      cmocka_unit_test(test_topology),
-        cmocka_unit_test(test_invert_closed_form), cmocka_unit_test(test_pcurve_circle_on_cylinder),
-        cmocka_unit_test(test_pcurve_across_seam), cmocka_unit_test(test_pcurve_polyline),
-        cmocka_unit_test(test_pcurve_off_surface), cmocka_unit_test(test_pcurve_bad_input),
-        cmocka_unit_test(test_offset_plane),       cmocka_unit_test(test_offset_cylinder_sphere),
+        cmocka_unit_test(test_fit_cos_sin),
+        cmocka_unit_test(test_fit_rational_circle),
+        cmocka_unit_test(test_fit_breaks),
+        cmocka_unit_test(test_fit_impossible),
+        cmocka_unit_test(test_fit_bad_input),
+        cmocka_unit_test(test_topology),
+        cmocka_unit_test(test_invert_closed_form),
+        cmocka_unit_test(test_pcurve_circle_on_cylinder),
+        cmocka_unit_test(test_pcurve_across_seam),
+        cmocka_unit_test(test_pcurve_polyline),
+        cmocka_unit_test(test_pcurve_off_surface),
+        cmocka_unit_test(test_pcurve_near_pole),
+        cmocka_unit_test(test_pcurve_bad_input),
+        cmocka_unit_test(test_offset_plane),
+        cmocka_unit_test(test_offset_cylinder_sphere),
         cmocka_unit_test(test_offset_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -28,6 +28,17 @@ sc_status sc_fit_curve_breaks(sc_curve_fn f, void *ctx, int dim, double t0, doub
                               const double *breaks_t, const int *mult, int n_breaks, double tol, int max_ctrl,
                               sc_nurbs_curve *out, double *max_err, sc_error *err);
 
+/* The deviation of a fitted value `got` from the function's value `want` at t, where the
+ * tolerance is not a Euclidean distance in the fitted coordinates (a pcurve's tolerance is the
+ * distance of the two surface points in model space). */
+typedef double (*sc_fit_metric)(void *ctx, double t, const double *want, const double *got);
+
+/* sc_fit_curve_breaks measuring the deviation with metric (NULL: Euclidean); f and metric share
+ * ctx. The spans refined are the ones where metric exceeds tol. */
+sc_status sc_fit_curve_metric(sc_curve_fn f, sc_fit_metric metric, void *ctx, int dim, double t0, double t1,
+                              int degree, const double *breaks_t, const int *mult, int n_breaks, double tol,
+                              int max_ctrl, sc_nurbs_curve *out, double *max_err, sc_error *err);
+
 /* Closest point on the surface to p: Newton iteration from `guess` (or from the best point of
  * a coarse grid when guess is NULL), clamped to the domain (wrapped across a seam). Writes uv and
  * the distance. s must be valid (sc_nurbs_surface_validate); SC_ERR_INVALID for a non-finite p

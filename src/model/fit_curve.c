@@ -23,6 +23,7 @@
 
 typedef struct fit_target {
     sc_curve_fn f;
+    sc_fit_metric metric; /* NULL: Euclidean distance in dim dimensions */
     void *ctx;
     int dim;
 } fit_target;
@@ -214,7 +215,7 @@ static sc_status fit_once(const fit_target *tg, int degree, const breaks *b, fit
             if (st != SC_OK)
                 return st;
             sc_nurbs_curve_eval(&c, t, got);
-            e = fmax(e, dist_n(want, got, dim));
+            e = fmax(e, tg->metric ? tg->metric(tg->ctx, t, want, got) : dist_n(want, got, dim));
         }
         w->serr[s] = (span_err){e, s};
         *max_dev = fmax(*max_dev, e);
@@ -325,7 +326,7 @@ sc_status sc_fit_curve(sc_curve_fn f, void *ctx, int dim, double t0, double t1, 
     sc_status st = check_args(f, dim, t0, t1, degree, tol, max_ctrl, out, max_err, err);
     if (st != SC_OK)
         return st;
-    const fit_target tg = {f, ctx, dim};
+    const fit_target tg = {f, NULL, ctx, dim};
     int n_spans = max_ctrl - degree < INITIAL_SPANS ? max_ctrl - degree : INITIAL_SPANS;
     breaks b = {0};
     if (breaks_alloc(&b, n_spans) != SC_OK) {
@@ -346,6 +347,14 @@ sc_status sc_fit_curve_breaks(sc_curve_fn f, void *ctx, int dim, double t0, doub
                               const double *breaks_t, const int *mult, int n_breaks, double tol, int max_ctrl,
                               sc_nurbs_curve *out, double *max_err, sc_error *err)
 {
+    return sc_fit_curve_metric(f, NULL, ctx, dim, t0, t1, degree, breaks_t, mult, n_breaks, tol, max_ctrl,
+                               out, max_err, err);
+}
+
+sc_status sc_fit_curve_metric(sc_curve_fn f, sc_fit_metric metric, void *ctx, int dim, double t0, double t1,
+                              int degree, const double *breaks_t, const int *mult, int n_breaks, double tol,
+                              int max_ctrl, sc_nurbs_curve *out, double *max_err, sc_error *err)
+{
     sc_status st = check_args(f, dim, t0, t1, degree, tol, max_ctrl, out, max_err, err);
     if (st != SC_OK)
         return st;
@@ -363,7 +372,7 @@ sc_status sc_fit_curve_breaks(sc_curve_fn f, void *ctx, int dim, double t0, doub
     if (n_ctrl > max_ctrl)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
                             "fit: breakpoints need %d > max_ctrl %d control points", n_ctrl, max_ctrl);
-    const fit_target tg = {f, ctx, dim};
+    const fit_target tg = {f, metric, ctx, dim};
     breaks b = {0};
     if (breaks_alloc(&b, n_breaks + 1) != SC_OK) {
         breaks_free(&b);

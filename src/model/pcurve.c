@@ -1,9 +1,13 @@
 /* sc_pcurve_fit: the parameter-space image of a model-space curve lying on a surface.
  * A dense table of inverted samples (continuation from the previous parameter, unwrapped across
  * seams, free parameter at poles interpolated) gives every later inversion a start close to the
- * right branch, so the function handed to sc_fit_curve is single-valued and continuous. The 2D
- * fit tolerance comes from the surface's parametric speed and is tightened until the 3D
- * deviation |S(pcurve(t)) - c3(t)| meets tol. */
+ * right branch, so the function handed to sc_fit_curve is single-valued and continuous. The fit
+ * measures its deviation in model space, |S(fit(t)) - S(sample(t))| (pcurve_metric): a uniform
+ * 2D tolerance would have to be the 3D one divided by the surface's largest parametric speed,
+ * which near a pole (where u barely moves the point and the inverted u turns fast) asks for a
+ * precision no cubic reaches, so such fits ran to their control-point limit (bug33398.step:
+ * 160 failed fits of about 1000 control points, 11 of its 12 s). The fit tolerance is
+ * tightened until the deviation from the curve itself, |S(pcurve(t)) - c3(t)|, meets tol. */
 #include "model/fit.h"
 
 #include "core/alloc.h"
@@ -77,6 +81,12 @@ static double wrap(const pcurve_ctx *pc, int d, double x)
     return pc->lo[d] + (r < 0 ? r + period(pc, d) : r);
 }
 
+static double dist3(const double a[3], const double b[3])
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                (a[2] - b[2]) * (a[2] - b[2]));
+}
+
 /* The parameter left free at uv when S(uv) is a pole: 1 (v free, on a u edge), 0 (u free, on
  * a v edge), -1 if uv is not at a pole. */
 static int free_param(const pcurve_ctx *pc, const double uv[2])
@@ -89,9 +99,7 @@ static int free_param(const pcurve_ctx *pc, const double uv[2])
         double edge = (e % 2) ? pc->hi[d] : pc->lo[d];
         double q[3];
         sc_nurbs_surface_eval(pc->s, uv[0], uv[1], q);
-        double dq = sqrt((q[0] - pc->topo.pole[e][0]) * (q[0] - pc->topo.pole[e][0]) +
-                         (q[1] - pc->topo.pole[e][1]) * (q[1] - pc->topo.pole[e][1]) +
-                         (q[2] - pc->topo.pole[e][2]) * (q[2] - pc->topo.pole[e][2]));
+        double dq = dist3(q, pc->topo.pole[e]);
         if (fabs(uv[d] - edge) <= 1e-9 * period(pc, d) || dq <= pc->topo.eps)
             return 1 - d;
     }
@@ -179,6 +187,18 @@ static int memo_grow(pcurve_ctx *pc)
 }
 
 static void pcurve_eval(pcurve_ctx *pc, double t, double *out);
+
+/* The fit's deviation in model space: how far the fitted (u,v) puts the surface point from the
+ * sample's. */
+static double pcurve_metric(void *vctx, double t, const double *want, const double *got)
+{
+    (void)t;
+    const pcurve_ctx *pc = vctx;
+    double p[3], q[3];
+    sc_nurbs_surface_eval(pc->s, wrap(pc, 0, want[0]), wrap(pc, 1, want[1]), p);
+    sc_nurbs_surface_eval(pc->s, wrap(pc, 0, got[0]), wrap(pc, 1, got[1]), q);
+    return dist3(p, q);
+}
 
 /* The function sc_fit_curve approximates, through the cache. A sample that cannot be inverted
  * within tol becomes NaN, which makes the fit fail; pcurve_ctx keeps where and by how much for
@@ -286,8 +306,8 @@ static sc_status build_table(pcurve_ctx *pc, sc_error *err)
     return SC_OK;
 }
 
-/* Largest parametric speed sqrt(|Su|^2 + |Sv|^2) over the table: a 2D error e moves the
- * surface point by at most speed * e. */
+/* Largest parametric speed sqrt(|Su|^2 + |Sv|^2) over the table; zero where the surface is a
+ * point, where no trim curve means anything. */
 static double max_speed(const pcurve_ctx *pc)
 {
     double L = 0;
@@ -310,8 +330,7 @@ static double deviation_3d(const pcurve_ctx *pc, const sc_nurbs_curve *pcurve, i
         sc_nurbs_curve_eval(pc->c3, t, p);
         sc_nurbs_curve_eval(pcurve, t, uv);
         sc_nurbs_surface_eval(pc->s, wrap(pc, 0, uv[0]), wrap(pc, 1, uv[1]), q);
-        e = fmax(e, sqrt((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
-                         (q[2] - p[2]) * (q[2] - p[2])));
+        e = fmax(e, dist3(p, q));
     }
     return e;
 }
@@ -462,7 +481,7 @@ sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, dou
     if (st == SC_OK)
         st = sc_nurbs_curve_validate(c3, err);
     if (st != SC_OK) {
-        sc_error_prefix(err, "pcurve: ");
+        sc_error_prefix(err, "pcurve");
         return st;
     }
     pcurve_ctx pc = {.s = s, .c3 = c3, .tol = tol, .fail_t = NAN};
@@ -486,9 +505,9 @@ sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, dou
         free(pc.uv);
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "pcurve: surface has no parametric extent");
     }
-    /* Half the budget for the 2D fit: the samples themselves may sit up to tol off the surface
+    /* Half the budget for the fit: the samples themselves may sit up to tol off the surface
      * only if c3 does, which the refits below then expose. */
-    double tol2 = 0.5 * tol / speed, dev = INFINITY;
+    double tol_fit = 0.5 * tol, dev = INFINITY;
     int max_ctrl = 8 * c3->n_ctrl < 1024 ? 1024 : 8 * c3->n_ctrl;
     double *brk = NULL;
     int *mult = NULL, n_brk = 0;
@@ -501,15 +520,15 @@ sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, dou
     for (int attempt = 0; attempt < MAX_REFITS; ++attempt) {
         double fit_err;
         sc_nurbs_curve_free(out2d);
-        st = sc_fit_curve_breaks(pcurve_fn, &pc, 2, pc.t0, pc.t1, PCURVE_DEGREE, brk, mult, n_brk, tol2,
-                                 max_ctrl, out2d, &fit_err, err);
+        st = sc_fit_curve_metric(pcurve_fn, pcurve_metric, &pc, 2, pc.t0, pc.t1, PCURVE_DEGREE, brk, mult,
+                                 n_brk, tol_fit, max_ctrl, out2d, &fit_err, err);
         if (st != SC_OK) {
             if (!isnan(pc.fail_t))
                 st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
                                   "pcurve: curve is %.3g from the surface at t=%.9g (tolerance %.3g)",
                                   pc.fail_d, pc.fail_t, tol);
             else
-                sc_error_prefix(err, "pcurve: ");
+                sc_error_prefix(err, "pcurve");
             break;
         }
         /* Ten times the fit's own sampling density (it fits PCURVE_DEGREE + 2 points per span). */
@@ -518,7 +537,7 @@ sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, dou
         dev = deviation_3d(&pc, out2d, n_check);
         if (dev <= tol)
             break;
-        tol2 *= fmin(0.5, 0.8 * tol / dev);
+        tol_fit *= fmin(0.5, 0.8 * tol / dev);
     }
     if (st == SC_OK && !(dev <= tol))
         st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
