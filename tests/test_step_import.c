@@ -316,12 +316,58 @@ static void test_arc_map(void **state)
         }
 }
 
+/* PARABOLA and HYPERBOLA pieces (math/nurbs_conic.h) against the closed form, in a tilted
+ * frame: every point of the hyperbola satisfies (x/a)^2 - (y/b)^2 = 1 on the branch x > 0, the
+ * segment ends (knots) are at STEP's parameter and y grows along the piece; the parabola is the
+ * polynomial itself at every parameter. */
+static void test_open_conics(void **state)
+{
+    (void)state;
+    const double o[3] = {1, -2, 0.5}, ex[3] = {0.6, 0.8, 0}, ey[3] = {0, 0, 1};
+    sc_nurbs_curve c;
+    assert_int_equal(sc_nurbs_parabola(o, ex, ey, 0.3, -1.2, 2, &c), SC_OK);
+    double worst = 0;
+    for (int i = 0; i <= 500; ++i) {
+        double t = -1.2 + 3.2 * i / 500, p[3];
+        sc_nurbs_curve_eval(&c, t, p);
+        for (int k = 0; k < 3; ++k)
+            worst = fmax(worst, fabs(p[k] - (o[k] + 0.3 * t * t * ex[k] + 0.6 * t * ey[k])));
+    }
+    sc_nurbs_curve_free(&c);
+    print_message("parabola: max error %.3g\n", worst);
+    assert_true(worst < 1e-13);
+
+    const double a = 2, b = 0.5, t0 = -1.7, t1 = 2.4;
+    assert_int_equal(sc_nurbs_hyperbola(o, ex, ey, a, b, t0, t1, &c), SC_OK);
+    assert_int_equal(c.n_ctrl, 2 * 5 + 1); /* segments of at most 1 in t */
+    double on = 0, at_knots = 0, prev = -INFINITY;
+    for (int i = 0; i <= 1000; ++i) {
+        double s = t0 + (t1 - t0) * i / 1000, p[3];
+        sc_nurbs_curve_eval(&c, s, p);
+        double d[3] = {p[0] - o[0], p[1] - o[1], p[2] - o[2]};
+        double x = d[0] * ex[0] + d[1] * ex[1] + d[2] * ex[2], y = d[2];
+        assert_true(x > 0 && y > prev);
+        prev = y;
+        on = fmax(on, fabs((x / a) * (x / a) - (y / b) * (y / b) - 1));
+    }
+    for (int k = 2; k <= c.n_ctrl + 1; k += 2) {
+        double t = c.knots[k], p[3];
+        sc_nurbs_curve_eval(&c, t, p);
+        for (int j = 0; j < 3; ++j)
+            at_knots = fmax(at_knots, fabs(p[j] - (o[j] + a * cosh(t) * ex[j] + b * sinh(t) * ey[j])));
+    }
+    sc_nurbs_curve_free(&c);
+    print_message("hyperbola: implicit residual %.3g, error at the knots %.3g\n", on, at_knots);
+    assert_true(on < 1e-12 && at_knots < 1e-13);
+    assert_int_equal(sc_nurbs_hyperbola(o, ex, ey, a, b, 1, 1, &c), SC_ERR_INVALID);
+    assert_int_equal(sc_nurbs_parabola(o, ex, ey, 0.3, NAN, 1, &c), SC_ERR_INVALID);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_cylinder),
-        cmocka_unit_test(test_arc_map),
-        cmocka_unit_test(test_assembly_units_colour),
+        cmocka_unit_test(test_cylinder),    cmocka_unit_test(test_arc_map),
+        cmocka_unit_test(test_open_conics), cmocka_unit_test(test_assembly_units_colour),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

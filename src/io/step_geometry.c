@@ -1,5 +1,5 @@
 /* STEP geometry (ISO 10303-42) as exact rational NURBS: points, directions, placements;
- * curves LINE, CIRCLE, ELLIPSE, POLYLINE, B-splines (B_SPLINE_CURVE_WITH_KNOTS, BEZIER,
+ * curves LINE, CIRCLE, ELLIPSE, PARABOLA, HYPERBOLA, POLYLINE, B-splines (B_SPLINE_CURVE_WITH_KNOTS, BEZIER,
  * UNIFORM, QUASI_UNIFORM, rational complex instances), TRIMMED_CURVE, COMPOSITE_CURVE and the
  * SURFACE_CURVE family; surfaces PLANE, CYLINDRICAL, CONICAL, SPHERICAL, TOROIDAL,
  * SURFACE_OF_REVOLUTION, SURFACE_OF_LINEAR_EXTRUSION, B-spline surfaces, RECTANGULAR_TRIMMED
@@ -497,6 +497,68 @@ static sc_status conic(step_reader *r, int idx, const double *pa, const double *
     return SC_OK;
 }
 
+/* PARABOLA(name, position, focal_dist) or HYPERBOLA(name, position, semi_axis, semi_imag_axis):
+ * its frame and sizes (b = 0 for a parabola). */
+typedef struct open_conic_def {
+    double o[3], x[3], y[3], a, b;
+    int hyperbola;
+} open_conic_def;
+
+static sc_status open_conic_read(step_reader *r, int idx, open_conic_def *c)
+{
+    step_file *f = r->f;
+    int l = own_params(r, idx), pl;
+    double z[3];
+    sc_status st;
+    c->hyperbola = step_has(r, idx, STEP_T_HYPERBOLA), c->b = 0;
+    if ((st = step_ref(f, idx, l, 1, 0, &pl)) || (st = step_placement(r, pl, c->o, c->x, c->y, z)) ||
+        (st = step_real(f, idx, l, 2, &c->a)) || (c->hyperbola && (st = step_real(f, idx, l, 3, &c->b))))
+        return st;
+    if (!(c->a > 0) || (c->hyperbola && !(c->b > 0)))
+        return step_fail(f, idx, SC_ERR_INVALID, "size %g, %g is not positive", c->a, c->b);
+    return SC_OK;
+}
+
+/* The point at STEP's parameter t: o + a (t^2 x + 2 t y), or o + a cosh(t) x + b sinh(t) y. */
+static void open_conic_point(const open_conic_def *c, double t, double p[3])
+{
+    double u = c->hyperbola ? c->a * cosh(t) : c->a * t * t, v = c->hyperbola ? c->b * sinh(t) : 2 * c->a * t;
+    for (int k = 0; k < 3; ++k)
+        p[k] = c->o[k] + u * c->x[k] + v * c->y[k];
+}
+
+/* The parameter of a point on the curve, from its y coordinate (monotonic in t on both). */
+static double open_conic_param(const open_conic_def *c, const double p[3])
+{
+    double d[3] = {p[0] - c->o[0], p[1] - c->o[1], p[2] - c->o[2]}, y = dot3(d, c->y);
+    return c->hyperbola ? asinh(y / c->b) : y / (2 * c->a);
+}
+
+/* The piece of a parabola or hyperbola from vertex pa to vertex pb, exact (math/nurbs_conic.h). */
+static sc_status open_conic(step_reader *r, int idx, const double *pa, const double *pb, step_curves *out)
+{
+    step_file *f = r->f;
+    if (!pa)
+        return step_fail(f, idx, SC_ERR_INVALID, "unbounded %s used without end points",
+                         step_type_name(f, idx));
+    open_conic_def c;
+    sc_status st = open_conic_read(r, idx, &c);
+    if (st != SC_OK)
+        return st;
+    double ta = open_conic_param(&c, pa), tb = open_conic_param(&c, pb);
+    if (!(tb > ta))
+        return step_fail(f, idx, SC_ERR_INVALID, "edge vertices run against the curve (parameters %g >= %g)",
+                         ta, tb);
+    sc_nurbs_curve n;
+    st = c.hyperbola ? sc_nurbs_hyperbola(c.o, c.x, c.y, c.a, c.b, ta, tb, &n)
+                     : sc_nurbs_parabola(c.o, c.x, c.y, c.a, ta, tb, &n);
+    if (st != SC_OK)
+        return step_fail(f, idx, st, "cannot build the %s piece %g..%g", step_type_name(f, idx), ta, tb);
+    if (sc_curve_list_push(out, &n) != SC_OK)
+        return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+    return SC_OK;
+}
+
 static void reverse_pieces(step_curves *l, int first)
 {
     for (int i = first, j = l->n - 1; i < j; ++i, --j) {
@@ -551,6 +613,13 @@ static sc_status trim_points(step_reader *r, int idx, int list, int which, int b
             p[k] = o[k] + rx * cos(a) * x[k] + ry * sin(a) * y[k];
         return SC_OK;
     }
+    if (step_has(r, basis, STEP_T_PARABOLA) || step_has(r, basis, STEP_T_HYPERBOLA)) {
+        open_conic_def c;
+        if ((st = open_conic_read(r, basis, &c)))
+            return st;
+        open_conic_point(&c, par, p);
+        return SC_OK;
+    }
     /* B-splines: STEP's parameter is the knot parameter. */
     step_curves tmp = {0};
     if ((st = step_curve(r, basis, 1, NULL, NULL, 1, &tmp)))
@@ -592,6 +661,8 @@ sc_status step_curve(step_reader *r, int idx, int depth, const double *p0, const
         st = line_piece(r, idx, pa, pb, out);
     } else if (step_has(r, idx, STEP_T_CIRCLE) || step_has(r, idx, STEP_T_ELLIPSE)) {
         st = conic(r, idx, pa, pb, out);
+    } else if (step_has(r, idx, STEP_T_PARABOLA) || step_has(r, idx, STEP_T_HYPERBOLA)) {
+        st = open_conic(r, idx, pa, pb, out);
     } else if (step_has(r, idx, STEP_T_B_SPLINE_CURVE) ||
                step_has(r, idx, STEP_T_B_SPLINE_CURVE_WITH_KNOTS) || step_has(r, idx, STEP_T_BEZIER_CURVE) ||
                step_has(r, idx, STEP_T_UNIFORM_CURVE) || step_has(r, idx, STEP_T_QUASI_UNIFORM_CURVE) ||

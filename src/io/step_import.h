@@ -23,6 +23,8 @@
     X(LINE)                                                                                                  \
     X(CIRCLE)                                                                                                \
     X(ELLIPSE)                                                                                               \
+    X(PARABOLA)                                                                                              \
+    X(HYPERBOLA)                                                                                             \
     X(POLYLINE)                                                                                              \
     X(B_SPLINE_CURVE)                                                                                        \
     X(B_SPLINE_CURVE_WITH_KNOTS)                                                                             \

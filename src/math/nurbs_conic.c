@@ -1,7 +1,10 @@
 /* Rational quadratic conics and surfaces of revolution (nurbs_conic.h): a circular arc of
  * sweep s <= pi/2 is exactly the rational quadratic Bézier with end weights 1 and middle weight
  * cos(s/2) at the intersection of the end tangents (Piegl & Tiller §7.3); an ellipse is its
- * affine image, and rotating a control net about an axis rotates each point on such an arc. */
+ * affine image, and rotating a control net about an axis rotates each point on such an arc.
+ * A parabola is a polynomial quadratic; a hyperbola arc is the circle's construction with
+ * cosh/sinh (the tangents at m -+ h of x^2 - y^2 = 1 meet at (cosh m, sinh m) / cosh h, and
+ * weight cosh h puts the curve's midpoint at (cosh m, sinh m)). */
 #include "math/nurbs_conic.h"
 
 #include <math.h>
@@ -35,6 +38,52 @@ sc_status sc_nurbs_arc(const double centre[3], const double ex[3], const double 
     kn[2 * n_seg + 1] = kn[2 * n_seg + 2] = kn[2 * n_seg + 3] = a1;
     if (n_seg_out)
         *n_seg_out = n_seg;
+    return SC_OK;
+}
+
+sc_status sc_nurbs_parabola(const double centre[3], const double ex[3], const double ey[3], double a,
+                            double t0, double t1, sc_nurbs_curve *out)
+{
+    if (!(t1 > t0) || !isfinite(t0) || !isfinite(t1) || !isfinite(a))
+        return SC_ERR_INVALID;
+    sc_status st = sc_nurbs_curve_init(out, 2, 3, 3);
+    if (st != SC_OK)
+        return st;
+    /* Bernstein coefficients of x = a t^2, y = 2 a t on [t0, t1]: the ends and the tangents'
+     * intersection, x = a t0 t1, y = a (t0 + t1). */
+    const double x[3] = {a * t0 * t0, a * t0 * t1, a * t1 * t1},
+                 y[3] = {2 * a * t0, a * (t0 + t1), 2 * a * t1};
+    for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k)
+            out->ctrl[3 * i + k] = centre[k] + x[i] * ex[k] + y[i] * ey[k];
+    out->knots[0] = out->knots[1] = out->knots[2] = t0;
+    out->knots[3] = out->knots[4] = out->knots[5] = t1;
+    return SC_OK;
+}
+
+sc_status sc_nurbs_hyperbola(const double centre[3], const double ex[3], const double ey[3], double a,
+                             double b, double t0, double t1, sc_nurbs_curve *out)
+{
+    if (!(t1 > t0) || !isfinite(t0) || !isfinite(t1) || !isfinite(a) || !isfinite(b))
+        return SC_ERR_INVALID;
+    /* At most 1 in t per segment keeps the middle weight <= cosh(1/2). */
+    int n_seg = (int)ceil(t1 - t0 - 1e-9);
+    n_seg = n_seg < 1 ? 1 : n_seg;
+    sc_status st = sc_nurbs_curve_init(out, 2, 2 * n_seg + 1, 3);
+    if (st != SC_OK)
+        return st;
+    double step = (t1 - t0) / n_seg, w = cosh(0.5 * step);
+    for (int i = 0; i <= 2 * n_seg; ++i) {
+        double t = t0 + 0.5 * i * step, s = (i % 2) ? 1.0 / w : 1.0;
+        for (int k = 0; k < 3; ++k)
+            out->ctrl[3 * i + k] = centre[k] + s * (a * cosh(t) * ex[k] + b * sinh(t) * ey[k]);
+        out->weights[i] = (i % 2) ? w : 1.0;
+    }
+    double *kn = out->knots;
+    kn[0] = kn[1] = kn[2] = t0;
+    for (int s = 1; s < n_seg; ++s)
+        kn[2 * s + 1] = kn[2 * s + 2] = t0 + s * step;
+    kn[2 * n_seg + 1] = kn[2 * n_seg + 2] = kn[2 * n_seg + 3] = t1;
     return SC_OK;
 }
 

@@ -517,6 +517,12 @@ sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, dou
         memo_free(&pc);
         return st;
     }
+    /* A curve across a dense net of surface knot lines starts with many breakpoints (a
+     * trj10_b2-oc-214.stp edge: 1244 control points' worth); the limit leaves them room to refine. */
+    int need = PCURVE_DEGREE + 1;
+    for (int i = 0; i < n_brk; ++i)
+        need += mult[i];
+    max_ctrl = max_ctrl < 2 * need ? 2 * need : max_ctrl;
     for (int attempt = 0; attempt < MAX_REFITS; ++attempt) {
         double fit_err;
         sc_nurbs_curve_free(out2d);
