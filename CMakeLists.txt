@@ -195,7 +195,7 @@ if(SC_OCCT_INCLUDE AND SC_OCCT_TKSTEP AND TARGET corpus_step)
   target_include_directories(occt_step_faces PRIVATE ${SC_OCCT_INCLUDE})
   # OCCT's headers use std::iterator, deprecated in C++17.
   target_compile_options(occt_step_faces PRIVATE -Wno-deprecated-declarations)
-  target_link_libraries(occt_step_faces PRIVATE TKSTEP TKXSBase TKSTL TKMesh TKBRep TKTopAlgo TKG3d TKMath TKernel)
+  target_link_libraries(occt_step_faces PRIVATE TKSTEP TKXSBase TKSTL TKMesh TKBRep TKTopAlgo TKG3d TKGeomBase TKMath TKernel)
   target_compile_definitions(corpus_step PRIVATE SC_OCCT_STEP_FACES="$<TARGET_FILE:occt_step_faces>")
   add_dependencies(corpus_step occt_step_faces)
   # 317 files through both readers (about 2 min of CPU each on the CI machine); the default

@@ -1,12 +1,19 @@
 // Test oracle (tests only, never linked into the library): face counts of STEP files as Open
 // CASCADE's STEPControl_Reader reads them. One process for all files, so the corpus test pays
 // OCCT's start-up once. Output: one line per file, "<path>\t<faces>" or "<path>\tFAIL".
+// With --faces FILE it prints one line per face of FILE, in TopExp_Explorer order:
+// "<index>\t<surface type>\t<wires>\t<area>" (GeomAbs_SurfaceType number; area by
+// BRepGProp::SurfaceProperties, in the file's unit as OCCT scales it, i.e. square millimetres).
 // With --stl OUT DEFLECTION FILE it instead meshes FILE with BRepMesh (linear deflection in the
 // file's unit as OCCT scales it, i.e. millimetres; angular 0.05 rad) and writes a binary STL.
 // Faces are counted with TopExp_Explorer over the transferred shape, i.e. every placement of
 // a part counts, as Splinecast's importer counts them. Each file is read in a forked child, so
 // that a file OCCT crashes on (a corrupt one) is reported as FAIL instead of ending the run.
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
+#include <GProp_GProps.hxx>
+#include <TopoDS.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <StlAPI_Writer.hxx>
 #include <STEPControl_Reader.hxx>
@@ -39,6 +46,30 @@ static long count_faces(const char *path)
     return faces;
 }
 
+static int print_faces(const char *path)
+{
+    try {
+        STEPControl_Reader reader;
+        if (reader.ReadFile(path) != IFSelect_RetDone)
+            return 1;
+        reader.TransferRoots();
+        TopoDS_Shape shape = reader.OneShape();
+        long i = 0;
+        for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next(), ++i) {
+            const TopoDS_Face &face = TopoDS::Face(ex.Current());
+            GProp_GProps props;
+            BRepGProp::SurfaceProperties(face, props);
+            long wires = 0;
+            for (TopExp_Explorer w(face, TopAbs_WIRE); w.More(); w.Next())
+                ++wires;
+            std::printf("%ld\t%d\t%ld\t%.9g\n", i, (int)BRepAdaptor_Surface(face).GetType(), wires, props.Mass());
+        }
+        return 0;
+    } catch (const Standard_Failure &) {
+        return 1;
+    }
+}
+
 static int write_stl(const char *out, double deflection, const char *path)
 {
     try {
@@ -58,6 +89,8 @@ static int write_stl(const char *out, double deflection, const char *path)
 
 int main(int argc, char **argv)
 {
+    if (argc == 3 && std::strcmp(argv[1], "--faces") == 0)
+        return print_faces(argv[2]);
     if (argc == 5 && std::strcmp(argv[1], "--stl") == 0)
         return write_stl(argv[2], std::atof(argv[3]), argv[4]);
     for (int i = 1; i < argc; ++i) {
