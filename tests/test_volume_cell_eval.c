@@ -71,7 +71,7 @@ static void test_surface_matches(void **state)
 {
     (void)state;
     sc_rng rng = {7};
-    double pw[6 * 6 * 4];
+    double pw[6 * 6 * 2 * 4]; /* random_net fills both w layers of a degree-1 net */
     double worst = 0;
     for (int trial = 0; trial < 200; ++trial) {
         const int deg[3] = {1 + (int)(sc_rng_uniform(&rng) * 5), 1 + (int)(sc_rng_uniform(&rng) * 5), 1};
