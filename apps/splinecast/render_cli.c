@@ -58,6 +58,7 @@ const char *sc_render_options_help(void)
            "  --warp MODE              stereo: none (render both eyes, default) | cyclops | alternate\n"
            "  --grid NAME              warp grid: irregular (default) | partial-cross | cross | didyk\n"
            "  --fill NAME              warp holes: pyramid (default) | stretch | rubber-sheets | none\n"
+           "  --transparency NAME      warped A-buffer: raycast (default) | opaque-depth | nearest-depth\n"
            "  --json                   print the sidecar JSON to stdout (errors as JSON)\n"
            "  --progress               progress on stderr also when it is not a terminal\n"
            "  --strict                 exit 3 when there were warnings\n";
@@ -93,12 +94,13 @@ static int parse_buffers(const char *v, unsigned *out)
     return 0;
 }
 
-/* The stereo options (--stereo, --eye-separation, --convergence, --warp, --grid, --fill): 1 when a
+/* The stereo options (--stereo, --eye-separation, --convergence, --warp, --grid, --fill,
+ * --transparency): 1 when a
  * is one (*why set on a bad value v), else 0. */
 static int parse_stereo(sc_render_options *o, const char *a, const char *v, const char **why)
 {
-    static const char *const names[] = {
-        "--stereo", "--eye-separation", "--convergence", "--warp", "--grid", "--fill", NULL};
+    static const char *const names[] = {"--stereo", "--eye-separation", "--convergence",  "--warp",
+                                        "--grid",   "--fill",           "--transparency", NULL};
     int known = 0;
     for (int k = 0; names[k] && !known; ++k)
         known = !strcmp(a, names[k]);
@@ -125,6 +127,9 @@ static int parse_stereo(sc_render_options *o, const char *a, const char *v, cons
     } else if (!strcmp(a, "--grid")) {
         if (sc_stereo_grid_parse(v, &o->stereo_desc.grid, NULL) != SC_OK)
             *why = "--grid: expected irregular, partial-cross, cross or didyk";
+    } else if (!strcmp(a, "--transparency")) {
+        if (sc_stereo_transparency_parse(v, &o->stereo_desc.transparency, NULL) != SC_OK)
+            *why = "--transparency: expected raycast, opaque-depth or nearest-depth";
     } else if (sc_stereo_fill_parse(v, &o->stereo_desc.fill, NULL) != SC_OK)
         *why = "--fill: expected pyramid, stretch, rubber-sheets or none";
     return 1;

@@ -12,9 +12,9 @@
  *   sc_stereo_pair_free(&pair);
  *
  * Eyes have parallel view axes and off-axis frusta converging at the camera's target (the plane
- * there has zero disparity). Not done yet (docs/warp.md): transparent fragments are warped as
- * the final image's colour at the opaque depth (no A-buffer ray casting, §6.6.3), and the warp
- * runs on the CPU (the quadtree reductions also have a GLSL version). Same thread as the renderer. */
+ * there has zero disparity). Transparent and partially covered fragments (the A-buffer) are ray
+ * cast into each eye (§6.6.3) over the warped opaque layer. The grid warp runs on the CPU (the
+ * quadtree reductions and the ray casting also have a GLSL version). Same thread as the renderer. */
 #ifndef SPLINECAST_SC_STEREO_H
 #define SPLINECAST_SC_STEREO_H
 
@@ -60,6 +60,14 @@ typedef enum sc_stereo_fill {
     SC_STEREO_FILL_NONE           /* holes stay transparent black */
 } sc_stereo_fill;
 
+typedef enum sc_stereo_transparency {
+    SC_STEREO_TRANSPARENCY_RAYCAST = 0,  /* A-buffer ray casting over the warped opaque layer (§6.6.3) */
+    SC_STEREO_TRANSPARENCY_OPAQUE_DEPTH, /* baseline: the final image warped at the opaque depth
+                                            (glass painted on what is behind it, Fig. 6.7c) */
+    SC_STEREO_TRANSPARENCY_NEAREST_DEPTH /* baseline: the final image warped at the nearest of the
+                                            opaque and the fragment depths (Fig. 6.7d) */
+} sc_stereo_transparency;
+
 typedef struct sc_stereo_desc {
     double eye_separation; /* model units between the eyes; 0 = 1/30 of the convergence distance */
     double convergence;    /* eye depth of zero disparity; 0 = the camera's target distance */
@@ -71,6 +79,8 @@ typedef struct sc_stereo_desc {
     float didyk_range; /* Didyk grid: disparity range of a cell in pixels; 0 = 1 */
     bool gpu_quadtree; /* build the quadtree with the GLSL compute pass (the same tree as the C
                           reference, read back for the grid); the context must be current */
+    sc_stereo_transparency transparency;
+    bool gpu_raycast; /* ray cast with the GLSL compute pass (same result as the C reference) */
 } sc_stereo_desc;
 
 /* What a stereo render did. Times are wall-clock milliseconds on this machine (renders include
@@ -85,6 +95,9 @@ typedef struct sc_stereo_stats {
     size_t triangles;     /* triangles warped, all eyes */
     long holes;           /* hole pixels before filling, all eyes */
     int shift_px[2];      /* image shift sigma of the left and right eye (off-axis frusta) */
+    double raycast_ms;    /* A-buffer ray casting, all warped eyes (min-max tree in preprocess_ms) */
+    size_t fragments;     /* A-buffer fragments of the (last) source view after merging */
+    long raycast_steps;   /* quadtree traversal steps, all rays of all warped eyes (C ray caster) */
 } sc_stereo_stats;
 
 /* Both eyes, sRGB RGBA8, top row first. */
@@ -113,12 +126,13 @@ SC_API sc_status sc_stereo_write(const sc_stereo_pair *pair, sc_stereo_layout la
                                  char paths[2][1024], sc_error *err);
 
 /* Names: "sbs", "tb", "anaglyph", "pair"; "none", "cyclops", "alternate"; "irregular",
- * "partial-cross", "cross", "didyk"; "pyramid", "stretch", "rubber-sheets", "none". SC_ERR_INVALID lists the
- * accepted names when the name is unknown. */
+ * "partial-cross", "cross", "didyk"; "pyramid", "stretch", "rubber-sheets", "none"; "raycast",
+ * "opaque-depth", "nearest-depth". SC_ERR_INVALID lists the accepted names when the name is unknown. */
 SC_API sc_status sc_stereo_layout_parse(const char *name, sc_stereo_layout *out, sc_error *err);
 SC_API sc_status sc_stereo_warp_parse(const char *name, sc_stereo_warp *out, sc_error *err);
 SC_API sc_status sc_stereo_grid_parse(const char *name, sc_stereo_grid *out, sc_error *err);
 SC_API sc_status sc_stereo_fill_parse(const char *name, sc_stereo_fill *out, sc_error *err);
+SC_API sc_status sc_stereo_transparency_parse(const char *name, sc_stereo_transparency *out, sc_error *err);
 
 #ifdef __cplusplus
 }

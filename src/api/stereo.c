@@ -11,7 +11,7 @@
 
 /* The renderer resized to the camera (an eye renders wider than the output). */
 sc_status sc_stereo_render_public(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
-                                  sc_error *err)
+                                  sc_warp_fragments *frags, sc_error *err)
 {
     const sc_stereo_public_renderer *p = user;
     sc_renderer_desc d = *p->desc;
@@ -25,6 +25,8 @@ sc_status sc_stereo_render_public(void *user, const sc_camera *camera, uint8_t *
         st = sc_frame_read_rgba8(frame, rgba, 4 * n, err);
     if (st == SC_OK && depth)
         st = sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, n, err);
+    if (st == SC_OK && frags)
+        st = sc_warp_fragments_read(frame, frags, err);
     return st;
 }
 
@@ -98,5 +100,15 @@ sc_status sc_stereo_fill_parse(const char *name, sc_stereo_fill *out, sc_error *
     const sc_status st = parse("fill", name, names, &k, err);
     if (st == SC_OK)
         *out = (sc_stereo_fill)k;
+    return st;
+}
+
+sc_status sc_stereo_transparency_parse(const char *name, sc_stereo_transparency *out, sc_error *err)
+{
+    static const char *const names[] = {"raycast", "opaque-depth", "nearest-depth", NULL};
+    int k = 0;
+    const sc_status st = parse("transparency", name, names, &k, err);
+    if (st == SC_OK)
+        *out = (sc_stereo_transparency)k;
     return st;
 }

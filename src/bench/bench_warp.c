@@ -54,7 +54,7 @@ typedef struct bench_scene {
 
 /* A frame of the camera's size per render (the stress scenes draw through the internal frame). */
 static sc_status render_stress(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
-                               sc_error *err)
+                               sc_warp_fragments *frags, sc_error *err)
 {
     bench_scene *s = user;
     sc_frame *frame = NULL;
@@ -73,6 +73,8 @@ static sc_status render_stress(void *user, const sc_camera *camera, uint8_t *rgb
         st = sc_frame_read_rgba8(frame, rgba, 4 * n, err);
     if (st == SC_OK && depth)
         st = sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, n, err);
+    if (st == SC_OK && frags)
+        st = sc_warp_fragments_read(frame, frags, err);
     sc_frame_destroy(frame);
     return st;
 }

@@ -284,6 +284,21 @@ void sc_frame_set_shading(sc_frame *f, sc_shading shading)
     f->desc.shading = shading;
 }
 
+sc_shading sc_frame_shading(const sc_frame *f)
+{
+    return f->desc.shading;
+}
+
+const sc_light_rig *sc_frame_lights(const sc_frame *f)
+{
+    return &f->lights;
+}
+
+const float *sc_frame_background(const sc_frame *f)
+{
+    return f->desc.background;
+}
+
 sc_status sc_frame_render(sc_frame *f, sc_error *err)
 {
     f->output = NULL;

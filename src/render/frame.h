@@ -87,5 +87,9 @@ const sc_abuffer *sc_frame_abuffer(const sc_frame *frame);
 /* What the frame's context offers (e.g. caps->software, for a renderer choosing its backend). */
 const sc_gpu_caps *sc_frame_caps(const sc_frame *frame);
 void sc_frame_set_shading(sc_frame *frame, sc_shading shading);
+/* What the composite pass shades with (a C re-shade of read-back fragments needs both). */
+sc_shading sc_frame_shading(const sc_frame *frame);
+const sc_light_rig *sc_frame_lights(const sc_frame *frame);
+const float *sc_frame_background(const sc_frame *frame); /* linear RGB */
 
 #endif

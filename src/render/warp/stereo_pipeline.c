@@ -2,6 +2,7 @@
 
 #include "core/clock.h"
 #include "core/error.h"
+#include "render/warp/abuffer_raycast.h"
 #include "render/warp/stereo_camera.h"
 #include "render/warp/warp_view.h"
 
@@ -10,9 +11,9 @@
 #include <string.h>
 
 /* Renders a view (wider, then cropped: stereo_camera.h) into rgba and, when depth is not NULL,
- * its eye depth; both view.camera.width x height. */
+ * its eye depth, when frags is not NULL its A-buffer; all view.camera.width x height. */
 static sc_status render_view(sc_stereo_render_fn render, void *user, const sc_stereo_view *view,
-                             uint8_t *rgba, float *depth, sc_error *err)
+                             uint8_t *rgba, float *depth, sc_warp_fragments *frags, sc_error *err)
 {
     sc_camera wide;
     int crop = 0;
@@ -25,7 +26,9 @@ static sc_status render_view(sc_stereo_render_fn render, void *user, const sc_st
         st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory reading back a %dx%d eye",
                           wide.width, wide.height);
     if (st == SC_OK)
-        st = render(user, &wide, img, dep, err);
+        st = render(user, &wide, img, dep, frags, err);
+    if (st == SC_OK && frags && sc_warp_fragments_crop(frags, crop, view->camera.width))
+        st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory cropping the A-buffer");
     const int w = view->camera.width;
     for (int y = 0; st == SC_OK && y < view->camera.height; ++y) {
         memcpy(rgba + 4 * (size_t)y * (size_t)w, img + 4 * ((size_t)y * (size_t)wide.width + (size_t)crop),
@@ -38,11 +41,24 @@ static sc_status render_view(sc_stereo_render_fn render, void *user, const sc_st
     return st;
 }
 
-/* Warps the rendered source (rgba, depth) of view `from` to the eyes in `to` (n of them). */
-static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *from, const uint8_t *rgba,
-                            const float *depth, const sc_stereo_view *to, uint8_t **out, int n,
-                            sc_stereo_stats *stats, sc_error *err)
+/* Warps the rendered source (rgba, depth, its A-buffer frags) of view `from` to the eyes in `to`
+ * (n of them). rgba and depth are the caller's scratch: they become the layer the grid warps. */
+static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *from, uint8_t *rgba,
+                            float *depth, const sc_warp_fragments *frags, const sc_stereo_view *to,
+                            uint8_t **out, int n, sc_stereo_stats *stats, sc_error *err)
 {
+    const bool raycast = desc->transparency == SC_STEREO_TRANSPARENCY_RAYCAST;
+    double t0 = sc_clock_now();
+    sc_minmax_tree tree = {0};
+    if (raycast) {
+        sc_warp_fragments_opaque_layer(frags, depth, rgba);
+        if (sc_minmax_tree_build(frags, &tree))
+            return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for the min-max quadtree");
+    } else if (desc->transparency == SC_STEREO_TRANSPARENCY_NEAREST_DEPTH) {
+        sc_warp_fragments_nearest_depth(frags, depth);
+    }
+    stats->fragments = frags->count;
+    const double layer_ms = 1e3 * (sc_clock_now() - t0);
     const int w = from->camera.width, h = from->camera.height;
     double M[2][16], dir[2][2], k = 0;
     for (int i = 0; i < n; ++i) {
@@ -60,17 +76,18 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
         .tolerance = desc->tolerance,
         .irregular = desc->grid == SC_STEREO_GRID_IRREGULAR,
         .fill = fills[desc->fill],
-        .options = {.rubber_sheets = desc->fill == SC_STEREO_FILL_RUBBER_SHEETS}};
+        .options = {.rubber_sheets = desc->fill == SC_STEREO_FILL_RUBBER_SHEETS},
+        .abuffer_silhouettes = raycast};
     sc_warp_prepared prep;
     sc_warp_quadtree_gpu gpu = {0};
     sc_status st = desc->gpu_quadtree ? sc_warp_quadtree_gpu_create(&gpu, w, h, err) : SC_OK;
-    double t0 = sc_clock_now(); /* after the shader compilation, which is not preprocessing */
+    t0 = sc_clock_now(); /* after the shader compilation, which is not preprocessing */
     if (st == SC_OK)
         st = sc_warp_prepare(rgba, depth, w, h, &setup, desc->gpu_quadtree ? &gpu : NULL, &prep, err);
     sc_warp_quadtree_gpu_destroy(&gpu);
     if (st != SC_OK)
-        return st;
-    stats->preprocess_ms += 1e3 * (sc_clock_now() - t0);
+        return sc_minmax_tree_free(&tree), st;
+    stats->preprocess_ms += 1e3 * (sc_clock_now() - t0) + layer_ms;
     stats->quadtree_ms += prep.quadtree_ms;
     stats->cells = prep.grid.count;
     sc_warp_target t = {w, h, NULL, malloc(sizeof(float) * (size_t)w * (size_t)h)};
@@ -82,13 +99,24 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
         const size_t tris = sc_warp_grid_render(&src, &prep.grid, M[i], &setup.options, &t);
         const double t1 = sc_clock_now();
         const long holes = sc_hole_fill_run(&t, setup.fill, dir[i]);
-        stats->warp_ms += 1e3 * (t1 - t0), stats->fill_ms += 1e3 * (sc_clock_now() - t1);
+        const double t2 = sc_clock_now();
+        stats->warp_ms += 1e3 * (t1 - t0), stats->fill_ms += 1e3 * (t2 - t1);
         if (holes < 0)
             st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory filling holes");
+        float inv[16];
+        if (st == SC_OK && raycast && sc_raycast_inverse(M[i], inv))
+            st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "stereo: the warp matrix is singular");
+        if (st == SC_OK && raycast) {
+            sc_raycast_stats rs = {0};
+            sc_abuffer_raycast(frags, &tree, inv, &t, &rs);
+            stats->raycast_steps += rs.steps;
+            stats->raycast_ms += 1e3 * (sc_clock_now() - t2);
+        }
         stats->holes += holes > 0 ? holes : 0, stats->triangles += tris;
     }
     free(t.w);
     sc_warp_prepared_free(&prep);
+    sc_minmax_tree_free(&tree);
     return st;
 }
 
@@ -101,8 +129,10 @@ sc_status sc_stereo_run(const sc_camera *camera, const sc_stereo_desc *desc, sc_
     if (camera->projection != SC_PROJECTION_PERSPECTIVE)
         return sc_error_set(err, SC_ERR_UNSUPPORTED, NULL, 0, -1, "stereo needs a perspective camera");
     if ((unsigned)d->warp > SC_STEREO_WARP_ALTERNATE || (unsigned)d->grid > SC_STEREO_GRID_DIDYK ||
-        (unsigned)d->fill > SC_STEREO_FILL_NONE)
-        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "stereo: unknown warp, grid or fill");
+        (unsigned)d->fill > SC_STEREO_FILL_NONE ||
+        (unsigned)d->transparency > SC_STEREO_TRANSPARENCY_NEAREST_DEPTH)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                            "stereo: unknown warp, grid, fill or transparency");
     const double dx = camera->target.x - camera->eye.x, dy = camera->target.y - camera->eye.y,
                  dz = camera->target.z - camera->eye.z;
     const double conv = d->convergence > 0 ? d->convergence : sqrt(dx * dx + dy * dy + dz * dz);
@@ -125,23 +155,27 @@ sc_status sc_stereo_run(const sc_camera *camera, const sc_stereo_desc *desc, sc_
     if (!out->left || !out->right || (d->warp != SC_STEREO_WARP_NONE && (!src || !depth)))
         st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a %dx%d stereo pair", w, h);
     uint8_t *images[2] = {out->left, out->right};
+    sc_warp_fragments frags = {0};
     const double t0 = sc_clock_now();
     if (st == SC_OK && d->warp == SC_STEREO_WARP_NONE) {
         for (int e = 0; e < 2 && st == SC_OK; ++e)
-            st = render_view(render, user, &eyes[e], images[e], NULL, err);
+            st = render_view(render, user, &eyes[e], images[e], NULL, NULL, err);
         out->stats.render_ms = 1e3 * (sc_clock_now() - t0);
     } else if (st == SC_OK && d->warp == SC_STEREO_WARP_CYCLOPS) {
-        st = render_view(render, user, &centre, src, depth, err);
+        st = render_view(render, user, &centre, src, depth, &frags, err);
         out->stats.render_ms = 1e3 * (sc_clock_now() - t0);
         if (st == SC_OK)
-            st = warp_views(d, &centre, src, depth, eyes, images, 2, &out->stats, err);
+            st = warp_views(d, &centre, src, depth, &frags, eyes, images, 2, &out->stats, err);
     } else if (st == SC_OK) {
-        st = render_view(render, user, &eyes[0], out->left, depth, err);
+        st = render_view(render, user, &eyes[0], out->left, depth, &frags, err);
         out->stats.render_ms = 1e3 * (sc_clock_now() - t0);
         if (st == SC_OK)
-            st = warp_views(d, &eyes[0], out->left, depth, &eyes[1], &images[1], 1, &out->stats, err);
+            memcpy(src, out->left, 4 * n);
+        if (st == SC_OK)
+            st = warp_views(d, &eyes[0], src, depth, &frags, &eyes[1], &images[1], 1, &out->stats, err);
     }
     free(src), free(depth);
+    sc_warp_fragments_free(&frags);
     if (st != SC_OK)
         sc_stereo_pair_free(out);
     return st;

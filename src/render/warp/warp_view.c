@@ -42,7 +42,8 @@ sc_status sc_warp_prepare(const uint8_t *rgba, const float *depth, int width, in
                sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a %dx%d warp", width, height);
     for (size_t i = 0; i < n; ++i)
         out->w[i] = depth[i] > 0 ? 1.0f / depth[i] : 0.0f;
-    dilate_silhouettes(depth, width, height, out->w);
+    if (!setup->abuffer_silhouettes)
+        dilate_silhouettes(depth, width, height, out->w);
     const double t0 = sc_clock_now();
     if (gpu) {
         sc_status st = sc_warp_quadtree_gpu_build(gpu, out->w, &setup->params, setup->reduction, err);

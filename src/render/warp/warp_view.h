@@ -15,6 +15,7 @@ typedef struct sc_warp_setup {
     bool irregular;        /* 2:1 merges (§6.5.1.3; with the partial cross-kernel tree) */
     sc_hole_fill fill;
     sc_warp_options options;
+    bool abuffer_silhouettes; /* silhouettes are ray cast from the A-buffer: no dilation of them */
 } sc_warp_setup;
 
 typedef struct sc_warp_prepared {
