@@ -4,15 +4,15 @@
  * render time of one eye, all measured in one run on the same scenes. Cyclops strategy: the centre
  * view warped to both eyes. Scenes: a CAD assembly of corpus IGES parts (bundled samples when
  * ../shared/data is absent), the hairball tube tangle and the glass-window gallery of
- * src/render/mesh/stress_scene.c (their transparency is warped at the opaque depth: §6.6.3 is not
- * implemented). */
+ * src/render/mesh/stress_scene.c; Fig. 6.7 (transparent fragments: opaque-only warp, warp with
+ * the transparent depth, A-buffer ray casting). */
 #include "bench/bench_emit.h"
 #include "core/clock.h"
 #include "core/error.h"
 #include "render/frame.h"
 #include "render/image_metrics.h"
 #include "render/mesh/stress_scene.h"
-#include "render/warp/stereo_pipeline.h"
+#include "render/warp/stereo_stress.h"
 
 #include "splinecast/sc_bench.h"
 #include "splinecast/sc_frame.h"
@@ -25,7 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { N_GRIDS = 4, N_FILLS = 3, MAX_PARTS = 8 };
+enum { N_GRIDS = 4, N_FILLS = 3, N_TRANSPARENCY = 3, MAX_PARTS = 8 };
 
 /* The corpus parts of the CAD scene (those present are used) and the bundled fallback. */
 static const char *const k_corpus_parts[] = {"BIGES.igs",
@@ -50,34 +50,8 @@ typedef struct bench_scene {
     /* stress */
     sc_gpu_context *gpu;
     sc_stress_scene stress;
+    sc_stereo_stress_renderer stress_renderer;
 } bench_scene;
-
-/* A frame of the camera's size per render (the stress scenes draw through the internal frame). */
-static sc_status render_stress(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
-                               sc_warp_fragments *frags, sc_error *err)
-{
-    bench_scene *s = user;
-    sc_frame *frame = NULL;
-    const size_t n = (size_t)camera->width * (size_t)camera->height;
-    sc_status st = sc_frame_create(
-        s->gpu,
-        &(sc_frame_desc){.width = camera->width, .height = camera->height, .background = SC_FRAME_BACKGROUND},
-        &frame, err);
-    if (st == SC_OK)
-        st = sc_stress_scene_attach(&s->stress, frame, err);
-    if (st == SC_OK) {
-        sc_frame_set_camera(frame, camera);
-        st = sc_frame_render(frame, err);
-    }
-    if (st == SC_OK)
-        st = sc_frame_read_rgba8(frame, rgba, 4 * n, err);
-    if (st == SC_OK && depth)
-        st = sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, n, err);
-    if (st == SC_OK && frags)
-        st = sc_warp_fragments_read(frame, frags, err);
-    sc_frame_destroy(frame);
-    return st;
-}
 
 /* The CAD assembly: each part scaled to a unit bounding sphere, placed along a diagonal row
  * that recedes from the iso view so that parts occlude each other. */
@@ -164,10 +138,10 @@ static double ssim_pair(const sc_stereo_pair *a, const sc_stereo_pair *b, float 
 
 /* One scene's rows of the three tables. */
 static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, void *user, double sep, FILE *out, FILE *log,
-                         char *rows[3], size_t len[3], sc_error *err)
+                         char *rows[4], size_t len[4], sc_error *err)
 {
-    FILE *t[3];
-    for (int k = 0; k < 3; ++k)
+    FILE *t[4];
+    for (int k = 0; k < 4; ++k)
         t[k] = open_memstream(&rows[k], &len[k]);
     const double dx = s->camera.target.x - s->camera.eye.x, dy = s->camera.target.y - s->camera.eye.y,
                  dz = s->camera.target.z - s->camera.eye.z;
@@ -228,10 +202,28 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, void *user, dou
         sc_bench_emit(out, log, "%s, %s: PSNR %.2f dB, SSIM %.4f\n", s->name, fill_names[f], p, q);
         sc_stereo_pair_free(&pair);
     }
+    static const char *const transparency_names[N_TRANSPARENCY] = {
+        "opaque-only warp (Fig. 6.7c)", "warp with transparent depth (6.7d)", "A-buffer ray casting (6.7e)"};
+    static const sc_stereo_transparency transparencies[N_TRANSPARENCY] = {
+        SC_STEREO_TRANSPARENCY_OPAQUE_DEPTH, SC_STEREO_TRANSPARENCY_NEAREST_DEPTH,
+        SC_STEREO_TRANSPARENCY_RAYCAST};
+    for (int m = 0; st == SC_OK && m < N_TRANSPARENCY; ++m) {
+        sc_stereo_desc d = base;
+        d.warp = SC_STEREO_WARP_CYCLOPS, d.transparency = transparencies[m];
+        st = sc_stereo_run(&s->camera, &d, fn, user, &pair, err);
+        if (st != SC_OK)
+            break;
+        const double p = psnr_pair(&pair, &truth), q = ssim_pair(&pair, &truth, la, lb);
+        fprintf(t[3], "| %s | %s | %zu | %.2f | %.4f | %.1f | %.1f |\n", s->name, transparency_names[m],
+                pair.stats.fragments, p, q, pair.stats.raycast_ms / 2,
+                pair.stats.raycast_steps > 0 ? (double)pair.stats.raycast_steps / (2.0 * (double)n) : 0.0);
+        sc_bench_emit(out, log, "%s, %s: PSNR %.2f dB, SSIM %.4f\n", s->name, transparency_names[m], p, q);
+        sc_stereo_pair_free(&pair);
+    }
     if (st == SC_OK)
         fprintf(t[2], "| %s | %.1f | %.1f | %.3f |\n", s->name, render_eye, warp_eye,
                 render_eye > 0 ? warp_eye / render_eye : 0);
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 4; ++k)
         fclose(t[k]);
     sc_stereo_pair_free(&truth);
     free(la), free(lb);
@@ -267,10 +259,12 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
         st = sc_stress_gallery(&scenes[2].stress, 8, 0.5f, w, h, err);
     for (int k = 1; st == SC_OK && k < 3; ++k) {
         scenes[k].camera = scenes[k].stress.camera;
+        scenes[k].stress_renderer =
+            (sc_stereo_stress_renderer){gpu, &scenes[k].stress, {.background = SC_FRAME_BACKGROUND}};
         snprintf(scenes[k].name, sizeof scenes[k].name, "%s", k == 1 ? "hairball" : "gallery");
     }
-    char *rows[3][3] = {{0}};
-    size_t lens[3][3] = {{0}};
+    char *rows[3][4] = {{0}};
+    size_t lens[3][4] = {{0}};
     if (st == SC_OK)
         sc_bench_emit(
             out, log,
@@ -278,8 +272,9 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
             "times are wall-clock ms of the CPU warp (C) and of the GLSL quadtree pass with read-back\n\n",
             sc_gpu_context_caps(gpu)->renderer, w, h, sep);
     for (int k = 0; st == SC_OK && k < 3; ++k)
-        st = measure(&scenes[k], k ? render_stress : sc_stereo_render_public,
-                     k ? (void *)&scenes[k] : &scenes[k].pub, sep, out, log, rows[k], lens[k], err);
+        st = measure(&scenes[k], k ? sc_stereo_render_stress : sc_stereo_render_public,
+                     k ? (void *)&scenes[k].stress_renderer : &scenes[k].pub, sep, out, log, rows[k], lens[k],
+                     err);
     if (st == SC_OK) {
         sc_bench_emit(
             out, log,
@@ -302,9 +297,16 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
             "|---|---|---|---|\n");
         for (int k = 0; k < 3; ++k)
             sc_bench_emit(out, log, "%s", rows[k][2]);
+        sc_bench_emit(
+            out, log,
+            "\nFig. 6.7 — transparent fragments (irregular grid, pyramid fill; C ray caster, ms per eye; "
+            "steps: min-max quadtree traversal steps per pixel)\n\n| scene | method | A-buffer fragments | "
+            "PSNR dB | SSIM | ray cast ms/eye | steps/pixel |\n|---|---|---|---|---|---|---|\n");
+        for (int k = 0; k < 3; ++k)
+            sc_bench_emit(out, log, "%s", rows[k][3]);
     }
     for (int k = 0; k < 3; ++k) {
-        for (int j = 0; j < 3; ++j)
+        for (int j = 0; j < 4; ++j)
             free(rows[k][j]);
         sc_renderer_destroy(scenes[k].renderer);
         sc_scene_destroy(scenes[k].scene);
