@@ -1,5 +1,5 @@
 /* sc_bench_warp_run (src/bench/bench_warp.c, behind `splinecast bench warp`) at 96 x 64 with two
- * bundled samples as the CAD scene: it runs, prints Tables 6.1 and 6.2 and the warp-vs-render
+ * bundled samples as the CAD scene: it runs, prints Tables 6.1, 6.2, Fig. 6.7 and the warp-vs-render
  * table with a row per scene and method, every grid has triangles, every PSNR is finite and every
  * SSIM in (0, 1]. (The grids' exact behaviour is tests/test_warp_quadtree.c's.) */
 #include "support/test_util.h"
@@ -27,10 +27,12 @@ static void test_bench_warp_runs(void **state)
     if (sc_bench_warp_run(&d, &err) != SC_OK)
         fail_msg("bench warp: %s", err.message);
     fclose(out), fclose(log);
-    static const char *const scenes[] = {"CAD (2 parts)", "hairball", "gallery"};
+    static const char *const scenes[] = {"CAD (2 parts)", "hairball (opaque)", "gallery"};
     static const char *const grids[] = {"Didyk min/max", "cross kernel", "partial cross kernel",
                                         "irregular grid"};
-    static const char *const fills[] = {"rubber sheets", "stretch inpainting", "depth-aware pyramid"};
+    static const char *const fills[] = {"rubber sheets", "stretch inpainting", "depth-aware pyramid",
+                                        "opaque-only warp (Fig. 6.7c)", "warp with transparent depth (6.7d)",
+                                        "A-buffer ray casting (6.7e)"};
     for (int s = 0; s < 3; ++s) {
         char key[128];
         for (int g = 0; g < 4; ++g) {
@@ -44,7 +46,7 @@ static void test_bench_warp_runs(void **state)
                 fail_msg("bad row '%s'", key);
             assert_true(tris > 0 && psnr > 10 && psnr < 100 && ssim > 0 && ssim <= 1);
         }
-        for (int f = 0; f < 3; ++f) {
+        for (int f = 0; f < 6; ++f) {
             snprintf(key, sizeof key, "| %s | %s |", scenes[s], fills[f]);
             if (!strstr(text, key))
                 fail_msg("no row '%s' in:\n%s", key, text);

@@ -4,8 +4,9 @@
  * render time of one eye, all measured in one run on the same scenes. Cyclops strategy: the centre
  * view warped to both eyes. Scenes: a CAD assembly of corpus IGES parts (bundled samples when
  * ../shared/data is absent), the hairball tube tangle and the glass-window gallery of
- * src/render/mesh/stress_scene.c; Fig. 6.7 (transparent fragments: opaque-only warp, warp with
- * the transparent depth, A-buffer ray casting). */
+ * src/render/mesh/stress_scene.c — the hairball opaque like the thesis's (Fig. 6.11b: the grid's worst
+ * case is the G-buffer's depth discontinuities), the gallery furnished (furnish_gallery); Fig. 6.7
+ * (transparent fragments: opaque-only warp, warp with the transparent depth, A-buffer ray casting). */
 #include "bench/bench_emit.h"
 #include "core/clock.h"
 #include "core/error.h"
@@ -52,6 +53,34 @@ typedef struct bench_scene {
     sc_stress_scene stress;
     sc_stereo_stress_renderer stress_renderer;
 } bench_scene;
+
+/* The gallery room as the thesis's Sponza galleries: opaque mullions between the panes of every
+ * window row and pedestals on the floor between the rows, seen through the glass (they occlude
+ * what is behind them, so the warps uncover background inside the image, not only at its border). */
+static sc_status furnish_gallery(sc_stress_scene *s, sc_error *err)
+{
+    const sc_constant_material wood = {{0.45f, 0.3f, 0.2f}, 1.0f, 0.7f, 0.0f},
+                               stone = {{0.6f, 0.6f, 0.62f}, 1.0f, 0.9f, 0.0f};
+    enum { ROWS = 8 };
+    sc_status st = SC_OK;
+    for (int r = 0; st == SC_OK && r < ROWS; ++r) {
+        /* the row's z and tilt as sc_stress_gallery places them; the gaps between its 3 windows */
+        const double zc = -1.0 - 6.5 * (r + 1) / (ROWS + 1), tilt = 0.12 * ((r % 3) - 1);
+        for (int g = 0; st == SC_OK && g < 2; ++g) {
+            const double x0 = -0.75 + 1.25 * g, z = zc + tilt * (x0 + 0.075);
+            st = sc_stress_scene_add_box(s, sc_v3(x0, 0.0, z - 0.04), sc_v3(x0 + 0.15, 2.8, z + 0.04), wood,
+                                         err);
+        }
+    }
+    static const double pedestals[4][3] = {
+        {-1.2, 0.9, -2.6}, {1.1, 0.6, -3.4}, {-0.3, 1.1, -4.9}, {0.9, 0.8, -6.1}};
+    for (int i = 0; st == SC_OK && i < 4; ++i) {
+        const double *p = pedestals[i];
+        st = sc_stress_scene_add_box(s, sc_v3(p[0] - 0.25, 0.0, p[2] - 0.25),
+                                     sc_v3(p[0] + 0.25, p[1], p[2] + 0.25), stone, err);
+    }
+    return st;
+}
 
 /* The CAD assembly: each part scaled to a unit bounding sphere, placed along a diagonal row
  * that recedes from the iso view so that parts occlude each other. */
@@ -214,9 +243,19 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, void *user, dou
         if (st != SC_OK)
             break;
         const double p = psnr_pair(&pair, &truth), q = ssim_pair(&pair, &truth, la, lb);
-        fprintf(t[3], "| %s | %s | %zu | %.2f | %.4f | %.1f | %.1f |\n", s->name, transparency_names[m],
-                pair.stats.fragments, p, q, pair.stats.raycast_ms / 2,
-                pair.stats.raycast_steps > 0 ? (double)pair.stats.raycast_steps / (2.0 * (double)n) : 0.0);
+        const sc_stereo_stats c = pair.stats;
+        double glsl_ms = 0;
+        if (d.transparency == SC_STEREO_TRANSPARENCY_RAYCAST) {
+            sc_stereo_pair_free(&pair);
+            d.gpu_raycast = true;
+            st = sc_stereo_run(&s->camera, &d, fn, user, &pair, err);
+            if (st != SC_OK)
+                break;
+            glsl_ms = pair.stats.raycast_ms / 2;
+        }
+        fprintf(t[3], "| %s | %s | %zu | %.2f | %.4f | %.1f | %.1f | %.1f |\n", s->name,
+                transparency_names[m], c.fragments, p, q, c.raycast_ms / 2, glsl_ms,
+                c.raycast_steps > 0 ? (double)c.raycast_steps / (2.0 * (double)n) : 0.0);
         sc_bench_emit(out, log, "%s, %s: PSNR %.2f dB, SSIM %.4f\n", s->name, transparency_names[m], p, q);
         sc_stereo_pair_free(&pair);
     }
@@ -254,14 +293,16 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
     if (st == SC_OK)
         st = cad_scene(&scenes[0], d, w, h, note, err);
     if (st == SC_OK)
-        st = sc_stress_hairball(&scenes[1].stress, tubes, 0.5f, 1, w, h, err);
+        st = sc_stress_hairball(&scenes[1].stress, tubes, 1.0f, 1, w, h, err);
     if (st == SC_OK)
         st = sc_stress_gallery(&scenes[2].stress, 8, 0.5f, w, h, err);
+    if (st == SC_OK)
+        st = furnish_gallery(&scenes[2].stress, err);
     for (int k = 1; st == SC_OK && k < 3; ++k) {
         scenes[k].camera = scenes[k].stress.camera;
         scenes[k].stress_renderer =
             (sc_stereo_stress_renderer){gpu, &scenes[k].stress, {.background = SC_FRAME_BACKGROUND}};
-        snprintf(scenes[k].name, sizeof scenes[k].name, "%s", k == 1 ? "hairball" : "gallery");
+        snprintf(scenes[k].name, sizeof scenes[k].name, "%s", k == 1 ? "hairball (opaque)" : "gallery");
     }
     char *rows[3][4] = {{0}};
     size_t lens[3][4] = {{0}};
@@ -299,9 +340,12 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
             sc_bench_emit(out, log, "%s", rows[k][2]);
         sc_bench_emit(
             out, log,
-            "\nFig. 6.7 — transparent fragments (irregular grid, pyramid fill; C ray caster, ms per eye; "
-            "steps: min-max quadtree traversal steps per pixel)\n\n| scene | method | A-buffer fragments | "
-            "PSNR dB | SSIM | ray cast ms/eye | steps/pixel |\n|---|---|---|---|---|---|---|\n");
+            "\nFig. 6.7 — transparent fragments (irregular grid, pyramid fill; ray casting ms per eye, C and "
+            "GLSL "
+            "with upload and read-back; steps: min-max quadtree traversal steps per pixel, C)\n\n| scene | "
+            "method | "
+            "A-buffer fragments | PSNR dB | SSIM | ray cast C ms/eye | ray cast GLSL ms/eye | steps/pixel |\n"
+            "|---|---|---|---|---|---|---|---|\n");
         for (int k = 0; k < 3; ++k)
             sc_bench_emit(out, log, "%s", rows[k][3]);
     }

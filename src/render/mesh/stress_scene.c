@@ -204,6 +204,25 @@ sc_status sc_stress_gallery(sc_stress_scene *s, int rows, float alpha, int width
     return SC_OK;
 }
 
+sc_status sc_stress_scene_add_box(sc_stress_scene *s, sc_vec3 lo, sc_vec3 hi, sc_constant_material m,
+                                  sc_error *err)
+{
+    sc_status st = add_object(s, 24, 12, m, err);
+    if (st != SC_OK)
+        return st;
+    const float x0 = (float)lo.x, y0 = (float)lo.y, z0 = (float)lo.z, x1 = (float)hi.x, y1 = (float)hi.y,
+                z1 = (float)hi.z;
+    /* counter-clockwise seen from outside */
+    const float faces[6][12] = {
+        {x0, y0, z1, x1, y0, z1, x1, y1, z1, x0, y1, z1}, {x1, y0, z0, x0, y0, z0, x0, y1, z0, x1, y1, z0},
+        {x0, y0, z0, x0, y0, z1, x0, y1, z1, x0, y1, z0}, {x1, y0, z1, x1, y0, z0, x1, y1, z0, x1, y1, z1},
+        {x0, y1, z1, x1, y1, z1, x1, y1, z0, x0, y1, z0}, {x0, y0, z0, x1, y0, z0, x1, y0, z1, x0, y0, z1},
+    };
+    for (size_t q = 0; q < 6; ++q)
+        put_quad(&s->objects[s->count - 1].mesh, q, faces[q]);
+    return SC_OK;
+}
+
 void sc_stress_scene_detach(sc_stress_scene *s)
 {
     for (size_t i = 0; s->renderers && i < s->count; ++i)

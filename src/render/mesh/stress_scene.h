@@ -43,6 +43,10 @@ sc_status sc_stress_hairball(sc_stress_scene *s, int tubes, float alpha, unsigne
 /* A 4 x 3 x 8 room seen from one end, with `rows` in [1, 64] rows of 3 x 2 windows across it. */
 sc_status sc_stress_gallery(sc_stress_scene *s, int rows, float alpha, int width, int height, sc_error *err);
 void sc_stress_scene_free(sc_stress_scene *s);
+/* Appends an axis-aligned box [lo, hi] of material m as one more object (furniture for a scene:
+ * bench warp's opaque occluders). */
+sc_status sc_stress_scene_add_box(sc_stress_scene *s, sc_vec3 lo, sc_vec3 hi, sc_constant_material m,
+                                  sc_error *err);
 
 /* Creates a mesh renderer per object (compiled for frame's A-buffer strategy), adds them to the
  * frame in order and sets the scene's camera. Renderers of an earlier attach are destroyed first

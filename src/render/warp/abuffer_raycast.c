@@ -61,16 +61,20 @@ static void clip_axis(float p, float d, float lo, float hi, float *s0, float *s1
     *s0 = fmaxf(*s0, a), *s1 = fminf(*s1, b);
 }
 
-void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *t, const float inv[16], int x,
-                              int y, float w_end, const float back[3], uint8_t out[3],
+float sc_minmax_tree_front(const sc_minmax_tree *t)
+{
+    float front = -SC_MINMAX_EMPTY_LO;
+    for (size_t i = t->offset[SC_WARP_TILE_LEVEL]; i < t->count; ++i)
+        front = fmaxf(front, t->range[2 * i + 1]);
+    return front;
+}
+
+void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *t, const float inv[16],
+                              float front, int x, int y, float w_end, const float back[3], uint8_t out[3],
                               sc_raycast_stats *stats)
 {
     enum { TOP = SC_WARP_TILE_LEVEL };
     sc_warp_blend b = {.transmittance = 1.0f};
-    /* The front of all fragments: the largest hi of the top level. */
-    float front = -SC_MINMAX_EMPTY_LO;
-    for (size_t i = t->offset[TOP]; i < t->count; ++i)
-        front = fmaxf(front, t->range[2 * i + 1]);
     const float we = fmaxf(w_end, 0.0f);
     if (front > we) {
         float p0[3], p1[3];
@@ -149,13 +153,14 @@ void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *
 void sc_abuffer_raycast(const sc_warp_fragments *f, const sc_minmax_tree *t, const float inv[16],
                         sc_warp_target *dst, sc_raycast_stats *stats)
 {
+    const float front = sc_minmax_tree_front(t);
     for (int y = 0; y < dst->height; ++y)
         for (int x = 0; x < dst->width; ++x) {
             const size_t p = (size_t)y * (size_t)dst->width + (size_t)x;
             uint8_t *px = dst->rgba + 4 * p;
             const float back[3] = {sc_warp_srgb_decode(px[0]), sc_warp_srgb_decode(px[1]),
                                    sc_warp_srgb_decode(px[2])};
-            sc_abuffer_raycast_pixel(f, t, inv, x, y, dst->w[p], back, px, stats);
+            sc_abuffer_raycast_pixel(f, t, inv, front, x, y, dst->w[p], back, px, stats);
             px[3] = 255;
         }
 }

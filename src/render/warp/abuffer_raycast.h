@@ -27,10 +27,12 @@ typedef struct sc_raycast_stats {
 /* The inverse of the warp matrix M (stereo_camera.h) as floats, mapping (px', py', 1, w') of the
  * target to the source's homogeneous (px, py, 1, w). -1 when M is singular. */
 int sc_raycast_inverse(const double M[16], float inv[16]);
+/* Where every ray starts: the largest w of all boxes (the top level's largest hi). */
+float sc_minmax_tree_front(const sc_minmax_tree *t);
 /* Blends the fragments along pixel (x, y)'s ray over the opaque colour back (linear) into
- * out (sRGB). w_end: the target's warped opaque w (<= 0: none). */
-void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *t, const float inv[16], int x,
-                              int y, float w_end, const float back[3], uint8_t out[3],
+ * out (sRGB). w_end: the target's warped opaque w (<= 0: none); front: sc_minmax_tree_front. */
+void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *t, const float inv[16],
+                              float front, int x, int y, float w_end, const float back[3], uint8_t out[3],
                               sc_raycast_stats *stats);
 /* Every pixel of dst: its rgba holds the warped, hole-filled opaque layer, its w the warped
  * opaque depth (-1 = hole); the fragments are blended over it in place. stats may be NULL. */

@@ -2,7 +2,7 @@
 
 #include "core/clock.h"
 #include "core/error.h"
-#include "render/warp/abuffer_raycast.h"
+#include "render/warp/raycast_gpu.h"
 #include "render/warp/stereo_camera.h"
 #include "render/warp/warp_view.h"
 
@@ -50,9 +50,14 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
     const bool raycast = desc->transparency == SC_STEREO_TRANSPARENCY_RAYCAST;
     double t0 = sc_clock_now();
     sc_minmax_tree tree = {0};
+    sc_raycast_gpu rgpu = {0};
     if (raycast) {
         sc_warp_fragments_opaque_layer(frags, depth, rgba);
-        if (sc_minmax_tree_build(frags, &tree))
+        if (desc->gpu_raycast) {
+            const sc_status s0 = sc_raycast_gpu_create(&rgpu, frags, err);
+            if (s0 != SC_OK)
+                return s0;
+        } else if (sc_minmax_tree_build(frags, &tree))
             return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for the min-max quadtree");
     } else if (desc->transparency == SC_STEREO_TRANSPARENCY_NEAREST_DEPTH) {
         sc_warp_fragments_nearest_depth(frags, depth);
@@ -77,7 +82,7 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
         .irregular = desc->grid == SC_STEREO_GRID_IRREGULAR,
         .fill = fills[desc->fill],
         .options = {.rubber_sheets = desc->fill == SC_STEREO_FILL_RUBBER_SHEETS},
-        .abuffer_silhouettes = raycast};
+        .fragment_first = raycast ? frags->first : NULL};
     sc_warp_prepared prep;
     sc_warp_quadtree_gpu gpu = {0};
     sc_status st = desc->gpu_quadtree ? sc_warp_quadtree_gpu_create(&gpu, w, h, err) : SC_OK;
@@ -86,7 +91,7 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
         st = sc_warp_prepare(rgba, depth, w, h, &setup, desc->gpu_quadtree ? &gpu : NULL, &prep, err);
     sc_warp_quadtree_gpu_destroy(&gpu);
     if (st != SC_OK)
-        return sc_minmax_tree_free(&tree), st;
+        return sc_minmax_tree_free(&tree), sc_raycast_gpu_destroy(&rgpu), st;
     stats->preprocess_ms += 1e3 * (sc_clock_now() - t0) + layer_ms;
     stats->quadtree_ms += prep.quadtree_ms;
     stats->cells = prep.grid.count;
@@ -106,17 +111,20 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
         float inv[16];
         if (st == SC_OK && raycast && sc_raycast_inverse(M[i], inv))
             st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "stereo: the warp matrix is singular");
-        if (st == SC_OK && raycast) {
+        if (st == SC_OK && raycast && desc->gpu_raycast)
+            st = sc_raycast_gpu_run(&rgpu, inv, &t, err);
+        else if (st == SC_OK && raycast) {
             sc_raycast_stats rs = {0};
             sc_abuffer_raycast(frags, &tree, inv, &t, &rs);
             stats->raycast_steps += rs.steps;
-            stats->raycast_ms += 1e3 * (sc_clock_now() - t2);
         }
+        stats->raycast_ms += raycast ? 1e3 * (sc_clock_now() - t2) : 0;
         stats->holes += holes > 0 ? holes : 0, stats->triangles += tris;
     }
     free(t.w);
     sc_warp_prepared_free(&prep);
     sc_minmax_tree_free(&tree);
+    sc_raycast_gpu_destroy(&rgpu);
     return st;
 }
 

@@ -9,14 +9,17 @@
 /* Anti-aliased silhouette pixels are blends of the object and what lies behind, composited from
  * the A-buffer, while the G-buffer holds background there: warped at the background's
  * disparity they would leave a ghost outline of every object. So a background pixel next to
- * (4-neighbours) a surface takes the nearest neighbour's w and moves with the object. */
-static void dilate_silhouettes(const float *depth, int width, int height, float *w)
+ * (4-neighbours) a surface takes the nearest neighbour's w and moves with the object — unless
+ * its fragments are ray cast (then its opaque layer is the background); FXAA-blended edges of
+ * frames without an A-buffer still need it. */
+static void dilate_silhouettes(const float *depth, int width, int height, const uint32_t *fragment_first,
+                               float *w)
 {
     static const int dx[4] = {-1, 1, 0, 0}, dy[4] = {0, 0, -1, 1};
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
             const size_t i = (size_t)y * (size_t)width + (size_t)x;
-            if (depth[i] > 0)
+            if (depth[i] > 0 || (fragment_first && fragment_first[i] < fragment_first[i + 1]))
                 continue;
             float best = 0;
             for (int k = 0; k < 4; ++k) {
@@ -42,8 +45,7 @@ sc_status sc_warp_prepare(const uint8_t *rgba, const float *depth, int width, in
                sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a %dx%d warp", width, height);
     for (size_t i = 0; i < n; ++i)
         out->w[i] = depth[i] > 0 ? 1.0f / depth[i] : 0.0f;
-    if (!setup->abuffer_silhouettes)
-        dilate_silhouettes(depth, width, height, out->w);
+    dilate_silhouettes(depth, width, height, setup->fragment_first, out->w);
     const double t0 = sc_clock_now();
     if (gpu) {
         sc_status st = sc_warp_quadtree_gpu_build(gpu, out->w, &setup->params, setup->reduction, err);

@@ -15,7 +15,9 @@ typedef struct sc_warp_setup {
     bool irregular;        /* 2:1 merges (§6.5.1.3; with the partial cross-kernel tree) */
     sc_hole_fill fill;
     sc_warp_options options;
-    bool abuffer_silhouettes; /* silhouettes are ray cast from the A-buffer: no dilation of them */
+    /* ray casting: the A-buffer's per-pixel fragment offsets (sc_warp_fragments.first); a pixel
+     * with fragments has its silhouette ray cast and is not dilated. NULL: dilate every one. */
+    const uint32_t *fragment_first;
 } sc_warp_setup;
 
 typedef struct sc_warp_prepared {
