@@ -359,8 +359,9 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
     sc_gpu_context_destroy(gpu);
     fclose(log);
     if (st == SC_OK && d->output.append)
-        st = sc_bench_append(d->output.append, "bench warp (thesis Tables 6.1, 6.2)", buf, d->output.argc,
-                             d->output.argv, err);
+        st = sc_bench_append(d->output.append,
+                             "bench warp (thesis Tables 6.1, 6.2, Fig. 6.7: A-buffer ray casting)", buf,
+                             d->output.argc, d->output.argv, err);
     free(buf);
     return st;
 }
