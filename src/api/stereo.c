@@ -17,16 +17,11 @@ sc_status sc_stereo_render_public(void *user, const sc_camera *camera, uint8_t *
     sc_renderer_desc d = *p->desc;
     d.width = camera->width, d.height = camera->height;
     const sc_frame *frame = NULL;
-    const size_t n = (size_t)camera->width * (size_t)camera->height;
     sc_status st = sc_renderer_configure(p->renderer, &d, err);
     if (st == SC_OK)
         st = sc_renderer_render(p->renderer, p->scene, camera, &frame, err);
     if (st == SC_OK)
-        st = sc_frame_read_rgba8(frame, rgba, 4 * n, err);
-    if (st == SC_OK && depth)
-        st = sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, n, err);
-    if (st == SC_OK && frags)
-        st = sc_warp_fragments_read(frame, frags, err);
+        st = sc_stereo_read_frame(frame, rgba, depth, frags, err);
     return st;
 }
 

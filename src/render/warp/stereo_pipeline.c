@@ -10,6 +10,20 @@
 #include <stdlib.h>
 #include <string.h>
 
+sc_status sc_stereo_read_frame(const sc_frame *frame, uint8_t *rgba, float *depth, sc_warp_fragments *frags,
+                               sc_error *err)
+{
+    int w = 0, h = 0;
+    sc_frame_size(frame, &w, &h);
+    const size_t n = (size_t)w * (size_t)h;
+    sc_status st = sc_frame_read_rgba8(frame, rgba, 4 * n, err);
+    if (st == SC_OK && depth)
+        st = sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, n, err);
+    if (st == SC_OK && frags)
+        st = sc_warp_fragments_read(frame, frags, err);
+    return st;
+}
+
 /* Renders a view (wider, then cropped: stereo_camera.h) into rgba and, when depth is not NULL,
  * its eye depth, when frags is not NULL its A-buffer; all view.camera.width x height. */
 static sc_status render_view(sc_stereo_render_fn render, void *user, const sc_stereo_view *view,

@@ -16,6 +16,11 @@
 typedef sc_status (*sc_stereo_render_fn)(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
                                          sc_warp_fragments *frags, sc_error *err);
 
+/* What a render callback returns, read from the rendered frame: its image, depth (may be NULL)
+ * and A-buffer (frags, may be NULL). */
+sc_status sc_stereo_read_frame(const sc_frame *frame, uint8_t *rgba, float *depth, sc_warp_fragments *frags,
+                               sc_error *err);
+
 /* The public renderer as the callback's user: each camera renders with desc resized to it. */
 typedef struct sc_stereo_public_renderer {
     sc_renderer *renderer;

@@ -5,7 +5,6 @@ sc_status sc_stereo_render_stress(void *user, const sc_camera *camera, uint8_t *
 {
     sc_stereo_stress_renderer *s = user;
     sc_frame *frame = NULL;
-    const size_t n = (size_t)camera->width * (size_t)camera->height;
     sc_frame_desc d = s->frame;
     d.width = camera->width, d.height = camera->height;
     sc_status st = sc_frame_create(s->gpu, &d, &frame, err);
@@ -16,11 +15,7 @@ sc_status sc_stereo_render_stress(void *user, const sc_camera *camera, uint8_t *
         st = sc_frame_render(frame, err);
     }
     if (st == SC_OK)
-        st = sc_frame_read_rgba8(frame, rgba, 4 * n, err);
-    if (st == SC_OK && depth)
-        st = sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, n, err);
-    if (st == SC_OK && frags)
-        st = sc_warp_fragments_read(frame, frags, err);
+        st = sc_stereo_read_frame(frame, rgba, depth, frags, err);
     sc_stress_scene_detach(s->scene);
     sc_frame_destroy(frame);
     return st;
