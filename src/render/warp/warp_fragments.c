@@ -113,7 +113,8 @@ static sc_status shade_opaque(const sc_frame *frame, sc_warp_fragments *f, sc_er
 static void add_pixel(const sc_frame *frame, sc_abuffer_record *recs, size_t n, int x, int y,
                       sc_warp_fragments *out)
 {
-    qsort(recs, n, sizeof *recs, by_depth);
+    if (n > 1)
+        qsort(recs, n, sizeof *recs, by_depth);
     sc_warp_fragment *g = NULL; /* the current surface group */
     float group_depth = 0;
     for (size_t i = 0; i < n; ++i) {
