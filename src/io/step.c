@@ -53,6 +53,52 @@ static double estimate_size(step_reader *r)
     return sqrt(d);
 }
 
+static int by_value(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The median distance between the two vertices of an EDGE_CURVE (0 when there is none above
+ * rounding level of size). A tolerance of 1e-6 of the model size is meant to lie far below the
+ * features; where the box is dominated by far construction geometry (trj5_k1-ct-203.stp: a
+ * 2e6 mm plane beside a part of 2.54 mm edges, a tolerance of 2.8 mm that took those edges for
+ * degenerate ones) 1e-3 of the median edge caps it. The median, not the shortest: exports carry
+ * sliver edges far below their tolerance. */
+static double median_edge(step_reader *r, double size)
+{
+    step_file *f = r->f;
+    sc_error *keep = f->err;
+    f->err = NULL;
+    double *len = NULL, med = 0;
+    size_t n = 0, cap = 0;
+    for (int i = 0; i < f->n_ent; ++i) {
+        int l, v0, v1, p0, p1;
+        double a[3], b[3];
+        if (!step_has(r, i, STEP_T_EDGE_CURVE) || (l = step_params_of(r, i, STEP_T_EDGE_CURVE)) < 0 ||
+            step_ref(f, i, l, 1, 0, &v0) || step_ref(f, i, l, 2, 0, &v1) ||
+            !step_has(r, v0, STEP_T_VERTEX_POINT) || !step_has(r, v1, STEP_T_VERTEX_POINT) ||
+            step_ref(f, v0, step_params_of(r, v0, STEP_T_VERTEX_POINT), 1, 0, &p0) ||
+            step_ref(f, v1, step_params_of(r, v1, STEP_T_VERTEX_POINT), 1, 0, &p1) || step_point(r, p0, a) ||
+            step_point(r, p1, b))
+            continue;
+        double d = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                        (a[2] - b[2]) * (a[2] - b[2]));
+        if (!(d > 1e-9 * size))
+            continue;
+        if (sc_grow((void **)&len, &cap, n + 1, sizeof *len))
+            break; /* out of memory: no cap */
+        len[n++] = d;
+    }
+    f->err = keep;
+    if (n > 0) {
+        qsort(len, n, sizeof *len, by_value);
+        med = len[n / 2];
+    }
+    free(len);
+    return med;
+}
+
 static void apply_colour(import *im, int idx, sc_face *face)
 {
     if (!face->has_color && im->rgb && idx >= 0 && im->rgb[idx][3] > 0) {
@@ -301,6 +347,11 @@ sc_status sc_step_read(const char *path, const sc_step_options *opt, sc_model *o
     step_units(&r, &out->unit_mm);
     double size = estimate_size(&r);
     r.tol = opt && opt->trim_tolerance > 0 ? opt->trim_tolerance : 1e-6 * (size > 0 ? size : 1.0);
+    if (!(opt && opt->trim_tolerance > 0)) {
+        double e = median_edge(&r, size);
+        if (e > 0 && 1e-3 * e < r.tol)
+            r.tol = 1e-3 * e;
+    }
     stats.tolerance = r.tol;
 import im = {.r = & r, .opt = opt, .stats = & stats, .out = out };
     im.done = sc_calloc((size_t)(f.n_ent ? f.n_ent : 1), sizeof *im.done);
