@@ -11,12 +11,14 @@
  * reader reaches, and the test prints the measured share beside the target. Each file is
  * imported in a child process with a CPU-time limit, so a file whose import is slow cannot push
  * the suite past its time budget; it counts as a mismatch. */
+#include "support/face_area.h"
 #include "support/test_util.h"
 
 #include "io/step.h"
 #include "model/model.h"
 #include "splinecast/sc_model.h"
 
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,13 +33,59 @@ enum { FILE_CPU_SECONDS = 3 };
 typedef struct result {
     int ok;
     int faces, skipped;
-    int line_named; /* a failure names the file and a line */
+    double area;      /* sum of the faces' trimmed areas (face_area.h), square millimetres */
+    int empty_faces;  /* faces whose trimmed region has no area on the grids */
+    int empty_entity; /* the first one's #id */
+    int line_named;   /* a failure names the file and a line */
     char why[600];
     int occt; /* OCCT's face count, -1: OCCT failed, -2: not run */
+    double occt_area;
 } result;
 
+/* The area check: cells per direction of the first grid, and of the finer one a face gets when
+ * the first sees nothing inside (thin faces). */
+#define AREA_TOLERANCE 0.02 /* relative, on a file's total area */
+enum { AREA_GRID = 24, AREA_GRID_FINE = 160, AREA_CPU_SECONDS = 20 };
+
+/* Every face's trimmed area (a face renders only where its trimmed domain has area), summed in
+ * square millimetres; faces with none are counted. Runs in the child after the import, with
+ * its own CPU budget. */
+static void face_areas(const sc_model *m, result *out)
+{
+    struct rlimit lim;
+    getrlimit(RLIMIT_CPU, &lim);
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    lim.rlim_cur = (rlim_t)ru.ru_utime.tv_sec + (rlim_t)ru.ru_stime.tv_sec + AREA_CPU_SECONDS;
+    setrlimit(RLIMIT_CPU, &lim);
+    out->area = 0;
+    const double mm2 = m->unit_mm * m->unit_mm;
+    for (int i = 0; i < m->n_faces; ++i) {
+        int in = 0;
+        double a = sc_test_face_area(&m->faces[i], AREA_GRID, &in);
+        if (in == 0)
+            a = sc_test_face_area(&m->faces[i], AREA_GRID_FINE, &in);
+        if (in == 0 && out->empty_faces++ == 0)
+            out->empty_entity = m->faces[i].entity;
+        out->area += a > 0 ? a * mm2 : 0;
+    }
+}
+
 /* Imports path in a child limited to FILE_CPU_SECONDS of CPU time; the child sends its result
- * through a pipe. Returns 0 when the child ran out of time (or died). */
+ * through a pipe, then once more with the face areas (area stays -1 when that second record
+ * does not arrive). Returns 0 when the import ran out of time (or the child died). */
+static int read_record(int fd, result *r)
+{
+    size_t have = 0;
+    while (have < sizeof *r) {
+        ssize_t k = read(fd, (char *)r + have, sizeof *r - have);
+        if (k <= 0)
+            break;
+        have += (size_t)k;
+    }
+    return have == sizeof *r;
+}
+
 static int import_limited(const char *path, result *r)
 {
     int fd[2];
@@ -46,7 +94,7 @@ static int import_limited(const char *path, result *r)
     pid_t pid = fork();
     if (pid == 0) {
         close(fd[0]);
-        struct rlimit lim = {FILE_CPU_SECONDS, FILE_CPU_SECONDS + 1};
+        struct rlimit lim = {FILE_CPU_SECONDS, FILE_CPU_SECONDS + 1 + AREA_CPU_SECONDS};
         setrlimit(RLIMIT_CPU, &lim);
         result out = *r;
         sc_model m;
@@ -56,6 +104,9 @@ static int import_limited(const char *path, result *r)
             out.ok = 1, out.faces = m.n_faces, out.skipped = stats.skipped_faces;
             if (stats.skipped_faces)
                 sc_error_format(&stats.first_skip, out.why, sizeof out.why);
+            if (write(fd[1], &out, sizeof out) != (ssize_t)sizeof out)
+                _exit(1);
+            face_areas(&m, &out);
             sc_model_free(&m);
         } else {
             sc_error_format(&err, out.why, sizeof out.why);
@@ -69,18 +120,14 @@ static int import_limited(const char *path, result *r)
         close(fd[0]);
         return 0;
     }
-    result got;
-    size_t have = 0;
-    while (have < sizeof got) {
-        ssize_t k = read(fd[0], (char *)&got + have, sizeof got - have);
-        if (k <= 0)
-            break;
-        have += (size_t)k;
-    }
+    result got, more;
+    int ok = read_record(fd[0], &got);
+    if (ok && got.ok && read_record(fd[0], &more))
+        got = more;
     close(fd[0]);
     int status = 0;
     waitpid(pid, &status, 0);
-    if (have != sizeof got)
+    if (!ok)
         return 0;
     *r = got;
     return 1;
@@ -117,9 +164,17 @@ static int occt_finish(FILE *p, char **paths, int n, result *res)
         if (!tab)
             continue; /* OCCT's own messages */
         *tab = '\0';
-        for (int i = 0; i < n; ++i)
-            if (strcmp(paths[i], line) == 0)
-                res[i].occt = strncmp(tab + 1, "FAIL", 4) == 0 ? -1 : atoi(tab + 1);
+        for (int i = 0; i < n; ++i) {
+            if (strcmp(paths[i], line) != 0)
+                continue;
+            if (strncmp(tab + 1, "FAIL", 4) == 0) {
+                res[i].occt = -1;
+            } else {
+                char *end;
+                res[i].occt = (int)strtol(tab + 1, &end, 10);
+                res[i].occt_area = *end == '\t' ? strtod(end + 1, NULL) : NAN;
+            }
+        }
     }
     return pclose(p) == 0;
 }
@@ -135,7 +190,7 @@ static void test_corpus_step(void **state)
     FILE *occt = occt_start(paths, n);
     int imported = 0, failed = 0, unnamed = 0, slow = 0;
     for (int i = 0; i < n; ++i) {
-        res[i].occt = -2;
+        res[i].occt = -2, res[i].area = -1;
         if (!import_limited(paths[i], &res[i])) {
             slow++;
             snprintf(res[i].why, sizeof res[i].why, "over %d s of CPU time", FILE_CPU_SECONDS);
@@ -174,6 +229,33 @@ static void test_corpus_step(void **state)
         print_message("face counts equal to OCCT's on %d of the %d files OCCT reads (%.1f %%; target 95 %%, "
                       "floor %.0f %%)\n",
                       equal, read, read ? 100.0 * equal / read : 0.0, 100.0 * FACE_COUNT_FLOOR);
+        /* Every face of the matched files renders: its trimmed domain has area, and the file's
+         * total area is OCCT's. */
+        int measured = 0, area_ok = 0, empty_files = 0, empty_faces = 0;
+        for (int i = 0; i < n; ++i) {
+            if (res[i].occt < 0 || !res[i].ok || res[i].faces != res[i].occt)
+                continue;
+            if (res[i].area < 0 || !(res[i].occt_area >= 0)) {
+                print_message("AREA %s: not measured (over %d s of CPU or no OCCT area)\n", paths[i],
+                              AREA_CPU_SECONDS);
+                continue;
+            }
+            measured++;
+            if (res[i].empty_faces) {
+                empty_files++, empty_faces += res[i].empty_faces;
+                print_message("EMPTY %s: %d faces without trimmed area, the first #%d\n", paths[i],
+                              res[i].empty_faces, res[i].empty_entity);
+            }
+            double rel = fabs(res[i].area - res[i].occt_area) / fmax(res[i].occt_area, 1e-300);
+            if (rel <= AREA_TOLERANCE)
+                area_ok++;
+            else
+                print_message("AREA %s: ours %.6g mm^2, OCCT %.6g (%+.1f %%)\n", paths[i], res[i].area,
+                              res[i].occt_area, 100.0 * (res[i].area - res[i].occt_area) / res[i].occt_area);
+        }
+        print_message("areas of the %d matched files measured: %d within %.0f %% of OCCT's; %d files with %d "
+                      "faces without trimmed area\n",
+                      measured, area_ok, 100.0 * AREA_TOLERANCE, empty_files, empty_faces);
         assert_true(read > 0);
         assert_true(equal >= FACE_COUNT_FLOOR * read);
     }

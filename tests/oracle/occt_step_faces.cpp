@@ -1,6 +1,7 @@
 // Test oracle (tests only, never linked into the library): face counts of STEP files as Open
 // CASCADE's STEPControl_Reader reads them. One process for all files, so the corpus test pays
-// OCCT's start-up once. Output: one line per file, "<path>\t<faces>" or "<path>\tFAIL".
+// OCCT's start-up once. Output: one line per file, "<path>\t<faces>\t<area>" or "<path>\tFAIL";
+// area: the sum of the faces' areas (BRepGProp::SurfaceProperties, square millimetres).
 // With --faces FILE it prints one line per face of FILE, in TopExp_Explorer order:
 // "<index>\t<surface type>\t<wires>\t<area>" (GeomAbs_SurfaceType number; area by
 // BRepGProp::SurfaceProperties, in the file's unit as OCCT scales it, i.e. square millimetres).
@@ -28,17 +29,27 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-static long count_faces(const char *path)
+static double face_area(const TopoDS_Shape &face)
+{
+    GProp_GProps props;
+    BRepGProp::SurfaceProperties(face, props);
+    return props.Mass();
+}
+
+static long count_faces(const char *path, double *area)
 {
     long faces = -1;
+    *area = 0;
     try {
         STEPControl_Reader reader;
         if (reader.ReadFile(path) == IFSelect_RetDone) {
             reader.TransferRoots();
             TopoDS_Shape shape = reader.OneShape();
             faces = 0;
-            for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next())
+            for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) {
                 ++faces;
+                *area += face_area(ex.Current());
+            }
         }
     } catch (const Standard_Failure &) {
         faces = -1;
@@ -57,12 +68,10 @@ static int print_faces(const char *path)
         long i = 0;
         for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next(), ++i) {
             const TopoDS_Face &face = TopoDS::Face(ex.Current());
-            GProp_GProps props;
-            BRepGProp::SurfaceProperties(face, props);
             long wires = 0;
             for (TopExp_Explorer w(face, TopAbs_WIRE); w.More(); w.Next())
                 ++wires;
-            std::printf("%ld\t%d\t%ld\t%.9g\n", i, (int)BRepAdaptor_Surface(face).GetType(), wires, props.Mass());
+            std::printf("%ld\t%d\t%ld\t%.9g\n", i, (int)BRepAdaptor_Surface(face).GetType(), wires, face_area(face));
         }
         return 0;
     } catch (const Standard_Failure &) {
@@ -96,19 +105,27 @@ int main(int argc, char **argv)
     for (int i = 1; i < argc; ++i) {
         int fd[2];
         long faces = -1;
+        double area = 0;
         if (pipe(fd) == 0) {
             std::fflush(stdout);
             pid_t pid = fork();
             if (pid == 0) {
                 close(fd[0]);
-                long n = count_faces(argv[i]);
-                ssize_t w = write(fd[1], &n, sizeof n);
-                _exit(w == (ssize_t)sizeof n ? 0 : 1);
+                struct {
+                    long n;
+                    double area;
+                } res;
+                res.n = count_faces(argv[i], &res.area);
+                ssize_t w = write(fd[1], &res, sizeof res);
+                _exit(w == (ssize_t)sizeof res ? 0 : 1);
             }
             close(fd[1]);
-            long n;
-            if (pid > 0 && read(fd[0], &n, sizeof n) == (ssize_t)sizeof n)
-                faces = n;
+            struct {
+                long n;
+                double area;
+            } res;
+            if (pid > 0 && read(fd[0], &res, sizeof res) == (ssize_t)sizeof res)
+                faces = res.n, area = res.area;
             close(fd[0]);
             if (pid > 0)
                 waitpid(pid, nullptr, 0);
@@ -116,7 +133,7 @@ int main(int argc, char **argv)
         if (faces < 0)
             std::printf("%s\tFAIL\n", argv[i]);
         else
-            std::printf("%s\t%ld\n", argv[i], faces);
+            std::printf("%s\t%ld\t%.9g\n", argv[i], faces, area);
         std::fflush(stdout);
     }
     return 0;
