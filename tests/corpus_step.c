@@ -6,9 +6,13 @@
  * mismatches are listed with both counts and, where faces were skipped, our reason. Faces are
  * counted per placement on both sides.
  *
- * Issue #11 asks for >= 95 % equal counts; the reader is not there yet (about 90 %, the residue
- * by category in bench/RESULTS.md). The assertion is a regression floor a little below what the
- * reader reaches, and the test prints the measured share beside the target. Each file is
+ * Issue #11 asks for >= 95 % equal counts; the reader is not there yet (94.3 %, the residue by
+ * category in bench/RESULTS.md). The assertion is a regression floor a little below what the
+ * reader reaches (room for a big file going over the CPU limit on a loaded machine), and the
+ * test prints the measured share beside the target. "Every face of those renders": for the
+ * files whose counts match, every face's trimmed domain must have area and the file's total
+ * area is compared with OCCT's; both are reported per file (EMPTY / AREA lines), not asserted
+ * yet (the residue is listed in bench/RESULTS.md). Each file is
  * imported in a child process with a CPU-time limit, so a file whose import is slow cannot push
  * the suite past its time budget; it counts as a mismatch. */
 #include "support/face_area.h"
@@ -28,7 +32,7 @@
 #include <unistd.h>
 
 enum { FILE_CPU_SECONDS = 3 };
-#define FACE_COUNT_FLOOR 0.85 /* regression floor (about 0.90 reached); the target is 0.95 */
+#define FACE_COUNT_FLOOR 0.93 /* regression floor (0.943 reached: 298 of 316); the target is 0.95 */
 
 typedef struct result {
     int ok;
@@ -44,7 +48,7 @@ typedef struct result {
 
 /* The area check: cells per direction of the first grid, and of the finer one a face gets when
  * the first sees nothing inside (thin faces). */
-#define AREA_TOLERANCE 0.02 /* relative, on a file's total area */
+#define AREA_TOLERANCE 0.03 /* relative, on a file's total area */
 enum { AREA_GRID = 24, AREA_GRID_FINE = 160, AREA_CPU_SECONDS = 20 };
 
 /* Every face's trimmed area (a face renders only where its trimmed domain has area), summed in

@@ -193,6 +193,15 @@ static int bridge_is_degenerate(sc_loop_builder *lb, const double a[2], const do
     return bridge_extent(lb, a, b) <= 10 * lb->tol;
 }
 
+/* Whether the bridge a-b runs along an iso-parameter line (u or v the same at both ends): the
+ * edge an export left out along a surface's natural boundary or a ruling (trj3_s1-al-214.stp:
+ * two arcs of a tube whose straight sides were not written). A straight iso-line is a curve of
+ * the surface, so bridging it keeps the face on its surface whatever the gap. */
+static int bridge_is_iso(const double a[2], const double b[2], double diag)
+{
+    return fabs(a[0] - b[0]) <= 1e-9 * diag || fabs(a[1] - b[1]) <= 1e-9 * diag;
+}
+
 /* Whether the surface's opposite boundaries in direction k meet (a seam), to 100 times the
  * tolerance: exporters write "2 pi" as 6.28318, which leaves a sliver no loop goes around. */
 static int nearly_closed(sc_loop_builder *lb, int k)
@@ -381,8 +390,9 @@ static sc_status finish_loop(sc_loop_builder *lb, sc_curve_list *l, int outer, s
         curve_ends(&l->c[(i + 1) % n], na, nb);
         memcpy(junction[i] + 2, na, sizeof na);
         double gap = dist2(junction[i], na);
-        if (!isfinite(gap) || (gap > SC_LOOP_MAX_GAP_FRACTION * diag && i + 1 != winding_pole &&
-                               !bridge_is_degenerate(lb, junction[i], na))) {
+        if (!isfinite(gap) ||
+            (gap > SC_LOOP_MAX_GAP_FRACTION * diag && i + 1 != winding_pole &&
+             !bridge_is_degenerate(lb, junction[i], na) && !bridge_is_iso(junction[i], na, diag))) {
             sc_status st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
                                         "trim loop not closed: gap %g (model space %g) after curve %d of %d "
                                         "(domain diagonal %g)",

@@ -48,7 +48,9 @@ sc_status sc_loop_pcurve(sc_loop_builder *b, const sc_nurbs_curve *c3, sc_nurbs_
 /* Orients and closes curves[0..n-1] (dim 2, in the surface's domain, consumed: the array's
  * curves are moved out or freed) into a loop of face; a loop crossing the seam of a closed
  * surface also gets its copy one period over (even-odd rule). SC_ERR_INVALID for a gap
- * larger than SC_LOOP_MAX_GAP_FRACTION of the domain diagonal (err says where). */
+ * larger than SC_LOOP_MAX_GAP_FRACTION of the domain diagonal (err says where), unless it runs
+ * along a pole or along an iso-parameter line (u or v equal at both ends: an edge the export
+ * left out along a boundary or ruling of the surface), which is bridged whatever its length. */
 sc_status sc_loop_finish(sc_loop_builder *b, sc_nurbs_curve *curves, int n, int outer, sc_face *face,
                          sc_error *err);
 
