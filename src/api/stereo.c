@@ -11,20 +11,17 @@
 
 /* The renderer resized to the camera (an eye renders wider than the output). */
 sc_status sc_stereo_render_public(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
-                                  sc_error *err)
+                                  sc_warp_fragments *frags, sc_error *err)
 {
     const sc_stereo_public_renderer *p = user;
     sc_renderer_desc d = *p->desc;
     d.width = camera->width, d.height = camera->height;
     const sc_frame *frame = NULL;
-    const size_t n = (size_t)camera->width * (size_t)camera->height;
     sc_status st = sc_renderer_configure(p->renderer, &d, err);
     if (st == SC_OK)
         st = sc_renderer_render(p->renderer, p->scene, camera, &frame, err);
     if (st == SC_OK)
-        st = sc_frame_read_rgba8(frame, rgba, 4 * n, err);
-    if (st == SC_OK && depth)
-        st = sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, n, err);
+        st = sc_stereo_read_frame(frame, rgba, depth, frags, err);
     return st;
 }
 
@@ -98,5 +95,15 @@ sc_status sc_stereo_fill_parse(const char *name, sc_stereo_fill *out, sc_error *
     const sc_status st = parse("fill", name, names, &k, err);
     if (st == SC_OK)
         *out = (sc_stereo_fill)k;
+    return st;
+}
+
+sc_status sc_stereo_transparency_parse(const char *name, sc_stereo_transparency *out, sc_error *err)
+{
+    static const char *const names[] = {"raycast", "opaque-depth", "nearest-depth", NULL};
+    int k = 0;
+    const sc_status st = parse("transparency", name, names, &k, err);
+    if (st == SC_OK)
+        *out = (sc_stereo_transparency)k;
     return st;
 }
