@@ -42,8 +42,8 @@ in sc_surface_vertex vtx;
 @material_uniforms@
 @material_methods@
 
-// Fraction of the pixel covered by the face's kept region.
-float trim_coverage(uint face_offset, vec2 p, mat2 J)
+// Fraction of the pixel covered by the face's kept region; `search` false: the parity alone.
+float trim_coverage(uint face_offset, vec2 p, mat2 J, bool search)
 {
 #if SC_AA_MODE == 2
     // Shader "MSAA" of Table 3.4: k x k classifications over the pixel footprint p + J * offset,
@@ -58,7 +58,7 @@ float trim_coverage(uint face_offset, vec2 p, mat2 J)
 #elif SC_AA_MODE == 1
     // The boundary search reaches as far as a piece can still make the coverage fractional
     // (coverage.glsl, sc_trim_coverage_radius); beyond it the coverage is 0 or 1 anyway.
-    sc_trim_hit hit = SC_TRIM_CLASSIFY(face_offset, p, sc_trim_coverage_radius(J));
+    sc_trim_hit hit = SC_TRIM_CLASSIFY(face_offset, p, search ? sc_trim_coverage_radius(J) : 0.0);
     return sc_trim_coverage(hit.inside, hit.has_boundary, hit.closest, hit.seg_start, hit.seg_end, J,
                             u_coverage_table);
 #else
@@ -77,7 +77,12 @@ void main()
     coverage = sc_silhouette_coverage(vtx.edge, gl_FragCoord.xy, u_coverage_table);
 #endif
 #if SC_TRIMMED
-    coverage *= trim_coverage(sc_trim_face_offset[vtx.face], vtx.uv, J); // independent edges: product
+    // Independent edges: the product. In the silhouette's band (coverage < 1: the fins and the
+    // pixels inside the contour edge) the surface is seen at a grazing angle, where J and with it
+    // the boundary search's radius grow without bound and the search visits most of the face's
+    // curve sets; there the trim edge keeps its parity (issue #13 §2: on corpus hammer.iges at
+    // 128² this search was half of coverage AA's fragment time).
+    coverage *= trim_coverage(sc_trim_face_offset[vtx.face], vtx.uv, J, coverage >= 1.0);
 #endif
     if (coverage <= 0.0)
         discard;
