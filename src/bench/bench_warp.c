@@ -4,15 +4,16 @@
  * render time of one eye, all measured in one run on the same scenes. Cyclops strategy: the centre
  * view warped to both eyes. Scenes: a CAD assembly of corpus IGES parts (bundled samples when
  * ../shared/data is absent), the hairball tube tangle and the glass-window gallery of
- * src/render/mesh/stress_scene.c (their transparency is warped at the opaque depth: §6.6.3 is not
- * implemented). */
+ * src/render/mesh/stress_scene.c — the hairball opaque like the thesis's (Fig. 6.11b: the grid's worst
+ * case is the G-buffer's depth discontinuities), the gallery furnished (furnish_gallery); Fig. 6.7
+ * (transparent fragments: opaque-only warp, warp with the transparent depth, A-buffer ray casting). */
 #include "bench/bench_emit.h"
 #include "core/clock.h"
 #include "core/error.h"
 #include "render/frame.h"
 #include "render/image_metrics.h"
 #include "render/mesh/stress_scene.h"
-#include "render/warp/stereo_pipeline.h"
+#include "render/warp/stereo_stress.h"
 
 #include "splinecast/sc_bench.h"
 #include "splinecast/sc_frame.h"
@@ -25,7 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { N_GRIDS = 4, N_FILLS = 3, MAX_PARTS = 8 };
+enum { N_GRIDS = 4, N_FILLS = 3, N_TRANSPARENCY = 3, MAX_PARTS = 8 };
 
 /* The corpus parts of the CAD scene (those present are used) and the bundled fallback. */
 static const char *const k_corpus_parts[] = {"BIGES.igs",
@@ -50,30 +51,34 @@ typedef struct bench_scene {
     /* stress */
     sc_gpu_context *gpu;
     sc_stress_scene stress;
+    sc_stereo_stress_renderer stress_renderer;
 } bench_scene;
 
-/* A frame of the camera's size per render (the stress scenes draw through the internal frame). */
-static sc_status render_stress(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
-                               sc_error *err)
+/* The gallery room as the thesis's Sponza galleries: opaque mullions between the panes of every
+ * window row and pedestals on the floor between the rows, seen through the glass (they occlude
+ * what is behind them, so the warps uncover background inside the image, not only at its border). */
+static sc_status furnish_gallery(sc_stress_scene *s, sc_error *err)
 {
-    bench_scene *s = user;
-    sc_frame *frame = NULL;
-    const size_t n = (size_t)camera->width * (size_t)camera->height;
-    sc_status st = sc_frame_create(
-        s->gpu,
-        &(sc_frame_desc){.width = camera->width, .height = camera->height, .background = SC_FRAME_BACKGROUND},
-        &frame, err);
-    if (st == SC_OK)
-        st = sc_stress_scene_attach(&s->stress, frame, err);
-    if (st == SC_OK) {
-        sc_frame_set_camera(frame, camera);
-        st = sc_frame_render(frame, err);
+    const sc_constant_material wood = {{0.45f, 0.3f, 0.2f}, 1.0f, 0.7f, 0.0f},
+                               stone = {{0.6f, 0.6f, 0.62f}, 1.0f, 0.9f, 0.0f};
+    enum { ROWS = 8 };
+    sc_status st = SC_OK;
+    for (int r = 0; st == SC_OK && r < ROWS; ++r) {
+        /* the row's z and tilt as sc_stress_gallery places them; the gaps between its 3 windows */
+        const double zc = -1.0 - 6.5 * (r + 1) / (ROWS + 1), tilt = 0.12 * ((r % 3) - 1);
+        for (int g = 0; st == SC_OK && g < 2; ++g) {
+            const double x0 = -0.75 + 1.25 * g, z = zc + tilt * (x0 + 0.075);
+            st = sc_stress_scene_add_box(s, sc_v3(x0, 0.0, z - 0.04), sc_v3(x0 + 0.15, 2.8, z + 0.04), wood,
+                                         err);
+        }
     }
-    if (st == SC_OK)
-        st = sc_frame_read_rgba8(frame, rgba, 4 * n, err);
-    if (st == SC_OK && depth)
-        st = sc_frame_read_channel(frame, SC_CHANNEL_DEPTH, depth, n, err);
-    sc_frame_destroy(frame);
+    static const double pedestals[4][3] = {
+        {-1.2, 0.9, -2.6}, {1.1, 0.6, -3.4}, {-0.3, 1.1, -4.9}, {0.9, 0.8, -6.1}};
+    for (int i = 0; st == SC_OK && i < 4; ++i) {
+        const double *p = pedestals[i];
+        st = sc_stress_scene_add_box(s, sc_v3(p[0] - 0.25, 0.0, p[2] - 0.25),
+                                     sc_v3(p[0] + 0.25, p[1], p[2] + 0.25), stone, err);
+    }
     return st;
 }
 
@@ -162,10 +167,10 @@ static double ssim_pair(const sc_stereo_pair *a, const sc_stereo_pair *b, float 
 
 /* One scene's rows of the three tables. */
 static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, void *user, double sep, FILE *out, FILE *log,
-                         char *rows[3], size_t len[3], sc_error *err)
+                         char *rows[4], size_t len[4], sc_error *err)
 {
-    FILE *t[3];
-    for (int k = 0; k < 3; ++k)
+    FILE *t[4];
+    for (int k = 0; k < 4; ++k)
         t[k] = open_memstream(&rows[k], &len[k]);
     const double dx = s->camera.target.x - s->camera.eye.x, dy = s->camera.target.y - s->camera.eye.y,
                  dz = s->camera.target.z - s->camera.eye.z;
@@ -226,10 +231,38 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, void *user, dou
         sc_bench_emit(out, log, "%s, %s: PSNR %.2f dB, SSIM %.4f\n", s->name, fill_names[f], p, q);
         sc_stereo_pair_free(&pair);
     }
+    static const char *const transparency_names[N_TRANSPARENCY] = {
+        "opaque-only warp (Fig. 6.7c)", "warp with transparent depth (6.7d)", "A-buffer ray casting (6.7e)"};
+    static const sc_stereo_transparency transparencies[N_TRANSPARENCY] = {
+        SC_STEREO_TRANSPARENCY_OPAQUE_DEPTH, SC_STEREO_TRANSPARENCY_NEAREST_DEPTH,
+        SC_STEREO_TRANSPARENCY_RAYCAST};
+    for (int m = 0; st == SC_OK && m < N_TRANSPARENCY; ++m) {
+        sc_stereo_desc d = base;
+        d.warp = SC_STEREO_WARP_CYCLOPS, d.transparency = transparencies[m];
+        st = sc_stereo_run(&s->camera, &d, fn, user, &pair, err);
+        if (st != SC_OK)
+            break;
+        const double p = psnr_pair(&pair, &truth), q = ssim_pair(&pair, &truth, la, lb);
+        const sc_stereo_stats c = pair.stats;
+        double glsl_ms = 0;
+        if (d.transparency == SC_STEREO_TRANSPARENCY_RAYCAST) {
+            sc_stereo_pair_free(&pair);
+            d.gpu_raycast = true;
+            st = sc_stereo_run(&s->camera, &d, fn, user, &pair, err);
+            if (st != SC_OK)
+                break;
+            glsl_ms = pair.stats.raycast_ms / 2;
+        }
+        fprintf(t[3], "| %s | %s | %zu | %.2f | %.4f | %.1f | %.1f | %.1f |\n", s->name,
+                transparency_names[m], c.fragments, p, q, c.raycast_ms / 2, glsl_ms,
+                c.raycast_steps > 0 ? (double)c.raycast_steps / (2.0 * (double)n) : 0.0);
+        sc_bench_emit(out, log, "%s, %s: PSNR %.2f dB, SSIM %.4f\n", s->name, transparency_names[m], p, q);
+        sc_stereo_pair_free(&pair);
+    }
     if (st == SC_OK)
         fprintf(t[2], "| %s | %.1f | %.1f | %.3f |\n", s->name, render_eye, warp_eye,
                 render_eye > 0 ? warp_eye / render_eye : 0);
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 4; ++k)
         fclose(t[k]);
     sc_stereo_pair_free(&truth);
     free(la), free(lb);
@@ -260,15 +293,19 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
     if (st == SC_OK)
         st = cad_scene(&scenes[0], d, w, h, note, err);
     if (st == SC_OK)
-        st = sc_stress_hairball(&scenes[1].stress, tubes, 0.5f, 1, w, h, err);
+        st = sc_stress_hairball(&scenes[1].stress, tubes, 1.0f, 1, w, h, err);
     if (st == SC_OK)
         st = sc_stress_gallery(&scenes[2].stress, 8, 0.5f, w, h, err);
+    if (st == SC_OK)
+        st = furnish_gallery(&scenes[2].stress, err);
     for (int k = 1; st == SC_OK && k < 3; ++k) {
         scenes[k].camera = scenes[k].stress.camera;
-        snprintf(scenes[k].name, sizeof scenes[k].name, "%s", k == 1 ? "hairball" : "gallery");
+        scenes[k].stress_renderer =
+            (sc_stereo_stress_renderer){gpu, &scenes[k].stress, {.background = SC_FRAME_BACKGROUND}};
+        snprintf(scenes[k].name, sizeof scenes[k].name, "%s", k == 1 ? "hairball (opaque)" : "gallery");
     }
-    char *rows[3][3] = {{0}};
-    size_t lens[3][3] = {{0}};
+    char *rows[3][4] = {{0}};
+    size_t lens[3][4] = {{0}};
     if (st == SC_OK)
         sc_bench_emit(
             out, log,
@@ -276,8 +313,9 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
             "times are wall-clock ms of the CPU warp (C) and of the GLSL quadtree pass with read-back\n\n",
             sc_gpu_context_caps(gpu)->renderer, w, h, sep);
     for (int k = 0; st == SC_OK && k < 3; ++k)
-        st = measure(&scenes[k], k ? render_stress : sc_stereo_render_public,
-                     k ? (void *)&scenes[k] : &scenes[k].pub, sep, out, log, rows[k], lens[k], err);
+        st = measure(&scenes[k], k ? sc_stereo_render_stress : sc_stereo_render_public,
+                     k ? (void *)&scenes[k].stress_renderer : &scenes[k].pub, sep, out, log, rows[k], lens[k],
+                     err);
     if (st == SC_OK) {
         sc_bench_emit(
             out, log,
@@ -300,9 +338,19 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
             "|---|---|---|---|\n");
         for (int k = 0; k < 3; ++k)
             sc_bench_emit(out, log, "%s", rows[k][2]);
+        sc_bench_emit(
+            out, log,
+            "\nFig. 6.7 — transparent fragments (irregular grid, pyramid fill; ray casting ms per eye, C and "
+            "GLSL "
+            "with upload and read-back; steps: min-max quadtree traversal steps per pixel, C)\n\n| scene | "
+            "method | "
+            "A-buffer fragments | PSNR dB | SSIM | ray cast C ms/eye | ray cast GLSL ms/eye | steps/pixel |\n"
+            "|---|---|---|---|---|---|---|---|\n");
+        for (int k = 0; k < 3; ++k)
+            sc_bench_emit(out, log, "%s", rows[k][3]);
     }
     for (int k = 0; k < 3; ++k) {
-        for (int j = 0; j < 3; ++j)
+        for (int j = 0; j < 4; ++j)
             free(rows[k][j]);
         sc_renderer_destroy(scenes[k].renderer);
         sc_scene_destroy(scenes[k].scene);
@@ -311,8 +359,9 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
     sc_gpu_context_destroy(gpu);
     fclose(log);
     if (st == SC_OK && d->output.append)
-        st = sc_bench_append(d->output.append, "bench warp (thesis Tables 6.1, 6.2)", buf, d->output.argc,
-                             d->output.argv, err);
+        st = sc_bench_append(d->output.append,
+                             "bench warp (thesis Tables 6.1, 6.2, Fig. 6.7: A-buffer ray casting)", buf,
+                             d->output.argc, d->output.argv, err);
     free(buf);
     return st;
 }
