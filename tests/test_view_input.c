@@ -90,8 +90,16 @@ static void test_click_is_a_pick_and_moves_nothing(void **state)
     assert_int_equal(sc_view_mouse_move(&m, &cfg, 140, 120).kind, SC_VIEW_ACT_ORBIT);
     assert_int_equal(sc_view_mouse_move(&m, &cfg, 100, 120).kind, SC_VIEW_ACT_ORBIT);
     assert_int_equal(sc_view_mouse_release(&m, &cfg, 100, 120).kind, SC_VIEW_ACT_NONE);
-    /* Moves without a press do nothing. */
-    assert_int_equal(sc_view_mouse_move(&m, &cfg, 10, 10).kind, SC_VIEW_ACT_NONE);
+    /* Moves without a press move the see-through lens to the cursor, and a burst of them
+     * folds into one action at the last position. */
+    a = sc_view_mouse_move(&m, &cfg, 10, 12);
+    assert_true(a.kind == SC_VIEW_ACT_LENS && a.a == 10 && a.b == 12);
+    sc_view_actions q = {0};
+    sc_view_action out[SC_VIEW_ACTIONS_MAX];
+    for (int i = 0; i < 3; ++i)
+        sc_view_actions_push(&q, sc_view_mouse_move(&m, &cfg, 20 + i, 30 - i));
+    assert_int_equal(sc_view_actions_take(&q, out), 1);
+    assert_true(out[0].kind == SC_VIEW_ACT_LENS && out[0].a == 22 && out[0].b == 28);
 }
 
 static void test_keys_and_wheel(void **state)
@@ -157,11 +165,12 @@ static void test_script_parses_every_event(void **state)
                        "pick 128 64\n"
                        "\tscreenshot out/a.png\r\n"
                        "camera out/a.json\n"
-                       "wait 10";
+                       "wait 10\n"
+                       "hover 40 50";
     sc_view_script s;
     sc_error err = {0};
     assert_int_equal(sc_view_script_parse(text, "t.txt", &s, &err), SC_OK);
-    assert_int_equal(s.count, 10);
+    assert_int_equal(s.count, 11);
     const sc_view_script_event *e = s.events;
     assert_int_equal(e[0].op, SC_VIEW_SCRIPT_DRAG);
     assert_int_equal(e[0].line, 3);
@@ -181,6 +190,7 @@ static void test_script_parses_every_event(void **state)
     assert_int_equal(e[8].op, SC_VIEW_SCRIPT_CAMERA);
     assert_string_equal(e[8].path, "out/a.json");
     assert_true(e[9].op == SC_VIEW_SCRIPT_WAIT && e[9].wait_ms == 10 && e[9].line == 12);
+    assert_true(e[10].op == SC_VIEW_SCRIPT_HOVER && e[10].x0 == 40 && e[10].y0 == 50);
     sc_view_script_free(&s);
     sc_view_script_free(&s); /* idempotent */
 }

@@ -7,6 +7,9 @@
  * render's buffers hold at that pixel, and the drag must have moved the camera away from the
  * default view (else the comparison would prove nothing). Skips when xvfb-run is missing.
  * A scene file opens with its objects and camera and matches `render SCENE` the same way.
+ * The see-through lens follows the pointer: after `hover X Y` the screenshot of the bracket with
+ * materials/lens.json matches `render` of the same scene with the lens centre set to (X, Y) in
+ * the scene file, and differs from the screenshot before the hover.
  * Without a display: a malformed script is an error naming its file and line before any window
  * opens, and a missing DISPLAY is a clear error, never a crash. */
 #include "support/output_read.h"
@@ -17,6 +20,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 enum { W = 192, H = 160, PICK_X = 70, PICK_Y = 100 };
 
@@ -221,6 +225,61 @@ static void test_view_scene_file(void **state)
     cJSON_Delete(j);
 }
 
+/* Writes a scene of the bracket with the lens material (its centre at `centre` unless NULL). */
+static void lens_scene(const char *path, const char *centre)
+{
+    char root[512];
+    assert_non_null(getcwd(root, sizeof root));
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f,
+            "{\"materials\": {\"lens\": {\"file\": \"%s/materials/lens.json\", \"uniforms\": {\"radius\": "
+            "0.2%s%s}}},\n"
+            " \"objects\": [{\"file\": \"%s/samples/bracket.igs\", \"material\": \"lens\"}]}\n",
+            root, centre ? ", \"centre\": " : "", centre ? centre : "", root);
+    fclose(f);
+}
+
+static void test_view_lens_follows_pointer(void **state)
+{
+    (void)state;
+    if (system("command -v xvfb-run >/dev/null 2>&1") != 0) {
+        print_message("SKIP: xvfb-run not found (Debian package xvfb); viewer window test skipped\n");
+        skip();
+    }
+    static char out[1 << 16];
+    char scene[700], moved[700], script[700], before[700], after[700], ref[700], cam[700], cmd[4096];
+    snprintf(scene, sizeof scene, "%s/lens.json", g_dir);
+    snprintf(moved, sizeof moved, "%s/lens-moved.json", g_dir);
+    snprintf(script, sizeof script, "%s/lens.txt", g_dir);
+    snprintf(before, sizeof before, "%s/lens-before.png", g_dir);
+    snprintf(after, sizeof after, "%s/lens-after.png", g_dir);
+    snprintf(ref, sizeof ref, "%s/lens-ref.png", g_dir);
+    snprintf(cam, sizeof cam, "%s/lens-cam.json", g_dir);
+    lens_scene(scene, NULL);
+    lens_scene(moved, "[0.375, 0.625]"); /* the hover point below, in [0,1]^2 with y up */
+    FILE *f = fopen(script, "w");
+    assert_non_null(f);
+    fprintf(f, "camera %s\nscreenshot %s\nhover %d %d\nscreenshot %s\n", cam, before, W * 3 / 8, H * 3 / 8,
+            after);
+    fclose(f);
+    if (run_view(scene, W, H, script, out, sizeof out) != 0)
+        fail_msg("view with a lens failed: %s", out);
+    snprintf(cmd, sizeof cmd, "%s/splinecast render %s --size %dx%d --camera %s -o %s", sc_test_bin_dir(),
+             moved, W, H, cam, ref);
+    if (sc_test_run(cmd, out, sizeof out) != 0)
+        fail_msg("render failed: %s", out);
+    assert_pixels_match(after, ref, W, H, "lens after hover vs render with that centre");
+    int w1, h1, w2, h2, differ = 0;
+    uint8_t *a = sc_test_read_png(before, &w1, &h1), *b = sc_test_read_png(after, &w2, &h2);
+    assert_true(a && b && w1 == W && w2 == W && h1 == H && h2 == H);
+    for (int i = 0; i < 4 * W * H; ++i)
+        differ += abs((int)a[i] - (int)b[i]) > 8;
+    free(a), free(b);
+    print_message("lens: %d channel values changed by the hover\n", differ);
+    assert_true(differ > 100);
+}
+
 static void test_view_errors_without_display(void **state)
 {
     (void)state;
@@ -249,6 +308,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_view_script_matches_render),
         cmocka_unit_test(test_view_scene_file),
+        cmocka_unit_test(test_view_lens_follows_pointer),
         cmocka_unit_test(test_view_errors_without_display),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -19,6 +19,10 @@ void sc_view_actions_push(sc_view_actions *q, sc_view_action a)
             last->a *= a.a;
             return;
         }
+        if (a.kind == SC_VIEW_ACT_LENS) { /* only where the cursor ended matters */
+            last->a = a.a, last->b = a.b;
+            return;
+        }
     }
     if (q->count == SC_VIEW_ACTIONS_MAX) {
         ++q->dropped;

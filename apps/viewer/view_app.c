@@ -313,6 +313,32 @@ static sc_status screenshot(view_app *app, const char *path, sc_error *err)
     return st;
 }
 
+/* Centres every see-through lens of the scene (a material program with a vec2 uniform "centre",
+ * materials/lens.json, or "lens_pos", materials/fig54.json) at window pixel (x, y); uniforms
+ * take effect in the next frame without recompiling. *moved: some material took it. */
+static void move_lens(view_app *app, double x, double y, bool *moved)
+{
+    int ww, wh;
+    glfwGetWindowSize(app->win.glfw, &ww, &wh);
+    if (ww <= 0 || wh <= 0)
+        return;
+    const float centre[2] = {(float)(x / ww), (float)(1.0 - y / wh)}; /* [0,1]^2 of the viewport, y up */
+    sc_object_id ids[256];
+    const int n = sc_scene_objects(app->scene, ids, 256);
+    for (int i = 0; i < n && i < 256; ++i) {
+        sc_object_desc od;
+        sc_material_desc md;
+        sc_error e = {0};
+        if (sc_scene_object_desc(app->scene, ids[i], &od, &e) != SC_OK || !od.material ||
+            sc_scene_material_desc(app->scene, od.material, &md, &e) != SC_OK || !md.program)
+            continue;
+        /* A material without such a uniform refuses the value: not a lens. */
+        if (sc_material_set(md.program, "centre", centre, 2, &e) == SC_OK ||
+            sc_material_set(md.program, "lens_pos", centre, 2, &e) == SC_OK)
+            *moved = true;
+    }
+}
+
 /* Does one action; sets *changed to the SC_VIEW_CHANGED_* bits it caused. */
 static sc_status act(view_app *app, const sc_view_action *a, unsigned *changed, sc_error *err)
 {
@@ -342,6 +368,13 @@ static sc_status act(view_app *app, const sc_view_action *a, unsigned *changed, 
     case SC_VIEW_ACT_SAVE_CAMERA: return save_camera(app, a->path, err);
     case SC_VIEW_ACT_HELP: print_help(); return SC_OK;
     case SC_VIEW_ACT_QUIT: app->quit = true; return SC_OK;
+    case SC_VIEW_ACT_LENS: {
+        bool moved = false;
+        move_lens(app, a->a, a->b, &moved);
+        if (moved)
+            *changed |= SC_VIEW_CHANGED_CAMERA; /* draw again */
+        return SC_OK;
+    }
     default: return SC_OK;
     }
 }

@@ -88,7 +88,7 @@ void sc_view_mouse_press(sc_view_mouse *m, sc_view_button b, unsigned mods, doub
 sc_view_action sc_view_mouse_move(sc_view_mouse *m, const sc_view_input_cfg *cfg, double x, double y)
 {
     if (!m->down)
-        return act(SC_VIEW_ACT_NONE, 0, 0);
+        return act(SC_VIEW_ACT_LENS, x, y); /* hovering moves the lens (materials/lens.json) */
     double t = hypot(x - m->press_x, y - m->press_y);
     if (t > m->travel)
         m->travel = t;

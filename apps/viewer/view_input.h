@@ -49,7 +49,9 @@ typedef enum sc_view_action_kind {
     SC_VIEW_ACT_SCREENSHOT,  /* PNG + sidecar (the render sidecar) */
     SC_VIEW_ACT_SAVE_CAMERA, /* camera JSON (render --camera reads it) */
     SC_VIEW_ACT_HELP,        /* print the bindings */
-    SC_VIEW_ACT_QUIT
+    SC_VIEW_ACT_QUIT,
+    SC_VIEW_ACT_LENS /* a, b = cursor window pixel (x right, y down), no button down: see-through
+                        lens materials (a vec2 uniform "centre" or "lens_pos") centre there */
 } sc_view_action_kind;
 
 typedef struct sc_view_action {

@@ -107,10 +107,10 @@ static sc_status parse_event(char **w, int n, const char *name, int line, sc_vie
             return fail(err, name, line, "wheel: expected 'wheel DY [ctrl|shift]' with |DY| <= 1000");
         ev->op = SC_VIEW_SCRIPT_WHEEL;
         ev->mods = n == 2 ? 0u : w[2][0] == 'c' ? (unsigned)SC_VIEW_MOD_CTRL : (unsigned)SC_VIEW_MOD_SHIFT;
-    } else if (!strcmp(op, "pick")) {
+    } else if (!strcmp(op, "pick") || !strcmp(op, "hover")) {
         if (n != 3 || !parse_number(w[1], &ev->x0) || !parse_number(w[2], &ev->y0))
-            return fail(err, name, line, "pick: expected 'pick X Y'");
-        ev->op = SC_VIEW_SCRIPT_PICK;
+            return fail(err, name, line, "%s: expected '%s X Y'", op, op);
+        ev->op = op[0] == 'p' ? SC_VIEW_SCRIPT_PICK : SC_VIEW_SCRIPT_HOVER;
     } else if (!strcmp(op, "screenshot") || !strcmp(op, "camera")) {
         bool shot = op[0] == 's';
         const char *ext = shot ? ".png" : ".json";
@@ -247,6 +247,7 @@ void sc_view_script_actions(const sc_view_script_event *ev, const sc_view_input_
     case SC_VIEW_SCRIPT_CAMERA:
         sc_view_actions_push(q, (sc_view_action){.kind = SC_VIEW_ACT_SAVE_CAMERA, .path = ev->path});
         break;
+    case SC_VIEW_SCRIPT_HOVER: sc_view_actions_push(q, sc_view_mouse_move(&m, cfg, ev->x0, ev->y0)); break;
     case SC_VIEW_SCRIPT_WAIT: break;
     }
 }

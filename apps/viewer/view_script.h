@@ -10,6 +10,7 @@
  *   wheel DY [ctrl|shift]          scroll DY notches (may be fractional; > 0 = away from the
  *                                  user: zoom in); ctrl = isovalue slider, shift = opacity
  *   pick X Y                       a click without movement at (X,Y): prints the pick line
+ *   hover X Y                      the cursor moves to (X,Y) with no button down (the lens)
  *   screenshot PATH.png            the image as PNG + PATH.json sidecar (the render sidecar)
  *   camera PATH.json               the camera as JSON (render --camera reads it)
  *   wait MS                        pause MS milliseconds (0..60000)
@@ -29,7 +30,8 @@ typedef enum sc_view_script_op {
     SC_VIEW_SCRIPT_PICK,
     SC_VIEW_SCRIPT_SCREENSHOT,
     SC_VIEW_SCRIPT_CAMERA,
-    SC_VIEW_SCRIPT_WAIT
+    SC_VIEW_SCRIPT_WAIT,
+    SC_VIEW_SCRIPT_HOVER
 } sc_view_script_op;
 
 typedef struct sc_view_script_event {
@@ -38,7 +40,7 @@ typedef struct sc_view_script_event {
     sc_view_key key;       /* KEY */
     unsigned mods;         /* KEY: SC_VIEW_MOD_* */
     sc_view_button button; /* DRAG */
-    double x0, y0, x1, y1; /* DRAG from/to; WHEEL and PICK use x0, y0 */
+    double x0, y0, x1, y1; /* DRAG from/to; WHEEL, PICK and HOVER use x0, y0 */
     int steps;             /* DRAG motion events, >= 1 */
     double wheel;          /* WHEEL notches */
     int wheel_at;          /* WHEEL: x0, y0 were given */
