@@ -52,6 +52,11 @@ void sc_bezier_horner(const double *pw, int degree, int dim, double t, double *o
 /* Horner with derivative (Fig. 2.5, eq. 2.10): Euclidean point and dC/dt (dim values each).
  * Degree 1 is handled as well (both auxiliary points are the control points). */
 void sc_bezier_horner_deriv(const double *pw, int degree, int dim, double t, double *out, double *dt);
+/* Its first half, for evaluators that reduce tensor products themselves (volume/cell_eval.c): the
+ * last two de Casteljau points b0 = C[p_0..p_{p-1}](t), b1 = C[p_1..p_p](t) of the homogeneous
+ * curve pw[i*stride], i = 0..p, nc components each, by an interleaved Horner pass (Fig. 2.5).
+ * p = 0 gives p_0 twice. The point is (1-t) b0 + t b1, the homogeneous derivative p (b1 - b0). */
+void sc_bezier_last_two(const double *pw, size_t stride, int p, int nc, double t, double *b0, double *b1);
 /* De Casteljau reference: point and derivative from the last two auxiliary points. */
 void sc_bezier_decasteljau(const double *pw, int degree, int dim, double t, double *out, double *dt);
 

@@ -61,36 +61,42 @@ static void horner_sum(const double *pw, size_t stride, int n, int nc, double t,
         out[c] += f * b[c];
 }
 
-/* Fig. 2.5: the last two de Casteljau points b0 = C[b_0..b_{p-1}](t) and b1 = C[b_1..b_p](t) by
- * an interleaved Horner pass over the shared inner points, then the point by one more
- * interpolation and dC/dt by Floater's formula (eq. 2.10). pt and dt are Euclidean (nc-1
- * values); dt may be NULL. */
+void sc_bezier_last_two(const double *pw, size_t stride, int p, int nc, double t, double *b0, double *b1)
+{
+    if (p <= 1) {
+        /* Degree 1: the auxiliary points are the control points themselves; degree 0: both p_0. */
+        const double *p1 = pw + (p ? stride : 0);
+        memcpy(b0, pw, sizeof(double) * (size_t)nc);
+        memcpy(b1, p1, sizeof(double) * (size_t)nc);
+        return;
+    }
+    const int q = p - 1; /* degree of the auxiliary curves */
+    const double u = 1.0 - t;
+    double tn = 1.0, bc = 1.0;
+    for (int c = 0; c < nc; ++c)
+        b0[c] = u * pw[c], b1[c] = u * pw[stride + (size_t)c];
+    for (int i = 1; i < q; ++i) {
+        tn *= t;
+        bc = bc * (double)(q - i + 1) / (double)i;
+        const double f = tn * bc;
+        const double *x0 = pw + (size_t)i * stride, *x1 = x0 + stride;
+        for (int c = 0; c < nc; ++c)
+            b0[c] = (b0[c] + f * x0[c]) * u, b1[c] = (b1[c] + f * x1[c]) * u;
+    }
+    const double f = tn * t;
+    const double *x0 = pw + (size_t)q * stride, *x1 = x0 + stride;
+    for (int c = 0; c < nc; ++c)
+        b0[c] += f * x0[c], b1[c] += f * x1[c];
+}
+
+/* Fig. 2.5: the last two de Casteljau points b0 = C[b_0..b_{p-1}](t) and b1 = C[b_1..b_p](t)
+ * (sc_bezier_last_two), then the point by one more interpolation and dC/dt by Floater's formula
+ * (eq. 2.10). pt and dt are Euclidean (nc-1 values); dt may be NULL. */
 static void horner_deriv(const double *pw, size_t stride, int p, int nc, double t, double *pt, double *dt)
 {
     double b0[MAX_NC], b1[MAX_NC];
-    const int q = p - 1; /* degree of the auxiliary curves */
     const double u = 1.0 - t;
-    if (q == 0) {
-        /* Degree 1: the auxiliary points are the control points themselves. */
-        memcpy(b0, pw, sizeof(double) * (size_t)nc);
-        memcpy(b1, pw + stride, sizeof(double) * (size_t)nc);
-    } else {
-        double tn = 1.0, bc = 1.0;
-        for (int c = 0; c < nc; ++c)
-            b0[c] = u * pw[c], b1[c] = u * pw[stride + (size_t)c];
-        for (int i = 1; i < q; ++i) {
-            tn *= t;
-            bc = bc * (double)(q - i + 1) / (double)i;
-            const double f = tn * bc;
-            const double *x0 = pw + (size_t)i * stride, *x1 = x0 + stride;
-            for (int c = 0; c < nc; ++c)
-                b0[c] = (b0[c] + f * x0[c]) * u, b1[c] = (b1[c] + f * x1[c]) * u;
-        }
-        const double f = tn * t;
-        const double *x0 = pw + (size_t)q * stride, *x1 = x0 + stride;
-        for (int c = 0; c < nc; ++c)
-            b0[c] += f * x0[c], b1[c] += f * x1[c];
-    }
+    sc_bezier_last_two(pw, stride, p, nc, t, b0, b1);
     const int d = nc - 1;
     const double w0 = b0[d], w1 = b1[d], w = u * w0 + t * w1;
     const double s = (double)p * (w0 * w1) / (w * w);

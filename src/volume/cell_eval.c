@@ -6,41 +6,11 @@
 
 #define MAX_NC (SC_MAX_DIM + 1)
 
-/* The last two de Casteljau points of the degree-n curve pw[i*stride], i = 0..n (nc components):
- * b0 = C[p_0..p_{n-1}](t), b1 = C[p_1..p_n](t) by Horner in Bernstein form over the shared inner
- * points. For n = 0 both are p_0, so value u b0 + t b1 = p_0 and derivative n (b1 - b0) = 0. */
-static inline void last_two(const double *pw, size_t stride, int n, int nc, double t, double *b0, double *b1)
-{
-    if (n <= 1) {
-        const double *p1 = pw + (n ? stride : 0);
-        for (int c = 0; c < nc; ++c)
-            b0[c] = pw[c], b1[c] = p1[c];
-        return;
-    }
-    const int q = n - 1;
-    const double u = 1.0 - t;
-    double tn = 1.0, bc = 1.0;
-    for (int c = 0; c < nc; ++c)
-        b0[c] = u * pw[c], b1[c] = u * pw[stride + (size_t)c];
-    for (int i = 1; i < q; ++i) {
-        tn *= t;
-        bc = bc * (double)(q - i + 1) / (double)i;
-        const double f = tn * bc;
-        const double *x0 = pw + (size_t)i * stride, *x1 = x0 + stride;
-        for (int c = 0; c < nc; ++c)
-            b0[c] = (b0[c] + f * x0[c]) * u, b1[c] = (b1[c] + f * x1[c]) * u;
-    }
-    const double f = tn * t;
-    const double *x0 = pw + (size_t)q * stride, *x1 = x0 + stride;
-    for (int c = 0; c < nc; ++c)
-        b0[c] += f * x0[c], b1[c] += f * x1[c];
-}
-
 /* Value val and, if der is not NULL, derivative der of the curve (homogeneous, nc components). */
 static inline void curve(const double *pw, size_t stride, int n, int nc, double t, double *val, double *der)
 {
     double b0[MAX_NC], b1[MAX_NC];
-    last_two(pw, stride, n, nc, t, b0, b1);
+    sc_bezier_last_two(pw, stride, n, nc, t, b0, b1);
     const double u = 1.0 - t;
     for (int c = 0; c < nc; ++c) {
         val[c] = u * b0[c] + t * b1[c];
