@@ -38,17 +38,6 @@ static sc_material *material(const char *json)
     return m;
 }
 
-/* A quad at z with half-size h, counter-clockwise towards the eye. */
-static void quad(sc_mesh *m, double z, double h)
-{
-    assert_int_equal(sc_mesh_init(m, 4, 2, NULL), SC_OK);
-    const float p[12] = {(float)-h, (float)-h, (float)z, (float)h,  (float)-h, (float)z,
-                         (float)h,  (float)h,  (float)z, (float)-h, (float)h,  (float)z};
-    memcpy(m->positions, p, sizeof p);
-    const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
-    memcpy(m->indices, idx, sizeof idx);
-}
-
 typedef struct scene {
     sc_frame *frame;
     sc_mesh front, back;
@@ -65,8 +54,8 @@ static void scene_begin(scene *s, sc_gpu_context *gpu, const sc_material *front,
     assert_int_equal(sc_frame_create(gpu, &fd, &s->frame, &err), SC_OK);
     const sc_camera cam = sc_test_eye_camera(W, H);
     sc_frame_set_camera(s->frame, &cam);
-    quad(&s->front, -2, 0.6);
-    quad(&s->back, -3, 1.2);
+    sc_test_eye_quad(&s->front, -2, 0.6, false);
+    sc_test_eye_quad(&s->back, -3, 1.2, false);
     assert_int_equal(
         sc_mesh_renderer_create(s->frame, &s->front,
                                 &(sc_mesh_renderer_desc){.material = base, .program = front, .object_id = 1},

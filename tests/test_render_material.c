@@ -64,20 +64,6 @@ static sc_material *builtin(const char *path)
     return m;
 }
 
-/* A quad at z with half-size h, uv (0,0)..(1,1), counter-clockwise towards the eye. */
-static void quad(sc_mesh *m, double z, double h)
-{
-    assert_int_equal(sc_mesh_init(m, 4, 2, NULL), SC_OK);
-    const float p[12] = {(float)-h, (float)-h, (float)z, (float)h,  (float)-h, (float)z,
-                         (float)h,  (float)h,  (float)z, (float)-h, (float)h,  (float)z};
-    memcpy(m->positions, p, sizeof p);
-    const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
-    memcpy(m->indices, idx, sizeof idx);
-    m->uvs = calloc(8, sizeof(float));
-    const float uv[8] = {0, 0, 1, 0, 1, 1, 0, 1};
-    memcpy(m->uvs, uv, sizeof uv);
-}
-
 /* A UV sphere (centre c, radius r) with exact vertex normals. */
 static void sphere(sc_mesh *m, sc_vec3 c, double r, int nu, int nv)
 {
@@ -160,7 +146,7 @@ static void test_glsl_error_names_material_line(void **state)
                               "}\n",
                               "materials/broken.json");
     sc_mesh mesh;
-    quad(&mesh, -3, 1);
+    sc_test_eye_quad(&mesh, -3, 1, true);
     rig g;
     sc_error err = {0};
     assert_int_equal(rig_begin(&g, gpu, mesh, m, k_white, &err), SC_ERR_GPU);
@@ -188,7 +174,7 @@ static void test_clip_plane(void **state)
     int *ids = malloc(W * H * 2 * sizeof(int)), *plain = malloc(W * H * 2 * sizeof(int));
     for (int pass = 0; pass < 2; ++pass) {
         sc_mesh mesh;
-        quad(&mesh, -3, 1);
+        sc_test_eye_quad(&mesh, -3, 1, true);
         rig g;
         assert_int_equal(rig_begin(&g, gpu, mesh, pass ? clip : NULL, k_white, &err), SC_OK);
         rig_render(&g, depth, pass ? ids : plain);
@@ -224,7 +210,7 @@ static void test_displacement_and_uniform_update(void **state)
                               " \"displacement\": [\"sc_position.z += offset;\"]}",
                               "lift.json");
     sc_mesh mesh;
-    quad(&mesh, -3, 0.5);
+    sc_test_eye_quad(&mesh, -3, 0.5, true);
     rig g;
     sc_error err = {0};
     assert_int_equal(rig_begin(&g, gpu, mesh, m, k_white, &err), SC_OK);
@@ -359,8 +345,8 @@ static void test_lens(void **state)
     const float centre[2] = {0.3f, 0.6f}, radius = 0.25f, rim = 0.02f;
     assert_int_equal(sc_material_set(lens, "centre", centre, 2, &err), SC_OK);
     sc_mesh front, back;
-    quad(&front, -2, 1.5);
-    quad(&back, -3, 2.5);
+    sc_test_eye_quad(&front, -2, 1.5, true);
+    sc_test_eye_quad(&back, -3, 2.5, true);
     rig g;
     assert_int_equal(rig_begin(&g, gpu, front, lens, k_white, &err), SC_OK);
     sc_mesh_renderer *behind = NULL;
@@ -426,7 +412,7 @@ static void test_opaque_json_material_has_no_abuffer(void **state)
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         sc_material *m = builtin(cases[i].file);
         sc_mesh mesh;
-        quad(&mesh, -3, 1);
+        sc_test_eye_quad(&mesh, -3, 1, true);
         rig g;
         sc_error err = {0};
         assert_int_equal(rig_begin(&g, gpu, mesh, m, k_white, &err), SC_OK);
@@ -450,9 +436,9 @@ static void test_opaque_frame_skips_abuffer(void **state)
     sc_gpu_context *gpu = sc_test_gpu(state);
     sc_error err = {0};
     sc_mesh glass_mesh, opaque_mesh, fresh_mesh;
-    quad(&glass_mesh, -2, 1);
-    quad(&opaque_mesh, -3, 0.5);
-    quad(&fresh_mesh, -3, 0.5);
+    sc_test_eye_quad(&glass_mesh, -2, 1, true);
+    sc_test_eye_quad(&opaque_mesh, -3, 0.5, true);
+    sc_test_eye_quad(&fresh_mesh, -3, 0.5, true);
     sc_frame *frame = NULL, *fresh = NULL;
     const sc_frame_desc fd = {.width = W, .height = H, .no_fxaa = true};
     assert_int_equal(sc_frame_create(gpu, &fd, &frame, &err), SC_OK);
@@ -524,7 +510,7 @@ static void test_program_cache(void **state)
     sc_mesh_renderer *r[3] = {NULL};
     const sc_material *mats[3] = {xray, other, pbr};
     for (int i = 0; i < 3; ++i) {
-        quad(&meshes[i], -3 - i, 0.5);
+        sc_test_eye_quad(&meshes[i], -3 - i, 0.5, true);
         assert_int_equal(
             sc_mesh_renderer_create(
                 frame, &meshes[i],
@@ -551,7 +537,7 @@ static void test_program_cache(void **state)
     const float right[12] = {0.1f, -0.5f, -3, 1, -0.5f, -3, 1, 0.5f, -3, 0.1f, 0.5f, -3};
     for (int i = 0; i < 2; ++i) {
         sc_mesh_renderer_destroy(r[i]);
-        quad(&meshes[i], -3, 0.5);
+        sc_test_eye_quad(&meshes[i], -3, 0.5, true);
         memcpy(meshes[i].positions, i ? right : left, sizeof left);
         assert_int_equal(
             sc_mesh_renderer_create(
@@ -625,7 +611,7 @@ static void test_texture_from_png(void **state)
     assert_int_equal(sc_material_set(m, "use_texture", (const float[]){1}, 1, &err), SC_OK);
     remove(path);
     sc_mesh mesh;
-    quad(&mesh, -3, 1);
+    sc_test_eye_quad(&mesh, -3, 1, true);
     rig g;
     assert_int_equal(rig_begin(&g, gpu, mesh, m, k_white, &err), SC_OK);
     int *ids = malloc(W * H * 2 * sizeof(int));

@@ -12,6 +12,32 @@
 
 #define CONIC_PI 3.14159265358979323846
 
+/* n_seg rational quadratic segments of t -> centre + ra fx(t) ex + rb fy(t) ey on [t0, t1], equal
+ * in t: (fx, fy) = (cos, sin) for an ellipse arc, (cosh, sinh) for a hyperbola arc; w = fx of half
+ * a segment is the middle weight, and the middle control point is the curve point at the segment's
+ * middle divided by it (where the end tangents meet). */
+static sc_status conic_segments(const double centre[3], const double ex[3], const double ey[3], double ra,
+                                double rb, double t0, double t1, int n_seg, double (*fx)(double),
+                                double (*fy)(double), sc_nurbs_curve *out)
+{
+    sc_status st = sc_nurbs_curve_init(out, 2, 2 * n_seg + 1, 3);
+    if (st != SC_OK)
+        return st;
+    double step = (t1 - t0) / n_seg, w = fx(0.5 * step);
+    for (int i = 0; i <= 2 * n_seg; ++i) {
+        double t = t0 + 0.5 * i * step, s = (i % 2) ? 1.0 / w : 1.0;
+        for (int k = 0; k < 3; ++k)
+            out->ctrl[3 * i + k] = centre[k] + s * (ra * fx(t) * ex[k] + rb * fy(t) * ey[k]);
+        out->weights[i] = (i % 2) ? w : 1.0;
+    }
+    double *kn = out->knots;
+    kn[0] = kn[1] = kn[2] = t0;
+    for (int j = 1; j < n_seg; ++j)
+        kn[2 * j + 1] = kn[2 * j + 2] = t0 + j * step;
+    kn[2 * n_seg + 1] = kn[2 * n_seg + 2] = kn[2 * n_seg + 3] = t1;
+    return SC_OK;
+}
+
 sc_status sc_nurbs_arc(const double centre[3], const double ex[3], const double ey[3], double rx, double ry,
                        double a0, double a1, sc_nurbs_curve *out, int *n_seg_out)
 {
@@ -21,21 +47,9 @@ sc_status sc_nurbs_arc(const double centre[3], const double ex[3], const double 
     /* At most a quarter turn per segment keeps the middle weight >= cos(pi/4). */
     int n_seg = (int)ceil(sweep / (0.5 * CONIC_PI) - 1e-9);
     n_seg = n_seg < 1 ? 1 : n_seg;
-    sc_status st = sc_nurbs_curve_init(out, 2, 2 * n_seg + 1, 3);
+    sc_status st = conic_segments(centre, ex, ey, rx, ry, a0, a1, n_seg, cos, sin, out);
     if (st != SC_OK)
         return st;
-    double step = sweep / n_seg, w = cos(0.5 * step);
-    for (int i = 0; i <= 2 * n_seg; ++i) {
-        double a = a0 + 0.5 * i * step, s = (i % 2) ? 1.0 / w : 1.0;
-        for (int k = 0; k < 3; ++k)
-            out->ctrl[3 * i + k] = centre[k] + s * (rx * cos(a) * ex[k] + ry * sin(a) * ey[k]);
-        out->weights[i] = (i % 2) ? w : 1.0;
-    }
-    double *kn = out->knots;
-    kn[0] = kn[1] = kn[2] = a0;
-    for (int s = 1; s < n_seg; ++s)
-        kn[2 * s + 1] = kn[2 * s + 2] = a0 + s * step;
-    kn[2 * n_seg + 1] = kn[2 * n_seg + 2] = kn[2 * n_seg + 3] = a1;
     if (n_seg_out)
         *n_seg_out = n_seg;
     return SC_OK;
@@ -69,22 +83,7 @@ sc_status sc_nurbs_hyperbola(const double centre[3], const double ex[3], const d
     /* At most 1 in t per segment keeps the middle weight <= cosh(1/2). */
     int n_seg = (int)ceil(t1 - t0 - 1e-9);
     n_seg = n_seg < 1 ? 1 : n_seg;
-    sc_status st = sc_nurbs_curve_init(out, 2, 2 * n_seg + 1, 3);
-    if (st != SC_OK)
-        return st;
-    double step = (t1 - t0) / n_seg, w = cosh(0.5 * step);
-    for (int i = 0; i <= 2 * n_seg; ++i) {
-        double t = t0 + 0.5 * i * step, s = (i % 2) ? 1.0 / w : 1.0;
-        for (int k = 0; k < 3; ++k)
-            out->ctrl[3 * i + k] = centre[k] + s * (a * cosh(t) * ex[k] + b * sinh(t) * ey[k]);
-        out->weights[i] = (i % 2) ? w : 1.0;
-    }
-    double *kn = out->knots;
-    kn[0] = kn[1] = kn[2] = t0;
-    for (int s = 1; s < n_seg; ++s)
-        kn[2 * s + 1] = kn[2 * s + 2] = t0 + s * step;
-    kn[2 * n_seg + 1] = kn[2 * n_seg + 2] = kn[2 * n_seg + 3] = t1;
-    return SC_OK;
+    return conic_segments(centre, ex, ey, a, b, t0, t1, n_seg, cosh, sinh, out);
 }
 
 sc_status sc_nurbs_revolve(const sc_nurbs_curve *profile, const double axis_pt[3], const double axis_dir[3],
