@@ -36,15 +36,25 @@ static double face_area(const TopoDS_Shape &face)
     return props.Mass();
 }
 
+/* The file as OCCT's STEP reader transfers it (ReadFile + TransferRoots + OneShape); false when it
+ * cannot read it. Throws what OCCT throws. */
+static bool read_shape(const char *path, TopoDS_Shape *shape)
+{
+    STEPControl_Reader reader;
+    if (reader.ReadFile(path) != IFSelect_RetDone)
+        return false;
+    reader.TransferRoots();
+    *shape = reader.OneShape();
+    return true;
+}
+
 static long count_faces(const char *path, double *area)
 {
     long faces = -1;
     *area = 0;
     try {
-        STEPControl_Reader reader;
-        if (reader.ReadFile(path) == IFSelect_RetDone) {
-            reader.TransferRoots();
-            TopoDS_Shape shape = reader.OneShape();
+        TopoDS_Shape shape;
+        if (read_shape(path, &shape)) {
             faces = 0;
             for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) {
                 ++faces;
@@ -60,11 +70,9 @@ static long count_faces(const char *path, double *area)
 static int print_faces(const char *path)
 {
     try {
-        STEPControl_Reader reader;
-        if (reader.ReadFile(path) != IFSelect_RetDone)
+        TopoDS_Shape shape;
+        if (!read_shape(path, &shape))
             return 1;
-        reader.TransferRoots();
-        TopoDS_Shape shape = reader.OneShape();
         long i = 0;
         for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next(), ++i) {
             const TopoDS_Face &face = TopoDS::Face(ex.Current());
@@ -82,11 +90,9 @@ static int print_faces(const char *path)
 static int write_stl(const char *out, double deflection, const char *path)
 {
     try {
-        STEPControl_Reader reader;
-        if (reader.ReadFile(path) != IFSelect_RetDone)
+        TopoDS_Shape shape;
+        if (!read_shape(path, &shape))
             return 1;
-        reader.TransferRoots();
-        TopoDS_Shape shape = reader.OneShape();
         BRepMesh_IncrementalMesh mesh(shape, deflection, Standard_False, 0.05);
         StlAPI_Writer writer;
         writer.ASCIIMode() = Standard_False;
