@@ -14,13 +14,13 @@
 #include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <GProp_GProps.hxx>
-#include <TopoDS.hxx>
 #include <IFSelect_ReturnStatus.hxx>
-#include <StlAPI_Writer.hxx>
 #include <STEPControl_Reader.hxx>
 #include <Standard_Failure.hxx>
+#include <StlAPI_Writer.hxx>
 #include <TopAbs_ShapeEnum.hxx>
 #include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
 #include <TopoDS_Shape.hxx>
 
 #include <cstdio>
@@ -79,7 +79,8 @@ static int print_faces(const char *path)
             long wires = 0;
             for (TopExp_Explorer w(face, TopAbs_WIRE); w.More(); w.Next())
                 ++wires;
-            std::printf("%ld\t%d\t%ld\t%.9g\n", i, (int)BRepAdaptor_Surface(face).GetType(), wires, face_area(face));
+            std::printf("%ld\t%d\t%ld\t%.9g\n", i, (int)BRepAdaptor_Surface(face).GetType(), wires,
+                        face_area(face));
         }
         return 0;
     } catch (const Standard_Failure &) {
