@@ -45,6 +45,10 @@ const char *sc_render_options_help(void)
            "them)\n"
            "  --saturation X           early-termination threshold of the '*' strategies in (0, 1), default "
            "0.98\n"
+           "  --light-grid MODE        light culling (thesis 5.5.3): conservative | multisample | fullscreen "
+           "|\n"
+           "                           off (every light shades every pixel); default the probe's (info "
+           "--gpu)\n"
            "  --field NAME             volumes: the field (default the first)\n"
            "  --iso V[,V...]           volumes: isovalues (up to 8)\n"
            "  --alpha A                volumes: isosurface opacity in (0, 1] (default 1)\n"
@@ -134,12 +138,12 @@ int sc_render_options_parse(sc_render_options *o, int argc, char **argv, int *i,
 {
     const char *a = argv[*i], *v = *i + 1 < argc ? argv[*i + 1] : NULL;
     static const char *const flags[] = {"--fit", "--ortho", "--single-pass", "--no-crack-fill", NULL};
-    static const char *const valued[] = {"-o",         "--size",    "--view",
-                                         "--camera",   "--zoom",    "--buffers",
-                                         "--aa",       "--trim",    "--pixels-per-segment",
-                                         "--field",    "--iso",     "--alpha",
-                                         "--boundary", "--abuffer", "--saturation",
-                                         "--backend",  NULL};
+    static const char *const valued[] = {"-o",         "--size",       "--view",
+                                         "--camera",   "--zoom",       "--buffers",
+                                         "--aa",       "--trim",       "--pixels-per-segment",
+                                         "--field",    "--iso",        "--alpha",
+                                         "--boundary", "--abuffer",    "--saturation",
+                                         "--backend",  "--light-grid", NULL};
     for (int k = 0; flags[k]; ++k)
         if (!strcmp(a, flags[k])) {
             o->fit |= k == 0, o->ortho |= k == 1, o->renderer.single_pass |= k == 2,
@@ -194,6 +198,9 @@ int sc_render_options_parse(sc_render_options *o, int argc, char **argv, int *i,
     } else if (!strcmp(a, "--abuffer")) {
         if (sc_abuffer_insert_parse(v, &o->renderer.abuffer, NULL) != SC_OK)
             why = "--abuffer: unknown strategy (see --help)";
+    } else if (!strcmp(a, "--light-grid")) {
+        if (sc_light_raster_parse(v, &o->renderer.light_grid, NULL) != SC_OK)
+            why = "--light-grid: expected auto, conservative, multisample, fullscreen or off";
     } else if (!strcmp(a, "--saturation")) {
         double x = 0;
         if (sc_cli_parse_double(v, &x) || !(x > 0 && x < 1))

@@ -74,6 +74,20 @@ typedef enum sc_abuffer_insert {
     SC_ABUFFER_INSERT_COUNT
 } sc_abuffer_insert;
 
+/* How the light-culling pass (thesis §5.5.3, Fig. 5.8) rasterises the light proxies into its
+ * low-resolution grid (one pixel per tile). Every mode is conservative: no light touching a
+ * tile is missing from it (tests/test_light_grid.c). */
+typedef enum sc_light_raster {
+    SC_LIGHT_RASTER_AUTO = 0,     /* the probe's choice: sc_gpu_caps.light_raster */
+    SC_LIGHT_RASTER_CONSERVATIVE, /* "conservative": GL_NV_conservative_raster or
+                                     GL_INTEL_conservative_rasterization (Fig. 5.8b) */
+    SC_LIGHT_RASTER_MULTISAMPLE,  /* "multisample": proxies dilated by the sample pattern's covering
+                                     radius, rasterised multisampled (Fig. 5.8c) */
+    SC_LIGHT_RASTER_FULLSCREEN,   /* "fullscreen": one fragment per tile tests every proxy (Fig. 5.8d) */
+    SC_LIGHT_RASTER_OFF,          /* "off": no culling, every light shades every pixel (a baseline) */
+    SC_LIGHT_RASTER_COUNT
+} sc_light_raster;
+
 /* What the driver offers. Limits are the driver's GL_MAX_* values. */
 typedef struct sc_gpu_caps {
     char renderer[256], vendor[256], version[256], glsl_version[64];
@@ -94,6 +108,9 @@ typedef struct sc_gpu_caps {
     bool conservative_raster;         /* NV or INTEL conservative rasterisation */
     char conservative_raster_ext[48]; /* the extension used, "" if none */
     sc_abuffer_insert abuffer_insert; /* the A-buffer strategy the CLI uses unless told otherwise */
+    sc_light_raster light_raster;     /* the light grid's rasterisation: conservative where the driver
+                                         has it, else multisample */
+    int max_samples;                  /* GL_MAX_SAMPLES (the multisample fallback uses up to 8) */
 } sc_gpu_caps;
 
 typedef struct sc_gpu_context sc_gpu_context;
@@ -130,6 +147,12 @@ SC_API const char *sc_abuffer_insert_name(sc_abuffer_insert v);
 SC_API sc_status sc_abuffer_insert_parse(const char *name, sc_abuffer_insert *out, sc_error *err);
 /* Whether the strategy runs on this driver (the 64-bit lock-free ones need int64_atomics). */
 SC_API bool sc_abuffer_insert_available(const sc_gpu_caps *caps, sc_abuffer_insert v);
+/* "auto", "conservative", "multisample", "fullscreen", "off"; "unknown" if out of range. */
+SC_API const char *sc_light_raster_name(sc_light_raster v);
+/* Looks a mode up by that name. SC_ERR_INVALID listing the names if none. */
+SC_API sc_status sc_light_raster_parse(const char *name, sc_light_raster *out, sc_error *err);
+/* Whether the mode runs on this driver (conservative needs one of the two extensions). */
+SC_API bool sc_light_raster_available(const sc_gpu_caps *caps, sc_light_raster v);
 
 #ifdef __cplusplus
 }

@@ -76,6 +76,10 @@ typedef struct sc_renderer_desc {
     float abuffer_saturation;  /* early-termination threshold of the "*" strategies in (0, 1); 0 = 0.98 */
     sc_render_target target;
     sc_volume_backend volume_backend; /* zero = auto */
+    /* Light culling (thesis §5.5.3): how the light proxies are rasterised into the light grid;
+     * zero = the probe's choice (sc_gpu_caps.light_raster). SC_ERR_UNSUPPORTED for conservative
+     * rasterisation where the driver lacks it. */
+    sc_light_raster light_grid;
     /* stages "upload" and "render"; NULL = silent. A frame with volumes reports "render" as
      * rays done out of 1000 while it ray casts (from the ray caster's threads, one at a time). */
     sc_progress_fn progress;

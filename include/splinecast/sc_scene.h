@@ -1,6 +1,6 @@
 /* The scene: the objects a renderer draws, each a trimmed-NURBS model (IGES), a triangle mesh
  * (STL) or a NURBS volume with a field and isovalues (G+Smo XML, VTU), with a 4x4 transform, a
- * visibility flag and a material; and up to SC_SCENE_MAX_LIGHTS directional lights.
+ * visibility flag and a material; and up to SC_SCENE_MAX_LIGHTS point, spot and directional lights.
  *
  *   sc_scene *scene = NULL;
  *   sc_object_id part = 0, beam = 0;
@@ -38,7 +38,7 @@ extern "C" {
 
 enum {
     SC_SCENE_MAX_ISOVALUES = 8, /* isosurfaces per volume object */
-    SC_SCENE_MAX_LIGHTS = 3     /* directional lights the shading pass evaluates */
+    SC_SCENE_MAX_LIGHTS = 65536 /* lights; the light grid has one bit-field layer per 32 visible ones */
 };
 
 typedef struct sc_scene sc_scene;
@@ -101,14 +101,34 @@ typedef struct sc_material_desc {
 } sc_material_desc;
 
 typedef enum sc_light_space {
-    SC_LIGHT_CAMERA = 0, /* direction fixed to the camera (x right, y up, z towards the viewer) */
-    SC_LIGHT_WORLD       /* direction in world coordinates */
+    SC_LIGHT_CAMERA = 0, /* position and direction fixed to the camera (x right, y up, z towards the
+                            viewer; the eye at the origin) */
+    SC_LIGHT_WORLD       /* position and direction in world coordinates */
 } sc_light_space;
 
+typedef enum sc_light_type {
+    SC_LIGHT_DIRECTIONAL = 0, /* parallel light from direction; lights every tile of the light grid */
+    SC_LIGHT_POINT,           /* at position, falling off to zero at range */
+    SC_LIGHT_SPOT             /* at position, shining along direction inside a cone, up to range */
+} sc_light_type;
+
+/* Zero-initialised fields take the defaults after the comments. Point and spot lights fall off
+ * with the inverse square of the distance, windowed to reach exactly zero at range (Karis 2013),
+ * so that the light grid may cull them exactly; intensity is then what a white Lambert surface
+ * facing the light reflects at unit distance. */
 typedef struct sc_light_desc {
     sc_light_space space;
-    sc_vec3 direction; /* towards the light; zero = (0, 0, 1) */
-    float intensity;   /* a white Lambert surface facing the light reflects this; 0 = 0.6 */
+    /* Directional: towards the light, zero = (0, 0, 1); spot: the cone's axis, the way it
+     * shines, zero = (0, 0, -1). Need not be unit. */
+    sc_vec3 direction;
+    float intensity;    /* directional: a white Lambert surface facing the light reflects this; 0 = 0.6 */
+    sc_light_type type; /* zero = directional */
+    float color[3];     /* linear RGB; all zero = white (1, 1, 1) */
+    sc_vec3 position;   /* point, spot */
+    float range;        /* point, spot: distance where the light reaches zero, model units; 0 = 10 */
+    /* Spot: full intensity inside inner_deg of the axis, zero outside outer_deg (half-angles,
+     * 0 < inner <= outer < 90); 0 = 20 and 30. */
+    float inner_deg, outer_deg;
 } sc_light_desc;
 
 typedef struct sc_scene_desc {
@@ -155,7 +175,8 @@ SC_API sc_status sc_scene_update_material(sc_scene *scene, sc_material_id id, co
 SC_API sc_status sc_scene_material_desc(const sc_scene *scene, sc_material_id id, sc_material_desc *out,
                                         sc_error *err);
 
-/* Without lights the scene is lit by the default camera rig (headlight, key, fill). */
+/* Without lights the scene is lit by the default camera rig (headlight, key, fill: three
+ * directional lights). A bad field is SC_ERR_INVALID naming it. */
 SC_API sc_status sc_scene_add_light(sc_scene *scene, const sc_light_desc *desc, sc_light_id *id,
                                     sc_error *err);
 SC_API sc_status sc_scene_remove_light(sc_scene *scene, sc_light_id id, sc_error *err);

@@ -47,7 +47,7 @@ vec3 shade(float depth, vec3 n, vec3 albedo, vec2 material)
 {
     if (sc_unlit != 0)
         return albedo;
-    return sc_shade(eye_position(depth), n, albedo, material.x, material.y);
+    return sc_shade(eye_position(depth), n, albedo, material.x, material.y, ivec2(gl_FragCoord.xy) / sc_light_tile);
 }
 
 vec3 color_acc = vec3(0.0);

@@ -91,6 +91,9 @@ static sc_status normalise(const sc_renderer_desc *in, sc_renderer_desc *d, floa
     if ((int)d->volume_backend < SC_VOLUME_BACKEND_AUTO || d->volume_backend > SC_VOLUME_BACKEND_CPU)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "unknown volume backend %d",
                             (int)d->volume_backend);
+    if ((int)d->light_grid < 0 || d->light_grid >= SC_LIGHT_RASTER_COUNT)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "unknown light-grid mode %d",
+                            (int)d->light_grid);
     if (!(d->abuffer_saturation == 0 || (d->abuffer_saturation > 0 && d->abuffer_saturation < 1)))
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "abuffer_saturation outside (0, 1)");
     for (int k = 0; k < 3; ++k)
@@ -113,7 +116,8 @@ static sc_status make_frame(sc_renderer *r, double crack_tolerance, sc_error *er
                               .crack_tolerance = crack_tolerance,
                               .background = {r->bg[0], r->bg[1], r->bg[2]},
                               .insert = r->desc.abuffer,
-                              .abuffer_saturation = r->desc.abuffer_saturation};
+                              .abuffer_saturation = r->desc.abuffer_saturation,
+                              .light_raster = r->desc.light_grid};
     const sc_gpu_caps *caps = sc_gpu_context_caps(r->gpu);
     if (!sc_abuffer_insert_available(caps, fd.insert))
         return sc_error_set(
@@ -169,7 +173,8 @@ sc_status sc_renderer_configure(sc_renderer *r, const sc_renderer_desc *desc, sc
     const int frame_changed =
         d.width != old.width || d.height != old.height || d.no_crack_fill != old.no_crack_fill ||
         (d.aa == SC_ANTIALIAS_FXAA) != (old.aa == SC_ANTIALIAS_FXAA) || memcmp(bg, r->bg, sizeof bg) ||
-        d.abuffer != old.abuffer || d.abuffer_saturation != old.abuffer_saturation;
+        d.abuffer != old.abuffer || d.abuffer_saturation != old.abuffer_saturation ||
+        d.light_grid != old.light_grid;
     const int surfaces_changed = d.aa != old.aa || d.aa_samples != old.aa_samples ||
                                  d.trimming != old.trimming || d.single_pass != old.single_pass ||
                                  d.pixels_per_segment != old.pixels_per_segment;
@@ -374,8 +379,12 @@ sc_status sc_renderer_render(sc_renderer *r, sc_scene *scene, const sc_camera *c
     sc_camera cam = *camera;
     cam.width = r->desc.width, cam.height = r->desc.height;
     sc_frame_set_camera(r->frame, &cam);
-    const sc_light_rig rig = sc_scene_light_rig(scene, &cam);
-    sc_frame_set_lights(r->frame, &rig);
+    sc_light_rig rig;
+    st = sc_scene_light_rig(scene, &cam, &rig, err);
+    if (st == SC_OK)
+        st = sc_frame_set_lights(r->frame, &rig, err);
+    if (st != SC_OK)
+        return st;
     if (r->desc.progress)
         r->desc.progress(r->desc.progress_user, "render", 0, 1);
     st = sc_frame_render(r->frame, err);

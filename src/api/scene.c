@@ -12,6 +12,7 @@
 #include "render/material/material_texture.h"
 #include "splinecast/sc_model.h"
 
+#include <math.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,8 +36,11 @@ struct sc_scene {
     int n_materials;
     sc_material **owned; /* programmable materials the scene file loaded */
     int n_owned;
-    light lights[SC_SCENE_MAX_LIGHTS];
+    light *lights;
     int n_lights;
+    size_t cap_lights;
+    sc_light *eye_lights; /* sc_scene_light_rig's output */
+    size_t cap_eye_lights;
     float ambient;
     unsigned next_id, light_revision;
     unsigned long long serial; /* sc_scene_serial */
@@ -94,6 +98,8 @@ void sc_scene_destroy(sc_scene *s)
         free_object(&s->objects[i]);
     free(s->objects);
     free(s->materials);
+    free(s->lights);
+    free(s->eye_lights);
     for (int i = 0; i < s->n_owned; ++i)
         sc_material_destroy(s->owned[i]);
     free(s->owned);
@@ -554,6 +560,30 @@ sc_status sc_scene_material_desc(const sc_scene *s, sc_material_id id, sc_materi
     return SC_OK;
 }
 
+/* Which field of a light description is out of range, or NULL. */
+static const char *bad_light_field(const sc_light_desc *d)
+{
+    const sc_vec3 v[2] = {d->direction, d->position};
+    for (int i = 0; i < 2; ++i)
+        if (!isfinite(v[i].x) || !isfinite(v[i].y) || !isfinite(v[i].z))
+            return i ? "position" : "direction";
+    if (d->space != SC_LIGHT_CAMERA && d->space != SC_LIGHT_WORLD)
+        return "space";
+    if (d->type != SC_LIGHT_DIRECTIONAL && d->type != SC_LIGHT_POINT && d->type != SC_LIGHT_SPOT)
+        return "type";
+    if (!(d->intensity >= 0) || !isfinite(d->intensity))
+        return "intensity";
+    for (int c = 0; c < 3; ++c)
+        if (!(d->color[c] >= 0) || !isfinite(d->color[c]))
+            return "color";
+    if (!(d->range >= 0) || !isfinite(d->range))
+        return "range";
+    const float inner = d->inner_deg > 0 ? d->inner_deg : 20, outer = d->outer_deg > 0 ? d->outer_deg : 30;
+    if (!(d->inner_deg >= 0 && d->outer_deg >= 0 && inner <= outer && outer < 90))
+        return "inner_deg/outer_deg (0 < inner <= outer < 90)";
+    return NULL;
+}
+
 sc_status sc_scene_add_light(sc_scene *s, const sc_light_desc *d, sc_light_id *id, sc_error *err)
 {
     const sc_light_desc zero = {0};
@@ -561,9 +591,11 @@ sc_status sc_scene_add_light(sc_scene *s, const sc_light_desc *d, sc_light_id *i
         d = &zero;
     if (s->n_lights == SC_SCENE_MAX_LIGHTS)
         return sc_error_set(err, SC_ERR_UNSUPPORTED, NULL, 0, -1, "at most %d lights", SC_SCENE_MAX_LIGHTS);
-    if (!(d->intensity >= 0) || !isfinite(d->direction.x) || !isfinite(d->direction.y) ||
-        !isfinite(d->direction.z) || (d->space != SC_LIGHT_CAMERA && d->space != SC_LIGHT_WORLD))
-        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "light: bad space, direction or intensity");
+    const char *bad = bad_light_field(d);
+    if (bad)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "light: bad %s", bad);
+    if (sc_grow((void **)&s->lights, &s->cap_lights, (size_t)s->n_lights + 1, sizeof(light)))
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a light");
     s->lights[s->n_lights++] = (light){.id = ++s->next_id, .desc = *d};
     s->light_revision++;
     if (id)
@@ -599,26 +631,47 @@ unsigned sc_scene_light_revision(const sc_scene *s)
     return s->light_revision;
 }
 
-sc_light_rig sc_scene_light_rig(const sc_scene *s, const sc_camera *cam)
+/* An eye-space light from a description (defaults applied); view: the camera's view matrix. */
+static sc_light eye_light(const sc_light_desc *d, const double view[16])
 {
-    sc_light_rig rig = sc_light_rig_default();
-    rig.ambient = s->ambient;
+    const bool spot = d->type == SC_LIGHT_SPOT, world = d->space == SC_LIGHT_WORLD;
+    sc_vec3 v = sc_v3_len(d->direction) > 0 ? d->direction : sc_v3(0, 0, spot ? -1 : 1);
+    sc_vec3 p = d->position;
+    if (world) { /* the view matrix takes directions (rotation) and points (and translation) to eye space */
+        v = sc_v3(view[0] * v.x + view[1] * v.y + view[2] * v.z,
+                  view[4] * v.x + view[5] * v.y + view[6] * v.z,
+                  view[8] * v.x + view[9] * v.y + view[10] * v.z);
+        p = sc_v3(view[0] * p.x + view[1] * p.y + view[2] * p.z + view[3],
+                  view[4] * p.x + view[5] * p.y + view[6] * p.z + view[7],
+                  view[8] * p.x + view[9] * p.y + view[10] * p.z + view[11]);
+    }
+    const double intensity = d->intensity > 0 ? d->intensity : 0.6;
+    const bool white = d->color[0] == 0 && d->color[1] == 0 && d->color[2] == 0;
+    const double deg = 3.14159265358979323846 / 180.0;
+    return (sc_light){
+        .type = d->type,
+        .position = p,
+        .direction = sc_v3_norm(v),
+        .radiance = white ? sc_v3(intensity, intensity, intensity)
+                          : sc_v3(intensity * d->color[0], intensity * d->color[1], intensity * d->color[2]),
+        .range = d->range > 0 ? d->range : 10,
+        .cos_inner = cos((d->inner_deg > 0 ? d->inner_deg : 20) * deg),
+        .cos_outer = cos((d->outer_deg > 0 ? d->outer_deg : 30) * deg)};
+}
+
+sc_status sc_scene_light_rig(sc_scene *s, const sc_camera *cam, sc_light_rig *out, sc_error *err)
+{
+    *out = sc_light_rig_default();
+    out->ambient = s->ambient;
     if (s->n_lights == 0)
-        return rig;
+        return SC_OK;
+    if (sc_grow((void **)&s->eye_lights, &s->cap_eye_lights, (size_t)s->n_lights, sizeof(sc_light)))
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for %d lights", s->n_lights);
     double view[16];
     sc_camera_view_matrix(cam, view);
-    for (int i = 0; i < SC_LIGHT_COUNT; ++i) {
-        rig.intensity[i] = 0;
-        if (i >= s->n_lights)
-            continue;
-        const sc_light_desc *d = &s->lights[i].desc;
-        sc_vec3 v = sc_v3_len(d->direction) > 0 ? d->direction : sc_v3(0, 0, 1);
-        if (d->space == SC_LIGHT_WORLD) /* the view matrix's rotation takes it to eye space */
-            v = sc_v3(view[0] * v.x + view[1] * v.y + view[2] * v.z,
-                      view[4] * v.x + view[5] * v.y + view[6] * v.z,
-                      view[8] * v.x + view[9] * v.y + view[10] * v.z);
-        rig.direction[i] = sc_v3_norm(v);
-        rig.intensity[i] = d->intensity > 0 ? d->intensity : 0.6;
-    }
-    return rig;
+    for (int i = 0; i < s->n_lights; ++i)
+        s->eye_lights[i] = eye_light(&s->lights[i].desc, view);
+    out->lights = s->eye_lights;
+    out->count = s->n_lights;
+    return SC_OK;
 }

@@ -227,7 +227,8 @@ static sc_status load_object(const ctx *c, sc_scene *s, const cJSON *o, int inde
 
 static sc_status load_light(const ctx *c, sc_scene *s, const cJSON *l, int index)
 {
-    static const char *const keys[] = {"space", "direction", "intensity", NULL};
+    static const char *const keys[] = {"type",  "space", "direction", "position",  "intensity",
+                                       "color", "range", "inner_deg", "outer_deg", NULL};
     char where[64];
     snprintf(where, sizeof where, "lights[%d]", index);
     if (!cJSON_IsObject(l))
@@ -236,6 +237,16 @@ static sc_status load_light(const ctx *c, sc_scene *s, const cJSON *l, int index
     sc_light_desc d = {0};
     const cJSON *k;
     double v[3], x = 0;
+    if (st == SC_OK && (k = cJSON_GetObjectItemCaseSensitive(l, "type"))) {
+        static const char *const types[] = {"directional", "point", "spot"};
+        int t = -1;
+        for (int i = 0; i < 3 && cJSON_IsString(k); ++i)
+            if (!strcmp(k->valuestring, types[i]))
+                t = i;
+        if (t < 0)
+            return bad(c, where, "'type' must be \"directional\", \"point\" or \"spot\"");
+        d.type = (sc_light_type)t;
+    }
     if (st == SC_OK && (k = cJSON_GetObjectItemCaseSensitive(l, "space"))) {
         if (!cJSON_IsString(k) || (strcmp(k->valuestring, "camera") && strcmp(k->valuestring, "world")))
             return bad(c, where, "'space' must be \"camera\" or \"world\"");
@@ -244,10 +255,21 @@ static sc_status load_light(const ctx *c, sc_scene *s, const cJSON *l, int index
     if (st == SC_OK && (k = cJSON_GetObjectItemCaseSensitive(l, "direction")) &&
         (st = numbers(c, k, where, v, 3, 3, NULL)) == SC_OK)
         d.direction = (sc_vec3){v[0], v[1], v[2]};
-    if (st == SC_OK && (k = cJSON_GetObjectItemCaseSensitive(l, "intensity")) &&
-        (st = number(c, k, where, &x)) == SC_OK)
-        d.intensity = (float)x;
-    return st == SC_OK ? sc_scene_add_light(s, &d, NULL, c->err) : st;
+    if (st == SC_OK && (k = cJSON_GetObjectItemCaseSensitive(l, "position")) &&
+        (st = numbers(c, k, where, v, 3, 3, NULL)) == SC_OK)
+        d.position = (sc_vec3){v[0], v[1], v[2]};
+    if (st == SC_OK && (k = cJSON_GetObjectItemCaseSensitive(l, "color")) &&
+        (st = numbers(c, k, where, v, 3, 3, NULL)) == SC_OK)
+        for (int i = 0; i < 3; ++i)
+            d.color[i] = (float)v[i];
+    static const char *const scalars[] = {"intensity", "range", "inner_deg", "outer_deg"};
+    float *const fields[] = {&d.intensity, &d.range, &d.inner_deg, &d.outer_deg};
+    for (int i = 0; i < 4 && st == SC_OK; ++i)
+        if ((k = cJSON_GetObjectItemCaseSensitive(l, scalars[i])) && (st = number(c, k, where, &x)) == SC_OK)
+            *fields[i] = (float)x;
+    if (st == SC_OK && (st = sc_scene_add_light(s, &d, NULL, c->err)) != SC_OK)
+        sc_error_prefix(c->err, "%s: %s: ", c->path, where);
+    return st;
 }
 
 sc_status sc_scene_load_json(sc_scene *s, const char *path, sc_camera *camera, bool *has_camera,

@@ -42,8 +42,9 @@ const sc_material_desc *sc_scene_material(const sc_scene *scene, sc_material_id 
 /* Makes the scene destroy m with itself (materials loaded from a scene file); on failure m is
  * destroyed at once. */
 sc_status sc_scene_own_material(sc_scene *scene, sc_material *m, sc_error *err);
-/* The lights as the compositor's rig for this camera (the default rig when there are none). */
-sc_light_rig sc_scene_light_rig(const sc_scene *scene, const sc_camera *camera);
+/* The lights in the camera's eye space (the default rig when there are none); out->lights points
+ * into the scene, valid until the next call or change of its lights. */
+sc_status sc_scene_light_rig(sc_scene *scene, const sc_camera *camera, sc_light_rig *out, sc_error *err);
 /* A number no other scene of this process has had: a renderer recognises the scene it last
  * synchronised by it, not by its address, which a later scene may reuse after sc_scene_destroy. */
 unsigned long long sc_scene_serial(const sc_scene *scene);

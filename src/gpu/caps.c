@@ -70,6 +70,34 @@ bool sc_abuffer_insert_available(const sc_gpu_caps *caps, sc_abuffer_insert v)
     return !link64 || (caps && caps->int64_atomics);
 }
 
+static const char *const light_raster_names[SC_LIGHT_RASTER_COUNT] = {"auto", "conservative", "multisample",
+                                                                      "fullscreen", "off"};
+
+const char *sc_light_raster_name(sc_light_raster v)
+{
+    return (unsigned)v < SC_LIGHT_RASTER_COUNT ? light_raster_names[v] : "unknown";
+}
+
+sc_status sc_light_raster_parse(const char *name, sc_light_raster *out, sc_error *err)
+{
+    for (int i = 0; name && i < SC_LIGHT_RASTER_COUNT; ++i)
+        if (!strcasecmp(name, light_raster_names[i])) {
+            *out = (sc_light_raster)i;
+            return SC_OK;
+        }
+    return sc_error_set(
+        err, SC_ERR_INVALID, NULL, 0, -1,
+        "unknown light-grid mode '%s' (one of auto, conservative, multisample, fullscreen, off)",
+        name ? name : "");
+}
+
+bool sc_light_raster_available(const sc_gpu_caps *caps, sc_light_raster v)
+{
+    if ((unsigned)v >= SC_LIGHT_RASTER_COUNT)
+        return false;
+    return v != SC_LIGHT_RASTER_CONSERVATIVE || (caps && caps->conservative_raster);
+}
+
 void sc_gpu_caps_probe(sc_gpu_caps *caps, const char *platform)
 {
     memset(caps, 0, sizeof *caps);
@@ -108,6 +136,12 @@ void sc_gpu_caps_probe(sc_gpu_caps *caps, const char *platform)
             caps->conservative_raster = true;
             snprintf(caps->conservative_raster_ext, sizeof caps->conservative_raster_ext, "%s", cr[i]);
         }
+    glGetIntegerv(GL_MAX_SAMPLES, &caps->max_samples);
+    /* Fig. 5.8: conservative rasterisation where the driver has it; otherwise the multisample
+     * fallback, which rasterises only the proxies' footprints (the full-screen one tests every
+     * light in every tile). */
+    caps->light_raster =
+        caps->conservative_raster ? SC_LIGHT_RASTER_CONSERVATIVE : SC_LIGHT_RASTER_MULTISAMPLE;
     /* The thesis's choice (§5.5.2): lock-free pre-sort with early termination — on 64-bit
      * links where the driver has 64-bit atomics, else on 32-bit node links (bench oit compares
      * it with the critical section; bench/RESULTS.md). */
@@ -137,6 +171,7 @@ void sc_gpu_caps_print(const sc_gpu_caps *caps, FILE *out)
             caps->max_compute_work_group_invocations);
     fprintf(out, "max texture size:    %d\n", caps->max_texture_size);
     fprintf(out, "max draw buffers:    %d\n", caps->max_draw_buffers);
+    fprintf(out, "max samples:         %d\n", caps->max_samples);
     fprintf(out, "tessellation:        %s\n", yes_no(caps->tessellation));
     fprintf(out, "compute:             %s\n", yes_no(caps->compute));
     fprintf(out, "int64 types:         %s\n", yes_no(caps->gpu_shader_int64));
@@ -153,7 +188,13 @@ void sc_gpu_caps_print(const sc_gpu_caps *caps, FILE *out)
     fprintf(out, "%s\n",
             caps->int64_atomics ? ""
                                 : " (no 64-bit atomics: PreSortLF, PreSortLF*, PreSortLFMerge2* need them)");
-    fprintf(out, "  light grid:         none (not implemented; all lights shade every fragment)\n");
+    fprintf(out, "  light grid:         %s (default; --light-grid MODE picks another; available:",
+            sc_light_raster_name(caps->light_raster));
+    for (int i = 1; i < SC_LIGHT_RASTER_COUNT; ++i)
+        if (sc_light_raster_available(caps, (sc_light_raster)i))
+            fprintf(out, " %s", sc_light_raster_name((sc_light_raster)i));
+    fprintf(out, ")%s\n",
+            caps->conservative_raster ? "" : " (no conservative rasterisation: Fig. 5.8 fallback)");
 }
 
 char *sc_gpu_caps_to_json(const sc_gpu_caps *caps)
@@ -186,6 +227,7 @@ char *sc_gpu_caps_to_json(const sc_gpu_caps *caps)
                             caps->max_compute_work_group_invocations);
     cJSON_AddNumberToObject(limits, "max_texture_size", caps->max_texture_size);
     cJSON_AddNumberToObject(limits, "max_draw_buffers", caps->max_draw_buffers);
+    cJSON_AddNumberToObject(limits, "max_samples", caps->max_samples);
     cJSON_AddItemToObject(root, "limits", limits);
     cJSON_AddBoolToObject(features, "tessellation", caps->tessellation);
     cJSON_AddBoolToObject(features, "compute", caps->compute);
@@ -199,7 +241,11 @@ char *sc_gpu_caps_to_json(const sc_gpu_caps *caps)
     for (int i = 0; available && i < SC_ABUFFER_INSERT_COUNT; ++i)
         if (sc_abuffer_insert_available(caps, (sc_abuffer_insert)i))
             cJSON_AddItemToArray(available, cJSON_CreateString(sc_abuffer_insert_name((sc_abuffer_insert)i)));
-    cJSON_AddStringToObject(variants, "light_grid", "none");
+    cJSON_AddStringToObject(variants, "light_grid", sc_light_raster_name(caps->light_raster));
+    cJSON *grid_modes = cJSON_AddArrayToObject(variants, "light_grid_available");
+    for (int i = 1; grid_modes && i < SC_LIGHT_RASTER_COUNT; ++i)
+        if (sc_light_raster_available(caps, (sc_light_raster)i))
+            cJSON_AddItemToArray(grid_modes, cJSON_CreateString(sc_light_raster_name((sc_light_raster)i)));
     cJSON_AddItemToObject(root, "variants", variants);
     char *text = cJSON_Print(root);
     cJSON_Delete(root);

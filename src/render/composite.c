@@ -2,7 +2,6 @@
 
 #include "core/error.h"
 #include "gpu/gl_error.h"
-#include "render/shading.h"
 
 #include <string.h>
 
@@ -60,7 +59,7 @@ static void inverse_projection(const sc_camera *camera, float inv[16])
 
 sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc_abuffer *ab,
                            const sc_camera *camera, sc_shading shading, const float background[3],
-                           const sc_light_rig *light_rig, sc_error *err)
+                           const sc_light_grid *lights, sc_error *err)
 {
     /* The geometry pass wrote the A-buffer with SSBO stores and the G-buffer as render targets. */
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
@@ -72,15 +71,7 @@ sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc
     glUniform2f(glGetUniformLocation(p, "sc_viewport"), (float)gb->width, (float)gb->height);
     glUniform3fv(glGetUniformLocation(p, "sc_background"), 1, background);
     glUniform1i(glGetUniformLocation(p, "sc_unlit"), shading == SC_SHADING_UNLIT);
-    const sc_light_rig rig = light_rig ? *light_rig : sc_light_rig_default();
-    float dir[3 * SC_LIGHT_COUNT], intensity[SC_LIGHT_COUNT];
-    for (int i = 0; i < SC_LIGHT_COUNT; ++i) {
-        dir[3 * i] = (float)rig.direction[i].x, dir[3 * i + 1] = (float)rig.direction[i].y;
-        dir[3 * i + 2] = (float)rig.direction[i].z, intensity[i] = (float)rig.intensity[i];
-    }
-    glUniform3fv(glGetUniformLocation(p, "sc_light_direction"), SC_LIGHT_COUNT, dir);
-    glUniform1fv(glGetUniformLocation(p, "sc_light_intensity"), SC_LIGHT_COUNT, intensity);
-    glUniform1f(glGetUniformLocation(p, "sc_light_ambient"), (float)rig.ambient);
+    sc_light_grid_bind(lights, p);
     sc_gbuffer_bind_textures(gb, 0);
     if (ab)
         sc_abuffer_bind(ab);

@@ -6,10 +6,10 @@
 #include "render/abuffer.h"
 #include "render/camera.h"
 #include "render/gbuffer.h"
-#include "render/shading.h"
+#include "render/light/light_grid.h"
 
 typedef enum sc_shading {
-    SC_SHADING_PBR = 0, /* Lambert + GGX, headlight and two rig lights (shaders/common/shading.glsl) */
+    SC_SHADING_PBR = 0, /* Lambert + GGX under the tile's lights (shaders/common/shading.glsl) */
     SC_SHADING_UNLIT    /* colour = albedo: for analytic tests and buffer inspection */
 } sc_shading;
 
@@ -22,11 +22,11 @@ typedef struct sc_composite {
 /* The programs are compiled for the A-buffer's insertion variant. */
 sc_status sc_composite_create(sc_composite *c, const sc_abuffer *ab, sc_error *err);
 void sc_composite_destroy(sc_composite *c);
-/* Draws into the bound framebuffer (viewport = G-buffer size). background is linear RGB; rig
- * (eye space) lights the surfaces, NULL = sc_light_rig_default(). ab NULL: the frame wrote no
- * A-buffer fragments (and did not clear it), so the G-buffer alone is shaded. */
+/* Draws into the bound framebuffer (viewport = G-buffer size). background is linear RGB; the
+ * light grid, built for this frame, lights the surfaces. ab NULL: the frame wrote no A-buffer
+ * fragments (and did not clear it), so the G-buffer alone is shaded. */
 sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc_abuffer *ab,
                            const sc_camera *camera, sc_shading shading, const float background[3],
-                           const sc_light_rig *rig, sc_error *err);
+                           const sc_light_grid *lights, sc_error *err);
 
 #endif

@@ -28,7 +28,11 @@ struct sc_frame {
     sc_gpu_texture color, final; /* composite output, FXAA output */
     GLuint color_fbo, final_fbo;
     const sc_gpu_texture *output; /* what the last frame ended in */
-    sc_light_rig lights;
+    sc_light *lights;             /* the frame's copy of the rig's lights */
+    int light_count;
+    size_t light_capacity;
+    double ambient;
+    sc_light_grid light_grid;
     void *owner;
     bool abuffer_used; /* the last frame had geometry that may write the A-buffer */
     sc_program_cache *programs;
@@ -91,6 +95,14 @@ static sc_status pass_crackfill(void *user, bool *restart, sc_error *err)
     return sc_crackfill_gpu_run(&f->crackfill, &f->gbuffer, &d, err);
 }
 
+static sc_status pass_lights(void *user, bool *restart, sc_error *err)
+{
+    (void)restart;
+    sc_frame *f = user;
+    const sc_light_rig rig = {f->lights, f->light_count, f->ambient};
+    return sc_light_grid_build(&f->light_grid, &rig, &f->camera, err);
+}
+
 static sc_status pass_composite(void *user, bool *restart, sc_error *err)
 {
     (void)restart;
@@ -98,7 +110,7 @@ static sc_status pass_composite(void *user, bool *restart, sc_error *err)
     glBindFramebuffer(GL_FRAMEBUFFER, f->color_fbo);
     glViewport(0, 0, f->desc.width, f->desc.height);
     sc_status st = sc_composite_run(&f->composite, &f->gbuffer, f->abuffer_used ? &f->abuffer : NULL,
-                                    &f->camera, f->desc.shading, f->desc.background, &f->lights, err);
+                                    &f->camera, f->desc.shading, f->desc.background, &f->light_grid, err);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     if (st == SC_OK && f->abuffer_used && f->abuffer.insert == SC_ABUFFER_INSERT_POST_SORT)
         st = sc_abuffer_read_truncated(&f->abuffer, err);
@@ -140,7 +152,6 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for a frame");
     f->gpu = gpu;
     f->desc = *desc;
-    f->lights = sc_light_rig_default();
     if (!f->desc.max_restarts)
         f->desc.max_restarts = 2;
     /* Until the caller sets one: at (0, 0, 1) looking at the origin. */
@@ -162,6 +173,11 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
     if (st == SC_OK)
         st = sc_abuffer_create(&f->abuffer, &ad, sc_gpu_context_caps(gpu), err);
     if (st == SC_OK)
+        st = sc_light_grid_create(&f->light_grid, sc_gpu_context_caps(gpu), desc->light_raster,
+                                  desc->light_tile, err);
+    if (st == SC_OK)
+        st = sc_frame_set_lights(f, NULL, err);
+    if (st == SC_OK)
         st = sc_composite_create(&f->composite, &f->abuffer, err);
     if (st == SC_OK)
         st = sc_fxaa_create(&f->fxaa, err);
@@ -176,9 +192,10 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
     if (st == SC_OK)
         st = sc_program_cache_create(&f->programs, err);
     const sc_pass_desc passes[] = {
-        {"clear", pass_clear, f, false},         {"geometry", pass_geometry, f, false},
-        {"abuffer", pass_abuffer, f, false},     {"crackfill", pass_crackfill, f, !desc->crack_fill},
-        {"composite", pass_composite, f, false}, {"fxaa", pass_fxaa, f, desc->no_fxaa},
+        {"clear", pass_clear, f, false},       {"geometry", pass_geometry, f, false},
+        {"abuffer", pass_abuffer, f, false},   {"crackfill", pass_crackfill, f, !desc->crack_fill},
+        {"lights", pass_lights, f, false},     {"composite", pass_composite, f, false},
+        {"fxaa", pass_fxaa, f, desc->no_fxaa},
     };
     for (size_t i = 0; st == SC_OK && i < sizeof passes / sizeof passes[0]; ++i)
         st = sc_pipeline_add(f->pipeline, &passes[i], err);
@@ -204,6 +221,8 @@ void sc_frame_destroy(sc_frame *f)
     sc_fxaa_destroy(&f->fxaa);
     sc_crackfill_gpu_destroy(&f->crackfill);
     sc_composite_destroy(&f->composite);
+    sc_light_grid_destroy(&f->light_grid);
+    free(f->lights);
     sc_abuffer_destroy(&f->abuffer);
     sc_gbuffer_destroy(&f->gbuffer);
     sc_program_cache_destroy(f->programs);
@@ -246,9 +265,21 @@ void sc_frame_set_camera(sc_frame *f, const sc_camera *camera)
     f->camera = *camera;
 }
 
-void sc_frame_set_lights(sc_frame *f, const sc_light_rig *rig)
+sc_status sc_frame_set_lights(sc_frame *f, const sc_light_rig *rig, sc_error *err)
 {
-    f->lights = rig ? *rig : sc_light_rig_default();
+    const sc_light_rig r = rig ? *rig : sc_light_rig_default();
+    if (r.count > 0 && sc_grow((void **)&f->lights, &f->light_capacity, (size_t)r.count, sizeof(sc_light)))
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for %d lights", r.count);
+    if (r.count > 0)
+        memcpy(f->lights, r.lights, (size_t)r.count * sizeof(sc_light));
+    f->light_count = r.count > 0 ? r.count : 0;
+    f->ambient = r.ambient;
+    return SC_OK;
+}
+
+const sc_light_grid *sc_frame_light_grid(const sc_frame *f)
+{
+    return &f->light_grid;
 }
 
 void sc_frame_set_owner(sc_frame *f, void *owner)

@@ -1,6 +1,7 @@
 /* One frame (DESIGN.md "Data flow of one frame"): the G-buffer, the A-buffer, the geometry
  * renderers and the pass pipeline
- *     clear -> geometry -> abuffer (overflow check: grow + restart) -> composite -> fxaa
+ *     clear -> geometry -> abuffer (overflow check: grow + restart) -> crackfill -> lights
+ *     (light culling, §5.5.3) -> composite -> fxaa
  * with per-pass GPU timings. Renderers register a draw callback and compile their programs with
  * sc_frame_shader_defines so that they write the A-buffer variant this frame uses. */
 #ifndef SC_RENDER_FRAME_H
@@ -21,17 +22,19 @@
 #include <stdint.h>
 
 typedef struct sc_frame_desc {
-    int width, height;         /* pixels, required */
-    size_t abuffer_budget;     /* initial A-buffer pool in fragments; default 4 per pixel */
-    size_t abuffer_max_budget; /* growth limit; default what one SSBO holds */
-    sc_abuffer_insert insert;  /* A-buffer strategy (thesis §5.6); default PreSortCS */
-    float abuffer_saturation;  /* early-termination threshold of the "*" strategies; 0 = 0.98 */
-    bool no_fxaa;              /* start with the FXAA pass disabled */
-    sc_shading shading;        /* default PBR */
-    float background[3];       /* linear RGB; default black (the commands use SC_FRAME_BACKGROUND) */
-    int max_restarts;          /* overflow re-renders per frame; default 2 */
-    bool crack_fill;           /* 2.5D crack detection + 3x3 fill on the G-buffer (thesis §3.6.3) */
-    double crack_tolerance;    /* object-space tolerance the fill is moved closer by, model units */
+    int width, height;            /* pixels, required */
+    size_t abuffer_budget;        /* initial A-buffer pool in fragments; default 4 per pixel */
+    size_t abuffer_max_budget;    /* growth limit; default what one SSBO holds */
+    sc_abuffer_insert insert;     /* A-buffer strategy (thesis §5.6); default PreSortCS */
+    float abuffer_saturation;     /* early-termination threshold of the "*" strategies; 0 = 0.98 */
+    bool no_fxaa;                 /* start with the FXAA pass disabled */
+    sc_shading shading;           /* default PBR */
+    float background[3];          /* linear RGB; default black (the commands use SC_FRAME_BACKGROUND) */
+    int max_restarts;             /* overflow re-renders per frame; default 2 */
+    bool crack_fill;              /* 2.5D crack detection + 3x3 fill on the G-buffer (thesis §3.6.3) */
+    double crack_tolerance;       /* object-space tolerance the fill is moved closer by, model units */
+    sc_light_raster light_raster; /* light-grid rasterisation (§5.5.3); zero = the probe's choice */
+    int light_tile;               /* light-grid tile edge in pixels; 0 = SC_LIGHT_TILE */
 } sc_frame_desc;
 
 /* The light grey background every command renders on (`render`, `iso`), as an initialiser. */
@@ -59,8 +62,10 @@ bool sc_frame_abuffer_used(const sc_frame *frame);
 /* Drops every renderer added (the renderers themselves stay the caller's). */
 void sc_frame_clear_geometry(sc_frame *frame);
 void sc_frame_set_camera(sc_frame *frame, const sc_camera *camera);
-/* Eye-space lights of the composite pass; NULL = sc_light_rig_default() (the initial rig). */
-void sc_frame_set_lights(sc_frame *frame, const sc_light_rig *rig);
+/* Eye-space lights of the next frames (copied); NULL = sc_light_rig_default() (the initial rig). */
+sc_status sc_frame_set_lights(sc_frame *frame, const sc_light_rig *rig, sc_error *err);
+/* The light grid of the last frame (visible lights, layout, mode; sc_light_grid_read). */
+const sc_light_grid *sc_frame_light_grid(const sc_frame *frame);
 /* An opaque pointer for whoever drives the frame (the public renderer: picking needs its scene). */
 void sc_frame_set_owner(sc_frame *frame, void *owner);
 void *sc_frame_owner(const sc_frame *frame);
