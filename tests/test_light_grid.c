@@ -50,14 +50,14 @@ static void random_lights(sc_rng *r, sc_light *lights, int n)
     for (int i = 0; i < n; ++i) {
         const bool spot = i % 3 == 2;
         const double outer = sc_rng_range(r, 5, 80) * 3.14159265358979 / 180;
-        lights[i] = (sc_light){.type = spot ? SC_LIGHT_SPOT : SC_LIGHT_POINT,
-                               .position = sc_v3(sc_rng_range(r, -14, 14), sc_rng_range(r, -10, 10),
-                                                 sc_rng_range(r, -30, 2)),
-                               .direction = random_unit(r),
-                               .radiance = sc_v3(1, 1, 1),
-                               .range = sc_rng_range(r, 0.2, 6),
-                               .cos_outer = cos(outer),
-                               .cos_inner = cos(0.5 * outer)};
+        lights[i] = (sc_light){
+            .type = spot ? SC_LIGHT_SPOT : SC_LIGHT_POINT,
+            .position = sc_v3(sc_rng_range(r, -14, 14), sc_rng_range(r, -10, 10), sc_rng_range(r, -30, 2)),
+            .direction = random_unit(r),
+            .radiance = sc_v3(1, 1, 1),
+            .range = sc_rng_range(r, 0.2, 6),
+            .cos_outer = cos(outer),
+            .cos_inner = cos(0.5 * outer)};
     }
 }
 
@@ -140,8 +140,8 @@ static long check_mode(sc_gpu_context *gpu, sc_light_raster mode, bool ortho, ui
             if (!sample_volume(&r, &lights[i], &p) || !tile_of(&cam, p, &tx, &ty))
                 continue;
             if (slot[i] < 0)
-                fail_msg("%s: light %d reaches tile (%d, %d) but was culled as invisible", sc_light_raster_name(mode),
-                         i, tx, ty);
+                fail_msg("%s: light %d reaches tile (%d, %d) but was culled as invisible",
+                         sc_light_raster_name(mode), i, tx, ty);
             if (!bit(gpu_bits, &g, tx, ty, slot[i]) || !bit(ref, &g, tx, ty, slot[i]))
                 fail_msg("%s%s: light %d (bit %d) reaches tile (%d, %d), missing from the %s grid",
                          sc_light_raster_name(mode), ortho ? " ortho" : "", i, slot[i], tx, ty,
@@ -173,8 +173,8 @@ static long check_mode(sc_gpu_context *gpu, sc_light_raster mode, bool ortho, ui
     }
     print_message("%-12s %-11s %d of %d lights visible, %d layers, %ld samples in view; dilation %.3f tiles; "
                   "%ld tile bits beyond the reference\n",
-                  sc_light_raster_name(mode), ortho ? "orthographic" : "perspective", grid.visible, LIGHTS + 2,
-                  g.layers, checked, grid.dilation, extra);
+                  sc_light_raster_name(mode), ortho ? "orthographic" : "perspective", grid.visible,
+                  LIGHTS + 2, g.layers, checked, grid.dilation, extra);
     assert_true(checked > 1000);
     assert_true(g.layers >= 3);
     free(q), free(slot), free(gpu_bits), free(ref), free(shrunk), free(grown);
