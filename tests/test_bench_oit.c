@@ -57,7 +57,8 @@ static void test_bench_oit_runs(void **state)
     assert_int_equal(stored_planes(table, "PreSortCS"), all);
     assert_true(stored_planes(table, "PreSortCS*") <= 7u * 32 * 32);
     assert_true(stored_planes(table, "PreSortLF32*") <= 7u * 32 * 32);
-    assert_non_null(strstr(table, "| 4 |")); /* the sweep's last row */
+    assert_non_null(strstr(table, "| 4 |"));      /* the sweep's last row */
+    assert_non_null(strstr(table, "\n| 1024 |")); /* the lights table's last row */
     free(table);
     char *plot = sc_test_read_file(svg, NULL);
     assert_non_null(strstr(plot, "<svg"));

@@ -4,6 +4,9 @@
  *  - GLSL against C: at every interior pixel the image equals sc_shade (src/render/shading.c)
  *    of the read-back depth, normal and albedo channels under the scene's eye-space lights,
  *    within 2/255 (8-bit albedo and 16-bit normal in, float against double arithmetic);
+ *    and so after Reinhard (exposure 2) and ACES (exposure 3) tone mapping (src/render/tonemap.c);
+ *  - the outline post pass draws exactly the C reference's mask (src/render/outline.c) of the
+ *    read-back object, face and depth channels and leaves every other pixel unchanged;
  *  - culling loses nothing: the frames with the probe's grid, the full-screen fallback and no
  *    culling ("off") are the same image within 1/255;
  *  - bad light fields are SC_ERR_INVALID naming the field; a scene file's unknown light key is
@@ -13,6 +16,8 @@
 #include "support/test_util.h"
 
 #include "api/scene_object.h"
+#include "render/outline.h"
+#include "render/tonemap.h"
 #include "splinecast/sc_camera.h"
 #include "splinecast/sc_frame.h"
 #include "splinecast/sc_renderer.h"
@@ -95,32 +100,47 @@ static int teardown(void **state)
 
 typedef struct image {
     uint8_t rgba[W * H * 4];
-    float depth[W * H], normal[3 * W * H], albedo[3 * W * H], object[W * H];
+    float depth[W * H], normal[3 * W * H], albedo[3 * W * H], object[W * H], face[W * H];
 } image;
 
-static void render(fixture *fx, sc_light_raster mode, image *out)
+static void render(fixture *fx, const sc_renderer_desc *desc, image *out)
 {
     sc_error err = {0};
     sc_renderer *r = NULL;
-    sc_test_ok(sc_renderer_create(fx->gpu, &(sc_renderer_desc){.width = W, .height = H, .light_grid = mode},
-                                  &r, &err),
-               &err);
+    sc_renderer_desc d = *desc;
+    d.width = W, d.height = H;
+    sc_test_ok(sc_renderer_create(fx->gpu, &d, &r, &err), &err);
     const sc_frame *f = NULL;
     sc_test_ok(sc_renderer_render(r, fx->scene, &fx->camera, &f, &err), &err);
     sc_test_ok(sc_frame_read_rgba8(f, out->rgba, sizeof out->rgba, &err), &err);
-    sc_test_ok(sc_frame_read_channel(f, SC_CHANNEL_DEPTH, out->depth, W * H, &err), &err);
-    sc_test_ok(sc_frame_read_channel(f, SC_CHANNEL_NORMAL, out->normal, 3 * W * H, &err), &err);
-    sc_test_ok(sc_frame_read_channel(f, SC_CHANNEL_ALBEDO, out->albedo, 3 * W * H, &err), &err);
-    sc_test_ok(sc_frame_read_channel(f, SC_CHANNEL_OBJECT, out->object, W * H, &err), &err);
+    const sc_channel ch[] = {SC_CHANNEL_DEPTH, SC_CHANNEL_NORMAL, SC_CHANNEL_ALBEDO, SC_CHANNEL_OBJECT,
+                             SC_CHANNEL_FACE};
+    float *const dst[] = {out->depth, out->normal, out->albedo, out->object, out->face};
+    for (int k = 0; k < 5; ++k)
+        sc_test_ok(
+            sc_frame_read_channel(f, ch[k], dst[k], (size_t)sc_channel_components(ch[k]) * W * H, &err),
+            &err);
     sc_renderer_destroy(r);
 }
 
-static void test_glsl_matches_c_reference(void **state)
+/* sc_shade of pixel (x, y)'s read-back depth, normal and albedo (rows top first; the ray
+ * through the pixel centre, GL y up); proj: the camera's projection matrix. */
+static sc_vec3 reference(const image *img, const sc_light_rig *rig, const double proj[16], int x, int y)
 {
-    fixture *fx = *state;
+    const int i = y * W + x;
+    const double nx = 2.0 * (x + 0.5) / W - 1, ny = 1 - 2.0 * (y + 0.5) / H;
+    const sc_vec3 pos = sc_v3_scale(sc_v3(nx / proj[0], ny / proj[5], -1), img->depth[i]);
+    const sc_vec3 n = sc_v3(img->normal[3 * i], img->normal[3 * i + 1], img->normal[3 * i + 2]);
+    const sc_vec3 alb = sc_v3(img->albedo[3 * i], img->albedo[3 * i + 1], img->albedo[3 * i + 2]);
+    return sc_shade(rig, pos, n, alb, 0.4, 0.3);
+}
+
+/* Every interior pixel against the C reference, for tone mapping op after exposure. */
+static void check_shading(fixture *fx, sc_tonemap op, float exposure)
+{
     sc_error err = {0};
     image *img = malloc(sizeof *img);
-    render(fx, SC_LIGHT_RASTER_AUTO, img);
+    render(fx, &(sc_renderer_desc){.tonemap = op, .exposure = exposure}, img);
     sc_camera cam = fx->camera;
     sc_light_rig rig, directional;
     sc_test_ok(sc_scene_light_rig(fx->scene, &cam, &rig, &err), &err);
@@ -139,45 +159,75 @@ static void test_glsl_matches_c_reference(void **state)
             if (!interior)
                 continue;
             const int i = y * W + x;
-            /* Rows top first; the ray through the pixel centre (GL y up). */
-            const double nx = 2.0 * (x + 0.5) / W - 1, ny = 1 - 2.0 * (y + 0.5) / H;
-            const sc_vec3 ray = sc_v3(nx / p[0], ny / p[5], -1);
-            const sc_vec3 pos = sc_v3_scale(ray, img->depth[i]);
-            const sc_vec3 n = sc_v3(img->normal[3 * i], img->normal[3 * i + 1], img->normal[3 * i + 2]);
-            const sc_vec3 alb = sc_v3(img->albedo[3 * i], img->albedo[3 * i + 1], img->albedo[3 * i + 2]);
-            const sc_vec3 c = sc_shade(&rig, pos, n, alb, 0.4, 0.3);
-            const sc_vec3 c1 = sc_shade(&directional, pos, n, alb, 0.4, 0.3);
+            const sc_vec3 c = reference(img, &rig, p, x, y), c1 = reference(img, &directional, p, x, y);
             const double want[3] = {c.x, c.y, c.z}, without[3] = {c1.x, c1.y, c1.z};
             bool differs = false;
             for (int k = 0; k < 3; ++k) {
-                const double ref = sc_srgb_encode(want[k]) * 255.0;
+                const double ref =
+                    sc_srgb_encode(sc_tonemap_apply(op, exposure > 0 ? exposure : 1, want[k])) * 255.0;
                 const int diff = abs(img->rgba[4 * i + k] - (int)lround(ref));
                 worst = diff > worst ? diff : worst;
                 if (diff > 2)
-                    fail_msg("pixel (%d, %d) channel %d: %d, reference %.2f", x, y, k, img->rgba[4 * i + k],
-                             ref);
-                differs = differs || fabs(ref - sc_srgb_encode(without[k]) * 255.0) > 8;
+                    fail_msg("%s x %g: pixel (%d, %d) channel %d: %d, reference %.2f", sc_tonemap_name(op),
+                             exposure, x, y, k, img->rgba[4 * i + k], ref);
+                differs = differs || fabs(sc_srgb_encode(want[k]) - sc_srgb_encode(without[k])) * 255.0 > 8;
             }
             lit += differs;
             ++checked;
         }
-    print_message(
-        "%d interior pixels, largest difference %d / 255; %d lit visibly by the point and spot lights\n",
-        checked, worst, lit);
+    print_message("tone mapping %s, exposure %g: %d interior pixels, largest difference %d / 255; %d lit "
+                  "visibly by the point and spot lights\n",
+                  sc_tonemap_name(op), exposure, checked, worst, lit);
     assert_true(checked > W * H / 16);
     assert_true(lit > checked / 4);
     free(img);
+}
+
+static void test_glsl_matches_c_reference(void **state)
+{
+    check_shading(*state, SC_TONEMAP_NONE, 0);
+    check_shading(*state, SC_TONEMAP_REINHARD, 2);
+    check_shading(*state, SC_TONEMAP_ACES, 3);
+}
+
+/* The outline pass draws exactly sc_outline_reference's mask of the read-back ids and depths and
+ * leaves every other pixel as it was. */
+static void test_outline_matches_reference(void **state)
+{
+    fixture *fx = *state;
+    image *plain = malloc(sizeof *plain), *lined = malloc(sizeof *lined);
+    render(fx, &(sc_renderer_desc){0}, plain);
+    render(fx, &(sc_renderer_desc){.outline = true, .outline_color = {1, 0.5f, 0}}, lined);
+    int object[W * H], face[W * H];
+    uint8_t mask[W * H];
+    for (int i = 0; i < W * H; ++i)
+        object[i] = (int)lined->object[i], face[i] = (int)lined->face[i];
+    sc_outline_reference(object, face, lined->depth, W, H, mask);
+    const int line[3] = {255, (int)lround(sc_srgb_encode(0.5) * 255), 0};
+    int drawn = 0;
+    for (int i = 0; i < W * H; ++i) {
+        drawn += mask[i];
+        for (int k = 0; k < 3; ++k) {
+            const int want = mask[i] ? line[k] : plain->rgba[4 * i + k];
+            if (abs(lined->rgba[4 * i + k] - want) > (mask[i] ? 1 : 0))
+                fail_msg("pixel (%d, %d) channel %d: %d, want %d (%s)", i % W, i / W, k,
+                         lined->rgba[4 * i + k], want, mask[i] ? "outline" : "untouched");
+        }
+    }
+    print_message("outline: %d pixels drawn, as the reference\n", drawn);
+    assert_true(drawn > 100);
+    free(plain), free(lined);
 }
 
 static void test_culling_loses_nothing(void **state)
 {
     fixture *fx = *state;
     image *a = malloc(sizeof *a), *b = malloc(sizeof *b);
-    render(fx, SC_LIGHT_RASTER_OFF, a);
+    render(fx, &(sc_renderer_desc){.light_grid = SC_LIGHT_RASTER_OFF}, a);
     const sc_light_raster modes[] = {SC_LIGHT_RASTER_AUTO, SC_LIGHT_RASTER_FULLSCREEN,
                                      SC_LIGHT_RASTER_MULTISAMPLE};
     for (int m = 0; m < 3; ++m) {
-        render(fx, modes[m], b);
+        render(fx, &(sc_renderer_desc){.light_grid = modes[m]}, b);
         int worst = 0;
         for (int i = 0; i < W * H * 4; ++i)
             worst = abs(a->rgba[i] - b->rgba[i]) > worst ? abs(a->rgba[i] - b->rgba[i]) : worst;
@@ -227,6 +277,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_glsl_matches_c_reference),
         cmocka_unit_test(test_culling_loses_nothing),
+        cmocka_unit_test(test_outline_matches_reference),
         cmocka_unit_test(test_bad_lights_rejected),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

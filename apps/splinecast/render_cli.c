@@ -51,6 +51,11 @@ const char *sc_render_options_help(void)
            "|\n"
            "                           off (every light shades every pixel); default the probe's (info "
            "--gpu)\n"
+           "  --tonemap OP             none (default) | reinhard | aces: tone mapping of the linear "
+           "radiance\n"
+           "  --exposure X             radiance scale before tone mapping (default 1)\n"
+           "  --outline                post pass: one-pixel lines at silhouettes and face borders (CAD "
+           "look)\n"
            "  --field NAME             volumes: the field (default the first)\n"
            "  --iso V[,V...]           volumes: isovalues (up to 8)\n"
            "  --alpha A                volumes: isosurface opacity in (0, 1] (default 1)\n"
@@ -140,17 +145,32 @@ static int parse_stereo(sc_render_options *o, const char *a, const char *v, cons
 int sc_render_options_parse(sc_render_options *o, int argc, char **argv, int *i, void (*usage)(FILE *))
 {
     const char *a = argv[*i], *v = *i + 1 < argc ? argv[*i + 1] : NULL;
-    static const char *const flags[] = {"--fit", "--ortho", "--single-pass", "--no-crack-fill", NULL};
-    static const char *const valued[] = {"-o",         "--size",       "--view",
-                                         "--camera",   "--zoom",       "--buffers",
-                                         "--aa",       "--trim",       "--pixels-per-segment",
-                                         "--field",    "--iso",        "--alpha",
-                                         "--boundary", "--abuffer",    "--saturation",
-                                         "--backend",  "--light-grid", NULL};
+    static const char *const flags[] = {"--fit",           "--ortho",   "--single-pass",
+                                        "--no-crack-fill", "--outline", NULL};
+    static const char *const valued[] = {"-o",
+                                         "--size",
+                                         "--view",
+                                         "--camera",
+                                         "--zoom",
+                                         "--buffers",
+                                         "--aa",
+                                         "--trim",
+                                         "--pixels-per-segment",
+                                         "--field",
+                                         "--iso",
+                                         "--alpha",
+                                         "--boundary",
+                                         "--abuffer",
+                                         "--saturation",
+                                         "--backend",
+                                         "--light-grid",
+                                         "--tonemap",
+                                         "--exposure",
+                                         NULL};
     for (int k = 0; flags[k]; ++k)
         if (!strcmp(a, flags[k])) {
             o->fit |= k == 0, o->ortho |= k == 1, o->renderer.single_pass |= k == 2,
-                o->renderer.no_crack_fill |= k == 3;
+                o->renderer.no_crack_fill |= k == 3, o->renderer.outline |= k == 4;
             return 1;
         }
     const char *why = NULL;
@@ -201,6 +221,21 @@ int sc_render_options_parse(sc_render_options *o, int argc, char **argv, int *i,
     } else if (!strcmp(a, "--abuffer")) {
         if (sc_abuffer_insert_parse(v, &o->renderer.abuffer, NULL) != SC_OK)
             why = "--abuffer: unknown strategy (see --help)";
+    } else if (!strcmp(a, "--tonemap")) {
+        static const char *const ops[] = {"none", "reinhard", "aces"};
+        int op = -1;
+        for (int k = 0; k < 3; ++k)
+            if (!strcmp(v, ops[k]))
+                op = k;
+        if (op < 0)
+            why = "--tonemap: expected none, reinhard or aces";
+        else
+            o->renderer.tonemap = (sc_tonemap)op;
+    } else if (!strcmp(a, "--exposure")) {
+        double x = 0;
+        if (sc_cli_parse_double(v, &x) || !(x > 0 && x < 1e30))
+            why = "--exposure: expected a positive number, e.g. 1.5";
+        o->renderer.exposure = (float)x;
     } else if (!strcmp(a, "--light-grid")) {
         if (sc_light_raster_parse(v, &o->renderer.light_grid, NULL) != SC_OK)
             why = "--light-grid: expected auto, conservative, multisample, fullscreen or off";

@@ -103,7 +103,9 @@ SC_API sc_status sc_bench_iso_run(const sc_bench_iso_desc *desc, sc_error *err);
  * scene's transparent fragments; then Fig. 5.10 — draw time of 1..max_planes view-filling planes
  * front to back and back to front, opacity 0.3 and 0.6, saturation 0.99, with the default
  * early-terminating pre-sort — as a table and an SVG plot; then the hairball ratio pre-sort with
- * early termination / PostSort (thesis 58.0 / 780.4 ms). */
+ * early termination / PostSort (thesis 58.0 / 780.4 ms); then the lights table (§5.5.3–5.5.4):
+ * the glass gallery under 1, 32, 256 and 1024 point lights, PBR, whole-frame GPU ms with the
+ * light grid (the probe's rasterisation) and without culling (src/bench/bench_oit_lights.c). */
 typedef struct sc_bench_oit_desc {
     int size;        /* square frame side in pixels; 0 = 128 (16..1024) */
     int frames;      /* timed frames per row, the median is reported; 0 = 3 */

@@ -61,6 +61,14 @@ typedef enum sc_volume_backend {
     SC_VOLUME_BACKEND_CPU       /* passes 1-3 in C on every core, the image written by the GPU */
 } sc_volume_backend;
 
+/* Tone mapping of the linear radiance before the sRGB encoding (thesis §5.5.5's post-processing;
+ * after exposure). */
+typedef enum sc_tonemap {
+    SC_TONEMAP_NONE = 0, /* clamp to [0, 1] (default) */
+    SC_TONEMAP_REINHARD, /* c / (1 + c) per channel */
+    SC_TONEMAP_ACES      /* Narkowicz's fit of the ACES filmic curve */
+} sc_tonemap;
+
 typedef enum sc_render_target {
     SC_TARGET_OFFSCREEN = 0, /* framebuffer objects only; read the frame back */
     SC_TARGET_WINDOW         /* also copied to the current context's default framebuffer */
@@ -84,6 +92,13 @@ typedef struct sc_renderer_desc {
      * zero = the probe's choice (sc_gpu_caps.light_raster). SC_ERR_UNSUPPORTED for conservative
      * rasterisation where the driver lacks it. */
     sc_light_raster light_grid;
+    sc_tonemap tonemap; /* zero = none */
+    float exposure;     /* linear radiance is multiplied by this before tone mapping; 0 = 1 */
+    /* Post pass (§5.5.5): a one-pixel line in outline_color (linear RGB; all zero = black) on the
+     * nearer side of every change of object or face in the G-buffer: silhouettes and face
+     * borders, the CAD look. */
+    bool outline;
+    float outline_color[3];
     /* stages "upload" and "render"; NULL = silent. A frame with volumes reports "render" as
      * rays done out of 1000 while it ray casts (from the ray caster's threads, one at a time). */
     sc_progress_fn progress;

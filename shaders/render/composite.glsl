@@ -7,6 +7,7 @@
 // neither cleared nor wrote the A-buffer — its lists are not read (src/render/frame.c).
 #include "common/abuffer.glsl"
 #include "common/shading.glsl"
+#include "render/tonemap.glsl"
 
 bool sc_composite_fragment(sc_fragment_record f);
 #include "common/abuffer_traverse.glsl"
@@ -106,5 +107,5 @@ void main()
         back = shade(opaque_depth, texelFetch(sc_gb_normal, pixel, 0).xyz, texelFetch(sc_gb_albedo, pixel, 0).rgb,
                      texelFetch(sc_gb_material, pixel, 0).xy);
     color_acc += transmittance * back;
-    sc_color = vec4(sc_srgb_encode(color_acc), 1.0);
+    sc_color = vec4(sc_srgb_encode(sc_tonemap_apply(color_acc)), 1.0);
 }

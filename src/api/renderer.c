@@ -90,6 +90,15 @@ static sc_status normalise(const sc_renderer_desc *in, sc_renderer_desc *d, floa
     if ((int)d->volume_backend < SC_VOLUME_BACKEND_AUTO || d->volume_backend > SC_VOLUME_BACKEND_CPU)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "unknown volume backend %d",
                             (int)d->volume_backend);
+    if ((int)d->tonemap < SC_TONEMAP_NONE || d->tonemap > SC_TONEMAP_ACES)
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "unknown tone mapping %d", (int)d->tonemap);
+    if (!(d->exposure >= 0) || !isfinite(d->exposure))
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "exposure %g is not a finite number >= 0",
+                            (double)d->exposure);
+    for (int k = 0; k < 3; ++k)
+        if (!(d->outline_color[k] >= 0) || !isfinite(d->outline_color[k]))
+            return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                                "outline_color[%d] is not a finite number >= 0", k);
     if ((int)d->light_grid < 0 || d->light_grid >= SC_LIGHT_RASTER_COUNT)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "unknown light-grid mode %d",
                             (int)d->light_grid);
@@ -108,16 +117,21 @@ static sc_status make_frame(sc_renderer *r, double crack_tolerance, sc_error *er
     drop_objects(r);
     sc_frame_destroy(r->frame);
     r->frame = NULL;
-    const sc_frame_desc fd = {.width = r->desc.width,
-                              .height = r->desc.height,
-                              .no_fxaa = r->desc.aa != SC_ANTIALIAS_FXAA,
-                              .supersample = r->desc.aa == SC_ANTIALIAS_SSAA ? r->desc.aa_samples : 0,
-                              .crack_fill = !r->desc.no_crack_fill,
-                              .crack_tolerance = crack_tolerance,
-                              .background = {r->bg[0], r->bg[1], r->bg[2]},
-                              .insert = r->desc.abuffer,
-                              .abuffer_saturation = r->desc.abuffer_saturation,
-                              .light_raster = r->desc.light_grid};
+    const sc_frame_desc fd = {
+        .width = r->desc.width,
+        .height = r->desc.height,
+        .no_fxaa = r->desc.aa != SC_ANTIALIAS_FXAA,
+        .supersample = r->desc.aa == SC_ANTIALIAS_SSAA ? r->desc.aa_samples : 0,
+        .crack_fill = !r->desc.no_crack_fill,
+        .crack_tolerance = crack_tolerance,
+        .background = {r->bg[0], r->bg[1], r->bg[2]},
+        .insert = r->desc.abuffer,
+        .abuffer_saturation = r->desc.abuffer_saturation,
+        .light_raster = r->desc.light_grid,
+        .tonemap = r->desc.tonemap,
+        .exposure = r->desc.exposure,
+        .outline = r->desc.outline,
+        .outline_color = {r->desc.outline_color[0], r->desc.outline_color[1], r->desc.outline_color[2]}};
     const sc_gpu_caps *caps = sc_gpu_context_caps(r->gpu);
     if (!sc_abuffer_insert_available(caps, fd.insert))
         return sc_error_set(
@@ -175,7 +189,9 @@ sc_status sc_renderer_configure(sc_renderer *r, const sc_renderer_desc *desc, sc
         (d.aa == SC_ANTIALIAS_FXAA) != (old.aa == SC_ANTIALIAS_FXAA) || memcmp(bg, r->bg, sizeof bg) ||
         (d.aa == SC_ANTIALIAS_SSAA) != (old.aa == SC_ANTIALIAS_SSAA) ||
         (d.aa == SC_ANTIALIAS_SSAA && d.aa_samples != old.aa_samples) || d.abuffer != old.abuffer ||
-        d.abuffer_saturation != old.abuffer_saturation || d.light_grid != old.light_grid;
+        d.abuffer_saturation != old.abuffer_saturation || d.light_grid != old.light_grid ||
+        d.tonemap != old.tonemap || d.exposure != old.exposure || d.outline != old.outline ||
+        memcmp(d.outline_color, old.outline_color, sizeof d.outline_color);
     const int surfaces_changed = d.aa != old.aa || d.aa_samples != old.aa_samples ||
                                  d.trimming != old.trimming || d.single_pass != old.single_pass ||
                                  d.pixels_per_segment != old.pixels_per_segment;

@@ -14,6 +14,7 @@
 
 #include "bench/bench_emit.h"
 #include "bench/bench_median.h"
+#include "bench/bench_oit_lights.h"
 #include "core/error.h"
 #include "render/frame.h"
 #include "render/mesh/stress_scene.h"
@@ -270,6 +271,8 @@ sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
         sc_stress_scene_free(&scenes[k]);
     if (st == SC_OK)
         st = opaque_overhead(gpu, &a, out, log, err);
+    if (st == SC_OK)
+        st = sc_bench_oit_lights(gpu, a.size, a.frames, out, log, err);
     /* Fig. 5.10. */
     sweep sw = {0};
     for (int n = 1; sw.count < MAX_SWEEP && n <= a.max_planes; n = n < 8 ? n * 2 : n + (n < 32 ? 8 : 16))

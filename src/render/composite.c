@@ -59,7 +59,7 @@ static void inverse_projection(const sc_camera *camera, float inv[16])
 
 sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc_abuffer *ab,
                            const sc_camera *camera, sc_shading shading, const float background[3],
-                           const sc_light_grid *lights, sc_error *err)
+                           const sc_light_grid *lights, sc_tonemap tonemap, float exposure, sc_error *err)
 {
     /* The geometry pass wrote the A-buffer with SSBO stores and the G-buffer as render targets. */
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
@@ -72,6 +72,8 @@ sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc
     glUniform3fv(glGetUniformLocation(p, "sc_background"), 1, background);
     glUniform1i(glGetUniformLocation(p, "sc_unlit"), shading == SC_SHADING_UNLIT);
     sc_light_grid_bind(lights, p);
+    glUniform1i(glGetUniformLocation(p, "sc_tonemap"), (int)tonemap);
+    glUniform1f(glGetUniformLocation(p, "sc_exposure"), exposure);
     sc_gbuffer_bind_textures(gb, 0);
     if (ab)
         sc_abuffer_bind(ab);

@@ -7,6 +7,7 @@
 #include "render/camera.h"
 #include "render/gbuffer.h"
 #include "render/light/light_grid.h"
+#include "render/tonemap.h"
 
 typedef enum sc_shading {
     SC_SHADING_PBR = 0, /* Lambert + GGX under the tile's lights (shaders/common/shading.glsl) */
@@ -23,10 +24,11 @@ typedef struct sc_composite {
 sc_status sc_composite_create(sc_composite *c, const sc_abuffer *ab, sc_error *err);
 void sc_composite_destroy(sc_composite *c);
 /* Draws into the bound framebuffer (viewport = G-buffer size). background is linear RGB; the
- * light grid, built for this frame, lights the surfaces. ab NULL: the frame wrote no A-buffer
+ * light grid, built for this frame, lights the surfaces; the blended radiance is scaled by
+ * exposure and tone mapped (render/tonemap.h) before the sRGB encoding. ab NULL: the frame wrote no A-buffer
  * fragments (and did not clear it), so the G-buffer alone is shaded. */
 sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc_abuffer *ab,
                            const sc_camera *camera, sc_shading shading, const float background[3],
-                           const sc_light_grid *lights, sc_error *err);
+                           const sc_light_grid *lights, sc_tonemap tonemap, float exposure, sc_error *err);
 
 #endif

@@ -23,6 +23,7 @@ struct sc_frame {
     sc_abuffer abuffer;
     sc_composite composite;
     sc_fxaa fxaa;
+    sc_outline outline;
     sc_crackfill_gpu crackfill;
     sc_downsample downsample;
     sc_pipeline *pipeline;
@@ -30,7 +31,8 @@ struct sc_frame {
     size_t geometry_count, geometry_capacity;
     int k, sample_w, sample_h;   /* supersampling; the G-buffer's size (k x the image's) */
     sc_gpu_texture color, final; /* composite output (sample size), FXAA / downsample output */
-    GLuint color_fbo, final_fbo;
+    sc_gpu_texture outlined;     /* outline output (sample size) */
+    GLuint color_fbo, final_fbo, outlined_fbo;
     const sc_gpu_texture *output; /* what the last frame ended in */
     sc_light *lights;             /* the frame's copy of the rig's lights */
     int light_count;
@@ -114,11 +116,30 @@ static sc_status pass_composite(void *user, bool *restart, sc_error *err)
     glBindFramebuffer(GL_FRAMEBUFFER, f->color_fbo);
     glViewport(0, 0, f->sample_w, f->sample_h);
     sc_status st = sc_composite_run(&f->composite, &f->gbuffer, f->abuffer_used ? &f->abuffer : NULL,
-                                    &f->camera, f->desc.shading, f->desc.background, &f->light_grid, err);
+                                    &f->camera, f->desc.shading, f->desc.background, &f->light_grid,
+                                    f->desc.tonemap, f->desc.exposure, err);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     if (st == SC_OK && f->abuffer_used && f->abuffer.insert == SC_ABUFFER_INSERT_POST_SORT)
         st = sc_abuffer_read_truncated(&f->abuffer, err);
     f->output = &f->color;
+    return st;
+}
+
+/* What the post passes read: the last pass's image. */
+static const sc_gpu_texture *post_source(const sc_frame *f)
+{
+    return f->output ? f->output : &f->color;
+}
+
+static sc_status pass_outline(void *user, bool *restart, sc_error *err)
+{
+    (void)restart;
+    sc_frame *f = user;
+    glBindFramebuffer(GL_FRAMEBUFFER, f->outlined_fbo);
+    glViewport(0, 0, f->sample_w, f->sample_h);
+    sc_status st = sc_outline_run(&f->outline, post_source(f), &f->gbuffer, f->desc.outline_color, err);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    f->output = &f->outlined;
     return st;
 }
 
@@ -128,7 +149,7 @@ static sc_status pass_fxaa(void *user, bool *restart, sc_error *err)
     sc_frame *f = user;
     glBindFramebuffer(GL_FRAMEBUFFER, f->final_fbo);
     glViewport(0, 0, f->desc.width, f->desc.height);
-    sc_status st = sc_fxaa_run(&f->fxaa, &f->color, err);
+    sc_status st = sc_fxaa_run(&f->fxaa, post_source(f), err);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     f->output = &f->final;
     return st;
@@ -140,7 +161,7 @@ static sc_status pass_downsample(void *user, bool *restart, sc_error *err)
     sc_frame *f = user;
     glBindFramebuffer(GL_FRAMEBUFFER, f->final_fbo);
     glViewport(0, 0, f->desc.width, f->desc.height);
-    sc_status st = sc_downsample_run(&f->downsample, &f->color, f->k, err);
+    sc_status st = sc_downsample_run(&f->downsample, post_source(f), f->k, err);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     f->output = &f->final;
     return st;
@@ -176,6 +197,8 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
     f->k = k, f->sample_w = desc->width * k, f->sample_h = desc->height * k;
     if (!f->desc.max_restarts)
         f->desc.max_restarts = 2;
+    if (!(f->desc.exposure > 0))
+        f->desc.exposure = 1;
     /* Until the caller sets one: at (0, 0, 1) looking at the origin. */
     f->camera = (sc_camera){.eye = sc_v3(0, 0, 1),
                             .target = sc_v3(0, 0, 0),
@@ -205,12 +228,16 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
         st = sc_fxaa_create(&f->fxaa, err);
     if (st == SC_OK && k > 1)
         st = sc_downsample_create(&f->downsample, err);
+    if (st == SC_OK)
+        st = sc_outline_create(&f->outline, err);
     if (st == SC_OK && desc->crack_fill)
         st = sc_crackfill_gpu_create(&f->crackfill, f->sample_w, f->sample_h, err);
     if (st == SC_OK)
         st = target(&f->color, &f->color_fbo, f->sample_w, f->sample_h, err);
     if (st == SC_OK)
         st = target(&f->final, &f->final_fbo, desc->width, desc->height, err);
+    if (st == SC_OK)
+        st = target(&f->outlined, &f->outlined_fbo, f->sample_w, f->sample_h, err);
     if (st == SC_OK)
         st = sc_pipeline_create(f->desc.max_restarts, &f->pipeline, err);
     if (st == SC_OK)
@@ -222,6 +249,7 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
         {"crackfill", pass_crackfill, f, !desc->crack_fill},
         {"lights", pass_lights, f, false},
         {"composite", pass_composite, f, false},
+        {"outline", pass_outline, f, !desc->outline},
         {"fxaa", pass_fxaa, f, desc->no_fxaa || k > 1},
         {"downsample", pass_downsample, f, k == 1},
     };
@@ -246,8 +274,12 @@ void sc_frame_destroy(sc_frame *f)
         glDeleteFramebuffers(1, &f->final_fbo);
     sc_gpu_texture_destroy(&f->color);
     sc_gpu_texture_destroy(&f->final);
+    sc_gpu_texture_destroy(&f->outlined);
+    if (f->outlined_fbo)
+        glDeleteFramebuffers(1, &f->outlined_fbo);
     sc_fxaa_destroy(&f->fxaa);
     sc_downsample_destroy(&f->downsample);
+    sc_outline_destroy(&f->outline);
     sc_crackfill_gpu_destroy(&f->crackfill);
     sc_composite_destroy(&f->composite);
     sc_light_grid_destroy(&f->light_grid);
@@ -328,7 +360,9 @@ sc_status sc_frame_present(const sc_frame *f, sc_error *err)
 {
     if (!f->output)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "no composited frame to present");
-    const GLuint src = f->output == &f->final ? f->final_fbo : f->color_fbo;
+    const GLuint src = f->output == &f->final      ? f->final_fbo
+                       : f->output == &f->outlined ? f->outlined_fbo
+                                                   : f->color_fbo;
     glBlitNamedFramebuffer(src, 0, 0, 0, f->desc.width, f->desc.height, 0, 0, f->desc.width, f->desc.height,
                            GL_COLOR_BUFFER_BIT, GL_NEAREST);
     return sc_gl_check("present", err);

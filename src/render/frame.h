@@ -1,7 +1,8 @@
 /* One frame (DESIGN.md "Data flow of one frame"): the G-buffer, the A-buffer, the geometry
  * renderers and the pass pipeline
  *     clear -> geometry -> abuffer (overflow check: grow + restart) -> crackfill -> lights
- *     (light culling, §5.5.3) -> composite -> fxaa | downsample (whole-image supersampling)
+ *     (light culling, §5.5.3) -> composite -> outline -> fxaa | downsample (whole-image
+ *     supersampling)
  * with per-pass GPU timings. Renderers register a draw callback and compile their programs with
  * sc_frame_shader_defines so that they write the A-buffer variant this frame uses. */
 #ifndef SC_RENDER_FRAME_H
@@ -14,6 +15,7 @@
 #include "render/fxaa.h"
 #include "render/gbuffer.h"
 #include "render/material/material_cache.h"
+#include "render/outline.h"
 #include "render/pass.h"
 #include "render/shading.h"
 #include "splinecast/sc_frame.h"
@@ -40,6 +42,10 @@ typedef struct sc_frame_desc {
     int supersample;
     sc_light_raster light_raster; /* light-grid rasterisation (§5.5.3); zero = the probe's choice */
     int light_tile;               /* light-grid tile edge in pixels; 0 = SC_LIGHT_TILE */
+    sc_tonemap tonemap;           /* composite's output transform; zero = none */
+    float exposure;               /* 0 = 1 */
+    bool outline;                 /* start with the outline post pass enabled */
+    float outline_color[3];       /* linear RGB */
 } sc_frame_desc;
 
 /* The light grey background every command renders on (`render`, `iso`), as an initialiser. */
