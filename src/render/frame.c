@@ -39,6 +39,7 @@ struct sc_frame {
     int light_count;
     size_t light_capacity;
     double ambient;
+    sc_light_rig rig; /* the three above, for sc_frame_lights */
     sc_light_grid light_grid;
     void *owner;
     bool abuffer_used; /* the last frame drew programs that may write the A-buffer */
@@ -444,6 +445,7 @@ sc_status sc_frame_set_lights(sc_frame *f, const sc_light_rig *rig, sc_error *er
         memcpy(f->lights, r.lights, (size_t)r.count * sizeof(sc_light));
     f->light_count = r.count > 0 ? r.count : 0;
     f->ambient = r.ambient;
+    f->rig = (sc_light_rig){f->lights, f->light_count, f->ambient};
     return SC_OK;
 }
 
@@ -507,7 +509,7 @@ sc_shading sc_frame_shading(const sc_frame *f)
 
 const sc_light_rig *sc_frame_lights(const sc_frame *f)
 {
-    return &f->lights;
+    return &f->rig;
 }
 
 const float *sc_frame_background(const sc_frame *f)
