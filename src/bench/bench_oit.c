@@ -14,6 +14,7 @@
 
 #include "bench/bench_emit.h"
 #include "bench/bench_median.h"
+#include "bench/bench_oit_lights.h"
 #include "core/clock.h"
 #include "core/error.h"
 #include "render/frame.h"
@@ -351,6 +352,8 @@ sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
         st = table51(gpu, &a, out, log, note, err);
     if (st == SC_OK && (sections & SC_BENCH_OIT_OVERHEAD))
         st = opaque_overhead(gpu, &a, out, log, err);
+    if (st == SC_OK)
+        st = sc_bench_oit_lights(gpu, a.size, a.frames, out, log, err);
     if (st == SC_OK && (sections & SC_BENCH_OIT_PLANES))
         st = planes_sweep(gpu, &a, out, log, note, err);
     fclose(log);

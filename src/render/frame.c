@@ -24,6 +24,7 @@ struct sc_frame {
     sc_abuffer abuffer;
     sc_composite composite;
     sc_fxaa fxaa;
+    sc_outline outline;
     sc_crackfill_gpu crackfill;
     sc_downsample downsample;
     sc_pipeline *pipeline;
@@ -31,9 +32,15 @@ struct sc_frame {
     size_t geometry_count, geometry_capacity;
     int k, sample_w, sample_h;   /* supersampling; the G-buffer's size (k x the image's) */
     sc_gpu_texture color, final; /* composite output (sample size), FXAA / downsample output */
-    GLuint color_fbo, final_fbo;
+    sc_gpu_texture outlined;     /* outline output (sample size) */
+    GLuint color_fbo, final_fbo, outlined_fbo;
     const sc_gpu_texture *output; /* what the last frame ended in */
-    sc_light_rig lights;
+    sc_light *lights;             /* the frame's copy of the rig's lights */
+    int light_count;
+    size_t light_capacity;
+    double ambient;
+    sc_light_rig rig; /* the three above, for sc_frame_lights */
+    sc_light_grid light_grid;
     void *owner;
     bool abuffer_used; /* the last frame drew programs that may write the A-buffer */
     sc_program_cache *programs;
@@ -175,6 +182,14 @@ static sc_status pass_crackfill(void *user, bool *restart, sc_error *err)
     return sc_crackfill_gpu_run(&f->crackfill, &f->gbuffer, &d, err);
 }
 
+static sc_status pass_lights(void *user, bool *restart, sc_error *err)
+{
+    (void)restart;
+    sc_frame *f = user;
+    const sc_light_rig rig = {f->lights, f->light_count, f->ambient};
+    return sc_light_grid_build(&f->light_grid, &rig, &f->camera, err);
+}
+
 static sc_status pass_composite(void *user, bool *restart, sc_error *err)
 {
     sc_frame *f = user;
@@ -182,8 +197,9 @@ static sc_status pass_composite(void *user, bool *restart, sc_error *err)
     glViewport(0, 0, f->sample_w, f->sample_h);
     /* Lists into which nothing was inserted need no traversal: the G-buffer alone is the image. */
     const bool lists = f->abuffer_used && f->abuffer.last_needed > 0;
-    sc_status st = sc_composite_run(&f->composite, &f->gbuffer, lists ? &f->abuffer : NULL, &f->camera,
-                                    f->desc.shading, f->desc.background, &f->lights, err);
+    sc_status st =
+        sc_composite_run(&f->composite, &f->gbuffer, lists ? &f->abuffer : NULL, &f->camera, f->desc.shading,
+                         f->desc.background, &f->light_grid, f->desc.tonemap, f->desc.exposure, err);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     f->abuffer.last_truncated = 0;
     if (st == SC_OK && lists && f->abuffer.insert == SC_ABUFFER_INSERT_POST_SORT)
@@ -197,13 +213,31 @@ static sc_status pass_composite(void *user, bool *restart, sc_error *err)
     return st;
 }
 
+/* What the post passes read: the last pass's image. */
+static const sc_gpu_texture *post_source(const sc_frame *f)
+{
+    return f->output ? f->output : &f->color;
+}
+
+static sc_status pass_outline(void *user, bool *restart, sc_error *err)
+{
+    (void)restart;
+    sc_frame *f = user;
+    glBindFramebuffer(GL_FRAMEBUFFER, f->outlined_fbo);
+    glViewport(0, 0, f->sample_w, f->sample_h);
+    sc_status st = sc_outline_run(&f->outline, post_source(f), &f->gbuffer, f->desc.outline_color, err);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    f->output = &f->outlined;
+    return st;
+}
+
 static sc_status pass_fxaa(void *user, bool *restart, sc_error *err)
 {
     (void)restart;
     sc_frame *f = user;
     glBindFramebuffer(GL_FRAMEBUFFER, f->final_fbo);
     glViewport(0, 0, f->desc.width, f->desc.height);
-    sc_status st = sc_fxaa_run(&f->fxaa, &f->color, err);
+    sc_status st = sc_fxaa_run(&f->fxaa, post_source(f), err);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     f->output = &f->final;
     return st;
@@ -215,7 +249,7 @@ static sc_status pass_downsample(void *user, bool *restart, sc_error *err)
     sc_frame *f = user;
     glBindFramebuffer(GL_FRAMEBUFFER, f->final_fbo);
     glViewport(0, 0, f->desc.width, f->desc.height);
-    sc_status st = sc_downsample_run(&f->downsample, &f->color, f->k, err);
+    sc_status st = sc_downsample_run(&f->downsample, post_source(f), f->k, err);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     f->output = &f->final;
     return st;
@@ -249,9 +283,10 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
     f->gpu = gpu;
     f->desc = *desc;
     f->k = k, f->sample_w = desc->width * k, f->sample_h = desc->height * k;
-    f->lights = sc_light_rig_default();
     if (!f->desc.max_restarts)
         f->desc.max_restarts = 2;
+    if (!(f->desc.exposure > 0))
+        f->desc.exposure = 1;
     f->speculation_wait = 1; /* the first frame learns whether there is any transparency */
     f->abuffer_dirty = true;
     /* Until the caller sets one: at (0, 0, 1) looking at the origin. */
@@ -273,17 +308,26 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
     if (st == SC_OK)
         st = sc_abuffer_create(&f->abuffer, &ad, sc_gpu_context_caps(gpu), err);
     if (st == SC_OK)
+        st = sc_light_grid_create(&f->light_grid, sc_gpu_context_caps(gpu), desc->light_raster,
+                                  desc->light_tile, err);
+    if (st == SC_OK)
+        st = sc_frame_set_lights(f, NULL, err);
+    if (st == SC_OK)
         st = sc_composite_create(&f->composite, &f->abuffer, err);
     if (st == SC_OK)
         st = sc_fxaa_create(&f->fxaa, err);
     if (st == SC_OK && k > 1)
         st = sc_downsample_create(&f->downsample, err);
+    if (st == SC_OK)
+        st = sc_outline_create(&f->outline, err);
     if (st == SC_OK && desc->crack_fill)
         st = sc_crackfill_gpu_create(&f->crackfill, f->sample_w, f->sample_h, err);
     if (st == SC_OK)
         st = target(&f->color, &f->color_fbo, f->sample_w, f->sample_h, err);
     if (st == SC_OK)
         st = target(&f->final, &f->final_fbo, desc->width, desc->height, err);
+    if (st == SC_OK)
+        st = target(&f->outlined, &f->outlined_fbo, f->sample_w, f->sample_h, err);
     if (st == SC_OK)
         st = sc_pipeline_create(f->desc.max_restarts + 1, &f->pipeline, err); /* + a speculation miss */
     if (st == SC_OK)
@@ -293,7 +337,9 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
         {"geometry", pass_geometry, f, false},
         {"abuffer", pass_abuffer, f, false},
         {"crackfill", pass_crackfill, f, !desc->crack_fill},
+        {"lights", pass_lights, f, false},
         {"composite", pass_composite, f, false},
+        {"outline", pass_outline, f, !desc->outline},
         {"fxaa", pass_fxaa, f, desc->no_fxaa || k > 1},
         {"downsample", pass_downsample, f, k == 1},
     };
@@ -318,10 +364,16 @@ void sc_frame_destroy(sc_frame *f)
         glDeleteFramebuffers(1, &f->final_fbo);
     sc_gpu_texture_destroy(&f->color);
     sc_gpu_texture_destroy(&f->final);
+    sc_gpu_texture_destroy(&f->outlined);
+    if (f->outlined_fbo)
+        glDeleteFramebuffers(1, &f->outlined_fbo);
     sc_fxaa_destroy(&f->fxaa);
     sc_downsample_destroy(&f->downsample);
+    sc_outline_destroy(&f->outline);
     sc_crackfill_gpu_destroy(&f->crackfill);
     sc_composite_destroy(&f->composite);
+    sc_light_grid_destroy(&f->light_grid);
+    free(f->lights);
     sc_abuffer_destroy(&f->abuffer);
     sc_gbuffer_destroy(&f->gbuffer);
     sc_program_cache_destroy(f->programs);
@@ -384,9 +436,22 @@ void sc_frame_set_camera(sc_frame *f, const sc_camera *camera)
     f->camera.width *= f->k, f->camera.height *= f->k;
 }
 
-void sc_frame_set_lights(sc_frame *f, const sc_light_rig *rig)
+sc_status sc_frame_set_lights(sc_frame *f, const sc_light_rig *rig, sc_error *err)
 {
-    f->lights = rig ? *rig : sc_light_rig_default();
+    const sc_light_rig r = rig ? *rig : sc_light_rig_default();
+    if (r.count > 0 && sc_grow((void **)&f->lights, &f->light_capacity, (size_t)r.count, sizeof(sc_light)))
+        return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for %d lights", r.count);
+    if (r.count > 0)
+        memcpy(f->lights, r.lights, (size_t)r.count * sizeof(sc_light));
+    f->light_count = r.count > 0 ? r.count : 0;
+    f->ambient = r.ambient;
+    f->rig = (sc_light_rig){f->lights, f->light_count, f->ambient};
+    return SC_OK;
+}
+
+const sc_light_grid *sc_frame_light_grid(const sc_frame *f)
+{
+    return &f->light_grid;
 }
 
 void sc_frame_set_owner(sc_frame *f, void *owner)
@@ -403,7 +468,9 @@ sc_status sc_frame_present(const sc_frame *f, sc_error *err)
 {
     if (!f->output)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "no composited frame to present");
-    const GLuint src = f->output == &f->final ? f->final_fbo : f->color_fbo;
+    const GLuint src = f->output == &f->final      ? f->final_fbo
+                       : f->output == &f->outlined ? f->outlined_fbo
+                                                   : f->color_fbo;
     glBlitNamedFramebuffer(src, 0, 0, 0, f->desc.width, f->desc.height, 0, 0, f->desc.width, f->desc.height,
                            GL_COLOR_BUFFER_BIT, GL_NEAREST);
     return sc_gl_check("present", err);
@@ -442,7 +509,7 @@ sc_shading sc_frame_shading(const sc_frame *f)
 
 const sc_light_rig *sc_frame_lights(const sc_frame *f)
 {
-    return &f->lights;
+    return &f->rig;
 }
 
 const float *sc_frame_background(const sc_frame *f)

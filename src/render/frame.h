@@ -1,7 +1,8 @@
 /* One frame (DESIGN.md "Data flow of one frame"): the G-buffer, the A-buffer, the geometry
  * renderers and the pass pipeline
- *     clear -> geometry -> abuffer (overflow check: grow + restart) -> crackfill -> composite
- *     -> fxaa | downsample (whole-image supersampling)
+ *     clear -> geometry -> abuffer (overflow check: grow + restart) -> crackfill -> lights
+ *     (light culling, §5.5.3) -> composite -> outline -> fxaa | downsample (whole-image
+ *     supersampling)
  * with per-pass GPU timings. Renderers register a draw callback and compile their programs with
  * sc_frame_shader_defines so that they write the A-buffer variant this frame uses. */
 #ifndef SC_RENDER_FRAME_H
@@ -14,6 +15,7 @@
 #include "render/fxaa.h"
 #include "render/gbuffer.h"
 #include "render/material/material_cache.h"
+#include "render/outline.h"
 #include "render/pass.h"
 #include "render/shading.h"
 #include "splinecast/sc_frame.h"
@@ -38,6 +40,12 @@ typedef struct sc_frame_desc {
      * supersample x supersample block in linear light into the width x height image
      * (render/downsample.h). 0 or 1 = off; at most 8. FXAA is not run on a supersampled frame. */
     int supersample;
+    sc_light_raster light_raster; /* light-grid rasterisation (§5.5.3); zero = the probe's choice */
+    int light_tile;               /* light-grid tile edge in pixels; 0 = SC_LIGHT_TILE */
+    sc_tonemap tonemap;           /* composite's output transform; zero = none */
+    float exposure;               /* 0 = 1 */
+    bool outline;                 /* start with the outline post pass enabled */
+    float outline_color[3];       /* linear RGB */
 } sc_frame_desc;
 
 /* The light grey background every command renders on (`render`, `iso`), as an initialiser. */
@@ -75,8 +83,10 @@ bool sc_frame_abuffer_used(const sc_frame *frame);
 /* Drops every renderer added (the renderers themselves stay the caller's). */
 void sc_frame_clear_geometry(sc_frame *frame);
 void sc_frame_set_camera(sc_frame *frame, const sc_camera *camera);
-/* Eye-space lights of the composite pass; NULL = sc_light_rig_default() (the initial rig). */
-void sc_frame_set_lights(sc_frame *frame, const sc_light_rig *rig);
+/* Eye-space lights of the next frames (copied); NULL = sc_light_rig_default() (the initial rig). */
+sc_status sc_frame_set_lights(sc_frame *frame, const sc_light_rig *rig, sc_error *err);
+/* The light grid of the last frame (visible lights, layout, mode; sc_light_grid_read). */
+const sc_light_grid *sc_frame_light_grid(const sc_frame *frame);
 /* An opaque pointer for whoever drives the frame (the public renderer: picking needs its scene). */
 void sc_frame_set_owner(sc_frame *frame, void *owner);
 void *sc_frame_owner(const sc_frame *frame);
