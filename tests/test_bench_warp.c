@@ -30,8 +30,11 @@ static void test_bench_warp_runs(void **state)
     static const char *const scenes[] = {"CAD (2 parts)", "hairball (opaque)", "gallery"};
     static const char *const grids[] = {"Didyk min/max", "cross kernel", "partial cross kernel",
                                         "irregular grid"};
-    static const char *const fills[] = {"rubber sheets", "stretch inpainting", "depth-aware pyramid",
-                                        "opaque-only warp (Fig. 6.7c)", "warp with transparent depth (6.7d)",
+    static const char *const fills[] = {"rubber sheets",
+                                        "stretch inpainting",
+                                        "depth-aware pyramid",
+                                        "opaque-only warp (Fig. 6.7c)",
+                                        "warp with transparent depth (6.7d)",
                                         "A-buffer ray casting (6.7e)"};
     for (int s = 0; s < 3; ++s) {
         char key[128];

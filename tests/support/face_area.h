@@ -1,8 +1,8 @@
 /* Area of a trimmed face, for checking imported faces against an independent oracle (OCCT's
  * BRepGProp face areas in corpus_step): the midpoint rule over an n x n grid of the surface's
- * parameter domain (of its part inside the trim loops' box), |S_u x S_v| du dv at one random point per cell (stratified: unbiased where
- * the cells' centres would count every cell a boundary cuts, +4 % on a rectangle on 24^2 cells)
- * that the brute-force even-odd classifier (trim/reference.h) puts inside the trim loops; the
+ * parameter domain (of its part inside the trim loops' box), |S_u x S_v| du dv at one random point per cell
+ * (stratified: unbiased where the cells' centres would count every cell a boundary cuts, +4 % on a rectangle
+ * on 24^2 cells) that the brute-force even-odd classifier (trim/reference.h) puts inside the trim loops; the
  * points are fixed by the face's entity number. A face without loops is the whole surface. */
 #ifndef SC_TEST_FACE_AREA_H
 #define SC_TEST_FACE_AREA_H
