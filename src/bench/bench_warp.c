@@ -317,37 +317,29 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
                      k ? (void *)&scenes[k].stress_renderer : &scenes[k].pub, sep, out, log, rows[k], lens[k],
                      err);
     if (st == SC_OK) {
-        sc_bench_emit(
-            out, log,
+        static const char *const headers[4] = {
             "\nTable 6.1 / Fig. 6.13 — warp grids (pyramid hole filling; quadtree C | GLSL, grid and warp ms "
             "per eye)\n\n| scene | reduction | triangles/eye | / Didyk | quadtree C ms | quadtree GLSL ms | "
             "grid ms "
-            "| warp ms | PSNR dB | SSIM |\n|---|---|---|---|---|---|---|---|---|---|\n");
-        for (int k = 0; k < 3; ++k)
-            sc_bench_emit(out, log, "%s", rows[k][0]);
-        sc_bench_emit(out, log,
-                      "\nTable 6.2 — hole filling (irregular grid)\n\n| scene | method | holes/eye | PSNR "
-                      "dB | "
-                      "SSIM | fill ms/eye |\n|---|---|---|---|---|---|\n");
-        for (int k = 0; k < 3; ++k)
-            sc_bench_emit(out, log, "%s", rows[k][1]);
-        sc_bench_emit(
-            out, log,
+            "| warp ms | PSNR dB | SSIM |\n|---|---|---|---|---|---|---|---|---|---|\n",
+            "\nTable 6.2 — hole filling (irregular grid)\n\n| scene | method | holes/eye | PSNR "
+            "dB | "
+            "SSIM | fill ms/eye |\n|---|---|---|---|---|---|\n",
             "\nWarp vs render, one eye (render: symmetric wider frustum + read-back; warp: quadtree + grid + "
             "warp + fill, C, half the cyclops cost)\n\n| scene | render ms | warp ms | warp / render |\n"
-            "|---|---|---|---|\n");
-        for (int k = 0; k < 3; ++k)
-            sc_bench_emit(out, log, "%s", rows[k][2]);
-        sc_bench_emit(
-            out, log,
+            "|---|---|---|---|\n",
             "\nFig. 6.7 — transparent fragments (irregular grid, pyramid fill; ray casting ms per eye, C and "
             "GLSL "
             "with upload and read-back; steps: min-max quadtree traversal steps per pixel, C)\n\n| scene | "
             "method | "
             "A-buffer fragments | PSNR dB | SSIM | ray cast C ms/eye | ray cast GLSL ms/eye | steps/pixel |\n"
-            "|---|---|---|---|---|---|---|---|\n");
-        for (int k = 0; k < 3; ++k)
-            sc_bench_emit(out, log, "%s", rows[k][3]);
+            "|---|---|---|---|---|---|---|---|\n",
+        };
+        for (int t = 0; t < 4; ++t) {
+            sc_bench_emit(out, log, "%s", headers[t]);
+            for (int k = 0; k < 3; ++k)
+                sc_bench_emit(out, log, "%s", rows[k][t]);
+        }
     }
     for (int k = 0; k < 3; ++k) {
         for (int j = 0; j < 4; ++j)
