@@ -18,7 +18,7 @@ static double curve_deviation(const sc_nurbs_curve *c, sc_curve_fn f, void *ctx,
     sc_rng rng = {seed};
     double e = 0;
     for (int k = 0; k < n; ++k) {
-        double t = sc_rng_range(&rng, t0, t1), want[SC_MAX_DIM], got[SC_MAX_DIM], s = 0;
+        double t = sc_rng_range(&rng, t0, t1), want[SC_MAX_DIM] = {0}, got[SC_MAX_DIM], s = 0;
         f(ctx, t, want);
         sc_nurbs_curve_eval(c, t, got);
         for (int d = 0; d < c->dim; ++d)

@@ -516,6 +516,7 @@ int iges_n_params(iges_file *f, int idx)
 
 static sc_status token(iges_file *f, int idx, int i, const iges_token **out)
 {
+    *out = NULL; /* GCC -O3 cannot see that callers read it only on SC_OK */
     sc_status st = iges_params(f, idx);
     if (st != SC_OK)
         return st;
@@ -591,7 +592,7 @@ sc_status iges_de_to_index(iges_file *f, int from, int de, int *out)
 
 sc_status iges_ptr(iges_file *f, int idx, int i, int *out)
 {
-    int de;
+    int de = 0;
     sc_status st = iges_int(f, idx, i, &de);
     if (st != SC_OK)
         return st;

@@ -231,7 +231,7 @@ sc_status step_string(step_file *f, int idx, int list, int i, const char **out)
 
 sc_status step_reals(step_file *f, int idx, int list, int i, double *out, int min_n, int max_n, int *n)
 {
-    int node, count;
+    int node = 0, count = 0;
     sc_status st = step_list(f, idx, list, i, &node, &count);
     if (st != SC_OK)
         return st;

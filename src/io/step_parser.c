@@ -94,7 +94,7 @@ static int intern(step_file *f, const char *name)
         f->name_hash = h;
         f->name_hash_cap = cap;
     }
-    uint32_t k;
+    uint32_t k = 0;
     int found = name_slot(f, name, &k);
     if (found >= 0)
         return found;

@@ -99,7 +99,7 @@ sc_status sc_surface_invert_topo(const sc_nurbs_surface *s, const sc_surface_top
     domain dm;
     sc_nurbs_surface_domain(s, &dm.lo[0], &dm.hi[0], &dm.lo[1], &dm.hi[1]);
     dm.closed[0] = topo->closed[0], dm.closed[1] = topo->closed[1];
-    double cur[2];
+    double cur[2] = {0, 0};
     if (guess)
         cur[0] = to_domain(&dm, 0, guess[0]), cur[1] = to_domain(&dm, 1, guess[1]);
     else
