@@ -6,6 +6,7 @@
 #include "math/nurbs.h"
 #include "model/fit.h"
 
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -177,6 +178,55 @@ static void test_fit_impossible(void **state)
     assert_non_null(strstr(err.message, "tolerance"));
     assert_null(c.knots);
     assert_null(c.ctrl);
+}
+
+/* A sampled function that jumps between two branches at a fine, irregular scale, as a fuzzed curve
+ * off its surface inverts: no fit converges. ctx counts the samples asked for. */
+static void branch_noise_fn(void *ctx, double t, double *out)
+{
+    ++*(long *)ctx;
+    uint32_t h = (uint32_t)(long)floor(t * 1e5) * 2654435761u;
+    out[0] = (h >> 31) ? 1000.0 : 0.0;
+}
+
+static void counted_sin_fn(void *ctx, double t, double *out)
+{
+    ++*(long *)ctx;
+    out[0] = sin(t);
+}
+
+static void kink_1d_fn(void *ctx, double t, double *out)
+{
+    (void)ctx;
+    out[0] = fabs(t - 0.31371);
+}
+
+/* The refinement gives up as soon as its rate of progress cannot reach the tolerance within the
+ * control-point budget (it used to run to the limit: 28 rounds, ~57 000 samples for a fuzzed IGES
+ * curve), while functions that do converge — slowly at first (40 periods of sin from 4 spans, to 1e-6 with
+ * 2048) or only linearly (a kink between breakpoints) — still meet their tolerance. */
+static void test_fit_gives_up_early(void **state)
+{
+    (void)state;
+    sc_nurbs_curve c;
+    double e;
+    sc_error err = {0};
+    long noise_samples = 0;
+    assert_int_equal(sc_fit_curve(branch_noise_fn, &noise_samples, 1, 0, 1, 3, 1e-3, 1024, &c, &e, &err),
+                     SC_ERR_INVALID);
+    assert_non_null(strstr(err.message, "too slowly"));
+    assert_null(c.knots);
+    long sin_samples = 0;
+    assert_int_equal(
+        sc_fit_curve(counted_sin_fn, &sin_samples, 1, 0, 40 * TWO_PI, 3, 1e-6, 4000, &c, &e, NULL), SC_OK);
+    assert_true(e <= 1e-6);
+    sc_nurbs_curve_free(&c);
+    /* Without the test the noise fit asks for about as many samples as a converging fit to the
+     * budget of 1024 control points does; with it, a small fraction. */
+    assert_true(noise_samples < sin_samples / 4);
+    assert_int_equal(sc_fit_curve(kink_1d_fn, NULL, 1, 0, 1, 3, 1e-8, 1000, &c, &e, NULL), SC_OK);
+    assert_true(e <= 1e-8);
+    sc_nurbs_curve_free(&c);
 }
 
 static void nan_fn(void *ctx, double t, double *out)
@@ -775,6 +825,7 @@ int main(void)
         cmocka_unit_test(test_fit_rational_circle),
         cmocka_unit_test(test_fit_breaks),
         cmocka_unit_test(test_fit_impossible),
+        cmocka_unit_test(test_fit_gives_up_early),
         cmocka_unit_test(test_fit_bad_input),
         cmocka_unit_test(test_topology),
         cmocka_unit_test(test_invert_closed_form),

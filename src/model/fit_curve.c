@@ -276,6 +276,37 @@ static sc_status check_args(sc_curve_fn f, int dim, double t0, double t1, int de
     return SC_OK;
 }
 
+/* Refinement rounds over which the convergence rate is measured. The rate is trusted only once
+ * the fit uses an eighth of its span budget: coarser fits may not resolve the function's turns
+ * yet (40 periods of sin on 64 spans: the error stays at the amplitude; a curve near a pole: it
+ * halves while every span splits), so their error need not fall at its final rate. */
+#define RATE_ROUNDS 3
+
+/* Whether the refinement, at the rate it made over the last RATE_ROUNDS rounds, would run out of
+ * its span budget before bringing dev under tol. The error is extrapolated geometrically, the span
+ * count linearly (the lenient choice: a smooth function's error falls by about 2^(degree+1) per
+ * halving of its spans, a kink's by about 2 while only the spans around it split). A sampled
+ * function that jumps between branches (a fuzzed curve off its surface) does not converge at
+ * all; without this test every such fit ran to its control-point limit: 28 rounds and 57 000
+ * samples, each a surface inversion, for nothing. */
+static int converging_too_slowly(const double *dev_hist, const int *spans_hist, int rounds, double tol,
+                                 int max_spans)
+{
+    if (rounds < RATE_ROUNDS)
+        return 0;
+    const double dev = dev_hist[rounds % (RATE_ROUNDS + 1)],
+                 dev0 = dev_hist[(rounds - RATE_ROUNDS) % (RATE_ROUNDS + 1)];
+    const int spans = spans_hist[rounds % (RATE_ROUNDS + 1)],
+              spans0 = spans_hist[(rounds - RATE_ROUNDS) % (RATE_ROUNDS + 1)];
+    if (spans < max_spans / 8 || !(dev > tol))
+        return 0;
+    const double rate = pow(dev0 / dev, 1.0 / RATE_ROUNDS);
+    if (!(rate > 1.01))
+        return 1; /* NaN included: not converging */
+    const double rounds_left = log(dev / tol) / log(rate);
+    return spans + rounds_left * (spans - spans0) / RATE_ROUNDS > max_spans;
+}
+
 /* The refinement loop from the initial breakpoints b (consumed). */
 static sc_status fit_refine(const fit_target *tg, int degree, double tol, int max_ctrl, breaks *b,
                             sc_nurbs_curve *out, double *max_err, sc_error *err)
@@ -283,16 +314,25 @@ static sc_status fit_refine(const fit_target *tg, int degree, double tol, int ma
     /* Relative to the interval, below which splitting no longer changes anything in double. */
     const double min_width = 1e-12 * (b->bp[b->n_spans] - b->bp[0]);
     fit_work w = {0};
-    double dev = INFINITY;
+    double dev = INFINITY, dev_hist[RATE_ROUNDS + 1];
+    int spans_hist[RATE_ROUNDS + 1];
     sc_status st = SC_OK;
-    for (;;) {
+    for (int round = 0;; ++round) {
         st = work_alloc(&w, b, degree, tg->dim, err);
         if (st == SC_OK)
             st = fit_once(tg, degree, b, &w, &dev, err);
         if (st != SC_OK || dev <= tol)
             break;
-        breaks nb = {0};
+        dev_hist[round % (RATE_ROUNDS + 1)] = dev, spans_hist[round % (RATE_ROUNDS + 1)] = b->n_spans;
         int n_ctrl = breaks_n_ctrl(b, degree);
+        if (converging_too_slowly(dev_hist, spans_hist, round, tol, max_ctrl - degree)) {
+            st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                              "fit: deviation %.3g > tolerance %.3g with %d control points, falling too "
+                              "slowly to meet it within %d",
+                              dev, tol, n_ctrl, max_ctrl);
+            break;
+        }
+        breaks nb = {0};
         if (refine(&w, b, max_ctrl - n_ctrl, tol, min_width, &nb) == 0) {
             breaks_free(&nb);
             st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
