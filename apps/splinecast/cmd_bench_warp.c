@@ -10,13 +10,17 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: splinecast bench warp [--size WxH] [--separation S] [--tubes N] [--append FILE] "
-               "[PART.igs...]\n"
-               "  --size WxH        per eye (default 512x288)\n"
-               "  --separation S    eye separation / convergence distance (default 0.0333)\n"
-               "  --tubes N         hairball tubes (default 600)\n"
-               "  --append FILE     append the tables with machine, date and command\n"
-               "  PART.igs...       the CAD scene's parts (default: corpus parts of ../shared/data/iges)\n");
+    fprintf(
+        f,
+        "usage: splinecast bench warp [--size WxH] [--separation S] [--tubes N] [--scaling] [--svg PREFIX] "
+        "[--append FILE] [PART.igs...]\n"
+        "  --size WxH        per eye (default 512x288)\n"
+        "  --separation S    eye separation / convergence distance (default 0.0333)\n"
+        "  --tubes N         hairball tubes (default 600)\n"
+        "  --scaling         Fig. 6.15: CAD and hairball at 720p, 1080p, 1440p and 4K (slow on llvmpipe)\n"
+        "  --svg PREFIX      plots PREFIX-grids.svg (Fig. 6.12/6.13), with --scaling PREFIX-scaling.svg\n"
+        "  --append FILE     append the tables with machine, date and command\n"
+        "  PART.igs...       the CAD scene's parts (default: corpus parts of ../shared/data/iges)\n");
 }
 
 int sc_bench_warp(int argc, char **argv)
@@ -27,6 +31,10 @@ int sc_bench_warp(int argc, char **argv)
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(o, "--help") || !strcmp(o, "-h"))
             return usage(stdout), 0;
+        if (!strcmp(o, "--scaling")) {
+            d.scaling = 1;
+            continue;
+        }
         if (o[0] != '-') {
             if (d.n_files == 32)
                 return fprintf(stderr, "splinecast bench warp: more than 32 parts\n"), 2;
@@ -44,6 +52,8 @@ int sc_bench_warp(int argc, char **argv)
                       : NULL;
         else if (!strcmp(o, "--tubes"))
             why = sc_cli_parse_int(v, 1, 100000, &d.tubes) ? "--tubes: expected 1..100000" : NULL;
+        else if (!strcmp(o, "--svg"))
+            d.svg = v;
         else if (!strcmp(o, "--append"))
             d.output.append = v;
         else

@@ -145,13 +145,23 @@ SC_API sc_status sc_bench_scale_run(const sc_bench_scale_desc *desc, sc_error *e
  * warp-grid triangles per eye and their ratio to Didyk's, quadtree ms in C and GLSL, grid and
  * warp ms, PSNR / SSIM (luma, Wang et al.) of the warped eyes against the rendered eyes; per
  * hole filling (rubber sheets, stretch inpainting, the depth-aware pyramid): PSNR / SSIM; and the
- * time of rendering one eye against warping it, in the same run. */
+ * time of rendering one eye against warping it, in the same run. The grids at matched quality:
+ * Didyk's grid over a sweep of its disparity threshold and the irregular grid over a sweep of its
+ * bending tolerance, triangles and PSNR each, and per Didyk threshold the fewest irregular-grid
+ * triangles within 0.1 dB of its PSNR. The centre view is rendered once per scene and size and
+ * reused by every warp of it. */
 typedef struct sc_bench_warp_desc {
     int width, height;        /* per eye; 0 = 512 x 288 */
     double separation;        /* eye separation / convergence distance; 0 = 1/30 */
     int tubes;                /* hairball tubes; 0 = 600 */
     const char *const *files; /* CAD parts; n_files 0 = the default corpus parts */
     int n_files;
+    /* Fig. 6.15: the CAD and hairball scenes at 1280x720, 1920x1080, 2560x1440 and 3840x2160
+     * (primitives and ms per stage, Didyk and the irregular grid) after the tables */
+    int scaling;
+    /* SVG plots: PREFIX-grids.svg (Fig. 6.12/6.13: triangles and grid + warp ms per reduction) and,
+     * with scaling, PREFIX-scaling.svg (Fig. 6.15); NULL = none */
+    const char *svg;
     sc_bench_output output;
 } sc_bench_warp_desc;
 SC_API sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err);

@@ -8,6 +8,7 @@
  * case is the G-buffer's depth discontinuities), the gallery furnished (furnish_gallery); Fig. 6.7
  * (transparent fragments: opaque-only warp, warp with the transparent depth, A-buffer ray casting). */
 #include "bench/bench_emit.h"
+#include "bench/svg_bars.h"
 #include "core/clock.h"
 #include "core/error.h"
 #include "render/frame.h"
@@ -26,7 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { N_GRIDS = 4, N_FILLS = 3, N_TRANSPARENCY = 3, MAX_PARTS = 8 };
+enum { N_GRIDS = 4, N_FILLS = 3, N_TRANSPARENCY = 3, MAX_PARTS = 8, N_TABLES = 6, N_SIZES = 4 };
 
 /* The corpus parts of the CAD scene (those present are used) and the bundled fallback. */
 static const char *const k_corpus_parts[] = {"BIGES.igs",
@@ -146,6 +147,83 @@ static sc_status cad_scene(bench_scene *s, const sc_bench_warp_desc *d, int w, i
     return st;
 }
 
+/* The view a warp starts from, rendered once and handed to every warp of it: the bench's runs of
+ * one scene differ only in the warp (grid, fill, transparency), and a CAD render costs seconds on
+ * llvmpipe at 1080p. Keyed by the camera; the eye renders of the ground truth (no depth asked)
+ * pass through. */
+typedef struct render_cache {
+    sc_stereo_render_fn fn;
+    void *user;
+    sc_camera camera;
+    int valid;
+    uint8_t *rgba;
+    float *depth;
+    sc_warp_fragments frags;
+} render_cache;
+
+static void cache_clear(render_cache *c)
+{
+    free(c->rgba), free(c->depth);
+    sc_warp_fragments_free(&c->frags);
+    c->rgba = NULL, c->depth = NULL, c->valid = 0;
+}
+
+static int same_vec(sc_vec3 a, sc_vec3 b)
+{
+    return a.x == b.x && a.y == b.y && a.z == b.z;
+}
+
+static int same_camera(const sc_camera *a, const sc_camera *b)
+{
+    return same_vec(a->eye, b->eye) && same_vec(a->target, b->target) && same_vec(a->up, b->up) &&
+           a->fov_y_deg == b->fov_y_deg && a->near_plane == b->near_plane && a->far_plane == b->far_plane &&
+           a->width == b->width && a->height == b->height && a->projection == b->projection &&
+           a->ortho_height == b->ortho_height;
+}
+
+/* A deep copy of a's arrays into b (b's own are not freed). Returns 0, or -1 out of memory. */
+static int copy_frags(const sc_warp_fragments *a, sc_warp_fragments *b)
+{
+    const size_t n = (size_t)a->width * (size_t)a->height;
+    *b = *a;
+    b->first = a->first ? malloc(sizeof(uint32_t) * (n + 1)) : NULL;
+    b->frags = a->frags ? malloc(sizeof *a->frags * (a->count ? a->count : 1)) : NULL;
+    b->opaque = a->opaque ? malloc(3 * sizeof(float) * n) : NULL;
+    if ((a->first && !b->first) || (a->frags && !b->frags) || (a->opaque && !b->opaque))
+        return sc_warp_fragments_free(b), -1;
+    if (a->first)
+        memcpy(b->first, a->first, sizeof(uint32_t) * (n + 1));
+    if (a->frags)
+        memcpy(b->frags, a->frags, sizeof *a->frags * a->count);
+    if (a->opaque)
+        memcpy(b->opaque, a->opaque, 3 * sizeof(float) * n);
+    return 0;
+}
+
+static sc_status cached_render(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
+                               sc_warp_fragments *frags, sc_error *err)
+{
+    render_cache *c = user;
+    if (!depth || !frags)
+        return c->fn(c->user, camera, rgba, depth, frags, err);
+    const size_t n = (size_t)camera->width * (size_t)camera->height;
+    if (c->valid && same_camera(&c->camera, camera)) {
+        memcpy(rgba, c->rgba, 4 * n), memcpy(depth, c->depth, sizeof(float) * n);
+        return copy_frags(&c->frags, frags) ? sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory")
+                                            : SC_OK;
+    }
+    cache_clear(c);
+    sc_status st = c->fn(c->user, camera, rgba, depth, frags, err);
+    if (st != SC_OK)
+        return st;
+    c->rgba = malloc(4 * n), c->depth = malloc(sizeof(float) * n);
+    if (!c->rgba || !c->depth || copy_frags(frags, &c->frags))
+        return cache_clear(c), sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
+    memcpy(c->rgba, rgba, 4 * n), memcpy(c->depth, depth, sizeof(float) * n);
+    c->camera = *camera, c->valid = 1;
+    return SC_OK;
+}
+
 static double psnr_pair(const sc_stereo_pair *a, const sc_stereo_pair *b)
 {
     const size_t n = (size_t)a->width * (size_t)a->height;
@@ -165,17 +243,85 @@ static double ssim_pair(const sc_stereo_pair *a, const sc_stereo_pair *b, float 
     return s;
 }
 
-/* One scene's rows of the three tables. */
-static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, void *user, double sep, FILE *out, FILE *log,
-                         char *rows[4], size_t len[4], sc_error *err)
+/* Both eyes rendered, sep times the convergence distance (the camera's target distance) apart. */
+static sc_stereo_desc truth_desc(const sc_camera *c, double sep)
 {
-    FILE *t[4];
-    for (int k = 0; k < 4; ++k)
+    const double dx = c->target.x - c->eye.x, dy = c->target.y - c->eye.y, dz = c->target.z - c->eye.z;
+    return (sc_stereo_desc){.eye_separation = sep * sqrt(dx * dx + dy * dy + dz * dz),
+                            .warp = SC_STEREO_WARP_NONE};
+}
+
+/* Per scene and reduction, what the Fig. 6.12/6.13 plot shows. */
+typedef struct grid_figure {
+    double triangles[N_GRIDS], ms[N_GRIDS][3]; /* quadtree C, grid, warp ms per eye */
+} grid_figure;
+
+/* The sweeps of the matched-quality tables: Didyk's disparity threshold and the irregular grid's
+ * bending tolerance, both in disparity pixels (the defaults are 1 and 0.25). */
+static const float k_didyk_ranges[] = {0.5f, 1, 2, 4, 8}, k_tolerances[] = {0.125f, 0.25f, 0.5f, 1, 2, 4};
+enum {
+    N_RANGES = sizeof k_didyk_ranges / sizeof k_didyk_ranges[0],
+    N_TOLERANCES = sizeof k_tolerances / sizeof k_tolerances[0]
+};
+
+/* Didyk's grid over its thresholds and the irregular grid over its tolerances against the
+ * ground truth (table 4), and per Didyk threshold the fewest irregular triangles whose PSNR is
+ * within 0.1 dB of it or better (table 5). */
+static sc_status matched_quality(bench_scene *s, render_cache *cache, const sc_stereo_desc *base,
+                                 const sc_stereo_pair *truth, float *la, float *lb, FILE *out, FILE *log,
+                                 FILE *sweep, FILE *matched, sc_error *err)
+{
+    double tris[2][N_TOLERANCES], psnr[2][N_TOLERANCES];
+    sc_status st = SC_OK;
+    for (int g = 0; st == SC_OK && g < 2; ++g)
+        for (int i = 0; st == SC_OK && i < (g ? N_TOLERANCES : N_RANGES); ++i) {
+            sc_stereo_desc d = *base;
+            d.warp = SC_STEREO_WARP_CYCLOPS;
+            d.grid = g ? SC_STEREO_GRID_IRREGULAR : SC_STEREO_GRID_DIDYK;
+            if (g)
+                d.tolerance = k_tolerances[i];
+            else
+                d.didyk_range = k_didyk_ranges[i];
+            sc_stereo_pair pair;
+            st = sc_stereo_run(&s->camera, &d, cached_render, cache, &pair, err);
+            if (st != SC_OK)
+                break;
+            tris[g][i] = (double)pair.stats.triangles / 2, psnr[g][i] = psnr_pair(&pair, truth);
+            const double q = ssim_pair(&pair, truth, la, lb);
+            fprintf(sweep, "| %s | %s | %.3g | %.0f | %.2f | %.4f |\n", s->name,
+                    g ? "irregular grid, bending tolerance" : "Didyk min/max, disparity threshold",
+                    g ? k_tolerances[i] : k_didyk_ranges[i], tris[g][i], psnr[g][i], q);
+            sc_bench_emit(out, log, "%s, %s %.3g px: %.0f triangles per eye, PSNR %.2f dB\n", s->name,
+                          g ? "irregular grid, tolerance" : "Didyk, threshold",
+                          g ? k_tolerances[i] : k_didyk_ranges[i], tris[g][i], psnr[g][i]);
+            sc_stereo_pair_free(&pair);
+        }
+    for (int i = 0; st == SC_OK && i < N_RANGES; ++i) {
+        int best = -1;
+        for (int j = 0; j < N_TOLERANCES; ++j)
+            if (psnr[1][j] >= psnr[0][i] - 0.1 && (best < 0 || tris[1][j] < tris[1][best]))
+                best = j;
+        if (best < 0)
+            fprintf(matched, "| %s | %.3g | %.0f | %.2f | none within 0.1 dB | | | |\n", s->name,
+                    k_didyk_ranges[i], tris[0][i], psnr[0][i]);
+        else
+            fprintf(matched, "| %s | %.3g | %.0f | %.2f | %.3g | %.0f | %.2f | %.3f |\n", s->name,
+                    k_didyk_ranges[i], tris[0][i], psnr[0][i], k_tolerances[best], tris[1][best],
+                    psnr[1][best], tris[1][best] / tris[0][i]);
+    }
+    return st;
+}
+
+/* One scene's rows of the tables. */
+static sc_status measure(bench_scene *s, render_cache *cache, double sep, FILE *out, FILE *log,
+                         char *rows[N_TABLES], size_t len[N_TABLES], grid_figure *fig, sc_error *err)
+{
+    const sc_stereo_render_fn fn = cached_render;
+    void *const user = cache;
+    FILE *t[N_TABLES];
+    for (int k = 0; k < N_TABLES; ++k)
         t[k] = open_memstream(&rows[k], &len[k]);
-    const double dx = s->camera.target.x - s->camera.eye.x, dy = s->camera.target.y - s->camera.eye.y,
-                 dz = s->camera.target.z - s->camera.eye.z;
-    const double conv = sqrt(dx * dx + dy * dy + dz * dz);
-    sc_stereo_desc base = {.eye_separation = sep * conv, .warp = SC_STEREO_WARP_NONE};
+    const sc_stereo_desc base = truth_desc(&s->camera, sep);
     sc_stereo_pair truth = {0}, pair = {0};
     const size_t n = (size_t)s->camera.width * (size_t)s->camera.height;
     float *la = malloc(sizeof(float) * n), *lb = malloc(sizeof(float) * n);
@@ -206,6 +352,9 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, void *user, dou
         const double tris = (double)c.triangles / 2;
         if (g == 0)
             didyk_tris = tris;
+        fig->triangles[g] = tris, fig->ms[g][0] = c.quadtree_ms,
+        fig->ms[g][1] = c.preprocess_ms - c.quadtree_ms;
+        fig->ms[g][2] = c.warp_ms / 2;
         fprintf(t[0], "| %s | %s | %.0f | %.3f | %.1f | %.1f | %.1f | %.1f | %.2f | %.4f |\n", s->name,
                 grid_names[g], tris, didyk_tris > 0 ? tris / didyk_tris : 0, c.quadtree_ms,
                 pair.stats.quadtree_ms, c.preprocess_ms - c.quadtree_ms, c.warp_ms / 2, p, q);
@@ -262,13 +411,115 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, void *user, dou
     if (st == SC_OK)
         fprintf(t[2], "| %s | %.1f | %.1f | %.3f |\n", s->name, render_eye, warp_eye,
                 render_eye > 0 ? warp_eye / render_eye : 0);
-    for (int k = 0; k < 4; ++k)
+    if (st == SC_OK)
+        st = matched_quality(s, cache, &base, &truth, la, lb, out, log, t[4], t[5], err);
+    for (int k = 0; k < N_TABLES; ++k)
         fclose(t[k]);
     sc_stereo_pair_free(&truth);
     free(la), free(lb);
     if (st != SC_OK)
         sc_error_prefix(err, "bench warp, %s", s->name);
     return st;
+}
+
+/* Fig. 6.15: the resolutions and the per-eye stage times of one size. */
+static const int k_sizes[N_SIZES][2] = {{1280, 720}, {1920, 1080}, {2560, 1440}, {3840, 2160}};
+static const char *const k_stages[5] = {"quadtree", "grid", "warp", "hole filling", "ray casting"};
+typedef struct scaling_figure {
+    double ms[N_SIZES][5];        /* irregular grid, ms per eye of each stage (k_stages) */
+    double triangles[N_SIZES][2]; /* Didyk, irregular */
+} scaling_figure;
+
+/* The scene at each size of Fig. 6.15 (the same view, more pixels): Didyk and the irregular grid,
+ * triangles per eye and ms per eye of each warp stage (quadtree and grid once per source view,
+ * halved: the cyclops warp serves two eyes). */
+static sc_status scaling(bench_scene *s, sc_stereo_render_fn fn, void *user, double sep, FILE *out, FILE *log,
+                         FILE *rows, scaling_figure *fig, sc_error *err)
+{
+    sc_status st = SC_OK;
+    for (int z = 0; st == SC_OK && z < N_SIZES; ++z) {
+        render_cache cache = {.fn = fn, .user = user};
+        sc_camera cam = s->camera;
+        cam.width = k_sizes[z][0], cam.height = k_sizes[z][1];
+        for (int g = 0; st == SC_OK && g < 2; ++g) {
+            sc_stereo_desc d = truth_desc(&cam, sep);
+            d.warp = SC_STEREO_WARP_CYCLOPS, d.grid = g ? SC_STEREO_GRID_IRREGULAR : SC_STEREO_GRID_DIDYK;
+            sc_stereo_pair pair;
+            st = sc_stereo_run(&cam, &d, cached_render, &cache, &pair, err);
+            if (st != SC_OK)
+                break;
+            const sc_stereo_stats c = pair.stats;
+            const double ms[5] = {c.quadtree_ms / 2, (c.preprocess_ms - c.quadtree_ms) / 2, c.warp_ms / 2,
+                                  c.fill_ms / 2, c.raycast_ms / 2};
+            const double tris = (double)c.triangles / 2;
+            fig->triangles[z][g] = tris;
+            if (g)
+                memcpy(fig->ms[z], ms, sizeof ms);
+            fprintf(rows, "| %s | %dx%d | %s | %.0f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", s->name,
+                    cam.width, cam.height, g ? "irregular grid" : "Didyk min/max", tris, ms[0], ms[1], ms[2],
+                    ms[3], ms[4], ms[0] + ms[1] + ms[2] + ms[3] + ms[4]);
+            sc_bench_emit(out, log, "%s, %dx%d, %s: %.0f triangles per eye\n", s->name, cam.width, cam.height,
+                          g ? "irregular grid" : "Didyk min/max", tris);
+            sc_stereo_pair_free(&pair);
+        }
+        cache_clear(&cache);
+    }
+    if (st != SC_OK)
+        sc_error_prefix(err, "bench warp, scaling, %s", s->name);
+    return st;
+}
+
+static void write_grid_svg(const char *path, const bench_scene *scenes, const grid_figure *figs, int w, int h,
+                           FILE *log)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        fprintf(log, "bench warp: cannot write %s\n", path);
+        return;
+    }
+    static const char *const grids[N_GRIDS] = {"Didyk", "cross", "partial cross", "irregular"};
+    const char *names[3];
+    double tris[3 * N_GRIDS], ms[3 * N_GRIDS];
+    for (int k = 0; k < 3; ++k) {
+        names[k] = scenes[k].name;
+        for (int g = 0; g < N_GRIDS; ++g)
+            tris[k * N_GRIDS + g] = figs[k].triangles[g],
+                               ms[k * N_GRIDS + g] = figs[k].ms[g][0] + figs[k].ms[g][1] + figs[k].ms[g][2];
+    }
+    char t1[96], t2[96];
+    snprintf(t1, sizeof t1, "Fig. 6.13: warp-grid triangles per eye, %dx%d", w, h);
+    snprintf(t2, sizeof t2, "Fig. 6.12: quadtree + grid + warp ms per eye (C), %dx%d", w, h);
+    sc_svg_begin(f, 860, 320);
+    sc_svg_bars_panel(f, 0, 0, 430, 320,
+                      &(sc_svg_bars){t1, "triangles per eye", 3, N_GRIDS, names, grids, tris, NULL, 0});
+    sc_svg_bars_panel(f, 430, 0, 430, 320,
+                      &(sc_svg_bars){t2, "ms per eye", 3, N_GRIDS, names, grids, ms, NULL, 0});
+    sc_svg_end(f);
+    fclose(f);
+}
+
+static void write_scaling_svg(const char *path, const bench_scene *scenes, const scaling_figure *figs,
+                              FILE *log)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        fprintf(log, "bench warp: cannot write %s\n", path);
+        return;
+    }
+    static const char *const sizes[N_SIZES] = {"720p", "1080p", "1440p", "4K"};
+    sc_svg_begin(f, 860, 340);
+    for (int k = 0; k < 2; ++k) {
+        char title[96], notes[N_SIZES][32];
+        const char *note_ptr[N_SIZES];
+        for (int z = 0; z < N_SIZES; ++z)
+            snprintf(notes[z], sizeof notes[z], "%.0f tris", figs[k].triangles[z][1]), note_ptr[z] = notes[z];
+        snprintf(title, sizeof title, "Fig. 6.15: %s, irregular grid, ms per eye", scenes[k].name);
+        sc_svg_bars_panel(f, 430 * k, 0, 430, 340,
+                          &(sc_svg_bars){title, "ms per eye (C)", N_SIZES, 5, sizes, k_stages,
+                                         &figs[k].ms[0][0], note_ptr, 1});
+    }
+    sc_svg_end(f);
+    fclose(f);
 }
 
 sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
@@ -304,18 +555,31 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
             (sc_stereo_stress_renderer){gpu, &scenes[k].stress, {.background = SC_FRAME_BACKGROUND}};
         snprintf(scenes[k].name, sizeof scenes[k].name, "%s", k == 1 ? "hairball (opaque)" : "gallery");
     }
-    char *rows[3][4] = {{0}};
-    size_t lens[3][4] = {{0}};
+    char *rows[3][N_TABLES] = {{0}}, *scale_rows = NULL;
+    size_t lens[3][N_TABLES] = {{0}}, scale_len = 0;
+    render_cache caches[3];
+    grid_figure figs[3];
+    scaling_figure scale_figs[2];
+    memset(caches, 0, sizeof caches), memset(figs, 0, sizeof figs), memset(scale_figs, 0, sizeof scale_figs);
+    for (int k = 0; k < 3; ++k)
+        caches[k].fn = k ? sc_stereo_render_stress : sc_stereo_render_public;
+    caches[0].user = &scenes[0].pub, caches[1].user = &scenes[1].stress_renderer;
+    caches[2].user = &scenes[2].stress_renderer;
     if (st == SC_OK)
         sc_bench_emit(
             out, log,
             "GL renderer: %s; %dx%d per eye, eye separation %.4g of the convergence distance, cyclops warp; "
             "times are wall-clock ms of the CPU warp (C) and of the GLSL quadtree pass with read-back\n\n",
             sc_gpu_context_caps(gpu)->renderer, w, h, sep);
-    for (int k = 0; st == SC_OK && k < 3; ++k)
-        st = measure(&scenes[k], k ? sc_stereo_render_stress : sc_stereo_render_public,
-                     k ? (void *)&scenes[k].stress_renderer : &scenes[k].pub, sep, out, log, rows[k], lens[k],
-                     err);
+    for (int k = 0; st == SC_OK && k < 3; ++k) {
+        st = measure(&scenes[k], &caches[k], sep, out, log, rows[k], lens[k], &figs[k], err);
+        cache_clear(&caches[k]);
+    }
+    FILE *scale = d->scaling && st == SC_OK ? open_memstream(&scale_rows, &scale_len) : NULL;
+    for (int k = 0; scale && st == SC_OK && k < 2; ++k)
+        st = scaling(&scenes[k], caches[k].fn, caches[k].user, sep, out, log, scale, &scale_figs[k], err);
+    if (scale)
+        fclose(scale);
     if (st == SC_OK) {
         static const char *const headers[4] = {
             "\nTable 6.1 / Fig. 6.13 — warp grids (pyramid hole filling; quadtree C | GLSL, grid and warp ms "
@@ -334,15 +598,44 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
             "method | "
             "A-buffer fragments | PSNR dB | SSIM | ray cast C ms/eye | ray cast GLSL ms/eye | steps/pixel |\n"
             "|---|---|---|---|---|---|---|---|\n",
+            "\nWarp grids at matched quality — sweeps (pyramid fill; thresholds in disparity pixels; Didyk's "
+            "default 1, the irregular grid's 0.25)\n\n| scene | grid, parameter | px | triangles/eye | PSNR "
+            "dB | "
+            "SSIM |\n|---|---|---|---|---|---|\n",
+            "\nWarp grids at matched quality — per Didyk threshold, the irregular grid with the fewest "
+            "triangles "
+            "whose PSNR is at most 0.1 dB below Didyk's\n\n| scene | Didyk threshold px | Didyk triangles | "
+            "Didyk PSNR dB | irregular tolerance px | irregular triangles | irregular PSNR dB | irregular / "
+            "Didyk |\n|---|---|---|---|---|---|---|---|\n",
         };
-        for (int t = 0; t < 4; ++t) {
+        for (int t = 0; t < N_TABLES; ++t) {
             sc_bench_emit(out, log, "%s", headers[t]);
             for (int k = 0; k < 3; ++k)
                 sc_bench_emit(out, log, "%s", rows[k][t]);
         }
     }
+    if (st == SC_OK && scale_rows)
+        sc_bench_emit(out, log,
+                      "\nFig. 6.15 — resolution scaling (cyclops, pyramid fill, ray casting; ms per eye, C; "
+                      "quadtree and grid are once per source view, halved)\n\n| scene | size | grid | "
+                      "triangles/eye | quadtree ms | grid ms | warp ms | fill ms | ray cast ms | total ms |\n"
+                      "|---|---|---|---|---|---|---|---|---|---|\n%s",
+                      scale_rows);
+    if (st == SC_OK && d->svg) {
+        char path[1024];
+        snprintf(path, sizeof path, "%s-grids.svg", d->svg);
+        write_grid_svg(path, scenes, figs, w, h, note);
+        sc_bench_emit(out, log, "\nPlot: %s\n", path);
+        if (d->scaling) {
+            snprintf(path, sizeof path, "%s-scaling.svg", d->svg);
+            write_scaling_svg(path, scenes, scale_figs, note);
+            sc_bench_emit(out, log, "Plot: %s\n", path);
+        }
+    }
+    free(scale_rows);
     for (int k = 0; k < 3; ++k) {
-        for (int j = 0; j < 4; ++j)
+        cache_clear(&caches[k]);
+        for (int j = 0; j < N_TABLES; ++j)
             free(rows[k][j]);
         sc_renderer_destroy(scenes[k].renderer);
         sc_scene_destroy(scenes[k].scene);
@@ -351,9 +644,12 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
     sc_gpu_context_destroy(gpu);
     fclose(log);
     if (st == SC_OK && d->output.append)
-        st = sc_bench_append(d->output.append,
-                             "bench warp (thesis Tables 6.1, 6.2, Fig. 6.7: A-buffer ray casting)", buf,
-                             d->output.argc, d->output.argv, err);
+        st = sc_bench_append(
+            d->output.append,
+            d->scaling
+                ? "bench warp (thesis Tables 6.1, 6.2, Figs. 6.7, 6.12-6.13, 6.15; grids at matched quality)"
+                : "bench warp (thesis Tables 6.1, 6.2, Figs. 6.7, 6.12-6.13; grids at matched quality)",
+            buf, d->output.argc, d->output.argv, err);
     free(buf);
     return st;
 }
