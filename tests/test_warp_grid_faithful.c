@@ -11,7 +11,7 @@
  *    the cells' linear interpolation strays from the surface. The measured w' error stays
  *    within the bound the grid builder promises (tolerance / k in w, times the 2D factor below);
  *  - a step edge between two slanted planes: every target pixel either shows the surface the
- *    exact solution shows there (its w' within the plane case's bound) or is a hole inside the
+ *    exact solution shows there (its w' within STEP_BOUND) or is a hole inside the
  *    disoccluded gap; no foreground w is stretched into the gap (a rubber sheet), and no pixel
  *    away from the gap's edges is a hole (micro holes). */
 #include "support/test_util.h"
@@ -161,6 +161,10 @@ static void test_curved_surface(void **state)
     }
 }
 
+/* Disparity pixels: a 1-pixel cell at the step takes its pixel's own w at all four corners (a
+ * fronto-parallel pixel), off by half a pixel of the planes' gradients (K |grad w| <= 0.018). */
+static const double STEP_BOUND = 0.02;
+
 static void test_step_edge(void **state)
 {
     (void)state;
@@ -198,7 +202,7 @@ static void test_step_edge(void **state)
                 if (u < 1.5 || u > W - 1.5)
                     continue;
                 const double want = on_fg ? surf_w(&fg, uf, v) : surf_w(&bg, ub, v);
-                if (r.t.w[i] < 0 || fabs(r.t.w[i] - want) * K > 1e-3)
+                if (r.t.w[i] < 0 || fabs(r.t.w[i] - want) * K > STEP_BOUND)
                     fail_msg("%s: (%d, %d) w' %g, exact %g (%s)", k_names[g], x, y, r.t.w[i], want,
                              on_fg ? "foreground" : "background");
             }

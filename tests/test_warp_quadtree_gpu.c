@@ -8,40 +8,12 @@
 #include "support/test_util.h"
 
 #include "render/warp/quadtree_gpu.h"
+#include "support/warp_cases.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-enum { W = 100, H = 70, CASES = 4 };
-
-static void make_case(int c, float *w, uint64_t seed)
-{
-    sc_rng rng = {seed};
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            float v = 0;
-            if (c == 0)
-                v = 0.2f + 0.004f * x + 0.0015f * y;
-            else if (c == 1)
-                v = x < 41 ? 0.5f + 0.001f * y : 0.25f;
-            else if (c == 2) {
-                const float dx = (x - 50.0f) / 30.0f, dy = (y - 35.0f) / 30.0f, r2 = dx * dx + dy * dy;
-                v = r2 < 1 ? 1.0f / (4.0f - sqrtf(1 - r2)) : 0.0f;
-            }
-            w[y * W + x] = v;
-        }
-    if (c == 3)
-        for (int k = 0; k < 12; ++k) { /* later rectangles in front */
-            const int x0 = (int)sc_rng_range(&rng, -10, W), y0 = (int)sc_rng_range(&rng, -10, H);
-            const int x1 = x0 + (int)sc_rng_range(&rng, 3, 40), y1 = y0 + (int)sc_rng_range(&rng, 3, 40);
-            const float a = (float)sc_rng_range(&rng, 0.2, 0.6),
-                        bx = (float)sc_rng_range(&rng, -0.003, 0.003),
-                        by = (float)sc_rng_range(&rng, -0.003, 0.003);
-            for (int y = y0 < 0 ? 0 : y0; y < y1 && y < H; ++y)
-                for (int x = x0 < 0 ? 0 : x0; x < x1 && x < W; ++x)
-                    w[y * W + x] = a + bx * x + by * y + 0.05f * k;
-        }
-}
+enum { W = 100, H = 70 };
 
 static void test_gpu_matches_c(void **state)
 {
@@ -52,8 +24,8 @@ static void test_gpu_matches_c(void **state)
         fail_msg("%s", err.message);
     static float w[W * H];
     const uint64_t seed = 0x9e3779b9u;
-    for (int c = 0; c < CASES; ++c) {
-        make_case(c, w, seed);
+    for (int c = 0; c < SC_TEST_WARP_CASES; ++c) {
+        sc_test_warp_case(c, w, W, H, seed);
         for (int r = 0; r < SC_WARP_REDUCTION_COUNT; ++r) {
             const sc_warp_params prm = {.k = 8};
             sc_warp_pyramid ref;

@@ -77,8 +77,9 @@ typedef struct sc_stereo_desc {
     float epsilon;     /* collinearity tolerance of eq. 6.2 in disparity pixels; 0 = 0.5 */
     float tolerance;   /* bending tolerance of a grid cell in disparity pixels; 0 = 0.25 */
     float didyk_range; /* Didyk grid: disparity range of a cell in pixels; 0 = 1 */
-    bool gpu_quadtree; /* build the quadtree with the GLSL compute pass (the same tree as the C
-                          reference, read back for the grid); the context must be current */
+    bool gpu_quadtree; /* build the quadtree and refine the grid with the GLSL compute passes (the
+                          same tree and cells as the C reference, read back for the warp); the
+                          context must be current */
     sc_stereo_transparency transparency;
     bool gpu_raycast; /* ray cast with the GLSL compute pass (same result as the C reference) */
 } sc_stereo_desc;

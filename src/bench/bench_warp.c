@@ -355,9 +355,10 @@ static sc_status measure(bench_scene *s, render_cache *cache, double sep, FILE *
         fig->triangles[g] = tris, fig->ms[g][0] = c.quadtree_ms,
         fig->ms[g][1] = c.preprocess_ms - c.quadtree_ms;
         fig->ms[g][2] = c.warp_ms / 2;
-        fprintf(t[0], "| %s | %s | %.0f | %.3f | %.1f | %.1f | %.1f | %.1f | %.2f | %.4f |\n", s->name,
+        fprintf(t[0], "| %s | %s | %.0f | %.3f | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f | %.4f |\n", s->name,
                 grid_names[g], tris, didyk_tris > 0 ? tris / didyk_tris : 0, c.quadtree_ms,
-                pair.stats.quadtree_ms, c.preprocess_ms - c.quadtree_ms, c.warp_ms / 2, p, q);
+                pair.stats.quadtree_ms, c.preprocess_ms - c.quadtree_ms,
+                pair.stats.preprocess_ms - pair.stats.quadtree_ms, c.warp_ms / 2, p, q);
         sc_bench_emit(out, log, "%s, %s: %.0f triangles per eye, PSNR %.2f dB, SSIM %.4f\n", s->name,
                       grid_names[g], tris, p, q);
         if (g == N_GRIDS - 1)
@@ -581,11 +582,13 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
     if (scale)
         fclose(scale);
     if (st == SC_OK) {
-        static const char *const headers[4] = {
-            "\nTable 6.1 / Fig. 6.13 — warp grids (pyramid hole filling; quadtree C | GLSL, grid and warp ms "
-            "per eye)\n\n| scene | reduction | triangles/eye | / Didyk | quadtree C ms | quadtree GLSL ms | "
-            "grid ms "
-            "| warp ms | PSNR dB | SSIM |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        static const char *const headers[N_TABLES] = {
+            "\nTable 6.1 / Fig. 6.12-6.13 — warp grids (pyramid hole filling; quadtree and grid C | GLSL "
+            "with "
+            "read-back, once per source view; grid ms include the opaque layer and min-max tree; warp ms per "
+            "eye)\n\n| scene | reduction | triangles/eye | / Didyk | quadtree C ms | quadtree GLSL ms | grid "
+            "C "
+            "ms | grid GLSL ms | warp ms | PSNR dB | SSIM |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
             "\nTable 6.2 — hole filling (irregular grid)\n\n| scene | method | holes/eye | PSNR "
             "dB | "
             "SSIM | fill ms/eye |\n|---|---|---|---|---|---|\n",

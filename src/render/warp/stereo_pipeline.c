@@ -89,6 +89,8 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
                                                    SC_WARP_REDUCTION_DIDYK};
     static const sc_hole_fill fills[] = {SC_HOLE_FILL_PYRAMID, SC_HOLE_FILL_STRETCH, SC_HOLE_FILL_STRETCH,
                                          SC_HOLE_FILL_NONE};
+    sc_warp_quadtree_gpu gpu = {0};
+    sc_warp_grid_gpu grid_gpu = {0};
     const sc_warp_setup setup = {
         .reduction = reductions[desc->grid],
         .params = {.k = (float)fmax(k, 1e-12), .epsilon = desc->epsilon, .didyk_range = desc->didyk_range},
@@ -96,13 +98,16 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
         .irregular = desc->grid == SC_STEREO_GRID_IRREGULAR,
         .fill = fills[desc->fill],
         .options = {.rubber_sheets = desc->fill == SC_STEREO_FILL_RUBBER_SHEETS},
-        .fragment_first = raycast ? frags->first : NULL};
+        .fragment_first = raycast ? frags->first : NULL,
+        .grid_gpu = desc->gpu_quadtree ? &grid_gpu : NULL};
     sc_warp_prepared prep;
-    sc_warp_quadtree_gpu gpu = {0};
     sc_status st = desc->gpu_quadtree ? sc_warp_quadtree_gpu_create(&gpu, w, h, err) : SC_OK;
+    if (st == SC_OK && desc->gpu_quadtree)
+        st = sc_warp_grid_gpu_create(&grid_gpu, &gpu, err);
     t0 = sc_clock_now(); /* after the shader compilation, which is not preprocessing */
     if (st == SC_OK)
         st = sc_warp_prepare(rgba, depth, w, h, &setup, desc->gpu_quadtree ? &gpu : NULL, &prep, err);
+    sc_warp_grid_gpu_destroy(&grid_gpu);
     sc_warp_quadtree_gpu_destroy(&gpu);
     if (st != SC_OK)
         return sc_minmax_tree_free(&tree), sc_raycast_gpu_destroy(&rgpu), st;

@@ -22,11 +22,13 @@ typedef struct build_ctx {
     sc_warp_grid *grid;
 } build_ctx;
 
-/* A node (or a rectangle of long side `side` with this error) passes as one cell: a SURFACE whose
- * bending is within tolerance (Didyk: the range test made SURFACE). */
-static int passes(const build_ctx *b, const sc_warp_node *n, float side)
+/* A node (or a w x h rectangle with this error) passes as one cell: a SURFACE whose bending
+ * k * error * (w^2 + h^2) / 8 is within tolerance (warp_grid.h; Didyk: the range test made
+ * SURFACE). */
+static int passes(const build_ctx *b, const sc_warp_node *n, float w, float h)
 {
-    return (n->flags & SC_WARP_SURFACE) && (b->didyk || b->k * n->error * side * side / 8.0f <= b->tolerance);
+    return (n->flags & SC_WARP_SURFACE) &&
+           (b->didyk || b->k * n->error * (w * w + h * h) / 8.0f <= b->tolerance);
 }
 
 /* Emits the cell of the node at (level, x, y), clipped to the image. */
@@ -49,7 +51,8 @@ static int pair_passes(const build_ctx *b, int level, const sc_warp_node *c[4], 
         return 0;
     const sc_warp_node *u = c[ka], *v = c[kb];
     const sc_warp_node both = {u->flags & v->flags, u->error > v->error ? u->error : v->error, 0, 0};
-    return ((u->flags >> da) & (v->flags >> db) & 1u) && passes(b, &both, (float)(2 << level));
+    const float s = (float)(1 << level);
+    return ((u->flags >> da) & (v->flags >> db) & 1u) && passes(b, &both, 2 * s, s);
 }
 
 /* The irregular grid's merge types (Fig. 6.6) for a node that does not pass as a whole. */
@@ -99,7 +102,7 @@ static int refine_irregular(const build_ctx *b, int level, int x, int y)
 static int refine(const build_ctx *b, int level, int x, int y)
 {
     const sc_warp_node *n = sc_warp_node_at(b->p, level, x, y);
-    if (level == 0 || passes(b, n, (float)(1 << level)))
+    if (level == 0 || passes(b, n, (float)(1 << level), (float)(1 << level)))
         return emit(b, level, x, y, 1, 1);
     if (b->irregular)
         return refine_irregular(b, level, x, y);

@@ -5,10 +5,14 @@
  * The irregular grid (§6.5.1.3) merges two children of a split node into one 2:1 rectangle where
  * both pass and are linked to each other: of the 8 merge types of Fig. 6.6 (none, both rows,
  * both columns, one row and two cells, one column and two cells) the one with fewest cells.
- * The bending estimate of a cell of side s is k * error * s^2 / 8 disparity pixels: a function
- * whose second differences are at most `error` deviates from its linear interpolation over a
- * length of s samples by at most error * s^2 / 8. Didyk's grid has no such term (its range test
- * bounds the whole disparity spread).
+ * The bending estimate of a w x h cell is k * error * (w^2 + h^2) / 8 disparity pixels: a
+ * function whose second differences along rows and columns are at most `error` (a bowl of
+ * Hessian error * I at worst) deviates from its linear interpolation over a right triangle with
+ * legs w, h by at most error / 2 * R^2, R^2 = (w^2 + h^2) / 4 its circumradius squared — for a
+ * square twice the 1D bound error * s^2 / 8 along an edge, which let a warped bowl stray 1.57
+ * times the tolerance (tests/test_warp_grid_faithful.c). Mixed terms (a saddle w = c x y) pass
+ * the row/column tests unseen. Didyk's grid has no such term (its range test bounds the whole
+ * disparity spread).
  *
  * Warping (grid_warp.c): each cell is a quad whose corners lie on the pixel-corner lattice; a
  * corner takes its w between pixels (the mean of the four pixels around it) where those four

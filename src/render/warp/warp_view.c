@@ -57,6 +57,15 @@ sc_status sc_warp_prepare(const uint8_t *rgba, const float *depth, int width, in
     } else
         sc_warp_build_quadtree(out->w, &setup->params, setup->reduction, &out->tree);
     out->quadtree_ms = 1e3 * (sc_clock_now() - t0);
+    if (gpu && setup->grid_gpu && !setup->options.rubber_sheets) {
+        sc_status st = sc_warp_grid_gpu_build(setup->grid_gpu, gpu, setup->reduction, setup->irregular,
+                                              &setup->params, setup->tolerance, err);
+        if (st == SC_OK)
+            st = sc_warp_grid_gpu_read(setup->grid_gpu, &out->grid, err);
+        if (st != SC_OK)
+            sc_warp_prepared_free(out);
+        return st;
+    }
     if (setup->options.rubber_sheets ? sc_warp_grid_pixels(width, height, &out->grid)
                                      : sc_warp_grid_build(&out->tree, setup->reduction, setup->irregular,
                                                           &setup->params, setup->tolerance, &out->grid))

@@ -7,6 +7,7 @@
 #include "render/warp/hole_fill.h"
 #include "render/warp/quadtree_gpu.h"
 #include "render/warp/warp_grid.h"
+#include "render/warp/warp_grid_gpu.h"
 
 typedef struct sc_warp_setup {
     sc_warp_reduction reduction;
@@ -18,6 +19,8 @@ typedef struct sc_warp_setup {
     /* ray casting: the A-buffer's per-pixel fragment offsets (sc_warp_fragments.first); a pixel
      * with fragments has its silhouette ray cast and is not dilated. NULL: dilate every one. */
     const uint32_t *fragment_first;
+    /* with a GPU quadtree: refine the grid on the GPU from its nodes (sized as it); NULL = in C */
+    sc_warp_grid_gpu *grid_gpu;
 } sc_warp_setup;
 
 typedef struct sc_warp_prepared {
