@@ -9,7 +9,8 @@
  *    large the cells: the cross kernels collapse the plane to one cell per tile;
  *  - a gently curved surface (a paraboloid in w): the grid's bending tolerance bounds how far
  *    the cells' linear interpolation strays from the surface. The measured w' error stays
- *    within the bound the grid builder promises (tolerance / k in w, times the 2D factor below);
+ *    within the bound the grid builder promises (the tolerance, in disparity pixels; 5 % for the
+ *    warp's own stretch of the surface), and the irregular grid's 2:1 cells need fewer cells;
  *  - a step edge between two slanted planes: every target pixel either shows the surface the
  *    exact solution shows there (its w' within STEP_BOUND) or is a hole inside the
  *    disoccluded gap; no foreground w is stretched into the gap (a rubber sheet), and no pixel
@@ -147,6 +148,7 @@ static void test_curved_surface(void **state)
     const surface bowl = {0.25, 0.02 / K, 0.01 / K, 0.00225 / K};
     make_source(&bowl, &bowl, W, rgba, depth);
     const double tolerance = 0.25; /* sc_warp_grid_build's default, disparity pixels */
+    size_t cells[4] = {0};
     for (int g = 0; g < 4; ++g) {
         if (g == SC_WARP_REDUCTION_DIDYK)
             continue; /* Didyk's grid has no bending term: its range test bounds the spread */
@@ -157,8 +159,11 @@ static void test_curved_surface(void **state)
                       r.prep.grid.count, K * e, tolerance);
         assert_true(r.prep.grid.count > (W / 32) * (H / 32)); /* it did split */
         assert_true(K * e <= tolerance * 1.05);
+        cells[g] = r.prep.grid.count;
         sc_warp_prepared_free(&r.prep);
     }
+    /* 2:1 cells bend less than the square they halve: the irregular grid stops a level earlier */
+    assert_true(cells[3] < cells[SC_WARP_REDUCTION_PARTIAL_CROSS]);
 }
 
 /* Disparity pixels: a 1-pixel cell at the step takes its pixel's own w at all four corners (a

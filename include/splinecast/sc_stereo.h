@@ -99,6 +99,9 @@ typedef struct sc_stereo_stats {
     double raycast_ms;    /* A-buffer ray casting, all warped eyes (min-max tree in preprocess_ms) */
     size_t fragments;     /* A-buffer fragments of the (last) source view after merging */
     long raycast_steps;   /* quadtree traversal steps, all rays of all warped eyes (C ray caster) */
+    /* Of the grid cells: whole 32x32 tiles, other cells over background only, cells of 1 or 2
+     * pixels on a surface (silhouettes, creases). */
+    size_t tile_cells, background_cells, pixel_cells;
 } sc_stereo_stats;
 
 /* Both eyes, sRGB RGBA8, top row first. */

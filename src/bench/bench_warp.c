@@ -27,7 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { N_GRIDS = 4, N_FILLS = 3, N_TRANSPARENCY = 3, MAX_PARTS = 8, N_TABLES = 6, N_SIZES = 4 };
+enum { N_GRIDS = 4, N_FILLS = 3, N_TRANSPARENCY = 3, MAX_PARTS = 8, N_TABLES = 7, N_SIZES = 4 };
 
 /* The corpus parts of the CAD scene (those present are used) and the bundled fallback. */
 static const char *const k_corpus_parts[] = {"BIGES.igs",
@@ -352,6 +352,9 @@ static sc_status measure(bench_scene *s, render_cache *cache, double sep, FILE *
         const double tris = (double)c.triangles / 2;
         if (g == 0)
             didyk_tris = tris;
+        fprintf(t[6], "| %s | %s | %zu | %zu | %zu | %zu | %zu |\n", s->name, grid_names[g], c.cells,
+                c.tile_cells, c.background_cells, c.pixel_cells,
+                c.cells - c.tile_cells - c.background_cells - c.pixel_cells);
         fig->triangles[g] = tris, fig->ms[g][0] = c.quadtree_ms,
         fig->ms[g][1] = c.preprocess_ms - c.quadtree_ms;
         fig->ms[g][2] = c.warp_ms / 2;
@@ -446,7 +449,15 @@ static sc_status scaling(bench_scene *s, sc_stereo_render_fn fn, void *user, dou
             sc_stereo_desc d = truth_desc(&cam, sep);
             d.warp = SC_STEREO_WARP_CYCLOPS, d.grid = g ? SC_STEREO_GRID_IRREGULAR : SC_STEREO_GRID_DIDYK;
             sc_stereo_pair pair;
-            st = sc_stereo_run(&cam, &d, cached_render, &cache, &pair, err);
+            sc_error e = {0};
+            st = sc_stereo_run(&cam, &d, cached_render, &cache, &pair, &e);
+            if (st == SC_ERR_BUDGET) { /* as in sc_bench_warp_run: the A-buffer outgrew one SSBO */
+                fprintf(rows, "| %s | %dx%d | skipped: %s |\n", s->name, cam.width, cam.height, e.message);
+                st = SC_OK;
+                break;
+            }
+            if (st != SC_OK && err)
+                *err = e;
             if (st != SC_OK)
                 break;
             const sc_stereo_stats c = pair.stats;
@@ -573,8 +584,17 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
             "times are wall-clock ms of the CPU warp (C) and of the GLSL quadtree pass with read-back\n\n",
             sc_gpu_context_caps(gpu)->renderer, w, h, sep);
     for (int k = 0; st == SC_OK && k < 3; ++k) {
-        st = measure(&scenes[k], &caches[k], sep, out, log, rows[k], lens[k], &figs[k], err);
+        sc_error e = {0};
+        st = measure(&scenes[k], &caches[k], sep, out, log, rows[k], lens[k], &figs[k], &e);
         cache_clear(&caches[k]);
+        if (st == SC_ERR_BUDGET) { /* llvmpipe's largest SSBO caps the A-buffer: the gallery at 1080p */
+            sc_bench_emit(out, log, "%s skipped: %s\n", scenes[k].name, e.message);
+            for (int j = 0; j < N_TABLES; ++j)
+                free(rows[k][j]), rows[k][j] = NULL;
+            memset(&figs[k], 0, sizeof figs[k]);
+            st = SC_OK;
+        } else if (st != SC_OK && err)
+            *err = e;
     }
     FILE *scale = d->scaling && st == SC_OK ? open_memstream(&scale_rows, &scale_len) : NULL;
     for (int k = 0; scale && st == SC_OK && k < 2; ++k)
@@ -610,11 +630,19 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
             "whose PSNR is at most 0.1 dB below Didyk's\n\n| scene | Didyk threshold px | Didyk triangles | "
             "Didyk PSNR dB | irregular tolerance px | irregular triangles | irregular PSNR dB | irregular / "
             "Didyk |\n|---|---|---|---|---|---|---|---|\n",
+            "\nWarp grids — what the cells are (whole 32x32 tiles; other cells over background only; cells "
+            "of 1-2 "
+            "pixels on a surface: silhouettes and creases; the rest)\n\n| scene | reduction | cells | whole "
+            "tiles | "
+            "background only | 1-2 px on surfaces | other |\n|---|---|---|---|---|---|---|\n",
         };
-        for (int t = 0; t < N_TABLES; ++t) {
+        static const int order[N_TABLES] = {0, 6, 4, 5, 1, 2, 3}; /* the grid tables together */
+        for (int i = 0; i < N_TABLES; ++i) {
+            const int t = order[i];
             sc_bench_emit(out, log, "%s", headers[t]);
             for (int k = 0; k < 3; ++k)
-                sc_bench_emit(out, log, "%s", rows[k][t]);
+                if (rows[k][t])
+                    sc_bench_emit(out, log, "%s", rows[k][t]);
         }
     }
     if (st == SC_OK && scale_rows)

@@ -114,6 +114,10 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
     stats->preprocess_ms += 1e3 * (sc_clock_now() - t0) + layer_ms;
     stats->quadtree_ms += prep.quadtree_ms;
     stats->cells = prep.grid.count;
+    size_t kinds[SC_WARP_CELL_KINDS];
+    sc_warp_grid_classify(&prep.grid, prep.w, w, kinds);
+    stats->tile_cells = kinds[SC_WARP_CELL_TILE], stats->background_cells = kinds[SC_WARP_CELL_BACKGROUND];
+    stats->pixel_cells = kinds[SC_WARP_CELL_PIXELS];
     sc_warp_target t = {w, h, NULL, malloc(sizeof(float) * (size_t)w * (size_t)h)};
     st = t.w ? SC_OK : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for the warp target");
     for (int i = 0; st == SC_OK && i < n; ++i) {

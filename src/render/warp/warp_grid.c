@@ -138,6 +138,25 @@ int sc_warp_grid_pixels(int width, int height, sc_warp_grid *grid)
     return 0;
 }
 
+void sc_warp_grid_classify(const sc_warp_grid *grid, const float *w, int width,
+                           size_t out[SC_WARP_CELL_KINDS])
+{
+    for (int k = 0; k < SC_WARP_CELL_KINDS; ++k)
+        out[k] = 0;
+    const int tile = 1 << SC_WARP_TILE_LEVEL;
+    for (size_t i = 0; i < grid->count; ++i) {
+        const sc_warp_cell *c = &grid->cells[i];
+        int background = 1;
+        for (int y = c->y; background && y < c->y + c->h; ++y)
+            for (int x = c->x; background && x < c->x + c->w; ++x)
+                background = w[(size_t)y * (size_t)width + (size_t)x] == 0;
+        out[c->w == tile && c->h == tile ? SC_WARP_CELL_TILE
+            : background                 ? SC_WARP_CELL_BACKGROUND
+            : c->w * c->h <= 2           ? SC_WARP_CELL_PIXELS
+                                         : SC_WARP_CELL_OTHER]++;
+    }
+}
+
 void sc_warp_grid_free(sc_warp_grid *grid)
 {
     if (grid)

@@ -47,6 +47,19 @@ int sc_warp_grid_build(const sc_warp_pyramid *p, sc_warp_reduction reduction, bo
 int sc_warp_grid_pixels(int width, int height, sc_warp_grid *grid);
 void sc_warp_grid_free(sc_warp_grid *grid);
 
+/* What the cells are (bench warp's explanation of a grid's size): out[0] whole 32x32 tiles,
+ * out[1] other cells over background only (w == 0 in every pixel; w is width wide), out[2] cells
+ * of 1 or 2 pixels on a surface, out[3] the rest. */
+enum {
+    SC_WARP_CELL_TILE = 0,
+    SC_WARP_CELL_BACKGROUND,
+    SC_WARP_CELL_PIXELS,
+    SC_WARP_CELL_OTHER,
+    SC_WARP_CELL_KINDS
+};
+void sc_warp_grid_classify(const sc_warp_grid *grid, const float *w, int width,
+                           size_t out[SC_WARP_CELL_KINDS]);
+
 /* The warp's outputs, width x height, top row first. */
 typedef struct sc_warp_target {
     int width, height;
