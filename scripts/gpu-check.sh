@@ -6,7 +6,8 @@
 #   scripts/gpu-check.sh [RESULTS.md]
 #
 # Resolutions: ch. 3 (trim, AA) 3840x2160 — the bench targets are square, so 2160 x 2160;
-# ch. 4 (isosurfaces) 1024x1024; ch. 5 (OIT) 1024x1024; ch. 6 (warping) 1920x1080.
+# ch. 4 (isosurfaces) 1024x1024; ch. 5 (OIT) 1024x1024; ch. 6 (warping) 1920x1080, with the
+# Fig. 6.15 scaling (720p..4K) and the plots out/warp-grids.svg, out/warp-scaling.svg.
 # Benchmarks that do not exist yet in this build (oit, warp, scale) are detected through
 # `splinecast bench --help` and skipped with a line in the results.
 #
@@ -72,7 +73,8 @@ for b in oit warp scale; do
     if printf '%s\n' "$benches" | grep -q "^  $b "; then
         case $b in
             oit) run 90 "$sc" bench oit --size 1024x1024 ;;
-            warp) run 90 "$sc" bench warp --size 1920x1080 ;;
+            warp) if [ "$quick" = 1 ]; then run 240 "$sc" bench warp --size 256x144 --tubes 100 --svg "$logs/warp"
+                  else run 300 "$sc" bench warp --size 1920x1080 --scaling --svg "$logs/warp"; fi ;;
             scale) run 120 "$sc" bench scale ;;
         esac
     else

@@ -581,7 +581,7 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
         sc_bench_emit(
             out, log,
             "GL renderer: %s; %dx%d per eye, eye separation %.4g of the convergence distance, cyclops warp; "
-            "times are wall-clock ms of the CPU warp (C) and of the GLSL quadtree pass with read-back\n\n",
+            "times are wall-clock ms of the CPU warp (C) and of the GLSL quadtree and grid passes with read-back\n\n",
             sc_gpu_context_caps(gpu)->renderer, w, h, sep);
     for (int k = 0; st == SC_OK && k < 3; ++k) {
         sc_error e = {0};
