@@ -8,11 +8,7 @@
 // exactly; only their order differs (breadth first here, depth first in the C).
 layout(local_size_x = 64) in;
 
-struct warp_node {
-    uint flags;
-    float error;
-    float wmin, wmax;
-};
+#include "warp/warp_node.glsl"
 
 layout(std430, binding = 14) readonly buffer node_buf
 {

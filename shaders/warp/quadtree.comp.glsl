@@ -6,11 +6,7 @@
 // operations, so that the trees agree bit for bit with the C reference.
 layout(local_size_x = 8, local_size_y = 8) in;
 
-struct warp_node {
-    uint flags;
-    float error;
-    float wmin, wmax;
-};
+#include "warp/warp_node.glsl"
 
 layout(std430, binding = 13) readonly buffer w_buf
 {

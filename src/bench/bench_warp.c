@@ -484,11 +484,9 @@ static sc_status scaling(bench_scene *s, sc_stereo_render_fn fn, void *user, dou
 static void write_grid_svg(const char *path, const bench_scene *scenes, const grid_figure *figs, int w, int h,
                            FILE *log)
 {
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        fprintf(log, "bench warp: cannot write %s\n", path);
+    FILE *f = sc_svg_open(path, 860, 320, log);
+    if (!f)
         return;
-    }
     static const char *const grids[N_GRIDS] = {"Didyk", "cross", "partial cross", "irregular"};
     const char *names[3];
     double tris[3 * N_GRIDS], ms[3 * N_GRIDS];
@@ -501,25 +499,20 @@ static void write_grid_svg(const char *path, const bench_scene *scenes, const gr
     char t1[96], t2[96];
     snprintf(t1, sizeof t1, "Fig. 6.13: warp-grid triangles per eye, %dx%d", w, h);
     snprintf(t2, sizeof t2, "Fig. 6.12: quadtree + grid + warp ms per eye (C), %dx%d", w, h);
-    sc_svg_begin(f, 860, 320);
     sc_svg_bars_panel(f, 0, 0, 430, 320,
                       &(sc_svg_bars){t1, "triangles per eye", 3, N_GRIDS, names, grids, tris, NULL, 0});
     sc_svg_bars_panel(f, 430, 0, 430, 320,
                       &(sc_svg_bars){t2, "ms per eye", 3, N_GRIDS, names, grids, ms, NULL, 0});
-    sc_svg_end(f);
-    fclose(f);
+    sc_svg_close(f);
 }
 
 static void write_scaling_svg(const char *path, const bench_scene *scenes, const scaling_figure *figs,
                               FILE *log)
 {
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        fprintf(log, "bench warp: cannot write %s\n", path);
+    FILE *f = sc_svg_open(path, 860, 340, log);
+    if (!f)
         return;
-    }
     static const char *const sizes[N_SIZES] = {"720p", "1080p", "1440p", "4K"};
-    sc_svg_begin(f, 860, 340);
     for (int k = 0; k < 2; ++k) {
         char title[96], notes[N_SIZES][32];
         const char *note_ptr[N_SIZES];
@@ -530,8 +523,7 @@ static void write_scaling_svg(const char *path, const bench_scene *scenes, const
                           &(sc_svg_bars){title, "ms per eye (C)", N_SIZES, 5, sizes, k_stages,
                                          &figs[k].ms[0][0], note_ptr, 1});
     }
-    sc_svg_end(f);
-    fclose(f);
+    sc_svg_close(f);
 }
 
 sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
@@ -581,7 +573,8 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
         sc_bench_emit(
             out, log,
             "GL renderer: %s; %dx%d per eye, eye separation %.4g of the convergence distance, cyclops warp; "
-            "times are wall-clock ms of the CPU warp (C) and of the GLSL quadtree and grid passes with read-back\n\n",
+            "times are wall-clock ms of the CPU warp (C) and of the GLSL quadtree and grid passes with "
+            "read-back\n\n",
             sc_gpu_context_caps(gpu)->renderer, w, h, sep);
     for (int k = 0; st == SC_OK && k < 3; ++k) {
         sc_error e = {0};

@@ -5,17 +5,24 @@
 static const char *const k_colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
 enum { N_COLOURS = sizeof k_colours / sizeof k_colours[0] };
 
-void sc_svg_begin(FILE *f, double width, double height)
+FILE *sc_svg_open(const char *path, double width, double height, FILE *log)
 {
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        fprintf(log, "cannot write the plot %s\n", path);
+        return NULL;
+    }
     fprintf(f,
             "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" font-family=\"sans-serif\" "
             "font-size=\"11\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
             width, height);
+    return f;
 }
 
-void sc_svg_end(FILE *f)
+void sc_svg_close(FILE *f)
 {
     fprintf(f, "</svg>\n");
+    fclose(f);
 }
 
 /* The axis maximum: the largest bar (or stack) rounded up to 1, 2 or 5 times a power of ten. */

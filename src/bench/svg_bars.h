@@ -15,10 +15,12 @@ typedef struct sc_svg_bars {
     int stacked;                     /* 1: a group's series stacked in one bar; 0: side by side */
 } sc_svg_bars;
 
-/* Starts an SVG document of width x height pixels. */
-void sc_svg_begin(FILE *f, double width, double height);
+/* Creates the SVG document `path` of width x height pixels; NULL (and a line on log) when it
+ * cannot be written. */
+FILE *sc_svg_open(const char *path, double width, double height, FILE *log);
 /* One panel with its top-left corner at (x, y), width x height pixels. */
 void sc_svg_bars_panel(FILE *f, double x, double y, double width, double height, const sc_svg_bars *b);
-void sc_svg_end(FILE *f);
+/* Ends the document and closes it. */
+void sc_svg_close(FILE *f);
 
 #endif
