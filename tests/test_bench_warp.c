@@ -35,12 +35,9 @@ static void test_bench_warp_runs(void **state)
     if (sc_bench_warp_run(&d, &err) != SC_OK)
         fail_msg("bench warp: %s", err.message);
     fclose(out);
-    rewind(log);
-    char line[512];
-    while (fgets(line, sizeof line, log))
-        if (strstr(line, "GLSL grid"))
-            fail_msg("%s", line);
     fclose(log);
+    if (strstr(text, "GLSL grid"))
+        fail_msg("%s", strstr(text, "GLSL grid"));
     static const char *const scenes[] = {"CAD (2 parts)", "hairball (opaque)", "gallery"};
     static const char *const grids[] = {"Didyk min/max", "cross kernel", "partial cross kernel",
                                         "irregular grid"};

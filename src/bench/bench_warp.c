@@ -347,8 +347,8 @@ static sc_status measure(bench_scene *s, render_cache *cache, double sep, FILE *
         if (st != SC_OK)
             break;
         if (pair.stats.cells != c.cells)
-            fprintf(log, "bench warp: %s, %s: GLSL grid %zu cells, C grid %zu\n", s->name, grid_names[g],
-                    pair.stats.cells, c.cells);
+            sc_bench_emit(out, log, "bench warp: %s, %s: GLSL grid %zu cells, C grid %zu\n", s->name,
+                          grid_names[g], pair.stats.cells, c.cells);
         const double tris = (double)c.triangles / 2;
         if (g == 0)
             didyk_tris = tris;
