@@ -1,5 +1,5 @@
 /* splinecast bench iso [--size WxH] [--ray-size WxH] [--rays N] [--max-cells N] [--append FILE]
- *                      [--grid-size WxH] [--vs-vtk [--vtk-size N]]
+ *                      [--grid-size WxH] [--vs-vtk [--vtk-size N]] [--models A,B]
  * Thesis Table 4.2 and the §4.8 comparisons (the bench itself: src/bench/bench_iso.c, sc_bench.h).
  * Dispatched by `splinecast bench` (cmd_bench.c); argv[0] is "iso". */
 #include "apps_cmd.h"
@@ -29,6 +29,8 @@ int sc_bench_iso(int argc, char **argv)
             d.max_cells = (int)v, ++i;
         else if (!strcmp(argv[i], "--append") && i + 1 < argc)
             d.output.append = argv[++i];
+        else if (!strcmp(argv[i], "--models") && i + 1 < argc)
+            d.models = argv[++i];
         else if (!strcmp(argv[i], "--vs-vtk"))
             d.vs_vtk = 1;
         else if (!strcmp(argv[i], "--vtk-size") && i + 1 < argc && !sc_cli_parse_double(argv[i + 1], &v) &&
@@ -40,7 +42,7 @@ int sc_bench_iso(int argc, char **argv)
         else {
             FILE *f = strcmp(argv[i], "--help") && strcmp(argv[i], "-h") ? stderr : stdout;
             fprintf(f, "usage: splinecast bench iso [--size WxH] [--ray-size WxH] [--rays N] [--max-cells N] "
-                       "[--append FILE] [--grid-size WxH] [--vs-vtk [--vtk-size N]]\n");
+                       "[--append FILE] [--grid-size WxH] [--vs-vtk [--vtk-size N]] [--models A,B]\n");
             return f == stdout ? 0 : 2;
         }
     }

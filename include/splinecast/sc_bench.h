@@ -92,6 +92,8 @@ typedef struct sc_bench_iso_desc {
     int vs_vtk;                  /* only the comparison with VTK's Tessellate + Contour (issue 13 §3):
                                     C backend vs VTK at vtk_size^2 against the exact plane x = c */
     int vtk_size;                /* 0 = 512 */
+    const char *models;          /* comma-separated parts of file names: only the models whose path
+                                    contains one of them (NULL = every model) */
     sc_bench_output output;
 } sc_bench_iso_desc;
 SC_API sc_status sc_bench_iso_run(const sc_bench_iso_desc *desc, sc_error *err);

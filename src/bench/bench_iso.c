@@ -456,6 +456,29 @@ static sc_status grid_cmp_run(char **paths, int n_paths, const sc_expr *gen, int
     return st;
 }
 
+/* Keeps the paths that contain one of the comma-separated parts of `models` (all if NULL). */
+static int keep_models(char **paths, int n, const char *models)
+{
+    if (!models)
+        return n;
+    int kept = 0;
+    for (int i = 0; i < n; ++i) {
+        int match = 0;
+        for (const char *p = models; *p && !match;) {
+            const size_t len = strcspn(p, ",");
+            char part[256];
+            snprintf(part, sizeof part, "%.*s", (int)(len < sizeof part ? len : sizeof part - 1), p);
+            match = len > 0 && strstr(paths[i], part) != NULL;
+            p += len + (p[len] == ',');
+        }
+        if (match)
+            paths[kept++] = paths[i];
+        else
+            free(paths[i]);
+    }
+    return kept;
+}
+
 sc_status sc_bench_iso_run(const sc_bench_iso_desc *desc, sc_error *err)
 {
     const sc_bench_iso_desc d = desc ? *desc : (sc_bench_iso_desc){0};
@@ -481,6 +504,7 @@ sc_status sc_bench_iso_run(const sc_bench_iso_desc *desc, sc_error *err)
     if (dir)
         closedir(dir);
     qsort(paths + 1, (size_t)n_paths - 1, sizeof *paths, cmp_str);
+    n_paths = keep_models(paths, n_paths, d.models);
     if (d.vs_vtk) {
         const sc_status vst = sc_bench_iso_vtk_run(&d, paths, n_paths, err);
         for (int i = 0; i < n_paths; ++i)

@@ -4,6 +4,7 @@
 #include "core/alloc.h"
 #include "core/error.h"
 #include "render/volume/hull_tiles.h"
+#include "render/volume/iso_footprint.h"
 #include "volume/ray_intervals.h"
 
 #include <math.h>
@@ -20,7 +21,7 @@
 typedef struct row_out {
     sc_iso_cpu_record *rec;
     size_t n, cap;
-    long point_evals;
+    long point_evals, rays;
     int failed; /* out of memory for the records */
 } row_out;
 
@@ -30,6 +31,8 @@ typedef struct job {
     const sc_volume_hull *hulls;
     const sc_iso_cpu_desc *desc;
     sc_hull_tiles tiles;
+    sc_iso_footprint footprint; /* pixels whose ray can meet an isosurface (boundary off only) */
+    int use_footprint;
     double iso[SC_RAYCAST_MAX_LAYERS];
     double right[3], up[3], back[3];
     sc_iso_cpu_image *im;
@@ -88,6 +91,8 @@ static void trace_pixel(const job *j, int x, int y, sc_face_interval *iv, row_ou
     px->first = (int)ro->n;
     /* Pixel centre; GL rows are bottom-up, the camera's pixel y runs down (pass 3's main()). */
     const double cx = x + 0.5, cy = cam->height - y - 0.5;
+    if (j->use_footprint && !sc_iso_footprint_at(&j->footprint, x, cam->height - 1 - y))
+        return; /* the ray meets no subcell that can hold an isovalue: it has no hit */
     int n_cand = 0;
     const int *cand = sc_hull_tiles_at(&j->tiles, cx, cy, &n_cand);
     if (n_cand == 0)
@@ -109,6 +114,7 @@ static void trace_pixel(const job *j, int x, int y, sc_face_interval *iv, row_ou
                                 .equidistant_step = d->equidistant_step,
                                 .boundary = d->boundary};
     sc_raycast_result res;
+    ++ro->rays;
     sc_volume_raycast_cpu(j->cells, j->faces, &fr, iv, n, &rd, &res);
     ro->point_evals += res.point_evals;
     const double cos_view = -dot3(fr.d, j->back); /* eye depth = t cos_view */
@@ -182,7 +188,7 @@ static sc_status join_rows(job *j, sc_error *err)
         if (j->rows[y].failed)
             return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for transparent hits");
         total += j->rows[y].n;
-        im->point_evals += j->rows[y].point_evals;
+        im->point_evals += j->rows[y].point_evals, im->rays += j->rows[y].rays;
     }
     im->records = sc_calloc(total + 1, sizeof *im->records);
     if (!im->records)
@@ -232,6 +238,11 @@ sc_status sc_iso_cpu_render(const sc_volume_cells *cells, const sc_volume_faces 
                                  err);
     if (st == SC_OK)
         drop_unneeded(j);
+    /* Without the boundary a ray's only hits are isosurfaces, so rays outside their footprint
+     * need no work; with it, every ray into the volume has a hit. */
+    j->use_footprint = desc->boundary == SC_RAYCAST_BOUNDARY_OFF && !desc->no_footprint;
+    if (st == SC_OK && j->use_footprint)
+        st = sc_iso_footprint_build(cells, desc->camera, j->iso, desc->n_layers, 0, &j->footprint, err);
     if (st == SC_OK) {
         int n_threads = desc->threads > 0 ? desc->threads : sc_iso_cpu_cores();
         if (n_threads > h)
@@ -254,6 +265,7 @@ sc_status sc_iso_cpu_render(const sc_volume_cells *cells, const sc_volume_faces 
         free(j->rows[y].rec);
     free(j->rows);
     sc_hull_tiles_free(&j->tiles);
+    sc_iso_footprint_free(&j->footprint);
     pthread_mutex_destroy(&j->progress_lock);
     free(j);
     if (st != SC_OK)

@@ -29,6 +29,8 @@ typedef struct sc_iso_cpu_desc {
     sc_iso_method iso_method;
     double equidistant_step;     /* 0 = one pixel */
     int threads;                 /* 0 = the online cores */
+    int no_footprint;            /* 1: trace every pixel, also those outside the isosurfaces'
+                                    footprint (render/volume/iso_footprint.h; for comparisons) */
     sc_iso_progress_fn progress; /* may be NULL */
     void *progress_user;
 } sc_iso_cpu_desc;
@@ -60,6 +62,7 @@ typedef struct sc_iso_cpu_image {
     sc_iso_cpu_record *records; /* n_records */
     size_t n_records;
     long point_evals; /* over all rays (face sampling, segment tests, isosurface search) */
+    long rays;        /* pixels traced (inside the footprint, their ray meeting a hull) */
     int threads;      /* how many ran */
 } sc_iso_cpu_image;
 
