@@ -140,7 +140,24 @@ static void trace_pixel(const job *j, int x, int y, sc_face_interval *iv, row_ou
     }
 }
 
-/* Removes from every tile the faces the frame does not need (sc_volume_face_needed). */
+/* Whether tile k's rays need face f: a face the frame needs (sc_volume_face_needed) and, with the
+ * footprint, one that bounds a cell with an isosurface box in the tile. A face between two cells
+ * without boxes there only separates segments that hold no hit of these rays: a hit is a point
+ * of the isosurface inside its cell, hence in one of that cell's boxes; the faces of the cells
+ * with boxes all stay, so their segments keep both ends. */
+static int tile_needs(const job *j, int k, int f, int boundary)
+{
+    if (!sc_volume_face_needed(j->faces, j->cells, f, j->iso, j->desc->n_layers, boundary))
+        return 0;
+    if (!j->use_footprint)
+        return 1;
+    const sc_volume_face *face = &j->faces->faces[f];
+    const int tx = k % j->tiles.nx, ty = k / j->tiles.nx;
+    return sc_iso_footprint_tile_has(&j->footprint, tx, ty, face->cell) ||
+           (face->neighbor >= 0 && sc_iso_footprint_tile_has(&j->footprint, tx, ty, face->neighbor));
+}
+
+/* Removes from every tile the faces its rays do not need (tile_needs). */
 static void drop_unneeded(job *j)
 {
     sc_hull_tiles *t = &j->tiles;
@@ -150,7 +167,7 @@ static void drop_unneeded(job *j)
         const int begin = t->start[k], end = t->start[k + 1];
         t->start[k] = at;
         for (int i = begin; i < end; ++i)
-            if (sc_volume_face_needed(j->faces, j->cells, t->faces[i], j->iso, j->desc->n_layers, boundary))
+            if (tile_needs(j, k, t->faces[i], boundary))
                 t->faces[at++] = t->faces[i];
     }
     t->start[t->nx * t->ny] = at;
@@ -236,13 +253,13 @@ sc_status sc_iso_cpu_render(const sc_volume_cells *cells, const sc_volume_faces 
     if (st == SC_OK)
         st = sc_hull_tiles_build(cells, faces, hulls, desc->camera, j->iso, desc->n_layers, TILE, &j->tiles,
                                  err);
-    if (st == SC_OK)
-        drop_unneeded(j);
     /* Without the boundary a ray's only hits are isosurfaces, so rays outside their footprint
      * need no work; with it, every ray into the volume has a hit. */
     j->use_footprint = desc->boundary == SC_RAYCAST_BOUNDARY_OFF && !desc->no_footprint;
     if (st == SC_OK && j->use_footprint)
-        st = sc_iso_footprint_build(cells, desc->camera, j->iso, desc->n_layers, 0, &j->footprint, err);
+        st = sc_iso_footprint_build(cells, desc->camera, j->iso, desc->n_layers, TILE, 0, &j->footprint, err);
+    if (st == SC_OK)
+        drop_unneeded(j);
     if (st == SC_OK) {
         int n_threads = desc->threads > 0 ? desc->threads : sc_iso_cpu_cores();
         if (n_threads > h)

@@ -18,12 +18,19 @@ typedef struct sc_iso_footprint {
                             weight is not positive */
     long n_boxes;        /* subcell boxes projected */
     long n_pixels;       /* pixels marked */
+    /* Per square screen tile (tile x tile pixels, camera rows), the cells with a box there,
+     * ascending: a ray of that tile can meet an isosurface only in those cells. */
+    int tile, nx, ny;
+    int *tile_start; /* nx * ny + 1 offsets into tile_cells */
+    int *tile_cells;
 } sc_iso_footprint;
 
-/* Marks the footprint of the n_iso isovalues of every cell for camera c; boxes are refined down
- * to about `box_pixels` pixels across (0 = 4) at their distance. SC_ERR_NOMEM. */
+/* Marks the footprint of the n_iso isovalues of every cell for camera c, with the cell lists of
+ * tiles of `tile` pixels (the hull tiles' size); boxes are refined down to about `box_pixels`
+ * pixels across (0 = 4) at their distance. SC_ERR_INVALID for tile < 1, SC_ERR_NOMEM. */
 sc_status sc_iso_footprint_build(const sc_volume_cells *cells, const sc_camera *c, const double *iso,
-                                 int n_iso, double box_pixels, sc_iso_footprint *out, sc_error *err);
+                                 int n_iso, int tile, double box_pixels, sc_iso_footprint *out,
+                                 sc_error *err);
 void sc_iso_footprint_free(sc_iso_footprint *f);
 
 /* Whether the ray through camera pixel (px, py) (integer pixel, y down) can meet an isosurface. */
@@ -31,5 +38,8 @@ static inline int sc_iso_footprint_at(const sc_iso_footprint *f, int px, int py)
 {
     return f->all || f->mask[(size_t)py * (size_t)f->width + (size_t)px];
 }
+
+/* Whether tile (tx, ty) lists `cell` (always when f->all). */
+int sc_iso_footprint_tile_has(const sc_iso_footprint *f, int tx, int ty, int cell);
 
 #endif
