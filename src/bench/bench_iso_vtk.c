@@ -47,6 +47,7 @@ typedef struct vtk_row {
     char name[64];
     int cells, threads;
     double ms_ours, cpu_ms_ours; /* wall, and CPU of all its threads */
+    long rays;                   /* pixels our renderer traced (inside the isosurfaces' footprint) */
     accuracy ours;
     double ms_vtk[N_LEVELS]; /* Tessellate + Contour */
     long tris_vtk[N_LEVELS];
@@ -209,7 +210,7 @@ static sc_status vtk_model(const char *path, const char *python, int size, vtk_r
     row->cpu_ms_ours = 1e3 * (double)(clock() - c0) / CLOCKS_PER_SEC;
     if (st != SC_OK)
         goto done;
-    row->threads = im.threads;
+    row->threads = im.threads, row->rays = im.rays;
     for (int i = 0; i < n; ++i)
         depth[i] = im.pixels[i].depth;
     sc_iso_cpu_image_free(&im);
@@ -244,27 +245,31 @@ static void print_header(FILE *f, int size)
         f,
         "Isosurface x = c (c at 0.5137 of the x range) at %dx%d, \"iso\" view. ours: C backend "
         "(iso_cpu.c), wall ms of passes 1-3 on all cores and the CPU ms of its threads (on a loaded "
-        "machine wall time is mostly waiting for a core, CPU ms is what a core did); VTK: Tessellate "
+        "machine wall time is mostly waiting for a core, CPU ms is what a core did), rays: pixels it traced "
+        "(the others lie outside the isosurface's screen footprint); VTK: Tessellate "
         "(vtkTessellatorFilter, level L, "
         "chord error 1e-3) + Contour, ms of the two filters only (reading, rendering not counted). wrong: "
         "pixels whose coverage differs from the exact section (closed-form plane point, inside by parity "
         "of a Cox-de Boor boundary mesh); err: median eye-depth error / model diagonal.\n\n"
-        "| model | cells | ours ms | CPU ms | threads | wrong | err | VTK L2 ms | tris | wrong | err | VTK "
+        "| model | cells | ours ms | CPU ms | threads | rays | wrong | err | VTK L2 ms | tris | wrong | err "
+        "| VTK "
         "L3 ms | "
         "tris | "
         "wrong | err | VTK L2 / ours |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         size, size);
 }
 
 static void print_row(FILE *f, const vtk_row *r)
 {
     fprintf(f,
-            "| %s | %d | %.0f | %.0f | %d | %ld | %.1e | %.0f | %ld | %ld | %.1e | %.0f | %ld | %ld | %.1e | "
+            "| %s | %d | %.0f | %.0f | %d | %ld | %ld | %.1e | %.0f | %ld | %ld | %.1e | %.0f | %ld | %ld | "
+            "%.1e | "
             "%.2f |\n",
-            r->name, r->cells, r->ms_ours, r->cpu_ms_ours, r->threads, r->ours.wrong, r->ours.median_err,
-            r->ms_vtk[0], r->tris_vtk[0], r->vtk[0].wrong, r->vtk[0].median_err, r->ms_vtk[1], r->tris_vtk[1],
-            r->vtk[1].wrong, r->vtk[1].median_err, r->ms_ours > 0 ? r->ms_vtk[0] / r->ms_ours : 0);
+            r->name, r->cells, r->ms_ours, r->cpu_ms_ours, r->threads, r->rays, r->ours.wrong,
+            r->ours.median_err, r->ms_vtk[0], r->tris_vtk[0], r->vtk[0].wrong, r->vtk[0].median_err,
+            r->ms_vtk[1], r->tris_vtk[1], r->vtk[1].wrong, r->vtk[1].median_err,
+            r->ms_ours > 0 ? r->ms_vtk[0] / r->ms_ours : 0);
 }
 
 sc_status sc_bench_iso_vtk_run(const sc_bench_iso_desc *desc, char **paths, int n_paths, sc_error *err)
