@@ -12,7 +12,8 @@
 typedef struct sample {
     double t, g, dg; /* g and dg/dt */
     double uvw[3];
-    int valid; /* point evaluation converged and dg is defined */
+    double dudt[3]; /* parameter velocity J^-1 d: predicts the next sample's parameters */
+    int valid;      /* point evaluation converged and dg is defined */
 } sample;
 
 typedef struct face_ctx {
@@ -40,9 +41,26 @@ static void take_sample(const face_ctx *c, double t, const double guess[3], samp
     if (!sc_volume_param_velocity(pe.jac, c->fr->d, dudt))
         return;
     memcpy(s->uvw, pe.uvw, sizeof s->uvw);
+    memcpy(s->dudt, dudt, sizeof s->dudt);
     s->g = c->value ? 1 - pe.uvw[c->dir] : pe.uvw[c->dir];
     s->dg = c->value ? -dudt[c->dir] : dudt[c->dir];
     s->valid = 1;
+}
+
+/* The sample at t after a: Newton from the first-order prediction a.uvw + (t - a.t) a.dudt (as
+ * the isosurface search's eq. 4.13 guess), else from a's parameters. a's parameters alone are a
+ * poor guess a step of len / degree ahead: Newton took 6.6 iterations per sample on pole_u2p. */
+static void take_sample_after(const face_ctx *c, const sample *a, double t, sample *s)
+{
+    if (a->valid) {
+        double guess[3];
+        for (int k = 0; k < 3; ++k)
+            guess[k] = sc_volume_clamp(a->uvw[k] + (t - a->t) * a->dudt[k], -1.0, 2.0);
+        take_sample(c, t, guess, s);
+        if (s->valid)
+            return;
+    }
+    take_sample(c, t, a->uvw, s);
 }
 
 static void fill_cells(const face_ctx *c, sc_face_hit *h)
@@ -245,7 +263,7 @@ int sc_volume_ray_face(const sc_volume_cells *cells, const sc_volume_faces *face
             if (est >= 0 && est + c.pixel < max_step)
                 step = est + c.pixel;
         }
-        take_sample(&c, fmin(a.t + step, iv->t1), a.uvw, &b);
+        take_sample_after(&c, &a, fmin(a.t + step, iv->t1), &b);
         ++used;
         if (!a.valid && b.valid) {
             a = valid_edge(&c, b, a.t, &used, max_samples);
@@ -260,7 +278,7 @@ int sc_volume_ray_face(const sc_volume_cells *cells, const sc_volume_faces *face
             double s;
             /* Fig. 4.6: the interpolant dips across zero between the samples; look there. */
             if (sc_hermite_sign_extremum(a.g, a.dg, b.g, b.dg, b.t - a.t, &s) && s > 0.5 * c.pixel) {
-                take_sample(&c, a.t + s, a.uvw, &b);
+                take_sample_after(&c, &a, a.t + s, &b);
                 ++used;
             }
         }
