@@ -6,8 +6,14 @@
  *  3. independent oracle: the sphere sample at 64² against a 16x16 supersampled render (1024²
  *     without AA, box-filtered in linear light): on the silhouette band (pixels within one pixel
  *     of a covered/background change in the render without AA), --aa coverage must reduce the
- *     squared error of --aa none to less than 0.6 of it. Without silhouette AA (coverage = 1 at contours) the
- *     two images are the same and the test fails. */
+ *     squared error of --aa none to less than 0.1 of it (0.04 with the exact contour of
+ *     contour.h; 0.42 with the tessellated outline's edge). Without silhouette AA (coverage = 1 at
+ *     contours) the two images are the same and the test fails;
+ *  4. independent oracle: the sphere seen from a camera aimed at its centre projects to a circle,
+ *     so every pixel's exact coverage is the area of the pixel inside it (integrated on 64 x 64
+ *     points per pixel against the circle's closed form); rendered unlit on black, the image's
+ *     linear value over the albedo is the pixel's alpha, which must match it on the silhouette
+ *     band (mean and rms error). */
 #include "support/surface_scene.h"
 #include "support/test_gpu.h"
 #include "support/test_util.h"
@@ -202,9 +208,68 @@ static void test_sphere_against_supersampling(void **state)
     print_message("sphere %dx%d, %d ring pixels: squared error none %.4f, coverage %.4f (ratio %.2f)\n", N, N,
                   ring, e_none, e_cov, e_cov / e_none);
     assert_true(ring > 50);
-    assert_true(e_cov < 0.6 * e_none);
+    assert_true(e_cov < 0.1 * e_none);
     free(ref);
     sc_test_scene_free(&ref_s), sc_test_scene_free(&none), sc_test_scene_free(&cov);
+    sc_model_destroy(m);
+}
+
+static double srgb_decode(int v)
+{
+    const double c = v / 255.0;
+    return c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
+}
+
+static void test_sphere_alpha_is_the_exact_disc_coverage(void **state)
+{
+    enum { N = 96, S = 64 };
+    sc_error err = {0};
+    sc_model *m = NULL;
+    if (sc_model_load("samples/sphere.igs", NULL, &m, &err) != SC_OK)
+        fail_msg("%s:%d: %s", err.file, err.line, err.message);
+    sc_camera cam = sc_test_scene_camera(m, "iso", N, N, 1.0); /* aimed at the centre, the origin */
+    double cx, cy, depth;
+    assert_true(sc_camera_project(&cam, sc_v3(0, 0, 0), &cx, &cy, &depth));
+    const double dist = sc_v3_len(sc_v3_sub(cam.target, cam.eye));
+    const double radius =
+        0.5 * N / tan(0.5 * cam.fov_y_deg * 3.141592653589793 / 180) * tan(asin(40.0 / dist));
+    const sc_aa_mode modes[2] = {SC_AA_NONE, SC_AA_COVERAGE};
+    double mean[2] = {0}, rms[2] = {0};
+    int band = 0;
+    for (int k = 0; k < 2; ++k) {
+        sc_test_scene sc;
+        sc_frame_desc fd = {.shading = SC_SHADING_UNLIT}; /* black background, colour = albedo x alpha */
+        if (sc_test_scene_render_frame(sc_test_gpu(state), m, &(sc_surface_renderer_desc){.aa = modes[k]},
+                                       &fd, &cam, &sc, &err) != SC_OK)
+            fail_msg("%s", err.message);
+        const double albedo = srgb_decode(sc.rgba[4 * ((int)cy * N + (int)cx) + 1]);
+        band = 0;
+        for (int y = 0; y < N; ++y)
+            for (int x = 0; x < N; ++x) {
+                const double r = hypot(x + 0.5 - cx, y + 0.5 - cy);
+                if (fabs(r - radius) > 0.75)
+                    continue;
+                int in = 0;
+                for (int j = 0; j < S; ++j)
+                    for (int i = 0; i < S; ++i) {
+                        const double px = x + (i + 0.5) / S - cx, py = y + (j + 0.5) / S - cy;
+                        in += px * px + py * py < radius * radius;
+                    }
+                const double exact = in / (double)(S * S);
+                if (exact <= 0 || exact >= 1)
+                    continue;
+                const double e = srgb_decode(sc.rgba[4 * (y * N + x) + 1]) / albedo - exact;
+                mean[k] += e, rms[k] += e * e, ++band;
+            }
+        mean[k] /= band, rms[k] = sqrt(rms[k] / band);
+        sc_test_scene_free(&sc);
+    }
+    print_message("sphere %dx%d, contour radius %.3f px, %d partially covered pixels: alpha - exact coverage "
+                  "none mean %+.4f rms %.4f, coverage mean %+.4f rms %.4f\n",
+                  N, N, radius, band, mean[0], rms[0], mean[1], rms[1]);
+    assert_true(band > 150);
+    assert_true(rms[0] > 0.15);                          /* the staircase */
+    assert_true(fabs(mean[1]) < 0.005 && rms[1] < 0.03); /* 8-bit output: 1/255 steps */
     sc_model_destroy(m);
 }
 
@@ -243,6 +308,7 @@ int main(void)
         cmocka_unit_test(test_glsl_matches_c),
         cmocka_unit_test(test_contour_edge_and_coverage),
         cmocka_unit_test(test_sphere_against_supersampling),
+        cmocka_unit_test(test_sphere_alpha_is_the_exact_disc_coverage),
         cmocka_unit_test(test_fins_only_where_a_contour_is_possible),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);

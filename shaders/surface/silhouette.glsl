@@ -8,6 +8,8 @@
 #define SC_SILHOUETTE_MIN_COSINE 1e-3
 // An edge is a contour edge when the contour is nearer than this to both its ends (pixels).
 #define SC_SILHOUETTE_REACH 1.0
+// Vertex flag bit (above the patch flags) of the fins' primitives (surface.geom.glsl).
+#define SC_SILHOUETTE_FIN 0x80000000u
 
 // n flipped, if needed, to the side of the triangle (geometric normal g, any orientation) that
 // faces the eye; p is the eye-space position. g = 0 leaves n unchanged.

@@ -30,6 +30,8 @@
 #endif
 #include "trim/coverage.glsl"
 #include "surface/silhouette.glsl"
+#include "common/bezier.glsl"
+#include "surface/contour.glsl"
 
 layout(std430, binding = SC_SURFACE_BINDING_TRIM_FACES) readonly buffer sc_trim_faces_buf { uint sc_trim_face_offset[]; };
 layout(std430, binding = SC_SURFACE_BINDING_FACE_COLORS) readonly buffer sc_face_colors_buf {
@@ -37,6 +39,9 @@ layout(std430, binding = SC_SURFACE_BINDING_FACE_COLORS) readonly buffer sc_face
 };
 uniform sampler2D u_coverage_table;
 uniform int u_object_id;
+uniform mat4 u_model_view;
+uniform mat4 u_projection;
+uniform vec2 u_viewport;
 
 #include "surface/vertex.glsl"
 in sc_surface_vertex vtx;
@@ -69,6 +74,25 @@ float trim_coverage(uint face_offset, vec2 p, mat2 J, bool search)
 #endif
 }
 
+// Coverage of the pixel by the surface's own silhouette: a fragment of a triangle or fin along a
+// contour edge (surface.geom.glsl) finds the exact contour on its patch (contour.glsl) and takes
+// the box-filtered coverage of the contour's screen tangent at the foot of its pixel centre.
+// Where that search fails (a pole's degenerate normals made the geometry stage see a contour
+// edge that is none, or the contour runs into one) the pixel is treated as without silhouette
+// AA: the triangle's own fragments are covered, the fin's are not.
+float silhouette_coverage()
+{
+    vec3 line = vtx.edge;
+    if (line == vec3(0.0, 0.0, 1.0))
+        return 1.0;
+    sc_gpu_patch P = sc_patches[vtx.patch_index];
+    vec2 st = (vtx.uv - P.domain.xz) / (P.domain.yw - P.domain.xz);
+    sc_contour_view view = sc_contour_view(u_model_view, u_projection, u_viewport);
+    if (!sc_contour_line(P.info.x, int(P.info.y & 0xffffu), int(P.info.y >> 16), view, st, gl_FragCoord.xy, line))
+        return (vtx.flags & SC_SILHOUETTE_FIN) != 0u ? 0.0 : 1.0;
+    return sc_silhouette_coverage(line, gl_FragCoord.xy, u_coverage_table);
+}
+
 void main()
 {
     float coverage = 1.0;
@@ -76,7 +100,7 @@ void main()
     mat2 J = mat2(dFdx(vtx.uv), dFdy(vtx.uv)); // eq. 3.3
     vec3 n = sc_silhouette_orient(vtx.normal, vtx.position, cross(dFdx(vtx.position), dFdy(vtx.position)));
 #if SC_AA_MODE == 1
-    coverage = sc_silhouette_coverage(vtx.edge, gl_FragCoord.xy, u_coverage_table);
+    coverage = silhouette_coverage();
 #endif
 #if SC_TRIMMED
     // Independent edges: the product. In the silhouette's band (coverage < 1: the fins and the

@@ -28,17 +28,27 @@ uniform vec2 u_viewport; // pixels
 // The contour edge line the emitted vertices carry (silhouette.glsl). main sets it before every
 // emit; the initialiser only keeps Mesa from warning that emit may read it uninitialised.
 vec3 edge = vec3(0.0, 0.0, 1.0);
+// SC_SILHOUETTE_FIN on the fins' vertices, 0 on the triangle's own (the fragment stage's fallback
+// differs: silhouette.glsl).
+uint fin = 0u;
 
-void emit(vec3 w) // w: perspective-correct barycentric weights, summing to 1
+// w: perspective-correct barycentric weights, summing to 1; w_uv those of the domain point (uv)
+void emit_at(vec3 w, vec3 w_uv)
 {
     vtx.edge = edge;
     vtx.position = w.x * tri[0].position + w.y * tri[1].position + w.z * tri[2].position;
     vtx.normal = w.x * tri[0].normal + w.y * tri[1].normal + w.z * tri[2].normal;
-    vtx.uv = w.x * tri[0].uv + w.y * tri[1].uv + w.z * tri[2].uv;
+    vtx.uv = w_uv.x * tri[0].uv + w_uv.y * tri[1].uv + w_uv.z * tri[2].uv;
     vtx.face = tri[0].face;
-    vtx.flags = tri[0].flags;
+    vtx.patch_index = tri[0].patch_index;
+    vtx.flags = tri[0].flags | fin;
     gl_Position = w.x * gl_in[0].gl_Position + w.y * gl_in[1].gl_Position + w.z * gl_in[2].gl_Position;
     EmitVertex();
+}
+
+void emit(vec3 w)
+{
+    emit_at(w, w);
 }
 
 void main()
@@ -75,6 +85,7 @@ void main()
             continue;
         int j = (i + 1) % 3;
         edge = lines[i];
+        fin = SC_SILHOUETTE_FIN;
         vec3 wi = vec3(0), wj = vec3(0);
         wi[i] = 1.0, wj[j] = 1.0;
         emit(wi);
@@ -85,7 +96,7 @@ void main()
             vec3 b = vec3(0.0, (q.x * e2.y - q.y * e2.x) / det, (e1.x * q.y - e1.y * q.x) / det);
             b.x = 1.0 - b.y - b.z;
             vec3 p = b / vec3(clip[0].w, clip[1].w, clip[2].w);
-            emit(p / (p.x + p.y + p.z));
+            emit_at(p / (p.x + p.y + p.z), v == 0 ? wi : wj);
         }
         EndPrimitive();
     }

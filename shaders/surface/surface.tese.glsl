@@ -37,6 +37,7 @@ void main()
     vtx.normal = mat3(u_model_view) * n;
     vtx.uv = vec2(mix(P.domain.x, P.domain.y, st.x), mix(P.domain.z, P.domain.w, st.y));
     vtx.face = P.info.z;
+    vtx.patch_index = s.patch_index;
     vtx.flags = P.info.w;
     vtx.edge = vec3(0.0, 0.0, 1.0); // no silhouette edge (surface.geom.glsl sets them)
 #if SC_MATERIAL_DISPLACEMENT

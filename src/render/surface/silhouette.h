@@ -16,14 +16,16 @@
  *    linear in delta and its first-order distance c / (2 |grad c|) the Newton estimate.)
  *  - the triangle carries that edge's pixel-space line, and a fin one pixel wide is added
  *    outside it, so that the pixels just outside get fragments too;
- *  - every fragment of the triangle or fin gets the box-filtered coverage of its pixel by the
- *    inside of the line, the trim edges' prefiltered table (trim/coverage.h); partially covered
+ *  - every fragment of the triangle or fin finds the exact contour on its patch and the screen
+ *    tangent at its pixel's foot point (contour.h), and gets the box-filtered coverage of its pixel
+ *    by that line's inside, the trim edges' prefiltered table (trim/coverage.h); partially covered
  *    fragments go to the A-buffer, and the composite merges partial fragments of one face as
  *    correlated coverage (composite.glsl), since fins overlap and the sheets before and behind
- *    the contour share it.
- * The distance is thus first order in the tessellated outline, which is within a fraction of a
- * pixel of the contour at the estimation pass's 4 pixels per segment.
- *
+ *    the contour share it. Where the search fails the triangle's fragments count as covered and
+ *    the fin's as not (no silhouette AA there, never a wrong edge).
+ * The triangle's own edge line (sc_silhouette_contour_edge) only selects the triangles and
+ * orients their fins: as the coverage edge it was a chord inside the true contour (contour.h).
+
  * Orientation. The fragment stage makes normals face the eye per fragment (two-sided CAD data),
  * which would make c >= 0 everywhere. The contour needs one orientation across it: the normal is
  * oriented by the side of the triangle that faces the eye (its geometric normal), so the
