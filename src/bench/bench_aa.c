@@ -16,7 +16,10 @@
  *         with trimming, A-buffer resolve, composite, and FXAA or the SSAA downsample), median of
  *         `frames` frames after one warm-up frame; "x none" is that median over none's.
  * Crack filling is off: it is the same for every mode and would only add noise to the times.
+ * The machine's 1-minute load average at the start and the end is printed with the tables: the
+ * ms columns are only comparable within a run, and a loaded run says so.
  * `splinecast bench aa` (apps/splinecast/cmd_bench_aa.c) parses its arguments into the descriptor. */
+#define _DEFAULT_SOURCE /* getloadavg */
 #include "splinecast/sc_bench.h"
 
 #include "bench/bench_median.h"
@@ -223,6 +226,8 @@ sc_status sc_bench_aa_run(const sc_bench_aa_desc *desc, sc_error *err)
     FILE *tables = st == SC_OK && a.output.append ? open_memstream(&buf, &len) : NULL;
     if (st == SC_OK && a.output.append && !tables)
         st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
+    double load_start = -1, load_end = -1;
+    getloadavg(&load_start, 1);
     if (tables)
         fprintf(tables,
                 "GL renderer: %s (%s), median of %d frames per mode, reference %dx%d supersampled\n\n",
@@ -242,6 +247,10 @@ sc_status sc_bench_aa_run(const sc_bench_aa_desc *desc, sc_error *err)
         }
         measured += s == SC_OK;
     }
+    if (tables && getloadavg(&load_end, 1) == 1)
+        fprintf(tables, "Load average (1 min) at the start %.2f, at the end %.2f (%s).\n\n", load_start,
+                load_end,
+                load_start < 1.5 && load_end < 1.5 ? "quiet" : "loaded: compare times within this run only");
     if (st == SC_OK && measured == 0)
         st = sc_error_set(err, SC_ERR_IO, a.model, 0, -1, "bench aa: no scene could be loaded");
     if (tables) {
