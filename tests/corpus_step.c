@@ -44,6 +44,7 @@ typedef struct result {
     char why[600];
     int occt; /* OCCT's face count, -1: OCCT failed, -2: not run */
     double occt_area;
+    double import_cpu, area_cpu; /* seconds of CPU time in the child */
 } result;
 
 /* The area check: cells per direction of the first grid, and of the finer one a face gets when
@@ -54,6 +55,14 @@ enum { AREA_GRID = 24, AREA_GRID_FINE = 160, AREA_CPU_SECONDS = 20 };
 /* Every face's trimmed area (a face renders only where its trimmed domain has area), summed in
  * square millimetres; faces with none are counted. Runs in the child after the import, with
  * its own CPU budget. */
+static double cpu_seconds(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+           1e-6 * (double)ru.ru_stime.tv_usec;
+}
+
 static void face_areas(const sc_model *m, result *out)
 {
     struct rlimit lim;
@@ -104,13 +113,16 @@ static int import_limited(const char *path, result *r)
         sc_model m;
         sc_error err = {0};
         sc_step_stats stats = {0};
-        if (sc_step_read(path, &(sc_step_options){.stats = &stats}, &m, &err) == SC_OK) {
+        int read = sc_step_read(path, &(sc_step_options){.stats = &stats}, &m, &err) == SC_OK;
+        out.import_cpu = cpu_seconds();
+        if (read) {
             out.ok = 1, out.faces = m.n_faces, out.skipped = stats.skipped_faces;
             if (stats.skipped_faces)
                 sc_error_format(&stats.first_skip, out.why, sizeof out.why);
             if (write(fd[1], &out, sizeof out) != (ssize_t)sizeof out)
                 _exit(1);
             face_areas(&m, &out);
+            out.area_cpu = cpu_seconds() - out.import_cpu;
             sc_model_free(&m);
         } else {
             sc_error_format(&err, out.why, sizeof out.why);
@@ -193,6 +205,7 @@ static void test_corpus_step(void **state)
     result *res = calloc((size_t)n, sizeof *res);
     FILE *occt = occt_start(paths, n);
     int imported = 0, failed = 0, unnamed = 0, slow = 0;
+    double import_cpu = 0, area_cpu = 0;
     for (int i = 0; i < n; ++i) {
         res[i].occt = -2, res[i].area = -1;
         if (!import_limited(paths[i], &res[i])) {
@@ -201,6 +214,7 @@ static void test_corpus_step(void **state)
             print_message("SLOW %s: %s\n", paths[i], res[i].why);
             continue;
         }
+        import_cpu += res[i].import_cpu, area_cpu += res[i].area_cpu;
         if (res[i].ok) {
             imported++;
         } else {
@@ -212,6 +226,8 @@ static void test_corpus_step(void **state)
     }
     print_message("%d files: %d imported, %d failed with file:line: #id, %d over %d s of CPU\n", n, imported,
                   failed, slow, FILE_CPU_SECONDS);
+    print_message("CPU s in the children (the files within their limits): imports %.1f, area check %.1f\n",
+                  import_cpu, area_cpu);
     assert_int_equal(unnamed, 0);
     if (!occt || !occt_finish(occt, paths, n, res)) {
         print_message(

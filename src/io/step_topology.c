@@ -598,6 +598,45 @@ static sc_status natural_face(step_reader *r, int idx, int reversed, sc_face *fa
     return face_finish(r, idx, st, &lb, &surf, face);
 }
 
+static double dist3(const double a[3], const double b[3])
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/* How far the vertices of the edge uses [from, to) lie off the ends of their pieces in `all`
+ * (model space): a file whose vertices are that far off their curves (bug25013_25013face.stp:
+ * a sphere face's vertex 0.09 off both meridian circles it joins, radius 0.5) states a vertex
+ * tolerance, and the gap it leaves between the curve ends is bridged (loop_build.h). At most
+ * 1/10 of the loop's extent, so that a vertex placed anywhere does not close any loop. */
+static double vertex_slack(const edge_uses *uses, int from, int to, const step_curves *all)
+{
+    double worst = 0, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY},
+           ext = 0;
+    for (int j = from; j < to; ++j) {
+        const edge_use *u = &uses->e[j];
+        if (u->count == 0)
+            continue;
+        const sc_nurbs_curve *c0 = &all->c[u->first], *c1 = &all->c[u->first + u->count - 1];
+        double t0, t1, a[3], b[3];
+        sc_nurbs_curve_domain(c0, &t0, &t1);
+        sc_nurbs_curve_eval(c0, t0, a);
+        sc_nurbs_curve_domain(c1, &t0, &t1);
+        sc_nurbs_curve_eval(c1, t1, b);
+        /* The pieces run in the loop's direction: from p0 or from p1, whichever fits. */
+        double keep = fmax(dist3(a, u->p0), dist3(b, u->p1)), flip = fmax(dist3(a, u->p1), dist3(b, u->p0));
+        worst = fmax(worst, fmin(keep, flip));
+        for (int i = u->first; i < u->first + u->count; ++i)
+            for (int q = 0; q < all->c[i].n_ctrl; ++q)
+                for (int k = 0; k < 3; ++k)
+                    lo[k] = fmin(lo[k], all->c[i].ctrl[3 * q + k]),
+                    hi[k] = fmax(hi[k], all->c[i].ctrl[3 * q + k]);
+    }
+    for (int k = 0; k < 3; ++k)
+        ext += hi[k] > lo[k] ? (hi[k] - lo[k]) * (hi[k] - lo[k]) : 0;
+    return isfinite(worst) ? fmin(worst, 0.1 * sqrt(ext)) : 0;
+}
+
 /* ADVANCED_FACE / FACE_SURFACE(name, bounds, face_geometry, same_sense). */
 sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
 {
@@ -671,6 +710,7 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
         if (st == SC_OK && uv.n > 0) {
             /* No FACE_OUTER_BOUND at all: the first bound is the outer one. */
             int outer = loop_outer[i] || (i == 0 && !loop_outer[0]);
+            lb.vertex_slack = vertex_slack(&uses, ustart, use_end[i], &all);
             st = sc_loop_finish(&lb, uv.c, uv.n, outer, face, f->err);
             if (st != SC_OK)
                 st = step_blame(f, idx, st);

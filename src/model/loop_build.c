@@ -2,11 +2,11 @@
  * parameter-space curves of model-space edges and the closing of loops in a surface's domain.
  *
  * Loops are oriented by model-space distances, unwrapped across seams, bridged along poles;
- * gaps <= tolerance are snapped, gaps <= 1 % of the domain diagonal closed by a line, larger
- * ones are an error. A loop crossing the seam of a closed surface is kept continuous (reaching
- * out of the domain by less than a period) and duplicated one period over (even-odd rule). A
- * loop that comes back whole periods off (it winds around a cone-like surface) is closed along
- * the surface's (near) pole at the junction nearest to it. */
+ * gaps <= tolerance are snapped, gaps <= 1 % of the domain diagonal (or within the file's
+ * vertex tolerance in model space, lb->vertex_slack) closed by a line, larger ones are an error. A loop
+ * crossing the seam of a closed surface is kept continuous (reaching out of the domain by less than a period)
+ * and duplicated one period over (even-odd rule). A loop that comes back whole periods off (it winds around a
+ * cone-like surface) is closed along the surface's (near) pole at the junction nearest to it. */
 #include "model/loop_build.h"
 
 #include "core/alloc.h"
@@ -392,7 +392,8 @@ static sc_status finish_loop(sc_loop_builder *lb, sc_curve_list *l, int outer, s
         double gap = dist2(junction[i], na);
         if (!isfinite(gap) ||
             (gap > SC_LOOP_MAX_GAP_FRACTION * diag && i + 1 != winding_pole &&
-             !bridge_is_degenerate(lb, junction[i], na) && !bridge_is_iso(junction[i], na, diag))) {
+             !bridge_is_degenerate(lb, junction[i], na) && !bridge_is_iso(junction[i], na, diag) &&
+             !(surface_dist(lb, junction[i], na) <= 2 * lb->vertex_slack))) {
             sc_status st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
                                         "trim loop not closed: gap %g (model space %g) after curve %d of %d "
                                         "(domain diagonal %g)",

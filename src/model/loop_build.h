@@ -30,6 +30,11 @@ typedef struct sc_loop_builder {
     int n_bridged;                  /* gaps closed by a line (counted over all loops) */
     int loosened_fits;              /* pcurves that met only a looser tolerance */
     double period[2];               /* internal: periods of the loop being closed (0 = open) */
+    /* Model-space distance by which the file's own vertices lie off the ends of the next loop's
+     * curves (0: none; set by the reader before sc_loop_finish): a gap at most twice that is
+     * the file's vertex tolerance, not a missing edge, and is bridged whatever its size in the
+     * domain. */
+    double vertex_slack;
 } sc_loop_builder;
 
 /* Takes ownership of *s (zeroed). tol > 0 in model units. */
@@ -50,7 +55,8 @@ sc_status sc_loop_pcurve(sc_loop_builder *b, const sc_nurbs_curve *c3, sc_nurbs_
  * surface also gets its copy one period over (even-odd rule). SC_ERR_INVALID for a gap
  * larger than SC_LOOP_MAX_GAP_FRACTION of the domain diagonal (err says where), unless it runs
  * along a pole or along an iso-parameter line (u or v equal at both ends: an edge the export
- * left out along a boundary or ruling of the surface), which is bridged whatever its length. */
+ * left out along a boundary or ruling of the surface) or is within 2 x b->vertex_slack in model
+ * space, which is bridged whatever its length in the domain. */
 sc_status sc_loop_finish(sc_loop_builder *b, sc_nurbs_curve *curves, int n, int outer, sc_face *face,
                          sc_error *err);
 

@@ -45,15 +45,21 @@ static double dot3(const double *a, const double *b)
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-/* Best point of a (g+1) x (g+1) parameter grid. */
-static void grid_start(const sc_nurbs_surface *s, const domain *dm, const double p[3], double uv[2])
+/* Best point of a (g+1) x (g+1) parameter grid; with off_poles, of its points off the poles
+ * (collapsed boundaries, where the other parameter is arbitrary). */
+static void grid_start(const sc_nurbs_surface *s, const sc_surface_topology *topo, int off_poles,
+                       const domain *dm, const double p[3], double uv[2])
 {
     int gu = GRID_PER_CTRL * s->n_u, gv = GRID_PER_CTRL * s->n_v;
     gu = gu < GRID_MIN ? GRID_MIN : (gu > GRID_MAX ? GRID_MAX : gu);
     gv = gv < GRID_MIN ? GRID_MIN : (gv > GRID_MAX ? GRID_MAX : gv);
     double best = INFINITY;
+    uv[0] = dm->lo[0], uv[1] = dm->lo[1]; /* kept only where no distance is finite */
     for (int j = 0; j <= gv; ++j)
         for (int i = 0; i <= gu; ++i) {
+            if (off_poles && ((i == 0 && topo->degenerate[0]) || (i == gu && topo->degenerate[1]) ||
+                              (j == 0 && topo->degenerate[2]) || (j == gv && topo->degenerate[3])))
+                continue;
             double c[2] = {dm->lo[0] + (dm->hi[0] - dm->lo[0]) * i / gu,
                            dm->lo[1] + (dm->hi[1] - dm->lo[1]) * j / gv};
             double d = dist_at(s, c, p);
@@ -89,21 +95,9 @@ static int newton_step(double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1][
     return isfinite(delta[0]) && isfinite(delta[1]) ? 1 + newton : 0;
 }
 
-sc_status sc_surface_invert_topo(const sc_nurbs_surface *s, const sc_surface_topology *topo,
-                                 const double p[3], const double *guess, double uv[2], double *dist)
+/* Line-searched Newton from cur (updated) towards the foot point of p; returns the distance. */
+static double newton(const sc_nurbs_surface *s, const domain *dm, const double p[3], double cur[2])
 {
-    if (!s || !s->ctrl || !p || !uv || !isfinite(p[0]) || !isfinite(p[1]) || !isfinite(p[2]))
-        return SC_ERR_INVALID;
-    if (guess && (!isfinite(guess[0]) || !isfinite(guess[1])))
-        return SC_ERR_INVALID;
-    domain dm;
-    sc_nurbs_surface_domain(s, &dm.lo[0], &dm.hi[0], &dm.lo[1], &dm.hi[1]);
-    dm.closed[0] = topo->closed[0], dm.closed[1] = topo->closed[1];
-    double cur[2];
-    if (guess)
-        cur[0] = to_domain(&dm, 0, guess[0]), cur[1] = to_domain(&dm, 1, guess[1]);
-    else
-        grid_start(s, &dm, p, cur);
     double d = dist_at(s, cur, p), p_norm = sqrt(dot3(p, p));
     for (int it = 0; it < MAX_NEWTON && d > 0; ++it) {
         double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1][3], delta[2];
@@ -114,8 +108,8 @@ sc_status sc_surface_invert_topo(const sc_nurbs_surface *s, const sc_surface_top
         double alpha = 1, next[2], dn = d;
         int accepted = 0;
         for (int h = 0; h < MAX_HALVINGS && !accepted; ++h, alpha *= 0.5) {
-            next[0] = to_domain(&dm, 0, cur[0] + alpha * delta[0]);
-            next[1] = to_domain(&dm, 1, cur[1] + alpha * delta[1]);
+            next[0] = to_domain(dm, 0, cur[0] + alpha * delta[0]);
+            next[1] = to_domain(dm, 1, cur[1] + alpha * delta[1]);
             dn = dist_at(s, next, p);
             /* Near the minimum the distance is flat to second order, so it stops resolving the
              * foot point at about sqrt(eps); a full Newton step that keeps the distance within
@@ -130,12 +124,45 @@ sc_status sc_surface_invert_topo(const sc_nurbs_surface *s, const sc_surface_top
          * that level, and the full-step rule above would otherwise let the iterate wander in
          * rounding noise until MAX_NEWTON (on exported curves a few model-tolerances off their
          * surface, 56 of 64 iterations were such noise). */
-        double step = fmax(fabs(next[0] - cur[0]) / (dm.hi[0] - dm.lo[0] + fabs(cur[0])),
-                           fabs(next[1] - cur[1]) / (dm.hi[1] - dm.lo[1] + fabs(cur[1])));
+        double step = fmax(fabs(next[0] - cur[0]) / (dm->hi[0] - dm->lo[0] + fabs(cur[0])),
+                           fabs(next[1] - cur[1]) / (dm->hi[1] - dm->lo[1] + fabs(cur[1])));
         int flat = d - dn <= 1e-14 * (d + p_norm) && step <= 1e-9;
         cur[0] = next[0], cur[1] = next[1], d = dn;
         if (!(step > 1e-15) || flat)
             break;
+    }
+    return d;
+}
+
+sc_status sc_surface_invert_topo(const sc_nurbs_surface *s, const sc_surface_topology *topo,
+                                 const double p[3], const double *guess, double uv[2], double *dist)
+{
+    if (!s || !s->ctrl || !p || !uv || !isfinite(p[0]) || !isfinite(p[1]) || !isfinite(p[2]))
+        return SC_ERR_INVALID;
+    if (guess && (!isfinite(guess[0]) || !isfinite(guess[1])))
+        return SC_ERR_INVALID;
+    domain dm;
+    sc_nurbs_surface_domain(s, &dm.lo[0], &dm.hi[0], &dm.lo[1], &dm.hi[1]);
+    dm.closed[0] = topo->closed[0], dm.closed[1] = topo->closed[1];
+    double cur[2];
+    if (guess)
+        cur[0] = to_domain(&dm, 0, guess[0]), cur[1] = to_domain(&dm, 1, guess[1]);
+    else
+        grid_start(s, topo, 0, &dm, p, cur);
+    double d = newton(s, &dm, p, cur);
+    /* Stuck on a pole away from the point: there dS along the free parameter vanishes, and
+     * Newton cannot turn it towards the point (bug25045_ick_0433.stp: samples of a cone's
+     * ruling near the apex stayed at the apex, 0.22 away at 8 % of the edge). Newton again
+     * from the best grid point off the poles; the nearer result is kept. */
+    int on_pole = (cur[0] == dm.lo[0] && topo->degenerate[0]) ||
+                  (cur[0] == dm.hi[0] && topo->degenerate[1]) ||
+                  (cur[1] == dm.lo[1] && topo->degenerate[2]) || (cur[1] == dm.hi[1] && topo->degenerate[3]);
+    if (on_pole && d > topo->eps) {
+        double alt[2];
+        grid_start(s, topo, 1, &dm, p, alt);
+        double d2 = newton(s, &dm, p, alt);
+        if (d2 < d)
+            cur[0] = alt[0], cur[1] = alt[1], d = d2;
     }
     uv[0] = cur[0], uv[1] = cur[1];
     if (dist)
