@@ -336,6 +336,36 @@ static void test_invert_closed_form(void **state)
     sc_nurbs_surface_free(&sph);
 }
 
+/* Newton started on a pole (a pcurve's previous sample at a sphere's pole or a cone's apex: the
+ * longitude there is arbitrary) must still reach points near the pole at every longitude; the
+ * derivative along the longitude vanishes at the pole, so from longitude 0 the iteration used
+ * to stay at the pole for points on the far side (distance = the point's distance from it). */
+static void test_invert_from_pole(void **state)
+{
+    (void)state;
+    const uint64_t seed = 0x901e;
+    sc_rng rng = {seed};
+    const double r = 1.5;
+    sc_nurbs_surface sph;
+    make_sphere(&sph, r);
+    double u0, u1, v0, v1;
+    sc_nurbs_surface_domain(&sph, &u0, &u1, &v0, &v1);
+    for (int k = 0; k < 200; ++k) {
+        double th = sc_rng_range(&rng, 0, TWO_PI), polar = sc_rng_range(&rng, 0.01, 0.3);
+        double zs = k % 2 ? 1 : -1, rho = r * sc_rng_range(&rng, 0.9, 1.1);
+        double dir[3] = {sin(polar) * cos(th), sin(polar) * sin(th), zs * cos(polar)};
+        double p[3] = {rho * dir[0], rho * dir[1], rho * dir[2]},
+               foot[3] = {r * dir[0], r * dir[1], r * dir[2]};
+        double guess[2] = {u0, zs > 0 ? v1 : v0}, uv[2], d, q[3];
+        assert_int_equal(sc_surface_invert(&sph, p, guess, uv, &d), SC_OK);
+        sc_nurbs_surface_eval(&sph, uv[0], uv[1], q);
+        if (!(dist3(q, foot) <= 1e-8))
+            fail_msg("seed %#llx point %d (longitude %.3f, %.3f from the pole): foot off by %.3g",
+                     (unsigned long long)seed, k, th, polar, dist3(q, foot));
+    }
+    sc_nurbs_surface_free(&sph);
+}
+
 /* A model-space curve given analytically in cylindrical/spherical coordinates. */
 typedef struct polar_curve {
     double th0, th1; /* angle range */
@@ -778,6 +808,7 @@ int main(void)
         cmocka_unit_test(test_fit_bad_input),
         cmocka_unit_test(test_topology),
         cmocka_unit_test(test_invert_closed_form),
+        cmocka_unit_test(test_invert_from_pole),
         cmocka_unit_test(test_pcurve_circle_on_cylinder),
         cmocka_unit_test(test_pcurve_across_seam),
         cmocka_unit_test(test_pcurve_polyline),
