@@ -6,10 +6,9 @@
  * mismatches are listed with both counts and, where faces were skipped, our reason. Faces are
  * counted per placement on both sides.
  *
- * Issue #11 asks for >= 95 % equal counts; the reader is not there yet (94.3 %, the residue by
- * category in bench/RESULTS.md). The assertion is a regression floor a little below what the
- * reader reaches (room for a big file going over the CPU limit on a loaded machine), and the
- * test prints the measured share beside the target. "Every face of those renders": for the
+ * Issue #11 asks for >= 95 % equal counts, which is the assertion (302 of 316 reached, 95.6 %:
+ * room for one big file going over the CPU limit on a loaded machine; the residue by category
+ * in bench/RESULTS.md). "Every face of those renders": for the
  * files whose counts match, every face's trimmed domain must have area and the file's total
  * area is compared with OCCT's; both are reported per file (EMPTY / AREA lines), not asserted
  * yet (the residue is listed in bench/RESULTS.md). Each file is
@@ -32,7 +31,7 @@
 #include <unistd.h>
 
 enum { FILE_CPU_SECONDS = 3 };
-#define FACE_COUNT_FLOOR 0.93 /* regression floor (0.943 reached: 298 of 316); the target is 0.95 */
+#define FACE_COUNT_FLOOR 0.95 /* issue #11's target (0.956 reached: 302 of 316) */
 
 typedef struct result {
     int ok;
@@ -246,9 +245,9 @@ static void test_corpus_step(void **state)
             print_message("MISMATCH %s: ours %d (skipped %d), OCCT %d%s%s\n", paths[i], ours, res[i].skipped,
                           res[i].occt, res[i].why[0] ? ": " : "", res[i].why);
         }
-        print_message("face counts equal to OCCT's on %d of the %d files OCCT reads (%.1f %%; target 95 %%, "
-                      "floor %.0f %%)\n",
-                      equal, read, read ? 100.0 * equal / read : 0.0, 100.0 * FACE_COUNT_FLOOR);
+        print_message(
+            "face counts equal to OCCT's on %d of the %d files OCCT reads (%.1f %%; asserted >= %.0f %%)\n",
+            equal, read, read ? 100.0 * equal / read : 0.0, 100.0 * FACE_COUNT_FLOOR);
         /* Every face of the matched files renders: its trimmed domain has area, and the file's
          * total area is OCCT's. */
         int measured = 0, area_ok = 0, empty_files = 0, empty_faces = 0;

@@ -162,6 +162,45 @@ static void test_cylinder(void **state)
     }
 }
 
+/* Two product definitions with the one shape (a part and its analysis version, as AP209 files
+ * write them) are two objects, each named after its product, as OCCT's reader transfers them;
+ * the first definition's shape stated a second time adds nothing. */
+static void test_two_products_one_shape(void **state)
+{
+    (void)state;
+    char part[8192], data[16384];
+    cylinder_part(part, sizeof part, 1, 0);
+    const char *products =
+        "#100=APPLICATION_CONTEXT('');\n#101=PRODUCT_CONTEXT('',#100,'mechanical');\n"
+        "#102=PRODUCT_DEFINITION_CONTEXT('',#100,'design');\n"
+        "#110=PRODUCT('b','bracket','',(#101));\n#111=PRODUCT_DEFINITION_FORMATION('','',#110);\n"
+        "#112=PRODUCT_DEFINITION('','',#111,#102);\n#113=PRODUCT_DEFINITION_SHAPE('','',#112);\n"
+        "#114=SHAPE_DEFINITION_REPRESENTATION(#113,#52);\n"
+        "#115=SHAPE_DEFINITION_REPRESENTATION(#113,#52);\n"
+        "#120=PRODUCT('ba','bracket analysis','',(#101));\n"
+        "#121=PRODUCT_DEFINITION_FORMATION('','',#120);\n"
+        "#122=PRODUCT_DEFINITION('','',#121,#102);\n#123=PRODUCT_DEFINITION_SHAPE('','',#122);\n"
+        "#124=SHAPE_DEFINITION_REPRESENTATION(#123,#52);\n";
+    snprintf(data, sizeof data, "%s%s", part, products);
+    char *path = write_file(data);
+    sc_model m;
+    sc_error err = {0};
+    sc_status st = sc_step_read(path, &(sc_step_options){.strict = 1}, &m, &err);
+    if (st != SC_OK)
+        print_message("%s:%d: %s\n", err.file, err.line, err.message);
+    assert_int_equal(st, SC_OK);
+    assert_int_equal(m.n_faces, 2);
+    assert_int_equal(m.n_instances, 2);
+    assert_string_equal(m.instances[0].name, "bracket");
+    assert_string_equal(m.instances[1].name, "bracket analysis");
+    for (int i = 0; i < 2; ++i) {
+        assert_int_equal(m.instances[i].n_faces, 1);
+        assert_int_equal(m.faces[m.instances[i].first_face].entity, 40);
+    }
+    sc_model_free(&m);
+    unlink(path);
+}
+
 /* The part (#52) placed twice in an assembly (#200) at x + 10 and rotated 90 degrees about z
  * at y + 20, in inches, the face styled red. */
 static void test_assembly_units_colour(void **state)
@@ -366,8 +405,11 @@ static void test_open_conics(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_cylinder),    cmocka_unit_test(test_arc_map),
-        cmocka_unit_test(test_open_conics), cmocka_unit_test(test_assembly_units_colour),
+        cmocka_unit_test(test_cylinder),
+        cmocka_unit_test(test_arc_map),
+        cmocka_unit_test(test_open_conics),
+        cmocka_unit_test(test_assembly_units_colour),
+        cmocka_unit_test(test_two_products_one_shape),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

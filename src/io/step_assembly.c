@@ -225,14 +225,12 @@ static sc_status mapped_item_link(graph *g, int rep, int item)
 
 /* Name of the product an occurrence (NAUO) places: related PRODUCT_DEFINITION -> formation ->
  * PRODUCT(id, name, ...). */
-static void occurrence_name(step_reader *r, int nauo, char *out, size_t n)
+/* PRODUCT_DEFINITION pd -> formation -> PRODUCT's name ("" when it cannot be told). */
+static void product_name(step_reader *r, int pd, char *out, size_t n)
 {
     step_file *f = r->f;
     out[0] = '\0';
-    int l = step_params_of(r, nauo, STEP_T_NEXT_ASSEMBLY_USAGE_OCCURRENCE), pd, pdf, prod;
-    if (l < 0 || step_ref(f, nauo, l, 4, 0, &pd) != SC_OK)
-        return;
-    int pl = step_params_of(r, pd, STEP_T_PRODUCT_DEFINITION);
+    int pl = step_params_of(r, pd, STEP_T_PRODUCT_DEFINITION), pdf, prod;
     if (pl < 0 || step_ref(f, pd, pl, 2, 0, &pdf) != SC_OK)
         return;
     int fl = f->parts[f->ent[pdf].part0].params;
@@ -242,6 +240,14 @@ static void occurrence_name(step_reader *r, int nauo, char *out, size_t n)
     const char *name;
     if (rl >= 0 && step_string(f, prod, rl, 1, &name) == SC_OK)
         snprintf(out, n, "%s", name);
+}
+
+static void occurrence_name(step_reader *r, int nauo, char *out, size_t n)
+{
+    out[0] = '\0';
+    int l = step_params_of(r, nauo, STEP_T_NEXT_ASSEMBLY_USAGE_OCCURRENCE), pd;
+    if (l >= 0 && step_ref(r->f, nauo, l, 4, 0, &pd) == SC_OK)
+        product_name(r, pd, out, n);
 }
 
 static sc_status walk(graph *g, int node, const double m[12], const char *name, int parent, int depth,
@@ -276,6 +282,12 @@ int step_rep_items(step_reader *r, int rep, int *count)
         return -1;
     *count = n;
     return node;
+}
+
+static int pair_cmp(const void *a, const void *b)
+{
+    const int *x = a, *y = b;
+    return x[0] != y[0] ? (x[0] > y[0]) - (x[0] < y[0]) : (x[1] > y[1]) - (x[1] < y[1]);
 }
 
 sc_status step_assembly_walk(step_reader *r, step_visit_fn fn, void *ctx, int *n_roots)
@@ -345,10 +357,12 @@ sc_status step_assembly_walk(step_reader *r, step_visit_fn fn, void *ctx, int *n
         free(fill);
     }
     /* The roots are the product shapes (as OCCT's reader transfers them): groups with a
-     * representation that a SHAPE_DEFINITION_REPRESENTATION gives to a PRODUCT_DEFINITION_SHAPE.
-     * Others (validation properties' copies of a part's B-rep, drawings) are not placed;
-     * a file without product shapes places every group. */
-    int *product = sc_calloc((size_t)(f->n_ent ? f->n_ent : 1), sizeof *product), any_product = 0;
+     * representation that a SHAPE_DEFINITION_REPRESENTATION gives to a PRODUCT_DEFINITION_SHAPE,
+     * placed once per product definition (two products of one shape, a part and its analysis
+     * version in trj9_ap209-td.stp, are two objects, each with its product's name; the same
+     * definition stated twice is one). Others (validation properties' copies of a part's B-rep,
+     * drawings) are not placed; a file without product shapes places every group. */
+    int(*product)[2] = malloc(sizeof *product * (size_t)(f->n_ent ? f->n_ent : 1)), n_product = 0;
     if (st == SC_OK && !product)
         st = sc_error_set(f->err, SC_ERR_NOMEM, f->path, 0, -1, "out of memory");
     for (int i = 0; st == SC_OK && i < f->n_ent; ++i) {
@@ -367,11 +381,22 @@ sc_status step_assembly_walk(step_reader *r, step_visit_fn fn, void *ctx, int *n
               step_has(r, def, STEP_T_PRODUCT_DEFINITION_WITH_ASSOCIATED_DOCUMENTS));
         f->err = keep;
         if (ok && g.rep_of[rep] >= 0)
-            product[find_root(&g, rep)] = 1, any_product = 1;
+            product[n_product][0] = find_root(&g, rep), product[n_product++][1] = def;
     }
+    if (st == SC_OK)
+        qsort(product, (size_t)n_product, sizeof *product, pair_cmp);
     double id[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
-    for (int i = 0; st == SC_OK && i < f->n_ent; ++i)
-        if (g.rep_of[i] == i && !g.is_child[i] && (product[i] || !any_product)) {
+    char name[128];
+    for (int i = 0; st == SC_OK && i < n_product; ++i) {
+        int root = product[i][0];
+        if ((i > 0 && root == product[i - 1][0] && product[i][1] == product[i - 1][1]) || g.is_child[root])
+            continue;
+        ++*n_roots;
+        product_name(r, product[i][1], name, sizeof name);
+        st = walk(&g, root, id, name, -1, 0, fn, ctx);
+    }
+    for (int i = 0; st == SC_OK && n_product == 0 && i < f->n_ent; ++i)
+        if (g.rep_of[i] == i && !g.is_child[i]) {
             ++*n_roots;
             st = walk(&g, i, id, "", -1, 0, fn, ctx);
         }
