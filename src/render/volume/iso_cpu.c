@@ -4,6 +4,7 @@
 #include "core/alloc.h"
 #include "core/error.h"
 #include "render/volume/hull_tiles.h"
+#include "render/volume/iso_footprint.h"
 #include "volume/ray_intervals.h"
 
 #include <math.h>
@@ -20,7 +21,7 @@
 typedef struct row_out {
     sc_iso_cpu_record *rec;
     size_t n, cap;
-    long point_evals;
+    long point_evals, rays;
     int failed; /* out of memory for the records */
 } row_out;
 
@@ -30,6 +31,8 @@ typedef struct job {
     const sc_volume_hull *hulls;
     const sc_iso_cpu_desc *desc;
     sc_hull_tiles tiles;
+    sc_iso_footprint footprint; /* pixels whose ray can meet an isosurface (boundary off only) */
+    int use_footprint;
     double iso[SC_RAYCAST_MAX_LAYERS];
     double right[3], up[3], back[3];
     sc_iso_cpu_image *im;
@@ -88,6 +91,8 @@ static void trace_pixel(const job *j, int x, int y, sc_face_interval *iv, row_ou
     px->first = (int)ro->n;
     /* Pixel centre; GL rows are bottom-up, the camera's pixel y runs down (pass 3's main()). */
     const double cx = x + 0.5, cy = cam->height - y - 0.5;
+    if (j->use_footprint && !sc_iso_footprint_at(&j->footprint, x, cam->height - 1 - y))
+        return; /* the ray meets no subcell that can hold an isovalue: it has no hit */
     int n_cand = 0;
     const int *cand = sc_hull_tiles_at(&j->tiles, cx, cy, &n_cand);
     if (n_cand == 0)
@@ -109,6 +114,7 @@ static void trace_pixel(const job *j, int x, int y, sc_face_interval *iv, row_ou
                                 .equidistant_step = d->equidistant_step,
                                 .boundary = d->boundary};
     sc_raycast_result res;
+    ++ro->rays;
     sc_volume_raycast_cpu(j->cells, j->faces, &fr, iv, n, &rd, &res);
     ro->point_evals += res.point_evals;
     const double cos_view = -dot3(fr.d, j->back); /* eye depth = t cos_view */
@@ -134,7 +140,24 @@ static void trace_pixel(const job *j, int x, int y, sc_face_interval *iv, row_ou
     }
 }
 
-/* Removes from every tile the faces the frame does not need (sc_volume_face_needed). */
+/* Whether tile k's rays need face f: a face the frame needs (sc_volume_face_needed) and, with the
+ * footprint, one that bounds a cell with an isosurface box in the tile. A face between two cells
+ * without boxes there only separates segments that hold no hit of these rays: a hit is a point
+ * of the isosurface inside its cell, hence in one of that cell's boxes; the faces of the cells
+ * with boxes all stay, so their segments keep both ends. */
+static int tile_needs(const job *j, int k, int f, int boundary)
+{
+    if (!sc_volume_face_needed(j->faces, j->cells, f, j->iso, j->desc->n_layers, boundary))
+        return 0;
+    if (!j->use_footprint)
+        return 1;
+    const sc_volume_face *face = &j->faces->faces[f];
+    const int tx = k % j->tiles.nx, ty = k / j->tiles.nx;
+    return sc_iso_footprint_tile_has(&j->footprint, tx, ty, face->cell) ||
+           (face->neighbor >= 0 && sc_iso_footprint_tile_has(&j->footprint, tx, ty, face->neighbor));
+}
+
+/* Removes from every tile the faces its rays do not need (tile_needs). */
 static void drop_unneeded(job *j)
 {
     sc_hull_tiles *t = &j->tiles;
@@ -144,7 +167,7 @@ static void drop_unneeded(job *j)
         const int begin = t->start[k], end = t->start[k + 1];
         t->start[k] = at;
         for (int i = begin; i < end; ++i)
-            if (sc_volume_face_needed(j->faces, j->cells, t->faces[i], j->iso, j->desc->n_layers, boundary))
+            if (tile_needs(j, k, t->faces[i], boundary))
                 t->faces[at++] = t->faces[i];
     }
     t->start[t->nx * t->ny] = at;
@@ -182,7 +205,7 @@ static sc_status join_rows(job *j, sc_error *err)
         if (j->rows[y].failed)
             return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for transparent hits");
         total += j->rows[y].n;
-        im->point_evals += j->rows[y].point_evals;
+        im->point_evals += j->rows[y].point_evals, im->rays += j->rows[y].rays;
     }
     im->records = sc_calloc(total + 1, sizeof *im->records);
     if (!im->records)
@@ -230,6 +253,11 @@ sc_status sc_iso_cpu_render(const sc_volume_cells *cells, const sc_volume_faces 
     if (st == SC_OK)
         st = sc_hull_tiles_build(cells, faces, hulls, desc->camera, j->iso, desc->n_layers, TILE, &j->tiles,
                                  err);
+    /* Without the boundary a ray's only hits are isosurfaces, so rays outside their footprint
+     * need no work; with it, every ray into the volume has a hit. */
+    j->use_footprint = desc->boundary == SC_RAYCAST_BOUNDARY_OFF && !desc->no_footprint;
+    if (st == SC_OK && j->use_footprint)
+        st = sc_iso_footprint_build(cells, desc->camera, j->iso, desc->n_layers, TILE, 0, &j->footprint, err);
     if (st == SC_OK)
         drop_unneeded(j);
     if (st == SC_OK) {
@@ -254,6 +282,7 @@ sc_status sc_iso_cpu_render(const sc_volume_cells *cells, const sc_volume_faces 
         free(j->rows[y].rec);
     free(j->rows);
     sc_hull_tiles_free(&j->tiles);
+    sc_iso_footprint_free(&j->footprint);
     pthread_mutex_destroy(&j->progress_lock);
     free(j);
     if (st != SC_OK)
