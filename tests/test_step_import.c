@@ -8,6 +8,7 @@
  * units and colours arrive, and broken references fail naming the #id and line. The same band
  * with the PCURVEs of its edges is trimmed by them (none projected), and the map from STEP's
  * angles to a NURBS circle's parameter is checked against cos/sin. */
+#include "support/face_area.h"
 #include "support/test_util.h"
 
 #include "io/step.h"
@@ -279,6 +280,49 @@ static void test_assembly_units_colour(void **state)
     unlink(path);
 }
 
+/* A planar face 10 x 0.001 mm, narrower than the trim tolerance (5e-3 here, as bug27453's
+ * slivers): it keeps its short sides and its area (built at a tenth of its width). Beside it a
+ * face whose surface the file does not define is skipped, and the model lists it by #id (what
+ * `info` reports). */
+static void test_sliver_and_skip(void **state)
+{
+    (void)state;
+    const char *data =
+        "#1=CARTESIAN_POINT('',(0.,0.,0.));\n#2=CARTESIAN_POINT('',(10.,0.,0.));\n"
+        "#3=CARTESIAN_POINT('',(10.,0.001,0.));\n#4=CARTESIAN_POINT('',(0.,0.001,0.));\n"
+        "#5=VERTEX_POINT('',#1);\n#6=VERTEX_POINT('',#2);\n#7=VERTEX_POINT('',#3);\n#8=VERTEX_POINT('',#4);\n"
+        "#9=DIRECTION('',(1.,0.,0.));\n#10=DIRECTION('',(0.,1.,0.));\n#11=VECTOR('',#9,1.);\n"
+        "#12=VECTOR('',#10,1.);\n#13=LINE('',#1,#11);\n#14=LINE('',#2,#12);\n#15=LINE('',#4,#11);\n"
+        "#16=LINE('',#1,#12);\n#17=EDGE_CURVE('',#5,#6,#13,.T.);\n#18=EDGE_CURVE('',#6,#7,#14,.T.);\n"
+        "#19=EDGE_CURVE('',#8,#7,#15,.T.);\n#20=EDGE_CURVE('',#5,#8,#16,.T.);\n"
+        "#21=ORIENTED_EDGE('',*,*,#17,.T.);\n#22=ORIENTED_EDGE('',*,*,#18,.T.);\n"
+        "#23=ORIENTED_EDGE('',*,*,#19,.F.);\n#24=ORIENTED_EDGE('',*,*,#20,.F.);\n"
+        "#25=EDGE_LOOP('',(#21,#22,#23,#24));\n#26=FACE_OUTER_BOUND('',#25,.T.);\n"
+        "#27=DIRECTION('',(0.,0.,1.));\n#28=AXIS2_PLACEMENT_3D('',#1,#27,#9);\n#29=PLANE('',#28);\n"
+        "#30=ADVANCED_FACE('',(#26),#29,.T.);\n#31=ADVANCED_FACE('',(#26),#7777,.T.);\n"
+        "#32=OPEN_SHELL('',(#30,#31));\n#33=SHELL_BASED_SURFACE_MODEL('',(#32));\n";
+    char *path = write_file(data);
+    sc_model m;
+    sc_error err = {0};
+    sc_step_stats stats = {0};
+    sc_status st = sc_step_read(path, &(sc_step_options){.trim_tolerance = 5e-3, .stats = &stats}, &m, &err);
+    if (st != SC_OK)
+        print_message("%s:%d: %s\n", err.file, err.line, err.message);
+    assert_int_equal(st, SC_OK);
+    assert_int_equal(m.n_faces, 1);
+    int inside = 0;
+    double area = sc_test_face_area(&m.faces[0], 24, &inside);
+    print_message("sliver area %.6g (10 x 0.001 = 0.01)\n", area);
+    assert_true(fabs(area - 0.01) <= 1e-3 * 0.01);
+    assert_int_equal(stats.skipped_faces, 1);
+    assert_int_equal(m.n_skipped, 1);
+    assert_int_equal(m.skipped[0].entity, 31);
+    assert_int_equal(m.skipped[0].faces, 1);
+    assert_non_null(strstr(m.skipped[0].why.message, "#7777"));
+    sc_model_free(&m);
+    unlink(path);
+}
+
 static void test_errors(void **state)
 {
     (void)state;
@@ -410,6 +454,7 @@ int main(void)
         cmocka_unit_test(test_open_conics),
         cmocka_unit_test(test_assembly_units_colour),
         cmocka_unit_test(test_two_products_one_shape),
+        cmocka_unit_test(test_sliver_and_skip),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -107,6 +107,21 @@ static void apply_colour(import *im, int idx, sc_face *face)
     }
 }
 
+/* Partial import: face idx (its #id) is left out, with the reader's reason (f->err), in the
+ * stats and in the model's skip list (what `info` reports). */
+static sc_status skip_face(import *im, int idx)
+{
+    step_file *f = im->r->f;
+    if (im->stats && im->stats->skipped_faces++ == 0 && f->err)
+        im->stats->first_skip = *f->err;
+    sc_model_skip s = {.entity = idx >= 0 ? f->ent[idx].id : (f->err ? f->err->entity : -1), .faces = 1};
+    if (f->err)
+        s.why = *f->err, s.line = f->err->line;
+    if (sc_model_add_skip(im->out, &s) != SC_OK)
+        return step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
+    return SC_OK;
+}
+
 static sc_status face(import *im, int idx, int reversed, int shell, int solid, sc_model *m)
 {
     step_reader *r = im->r;
@@ -115,9 +130,7 @@ static sc_status face(import *im, int idx, int reversed, int shell, int solid, s
     if (st != SC_OK) {
         if (im->opt && im->opt->strict)
             return st;
-        if (im->stats && im->stats->skipped_faces++ == 0 && r->f->err)
-            im->stats->first_skip = *r->f->err;
-        return SC_OK;
+        return skip_face(im, idx);
     }
     apply_colour(im, idx, &fc);
     apply_colour(im, shell, &fc);
@@ -164,9 +177,7 @@ static sc_status shell(import *im, int idx, int reversed, int solid, int depth, 
              * cannot be converted. */
             if ((im->opt && im->opt->strict) || st == SC_ERR_NOMEM)
                 break;
-            if (im->stats && im->stats->skipped_faces++ == 0 && f->err)
-                im->stats->first_skip = *f->err;
-            st = SC_OK;
+            st = skip_face(im, -1);
             continue;
         }
         int rev = reversed;

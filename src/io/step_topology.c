@@ -637,6 +637,19 @@ static double vertex_slack(const edge_uses *uses, int from, int to, const step_c
     return isfinite(worst) ? fmin(worst, 0.1 * sqrt(ext)) : 0;
 }
 
+/* Shortest distance between the two vertices of an edge use that has two distinct ones
+ * (infinite when none has). */
+static double face_width(const edge_uses *uses)
+{
+    double w = INFINITY;
+    for (int j = 0; j < uses->n; ++j) {
+        double d = dist3(uses->e[j].p0, uses->e[j].p1);
+        if (d > 0)
+            w = fmin(w, d);
+    }
+    return w;
+}
+
 /* ADVANCED_FACE / FACE_SURFACE(name, bounds, face_geometry, same_sense). */
 sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
 {
@@ -671,12 +684,25 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
     }
     int k = 0;
     step_curves points = {0};
-    for (int c = f->par[bn].u.list.first; st == SC_OK && c >= 0; c = f->par[c].next, ++k) {
-        int b;
-        if ((st = step_node_ref(f, idx, c, &b)) == SC_OK)
-            st = bound_pieces(r, b, &all, &uses, &loop_outer[k], &points);
-        loop_end[k] = all.n;
-        use_end[k] = uses.n;
+    /* A face narrower than the tolerance (bug27453's 0.001 mm slivers, tolerance 5e-3) would lose
+     * its short sides as degenerate and collapse onto its long ones: such a face is built at a
+     * tenth of the shortest distance between two of its vertices (at most 100 x tighter). */
+    const double tol = r->tol;
+    for (int pass = 0; pass < 2; ++pass) {
+        k = 0;
+        for (int c = f->par[bn].u.list.first; st == SC_OK && c >= 0; c = f->par[c].next, ++k) {
+            int b;
+            if ((st = step_node_ref(f, idx, c, &b)) == SC_OK)
+                st = bound_pieces(r, b, &all, &uses, &loop_outer[k], &points);
+            loop_end[k] = all.n;
+            use_end[k] = uses.n;
+        }
+        double narrow = face_width(&uses);
+        if (st != SC_OK || pass > 0 || !(0.1 * narrow < r->tol))
+            break;
+        r->tol = fmax(0.1 * narrow, 1e-2 * tol);
+        sc_curve_list_free(&all), sc_curve_list_free(&points);
+        uses.n = 0;
     }
     /* Vertex loops' points bound the surface too; they follow every loop's pieces in `all`. */
     for (int i = 0; st == SC_OK && i < points.n; ++i)
@@ -718,6 +744,7 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
         sc_curve_list_free(&uv);
     }
     st = face_finish(r, idx, st, &lb, &surf, face);
+    r->tol = tol;
     sc_curve_list_free(&all);
     free(uses.e);
     free(loop_end), free(loop_outer), free(use_end);
