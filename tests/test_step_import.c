@@ -91,6 +91,19 @@ static char *write_file(const char *data)
     return path;
 }
 
+/* Imports data (written as a file) into *m, which must succeed; the reader's error is printed
+ * otherwise. */
+static void read_ok(const char *data, const sc_step_options *opt, sc_model *m)
+{
+    char *path = write_file(data);
+    sc_error err = {0};
+    sc_status st = sc_step_read(path, opt, m, &err);
+    if (st != SC_OK)
+        print_message("%s:%d: %s\n", err.file, err.line, err.message);
+    unlink(path);
+    assert_int_equal(st, SC_OK);
+}
+
 /* Even-odd rule over the loops, each sampled into a polyline (256 points per curve). */
 static int inside(const sc_face *f, double u, double v)
 {
@@ -183,13 +196,8 @@ static void test_two_products_one_shape(void **state)
         "#122=PRODUCT_DEFINITION('','',#121,#102);\n#123=PRODUCT_DEFINITION_SHAPE('','',#122);\n"
         "#124=SHAPE_DEFINITION_REPRESENTATION(#123,#52);\n";
     snprintf(data, sizeof data, "%s%s", part, products);
-    char *path = write_file(data);
     sc_model m;
-    sc_error err = {0};
-    sc_status st = sc_step_read(path, &(sc_step_options){.strict = 1}, &m, &err);
-    if (st != SC_OK)
-        print_message("%s:%d: %s\n", err.file, err.line, err.message);
-    assert_int_equal(st, SC_OK);
+    read_ok(data, &(sc_step_options){.strict = 1}, &m);
     assert_int_equal(m.n_faces, 2);
     assert_int_equal(m.n_instances, 2);
     assert_string_equal(m.instances[0].name, "bracket");
@@ -199,7 +207,6 @@ static void test_two_products_one_shape(void **state)
         assert_int_equal(m.faces[m.instances[i].first_face].entity, 40);
     }
     sc_model_free(&m);
-    unlink(path);
 }
 
 /* The part (#52) placed twice in an assembly (#200) at x + 10 and rotated 90 degrees about z
@@ -242,13 +249,8 @@ static void test_assembly_units_colour(void **state)
         "#305=SURFACE_STYLE_USAGE(.BOTH.,#304);\n#306=PRESENTATION_STYLE_ASSIGNMENT((#305));\n"
         "#307=STYLED_ITEM('',(#306),#40);\n";
     snprintf(data, sizeof data, "%s%s", part, assy);
-    char *path = write_file(data);
     sc_model m;
-    sc_error err = {0};
-    sc_status st = sc_step_read(path, &(sc_step_options){.strict = 1}, &m, &err);
-    if (st != SC_OK)
-        print_message("%s:%d: %s\n", err.file, err.line, err.message);
-    assert_int_equal(st, SC_OK);
+    read_ok(data, &(sc_step_options){.strict = 1}, &m);
     assert_true(fabs(m.unit_mm - 25.4) < 1e-12);
     assert_int_equal(m.n_faces, 2);
     /* The root (assembly, no faces of its own) and the two placements of the tube. */
@@ -277,7 +279,6 @@ static void test_assembly_units_colour(void **state)
     }
     assert_int_equal(placed, 2);
     sc_model_free(&m);
-    unlink(path);
 }
 
 /* A planar face 10 x 0.001 mm, narrower than the trim tolerance (5e-3 here, as bug27453's
@@ -301,14 +302,9 @@ static void test_sliver_and_skip(void **state)
         "#27=DIRECTION('',(0.,0.,1.));\n#28=AXIS2_PLACEMENT_3D('',#1,#27,#9);\n#29=PLANE('',#28);\n"
         "#30=ADVANCED_FACE('',(#26),#29,.T.);\n#31=ADVANCED_FACE('',(#26),#7777,.T.);\n"
         "#32=OPEN_SHELL('',(#30,#31));\n#33=SHELL_BASED_SURFACE_MODEL('',(#32));\n";
-    char *path = write_file(data);
     sc_model m;
-    sc_error err = {0};
     sc_step_stats stats = {0};
-    sc_status st = sc_step_read(path, &(sc_step_options){.trim_tolerance = 5e-3, .stats = &stats}, &m, &err);
-    if (st != SC_OK)
-        print_message("%s:%d: %s\n", err.file, err.line, err.message);
-    assert_int_equal(st, SC_OK);
+    read_ok(data, &(sc_step_options){.trim_tolerance = 5e-3, .stats = &stats}, &m);
     assert_int_equal(m.n_faces, 1);
     int inside = 0;
     double area = sc_test_face_area(&m.faces[0], 24, &inside);
@@ -320,7 +316,6 @@ static void test_sliver_and_skip(void **state)
     assert_int_equal(m.skipped[0].faces, 1);
     assert_non_null(strstr(m.skipped[0].why.message, "#7777"));
     sc_model_free(&m);
-    unlink(path);
 }
 
 static void test_errors(void **state)
