@@ -10,9 +10,9 @@
  *    opaque image where the quads overlap;
  *  - after a miss speculation waits 1, then 2 frames (misses counted per frame), and a frame
  *    without transparent fragments ends the wait;
- *  - no twin where speculation cannot pay or is not legal: a constant alpha below 1, a material
- *    that discards (early depth tests would write the depth of discarded fragments), a material
- *    that never writes alpha. */
+ *  - no twin where speculation cannot pay: a constant alpha below 1, a material that never
+ *    writes alpha; a material that discards has one (no early depth write is forced);
+ *  - only visible transparency misses: a transparent quad hidden behind an opaque one does not. */
 #include "support/eye_camera.h"
 #include "support/test_gpu.h"
 #include "support/test_util.h"
@@ -154,7 +154,11 @@ static void test_speculation(void **state)
     sc_test_gpu_assert_clean(gpu);
 }
 
-static void test_no_twin(void **state)
+/* A material that discards (half the quad) and may write alpha gets a twin too: the twin has no
+ * SSBO access, so the depth test stays early where legal and the discarded half writes no depth.
+ * The speculative frame equals the A-buffer frame byte for byte (the back quad shows through the
+ * cut half). No twin for a material that never writes alpha. */
+static void test_discarding_twin(void **state)
 {
     sc_gpu_context *gpu = sc_test_gpu(state);
     sc_material *clip =
@@ -162,14 +166,92 @@ static void test_no_twin(void **state)
                  "\"float\", \"value\": 1.0}], \"visibility\": [\"if (sc_position.x > 0.0) discard;\", "
                  "\"sc_alpha *= opacity;\"]}");
     sc_material *opaque = material("{\"name\": \"tint\", \"visibility\": [\"sc_albedo *= 0.5;\"]}");
+    uint8_t *first = malloc(BYTES), *img = malloc(BYTES);
     scene s;
     scene_begin(&s, gpu, clip, k_red);
-    assert_true(sc_mesh_renderer_transparent(s.front_r) && !sc_mesh_renderer_speculative(s.front_r));
+    assert_true(sc_mesh_renderer_transparent(s.front_r) && sc_mesh_renderer_speculative(s.front_r));
+    render(&s, first);
+    assert_false(sc_frame_speculating(s.frame));
+    render(&s, img);
+    assert_true(sc_frame_speculating(s.frame));
+    assert_int_equal(sc_frame_speculation_misses(s.frame), 0);
+    assert_memory_equal(first, img, BYTES);
+    /* the cut half shows the white quad: pixel (W/2 + 8, H/2) white, (W/2 - 8, H/2) red */
+    assert_true(img[4 * (H / 2 * W + W / 2 + 8)] == 255 && img[4 * (H / 2 * W + W / 2 - 8) + 1] < 128);
     scene_end(&s);
     scene_begin(&s, gpu, opaque, k_red);
     assert_false(sc_mesh_renderer_transparent(s.front_r) || sc_mesh_renderer_speculative(s.front_r));
     scene_end(&s);
+    free(first), free(img);
     sc_material_destroy(clip), sc_material_destroy(opaque);
+    sc_test_gpu_assert_clean(gpu);
+}
+
+/* Only visible transparency misses: a 50 % quad entirely behind an opaque one (drawn first, so its
+ * fragments pass the depth test and reach the G-buffer before the opaque quad covers them) keeps
+ * the frame speculating, and the image is the opaque quad's, equal to a frame drawn with the
+ * A-buffer path. The same quad moved in front misses. */
+static void test_hidden_transparency(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    sc_error err = {0};
+    sc_material *m =
+        material("{\"name\": \"opacity\", \"uniforms\": [{\"name\": \"opacity\", \"type\": \"float\", "
+                 "\"value\": 1.0}], \"visibility\": [\"sc_alpha *= opacity;\"]}");
+    sc_frame *frame = NULL;
+    const sc_frame_desc fd = {.width = W, .height = H, .no_fxaa = true, .shading = SC_SHADING_UNLIT};
+    assert_int_equal(sc_frame_create(gpu, &fd, &frame, &err), SC_OK);
+    const sc_camera cam = sc_test_eye_camera(W, H);
+    sc_frame_set_camera(frame, &cam);
+    sc_mesh hidden, cover;
+    sc_test_eye_quad(&hidden, -3, 0.6, false);
+    sc_test_eye_quad(&cover, -2, 1.2, false);
+    sc_mesh_renderer *hr = NULL, *cr = NULL;
+    assert_int_equal(
+        sc_mesh_renderer_create(frame, &hidden,
+                                &(sc_mesh_renderer_desc){.material = k_red, .program = m, .object_id = 1},
+                                &hr, &err),
+        SC_OK);
+    assert_int_equal(sc_mesh_renderer_create(frame, &cover,
+                                             &(sc_mesh_renderer_desc){.material = k_white, .object_id = 2},
+                                             &cr, &err),
+                     SC_OK);
+    assert_int_equal(sc_mesh_renderer_add_to_frame(hr, frame, &err), SC_OK);
+    assert_int_equal(sc_mesh_renderer_add_to_frame(cr, frame, &err), SC_OK);
+    uint8_t *first = malloc(BYTES), *img = malloc(BYTES);
+    assert_int_equal(sc_material_set(m, "opacity", (const float[]){0.5f}, 1, &err), SC_OK);
+    assert_int_equal(sc_frame_render(frame, &err), SC_OK); /* A-buffer path: learns there is none */
+    assert_false(sc_frame_speculating(frame));
+    assert_int_equal(sc_frame_read_color(frame, first, BYTES, &err), SC_OK);
+    for (int k = 0; k < 3; ++k) {
+        assert_int_equal(sc_frame_render(frame, &err), SC_OK);
+        assert_true(sc_frame_speculating(frame));
+        assert_int_equal(sc_frame_read_color(frame, img, BYTES, &err), SC_OK);
+        assert_memory_equal(first, img, BYTES);
+    }
+    assert_int_equal(sc_frame_speculation_misses(frame), 0);
+    for (int i = 0; i < BYTES; ++i)
+        assert_int_equal(img[i], 255); /* all white: the cover fills the view */
+    /* In front of the cover (it moves 2 units towards the eye): visible, so the frame misses. */
+    sc_mesh_free(&hidden);
+    sc_test_eye_quad(&hidden, -1, 0.3, false);
+    sc_mesh_renderer_destroy(hr);
+    assert_int_equal(
+        sc_mesh_renderer_create(frame, &hidden,
+                                &(sc_mesh_renderer_desc){.material = k_red, .program = m, .object_id = 1},
+                                &hr, &err),
+        SC_OK);
+    sc_frame_clear_geometry(frame);
+    assert_int_equal(sc_mesh_renderer_add_to_frame(hr, frame, &err), SC_OK);
+    assert_int_equal(sc_mesh_renderer_add_to_frame(cr, frame, &err), SC_OK);
+    assert_int_equal(sc_frame_render(frame, &err), SC_OK);
+    assert_int_equal(sc_frame_speculation_misses(frame), 1);
+    assert_false(sc_frame_speculating(frame));
+    free(first), free(img);
+    sc_mesh_renderer_destroy(hr), sc_mesh_renderer_destroy(cr);
+    sc_frame_destroy(frame);
+    sc_mesh_free(&hidden), sc_mesh_free(&cover);
+    sc_material_destroy(m);
     sc_test_gpu_assert_clean(gpu);
 }
 
@@ -177,7 +259,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_speculation),
-        cmocka_unit_test(test_no_twin),
+        cmocka_unit_test(test_discarding_twin),
+        cmocka_unit_test(test_hidden_transparency),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
 }

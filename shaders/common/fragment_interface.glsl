@@ -15,19 +15,17 @@
 #ifndef SC_MATERIAL_DISCARDS
 #define SC_MATERIAL_DISCARDS 1
 #endif
-// SC_MATERIAL_SPECULATIVE 1 (with SC_MATERIAL_TRANSPARENT 1, SC_MATERIAL_DISCARDS 0 and a
-// renderer that never discards): the opaque-speculative twin of a program whose material may
-// write alpha (src/render/frame.c). SSBO writes in a fragment shader turn early depth testing
-// off even when never executed (thesis §5.5.2), and the thesis's own remedy, discarding against
-// the bound depth, still runs every hidden fragment's shader. This twin keeps early depth tests
-// (legal: it never discards, so a fragment that passes is a fragment that is written) and
-// writes every fragment to the G-buffer; one with alpha < 1 is only counted, after which the
-// frame is drawn again with the A-buffer path, so no image ever shows the speculation.
+// SC_MATERIAL_SPECULATIVE 1 (with SC_MATERIAL_TRANSPARENT 1): the opaque-speculative twin of a
+// program whose material may write alpha (src/render/frame.c). SSBO writes in a fragment shader
+// turn early depth testing off even when never executed (thesis §5.5.2), and the thesis's own
+// remedy, discarding against the bound depth, still runs every hidden fragment's shader. The twin
+// has no SSBO access at all, so the driver keeps its early depth test (with a late depth write
+// where the renderer or material discards, e.g. NURBS trimming): it writes every fragment to
+// the G-buffer and marks one with alpha < 1 by albedo alpha 0. The composite counts marked
+// visible surfaces (render/composite.glsl); a frame with any is drawn again at once with the
+// A-buffer path, so no image ever shows the speculation.
 #ifndef SC_MATERIAL_SPECULATIVE
 #define SC_MATERIAL_SPECULATIVE 0
-#endif
-#if SC_MATERIAL_SPECULATIVE
-layout(early_fragment_tests) in;
 #endif
 
 #include "common/material_interface.glsl"
@@ -39,7 +37,7 @@ layout(location = 3) out vec2 sc_out_material;
 layout(location = 4) out ivec2 sc_out_ids;
 layout(location = 5) out vec2 sc_out_uv;
 
-#if SC_MATERIAL_TRANSPARENT
+#if SC_MATERIAL_TRANSPARENT && !SC_MATERIAL_SPECULATIVE
 #include "common/abuffer.glsl"
 #include "common/interface_record.glsl"
 #endif
@@ -53,10 +51,7 @@ void submit_fragment()
     vec3 n = normalize(sc_normal);
     if (dot(n, sc_position) > 0.0)
         n = -n; // two-sided: CAD and mesh data rarely agree on orientation
-#if SC_MATERIAL_SPECULATIVE
-    if (sc_alpha < 1.0)
-        atomicAdd(sc_speculation_missed, 1u);
-#elif SC_MATERIAL_TRANSPARENT
+#if SC_MATERIAL_TRANSPARENT && !SC_MATERIAL_SPECULATIVE
     if (sc_alpha < 1.0) {
         if (sc_alpha > 0.0) {
             sc_fragment_record rec = sc_interface_record(n);
@@ -77,7 +72,11 @@ void submit_fragment()
 #endif
     sc_out_depth = -sc_position.z;
     sc_out_normal = vec4(n, 0.0);
+#if SC_MATERIAL_SPECULATIVE
+    sc_out_albedo = vec4(sc_albedo, sc_alpha < 1.0 ? 0.0 : 1.0);
+#else
     sc_out_albedo = vec4(sc_albedo, 1.0);
+#endif
     sc_out_material = vec2(sc_roughness, sc_metalness);
     sc_out_ids = ivec2(sc_object_id, sc_face_id);
     sc_out_uv = sc_uv;

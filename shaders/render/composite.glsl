@@ -103,9 +103,16 @@ void main()
     sc_abuffer_traverse(sc_abuffer_pixel(pixel), opaque_depth);
 #endif
     vec3 back = sc_background;
-    if (opaque)
-        back = shade(opaque_depth, texelFetch(sc_gb_normal, pixel, 0).xyz, texelFetch(sc_gb_albedo, pixel, 0).rgb,
+    if (opaque) {
+        vec4 albedo = texelFetch(sc_gb_albedo, pixel, 0);
+        // Opaque speculation (src/render/frame.c): a twin program wrote a transparent fragment
+        // here as opaque and marked it with albedo alpha 0. Only the visible surface counts: a
+        // transparent fragment hidden behind an opaque one is hidden in the true image too.
+        if (albedo.a < 0.5)
+            atomicAdd(sc_speculation_missed, 1u);
+        back = shade(opaque_depth, texelFetch(sc_gb_normal, pixel, 0).xyz, albedo.rgb,
                      texelFetch(sc_gb_material, pixel, 0).xy);
+    }
     color_acc += transmittance * back;
     sc_color = vec4(sc_srgb_encode(sc_tonemap_apply(color_acc)), 1.0);
 }

@@ -402,12 +402,12 @@ static sc_status sync(sc_renderer *r, sc_scene *scene, sc_error *err)
                 st = sc_mesh_renderer_add_to_frame(g->impl, r->frame, err);
                 continue;
             }
+            if (g->kind == SC_OBJECT_MODEL) {
+                st = sc_surface_renderer_add_to_frame(g->impl, r->frame, err);
+                continue;
+            }
             /* Volumes always may write the A-buffer (pass 3 includes it for transparent layers). */
-            const bool transparent =
-                g->kind == SC_OBJECT_MODEL ? sc_surface_renderer_transparent(g->impl) : true;
-            st = (transparent ? sc_frame_add_geometry : sc_frame_add_opaque_geometry)(
-                r->frame, g->kind == SC_OBJECT_MODEL ? sc_surface_renderer_draw : sc_iso_renderer_draw,
-                g->impl, err);
+            st = sc_frame_add_geometry(r->frame, sc_iso_renderer_draw, g->impl, err);
         }
     return st;
 }

@@ -57,13 +57,13 @@ static void inverse_projection(const sc_camera *camera, float inv[16])
     inv[15] = (float)(p[10] / p[11]);
 }
 
-sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc_abuffer *ab,
+sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc_abuffer *ab, bool lists,
                            const sc_camera *camera, sc_shading shading, const float background[3],
                            const sc_light_grid *lights, sc_tonemap tonemap, float exposure, sc_error *err)
 {
     /* The geometry pass wrote the A-buffer with SSBO stores and the G-buffer as render targets. */
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
-    const GLuint p = ab ? c->program : c->program_opaque;
+    const GLuint p = lists ? c->program : c->program_opaque;
     glUseProgram(p);
     float inv[16];
     inverse_projection(camera, inv);
@@ -75,8 +75,7 @@ sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc
     glUniform1i(glGetUniformLocation(p, "sc_tonemap"), (int)tonemap);
     glUniform1f(glGetUniformLocation(p, "sc_exposure"), exposure);
     sc_gbuffer_bind_textures(gb, 0);
-    if (ab)
-        sc_abuffer_bind(ab);
+    sc_abuffer_bind(ab);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
     glBindVertexArray(c->vao);

@@ -25,9 +25,11 @@ sc_status sc_composite_create(sc_composite *c, const sc_abuffer *ab, sc_error *e
 void sc_composite_destroy(sc_composite *c);
 /* Draws into the bound framebuffer (viewport = G-buffer size). background is linear RGB; the
  * light grid, built for this frame, lights the surfaces; the blended radiance is scaled by
- * exposure and tone mapped (render/tonemap.h) before the sRGB encoding. ab NULL: the frame wrote no A-buffer
- * fragments (and did not clear it), so the G-buffer alone is shaded. */
-sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc_abuffer *ab,
+ * exposure and tone mapped (render/tonemap.h) before the sRGB encoding. lists false: the frame wrote no
+ * A-buffer fragments (and may not have cleared it), so the G-buffer alone is shaded. Either way, visible
+ * G-buffer surfaces that an opaque-speculative twin marked transparent are counted into ab's
+ * "speculation missed" (render/frame.c). */
+sc_status sc_composite_run(const sc_composite *c, const sc_gbuffer *gb, const sc_abuffer *ab, bool lists,
                            const sc_camera *camera, sc_shading shading, const float background[3],
                            const sc_light_grid *lights, sc_tonemap tonemap, float exposure, sc_error *err);
 

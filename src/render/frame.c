@@ -57,12 +57,13 @@ struct sc_frame {
  * decides) needs the A-buffer path, and the mere presence of SSBO writes costs every fragment
  * its early depth test — on llvmpipe +66 % for an opaque hairball and more for a light scene,
  * where the thesis's GPU lost 4 % (§5.6). So such geometry is drawn with an opaque twin of its
- * program (common/fragment_interface.glsl: early depth tests, every fragment to the G-buffer,
- * alpha < 1 only counted) whenever the last frames saw no transparent fragment from it; the
- * A-buffer resolve reads the count with the counters it reads anyway, and a frame that met one
- * is drawn again at once with the A-buffer programs, so the speculation never shows. After a miss
- * the frame waits 1, 2, 4 .. SPECULATION_MAX_WAIT frames before it speculates again: a scene
- * that stays transparent pays one extra geometry pass in that many frames. */
+ * program (common/fragment_interface.glsl: no SSBO access, every fragment to the G-buffer, one
+ * with alpha < 1 marked there) whenever the last frames saw no transparent fragment from it. The
+ * composite counts the marked surfaces it shades; the count is read at the frame's end
+ * (frame_end), and a frame that met one is drawn again at once with the A-buffer programs, so
+ * the speculation never shows. After a miss the frame waits 1, 2, 4 .. SPECULATION_MAX_WAIT
+ * frames before it speculates again: a scene that stays transparent pays one extra geometry
+ * pass in that many frames. */
 #define SPECULATION_MAX_WAIT 64
 
 static bool has_speculative(const sc_frame *f)
@@ -155,17 +156,14 @@ static sc_status pass_abuffer(void *user, bool *restart, sc_error *err)
 {
     sc_frame *f = user;
     /* Only A-buffer programs insert: without them there is nothing to resolve, and a
-     * speculative frame's count is read at its end (pass_composite), where the wait costs no
-     * overlap of the CPU with the GPU within the frame. */
+     * speculative frame's count is read at its end (frame_end). */
     if (!f->abuffer_used)
         return SC_OK;
     f->abuffer_dirty = true; /* locks, cull depths and links */
     sc_status st = sc_abuffer_resolve(&f->abuffer, restart, err);
     if (st != SC_OK)
         return st;
-    if (f->speculating) {
-        speculation_check(f, restart);
-    } else if (!*restart && !f->redrawing && has_speculative(f)) {
+    if (!f->speculating && !*restart && !f->redrawing && has_speculative(f)) {
         /* The first frame, or waiting after a miss; a frame with no transparent fragment at
          * all (nothing allocated or rejected) ends the wait at once. */
         const bool none = f->abuffer.last_needed == 0 && f->abuffer.last_rejected == 0;
@@ -192,24 +190,35 @@ static sc_status pass_lights(void *user, bool *restart, sc_error *err)
 
 static sc_status pass_composite(void *user, bool *restart, sc_error *err)
 {
+    (void)restart;
     sc_frame *f = user;
     glBindFramebuffer(GL_FRAMEBUFFER, f->color_fbo);
     glViewport(0, 0, f->sample_w, f->sample_h);
     /* Lists into which nothing was inserted need no traversal: the G-buffer alone is the image. */
     const bool lists = f->abuffer_used && f->abuffer.last_needed > 0;
     sc_status st =
-        sc_composite_run(&f->composite, &f->gbuffer, lists ? &f->abuffer : NULL, &f->camera, f->desc.shading,
+        sc_composite_run(&f->composite, &f->gbuffer, &f->abuffer, lists, &f->camera, f->desc.shading,
                          f->desc.background, &f->light_grid, f->desc.tonemap, f->desc.exposure, err);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     f->abuffer.last_truncated = 0;
     if (st == SC_OK && lists && f->abuffer.insert == SC_ABUFFER_INSERT_POST_SORT)
         st = sc_abuffer_read_truncated(&f->abuffer, err);
-    if (st == SC_OK && f->speculating && !f->abuffer_used) {
-        st = sc_abuffer_read_missed(&f->abuffer, err);
-        if (st == SC_OK)
-            speculation_check(f, restart);
-    }
     f->output = &f->color;
+    return st;
+}
+
+/* The end of a speculative frame: its miss count is read only once every pass is issued. Read
+ * after the geometry or the composite, it split the frame in two (llvmpipe then rasterised the
+ * rest as a second scene: +11 % wall on the gallery); here it rides on the wait for the frame's
+ * GPU timers that follows (sc_pipeline_set_finish), so the frame has no stall of its own. */
+static sc_status frame_end(void *user, bool *restart, sc_error *err)
+{
+    sc_frame *f = user;
+    if (!f->speculating)
+        return SC_OK;
+    sc_status st = sc_abuffer_read_missed(&f->abuffer, err);
+    if (st == SC_OK)
+        speculation_check(f, restart);
     return st;
 }
 
@@ -345,6 +354,8 @@ sc_status sc_frame_create(sc_gpu_context *gpu, const sc_frame_desc *desc, sc_fra
     };
     for (size_t i = 0; st == SC_OK && i < sizeof passes / sizeof passes[0]; ++i)
         st = sc_pipeline_add(f->pipeline, &passes[i], err);
+    if (st == SC_OK)
+        sc_pipeline_set_finish(f->pipeline, frame_end, f);
     if (st != SC_OK) {
         sc_frame_destroy(f);
         return st;

@@ -22,6 +22,8 @@ struct sc_pipeline {
     sc_gpu_timer *timer; /* one slot per pass; recreated when passes are added */
     int timer_slots;
     int max_restarts, restarts;
+    sc_pass_fn finish; /* sc_pipeline_set_finish */
+    void *finish_user;
 };
 
 sc_status sc_pipeline_create(int max_restarts, sc_pipeline **out, sc_error *err)
@@ -75,6 +77,11 @@ sc_status sc_pipeline_set_enabled(sc_pipeline *p, const char *name, bool enabled
     return SC_OK;
 }
 
+void sc_pipeline_set_finish(sc_pipeline *p, sc_pass_fn finish, void *user)
+{
+    p->finish = finish, p->finish_user = user;
+}
+
 sc_status sc_pipeline_run(sc_pipeline *p, sc_error *err)
 {
     if ((size_t)p->timer_slots < p->count) {
@@ -102,6 +109,13 @@ sc_status sc_pipeline_run(sc_pipeline *p, sc_error *err)
                 return st;
             }
         }
+        const char *asked = i ? p->passes[i - 1].name : "";
+        if (!restart && p->finish) {
+            sc_status st = p->finish(p->finish_user, &restart, err);
+            if (st != SC_OK)
+                return st;
+            asked = "(frame end check)";
+        }
         if (!restart) {
             /* Read the timers only now: waiting after each pass would serialise CPU and GPU. */
             for (size_t k = 0; k < p->count; ++k)
@@ -111,8 +125,7 @@ sc_status sc_pipeline_run(sc_pipeline *p, sc_error *err)
         }
         if (p->restarts++ >= p->max_restarts)
             return sc_error_set(err, SC_ERR_BUDGET, NULL, 0, -1,
-                                "frame restarted %d times (pass '%s' keeps asking)", p->restarts - 1,
-                                p->passes[i - 1].name);
+                                "frame restarted %d times (pass '%s' keeps asking)", p->restarts - 1, asked);
     }
 }
 

@@ -26,6 +26,10 @@ void sc_pipeline_destroy(sc_pipeline *pipeline);
 /* Appends a pass (runs after those already added). */
 sc_status sc_pipeline_add(sc_pipeline *pipeline, const sc_pass_desc *desc, sc_error *err);
 sc_status sc_pipeline_set_enabled(sc_pipeline *pipeline, const char *name, bool enabled, sc_error *err);
+/* A check run after the last pass of every run, before the GPU timers are read (which waits for
+ * the frame's GPU work anyway, so a read-back here adds no stall of its own); like a pass it may
+ * ask for a restart. NULL = none. */
+void sc_pipeline_set_finish(sc_pipeline *pipeline, sc_pass_fn finish, void *user);
 /* Runs the enabled passes in order (restarting as requested) and collects their GPU times. */
 sc_status sc_pipeline_run(sc_pipeline *pipeline, sc_error *err);
 

@@ -250,7 +250,7 @@ sc_status sc_material_splice_build(const sc_material_splice_desc *d, sc_material
     out->defines[3] = (sc_shader_define){.name = "SC_MATERIAL_SPECULATIVE", .value = "0"};
     /* Worth a speculative twin only where alpha < 1 is a run-time outcome: not for a constant
      * alpha below 1 or renderer coverage, which would make every frame miss. */
-    out->speculative = out->transparent && !discards && !d->renderer_transparent &&
+    out->speculative = out->transparent && !d->renderer_transparent &&
                        !(d->constant && sc_constant_material_transparent(d->constant));
     return SC_OK;
 }

@@ -49,6 +49,7 @@ struct sc_surface_renderer {
     sc_gpu_texture coverage;
     GLuint estimate_program, vao;
     GLuint tess_program[SC_SURFACE_BINS]; /* per bin, compiled when the bin is first drawn */
+    GLuint tess_twin[SC_SURFACE_BINS];    /* their opaque-speculative twins (frame.c), likewise */
     sc_shader_define defines[SC_ABUFFER_DEFINE_COUNT + 4 + SC_MATERIAL_DEFINE_COUNT];
     char define_values[4][8];
     sc_material_splice splice; /* the object's material, spliced into every bin's program */
@@ -72,6 +73,9 @@ void sc_surface_renderer_destroy(sc_surface_renderer *r)
     for (int b = 0; b < SC_SURFACE_BINS; ++b)
         if (r->tess_program[b])
             sc_program_cache_release(r->programs, r->tess_program[b]);
+    for (int b = 0; b < SC_SURFACE_BINS; ++b)
+        if (r->tess_twin[b])
+            sc_program_cache_release(r->programs, r->tess_twin[b]);
     sc_material_splice_free(&r->splice);
     sc_material_gpu_destroy(&r->material);
     if (r->vao)
@@ -88,6 +92,14 @@ const sc_surface_stats *sc_surface_renderer_stats(const sc_surface_renderer *r)
 bool sc_surface_renderer_transparent(const sc_surface_renderer *r)
 {
     return r->transparent;
+}
+
+sc_status sc_surface_renderer_add_to_frame(sc_surface_renderer *r, sc_frame *frame, sc_error *err)
+{
+    if (r->splice.speculative)
+        return sc_frame_add_speculative_geometry(frame, sc_surface_renderer_draw, r, err);
+    return (r->transparent ? sc_frame_add_geometry
+                           : sc_frame_add_opaque_geometry)(frame, sc_surface_renderer_draw, r, err);
 }
 
 void sc_surface_renderer_origin(const sc_surface_renderer *r, double origin[3])
@@ -191,11 +203,17 @@ static sc_status compile(sc_surface_renderer *r, const sc_frame *frame, bool fac
 }
 
 /* The tessellation program of bin b (estimate.h): trim code only for trimmed patches, the
- * geometry stage's silhouette fins only where a silhouette is possible. */
-static sc_status bin_program(sc_surface_renderer *r, unsigned b, sc_error *err)
+ * geometry stage's silhouette fins only where a silhouette is possible; twin: its
+ * opaque-speculative twin (only where r->splice.speculative). */
+static sc_status bin_program(sc_surface_renderer *r, unsigned b, bool twin, sc_error *err)
 {
-    if (r->tess_program[b])
+    GLuint *program = twin ? &r->tess_twin[b] : &r->tess_program[b];
+    if (*program)
         return SC_OK;
+    sc_material_splice splice = r->splice; /* a copy: only its defines change */
+    if (twin)
+        sc_material_splice_speculate(&splice);
+    memcpy(r->defines + SC_ABUFFER_DEFINE_COUNT + 4, splice.defines, sizeof splice.defines);
     snprintf(r->define_values[3], sizeof r->define_values[3], "%u", b & 1u);
     r->defines[SC_ABUFFER_DEFINE_COUNT + 3] = (sc_shader_define){"SC_TRIMMED", r->define_values[3]};
     sc_program_desc pd = {
@@ -207,8 +225,8 @@ static sc_status bin_program(sc_surface_renderer *r, unsigned b, sc_error *err)
         .fragment = "surface/surface.frag.glsl",
         .compose = {.defines = r->defines,
                     .define_count = SC_ABUFFER_DEFINE_COUNT + 4 + SC_MATERIAL_DEFINE_COUNT}};
-    sc_material_splice_compose(&r->splice, &pd.compose);
-    return sc_program_cache_get(r->programs, &pd, &r->tess_program[b], err);
+    sc_material_splice_compose(&splice, &pd.compose);
+    return sc_program_cache_get(r->programs, &pd, program, err);
 }
 
 sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *model,
@@ -290,7 +308,7 @@ sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *mode
      * creation (bins a view never needs are not compiled) */
     for (int b = 0; st == SC_OK && b < SC_SURFACE_BINS; ++b)
         if (bins_used >> b & 1)
-            st = bin_program(r, (unsigned)b, err);
+            st = bin_program(r, (unsigned)b, false, err);
     if (st == SC_OK)
         st = sc_gpu_timer_create(2, &r->timer, err);
     if (st != SC_OK) {
@@ -400,6 +418,7 @@ sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_err
         return SC_OK;
     const sc_gbuffer *gb = sc_frame_gbuffer(frame);
     const sc_camera *cam = sc_frame_camera(frame);
+    const bool twin = r->splice.speculative && sc_frame_speculating(frame);
     float mv[16], mvp[16], projection[16]; /* double-precision composition with the recentring offset */
     sc_camera_gl_matrices(cam, r->origin, mv, mvp);
     sc_camera_gl_projection(cam, projection);
@@ -415,7 +434,7 @@ sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_err
     for (int b = 0; b < SC_SURFACE_BINS; ++b) {
         r->stats.subpatches += drawn[b];
         r->stats.finned += (b & 2) ? drawn[b] : 0;
-        if (drawn[b] && (st = bin_program(r, (unsigned)b, err)) != SC_OK)
+        if (drawn[b] && (st = bin_program(r, (unsigned)b, twin, err)) != SC_OK)
             return st;
     }
     /* the estimation pass bound its own program; restore the G-buffer target state */
@@ -436,7 +455,7 @@ sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_err
     for (int b = 0; b < SC_SURFACE_BINS; ++b) {
         if (!drawn[b])
             continue;
-        GLuint p = r->tess_program[b];
+        GLuint p = twin ? r->tess_twin[b] : r->tess_program[b];
         glUseProgram(p);
         glUniformMatrix4fv(glGetUniformLocation(p, "u_mvp"), 1, GL_FALSE, mvp);
         glUniformMatrix4fv(glGetUniformLocation(p, "u_model_view"), 1, GL_FALSE, mv);

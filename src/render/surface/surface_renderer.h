@@ -72,6 +72,9 @@ void sc_surface_renderer_destroy(sc_surface_renderer *r);
 /* Whether its program has the A-buffer path: with coverage or supersampled anti-aliasing, or a
  * material that writes alpha (else add it with sc_frame_add_opaque_geometry). */
 bool sc_surface_renderer_transparent(const sc_surface_renderer *r);
+/* Adds it to the frame the way its programs need: speculative (a material that may write alpha,
+ * drawn by opaque twins while the frame speculates, render/frame.c), A-buffer or opaque. */
+sc_status sc_surface_renderer_add_to_frame(sc_surface_renderer *renderer, sc_frame *frame, sc_error *err);
 /* An sc_geometry_draw_fn: pass it with the renderer to sc_frame_add_geometry. */
 sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_error *err);
 const sc_surface_stats *sc_surface_renderer_stats(const sc_surface_renderer *r);
