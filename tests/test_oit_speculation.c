@@ -17,9 +17,12 @@
 #include "support/test_gpu.h"
 #include "support/test_util.h"
 
+#include "model/model.h"
 #include "render/frame.h"
 #include "render/material/material.h"
 #include "render/mesh/mesh_renderer.h"
+#include "render/surface/surface_renderer.h"
+#include "splinecast/sc_model.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -255,12 +258,79 @@ static void test_hidden_transparency(void **state)
     sc_test_gpu_assert_clean(gpu);
 }
 
+/* The NURBS renderer's twins (trimming discards, so they keep the driver's own early depth test):
+ * samples/trimtest.igs at 64 x 64, AA off, with the opacity material. The first frame takes the
+ * A-buffer path, the next speculate and give the same image byte for byte; at opacity 0.5 the
+ * frame misses, is drawn again and equals, within 1/255, the same part with a constant 50 %
+ * face material and no speculation. */
+static void test_nurbs_twin(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    sc_error err = {0};
+    sc_material *m =
+        material("{\"name\": \"opacity\", \"uniforms\": [{\"name\": \"opacity\", \"type\": \"float\", "
+                 "\"value\": 1.0}], \"visibility\": [\"sc_alpha *= opacity;\"]}");
+    sc_model *model = NULL;
+    if (sc_model_load("samples/trimtest.igs", NULL, &model, &err) != SC_OK)
+        fail_msg("%s:%d: %s", err.file, err.line, err.message);
+    sc_model_stats ms;
+    sc_model_compute_stats(model, &ms);
+    sc_camera cam;
+    assert_int_equal(sc_camera_view("iso", sc_v3_scale(sc_v3_add(ms.bounds.min, ms.bounds.max), 0.5),
+                                    0.5 * sc_box3_diag(ms.bounds), W, H, &cam, &err),
+                     SC_OK);
+    sc_surface_face_material *half = calloc((size_t)model->n_faces, sizeof *half);
+    for (int i = 0; i < model->n_faces; ++i)
+        half[i] = (sc_surface_face_material){0.5f, 0.5f, 0.0f};
+    sc_frame *frame[2] = {NULL, NULL};
+    sc_surface_renderer *surface[2] = {NULL, NULL};
+    const sc_frame_desc fd = {.width = W, .height = H, .no_fxaa = true, .shading = SC_SHADING_UNLIT};
+    for (int k = 0; k < 2; ++k) {
+        assert_int_equal(sc_frame_create(gpu, &fd, &frame[k], &err), SC_OK);
+        sc_frame_set_camera(frame[k], &cam);
+        const sc_surface_renderer_desc d = {.trim = SC_TRIM_KD,
+                                            .aa = SC_AA_NONE,
+                                            .program = k == 0 ? m : NULL,
+                                            .faces = k == 0 ? NULL : half};
+        if (sc_surface_renderer_create(frame[k], model, &d, &surface[k], &err) != SC_OK)
+            fail_msg("%s:%d: %s", err.file, err.line, err.message);
+        assert_int_equal(sc_surface_renderer_add_to_frame(surface[k], frame[k], &err), SC_OK);
+    }
+    uint8_t *first = malloc(BYTES), *img = malloc(BYTES), *ref = malloc(BYTES);
+    assert_int_equal(sc_frame_render(frame[0], &err), SC_OK);
+    assert_false(sc_frame_speculating(frame[0]));
+    assert_int_equal(sc_frame_read_color(frame[0], first, BYTES, &err), SC_OK);
+    for (int k = 0; k < 2; ++k) {
+        assert_int_equal(sc_frame_render(frame[0], &err), SC_OK);
+        assert_true(sc_frame_speculating(frame[0]));
+        assert_int_equal(sc_frame_read_color(frame[0], img, BYTES, &err), SC_OK);
+        assert_memory_equal(first, img, BYTES);
+    }
+    assert_int_equal(sc_material_set(m, "opacity", (const float[]){0.5f}, 1, &err), SC_OK);
+    assert_int_equal(sc_frame_render(frame[0], &err), SC_OK);
+    assert_int_equal(sc_frame_speculation_misses(frame[0]), 1);
+    assert_int_equal(sc_frame_read_color(frame[0], img, BYTES, &err), SC_OK);
+    assert_int_equal(sc_frame_render(frame[1], &err), SC_OK);
+    assert_int_equal(sc_frame_read_color(frame[1], ref, BYTES, &err), SC_OK);
+    print_message("NURBS speculation miss vs constant 50 %%: max diff %d / 255; vs opaque %d / 255\n",
+                  max_diff(img, ref), max_diff(img, first));
+    assert_true(max_diff(img, ref) <= 1);
+    assert_true(max_diff(img, first) > 40);
+    free(first), free(img), free(ref), free(half);
+    for (int k = 0; k < 2; ++k)
+        sc_surface_renderer_destroy(surface[k]), sc_frame_destroy(frame[k]);
+    sc_model_destroy(model);
+    sc_material_destroy(m);
+    sc_test_gpu_assert_clean(gpu);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_speculation),
         cmocka_unit_test(test_discarding_twin),
         cmocka_unit_test(test_hidden_transparency),
+        cmocka_unit_test(test_nurbs_twin),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
 }

@@ -27,6 +27,16 @@
 #ifndef SC_MATERIAL_SPECULATIVE
 #define SC_MATERIAL_SPECULATIVE 0
 #endif
+// SC_RENDERER_DISCARDS 1 (set by the including stage, e.g. the NURBS renderer's trimming): the
+// renderer's own code may discard. Where neither it nor the material does, the twin also says
+// early_fragment_tests outright (without it, llvmpipe's geometry pass of the opaque hairball
+// ran 15-90 % slower in this session's loaded runs: the inferred early test is not guaranteed).
+#ifndef SC_RENDERER_DISCARDS
+#define SC_RENDERER_DISCARDS 0
+#endif
+#if SC_MATERIAL_SPECULATIVE && !SC_MATERIAL_DISCARDS && !SC_RENDERER_DISCARDS
+layout(early_fragment_tests) in;
+#endif
 
 #include "common/material_interface.glsl"
 

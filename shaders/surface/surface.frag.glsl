@@ -13,6 +13,7 @@
 //   SC_TRIMMED      1: the bin of trimmed patches (render/surface/estimate.h), 0: no trim code
 
 #include "surface/patch.glsl"
+#define SC_RENDERER_DISCARDS 1 // trimmed and uncovered fragments
 #include "common/fragment_interface.glsl"
 #include "trim/hit.glsl"
 // All three classifiers are included unconditionally: the composer pulls each file in once per

@@ -17,10 +17,13 @@
 #include "bench/bench_oit_lights.h"
 #include "core/clock.h"
 #include "core/error.h"
+#include "model/model.h"
 #include "render/frame.h"
 #include "render/mesh/stress_scene.h"
+#include "render/surface/surface_renderer.h"
 
 #include "splinecast/sc_gpu.h"
+#include "splinecast/sc_model.h"
 #include <epoxy/gl.h>
 
 #include <math.h>
@@ -44,8 +47,40 @@ static double pass_ms(sc_pipeline *pl, const char *name)
     return 0;
 }
 
+/* What a bench frame draws: a stress scene of meshes, or (model set) a NURBS model drawn by the
+ * surface renderer without AA — coverage AA makes partial fragments in every frame, which no
+ * opaque twin could speculate away — with the stress scene's `program` as its material. */
+typedef struct oit_scene {
+    sc_stress_scene *stress;
+    const sc_model *model;
+    sc_camera camera;
+    sc_surface_renderer *surface;
+} oit_scene;
+
+static sc_status scene_attach(oit_scene *s, sc_frame *frame, sc_error *err)
+{
+    if (!s->model)
+        return sc_stress_scene_attach(s->stress, frame, err);
+    const sc_surface_renderer_desc d = {.trim = SC_TRIM_KD, .aa = SC_AA_NONE, .program = s->stress->program};
+    sc_status st = sc_surface_renderer_create(frame, s->model, &d, &s->surface, err);
+    if (st == SC_OK)
+        st = sc_surface_renderer_add_to_frame(s->surface, frame, err);
+    sc_frame_set_camera(frame, &s->camera);
+    return st;
+}
+
+static void scene_detach(oit_scene *s)
+{
+    if (!s->model) {
+        sc_stress_scene_detach(s->stress); /* its renderers' programs go back to the frame's cache */
+        return;
+    }
+    sc_surface_renderer_destroy(s->surface);
+    s->surface = NULL;
+}
+
 /* Renders the scene with one strategy: warm-up, then `frames` timed frames. */
-static sc_status measure(sc_gpu_context *gpu, sc_stress_scene *s, sc_abuffer_insert insert, float saturation,
+static sc_status measure(sc_gpu_context *gpu, oit_scene *s, sc_abuffer_insert insert, float saturation,
                          int size, int frames, oit_times *out, sc_error *err)
 {
     sc_frame *frame = NULL;
@@ -63,7 +98,7 @@ static sc_status measure(sc_gpu_context *gpu, sc_stress_scene *s, sc_abuffer_ins
     sc_status st = t ? sc_frame_create(gpu, &fd, &frame, err)
                      : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
     if (st == SC_OK)
-        st = sc_stress_scene_attach(s, frame, err);
+        st = scene_attach(s, frame, err);
     if (st == SC_OK)
         st = sc_frame_render(frame, err);
     for (int f = 0; st == SC_OK && f < frames; ++f) {
@@ -90,10 +125,10 @@ static sc_status measure(sc_gpu_context *gpu, sc_stress_scene *s, sc_abuffer_ins
                            .total = sc_bench_median(t + TOTAL * frames, frames),
                            .wall = sc_bench_median(t + WALL * frames, frames)};
     free(t);
-    sc_stress_scene_detach(s); /* its renderers' programs go back to the frame's cache */
+    scene_detach(s);
     sc_frame_destroy(frame);
     if (st != SC_OK)
-        sc_error_prefix(err, "bench oit, %s, %s", s->name, sc_abuffer_insert_name(insert));
+        sc_error_prefix(err, "bench oit, %s, %s", s->stress->name, sc_abuffer_insert_name(insert));
     return st;
 }
 
@@ -154,13 +189,29 @@ static void write_svg(const char *path, const sweep *sw, const char *strategy, i
     fclose(f);
 }
 
+/* The overhead's NURBS scene: samples/bracket.igs seen from the "iso" view, filling the frame. */
+static sc_status nurbs_scene(oit_scene *s, sc_model **model, int size, sc_error *err)
+{
+    snprintf(s->stress->name, sizeof s->stress->name, "bracket (NURBS)");
+    sc_status st = sc_model_load("samples/bracket.igs", NULL, model, err);
+    if (st != SC_OK)
+        return st;
+    sc_model_stats ms;
+    sc_model_compute_stats(*model, &ms);
+    const sc_vec3 c = sc_v3_scale(sc_v3_add(ms.bounds.min, ms.bounds.max), 0.5);
+    s->model = *model;
+    return sc_camera_view("iso", c, 0.5 * sc_v3_len(sc_v3_sub(ms.bounds.max, ms.bounds.min)), size, size,
+                          &s->camera, err);
+}
+
 /* §5.6's opaque-only overhead: a scene with every surface opaque, drawn (a) with a material that
  * forces alpha to 1.0 — it assigns sc_alpha, so the A-buffer path is compiled in and the frame
  * clears, resolves and walks the A-buffer — and (b) with the constant material, whose programs
  * have no A-buffer path and whose frame skips the A-buffer. Whole-frame GPU time, median of the
- * frames, a and b alternated three times to spread the machine's load. Two scenes: the glass
- * gallery with opaque panes (little geometry: the per-pixel costs show) and the hairball with
- * opaque tubes (geometry-bound). */
+ * frames, a and b alternated three times to spread the machine's load. Three scenes: the glass
+ * gallery with opaque panes (little geometry: the per-pixel costs show), the hairball with
+ * opaque tubes (geometry-bound) and a trimmed NURBS part (samples/bracket.igs, the surface
+ * renderer, AA off; its "triangles" column gives its faces). */
 static sc_status opaque_overhead(sc_gpu_context *gpu, const sc_bench_oit_desc *a, FILE *out, FILE *log,
                                  sc_error *err)
 {
@@ -174,17 +225,23 @@ static sc_status opaque_overhead(sc_gpu_context *gpu, const sc_bench_oit_desc *a
             "frames, median of 3 alternating runs):\n\n| scene | triangles | variant | clear | "
             "geometry | abuffer | composite | GPU sum | wall |\n|---|---|---|---|---|---|---|---|---|\n",
             a->frames);
-    for (int scene = 0; st == SC_OK && scene < 2; ++scene) {
+    for (int scene = 0; st == SC_OK && scene < 3; ++scene) {
         sc_stress_scene s = {0};
-        st = scene == 0 ? sc_stress_gallery(&s, 8, 1.0f, a->size, a->size, err)
-                        : sc_stress_hairball(&s, a->tubes, 1.0f, 1, a->size, a->size, err);
+        oit_scene os = {.stress = &s};
+        sc_model *model = NULL;
+        if (scene < 2)
+            st = scene == 0 ? sc_stress_gallery(&s, 8, 1.0f, a->size, a->size, err)
+                            : sc_stress_hairball(&s, a->tubes, 1.0f, 1, a->size, a->size, err);
+        else
+            st = nurbs_scene(&os, &model, a->size, err);
         enum { ROUNDS = 3 };
         double ms[2][6][ROUNDS] = {{{0}}}; /* [forced, compiled out][clear .. wall][round] */
         for (int round = 0; st == SC_OK && round < ROUNDS; ++round)
             for (int k = 0; st == SC_OK && k < 2; ++k) {
                 s.program = k == 0 ? forced : NULL;
                 oit_times r = {0};
-                st = measure(gpu, &s, SC_ABUFFER_INSERT_CRITICAL_SECTION, 0.98f, a->size, a->frames, &r, err);
+                st =
+                    measure(gpu, &os, SC_ABUFFER_INSERT_CRITICAL_SECTION, 0.98f, a->size, a->frames, &r, err);
                 const double v[6] = {r.clear, r.first, r.resolve, r.second, r.total, r.wall};
                 for (int c = 0; c < 6; ++c)
                     ms[k][c][round] = v[c];
@@ -195,7 +252,7 @@ static sc_status opaque_overhead(sc_gpu_context *gpu, const sc_bench_oit_desc *a
                 med[k][c] = sc_bench_median(ms[k][c], ROUNDS);
         for (int k = 0; st == SC_OK && k < 2; ++k)
             sc_bench_emit(out, log, "| %s | %zu | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", s.name,
-                          sc_stress_scene_triangles(&s),
+                          model ? (size_t)model->n_faces : sc_stress_scene_triangles(&s),
                           k == 0 ? "alpha forced 1.0 (A-buffer path compiled in)" : "compiled out", med[k][0],
                           med[k][1], med[k][2], med[k][3], med[k][4], med[k][5]);
         if (st == SC_OK)
@@ -203,6 +260,7 @@ static sc_status opaque_overhead(sc_gpu_context *gpu, const sc_bench_oit_desc *a
                           s.name, med[1][4] > 0 ? 100.0 * (med[0][4] / med[1][4] - 1.0) : 0.0,
                           med[1][5] > 0 ? 100.0 * (med[0][5] / med[1][5] - 1.0) : 0.0);
         sc_stress_scene_free(&s);
+        sc_model_destroy(model);
     }
     sc_material_destroy(forced);
     return st;
@@ -241,7 +299,8 @@ static sc_status table51(sc_gpu_context *gpu, const sc_bench_oit_desc *a, FILE *
         }
         sc_bench_emit(out, log, "| %s |", sc_abuffer_insert_name(v));
         for (int k = 0; st == SC_OK && k < N_SCENES; ++k) {
-            st = measure(gpu, &scenes[k], (sc_abuffer_insert)v, 0.98f, a->size, a->frames, &t[v][k], err);
+            st = measure(gpu, &(oit_scene){.stress = &scenes[k]}, (sc_abuffer_insert)v, 0.98f, a->size,
+                         a->frames, &t[v][k], err);
             if (st == SC_OK)
                 sc_bench_emit(out, log, " %.1f | %.1f | %.1f | %u |", t[v][k].first, t[v][k].second,
                               t[v][k].first + t[v][k].second, t[v][k].stored);
@@ -303,7 +362,8 @@ static sc_status planes_sweep(sc_gpu_context *gpu, const sc_bench_oit_desc *a, F
                 oit_times r = {0};
                 st = sc_stress_planes(&s, sw.n[i], o ? 0.6f : 0.3f, d == 1, a->size, a->size, err);
                 if (st == SC_OK)
-                    st = measure(gpu, &s, presort, 0.99f, a->size, a->frames, &r, err);
+                    st =
+                        measure(gpu, &(oit_scene){.stress = &s}, presort, 0.99f, a->size, a->frames, &r, err);
                 sc_stress_scene_free(&s);
                 sw.ms[o][d][i] = r.first;
                 if (st == SC_OK)

@@ -307,8 +307,11 @@ sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *mode
     /* the bins the model's patches can fall into, compiled now so that a shader error shows at
      * creation (bins a view never needs are not compiled) */
     for (int b = 0; st == SC_OK && b < SC_SURFACE_BINS; ++b)
-        if (bins_used >> b & 1)
+        if (bins_used >> b & 1) {
             st = bin_program(r, (unsigned)b, false, err);
+            if (st == SC_OK && r->splice.speculative)
+                st = bin_program(r, (unsigned)b, true, err);
+        }
     if (st == SC_OK)
         st = sc_gpu_timer_create(2, &r->timer, err);
     if (st != SC_OK) {
