@@ -15,6 +15,8 @@
 #include "support/test_util.h"
 
 #include "io/png_write.h"
+#include "render/frame.h"
+#include "render/gbuffer.h"
 #include "splinecast/sc_camera.h"
 #include "splinecast/sc_frame.h"
 #include "splinecast/sc_gpu.h"
@@ -411,6 +413,64 @@ static void test_per_face_material(void **state)
     sc_scene_destroy(plain), sc_scene_destroy(red), sc_scene_destroy(half);
 }
 
+/* A scene material's roughness and metalness reach the NURBS renderer's G-buffer (the material
+ * channel the composite shades with), for the object's material and for a face's: every covered
+ * pixel of the bracket holds the object's (0.2, 0.7) — not the defaults 0.5 / 0 — and the pixels of
+ * one face the face material's (0.9, 0.1), within the RG8 channel's 1/255. The image differs from
+ * the default material's too (shading uses them). */
+static void test_nurbs_roughness_metalness(void **state)
+{
+    fixture *fx = *state;
+    sc_error err = {0};
+    sc_status st;
+    char json[2048];
+    snprintf(
+        json, sizeof json,
+        "{\"materials\": {\"metal\": {\"color\": [0.8, 0.6, 0.3], \"roughness\": 0.2, \"metalness\": 0.7},\n"
+        "  \"rough\": {\"color\": [0.8, 0.6, 0.3], \"roughness\": 0.9, \"metalness\": 0.1}},\n"
+        " \"objects\": [{\"file\": \"%s/samples/bracket.igs\", \"material\": \"metal\",\n"
+        "   \"faces\": [{\"first\": 0, \"last\": 0, \"material\": \"rough\"}]}]}\n",
+        fx->root);
+    const char *path = temp_file(2, json);
+    sc_scene *scene = NULL, *plain = NULL;
+    sc_test_ok(sc_scene_create(NULL, &scene, &err), &err);
+    st = sc_scene_load_json(scene, path, NULL, NULL, &err);
+    remove(path);
+    sc_test_ok(st, &err);
+    plain = bracket_scene(fx, "", &err, &st);
+    sc_test_ok(st, &err);
+    sc_camera cam;
+    camera_for(scene, &cam);
+    const sc_frame *frame = NULL;
+    sc_test_ok(sc_renderer_render(fx->renderer, scene, &cam, &frame, &err), &err);
+    static uint8_t rm[2 * W * H], img[4 * W * H], img_plain[4 * W * H];
+    static int ids[2 * W * H];
+    const sc_gbuffer *gb = sc_frame_gbuffer(frame);
+    sc_test_ok(sc_gbuffer_read(gb, SC_GBUFFER_MATERIAL, rm, sizeof rm, &err), &err);
+    sc_test_ok(sc_gbuffer_read(gb, SC_GBUFFER_IDS, ids, sizeof ids, &err), &err);
+    sc_test_ok(sc_frame_read_rgba8(frame, img, sizeof img, &err), &err);
+    int object_px = 0, face_px = 0;
+    for (int i = 0; i < W * H; ++i) {
+        if (ids[2 * i] < 0)
+            continue;
+        const bool face0 = ids[2 * i + 1] == 0;
+        const int want_r = face0 ? 230 : 51, want_m = face0 ? 26 : 179; /* 0.9, 0.1 / 0.2, 0.7 in unorm8 */
+        if (abs(rm[2 * i] - want_r) > 1 || abs(rm[2 * i + 1] - want_m) > 1)
+            fail_msg("pixel %d (face %d): roughness %d / 255, metalness %d / 255; want %d, %d", i,
+                     ids[2 * i + 1], rm[2 * i], rm[2 * i + 1], want_r, want_m);
+        face_px += face0, object_px += !face0;
+    }
+    sc_test_ok(sc_renderer_render(fx->renderer, plain, &cam, &frame, &err), &err);
+    sc_test_ok(sc_frame_read_rgba8(frame, img_plain, sizeof img_plain, &err), &err);
+    int differ = 0;
+    for (int i = 0; i < W * H; ++i)
+        differ += abs(img[4 * i] - img_plain[4 * i]) + abs(img[4 * i + 1] - img_plain[4 * i + 1]) > 8;
+    print_message("roughness/metalness: %d object pixels, %d of face 0, %d pixels differ from the default\n",
+                  object_px, face_px, differ);
+    assert_true(object_px > 100 && face_px > 100 && differ > (object_px + face_px) / 2);
+    sc_scene_destroy(scene), sc_scene_destroy(plain);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -418,6 +478,7 @@ int main(void)
         cmocka_unit_test_setup(test_glsl_error_on_nurbs_names_material_line, fresh_renderer),
         cmocka_unit_test_setup(test_uniform_change_next_frame, fresh_renderer),
         cmocka_unit_test_setup(test_mesh_base_color_texture, fresh_renderer),
+        cmocka_unit_test_setup(test_nurbs_roughness_metalness, fresh_renderer),
         cmocka_unit_test_setup(test_per_face_material, fresh_renderer),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
