@@ -8,7 +8,9 @@
  *    without recompiling;
  *  - x-ray, glass and fade (materials/) on a sphere: the front fragment's alpha in the A-buffer
  *    equals, with n, v, p of the exact ray/sphere hit (C, closed forms), x-ray's
- *    mix(edge, centre, |n.v|), glass's Schlick Fresnel term, fade's smoothstep of |p|;
+ *    mix(edge, centre, |n.v|), glass's Schlick Fresnel term, fade's smoothstep of |p|, and the
+ *    thesis's Fig. 5.4 material (materials/fig54.json) its lens term times the depth fade, with
+ *    the roughness its (white) texture gives;
  *  - see-through lens (materials/lens.json): inside the screen circle the quad behind shows,
  *    outside the lens quad itself;
  *  - a JSON material that never assigns sc_alpha compiles without the A-buffer (no A-buffer
@@ -259,9 +261,10 @@ static void test_displacement_and_uniform_update(void **state)
  * each covered pixel's front fragment against want(p, |n.v|) of the exact ray/sphere hit p with
  * normal n and view direction v (closed forms in C). Pixels at grazing angles (|n.v| < 0.2,
  * where the tessellation's normals stray) and where want leaves (0.02, 0.98) (the fragment is
- * then discarded or opaque) are skipped. Returns the number checked. */
+ * then discarded or opaque) are skipped. roughness >= 0: the fragment's roughness must be it too
+ * (within the record's 8 bits). Returns the number checked. */
 static int check_sphere_alpha(sc_gpu_context *gpu, const sc_material *m, double (*want)(sc_vec3 p, double nv),
-                              const char *name)
+                              double roughness, const char *name)
 {
     sc_mesh mesh;
     const sc_vec3 c = sc_v3(0, 0, -4);
@@ -289,10 +292,11 @@ static int check_sphere_alpha(sc_gpu_context *gpu, const sc_material *m, double 
                 continue;
             /* The front fragment: the smallest depth in the pixel's list. */
             float best = INFINITY;
-            uint32_t rgba = 0;
+            uint32_t rgba = 0, material = 0;
             for (uint32_t k = heads[y * W + xx]; k; k = nodes[k - 1].next)
                 if (nodes[k - 1].depth < best)
-                    best = nodes[k - 1].depth, rgba = nodes[k - 1].albedo_alpha;
+                    best = nodes[k - 1].depth, rgba = nodes[k - 1].albedo_alpha,
+                    material = nodes[k - 1].material;
             if (!(best < INFINITY))
                 fail_msg("%s: pixel (%d, %d) on the sphere has no A-buffer fragment", name, xx, y);
             const double alpha = (rgba >> 24) / 255.0;
@@ -300,6 +304,9 @@ static int check_sphere_alpha(sc_gpu_context *gpu, const sc_material *m, double 
             if (fabs(alpha - w) > 0.01)
                 fail_msg("%s: pixel (%d, %d): alpha %.4f, want %.4f (|n.v| = %.4f)", name, xx, y, alpha, w,
                          nv);
+            if (roughness >= 0 && fabs((material & 0xffu) / 255.0 - roughness) > 1.0 / 255)
+                fail_msg("%s: pixel (%d, %d): roughness %u / 255, want %.4f", name, xx, y, material & 0xffu,
+                         roughness);
             ++checked;
         }
     print_message("%s: %d pixels, worst |alpha - closed form| %.4f\n", name, checked, worst);
@@ -330,6 +337,20 @@ static double fade_alpha(sc_vec3 p, double nv)
     (void)nv;
     const double t = fmin(fmax((sc_v3_len(p) - 3.2) / (3.8 - 3.2), 0), 1);
     return t * t * (3 - 2 * t);
+}
+
+/* Thesis Fig. 5.4 (materials/fig54.json) with its textures left white (roughness and alpha 1),
+ * the lens at (0.45, 0.55) of the viewport with radius 0.2 and fade_dst 5:
+ *   alpha = clamp(|lens_pos - pixel / viewport| / lens_rad, 0, 1) * smoothstep(0, 1, -p.z / fade_dst),
+ * the pixel being where the exact hit p projects (the eye camera: x / -z = tan(30°) at the edge). */
+static double fig54_alpha(sc_vec3 p, double nv)
+{
+    (void)nv;
+    const double sx = (p.x / -p.z / SC_TEST_TAN_HALF_FOV + 1) / 2,
+                 sy = (p.y / -p.z / SC_TEST_TAN_HALF_FOV + 1) / 2;
+    const double lens = fmin(hypot(sx - 0.45, sy - 0.55) / 0.2, 1);
+    const double t = fmin(fmax(-p.z / 5, 0), 1);
+    return lens * t * t * (3 - 2 * t);
 }
 
 /* See-through lens (materials/lens.json), centre moved to (0.3, 0.6) as the viewer does with the
@@ -392,10 +413,16 @@ static void test_alpha_on_sphere(void **state)
     sc_material *fade = builtin("materials/fade.json");
     assert_int_equal(sc_material_set(fade, "fade_start", (const float[]){3.2f}, 1, &err), SC_OK);
     assert_int_equal(sc_material_set(fade, "fade_end", (const float[]){3.8f}, 1, &err), SC_OK);
-    assert_true(check_sphere_alpha(gpu, x, xray_alpha, "x-ray") > 500);
-    assert_true(check_sphere_alpha(gpu, glass, glass_alpha, "glass") > 500);
-    assert_true(check_sphere_alpha(gpu, fade, fade_alpha, "fade") > 200);
-    sc_material_destroy(x), sc_material_destroy(glass), sc_material_destroy(fade);
+    sc_material *fig54 = builtin("materials/fig54.json");
+    assert_int_equal(sc_material_set(fig54, "lens_pos", (const float[]){0.45f, 0.55f}, 2, &err), SC_OK);
+    assert_int_equal(sc_material_set(fig54, "lens_rad", (const float[]){0.2f}, 1, &err), SC_OK);
+    assert_int_equal(sc_material_set(fig54, "fade_dst", (const float[]){5.0f}, 1, &err), SC_OK);
+    assert_true(check_sphere_alpha(gpu, x, xray_alpha, -1, "x-ray") > 500);
+    assert_true(check_sphere_alpha(gpu, glass, glass_alpha, -1, "glass") > 500);
+    assert_true(check_sphere_alpha(gpu, fade, fade_alpha, -1, "fade") > 200);
+    /* roughness 1: the white roughness texture, not the constant material's 0.5 */
+    assert_true(check_sphere_alpha(gpu, fig54, fig54_alpha, 1.0, "fig54") > 500);
+    sc_material_destroy(x), sc_material_destroy(glass), sc_material_destroy(fade), sc_material_destroy(fig54);
     sc_test_gpu_assert_clean(gpu);
 }
 
