@@ -471,6 +471,67 @@ static void test_nurbs_roughness_metalness(void **state)
     sc_scene_destroy(scene), sc_scene_destroy(plain);
 }
 
+/* The isosurface renderer's opaque twin (render/frame.c): the beam's von Mises isosurface at 12
+ * with a material that scales alpha by a uniform. At opacity 1 the second frame speculates and
+ * equals the first (A-buffer path) byte for byte; at opacity 0.5 the speculative frame misses, is
+ * drawn again and equals, within 1/255, the first frame of a fresh renderer (which never
+ * speculates) of that scene, and differs from the opaque image. */
+static void test_isosurface_twin(void **state)
+{
+    fixture *fx = *state;
+    sc_error err = {0};
+    const char *mat = temp_file(2, "{\"name\": \"opacity\", \"uniforms\": [{\"name\": \"opacity\", "
+                                   "\"type\": \"float\", \"value\": 1.0}], \"visibility\": [\"sc_alpha *= "
+                                   "opacity;\"]}");
+    sc_scene *scene[2] = {NULL, NULL};
+    for (int k = 0; k < 2; ++k) {
+        char json[2048];
+        snprintf(json, sizeof json,
+                 "{\"materials\": {\"m\": {\"file\": \"%s\", \"uniforms\": {\"opacity\": %s}}},\n"
+                 " \"objects\": [{\"file\": \"%s/samples/beam_stress.xml\", \"field\": \"von_mises\", "
+                 "\"isovalues\": [12], \"material\": \"m\"}]}\n",
+                 mat, k == 1 ? "0.5" : "1.0", fx->root);
+        const char *path = temp_file(1, json);
+        sc_test_ok(sc_scene_create(NULL, &scene[k], &err), &err);
+        sc_status st = sc_scene_load_json(scene[k], path, NULL, NULL, &err);
+        remove(path);
+        sc_test_ok(st, &err);
+    }
+    remove(mat);
+    sc_camera cam;
+    camera_for(scene[0], &cam);
+    static uint8_t first[4 * W * H], img[4 * W * H], ref[4 * W * H];
+    const sc_frame *frame = NULL;
+    sc_test_ok(sc_renderer_render(fx->renderer, scene[0], &cam, &frame, &err), &err);
+    assert_false(sc_frame_speculating(frame));
+    sc_test_ok(sc_frame_read_rgba8(frame, first, sizeof first, &err), &err);
+    sc_test_ok(sc_renderer_render(fx->renderer, scene[0], &cam, &frame, &err), &err);
+    assert_true(sc_frame_speculating(frame));
+    sc_test_ok(sc_frame_read_rgba8(frame, img, sizeof img, &err), &err);
+    assert_memory_equal(first, img, sizeof img);
+    const unsigned misses = sc_frame_speculation_misses(frame);
+    sc_test_ok(sc_renderer_render(fx->renderer, scene[1], &cam, &frame, &err), &err);
+    assert_int_equal(sc_frame_speculation_misses(frame), misses + 1);
+    sc_test_ok(sc_frame_read_rgba8(frame, img, sizeof img, &err), &err);
+    sc_renderer *fresh = NULL;
+    sc_test_ok(sc_renderer_create(fx->gpu, &(sc_renderer_desc){.width = W, .height = H}, &fresh, &err), &err);
+    sc_test_ok(sc_renderer_render(fresh, scene[1], &cam, &frame, &err), &err);
+    assert_false(sc_frame_speculating(frame));
+    sc_test_ok(sc_frame_read_rgba8(frame, ref, sizeof ref, &err), &err);
+    sc_renderer_destroy(fresh);
+    int worst = 0, changed = 0;
+    for (int i = 0; i < 4 * W * H; ++i) {
+        worst = abs(img[i] - ref[i]) > worst ? abs(img[i] - ref[i]) : worst;
+        changed += abs(img[i] - first[i]) > 16;
+    }
+    print_message(
+        "isosurface twin: miss vs never speculating max diff %d / 255; %d channels differ from opaque\n",
+        worst, changed);
+    assert_true(worst <= 1 && changed > 300);
+    for (int k = 0; k < 2; ++k)
+        sc_scene_destroy(scene[k]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -479,6 +540,7 @@ int main(void)
         cmocka_unit_test_setup(test_uniform_change_next_frame, fresh_renderer),
         cmocka_unit_test_setup(test_mesh_base_color_texture, fresh_renderer),
         cmocka_unit_test_setup(test_nurbs_roughness_metalness, fresh_renderer),
+        cmocka_unit_test_setup(test_isosurface_twin, fresh_renderer),
         cmocka_unit_test_setup(test_per_face_material, fresh_renderer),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

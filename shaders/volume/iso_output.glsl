@@ -65,20 +65,27 @@ bool iso_shade(ivec2 px, float depth, vec3 normal, float colour, float alpha, in
 }
 
 // The shaded hit into the G-buffer if it is nearer than what is there, or into the A-buffer.
+// SC_MATERIAL_SPECULATIVE 1, the opaque-speculative twin (src/render/frame.c): every hit goes
+// to the G-buffer, one with alpha < 1 marked by albedo alpha 0 for the composite to count.
 void iso_submit(ivec2 px)
 {
     vec3 n = sc_normal; // as the ray caster oriented it (a material that changes it normalises it)
+#if SC_MATERIAL_SPECULATIVE
+    const float mark = sc_alpha < 1.0 ? 0.0 : 1.0;
+#else
+    const float mark = 1.0;
     if (sc_alpha < 1.0) {
         if (sc_alpha > 0.0)
             sc_abuffer_insert(px, sc_interface_record(n));
         return;
     }
+#endif
     float prior = iso_prior_depth(px), depth = -sc_position.z;
     if (prior > 0.0 && !(depth < prior))
         return;
     imageStore(gb_depth, px, vec4(depth, 0.0, 0.0, 0.0));
     imageStore(gb_normal, px, vec4(n, 0.0));
-    imageStore(gb_albedo, px, vec4(sc_albedo, 1.0));
+    imageStore(gb_albedo, px, vec4(sc_albedo, mark));
     imageStore(gb_material, px, vec4(sc_roughness, sc_metalness, 0.0, 0.0));
     imageStore(gb_ids, px, ivec4(sc_object_id, sc_face_id, 0, 0));
     imageStore(gb_uv, px, vec4(sc_uv, 0.0, 0.0));

@@ -406,8 +406,7 @@ static sc_status sync(sc_renderer *r, sc_scene *scene, sc_error *err)
                 st = sc_surface_renderer_add_to_frame(g->impl, r->frame, err);
                 continue;
             }
-            /* Volumes always may write the A-buffer (pass 3 includes it for transparent layers). */
-            st = sc_frame_add_geometry(r->frame, sc_iso_renderer_draw, g->impl, err);
+            st = sc_iso_renderer_add_to_frame(g->impl, r->frame, err);
         }
     return st;
 }

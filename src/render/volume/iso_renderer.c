@@ -51,7 +51,7 @@ struct sc_iso_renderer {
     const sc_volume_faces *faces;
     const sc_volume_hull *hulls;
     sc_iso_layer layers[SC_ISO_MAX_VALUES];
-    GLuint write_program;                  /* C backend: iso_cpu_write.comp.glsl */
+    GLuint write_program[2];               /* C backend: iso_cpu_write.comp.glsl; [1] its twin */
     sc_gpu_buffer cpu_pixels, cpu_records; /* C backend: its last frame */
     sc_camera cpu_camera;                  /* ... and the camera it was traced for */
     int cpu_valid;
@@ -67,7 +67,8 @@ struct sc_iso_renderer {
     sc_pass2 *pass2;
     sc_ilist *list;
     uint32_t budget;
-    GLuint program;
+    GLuint program[2]; /* GPU backend: pass 3; [1] its opaque-speculative twin (0 = none) */
+    int variant;       /* 1 while a speculative frame draws the twins (render/frame.c) */
     sc_gpu_timer *timer;
     sc_iso_renderer_stats stats;
     sc_material_gpu material;
@@ -187,12 +188,20 @@ done:
 }
 
 /* Compiles `path` with the frame's A-buffer defines, the A-buffer moved to bindings 8-10, and
- * the object's material spliced into volume/iso_output.glsl. */
+ * the object's material spliced into volume/iso_output.glsl: program[0]; where the material may
+ * write alpha also its opaque-speculative twin, program[1] (iso_output.glsl writes every hit to
+ * the G-buffer and marks the transparent ones). The layers' own opacities may change without a
+ * recompile, so the A-buffer path stays in program[0] regardless. */
 static sc_status make_program(const sc_frame *frame, const sc_material *material, const char *path,
-                              GLuint *program, sc_error *err)
+                              GLuint program[2], sc_error *err)
 {
     sc_material_splice splice;
-    sc_status st = sc_material_splice_build(
+    sc_status st = sc_material_splice_build(&(sc_material_splice_desc){.program = material}, &splice, err);
+    if (st != SC_OK)
+        return st;
+    const bool twin = splice.speculative;
+    sc_material_splice_free(&splice);
+    st = sc_material_splice_build(
         &(sc_material_splice_desc){.program = material, .renderer_transparent = true}, &splice, err);
     if (st != SC_OK)
         return st;
@@ -210,7 +219,12 @@ static sc_status make_program(const sc_frame *frame, const sc_material *material
     memcpy(defs + SC_ABUFFER_DEFINE_COUNT, splice.defines, sizeof splice.defines);
     sc_program_desc pd = {.compute = path, .compose = {.defines = defs, .define_count = N}};
     sc_material_splice_compose(&splice, &pd.compose);
-    st = sc_program_cache_get(sc_frame_program_cache(frame), &pd, program, err);
+    st = sc_program_cache_get(sc_frame_program_cache(frame), &pd, &program[0], err);
+    if (st == SC_OK && twin) {
+        sc_material_splice_speculate(&splice);
+        memcpy(defs + SC_ABUFFER_DEFINE_COUNT, splice.defines, sizeof splice.defines);
+        st = sc_program_cache_get(sc_frame_program_cache(frame), &pd, &program[1], err);
+    }
     sc_material_splice_free(&splice);
     return st;
 }
@@ -293,9 +307,9 @@ sc_status sc_iso_renderer_create(const sc_frame *frame, const sc_volume_cells *c
     for (int i = 0; st == SC_OK && gpu && i < 4; ++i)
         st = sc_gpu_buffer_create(&r->scratch[i], k_scratch_bytes[i] * TILE * TILE, NULL, err);
     if (st == SC_OK)
-        st = gpu ? make_program(frame, desc->program, "volume/pass3_raycast.comp.glsl", &r->program, err)
-                 : make_program(frame, desc->program, "volume/iso_cpu_write.comp.glsl", &r->write_program,
-                                err);
+        st =
+            gpu ? make_program(frame, desc->program, "volume/pass3_raycast.comp.glsl", r->program, err)
+                : make_program(frame, desc->program, "volume/iso_cpu_write.comp.glsl", r->write_program, err);
     if (st != SC_OK) {
         sc_iso_renderer_destroy(r);
         return st;
@@ -318,8 +332,12 @@ void sc_iso_renderer_destroy(sc_iso_renderer *r)
     sc_pass1_destroy(r->pass1), sc_pass2_destroy(r->pass2);
     sc_ilist_destroy(r->list);
     sc_gpu_timer_destroy(r->timer);
-    sc_program_cache_release(r->programs, r->program);
-    sc_program_cache_release(r->programs, r->write_program);
+    for (int k = 0; k < 2; ++k) {
+        if (r->program[k])
+            sc_program_cache_release(r->programs, r->program[k]);
+        if (r->write_program[k])
+            sc_program_cache_release(r->programs, r->write_program[k]);
+    }
     sc_gpu_buffer_destroy(&r->cpu_pixels), sc_gpu_buffer_destroy(&r->cpu_records);
     free(r->visible);
     free(r);
@@ -390,7 +408,7 @@ static sc_status set_output_uniforms(sc_iso_renderer *r, GLuint p, const sc_came
 
 static sc_status set_uniforms(sc_iso_renderer *r, const sc_camera *cam, int w, int h, sc_error *err)
 {
-    const GLuint p = r->program;
+    const GLuint p = r->program[r->variant];
     double view[16];
     sc_camera_view_matrix(cam, view); /* rows: right, up, back */
     glUniform2i(glGetUniformLocation(p, "u_size"), w, h);
@@ -463,8 +481,8 @@ static sc_status draw_gpu(sc_iso_renderer *r, const sc_frame *frame, sc_error *e
     if (st != SC_OK)
         return st;
     sc_gpu_timer_begin(r->timer, 2);
-    glUseProgram(r->program);
-    sc_ilist_bind(r->list, r->program);
+    glUseProgram(r->program[r->variant]);
+    sc_ilist_bind(r->list, r->program[r->variant]);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_CELLS, r->cells_gpu.id);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_POINTS, r->points.id);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_FACES, r->faces_gpu.id);
@@ -476,7 +494,7 @@ static sc_status draw_gpu(sc_iso_renderer *r, const sc_frame *frame, sc_error *e
                     GL_FRAMEBUFFER_BARRIER_BIT);
     for (int i = 0; i < 4; ++i)
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_SCRATCH + (GLuint)i, r->scratch[i].id);
-    const GLint tile_loc = glGetUniformLocation(r->program, "u_tile_origin");
+    const GLint tile_loc = glGetUniformLocation(r->program[r->variant], "u_tile_origin");
     for (int ty = 0; ty < gb->height; ty += TILE) {
         for (int tx = 0; tx < gb->width; tx += TILE) {
             glUniform2i(tile_loc, tx, ty);
@@ -548,7 +566,7 @@ static sc_status draw_cpu(sc_iso_renderer *r, const sc_frame *frame, sc_error *e
             return st;
         r->cpu_camera = cam, r->cpu_valid = 1;
     }
-    const GLuint p = r->write_program;
+    const GLuint p = r->write_program[r->variant];
     glUseProgram(p);
     bind_outputs(gb, ab);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_SCRATCH, r->cpu_pixels.id);
@@ -568,9 +586,21 @@ static sc_status draw_cpu(sc_iso_renderer *r, const sc_frame *frame, sc_error *e
     return SC_OK;
 }
 
+sc_status sc_iso_renderer_add_to_frame(sc_iso_renderer *r, sc_frame *frame, sc_error *err)
+{
+    bool opaque = r->desc.boundary != SC_ISO_BOUNDARY_TRANSPARENT;
+    for (int i = 0; i < r->desc.n_values; ++i)
+        opaque &= !(r->alphas[i] < 1.0f);
+    /* A twin drawn while a layer is transparent would only miss (correctly, but every time). */
+    if (opaque && (r->program[1] || r->write_program[1]))
+        return sc_frame_add_speculative_geometry(frame, sc_iso_renderer_draw, r, err);
+    return sc_frame_add_geometry(frame, sc_iso_renderer_draw, r, err);
+}
+
 sc_status sc_iso_renderer_draw(void *renderer, const sc_frame *frame, sc_error *err)
 {
     sc_iso_renderer *r = renderer;
+    r->variant = sc_frame_speculating(frame) && (r->program[1] || r->write_program[1]) ? 1 : 0;
     const sc_status st = r->backend == SC_ISO_BACKEND_CPU ? draw_cpu(r, frame, err) : draw_gpu(r, frame, err);
     /* The frame's state for the next renderer: A-buffer at its bindings, G-buffer bound. */
     sc_abuffer_bind(sc_frame_abuffer(frame));

@@ -104,6 +104,11 @@ sc_status sc_iso_renderer_set_values(sc_iso_renderer *r, const double *values, c
                                      sc_error *err);
 /* An sc_geometry_draw_fn: pass it with the renderer to sc_frame_add_geometry. */
 sc_status sc_iso_renderer_draw(void *renderer, const sc_frame *frame, sc_error *err);
+/* Adds it to the frame: as speculative geometry (render/frame.c) where its material may write
+ * alpha and every layer and the boundary are opaque now, else as A-buffer geometry. Add it again
+ * after sc_iso_renderer_set_values changes the opacities (a stale registration stays correct:
+ * its twin's transparent hits make the frame miss and redraw). */
+sc_status sc_iso_renderer_add_to_frame(sc_iso_renderer *renderer, sc_frame *frame, sc_error *err);
 void sc_iso_renderer_get_stats(const sc_iso_renderer *r, sc_iso_renderer_stats *stats);
 /* Warnings, not errors: SC_ERR_INVALID with a message naming the first problem, SC_OK when
  * there is none. Problems: an isovalue outside the field's range (the bounds of its Bézier
