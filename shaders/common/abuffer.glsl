@@ -147,6 +147,32 @@ bool sc_abuffer_culled(uint pix, float depth)
 // Records that everything behind depth is hidden (Fig. 5.6: the saturated fragment "writes depth").
 void sc_abuffer_cull_behind(uint pix, float depth) { atomicMax(sc_pixels[pix].cull, ~floatBitsToUint(depth)); }
 
+#if SC_ABUFFER_EARLY_TERMINATION
+// After an insertion: from the new node (`at` = node + 1, `transmittance` left in front of it)
+// walks on until the prefix saturates; the fragment after that point ends the pixel in the
+// compositor (it is blended as opaque), so everything behind it is hidden and the cull depth
+// moves there. Without this only a fragment that *failed* insertion lowered the cull depth, so
+// in a pixel whose front filled up late (the hairball: ~17 fragments in random depth order) the
+// fragments behind kept walking the list up to the saturation point before being rejected.
+// Lock-free strategies walk a list others may insert into: a node missed is in front of one
+// seen, so the prefix seen is a subset of the true one and the cull depth found is never nearer
+// than the true saturation point's (conservative). Bounded by the pool's capacity.
+void sc_abuffer_cull_after_saturation(uint pix, uint at, float transmittance)
+{
+    uint cur = at;
+    for (uint k = 0u; cur != 0u && k < sc_capacity; ++k) {
+        transmittance *= 1.0 - sc_fragment_alpha(cur - 1u);
+        uint next = uint(SC_LINK_NODE(sc_nodes[cur - 1u].next));
+        if (1.0 - transmittance >= sc_saturation) {
+            if (next != 0u)
+                sc_abuffer_cull_behind(pix, sc_nodes[next - 1u].depth);
+            return;
+        }
+        cur = next;
+    }
+}
+#endif
+
 #if SC_ABUFFER_LOCK_FREE
 // The link a traversal stands on: at == 0 is the head of list `list`, else the `next` field of
 // node at - 1. GLSL has no pointers to buffer variables, so loads and CAS branch on it.
@@ -246,8 +272,12 @@ bool sc_abuffer_insert(ivec2 pixel, sc_fragment_record rec)
             sc_nodes[node].next = cur;
         }
         memoryBarrierBuffer(); // the record before the link that publishes it
-        if (sc_link_cas(pix, list, at, cur, mine) == cur)
+        if (sc_link_cas(pix, list, at, cur, mine) == cur) {
+#if SC_ABUFFER_EARLY_TERMINATION
+            sc_abuffer_cull_after_saturation(pix, node + 1u, transmittance);
+#endif
             return true;
+        }
     }
     atomicAdd(sc_lock_timeouts, 1u);
     return true;
@@ -282,6 +312,9 @@ bool sc_abuffer_insert(ivec2 pixel, sc_fragment_record rec)
                     sc_pixels[pix].head[0] = node + 1u;
                 else
                     sc_nodes[prev - 1u].next = node + 1u;
+#if SC_ABUFFER_EARLY_TERMINATION
+                sc_abuffer_cull_after_saturation(pix, node + 1u, transmittance);
+#endif
             }
             memoryBarrierBuffer();
             atomicExchange(sc_pixels[pix].lock, 0u);

@@ -179,7 +179,9 @@ void sc_gpu_caps_print(const sc_gpu_caps *caps, FILE *out)
     fprintf(out, "conservative raster: %s%s%s\n", yes_no(caps->conservative_raster),
             caps->conservative_raster ? " " : "", caps->conservative_raster_ext);
     fprintf(out, "active variants:\n");
-    fprintf(out, "  A-buffer strategy:  %s (default; --abuffer NAME picks another)\n",
+    fprintf(out,
+            "  A-buffer strategy:  PreSortCS (render's default; --abuffer NAME picks another); lock-free "
+            "pre-sort here: %s\n",
             sc_abuffer_insert_name(caps->abuffer_insert));
     fprintf(out, "  A-buffer available:");
     for (int i = 0; i < SC_ABUFFER_INSERT_COUNT; ++i)
