@@ -5,10 +5,14 @@
  * The irregular grid (§6.5.1.3) merges two children of a split node into one 2:1 rectangle where
  * both pass and are linked to each other: of the 8 merge types of Fig. 6.6 (none, both rows,
  * both columns, one row and two cells, one column and two cells) the one with fewest cells.
- * The bending estimate of a cell of side s is k * error * s^2 / 8 disparity pixels: a function
- * whose second differences are at most `error` deviates from its linear interpolation over a
- * length of s samples by at most error * s^2 / 8. Didyk's grid has no such term (its range test
- * bounds the whole disparity spread).
+ * The bending estimate of a w x h cell is k * error * (w^2 + h^2) / 8 disparity pixels: a
+ * function whose second differences along rows and columns are at most `error` (a bowl of
+ * Hessian error * I at worst) deviates from its linear interpolation over a right triangle with
+ * legs w, h by at most error / 2 * R^2, R^2 = (w^2 + h^2) / 4 its circumradius squared — for a
+ * square twice the 1D bound error * s^2 / 8 along an edge, which let a warped bowl stray 1.57
+ * times the tolerance (tests/test_warp_grid_faithful.c). Mixed terms (a saddle w = c x y) pass
+ * the row/column tests unseen. Didyk's grid has no such term (its range test bounds the whole
+ * disparity spread).
  *
  * Warping (grid_warp.c): each cell is a quad whose corners lie on the pixel-corner lattice; a
  * corner takes its w between pixels (the mean of the four pixels around it) where those four
@@ -42,6 +46,19 @@ int sc_warp_grid_build(const sc_warp_pyramid *p, sc_warp_reduction reduction, bo
  * T-junctions tear where a sheet stretches. Returns 0, or -1 when out of memory. */
 int sc_warp_grid_pixels(int width, int height, sc_warp_grid *grid);
 void sc_warp_grid_free(sc_warp_grid *grid);
+
+/* What the cells are (bench warp's explanation of a grid's size): out[0] whole 32x32 tiles,
+ * out[1] other cells over background only (w == 0 in every pixel; w is width wide), out[2] cells
+ * of 1 or 2 pixels on a surface, out[3] the rest. */
+enum {
+    SC_WARP_CELL_TILE = 0,
+    SC_WARP_CELL_BACKGROUND,
+    SC_WARP_CELL_PIXELS,
+    SC_WARP_CELL_OTHER,
+    SC_WARP_CELL_KINDS
+};
+void sc_warp_grid_classify(const sc_warp_grid *grid, const float *w, int width,
+                           size_t out[SC_WARP_CELL_KINDS]);
 
 /* The warp's outputs, width x height, top row first. */
 typedef struct sc_warp_target {
