@@ -8,6 +8,8 @@
 #define SC_SILHOUETTE_MIN_COSINE 1e-3
 // An edge is a contour edge when the contour is nearer than this to both its ends (pixels).
 #define SC_SILHOUETTE_REACH 1.0
+// A vertex normal shorter than this fraction of its triangle's longest is degenerate (a pole).
+#define SC_SILHOUETTE_DEGENERATE 1e-3
 // Vertex flag bit (above the patch flags) of the fins' primitives (surface.geom.glsl).
 #define SC_SILHOUETTE_FIN 0x80000000u
 

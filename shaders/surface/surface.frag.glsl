@@ -79,18 +79,26 @@ float trim_coverage(uint face_offset, vec2 p, mat2 J, bool search)
 // the box-filtered coverage of the contour's screen tangent at the foot of its pixel centre.
 // Where that search fails (a pole's degenerate normals made the geometry stage see a contour
 // edge that is none, or the contour runs into one) the pixel is treated as without silhouette
-// AA: the triangle's own fragments are covered, the fin's are not.
+// AA: the triangle's own fragments are covered, the fin's are not. Fragments more than
+// SC_SILHOUETTE_SEARCH_BAND pixels inside the triangle's contour edge are covered without a
+// search: the edge is a chord of the contour, within a fraction of a pixel of it.
+#define SC_SILHOUETTE_SEARCH_BAND (SC_COVERAGE_D_MAX + 1.0)
 float silhouette_coverage()
 {
-    vec3 line = vtx.edge;
-    if (line == vec3(0.0, 0.0, 1.0))
-        return 1.0;
-    sc_gpu_patch P = sc_patches[vtx.patch_index];
-    vec2 st = (vtx.uv - P.domain.xz) / (P.domain.yw - P.domain.xz);
-    sc_contour_view view = sc_contour_view(u_model_view, u_projection, u_viewport);
-    if (!sc_contour_line(P.info.x, int(P.info.y & 0xffffu), int(P.info.y >> 16), view, st, gl_FragCoord.xy, line))
-        return (vtx.flags & SC_SILHOUETTE_FIN) != 0u ? 0.0 : 1.0;
-    return sc_silhouette_coverage(line, gl_FragCoord.xy, u_coverage_table);
+    const bool fin = (vtx.flags & SC_SILHOUETTE_FIN) != 0u;
+    bool search = vtx.edge != vec3(0.0, 0.0, 1.0) && dot(vtx.edge.xy, gl_FragCoord.xy) + vtx.edge.z < SC_SILHOUETTE_SEARCH_BAND;
+    float coverage = fin ? 0.0 : 1.0;
+    // A loop of 0 or 1 trips rather than an if: llvmpipe runs an if body, masked, for the whole
+    // SIMD group, but skips a loop no lane enters (the search is ~12 patch evaluations).
+    for (int once = 0; once < (search ? 1 : 0); ++once) {
+        sc_gpu_patch P = sc_patches[vtx.patch_index];
+        vec2 st = (vtx.uv - P.domain.xz) / (P.domain.yw - P.domain.xz);
+        sc_contour_view view = sc_contour_view(u_model_view, u_projection, u_viewport);
+        vec3 line = vtx.edge;
+        if (sc_contour_line(P.info.x, int(P.info.y & 0xffffu), int(P.info.y >> 16), view, st, gl_FragCoord.xy, line))
+            coverage = sc_silhouette_coverage(line, gl_FragCoord.xy, u_coverage_table);
+    }
+    return coverage;
 }
 
 void main()

@@ -65,9 +65,14 @@ void main()
     for (int k = 0; k < 3; ++k)
         s[k] = (clip[k].xy / clip[k].w * 0.5 + 0.5) * u_viewport;
     vec3 g = cross(tri[1].position - tri[0].position, tri[2].position - tri[0].position);
-    float c[3];
+    // A vertex at a degenerate point of the patch (a pole: S_u = 0) has a normal of rounding noise
+    // and so a random cosine; it counts as far from any contour (c = 1), or the triangles around a
+    // pole would all look like contour triangles and run the fragment stage's contour search.
+    float c[3], nmax = max(length(tri[0].normal), max(length(tri[1].normal), length(tri[2].normal)));
     for (int k = 0; k < 3; ++k)
-        c[k] = sc_silhouette_cosine(tri[k].position, sc_silhouette_orient(tri[k].normal, tri[k].position, g));
+        c[k] = length(tri[k].normal) > SC_SILHOUETTE_DEGENERATE * nmax
+                   ? sc_silhouette_cosine(tri[k].position, sc_silhouette_orient(tri[k].normal, tri[k].position, g))
+                   : 1.0;
     vec2 e1 = s[1] - s[0], e2 = s[2] - s[0];
     float det = e1.x * e2.y - e1.y * e2.x;
     vec3 lines[3];
