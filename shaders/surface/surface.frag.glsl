@@ -88,8 +88,10 @@ float silhouette_coverage()
     const bool fin = (vtx.flags & SC_SILHOUETTE_FIN) != 0u;
     bool search = vtx.edge != vec3(0.0, 0.0, 1.0) && dot(vtx.edge.xy, gl_FragCoord.xy) + vtx.edge.z < SC_SILHOUETTE_SEARCH_BAND;
     float coverage = fin ? 0.0 : 1.0;
-    // A loop of 0 or 1 trips rather than an if: llvmpipe runs an if body, masked, for the whole
-    // SIMD group, but skips a loop no lane enters (the search is ~12 patch evaluations).
+    // A GPU skips the search (~12 patch evaluations) where no fragment of a warp needs it.
+    // llvmpipe does not: it runs this body masked for every SIMD group, as a 0-trip loop or an if
+    // alike (measured: sphere top view, no fragment searching, 230 ms against 13-33 ms with the
+    // search compiled out), so there every fragment of a patch in the fins' bins pays for it.
     for (int once = 0; once < (search ? 1 : 0); ++once) {
         sc_gpu_patch P = sc_patches[vtx.patch_index];
         vec2 st = (vtx.uv - P.domain.xz) / (P.domain.yw - P.domain.xz);
