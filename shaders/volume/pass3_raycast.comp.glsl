@@ -355,6 +355,7 @@ struct sc_face_hit {
 struct face_sample { // `sample` in ray_face.c (a GLSL keyword)
     double t, g, dg;
     dvec3 uvw;
+    dvec3 dudt; // parameter velocity J^-1 d: predicts the next sample's parameters
     bool valid;
 };
 
@@ -381,7 +382,7 @@ layout(std430, binding = 12) buffer ScratchRayHits { sc_face_hit scr_ray_hits[];
 
 void take_sample(face_ctx c, double t, dvec3 guess, out face_sample s)
 {
-    s.t = t, s.valid = false, s.uvw = guess, s.g = 0.0LF, s.dg = 0.0LF;
+    s.t = t, s.valid = false, s.uvw = guess, s.g = 0.0LF, s.dg = 0.0LF, s.dudt = dvec3(0.0LF);
     sc_point_eval pe;
     if (!sc_volume_point_eval(c.geom, g_fr, t, guess, c.eps, u_point_eval_iters, 1e-9LF, pe))
         return;
@@ -389,9 +390,22 @@ void take_sample(face_ctx c, double t, dvec3 guess, out face_sample s)
     if (!sc_volume_param_velocity(pe.jac, g_fr.d, dudt))
         return;
     s.uvw = pe.uvw;
+    s.dudt = dudt;
     s.g = c.value != 0 ? 1.0LF - comp3(pe.uvw, c.dir) : comp3(pe.uvw, c.dir);
     s.dg = c.value != 0 ? -comp3(dudt, c.dir) : comp3(dudt, c.dir);
     s.valid = true;
+}
+
+// The sample at t after a: Newton from the first-order prediction a.uvw + (t - a.t) a.dudt, else
+// from a's parameters (two tries through one call site: the shader's size, see the top).
+void take_sample_after(face_ctx c, face_sample a, double t, out face_sample s)
+{
+    for (int k = a.valid ? 0 : 1; k < 2; ++k) {
+        dvec3 guess = k == 0 ? clamp(a.uvw + (t - a.t) * a.dudt, dvec3(-1.0LF), dvec3(2.0LF)) : a.uvw;
+        take_sample(c, t, guess, s);
+        if (s.valid)
+            return;
+    }
 }
 
 void fill_cells(face_ctx c, inout sc_face_hit h)
@@ -593,7 +607,7 @@ int sc_volume_ray_face(sc_face_interval iv, double pixel, bool sampling)
             if (est >= 0.0LF && est + c.pixel < max_step)
                 step = est + c.pixel;
         }
-        take_sample(c, min(a.t + step, iv.t1), a.uvw, b);
+        take_sample_after(c, a, min(a.t + step, iv.t1), b);
         ++used;
         // One call site each for valid_edge and bracketed (the shader's size, see the top).
         face_sample lo = a, hi = b;
@@ -609,7 +623,7 @@ int sc_volume_ray_face(sc_face_interval iv, double pixel, bool sampling)
             double s;
             // Fig. 4.6: the interpolant dips across zero between the samples; look there.
             if (sc_hermite_sign_extremum(a.g, a.dg, b.g, b.dg, b.t - a.t, s) && s > 0.5LF * c.pixel) {
-                take_sample(c, a.t + s, a.uvw, b);
+                take_sample_after(c, a, a.t + s, b);
                 ++used;
             }
         }

@@ -52,15 +52,14 @@ static void take_sample(const face_ctx *c, double t, const double guess[3], samp
  * poor guess a step of len / degree ahead: Newton took 6.6 iterations per sample on pole_u2p. */
 static void take_sample_after(const face_ctx *c, const sample *a, double t, sample *s)
 {
-    if (a->valid) {
+    for (int k = a->valid ? 0 : 1; k < 2; ++k) {
         double guess[3];
-        for (int k = 0; k < 3; ++k)
-            guess[k] = sc_volume_clamp(a->uvw[k] + (t - a->t) * a->dudt[k], -1.0, 2.0);
+        for (int q = 0; q < 3; ++q)
+            guess[q] = k == 0 ? sc_volume_clamp(a->uvw[q] + (t - a->t) * a->dudt[q], -1.0, 2.0) : a->uvw[q];
         take_sample(c, t, guess, s);
         if (s->valid)
             return;
     }
-    take_sample(c, t, a->uvw, s);
 }
 
 static void fill_cells(const face_ctx *c, sc_face_hit *h)
