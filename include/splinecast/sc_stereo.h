@@ -81,6 +81,11 @@ typedef struct sc_stereo_desc {
                           reference, read back for the grid); the context must be current */
     sc_stereo_transparency transparency;
     bool gpu_raycast; /* ray cast with the GLSL compute pass (same result as the C reference) */
+    /* Ray casting keeps the colours as the rendered view shaded them (view-dependent highlights
+     * then move with their surfaces). Default (false): the frame is deferred-shaded, so the
+     * opaque layer's and the fragments' shading inputs are shaded again as each eye sees them,
+     * before they are warped and ray cast. */
+    bool source_shading;
 } sc_stereo_desc;
 
 /* What a stereo render did. Times are wall-clock milliseconds on this machine (renders include
@@ -98,6 +103,7 @@ typedef struct sc_stereo_stats {
     double raycast_ms;    /* A-buffer ray casting, all warped eyes (min-max tree in preprocess_ms) */
     size_t fragments;     /* A-buffer fragments of the (last) source view after merging */
     long raycast_steps;   /* quadtree traversal steps, all rays of all warped eyes (C ray caster) */
+    double shade_ms;      /* shading the layer and fragments again in each warped eye (C) */
 } sc_stereo_stats;
 
 /* Both eyes, sRGB RGBA8, top row first. */

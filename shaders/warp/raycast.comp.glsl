@@ -129,6 +129,25 @@ float srgb_encode(float c)
     return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
 }
 
+// blend_clamped of abuffer_raycast.c: the fragments of pixel (px, py) clamped into the image with
+// w in (lo, hi] and in front of we, front to back, skipping the surface hit last
+void blend_clamped(float px, float py, float lo, float hi, float we, inout float limit)
+{
+    int x = clamp(int(floor(px)), 0, u_size.x - 1), y = clamp(int(floor(py)), 0, u_size.y - 1);
+    uint p = uint(y * u_size.x + x);
+    for (uint i = first[p]; i < first[p + 1u] && !done; ++i) {
+        warp_fragment g = frags[i];
+        if (!(g.w > we) || !(g.w > lo) || g.w > hi)
+            continue;
+        if (g.w + g.extent >= limit) {
+            limit = min(limit, g.w - g.extent);
+            continue;
+        }
+        blend_add(vec3(g.r, g.g, g.b), g.alpha);
+        limit = g.w - g.extent;
+    }
+}
+
 void raycast_stage(ivec2 px)
 {
     uint i_px = uint(px.y * u_target.x + px.x);
@@ -142,12 +161,17 @@ void raycast_stage(ivec2 px)
         float s0 = 0.0, s1 = 1.0;
         clip_axis(p0.x, dx, 0.0, float(u_size.x), s0, s1);
         clip_axis(p0.y, dy, 0.0, float(u_size.y), s0, s1);
+        // outside the image: the border pixels' fragments (clamp to edge)
+        s0 = min(max(s0, 0.0), 1.0);
+        s1 = max(min(s1, 1.0), s0);
         float len = max(abs(dx), abs(dy));
         float nudge = len > 0.0 ? (1.0 / 1024.0) / len : 1.0;
         int level = TOP;
         float s = s0, limit = 1.0 / 0.0;
         int bound = 4 * (TOP + 1) * int(len + 2.0) + 64;
         int steps = 0;
+        if (s0 > 0.0)
+            blend_clamped(p0.x + s0 * dx, p0.y + s0 * dy, p0.z + s0 * dw, u_front, we, limit);
         while (s < s1 && !done && steps++ < bound) {
             float cs = min(s + nudge, s1);
             int size = 1 << level;
@@ -193,6 +217,8 @@ void raycast_stage(ivec2 px)
                     ++level;
             }
         }
+        if (s1 < 1.0)
+            blend_clamped(p0.x + s1 * dx, p0.y + s1 * dy, we, p0.z + s1 * dw, we, limit);
     }
     vec3 c = acc + transmittance * back;
     vec4 o = vec4(srgb_encode(c.r), srgb_encode(c.g), srgb_encode(c.b), 1.0);

@@ -69,6 +69,30 @@ float sc_minmax_tree_front(const sc_minmax_tree *t)
     return front;
 }
 
+/* Blends the fragments of pixel (px, py) (clamped into the image) whose w lies in (lo, hi] and in
+ * front of we, front to back, skipping the surface hit last (*limit, as in the traversal). */
+static void blend_clamped(const sc_warp_fragments *f, float px, float py, float lo, float hi, float we,
+                          float *limit, sc_warp_blend *b, sc_raycast_stats *stats)
+{
+    int x = (int)floorf(px), y = (int)floorf(py);
+    x = x < 0 ? 0 : x >= f->width ? f->width - 1 : x;
+    y = y < 0 ? 0 : y >= f->height ? f->height - 1 : y;
+    const size_t p = (size_t)y * (size_t)f->width + (size_t)x;
+    for (uint32_t i = f->first[p]; i < f->first[p + 1] && !b->done; ++i) {
+        const sc_warp_fragment *g = &f->frags[i];
+        if (!(g->w > we) || !(g->w > lo) || g->w > hi)
+            continue;
+        if (g->w + g->extent >= *limit) {
+            *limit = fminf(*limit, g->w - g->extent);
+            continue;
+        }
+        sc_warp_blend_add(b, g->rgb, g->alpha, f->rule);
+        *limit = g->w - g->extent;
+        if (stats)
+            stats->blends++;
+    }
+}
+
 void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *t, const float inv[16],
                               float front, int x, int y, float w_end, const float back[3], uint8_t out[3],
                               sc_raycast_stats *stats)
@@ -85,6 +109,10 @@ void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *
         float s0 = 0.0f, s1 = 1.0f;
         clip_axis(p0[0], dx, 0.0f, (float)t->width, &s0, &s1);
         clip_axis(p0[1], dy, 0.0f, (float)t->height, &s0, &s1);
+        /* Outside the image the source is extended by its border pixels (clamp to edge, as the
+         * hole filling extrapolates the strip a warp uncovers there): the parts of the ray before
+         * s0 and after s1 meet the border pixel's fragments where they leave or enter it. */
+        s0 = fminf(fmaxf(s0, 0.0f), 1.0f), s1 = fmaxf(fminf(s1, 1.0f), s0);
         const float len = fmaxf(fabsf(dx), fabsf(dy));
         /* a nudge past a node boundary: 1/1024 pixel */
         const float nudge = len > 0.0f ? (1.0f / 1024.0f) / len : 1.0f;
@@ -94,6 +122,8 @@ void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *
         long steps = 0;
         if (s0 < s1 && stats)
             stats->rays++;
+        if (s0 > 0.0f)
+            blend_clamped(f, p0[0] + s0 * dx, p0[1] + s0 * dy, p0[2] + s0 * dw, front, we, &limit, &b, stats);
         while (s < s1 && !b.done && steps++ < bound) {
             const float cs = fminf(s + nudge, s1);
             const int size = 1 << level;
@@ -144,6 +174,8 @@ void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *
                     ++level;
             }
         }
+        if (s1 < 1.0f)
+            blend_clamped(f, p0[0] + s1 * dx, p0[1] + s1 * dy, we, p0[2] + s1 * dw, we, &limit, &b, stats);
         if (stats)
             stats->steps += steps;
     }

@@ -31,12 +31,35 @@ static void set_layout_uniforms(const sc_raycast_gpu *g)
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_RANGE, g->range.id);
 }
 
+/* The fragments as the shader reads them; NULL when out of memory. */
+static gpu_fragment *pack(const sc_warp_fragments *f)
+{
+    gpu_fragment *packed = malloc((f->count ? f->count : 1) * sizeof *packed);
+    for (size_t i = 0; packed && i < f->count; ++i) {
+        const sc_warp_fragment *a = &f->frags[i];
+        packed[i] = (gpu_fragment){a->w, a->extent, {a->rgb[0], a->rgb[1], a->rgb[2]}, a->alpha};
+    }
+    return packed;
+}
+
+sc_status sc_raycast_gpu_upload_colours(sc_raycast_gpu *g, sc_error *err)
+{
+    if (!g->frags->count)
+        return SC_OK;
+    gpu_fragment *packed = pack(g->frags);
+    sc_status st = packed
+                       ? sc_gpu_buffer_upload(&g->frags_buf, 0, sizeof *packed * g->frags->count, packed, err)
+                       : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for the GPU ray caster");
+    free(packed);
+    return st;
+}
+
 sc_status sc_raycast_gpu_create(sc_raycast_gpu *g, const sc_warp_fragments *f, sc_error *err)
 {
     memset(g, 0, sizeof *g);
     g->frags = f;
     const size_t pixels = (size_t)f->width * (size_t)f->height, n = f->count ? f->count : 1;
-    gpu_fragment *packed = malloc(n * sizeof *packed);
+    gpu_fragment *packed = pack(f);
     /* the layout only: sizes and offsets, a zero tree to be overwritten by the read-back */
     sc_warp_fragments empty = {
         .width = f->width, .height = f->height, .first = calloc(pixels + 1, sizeof(uint32_t))};
@@ -44,10 +67,6 @@ sc_status sc_raycast_gpu_create(sc_raycast_gpu *g, const sc_warp_fragments *f, s
                        ? SC_OK
                        : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for the GPU ray caster");
     free(empty.first);
-    for (size_t i = 0; st == SC_OK && i < f->count; ++i) {
-        const sc_warp_fragment *a = &f->frags[i];
-        packed[i] = (gpu_fragment){a->w, a->extent, {a->rgb[0], a->rgb[1], a->rgb[2]}, a->alpha};
-    }
     if (st == SC_OK)
         st = sc_shader_program_create(&(sc_program_desc){.compute = "warp/raycast.comp.glsl"}, &g->program,
                                       err);

@@ -19,6 +19,8 @@ typedef struct sc_raycast_gpu {
 /* Uploads f (kept by pointer until destroy) and builds its min-max quadtree on the GPU. */
 sc_status sc_raycast_gpu_create(sc_raycast_gpu *g, const sc_warp_fragments *f, sc_error *err);
 void sc_raycast_gpu_destroy(sc_raycast_gpu *g);
+/* Uploads the fragments' rgb again (after sc_warp_fragments_view changed them). */
+sc_status sc_raycast_gpu_upload_colours(sc_raycast_gpu *g, sc_error *err);
 /* Copies the GPU tree into g->layout.range (for the tests). */
 sc_status sc_raycast_gpu_read_tree(sc_raycast_gpu *g, sc_error *err);
 /* sc_abuffer_raycast of dst on the GPU: uploads dst, ray casts, reads dst->rgba back. */

@@ -50,15 +50,8 @@ static void mul(const double a[16], const double b[16], double out[16])
     memcpy(out, t, sizeof t);
 }
 
-void sc_stereo_warp_matrix(const sc_stereo_view *from, const sc_stereo_view *to, double M[16])
+void sc_stereo_eye_transform(const sc_stereo_view *from, const sc_stereo_view *to, double E[16])
 {
-    const double fs = sc_stereo_focal_px(&from->camera), ft = sc_stereo_focal_px(&to->camera);
-    const double cxs = 0.5 * from->camera.width + from->shift, cys = 0.5 * from->camera.height;
-    const double cxt = 0.5 * to->camera.width + to->shift, cyt = 0.5 * to->camera.height;
-    /* (px, py, 1, w) -> w (X, Y, Z, 1) in the source eye space (x right, y up, looking down -z) */
-    const double unproject[16] = {1 / fs, 0, -cxs / fs, 0, 0, -1 / fs, cys / fs, 0, 0, 0, -1, 0, 0, 0, 0, 1};
-    /* target eye space -> (px' z', py' z', z', 1) times the same w */
-    const double project[16] = {ft, 0, -cxt, 0, 0, -ft, -cyt, 0, 0, 0, -1, 0, 0, 0, 0, 1};
     double vs[16], vt[16], inv[16] = {0};
     sc_camera_view_matrix(&from->camera, vs);
     sc_camera_view_matrix(&to->camera, vt);
@@ -68,7 +61,27 @@ void sc_stereo_warp_matrix(const sc_stereo_view *from, const sc_stereo_view *to,
         inv[4 * i + 3] = -(vs[i] * vs[3] + vs[4 + i] * vs[7] + vs[8 + i] * vs[11]);
     }
     inv[15] = 1;
-    mul(vt, inv, M);
+    mul(vt, inv, E);
+}
+
+sc_vec3 sc_stereo_eye_point(const sc_stereo_view *v, double px, double py, double depth)
+{
+    const double f = sc_stereo_focal_px(&v->camera);
+    const double cx = 0.5 * v->camera.width + v->shift, cy = 0.5 * v->camera.height;
+    return (sc_vec3){(px - cx) / f * depth, (cy - py) / f * depth, -depth};
+}
+
+void sc_stereo_warp_matrix(const sc_stereo_view *from, const sc_stereo_view *to, double M[16])
+{
+    const double fs = sc_stereo_focal_px(&from->camera), ft = sc_stereo_focal_px(&to->camera);
+    const double cxs = 0.5 * from->camera.width + from->shift, cys = 0.5 * from->camera.height;
+    const double cxt = 0.5 * to->camera.width + to->shift, cyt = 0.5 * to->camera.height;
+    /* (px, py, 1, w) -> w (X, Y, Z, 1) in the source eye space (x right, y up, looking down -z):
+     * sc_stereo_eye_point times w */
+    const double unproject[16] = {1 / fs, 0, -cxs / fs, 0, 0, -1 / fs, cys / fs, 0, 0, 0, -1, 0, 0, 0, 0, 1};
+    /* target eye space -> (px' z', py' z', z', 1) times the same w */
+    const double project[16] = {ft, 0, -cxt, 0, 0, -ft, -cyt, 0, 0, 0, -1, 0, 0, 0, 0, 1};
+    sc_stereo_eye_transform(from, to, M);
     mul(M, unproject, M);
     mul(project, M, M);
 }

@@ -25,6 +25,11 @@ void sc_stereo_eye_view(const sc_camera *centre, double offset, double convergen
 /* The symmetric camera to render an eye with (wider by 2 |sigma|) and the column of it where the
  * eye's image starts. */
 void sc_stereo_wide_camera(const sc_stereo_view *eye, sc_camera *wide, int *crop_x);
+/* E (row-major, rigid) taking a point of `from`'s eye space to `to`'s. */
+void sc_stereo_eye_transform(const sc_stereo_view *from, const sc_stereo_view *to, double E[16]);
+/* The eye-space point of view v seen at pixel position (px, py) (pixel centres at + 0.5) at eye
+ * depth `depth`. */
+sc_vec3 sc_stereo_eye_point(const sc_stereo_view *v, double px, double py, double depth);
 /* M (row-major) with o = M (px, py, 1, w) of `from`: px' = o0 / o2, py' = o1 / o2, w' = o3 / o2 in `to`. */
 void sc_stereo_warp_matrix(const sc_stereo_view *from, const sc_stereo_view *to, double M[16]);
 /* Disparity pixels per unit of w of the warp M at the image centre (cx, cy) (the k of the

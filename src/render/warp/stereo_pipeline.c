@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "render/warp/raycast_gpu.h"
 #include "render/warp/stereo_camera.h"
+#include "render/warp/warp_fragments_view.h"
 #include "render/warp/warp_view.h"
 
 #include <math.h>
@@ -58,8 +59,8 @@ static sc_status render_view(sc_stereo_render_fn render, void *user, const sc_st
 /* Warps the rendered source (rgba, depth, its A-buffer frags) of view `from` to the eyes in `to`
  * (n of them). rgba and depth are the caller's scratch: they become the layer the grid warps. */
 static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *from, uint8_t *rgba,
-                            float *depth, const sc_warp_fragments *frags, const sc_stereo_view *to,
-                            uint8_t **out, int n, sc_stereo_stats *stats, sc_error *err)
+                            float *depth, sc_warp_fragments *frags, const sc_stereo_view *to, uint8_t **out,
+                            int n, sc_stereo_stats *stats, sc_error *err)
 {
     const bool raycast = desc->transparency == SC_STEREO_TRANSPARENCY_RAYCAST;
     double t0 = sc_clock_now();
@@ -109,12 +110,26 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
     stats->preprocess_ms += 1e3 * (sc_clock_now() - t0) + layer_ms;
     stats->quadtree_ms += prep.quadtree_ms;
     stats->cells = prep.grid.count;
+    /* ray casting shades the layer and the fragments again in each eye (warp_fragments_view.h) */
+    const bool reshade = raycast && !desc->source_shading && frags->surface;
     sc_warp_target t = {w, h, NULL, malloc(sizeof(float) * (size_t)w * (size_t)h)};
-    st = t.w ? SC_OK : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for the warp target");
+    uint8_t *layer = reshade ? malloc(4 * (size_t)w * (size_t)h) : NULL;
+    st = t.w && (layer || !reshade)
+             ? SC_OK
+             : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for the warp target");
     for (int i = 0; st == SC_OK && i < n; ++i) {
         t.rgba = out[i];
         t0 = sc_clock_now();
-        const sc_warp_source src = {w, h, prep.rgba, prep.w, &prep.tree};
+        if (reshade) {
+            sc_warp_fragments_view(frags, from, &to[i], NULL, prep.rgba, layer);
+            if (desc->gpu_raycast)
+                st = sc_raycast_gpu_upload_colours(&rgpu, err);
+            stats->shade_ms += 1e3 * (sc_clock_now() - t0);
+            t0 = sc_clock_now();
+            if (st != SC_OK)
+                break;
+        }
+        const sc_warp_source src = {w, h, reshade ? layer : prep.rgba, prep.w, &prep.tree};
         const size_t tris = sc_warp_grid_render(&src, &prep.grid, M[i], &setup.options, &t);
         const double t1 = sc_clock_now();
         const long holes = sc_hole_fill_run(&t, setup.fill, dir[i]);
@@ -132,10 +147,12 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
             sc_abuffer_raycast(frags, &tree, inv, &t, &rs);
             stats->raycast_steps += rs.steps;
         }
+        if (st == SC_OK && raycast)
+            sc_hole_fill_outside(&t, dir[i]);
         stats->raycast_ms += raycast ? 1e3 * (sc_clock_now() - t2) : 0;
         stats->holes += holes > 0 ? holes : 0, stats->triangles += tris;
     }
-    free(t.w);
+    free(t.w), free(layer);
     sc_warp_prepared_free(&prep);
     sc_minmax_tree_free(&tree);
     sc_raycast_gpu_destroy(&rgpu);

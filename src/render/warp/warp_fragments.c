@@ -56,16 +56,23 @@ static void shade_at(const sc_frame *frame, int x, int y, double d, sc_vec3 n, s
     rgb[0] = (float)c.x, rgb[1] = (float)c.y, rgb[2] = (float)c.z;
 }
 
-static void shade_record(const sc_frame *frame, const sc_abuffer_record *r, int x, int y, float rgb[3])
+/* The record's shading inputs, shaded in the frame's view. */
+static sc_warp_surface shade_record(const sc_frame *frame, const sc_abuffer_record *r, int x, int y)
 {
-    const sc_vec3 albedo =
-        sc_v3(unorm8(r->albedo_alpha, 0), unorm8(r->albedo_alpha, 1), unorm8(r->albedo_alpha, 2));
-    shade_at(frame, x, y, r->depth, oct_decode(r->normal), albedo, unorm8(r->material, 0),
-             unorm8(r->material, 1), rgb);
+    const sc_vec3 n = oct_decode(r->normal);
+    sc_warp_surface s = {r->depth,
+                         {(float)n.x, (float)n.y, (float)n.z},
+                         unorm8(r->material, 0),
+                         unorm8(r->material, 1),
+                         {unorm8(r->albedo_alpha, 0), unorm8(r->albedo_alpha, 1), unorm8(r->albedo_alpha, 2)},
+                         {0, 0, 0}};
+    shade_at(frame, x, y, s.depth, n, sc_v3(s.albedo[0], s.albedo[1], s.albedo[2]), s.roughness, s.metalness,
+             s.src_shade);
+    return s;
 }
 
-/* f->opaque of the pixels with fragments: the G-buffer surface shaded as the compositor does, or
- * the background. */
+/* f->surface of every pixel (when lit) and f->opaque of the pixels with fragments: the G-buffer
+ * surface shaded as the compositor does, or the background. */
 static sc_status shade_opaque(const sc_frame *frame, sc_warp_fragments *f, sc_error *err)
 {
     const sc_gbuffer *gb = sc_frame_gbuffer(frame);
@@ -91,17 +98,28 @@ static sc_status shade_opaque(const sc_frame *frame, sc_warp_fragments *f, sc_er
         for (int x = 0; x < f->width; ++x) {
             const size_t p = (size_t)y * (size_t)f->width + (size_t)x,
                          q = (size_t)(f->height - 1 - y) * (size_t)f->width + (size_t)x;
-            float *o = f->opaque + 3 * p;
-            if (f->first[p] == f->first[p + 1])
-                continue;
+            const bool covered = f->first[p] < f->first[p + 1];
             if (ids[2 * q] < 0) {
-                memcpy(o, bg, 3 * sizeof(float));
+                if (covered)
+                    memcpy(f->opaque + 3 * p, bg, 3 * sizeof(float));
                 continue;
             }
+            if (!covered && !f->surface)
+                continue;
             const float *nn = normal + 3 * q;
             const uint8_t *a = albedo + 4 * q, *m = material + 2 * q;
-            shade_at(frame, x, y, depth[q], sc_v3(nn[0], nn[1], nn[2]),
-                     sc_v3(a[0] / 255.0, a[1] / 255.0, a[2] / 255.0), m[0] / 255.0, m[1] / 255.0, o);
+            sc_warp_surface s = {depth[q],
+                                 {nn[0], nn[1], nn[2]},
+                                 m[0] / 255.0f,
+                                 m[1] / 255.0f,
+                                 {a[0] / 255.0f, a[1] / 255.0f, a[2] / 255.0f},
+                                 {0, 0, 0}};
+            shade_at(frame, x, y, s.depth, sc_v3(nn[0], nn[1], nn[2]),
+                     sc_v3(s.albedo[0], s.albedo[1], s.albedo[2]), s.roughness, s.metalness, s.src_shade);
+            if (covered)
+                memcpy(f->opaque + 3 * p, s.src_shade, sizeof s.src_shade);
+            if (f->surface)
+                f->surface[p] = s;
         }
     free(depth), free(normal), free(albedo), free(material), free(ids);
     return st;
@@ -121,8 +139,8 @@ static void add_pixel(const sc_frame *frame, sc_abuffer_record *recs, size_t n, 
         const sc_abuffer_record *r = &recs[i];
         if (!(r->depth > 0))
             continue;
-        float rgb[3];
-        shade_record(frame, r, x, y, rgb);
+        const sc_warp_surface in = shade_record(frame, r, x, y);
+        const float *rgb = in.src_shade;
         const float a = unorm8(r->albedo_alpha, 3);
         if (g && g->object_id == r->object_id && g->face_id == r->face_id &&
             r->depth - group_depth <= SC_ABUFFER_SAME_SURFACE * r->depth) {
@@ -134,9 +152,10 @@ static void add_pixel(const sc_frame *frame, sc_abuffer_record *recs, size_t n, 
         } else {
             g = &out->frags[out->count++];
             *g = (sc_warp_fragment){
-                .w = 1.0f / r->depth, .alpha = a, .object_id = r->object_id, .face_id = r->face_id};
-            memcpy(g->rgb, rgb, sizeof rgb);
+                .w = 1.0f / r->depth, .alpha = a, .object_id = r->object_id, .face_id = r->face_id, .in = in};
+            memcpy(g->rgb, rgb, sizeof g->rgb);
         }
+        memcpy(g->src_rgb, g->rgb, sizeof g->rgb);
         group_depth = r->depth;
     }
 }
@@ -153,12 +172,26 @@ sc_status sc_warp_fragments_read(const sc_frame *frame, sc_warp_fragments *out, 
     out->opaque = sc_calloc(3 * pixels, sizeof(float));
     if (!out->first || !out->opaque)
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for the warp's A-buffer");
-    if (!sc_frame_abuffer_used(frame))
-        return SC_OK;
+    const sc_light_rig *rig = sc_frame_lights(frame);
+    if (sc_frame_shading(frame) != SC_SHADING_UNLIT) {
+        out->surface = sc_calloc(pixels, sizeof *out->surface);
+        out->lights = sc_calloc(rig->count ? (size_t)rig->count : 1, sizeof *out->lights);
+        if (!out->surface || !out->lights)
+            return sc_warp_fragments_free(out),
+                   sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for the warp's G-buffer");
+        memcpy(out->lights, rig->lights, sizeof *out->lights * (size_t)rig->count);
+        out->rig = (sc_light_rig){out->lights, rig->count, rig->ambient};
+    }
+    sc_status st = SC_OK;
+    if (!sc_frame_abuffer_used(frame)) {
+        if (out->surface && (st = shade_opaque(frame, out, err)) != SC_OK)
+            sc_warp_fragments_free(out);
+        return st;
+    }
     uint32_t *heads = NULL;
     sc_abuffer_record *nodes = NULL, *recs = NULL;
     size_t count = 0, cap = 0;
-    sc_status st = sc_abuffer_read_lists(ab, &heads, &nodes, &count, err);
+    st = sc_abuffer_read_lists(ab, &heads, &nodes, &count, err);
     if (st == SC_OK && !(out->frags = sc_calloc(count ? count : 1, sizeof *out->frags)))
         st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory for %zu warp fragments", count);
     for (int y = 0; st == SC_OK && y < H; ++y)
@@ -227,10 +260,14 @@ int sc_warp_fragments_crop(sc_warp_fragments *f, int x0, int width)
     uint32_t *first = sc_calloc((size_t)width * (size_t)f->height + 1, sizeof(uint32_t));
     if (!first)
         return -1;
-    for (int y = 0; y < f->height; ++y) /* row y moves to an earlier or the same place */
+    for (int y = 0; y < f->height; ++y) { /* row y moves to an earlier or the same place */
         memmove(f->opaque + 3 * (size_t)y * (size_t)width,
                 f->opaque + 3 * ((size_t)y * (size_t)f->width + (size_t)x0),
                 3 * sizeof(float) * (size_t)width);
+        if (f->surface)
+            memmove(f->surface + (size_t)y * (size_t)width, f->surface + (size_t)y * (size_t)f->width + x0,
+                    sizeof *f->surface * (size_t)width);
+    }
     size_t n = 0;
     for (int y = 0; y < f->height; ++y)
         for (int x = 0; x < width; ++x) {
@@ -247,7 +284,8 @@ int sc_warp_fragments_crop(sc_warp_fragments *f, int x0, int width)
 void sc_warp_fragments_free(sc_warp_fragments *f)
 {
     if (f)
-        free(f->first), free(f->frags), free(f->opaque), memset(f, 0, sizeof *f);
+        free(f->first), free(f->frags), free(f->opaque), free(f->surface), free(f->lights),
+            memset(f, 0, sizeof *f);
 }
 
 void sc_warp_blend_add(sc_warp_blend *b, const float rgb[3], float alpha, sc_abuffer_blend_rule rule)

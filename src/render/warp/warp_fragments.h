@@ -11,16 +11,32 @@
 
 #include "render/abuffer_reference.h"
 #include "render/frame.h"
+#include "render/shading.h"
 
 #include <stdbool.h>
 #include <stdint.h>
 
+/* A surface point's shading inputs (the G-buffer's or an A-buffer record's) and its colour in
+ * the source view; depth 0 = background. A target view adds the difference of its own shading to
+ * the colour the source had there (sc_warp_fragments_view), so that what the compositor did
+ * besides shading (FXAA, merged partial coverage) stays. */
+typedef struct sc_warp_surface {
+    float depth; /* eye depth */
+    float normal[3];
+    float roughness, metalness;
+    float albedo[3];
+    float src_shade[3]; /* linear, shaded in the source view */
+} sc_warp_surface;
+
 typedef struct sc_warp_fragment {
     float w;      /* 1 / eye depth */
     float extent; /* the box is [w - extent, w + extent] */
-    float rgb[3]; /* linear, as shaded in the source view */
+    float rgb[3]; /* linear, as seen from the view warped to (sc_warp_fragments_view); as read:
+                     the source view's */
     float alpha;
     int object_id, face_id;
+    float src_rgb[3];   /* rgb in the source view (partial fragments of one surface merged) */
+    sc_warp_surface in; /* of the surface's nearest record */
 } sc_warp_fragment;
 
 typedef struct sc_warp_fragments {
@@ -30,6 +46,9 @@ typedef struct sc_warp_fragments {
     float *opaque;           /* 3 per pixel: the opaque layer (linear), where a pixel has fragments */
     size_t count;
     sc_abuffer_blend_rule rule; /* the compositor's termination rule */
+    sc_warp_surface *surface;   /* per pixel; NULL when the frame was unlit (nothing to shade again) */
+    sc_light *lights;           /* the source frame's lights (eye space), owned */
+    sc_light_rig rig;           /* of lights */
 } sc_warp_fragments;
 
 /* Front-to-back blending state of one pixel (eq. 5.1) under the compositor's termination rule. */
