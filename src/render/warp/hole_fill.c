@@ -32,30 +32,25 @@ static int border_distance(const sc_warp_target *t, int x, int y, double sx, dou
     return 0;
 }
 
-/* Stretch inpainting: the first pixel with w >= min_w from (x, y) along (sx, sy); where the image
- * border comes first (a hole at the border the background left), the other way, and the pixel is
- * marked SC_WARP_OUTSIDE. */
-static void stretch(sc_warp_target *t, const uint8_t *rgba, const float *w, float min_w, int x, int y,
-                    double sx, double sy)
+/* Stretch inpainting: the first non-hole pixel from (x, y) along (sx, sy); where the image border
+ * comes first (a hole at the border the background left), the other way. */
+static void stretch(sc_warp_target *t, const uint8_t *rgba, const float *w, int x, int y, double sx,
+                    double sy)
 {
     const int limit = t->width + t->height;
-    const size_t o = (size_t)y * (size_t)t->width + (size_t)x;
     for (int side = 1; side >= -1; side -= 2)
         for (int s = 1; s <= limit; ++s) {
             const int qx = (int)floor(x + 0.5 + side * s * sx), qy = (int)floor(y + 0.5 + side * s * sy);
-            if (qx < 0 || qy < 0 || qx >= t->width || qy >= t->height) {
-                t->w[o] = SC_WARP_OUTSIDE;
+            if (qx < 0 || qy < 0 || qx >= t->width || qy >= t->height)
                 break;
-            }
             const size_t q = (size_t)qy * (size_t)t->width + (size_t)qx;
-            if (w[q] >= min_w) {
-                memcpy(t->rgba + 4 * o, rgba + 4 * q, 4);
-                t->rgba[4 * o + 3] = 255;
+            if (w[q] >= 0) {
+                memcpy(t->rgba + 4 * ((size_t)y * (size_t)t->width + (size_t)x), rgba + 4 * q, 4);
                 return;
             }
         }
     /* a whole line of holes: leave the pixel black but opaque */
-    t->rgba[4 * o + 3] = 255;
+    t->rgba[4 * ((size_t)y * (size_t)t->width + (size_t)x) + 3] = 255;
 }
 
 /* Level l + 1 of the depth-aware pyramid from level l. */
@@ -162,8 +157,7 @@ static long pyramid_fill(sc_warp_target *t, double sx, double sy)
                  * beyond the border to average, so the row is extrapolated (the nearest pixel the
                  * other way, as stretch inpainting does); the pyramid's coarse levels blurred it
                  * (bench warp, gallery: 31.3 dB against 32.5). */
-                stretch(t, t->rgba, t->w, 0.0f, x, y, -sx, -sy);
-                t->w[(size_t)y * (size_t)t->width + (size_t)x] = SC_WARP_OUTSIDE;
+                stretch(t, t->rgba, t->w, x, y, -sx, -sy);
                 continue;
             }
             if (d == 1) { /* level 0: the border pixel itself, no blur for a hole one pixel deep */
@@ -209,16 +203,7 @@ long sc_hole_fill_run(sc_warp_target *t, sc_hole_fill method, const double dir[2
     for (int y = 0; y < t->height; ++y)
         for (int x = 0; x < t->width; ++x)
             if (w[(size_t)y * (size_t)t->width + (size_t)x] < 0)
-                stretch(t, rgba, w, 0.0f, x, y, sx, sy);
+                stretch(t, rgba, w, x, y, sx, sy);
     free(rgba), free(w);
     return holes;
-}
-
-void sc_hole_fill_outside(sc_warp_target *t, const double dir[2])
-{
-    const size_t np = (size_t)t->width * (size_t)t->height;
-    for (size_t i = 0; i < np; ++i)
-        if (t->w[i] == SC_WARP_OUTSIDE)
-            stretch(t, t->rgba, t->w, -1.0f, (int)(i % (size_t)t->width), (int)(i / (size_t)t->width), dir[0],
-                    dir[1]);
 }

@@ -14,9 +14,6 @@
 
 #include "render/warp/warp_grid.h"
 
-/* w of a filled hole pixel outside the source image (the strip at the border); < 0 like a hole. */
-#define SC_WARP_OUTSIDE (-2.0f)
-
 typedef enum sc_hole_fill {
     SC_HOLE_FILL_PYRAMID = 0, /* ours */
     SC_HOLE_FILL_STRETCH,     /* stretch inpainting */
@@ -27,12 +24,5 @@ typedef enum sc_hole_fill {
  * move (sc_stereo_disparity_scale): the background border lies the other way. Returns the number
  * of hole pixels found, or -1 when out of memory. */
 long sc_hole_fill_run(sc_warp_target *t, sc_hole_fill method, const double dir[2]);
-/* The strip a warp uncovers at the image border has no source pixels at all: the fill marks it
- * w = SC_WARP_OUTSIDE (after the background-side search left the image) and extrapolates the warped
- * layer into it. A layer the ray casting then completed (the fragments in front) is extrapolated
- * into the strip again with this: each marked pixel takes the nearest pixel of the final image in
- * the direction dir (the way the strip was filled), since no ray into the strip meets the source's
- * fragments. */
-void sc_hole_fill_outside(sc_warp_target *t, const double dir[2]);
 
 #endif

@@ -147,8 +147,6 @@ static sc_status warp_views(const sc_stereo_desc *desc, const sc_stereo_view *fr
             sc_abuffer_raycast(frags, &tree, inv, &t, &rs);
             stats->raycast_steps += rs.steps;
         }
-        if (st == SC_OK && raycast)
-            sc_hole_fill_outside(&t, dir[i]);
         stats->raycast_ms += raycast ? 1e3 * (sc_clock_now() - t2) : 0;
         stats->holes += holes > 0 ? holes : 0, stats->triangles += tris;
     }
