@@ -110,6 +110,46 @@ static void test_plane_exact(void **state)
     sc_test_gpu_assert_clean(gpu);
 }
 
+/* A semi-transparent plane wider than the view: each eye sees it at its image border where the
+ * centre view has no pixels. The ray caster extends the source by its border pixels (clamp to
+ * edge), so every pixel equals the rendered eye; rays clipped at the image border instead would
+ * show the background in the strip of |disparity| columns. */
+static void test_border_clamp(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    enum { W = 160, H = 96 };
+    sc_error err = {0};
+    sc_stress_scene scene;
+    sc_test_ok(sc_stress_planes(&scene, 1, 0.5f, true, W, H, &err), &err);
+    sc_stereo_stress_renderer r = {
+        gpu, &scene, {.shading = SC_SHADING_UNLIT, .no_fxaa = true, .background = {0.1f, 0.3f, 0.2f}}};
+    sc_camera cam = scene.camera;
+    cam.target = (sc_vec3){0, 0, -5};
+    sc_stereo_pair truth = {0}, pair = {0};
+    sc_stereo_desc d = {.eye_separation = 0.2, .warp = SC_STEREO_WARP_NONE};
+    sc_test_ok(sc_stereo_run(&cam, &d, sc_stereo_render_stress, &r, &truth, &err), &err);
+    d.warp = SC_STEREO_WARP_CYCLOPS;
+    sc_test_ok(sc_stereo_run(&cam, &d, sc_stereo_render_stress, &r, &pair, &err), &err);
+    long bad = 0;
+    for (int e = 0; e < 2; ++e) {
+        const uint8_t *t = e ? truth.right : truth.left, *o = e ? pair.right : pair.left;
+        for (int i = 0; i < W * H; ++i)
+            for (int c = 0; c < 3; ++c)
+                if (abs(t[4 * i + c] - o[4 * i + c]) > 1) {
+                    ++bad;
+                    break;
+                }
+    }
+    print_message("view-filling plane: %ld pixels differ from the rendered eyes (eye shifts %d, %d px)\n",
+                  bad, pair.stats.shift_px[0], pair.stats.shift_px[1]);
+    assert_true(abs(pair.stats.shift_px[0]) >= 2);
+    assert_int_equal(bad, 0);
+    sc_stereo_pair_free(&pair);
+    sc_stereo_pair_free(&truth);
+    sc_stress_scene_free(&scene);
+    sc_test_gpu_assert_clean(gpu);
+}
+
 static double ssim_pair(const sc_stereo_pair *a, const sc_stereo_pair *b)
 {
     const size_t n = (size_t)a->width * (size_t)a->height;
@@ -154,6 +194,6 @@ static void test_gallery(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(test_minmax_tree), cmocka_unit_test(test_plane_exact),
-                                       cmocka_unit_test(test_gallery)};
+                                       cmocka_unit_test(test_border_clamp), cmocka_unit_test(test_gallery)};
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
 }
