@@ -35,6 +35,7 @@ static void test_bench_warp_runs(void **state)
                                         "depth-aware pyramid",
                                         "opaque-only warp (Fig. 6.7c)",
                                         "warp with transparent depth (6.7d)",
+                                        "A-buffer ray casting, source-view colours",
                                         "A-buffer ray casting (6.7e)"};
     for (int s = 0; s < 3; ++s) {
         char key[128];
@@ -49,13 +50,13 @@ static void test_bench_warp_runs(void **state)
                 fail_msg("bad row '%s'", key);
             assert_true(tris > 0 && psnr > 10 && psnr < 100 && ssim > 0 && ssim <= 1);
         }
-        for (int f = 0; f < 6; ++f) {
+        for (int f = 0; f < 7; ++f) {
             snprintf(key, sizeof key, "| %s | %s |", scenes[s], fills[f]);
             if (!strstr(text, key))
                 fail_msg("no row '%s' in:\n%s", key, text);
         }
     }
-    assert_non_null(strstr(text, "warp / render"));
+    assert_non_null(strstr(text, "(warp + layer) / render"));
     free(text);
 }
 

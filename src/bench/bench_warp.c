@@ -26,7 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { N_GRIDS = 4, N_FILLS = 3, N_TRANSPARENCY = 3, MAX_PARTS = 8 };
+enum { N_GRIDS = 4, N_FILLS = 3, N_TRANSPARENCY = 4, MAX_PARTS = 8 };
 
 /* The corpus parts of the CAD scene (those present are used) and the bundled fallback. */
 static const char *const k_corpus_parts[] = {"BIGES.igs",
@@ -186,7 +186,7 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, void *user, dou
                                                     "irregular grid"};
     static const sc_stereo_grid grids[N_GRIDS] = {SC_STEREO_GRID_DIDYK, SC_STEREO_GRID_CROSS,
                                                   SC_STEREO_GRID_PARTIAL_CROSS, SC_STEREO_GRID_IRREGULAR};
-    double warp_eye = 0, didyk_tris = 0;
+    double warp_eye = 0, layer_eye = 0, didyk_tris = 0;
     for (int g = 0; st == SC_OK && g < N_GRIDS; ++g) {
         sc_stereo_desc d = base;
         d.warp = SC_STEREO_WARP_CYCLOPS, d.grid = grids[g];
@@ -212,7 +212,8 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, void *user, dou
         sc_bench_emit(out, log, "%s, %s: %.0f triangles per eye, PSNR %.2f dB, SSIM %.4f\n", s->name,
                       grid_names[g], tris, p, q);
         if (g == N_GRIDS - 1)
-            warp_eye = (c.preprocess_ms + c.warp_ms + c.fill_ms) / 2;
+            warp_eye = (c.preprocess_ms + c.warp_ms + c.fill_ms) / 2,
+            layer_eye = (c.shade_ms + c.raycast_ms) / 2;
         sc_stereo_pair_free(&pair);
     }
     static const char *const fill_names[N_FILLS] = {"rubber sheets", "stretch inpainting",
@@ -232,13 +233,14 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, void *user, dou
         sc_stereo_pair_free(&pair);
     }
     static const char *const transparency_names[N_TRANSPARENCY] = {
-        "opaque-only warp (Fig. 6.7c)", "warp with transparent depth (6.7d)", "A-buffer ray casting (6.7e)"};
+        "opaque-only warp (Fig. 6.7c)", "warp with transparent depth (6.7d)",
+        "A-buffer ray casting, source-view colours", "A-buffer ray casting (6.7e)"};
     static const sc_stereo_transparency transparencies[N_TRANSPARENCY] = {
         SC_STEREO_TRANSPARENCY_OPAQUE_DEPTH, SC_STEREO_TRANSPARENCY_NEAREST_DEPTH,
-        SC_STEREO_TRANSPARENCY_RAYCAST};
+        SC_STEREO_TRANSPARENCY_RAYCAST, SC_STEREO_TRANSPARENCY_RAYCAST};
     for (int m = 0; st == SC_OK && m < N_TRANSPARENCY; ++m) {
         sc_stereo_desc d = base;
-        d.warp = SC_STEREO_WARP_CYCLOPS, d.transparency = transparencies[m];
+        d.warp = SC_STEREO_WARP_CYCLOPS, d.transparency = transparencies[m], d.source_shading = m == 2;
         st = sc_stereo_run(&s->camera, &d, fn, user, &pair, err);
         if (st != SC_OK)
             break;
@@ -253,15 +255,15 @@ static sc_status measure(bench_scene *s, sc_stereo_render_fn fn, void *user, dou
                 break;
             glsl_ms = pair.stats.raycast_ms / 2;
         }
-        fprintf(t[3], "| %s | %s | %zu | %.2f | %.4f | %.1f | %.1f | %.1f |\n", s->name,
-                transparency_names[m], c.fragments, p, q, c.raycast_ms / 2, glsl_ms,
+        fprintf(t[3], "| %s | %s | %zu | %.2f | %.4f | %.1f | %.1f | %.1f | %.1f |\n", s->name,
+                transparency_names[m], c.fragments, p, q, c.shade_ms / 2, c.raycast_ms / 2, glsl_ms,
                 c.raycast_steps > 0 ? (double)c.raycast_steps / (2.0 * (double)n) : 0.0);
         sc_bench_emit(out, log, "%s, %s: PSNR %.2f dB, SSIM %.4f\n", s->name, transparency_names[m], p, q);
         sc_stereo_pair_free(&pair);
     }
     if (st == SC_OK)
-        fprintf(t[2], "| %s | %.1f | %.1f | %.3f |\n", s->name, render_eye, warp_eye,
-                render_eye > 0 ? warp_eye / render_eye : 0);
+        fprintf(t[2], "| %s | %.1f | %.1f | %.1f | %.1f | %.3f |\n", s->name, render_eye, warp_eye, layer_eye,
+                warp_eye + layer_eye, render_eye > 0 ? (warp_eye + layer_eye) / render_eye : 0);
     for (int k = 0; k < 4; ++k)
         fclose(t[k]);
     sc_stereo_pair_free(&truth);
@@ -326,14 +328,17 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
             "dB | "
             "SSIM | fill ms/eye |\n|---|---|---|---|---|---|\n",
             "\nWarp vs render, one eye (render: symmetric wider frustum + read-back; warp: quadtree + grid + "
-            "warp + fill, C, half the cyclops cost)\n\n| scene | render ms | warp ms | warp / render |\n"
-            "|---|---|---|---|\n",
+            "warp + fill; layer: shading in the eye + A-buffer ray casting; all C, half the cyclops cost)\n\n"
+            "| scene | render ms | warp ms | layer ms | warp + layer ms | (warp + layer) / render |\n"
+            "|---|---|---|---|---|---|\n",
             "\nFig. 6.7 — transparent fragments (irregular grid, pyramid fill; ray casting ms per eye, C and "
             "GLSL "
             "with upload and read-back; steps: min-max quadtree traversal steps per pixel, C)\n\n| scene | "
             "method | "
-            "A-buffer fragments | PSNR dB | SSIM | ray cast C ms/eye | ray cast GLSL ms/eye | steps/pixel |\n"
-            "|---|---|---|---|---|---|---|---|\n",
+            "A-buffer fragments | PSNR dB | SSIM | shading in the eye ms/eye | ray cast C ms/eye | ray cast "
+            "GLSL "
+            "ms/eye | steps/pixel |\n"
+            "|---|---|---|---|---|---|---|---|---|\n",
         };
         for (int t = 0; t < 4; ++t) {
             sc_bench_emit(out, log, "%s", headers[t]);
