@@ -280,6 +280,64 @@ static void test_view_lens_follows_pointer(void **state)
     assert_true(differ > 100);
 }
 
+/* Live stereo: `v` shows the anaglyph, `v` again side by side, `e` widens the eyes. Each
+ * screenshot must equal `render --stereo anaglyph|sbs --warp cyclops --eye-separation D` with the
+ * saved camera (side by side: each eye half the window wide), D as the viewer printed it, and the
+ * wider eyes must change the image (else the key would do nothing). */
+static void test_view_stereo_matches_render(void **state)
+{
+    (void)state;
+    if (system("command -v xvfb-run >/dev/null 2>&1") != 0) {
+        print_message("SKIP: xvfb-run not found (Debian package xvfb); viewer window test skipped\n");
+        skip();
+    }
+    static char out[1 << 16];
+    char script[700], cam[700], shot[3][700], ref[700], cmd[4096];
+    static const char *const names[3] = {"anaglyph", "sbs", "sbs-wider"};
+    snprintf(script, sizeof script, "%s/stereo.txt", g_dir);
+    snprintf(cam, sizeof cam, "%s/stereo-cam.json", g_dir);
+    for (int i = 0; i < 3; ++i)
+        snprintf(shot[i], sizeof shot[i], "%s/stereo-%s.png", g_dir, names[i]);
+    FILE *f = fopen(script, "w");
+    assert_non_null(f);
+    fprintf(f, "wheel 2\ncamera %s\nkey v\nscreenshot %s\nkey v\nscreenshot %s\nkey e\nscreenshot %s\n", cam,
+            shot[0], shot[1], shot[2]);
+    fclose(f);
+    if (run_view("samples/bracket.igs", W, H, script, out, sizeof out) != 0)
+        fail_msg("view in stereo failed: %s", out);
+    print_message("%s", out);
+    double sep[3];
+    const char *p = out;
+    for (int i = 0; i < 3; ++i) {
+        p = strstr(p, "eye separation ");
+        if (!p || sscanf(p, "eye separation %lf", &sep[i]) != 1)
+            fail_msg("screenshot %d: no eye separation printed in: %s", i, out);
+        p += 15;
+    }
+    assert_true(sep[0] > 0 && sep[1] == sep[0] && sep[2] > 1.2 * sep[1]);
+    for (int i = 0; i < 2; ++i) {
+        snprintf(ref, sizeof ref, "%s/stereo-ref-%s.png", g_dir, names[i]);
+        snprintf(
+            cmd, sizeof cmd,
+            "%s/splinecast render samples/bracket.igs --camera %s --size %dx%d --stereo %s --warp cyclops "
+            "--eye-separation %.9g -o %s",
+            sc_test_bin_dir(), cam, i ? W / 2 : W, H, i ? "sbs" : "anaglyph", sep[i], ref);
+        if (sc_test_run(cmd, out, sizeof out) != 0)
+            fail_msg("render --stereo failed: %s", out);
+        assert_pixels_match(shot[i], ref, W, H,
+                            i ? "side by side vs render --stereo sbs"
+                              : "anaglyph vs render --stereo anaglyph");
+    }
+    int w1, h1, w2, h2, differ = 0;
+    uint8_t *a = sc_test_read_png(shot[1], &w1, &h1), *b = sc_test_read_png(shot[2], &w2, &h2);
+    assert_true(a && b && w1 == W && w2 == W && h1 == H && h2 == H);
+    for (int i = 0; i < 4 * W * H; ++i)
+        differ += a[i] != b[i];
+    free(a), free(b);
+    print_message("stereo: %d channel values changed by the wider eye separation\n", differ);
+    assert_true(differ > 100);
+}
+
 static void test_view_errors_without_display(void **state)
 {
     (void)state;
@@ -306,9 +364,8 @@ static void test_view_errors_without_display(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_view_script_matches_render),
-        cmocka_unit_test(test_view_scene_file),
-        cmocka_unit_test(test_view_lens_follows_pointer),
+        cmocka_unit_test(test_view_script_matches_render),  cmocka_unit_test(test_view_scene_file),
+        cmocka_unit_test(test_view_lens_follows_pointer),   cmocka_unit_test(test_view_stereo_matches_render),
         cmocka_unit_test(test_view_errors_without_display),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -14,6 +14,7 @@
 #include "splinecast/sc_output.h"
 #include "splinecast/sc_renderer.h"
 #include "splinecast/sc_scene.h"
+#include "splinecast/sc_stereo.h"
 
 #include <errno.h>
 #include <math.h>
@@ -33,7 +34,9 @@ typedef struct view_app {
     sc_camera scene_camera; /* a scene file's camera, when has_scene_camera */
     bool has_scene_camera;
     sc_renderer *renderer;
-    const sc_frame *frame; /* the last rendered frame */
+    const sc_frame *frame; /* the last rendered frame (stereo: the centre view's) */
+    sc_stereo_pair pair;   /* stereo: the last pair (screenshots compose it again) */
+    bool eye_sized;        /* stereo left the renderer at an eye's size, not the window's */
     sc_view_hud hud;
     char name[256];
     int shots; /* screenshot / camera files written by keys */
@@ -121,7 +124,9 @@ static void print_help(void)
            "orbit,\n"
            "      shift+arrows pan | f fit | 0-6 iso/front/back/left/right/top/bottom | a AA | t trim |\n"
            "      [ ] isovalue (ctrl+wheel) | i next isovalue | , . opacity (shift+wheel) | s screenshot |\n"
-           "      c save camera | h help | q quit (docs/viewer.md)\n");
+           "      c save camera | v stereo off/anaglyph/side by side | e shift+e eye separation "
+           "wider/narrower |\n"
+           "      h help | q quit (docs/viewer.md)\n");
 }
 
 /* The renderer settings the controls describe, at the window's framebuffer size. */
@@ -222,20 +227,73 @@ static sc_status update_volume(view_app *app, sc_error *err)
 }
 
 /* Renders, shows the frame in the window and updates the status line. */
+static sc_stereo_layout stereo_layout(const view_app *app)
+{
+    return app->ctl.stereo == 2 ? SC_STEREO_SIDE_BY_SIDE : SC_STEREO_ANAGLYPH;
+}
+
+static double eye_separation(const view_app *app)
+{
+    const sc_camera *c = &app->ctl.camera;
+    const double d = sqrt(pow(c->target.x - c->eye.x, 2) + pow(c->target.y - c->eye.y, 2) +
+                          pow(c->target.z - c->eye.z, 2));
+    return (app->ctl.eye_separation > 0 ? app->ctl.eye_separation : 1.0 / 30) * d;
+}
+
+/* Live stereo: the centre view rendered once and warped to both eyes (cyclops, docs/warp.md),
+ * composed as the mode says and drawn into the window (each eye half as wide side by side). */
+static sc_status render_stereo(view_app *app, sc_error *err)
+{
+    int fw, fh;
+    glfwGetFramebufferSize(app->win.glfw, &fw, &fh);
+    sc_camera cam = app->ctl.camera;
+    cam.width = stereo_layout(app) == SC_STEREO_SIDE_BY_SIDE ? (fw > 1 ? fw / 2 : 1) : fw;
+    cam.height = fh;
+    const sc_renderer_desc rd = renderer_desc(app, cam.width, cam.height);
+    const sc_stereo_desc sd = {.eye_separation = eye_separation(app), .warp = SC_STEREO_WARP_CYCLOPS};
+    sc_stereo_pair_free(&app->pair);
+    app->eye_sized = true;
+    sc_status st = sc_stereo_render(app->renderer, &rd, app->scene, &cam, &sd, &app->pair, err);
+    int w = 0, h = 0;
+    uint8_t *img = st == SC_OK ? sc_stereo_compose(&app->pair, stereo_layout(app), &w, &h) : NULL;
+    if (st == SC_OK && !img) {
+        *err = (sc_error){
+            .status = SC_ERR_NOMEM, .entity = -1, .message = "out of memory composing the stereo pair"};
+        st = SC_ERR_NOMEM;
+    }
+    if (st == SC_OK)
+        st = sc_gpu_present_rgba8(app->gpu, img, w, h, err);
+    free(img);
+    return st;
+}
+
 static sc_status render(view_app *app, sc_error *err)
 {
     double t0 = now();
     const sc_frame *frame = NULL;
-    sc_status st = sc_renderer_render(app->renderer, app->scene, &app->ctl.camera, &frame, err);
+    sc_status st = SC_OK;
+    if (app->ctl.stereo)
+        st = render_stereo(app, err);
+    else {
+        if (app->eye_sized) { /* back from stereo: the window's size again */
+            int fw, fh;
+            glfwGetFramebufferSize(app->win.glfw, &fw, &fh);
+            const sc_renderer_desc rd = renderer_desc(app, fw, fh);
+            st = sc_renderer_configure(app->renderer, &rd, err);
+            app->eye_sized = false;
+        }
+        if (st == SC_OK)
+            st = sc_renderer_render(app->renderer, app->scene, &app->ctl.camera, &frame, err);
+    }
     if (st != SC_OK)
         return st;
-    app->frame = frame;
+    app->frame = frame; /* stereo: none (its renders were eyes' and wider) */
     sc_gpu_context_swap(app->gpu);
     sc_view_hud *h = &app->hud;
     h->name = app->name;
     h->frame_ms = 1000 * (now() - t0);
     h->pass_count = 0;
-    for (int i = 0; i < sc_frame_pass_count(frame) && h->pass_count < SC_VIEW_HUD_MAX_PASSES;
+    for (int i = 0; frame && i < sc_frame_pass_count(frame) && h->pass_count < SC_VIEW_HUD_MAX_PASSES;
          ++i, ++h->pass_count) {
         h->pass_name[i] = sc_frame_pass_name(frame, i);
         h->pass_ms[i] = sc_frame_pass_ms(frame, i);
@@ -246,6 +304,8 @@ static sc_status render(view_app *app, sc_error *err)
     h->iso_index = app->ctl.iso_selected, h->iso_count = app->ctl.iso_count;
     h->iso_value = h->iso ? app->ctl.iso[app->ctl.iso_selected] : 0;
     h->alpha = app->ctl.alpha;
+    h->stereo = app->ctl.stereo ? sc_view_stereo_names[app->ctl.stereo] : NULL;
+    h->eye_separation = eye_separation(app);
     char title[1024];
     sc_view_hud_format(h, title, sizeof title);
     glfwSetWindowTitle(app->win.glfw, title);
@@ -270,6 +330,10 @@ static sc_status pick(view_app *app, double x, double y, sc_error *err)
 {
     int px, py;
     to_pixel(app, x, y, &px, &py);
+    if (!app->frame) {
+        printf("pick %d %d: not in stereo mode\n", px, py);
+        return SC_OK;
+    }
     int w, h;
     sc_frame_size(app->frame, &w, &h);
     if (px < 0 || py < 0 || px >= w || py >= h) {
@@ -301,6 +365,15 @@ static sc_status screenshot(view_app *app, const char *path, sc_error *err)
     char auto_path[1024];
     if (!path && !(path = next_name(app, ".png", auto_path, sizeof auto_path, err)))
         return SC_ERR_IO;
+    if (!app->frame) { /* stereo: the composed pair, as `render --stereo` writes it */
+        char paths[2][1024];
+        const sc_status st = sc_stereo_write(&app->pair, stereo_layout(app), path, paths, err);
+        if (st == SC_OK)
+            printf("screenshot: wrote %s (stereo %s, eye separation %.9g)\n", paths[0],
+                   sc_view_stereo_names[app->ctl.stereo], eye_separation(app));
+        fflush(stdout);
+        return st;
+    }
     sc_output_files files;
     sc_status st = sc_frame_write(app->frame, &(sc_output_desc){.png = path}, &files, err);
     if (st == SC_OK) {
@@ -349,7 +422,8 @@ static sc_status act(view_app *app, const sc_view_action *a, unsigned *changed, 
         st = update_volume(app, err);
     if (st == SC_OK && (c & SC_VIEW_CHANGED_SURFACE)) {
         int w, h;
-        sc_frame_size(app->frame, &w, &h);
+        glfwGetFramebufferSize(app->win.glfw, &w, &h);
+        app->eye_sized = false;
         sc_renderer_desc rd = renderer_desc(app, w, h);
         st = sc_renderer_configure(app->renderer, &rd, err);
     }
@@ -382,9 +456,9 @@ static sc_status act(view_app *app, const sc_view_action *a, unsigned *changed, 
 /* Follows a framebuffer resize: the renderer and the camera take the new size. */
 static sc_status resize(view_app *app, unsigned *changed, sc_error *err)
 {
-    int fw, fh, w, h;
+    int fw, fh;
     glfwGetFramebufferSize(app->win.glfw, &fw, &fh);
-    sc_frame_size(app->frame, &w, &h);
+    const int w = app->ctl.camera.width, h = app->ctl.camera.height; /* the window's last size */
     if (fw <= 0 || fh <= 0)
         return SC_OK; /* minimised */
     if (fw == w && fh == h) {
@@ -467,8 +541,7 @@ static sc_status run_bench(view_app *app, sc_error *err)
         total += dt, worst = fmax(worst, dt), best = fmin(best, dt);
         glfwPollEvents();
     }
-    int w, h;
-    sc_frame_size(app->frame, &w, &h);
+    const int w = app->ctl.camera.width, h = app->ctl.camera.height;
     char table[2048];
     snprintf(table, sizeof table,
              "| model | size | frames | fps (mean) | frame ms mean / min / max | first frame s |\n"
@@ -546,6 +619,7 @@ int sc_view_run(const sc_view_desc *desc)
         }
     }
     sc_view_script_free(&script);
+    sc_stereo_pair_free(&app.pair);
     sc_renderer_destroy(app.renderer);
     sc_scene_destroy(app.scene);
     sc_gpu_context_destroy(app.gpu);

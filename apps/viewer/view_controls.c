@@ -5,6 +5,7 @@
 
 const char *const sc_view_aa_names[] = {"coverage", "none", "fxaa", "ss:4", NULL};
 const char *const sc_view_trim_names[] = {"kd", "double-binary", "curve-list", NULL};
+const char *const sc_view_stereo_names[] = {"off", "anaglyph", "sbs", NULL};
 
 static int count(const char *const *names)
 {
@@ -75,6 +76,15 @@ unsigned sc_view_controls_apply(sc_view_controls *c, const sc_view_action *a)
         double old = c->alpha;
         c->alpha = clamp(c->alpha + a->a, 0.05, 1); /* 0 would mean the default (opaque) to the scene */
         return c->alpha != old ? SC_VIEW_CHANGED_VOLUME : 0;
+    }
+    case SC_VIEW_ACT_CYCLE_STEREO:
+        c->stereo = (c->stereo + 1) % count(sc_view_stereo_names);
+        return SC_VIEW_CHANGED_STEREO;
+    case SC_VIEW_ACT_EYE_SEPARATION: {
+        /* sc_stereo needs it below the convergence distance; 1/1000 is no depth at all */
+        const double old = c->eye_separation > 0 ? c->eye_separation : 1.0 / 30;
+        c->eye_separation = clamp(old * a->a, 1e-3, 0.25);
+        return c->stereo && c->eye_separation != old ? SC_VIEW_CHANGED_STEREO : 0;
     }
     default: return 0;
     }

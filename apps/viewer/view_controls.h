@@ -16,7 +16,8 @@ enum { SC_VIEW_MAX_ISO = 16 };
 enum {
     SC_VIEW_CHANGED_CAMERA = 1,
     SC_VIEW_CHANGED_SURFACE = 2, /* aa or trim: the surface objects' renderer settings */
-    SC_VIEW_CHANGED_VOLUME = 4   /* isovalues or opacity: the volume objects' uniforms */
+    SC_VIEW_CHANGED_VOLUME = 4,  /* isovalues or opacity: the volume objects' uniforms */
+    SC_VIEW_CHANGED_STEREO = 8   /* stereo mode or eye separation */
 };
 
 typedef struct sc_view_controls {
@@ -29,11 +30,17 @@ typedef struct sc_view_controls {
     int iso_selected;
     double field_min, field_max; /* the field's range: slider limits and step (1 % of it) */
     double alpha;                /* isosurface opacity in [0.05, 1] */
+    int stereo;                  /* index into sc_view_stereo_names: 0 = off */
+    double eye_separation;       /* stereo: fraction of the eye-target distance; 0 = 1/30 (the
+                                    sc_stereo default) */
 } sc_view_controls;
 
 /* The modes `a` and `t` cycle through, NULL-terminated; the first is the default. */
 extern const char *const sc_view_aa_names[];
 extern const char *const sc_view_trim_names[];
+/* The stereo modes `v` cycles through: "off", "anaglyph", "sbs" (each eye warped from the centre
+ * view, sc_stereo.h). */
+extern const char *const sc_view_stereo_names[];
 
 /* Applies a camera or settings action; returns SC_VIEW_CHANGED_* bits (0 for actions that are
  * not about camera or settings: pick, screenshot, ...). A named view keeps the window size. */

@@ -32,4 +32,6 @@ void sc_view_hud_format(const sc_view_hud *h, char *buf, size_t cap)
     if (h->iso)
         add(buf, cap, &n, " | iso %d/%d = %.6g alpha %.2f", h->iso_index + 1, h->iso_count, h->iso_value,
             h->alpha);
+    if (h->stereo)
+        add(buf, cap, &n, " | stereo %s, eye separation %.6g", h->stereo, h->eye_separation);
 }

@@ -19,10 +19,13 @@ typedef struct sc_view_hud {
     bool iso;                               /* the scene has an isosurface */
     double iso_value, alpha;
     int iso_index, iso_count; /* the selected isovalue of how many */
+    const char *stereo;       /* stereo mode; NULL = off */
+    double eye_separation;    /* stereo: model units */
 } sc_view_hud;
 
 /* "NAME | 3.2 fps (312 ms) | geometry 280.1 ms, composite 5.0 ms | aa coverage, trim kd | iso
- * 1/2 = 8 alpha 0.50" into buf (always NUL-terminated, truncated to cap). */
+ * 1/2 = 8 alpha 0.50 | stereo anaglyph, eye separation 0.12" into buf (always NUL-terminated, truncated to
+ * cap). */
 void sc_view_hud_format(const sc_view_hud *h, char *buf, size_t cap);
 
 #endif

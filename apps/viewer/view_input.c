@@ -58,6 +58,8 @@ sc_view_action sc_view_map_key(const sc_view_input_cfg *cfg, int key, unsigned m
     case 's':
     case SC_VIEW_KEY_F12: return act(SC_VIEW_ACT_SCREENSHOT, 0, 0);
     case 'c': return act(SC_VIEW_ACT_SAVE_CAMERA, 0, 0);
+    case 'v': return act(SC_VIEW_ACT_CYCLE_STEREO, 0, 0);
+    case 'e': return act(SC_VIEW_ACT_EYE_SEPARATION, shift ? 1 / 1.25 : 1.25, 0);
     case 'h':
     case SC_VIEW_KEY_F1: return act(SC_VIEW_ACT_HELP, 0, 0);
     case 'q':

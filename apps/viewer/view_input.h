@@ -50,8 +50,10 @@ typedef enum sc_view_action_kind {
     SC_VIEW_ACT_SAVE_CAMERA, /* camera JSON (render --camera reads it) */
     SC_VIEW_ACT_HELP,        /* print the bindings */
     SC_VIEW_ACT_QUIT,
-    SC_VIEW_ACT_LENS /* a, b = cursor window pixel (x right, y down), no button down: see-through
-                        lens materials (a vec2 uniform "centre" or "lens_pos") centre there */
+    SC_VIEW_ACT_LENS,          /* a, b = cursor window pixel (x right, y down), no button down: see-through
+                                  lens materials (a vec2 uniform "centre" or "lens_pos") centre there */
+    SC_VIEW_ACT_CYCLE_STEREO,  /* next stereo mode: off, anaglyph, side by side (docs/warp.md) */
+    SC_VIEW_ACT_EYE_SEPARATION /* a = factor of the eye separation (> 1 = wider) */
 } sc_view_action_kind;
 
 typedef struct sc_view_action {

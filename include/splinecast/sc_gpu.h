@@ -19,6 +19,7 @@
 #include "splinecast/sc_status.h"
 
 #include <stdbool.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #ifdef __cplusplus
@@ -129,6 +130,11 @@ SC_API void sc_gpu_context_destroy(sc_gpu_context *ctx);
 SC_API sc_status sc_gpu_context_make_current(sc_gpu_context *ctx, sc_error *err);
 /* Presents the back buffer (SC_GPU_CURRENT with a swap callback; otherwise a no-op). */
 SC_API void sc_gpu_context_swap(sc_gpu_context *ctx);
+/* Draws rgba (width x height RGBA8, top row first: an image computed on the CPU, e.g. a composed
+ * stereo pair) into the lower left of the default framebuffer's back buffer; ctx must be current.
+ * Swap with sc_gpu_context_swap. */
+SC_API sc_status sc_gpu_present_rgba8(sc_gpu_context *ctx, const uint8_t *rgba, int width, int height,
+                                      sc_error *err);
 
 SC_API const sc_gpu_caps *sc_gpu_context_caps(const sc_gpu_context *ctx);
 
