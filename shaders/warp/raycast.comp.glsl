@@ -129,15 +129,13 @@ float srgb_encode(float c)
     return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
 }
 
-// blend_clamped of abuffer_raycast.c: the fragments of pixel (px, py) clamped into the image with
-// w in (lo, hi] and in front of we, front to back, skipping the surface hit last
-void blend_clamped(float px, float py, float lo, float hi, float we, inout float limit)
+// blend_pixel of abuffer_raycast.c: the fragments of pixel p in front of we whose box (k = 1) or
+// depth (k = 0) meets [lo, hi], front to back, skipping the surface hit last
+void blend_pixel(uint p, float lo, float hi, float k, float we, inout float limit)
 {
-    int x = clamp(int(floor(px)), 0, u_size.x - 1), y = clamp(int(floor(py)), 0, u_size.y - 1);
-    uint p = uint(y * u_size.x + x);
     for (uint i = first[p]; i < first[p + 1u] && !done; ++i) {
         warp_fragment g = frags[i];
-        if (!(g.w > we) || !(g.w > lo) || g.w > hi)
+        if (!(g.w > we) || g.w - k * g.extent > hi || g.w + k * g.extent < lo)
             continue;
         if (g.w + g.extent >= limit) {
             limit = min(limit, g.w - g.extent);
@@ -146,6 +144,14 @@ void blend_clamped(float px, float py, float lo, float hi, float we, inout float
         blend_add(vec3(g.r, g.g, g.b), g.alpha);
         limit = g.w - g.extent;
     }
+}
+
+// blend_clamped of abuffer_raycast.c: the part of a ray outside the image meets the fragments of
+// the border pixel nearest to (px, py)
+void blend_clamped(float px, float py, float lo, float hi, float we, inout float limit)
+{
+    int x = clamp(int(floor(px)), 0, u_size.x - 1), y = clamp(int(floor(py)), 0, u_size.y - 1);
+    blend_pixel(uint(y * u_size.x + x), lo, hi, 0.0, we, limit);
 }
 
 void raycast_stage(ivec2 px)
@@ -196,18 +202,7 @@ void raycast_stage(ivec2 px)
                     --level;
                     continue;
                 }
-                uint p = uint(cy * u_size.x + cx);
-                for (uint i = first[p]; i < first[p + 1u] && !done; ++i) {
-                    warp_fragment g = frags[i];
-                    if (!(g.w > we) || g.w - g.extent > rhi || g.w + g.extent < rlo)
-                        continue;
-                    if (g.w + g.extent >= limit) {
-                        limit = min(limit, g.w - g.extent);
-                        continue;
-                    }
-                    blend_add(vec3(g.r, g.g, g.b), g.alpha);
-                    limit = g.w - g.extent;
-                }
+                blend_pixel(uint(cy * u_size.x + cx), rlo, rhi, 1.0, we, limit);
             }
             s = se;
             if (level < TOP) {

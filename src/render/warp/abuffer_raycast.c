@@ -69,18 +69,15 @@ float sc_minmax_tree_front(const sc_minmax_tree *t)
     return front;
 }
 
-/* Blends the fragments of pixel (px, py) (clamped into the image) whose w lies in (lo, hi] and in
- * front of we, front to back, skipping the surface hit last (*limit, as in the traversal). */
-static void blend_clamped(const sc_warp_fragments *f, float px, float py, float lo, float hi, float we,
-                          float *limit, sc_warp_blend *b, sc_raycast_stats *stats)
+/* Blends, front to back, the fragments of pixel p in front of we whose box (k = 1) or depth
+ * (k = 0) meets [lo, hi], skipping a box that overlaps the one hit last (*limit: the same
+ * surface one pixel on). */
+static void blend_pixel(const sc_warp_fragments *f, size_t p, float lo, float hi, float k, float we,
+                        float *limit, sc_warp_blend *b, sc_raycast_stats *stats)
 {
-    int x = (int)floorf(px), y = (int)floorf(py);
-    x = x < 0 ? 0 : x >= f->width ? f->width - 1 : x;
-    y = y < 0 ? 0 : y >= f->height ? f->height - 1 : y;
-    const size_t p = (size_t)y * (size_t)f->width + (size_t)x;
     for (uint32_t i = f->first[p]; i < f->first[p + 1] && !b->done; ++i) {
         const sc_warp_fragment *g = &f->frags[i];
-        if (!(g->w > we) || !(g->w > lo) || g->w > hi)
+        if (!(g->w > we) || g->w - k * g->extent > hi || g->w + k * g->extent < lo)
             continue;
         if (g->w + g->extent >= *limit) {
             *limit = fminf(*limit, g->w - g->extent);
@@ -91,6 +88,17 @@ static void blend_clamped(const sc_warp_fragments *f, float px, float py, float 
         if (stats)
             stats->blends++;
     }
+}
+
+/* The part of a ray outside the image, w in [lo, hi]: the fragments of the border pixel nearest
+ * to (px, py). */
+static void blend_clamped(const sc_warp_fragments *f, float px, float py, float lo, float hi, float we,
+                          float *limit, sc_warp_blend *b, sc_raycast_stats *stats)
+{
+    int x = (int)floorf(px), y = (int)floorf(py);
+    x = x < 0 ? 0 : x >= f->width ? f->width - 1 : x;
+    y = y < 0 ? 0 : y >= f->height ? f->height - 1 : y;
+    blend_pixel(f, (size_t)y * (size_t)f->width + (size_t)x, lo, hi, 0.0f, we, limit, b, stats);
 }
 
 void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *t, const float inv[16],
@@ -149,20 +157,8 @@ void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *
                     --level;
                     continue;
                 }
-                const size_t p = (size_t)cy * (size_t)f->width + (size_t)cx;
-                for (uint32_t i = f->first[p]; i < f->first[p + 1] && !b.done; ++i) {
-                    const sc_warp_fragment *g = &f->frags[i];
-                    if (!(g->w > we) || g->w - g->extent > rhi || g->w + g->extent < rlo)
-                        continue;
-                    if (g->w + g->extent >= limit) { /* the surface hit last, one pixel on */
-                        limit = fminf(limit, g->w - g->extent);
-                        continue;
-                    }
-                    sc_warp_blend_add(&b, g->rgb, g->alpha, f->rule);
-                    limit = g->w - g->extent;
-                    if (stats)
-                        stats->blends++;
-                }
+                blend_pixel(f, (size_t)cy * (size_t)f->width + (size_t)cx, rlo, rhi, 1.0f, we, &limit, &b,
+                            stats);
             }
             s = se;
             /* Tevs et al.: ascend when the step left the parent node too */
