@@ -309,7 +309,8 @@ static void test_view_stereo_matches_render(void **state)
     double sep[3];
     const char *p = out;
     for (int i = 0; i < 3; ++i) {
-        p = strstr(p, "eye separation ");
+        p = strstr(p, "screenshot: wrote");
+        p = p ? strstr(p, "eye separation ") : NULL;
         if (!p || sscanf(p, "eye separation %lf", &sep[i]) != 1)
             fail_msg("screenshot %d: no eye separation printed in: %s", i, out);
         p += 15;
