@@ -17,32 +17,17 @@ static int is_hole(const sc_warp_target *t, int x, int y)
     return t->w[(size_t)y * (size_t)t->width + (size_t)x] < 0;
 }
 
-/* The background border of the hole pixel (x, y) along step direction (sx, sy): searched with
- * exponentially growing steps 1, 2, 4, ... (§6.6.2) up to limit, then located exactly between the
- * last two steps by bisection (the step found may lie beyond the border, on another surface, and
- * the border's own depth selects the background). Returns the step (a power of two: the
- * conservative distance that picks the pyramid level), *at the exact distance and *w the border
- * pixel's w; 0 when the search leaves the image or passes limit. */
-static int border_distance(const sc_warp_target *t, int x, int y, double sx, double sy, int limit, int *at,
-                           float *w)
+/* The distance (a power of two) to the first non-hole pixel from (x, y) along step direction
+ * (sx, sy), searched with exponentially growing steps, and that pixel's w; 0 when none lies
+ * within limit. */
+static int border_distance(const sc_warp_target *t, int x, int y, double sx, double sy, int limit, float *w)
 {
     for (int s = 1; s <= limit; s *= 2) {
         const int qx = (int)floor(x + 0.5 + s * sx), qy = (int)floor(y + 0.5 + s * sy);
         if (qx < 0 || qy < 0 || qx >= t->width || qy >= t->height)
             return 0;
-        if (is_hole(t, qx, qy))
-            continue;
-        int lo = s / 2, hi = s; /* a hole at lo (or the pixel itself), none at hi */
-        while (hi - lo > 1) {
-            const int m = (lo + hi) / 2;
-            if (is_hole(t, (int)floor(x + 0.5 + m * sx), (int)floor(y + 0.5 + m * sy)))
-                lo = m;
-            else
-                hi = m;
-        }
-        *at = hi;
-        *w = t->w[(size_t)floor(y + 0.5 + hi * sy) * (size_t)t->width + (size_t)floor(x + 0.5 + hi * sx)];
-        return s;
+        if (!is_hole(t, qx, qy))
+            return *w = t->w[(size_t)qy * (size_t)t->width + (size_t)qx], s;
     }
     return 0;
 }
@@ -104,12 +89,12 @@ static void reduce(const level *a, level *b)
         }
 }
 
-/* Level l at the level-0 position (px, py), bilinear over its valid texels that are not nearer
- * than max_w (the background border's w: a texel of the foreground that made the hole must not
- * bleed into it); 0 when none of the four qualifies. */
-static int lookup(const level *lv, int l, double px, double py, float max_w, float out[3])
+/* Level l at the level-0 pixel centre (x + 0.5, y + 0.5), bilinear over its valid texels that
+ * are not nearer than max_w (the background border's w: a texel of the foreground that made the
+ * hole must not bleed into it); 0 when none of the four qualifies. */
+static int lookup(const level *lv, int l, int x, int y, float max_w, float out[3])
 {
-    const double s = (double)(1 << l), fx = px / s - 0.5, fy = py / s - 0.5;
+    const double s = (double)(1 << l), fx = (x + 0.5) / s - 0.5, fy = (y + 0.5) / s - 0.5;
     const int x0 = (int)floor(fx), y0 = (int)floor(fy);
     double acc[3] = {0, 0, 0}, wsum = 0;
     for (int k = 0; k < 4; ++k) {
@@ -165,8 +150,7 @@ static long pyramid_fill(sc_warp_target *t, double sx, double sy)
                 continue;
             ++holes;
             float wb = INFINITY;
-            int at = 0;
-            const int d = border_distance(t, x, y, sx, sy, 1 << (n - 1), &at, &wb);
+            const int d = border_distance(t, x, y, sx, sy, 1 << (n - 1), &wb);
             uint8_t *p = t->rgba + 4 * ((size_t)y * (size_t)t->width + (size_t)x);
             if (!d) {
                 /* The strip a warp uncovers at the image border: no occluder to dissolve and nothing
@@ -182,19 +166,15 @@ static long pyramid_fill(sc_warp_target *t, double sx, double sy)
                 p[3] = 255;
                 continue;
             }
-            /* The level whose texels are as wide as the (conservative) distance d, read halfway
-             * to the border: a texel there spans the stripe from the pixel to the border, so the
-             * blur grows with the distance from the border (Mark's blurred stripes, §6.6.2). */
-            int l = 0;
-            while ((1 << l) < d && l + 1 < n)
-                ++l;
-            const double px = x + 0.5 + 0.5 * at * sx, py = y + 0.5 + 0.5 * at * sy;
+            int l = 1;
+            while ((1 << (l - 1)) < d && l + 1 < n)
+                ++l; /* the first level whose texels are at least as wide as the hole's depth */
             const float max_w = wb * 1.05f + 1e-12f; /* 5 %: the background may recede a little */
             float rgb[3] = {0, 0, 0};
-            while (!lookup(&lv[l], l, px, py, max_w, rgb) && l + 1 < n)
+            while (!lookup(&lv[l], l, x, y, max_w, rgb) && l + 1 < n)
                 ++l;
-            if (!lookup(&lv[l], l, px, py, max_w, rgb))
-                lookup(&lv[l], l, px, py, INFINITY, rgb);
+            if (!lookup(&lv[l], l, x, y, max_w, rgb))
+                lookup(&lv[l], l, x, y, INFINITY, rgb);
             for (int ch = 0; ch < 3; ++ch)
                 p[ch] = (uint8_t)lrintf(fminf(255, fmaxf(0, rgb[ch])));
             p[3] = 255;

@@ -4,12 +4,10 @@
  * Ours: a depth-aware low-pass pyramid of the warped image — each level averages the 2x2 texels
  * below it that are not holes and not nearer than their mean (inverse depth at most the mean w),
  * so foreground objects dissolve and background spreads into holes (Fig. 6.9); a hole pixel
- * searches its background border along the epipolar direction with steps 1, 2, 4, ... (then
- * bisects between the last two for the border pixel itself) and reads the level whose texels are
- * as wide as that step, halfway between the pixel and the border (bilinear over the level's
- * texels that are not nearer than the border), going up while there are none; a hole one pixel
- * deep takes the border pixel itself (level 0), and the strip uncovered at the image border (no
- * border that way) is extrapolated like stretch.
+ * searches its background border along the epipolar direction with steps 1, 2, 4, ... and reads
+ * the level whose texel size covers that distance (bilinear over the level's valid texels), going
+ * up while that is a hole too; a hole one pixel deep takes the border pixel itself (level 0), and
+ * the strip uncovered at the image border (no border that way) is extrapolated like stretch.
  * Stretch inpainting: the first non-hole pixel along the same direction, repeated. */
 #ifndef SC_RENDER_WARP_HOLE_FILL_H
 #define SC_RENDER_WARP_HOLE_FILL_H
