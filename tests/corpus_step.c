@@ -6,10 +6,9 @@
  * mismatches are listed with both counts and, where faces were skipped, our reason. Faces are
  * counted per placement on both sides.
  *
- * Issue #11 asks for >= 95 % equal counts; the reader is not there yet (94.3 %, the residue by
- * category in bench/RESULTS.md). The assertion is a regression floor a little below what the
- * reader reaches (room for a big file going over the CPU limit on a loaded machine), and the
- * test prints the measured share beside the target. "Every face of those renders": for the
+ * Issue #11 asks for >= 95 % equal counts, which is the assertion (302 of 316 reached, 95.6 %:
+ * room for one big file going over the CPU limit on a loaded machine; the residue by category
+ * in bench/RESULTS.md). "Every face of those renders": for the
  * files whose counts match, every face's trimmed domain must have area and the file's total
  * area is compared with OCCT's; both are reported per file (EMPTY / AREA lines), not asserted
  * yet (the residue is listed in bench/RESULTS.md). Each file is
@@ -32,7 +31,7 @@
 #include <unistd.h>
 
 enum { FILE_CPU_SECONDS = 3 };
-#define FACE_COUNT_FLOOR 0.93 /* regression floor (0.943 reached: 298 of 316); the target is 0.95 */
+#define FACE_COUNT_FLOOR 0.95 /* issue #11's target (0.956 reached: 302 of 316) */
 
 typedef struct result {
     int ok;
@@ -44,6 +43,7 @@ typedef struct result {
     char why[600];
     int occt; /* OCCT's face count, -1: OCCT failed, -2: not run */
     double occt_area;
+    double import_cpu, area_cpu; /* seconds of CPU time in the child */
 } result;
 
 /* The area check: cells per direction of the first grid, and of the finer one a face gets when
@@ -54,6 +54,14 @@ enum { AREA_GRID = 24, AREA_GRID_FINE = 160, AREA_CPU_SECONDS = 20 };
 /* Every face's trimmed area (a face renders only where its trimmed domain has area), summed in
  * square millimetres; faces with none are counted. Runs in the child after the import, with
  * its own CPU budget. */
+static double cpu_seconds(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+           1e-6 * (double)ru.ru_stime.tv_usec;
+}
+
 static void face_areas(const sc_model *m, result *out)
 {
     struct rlimit lim;
@@ -104,13 +112,16 @@ static int import_limited(const char *path, result *r)
         sc_model m;
         sc_error err = {0};
         sc_step_stats stats = {0};
-        if (sc_step_read(path, &(sc_step_options){.stats = &stats}, &m, &err) == SC_OK) {
+        int read = sc_step_read(path, &(sc_step_options){.stats = &stats}, &m, &err) == SC_OK;
+        out.import_cpu = cpu_seconds();
+        if (read) {
             out.ok = 1, out.faces = m.n_faces, out.skipped = stats.skipped_faces;
             if (stats.skipped_faces)
                 sc_error_format(&stats.first_skip, out.why, sizeof out.why);
             if (write(fd[1], &out, sizeof out) != (ssize_t)sizeof out)
                 _exit(1);
             face_areas(&m, &out);
+            out.area_cpu = cpu_seconds() - out.import_cpu;
             sc_model_free(&m);
         } else {
             sc_error_format(&err, out.why, sizeof out.why);
@@ -193,6 +204,7 @@ static void test_corpus_step(void **state)
     result *res = calloc((size_t)n, sizeof *res);
     FILE *occt = occt_start(paths, n);
     int imported = 0, failed = 0, unnamed = 0, slow = 0;
+    double import_cpu = 0, area_cpu = 0;
     for (int i = 0; i < n; ++i) {
         res[i].occt = -2, res[i].area = -1;
         if (!import_limited(paths[i], &res[i])) {
@@ -201,6 +213,7 @@ static void test_corpus_step(void **state)
             print_message("SLOW %s: %s\n", paths[i], res[i].why);
             continue;
         }
+        import_cpu += res[i].import_cpu, area_cpu += res[i].area_cpu;
         if (res[i].ok) {
             imported++;
         } else {
@@ -212,6 +225,8 @@ static void test_corpus_step(void **state)
     }
     print_message("%d files: %d imported, %d failed with file:line: #id, %d over %d s of CPU\n", n, imported,
                   failed, slow, FILE_CPU_SECONDS);
+    print_message("CPU s in the children (the files within their limits): imports %.1f, area check %.1f\n",
+                  import_cpu, area_cpu);
     assert_int_equal(unnamed, 0);
     if (!occt || !occt_finish(occt, paths, n, res)) {
         print_message(
@@ -230,9 +245,9 @@ static void test_corpus_step(void **state)
             print_message("MISMATCH %s: ours %d (skipped %d), OCCT %d%s%s\n", paths[i], ours, res[i].skipped,
                           res[i].occt, res[i].why[0] ? ": " : "", res[i].why);
         }
-        print_message("face counts equal to OCCT's on %d of the %d files OCCT reads (%.1f %%; target 95 %%, "
-                      "floor %.0f %%)\n",
-                      equal, read, read ? 100.0 * equal / read : 0.0, 100.0 * FACE_COUNT_FLOOR);
+        print_message(
+            "face counts equal to OCCT's on %d of the %d files OCCT reads (%.1f %%; asserted >= %.0f %%)\n",
+            equal, read, read ? 100.0 * equal / read : 0.0, 100.0 * FACE_COUNT_FLOOR);
         /* Every face of the matched files renders: its trimmed domain has area, and the file's
          * total area is OCCT's. */
         int measured = 0, area_ok = 0, empty_files = 0, empty_faces = 0;
