@@ -182,24 +182,6 @@ static int same_camera(const sc_camera *a, const sc_camera *b)
 }
 
 /* A deep copy of a's arrays into b (b's own are not freed). Returns 0, or -1 out of memory. */
-static int copy_frags(const sc_warp_fragments *a, sc_warp_fragments *b)
-{
-    const size_t n = (size_t)a->width * (size_t)a->height;
-    *b = *a;
-    b->first = a->first ? malloc(sizeof(uint32_t) * (n + 1)) : NULL;
-    b->frags = a->frags ? malloc(sizeof *a->frags * (a->count ? a->count : 1)) : NULL;
-    b->opaque = a->opaque ? malloc(3 * sizeof(float) * n) : NULL;
-    if ((a->first && !b->first) || (a->frags && !b->frags) || (a->opaque && !b->opaque))
-        return sc_warp_fragments_free(b), -1;
-    if (a->first)
-        memcpy(b->first, a->first, sizeof(uint32_t) * (n + 1));
-    if (a->frags)
-        memcpy(b->frags, a->frags, sizeof *a->frags * a->count);
-    if (a->opaque)
-        memcpy(b->opaque, a->opaque, 3 * sizeof(float) * n);
-    return 0;
-}
-
 static sc_status cached_render(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
                                sc_warp_fragments *frags, sc_error *err)
 {
@@ -209,15 +191,16 @@ static sc_status cached_render(void *user, const sc_camera *camera, uint8_t *rgb
     const size_t n = (size_t)camera->width * (size_t)camera->height;
     if (c->valid && same_camera(&c->camera, camera)) {
         memcpy(rgba, c->rgba, 4 * n), memcpy(depth, c->depth, sizeof(float) * n);
-        return copy_frags(&c->frags, frags) ? sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory")
-                                            : SC_OK;
+        return sc_warp_fragments_copy(&c->frags, frags)
+                   ? sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory")
+                   : SC_OK;
     }
     cache_clear(c);
     sc_status st = c->fn(c->user, camera, rgba, depth, frags, err);
     if (st != SC_OK)
         return st;
     c->rgba = malloc(4 * n), c->depth = malloc(sizeof(float) * n);
-    if (!c->rgba || !c->depth || copy_frags(frags, &c->frags))
+    if (!c->rgba || !c->depth || sc_warp_fragments_copy(frags, &c->frags))
         return cache_clear(c), sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
     memcpy(c->rgba, rgba, 4 * n), memcpy(c->depth, depth, sizeof(float) * n);
     c->camera = *camera, c->valid = 1;

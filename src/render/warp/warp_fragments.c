@@ -281,6 +281,33 @@ int sc_warp_fragments_crop(sc_warp_fragments *f, int x0, int width)
     return 0;
 }
 
+int sc_warp_fragments_copy(const sc_warp_fragments *a, sc_warp_fragments *b)
+{
+    const size_t n = (size_t)a->width * (size_t)a->height, lights = (size_t)a->rig.count;
+    *b = *a;
+    b->first = a->first ? sc_calloc(n + 1, sizeof(uint32_t)) : NULL;
+    b->frags = a->frags ? sc_calloc(a->count ? a->count : 1, sizeof *a->frags) : NULL;
+    b->opaque = a->opaque ? sc_calloc(3 * n, sizeof(float)) : NULL;
+    b->surface = a->surface ? sc_calloc(n, sizeof *a->surface) : NULL;
+    b->lights = a->lights ? sc_calloc(lights ? lights : 1, sizeof *a->lights) : NULL;
+    if ((a->first && !b->first) || (a->frags && !b->frags) || (a->opaque && !b->opaque) ||
+        (a->surface && !b->surface) || (a->lights && !b->lights))
+        return sc_warp_fragments_free(b), -1;
+    if (a->first)
+        memcpy(b->first, a->first, sizeof(uint32_t) * (n + 1));
+    if (a->frags)
+        memcpy(b->frags, a->frags, sizeof *a->frags * a->count);
+    if (a->opaque)
+        memcpy(b->opaque, a->opaque, 3 * sizeof(float) * n);
+    if (a->surface)
+        memcpy(b->surface, a->surface, sizeof *a->surface * n);
+    if (a->lights) {
+        memcpy(b->lights, a->lights, sizeof *a->lights * lights);
+        b->rig.lights = b->lights;
+    }
+    return 0;
+}
+
 void sc_warp_fragments_free(sc_warp_fragments *f)
 {
     if (f)

@@ -69,6 +69,8 @@ sc_status sc_warp_fragments_read(const sc_frame *frame, sc_warp_fragments *out, 
 void sc_warp_fragments_extrude(sc_warp_fragments *f);
 /* Keeps columns [x0, x0 + width) (the crop of an eye rendered wider). -1 when out of memory. */
 int sc_warp_fragments_crop(sc_warp_fragments *f, int x0, int width);
+/* b = a deep copy of a (every array, the lights too). -1 when out of memory (b is then empty). */
+int sc_warp_fragments_copy(const sc_warp_fragments *a, sc_warp_fragments *b);
 void sc_warp_fragments_free(sc_warp_fragments *f);
 
 /* Blends one more fragment (straight colour, alpha); sets b->done when nothing behind shows. */
