@@ -27,7 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { N_GRIDS = 4, N_FILLS = 3, N_TRANSPARENCY = 3, MAX_PARTS = 8, N_TABLES = 7, N_SIZES = 4 };
+enum { N_GRIDS = 4, N_FILLS = 3, N_TRANSPARENCY = 4, MAX_PARTS = 8, N_TABLES = 7, N_SIZES = 4 };
 
 /* The corpus parts of the CAD scene (those present are used) and the bundled fallback. */
 static const char *const k_corpus_parts[] = {"BIGES.igs",
@@ -182,24 +182,6 @@ static int same_camera(const sc_camera *a, const sc_camera *b)
 }
 
 /* A deep copy of a's arrays into b (b's own are not freed). Returns 0, or -1 out of memory. */
-static int copy_frags(const sc_warp_fragments *a, sc_warp_fragments *b)
-{
-    const size_t n = (size_t)a->width * (size_t)a->height;
-    *b = *a;
-    b->first = a->first ? malloc(sizeof(uint32_t) * (n + 1)) : NULL;
-    b->frags = a->frags ? malloc(sizeof *a->frags * (a->count ? a->count : 1)) : NULL;
-    b->opaque = a->opaque ? malloc(3 * sizeof(float) * n) : NULL;
-    if ((a->first && !b->first) || (a->frags && !b->frags) || (a->opaque && !b->opaque))
-        return sc_warp_fragments_free(b), -1;
-    if (a->first)
-        memcpy(b->first, a->first, sizeof(uint32_t) * (n + 1));
-    if (a->frags)
-        memcpy(b->frags, a->frags, sizeof *a->frags * a->count);
-    if (a->opaque)
-        memcpy(b->opaque, a->opaque, 3 * sizeof(float) * n);
-    return 0;
-}
-
 static sc_status cached_render(void *user, const sc_camera *camera, uint8_t *rgba, float *depth,
                                sc_warp_fragments *frags, sc_error *err)
 {
@@ -209,15 +191,16 @@ static sc_status cached_render(void *user, const sc_camera *camera, uint8_t *rgb
     const size_t n = (size_t)camera->width * (size_t)camera->height;
     if (c->valid && same_camera(&c->camera, camera)) {
         memcpy(rgba, c->rgba, 4 * n), memcpy(depth, c->depth, sizeof(float) * n);
-        return copy_frags(&c->frags, frags) ? sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory")
-                                            : SC_OK;
+        return sc_warp_fragments_copy(&c->frags, frags)
+                   ? sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory")
+                   : SC_OK;
     }
     cache_clear(c);
     sc_status st = c->fn(c->user, camera, rgba, depth, frags, err);
     if (st != SC_OK)
         return st;
     c->rgba = malloc(4 * n), c->depth = malloc(sizeof(float) * n);
-    if (!c->rgba || !c->depth || copy_frags(frags, &c->frags))
+    if (!c->rgba || !c->depth || sc_warp_fragments_copy(frags, &c->frags))
         return cache_clear(c), sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
     memcpy(c->rgba, rgba, 4 * n), memcpy(c->depth, depth, sizeof(float) * n);
     c->camera = *camera, c->valid = 1;
@@ -332,7 +315,7 @@ static sc_status measure(bench_scene *s, render_cache *cache, double sep, FILE *
                                                     "irregular grid"};
     static const sc_stereo_grid grids[N_GRIDS] = {SC_STEREO_GRID_DIDYK, SC_STEREO_GRID_CROSS,
                                                   SC_STEREO_GRID_PARTIAL_CROSS, SC_STEREO_GRID_IRREGULAR};
-    double warp_eye = 0, didyk_tris = 0;
+    double warp_eye = 0, layer_eye = 0, didyk_tris = 0;
     for (int g = 0; st == SC_OK && g < N_GRIDS; ++g) {
         sc_stereo_desc d = base;
         d.warp = SC_STEREO_WARP_CYCLOPS, d.grid = grids[g];
@@ -365,7 +348,8 @@ static sc_status measure(bench_scene *s, render_cache *cache, double sep, FILE *
         sc_bench_emit(out, log, "%s, %s: %.0f triangles per eye, PSNR %.2f dB, SSIM %.4f\n", s->name,
                       grid_names[g], tris, p, q);
         if (g == N_GRIDS - 1)
-            warp_eye = (c.preprocess_ms + c.warp_ms + c.fill_ms) / 2;
+            warp_eye = (c.preprocess_ms + c.warp_ms + c.fill_ms) / 2,
+            layer_eye = (c.shade_ms + c.raycast_ms) / 2;
         sc_stereo_pair_free(&pair);
     }
     static const char *const fill_names[N_FILLS] = {"rubber sheets", "stretch inpainting",
@@ -385,13 +369,14 @@ static sc_status measure(bench_scene *s, render_cache *cache, double sep, FILE *
         sc_stereo_pair_free(&pair);
     }
     static const char *const transparency_names[N_TRANSPARENCY] = {
-        "opaque-only warp (Fig. 6.7c)", "warp with transparent depth (6.7d)", "A-buffer ray casting (6.7e)"};
+        "opaque-only warp (Fig. 6.7c)", "warp with transparent depth (6.7d)",
+        "A-buffer ray casting, source-view colours", "A-buffer ray casting (6.7e)"};
     static const sc_stereo_transparency transparencies[N_TRANSPARENCY] = {
         SC_STEREO_TRANSPARENCY_OPAQUE_DEPTH, SC_STEREO_TRANSPARENCY_NEAREST_DEPTH,
-        SC_STEREO_TRANSPARENCY_RAYCAST};
+        SC_STEREO_TRANSPARENCY_RAYCAST, SC_STEREO_TRANSPARENCY_RAYCAST};
     for (int m = 0; st == SC_OK && m < N_TRANSPARENCY; ++m) {
         sc_stereo_desc d = base;
-        d.warp = SC_STEREO_WARP_CYCLOPS, d.transparency = transparencies[m];
+        d.warp = SC_STEREO_WARP_CYCLOPS, d.transparency = transparencies[m], d.source_shading = m == 2;
         st = sc_stereo_run(&s->camera, &d, fn, user, &pair, err);
         if (st != SC_OK)
             break;
@@ -406,15 +391,15 @@ static sc_status measure(bench_scene *s, render_cache *cache, double sep, FILE *
                 break;
             glsl_ms = pair.stats.raycast_ms / 2;
         }
-        fprintf(t[3], "| %s | %s | %zu | %.2f | %.4f | %.1f | %.1f | %.1f |\n", s->name,
-                transparency_names[m], c.fragments, p, q, c.raycast_ms / 2, glsl_ms,
+        fprintf(t[3], "| %s | %s | %zu | %.2f | %.4f | %.1f | %.1f | %.1f | %.1f |\n", s->name,
+                transparency_names[m], c.fragments, p, q, c.shade_ms / 2, c.raycast_ms / 2, glsl_ms,
                 c.raycast_steps > 0 ? (double)c.raycast_steps / (2.0 * (double)n) : 0.0);
         sc_bench_emit(out, log, "%s, %s: PSNR %.2f dB, SSIM %.4f\n", s->name, transparency_names[m], p, q);
         sc_stereo_pair_free(&pair);
     }
     if (st == SC_OK)
-        fprintf(t[2], "| %s | %.1f | %.1f | %.3f |\n", s->name, render_eye, warp_eye,
-                render_eye > 0 ? warp_eye / render_eye : 0);
+        fprintf(t[2], "| %s | %.1f | %.1f | %.1f | %.1f | %.3f |\n", s->name, render_eye, warp_eye, layer_eye,
+                warp_eye + layer_eye, render_eye > 0 ? (warp_eye + layer_eye) / render_eye : 0);
     if (st == SC_OK)
         st = matched_quality(s, cache, &base, &truth, la, lb, out, log, t[4], t[5], err);
     for (int k = 0; k < N_TABLES; ++k)
@@ -606,14 +591,17 @@ sc_status sc_bench_warp_run(const sc_bench_warp_desc *desc, sc_error *err)
             "dB | "
             "SSIM | fill ms/eye |\n|---|---|---|---|---|---|\n",
             "\nWarp vs render, one eye (render: symmetric wider frustum + read-back; warp: quadtree + grid + "
-            "warp + fill, C, half the cyclops cost)\n\n| scene | render ms | warp ms | warp / render |\n"
-            "|---|---|---|---|\n",
+            "warp + fill; layer: shading in the eye + A-buffer ray casting; all C, half the cyclops cost)\n\n"
+            "| scene | render ms | warp ms | layer ms | warp + layer ms | (warp + layer) / render |\n"
+            "|---|---|---|---|---|---|\n",
             "\nFig. 6.7 — transparent fragments (irregular grid, pyramid fill; ray casting ms per eye, C and "
             "GLSL "
             "with upload and read-back; steps: min-max quadtree traversal steps per pixel, C)\n\n| scene | "
             "method | "
-            "A-buffer fragments | PSNR dB | SSIM | ray cast C ms/eye | ray cast GLSL ms/eye | steps/pixel |\n"
-            "|---|---|---|---|---|---|---|---|\n",
+            "A-buffer fragments | PSNR dB | SSIM | shading in the eye ms/eye | ray cast C ms/eye | ray cast "
+            "GLSL "
+            "ms/eye | steps/pixel |\n"
+            "|---|---|---|---|---|---|---|---|---|\n",
             "\nWarp grids at matched quality — sweeps (pyramid fill; thresholds in disparity pixels; Didyk's "
             "default 1, the irregular grid's 0.25)\n\n| scene | grid, parameter | px | triangles/eye | PSNR "
             "dB | "

@@ -69,6 +69,38 @@ float sc_minmax_tree_front(const sc_minmax_tree *t)
     return front;
 }
 
+/* Blends, front to back, the fragments of pixel p in front of we whose box (k = 1) or depth
+ * (k = 0) meets [lo, hi], skipping a box that overlaps the one hit last (*limit: the same
+ * surface one pixel on). */
+static void blend_pixel(const sc_warp_fragments *f, size_t p, float lo, float hi, float k, float we,
+                        float *limit, sc_warp_blend *b, sc_raycast_stats *stats)
+{
+    for (uint32_t i = f->first[p]; i < f->first[p + 1] && !b->done; ++i) {
+        const sc_warp_fragment *g = &f->frags[i];
+        if (!(g->w > we) || g->w - k * g->extent > hi || g->w + k * g->extent < lo)
+            continue;
+        if (g->w + g->extent >= *limit) {
+            *limit = fminf(*limit, g->w - g->extent);
+            continue;
+        }
+        sc_warp_blend_add(b, g->rgb, g->alpha, f->rule);
+        *limit = g->w - g->extent;
+        if (stats)
+            stats->blends++;
+    }
+}
+
+/* The part of a ray outside the image, w in [lo, hi]: the fragments of the border pixel nearest
+ * to (px, py). */
+static void blend_clamped(const sc_warp_fragments *f, float px, float py, float lo, float hi, float we,
+                          float *limit, sc_warp_blend *b, sc_raycast_stats *stats)
+{
+    int x = (int)floorf(px), y = (int)floorf(py);
+    x = x < 0 ? 0 : x >= f->width ? f->width - 1 : x;
+    y = y < 0 ? 0 : y >= f->height ? f->height - 1 : y;
+    blend_pixel(f, (size_t)y * (size_t)f->width + (size_t)x, lo, hi, 0.0f, we, limit, b, stats);
+}
+
 void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *t, const float inv[16],
                               float front, int x, int y, float w_end, const float back[3], uint8_t out[3],
                               sc_raycast_stats *stats)
@@ -85,6 +117,10 @@ void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *
         float s0 = 0.0f, s1 = 1.0f;
         clip_axis(p0[0], dx, 0.0f, (float)t->width, &s0, &s1);
         clip_axis(p0[1], dy, 0.0f, (float)t->height, &s0, &s1);
+        /* Outside the image the source is extended by its border pixels (clamp to edge, as the
+         * hole filling extrapolates the strip a warp uncovers there): the parts of the ray before
+         * s0 and after s1 meet the border pixel's fragments where they leave or enter it. */
+        s0 = fminf(fmaxf(s0, 0.0f), 1.0f), s1 = fmaxf(fminf(s1, 1.0f), s0);
         const float len = fmaxf(fabsf(dx), fabsf(dy));
         /* a nudge past a node boundary: 1/1024 pixel */
         const float nudge = len > 0.0f ? (1.0f / 1024.0f) / len : 1.0f;
@@ -94,6 +130,8 @@ void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *
         long steps = 0;
         if (s0 < s1 && stats)
             stats->rays++;
+        if (s0 > 0.0f)
+            blend_clamped(f, p0[0] + s0 * dx, p0[1] + s0 * dy, p0[2] + s0 * dw, front, we, &limit, &b, stats);
         while (s < s1 && !b.done && steps++ < bound) {
             const float cs = fminf(s + nudge, s1);
             const int size = 1 << level;
@@ -119,20 +157,8 @@ void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *
                     --level;
                     continue;
                 }
-                const size_t p = (size_t)cy * (size_t)f->width + (size_t)cx;
-                for (uint32_t i = f->first[p]; i < f->first[p + 1] && !b.done; ++i) {
-                    const sc_warp_fragment *g = &f->frags[i];
-                    if (!(g->w > we) || g->w - g->extent > rhi || g->w + g->extent < rlo)
-                        continue;
-                    if (g->w + g->extent >= limit) { /* the surface hit last, one pixel on */
-                        limit = fminf(limit, g->w - g->extent);
-                        continue;
-                    }
-                    sc_warp_blend_add(&b, g->rgb, g->alpha, f->rule);
-                    limit = g->w - g->extent;
-                    if (stats)
-                        stats->blends++;
-                }
+                blend_pixel(f, (size_t)cy * (size_t)f->width + (size_t)cx, rlo, rhi, 1.0f, we, &limit, &b,
+                            stats);
             }
             s = se;
             /* Tevs et al.: ascend when the step left the parent node too */
@@ -144,6 +170,8 @@ void sc_abuffer_raycast_pixel(const sc_warp_fragments *f, const sc_minmax_tree *
                     ++level;
             }
         }
+        if (s1 < 1.0f)
+            blend_clamped(f, p0[0] + s1 * dx, p0[1] + s1 * dy, we, p0[2] + s1 * dw, we, &limit, &b, stats);
         if (stats)
             stats->steps += steps;
     }
