@@ -50,6 +50,18 @@ static void warp(const double p[3], double out[3], void *ud)
     out[2] = p[2] + a * sin(1.9 * p[0] + 0.7) * cos(1.2 * p[1]);
 }
 
+/* The cells of two patches with their fields; frees the patches. */
+static sc_volume_cells *cells_of(sc_nurbs_volume g[2], sc_nurbs_volume f[2])
+{
+    sc_volume_cells *cs = NULL;
+    sc_error err = {0};
+    if (sc_volume_cells_build(g, f, 2, &cs, &err) != SC_OK)
+        fail_msg("cells: %s", err.message);
+    for (int i = 0; i < 2; ++i)
+        sc_nurbs_volume_free(&g[i]), sc_nurbs_volume_free(&f[i]);
+    return cs;
+}
+
 static sc_volume_cells *two_cells(void)
 {
     sc_nurbs_volume g[2], f[2];
@@ -59,13 +71,7 @@ static sc_volume_cells *two_cells(void)
     assert_true(gen_quarter_cylinder(&g[1], 1, 1.0, 0.8));
     for (int i = 0; i < 2; ++i)
         assert_true(gen_field_at_ctrl(&g[i], wavy_field, NULL, &f[i]));
-    sc_volume_cells *cs = NULL;
-    sc_error err = {0};
-    if (sc_volume_cells_build(g, f, 2, &cs, &err) != SC_OK)
-        fail_msg("cells: %s", err.message);
-    for (int i = 0; i < 2; ++i)
-        sc_nurbs_volume_free(&g[i]), sc_nurbs_volume_free(&f[i]);
-    return cs;
+    return cells_of(g, f);
 }
 
 static int in_box(const sc_box3 *b, const double x[3], double tol)
@@ -172,13 +178,7 @@ static sc_volume_cells *wavy_model(void)
         assert_true(gen_box_volume(&g[p], deg, spans, lo, hi, 0, warp, (void *)&amp));
         assert_true(gen_field_at_ctrl(&g[p], wavy_field, NULL, &f[p]));
     }
-    sc_volume_cells *cs = NULL;
-    sc_error err = {0};
-    if (sc_volume_cells_build(g, f, 2, &cs, &err) != SC_OK)
-        fail_msg("cells: %s", err.message);
-    for (int i = 0; i < 2; ++i)
-        sc_nurbs_volume_free(&g[i]), sc_nurbs_volume_free(&f[i]);
-    return cs;
+    return cells_of(g, f);
 }
 
 static void render(const iso_scene *s, const sc_camera *cam, const sc_iso_layer *layers, int n_layers,
