@@ -5,6 +5,7 @@
 
 #include "math/nurbs.h"
 #include "model/fit.h"
+#include "splinecast/sc_model.h"
 
 #include <stdint.h>
 #include <stdio.h>
@@ -227,6 +228,31 @@ static void test_fit_gives_up_early(void **state)
     assert_int_equal(sc_fit_curve(kink_1d_fn, NULL, 1, 0, 1, 3, 1e-8, 1000, &c, &e, NULL), SC_OK);
     assert_true(e <= 1e-8);
     sc_nurbs_curve_free(&c);
+}
+
+/* Two IGES inputs libFuzzer found, each a face whose trim curve lies off its surface so that its
+ * inverted samples jump between branches: every pcurve fit ran to its control-point limit (18.9
+ * and 3.4 s CPU). Now the fit gives up on its rate of progress, and the face is skipped, named.
+ * (About 1 s each in a release build, 10x that under ASan: too slow for the timed fuzz run's
+ * seeds in tests/fuzz-regressions/, hence here.) */
+static void test_fit_fuzzed_iges_gives_up(void **state)
+{
+    (void)state;
+    const char *files[] = {"tests/data/pcurve-fit/slow-convergence.igs",
+                           "tests/data/pcurve-fit/stagnant-deviation.igs"};
+    const char *reasons[] = {"falling too slowly", "trim loop not closed"};
+    for (int i = 0; i < 2; ++i) {
+        sc_model *m = NULL;
+        sc_error err = {0};
+        assert_int_equal(sc_model_load(files[i], &(sc_load_desc){0}, &m, &err), SC_OK);
+        assert_int_equal(sc_model_skipped_faces(m), 1);
+        assert_int_equal(sc_model_warning_count(m), 1);
+        sc_error w = {0};
+        sc_model_warning(m, 0, &w);
+        if (!strstr(w.message, reasons[i]))
+            fail_msg("%s: warning '%s' lacks '%s'", files[i], w.message, reasons[i]);
+        sc_model_destroy(m);
+    }
 }
 
 static void nan_fn(void *ctx, double t, double *out)
@@ -856,6 +882,7 @@ int main(void)
         cmocka_unit_test(test_fit_breaks),
         cmocka_unit_test(test_fit_impossible),
         cmocka_unit_test(test_fit_gives_up_early),
+        cmocka_unit_test(test_fit_fuzzed_iges_gives_up),
         cmocka_unit_test(test_fit_bad_input),
         cmocka_unit_test(test_topology),
         cmocka_unit_test(test_invert_closed_form),
