@@ -233,6 +233,8 @@ static void test_fit_gives_up_early(void **state)
 /* Two IGES inputs libFuzzer found, each a face whose trim curve lies off its surface so that its
  * inverted samples jump between branches: every pcurve fit ran to its control-point limit (18.9
  * and 3.4 s CPU). Now the fit gives up on its rate of progress, and the face is skipped, named.
+ * The first file's warning names the give-up; the second's face fails later, at its loop, as it
+ * did before (it checks that the outcome is unchanged: its time is the benchmark's business).
  * (About 1 s each in a release build, 10x that under ASan: too slow for the timed fuzz run's
  * seeds in tests/fuzz-regressions/, hence here.) */
 static void test_fit_fuzzed_iges_gives_up(void **state)

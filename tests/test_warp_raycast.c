@@ -8,6 +8,7 @@
  *    passes several of its pixels — or a hole between its pixels changes the colour);
  *  - the window gallery: ray casting is nearer to the rendered eyes (SSIM) than both depth-only
  *    warps (Fig. 6.7). */
+#include "support/stress_plane.h"
 #include "support/test_gpu.h"
 #include "support/test_util.h"
 
@@ -61,11 +62,7 @@ static void test_plane_exact(void **state)
     enum { W = 160, H = 96 };
     sc_error err = {0};
     sc_stress_scene scene;
-    sc_test_ok(sc_stress_planes(&scene, 1, 0.5f, true, W, H, &err), &err);
-    /* the view-filling plane at z = -2 shrunk to a rectangle in the middle */
-    float *pos = scene.objects[0].mesh.positions;
-    for (int v = 0; v < 4; ++v)
-        pos[3 * v] *= 0.35f, pos[3 * v + 1] *= 0.45f;
+    sc_test_stress_plane(&scene, W, H, 0.35f, 0.45f); /* a rectangle in the middle */
     sc_stereo_stress_renderer r = {
         gpu, &scene, {.shading = SC_SHADING_UNLIT, .no_fxaa = true, .background = {0.1f, 0.3f, 0.2f}}};
     sc_camera cam = scene.camera;
@@ -120,7 +117,7 @@ static void test_border_clamp(void **state)
     enum { W = 160, H = 96 };
     sc_error err = {0};
     sc_stress_scene scene;
-    sc_test_ok(sc_stress_planes(&scene, 1, 0.5f, true, W, H, &err), &err);
+    sc_test_stress_plane(&scene, W, H, 1, 1);
     sc_stereo_stress_renderer r = {
         gpu, &scene, {.shading = SC_SHADING_UNLIT, .no_fxaa = true, .background = {0.1f, 0.3f, 0.2f}}};
     sc_camera cam = scene.camera;

@@ -8,6 +8,7 @@
  *    warp only: a few 1/255 steps at most, on a few percent of the pixels); keeping the source
  *    view's colours (source_shading) moves the highlight with the rectangle and is off by a
  *    multiple of that, in over four times as many pixels. */
+#include "support/stress_plane.h"
 #include "support/test_gpu.h"
 #include "support/test_util.h"
 
@@ -88,10 +89,7 @@ static void test_highlight_exact(void **state)
     enum { W = 160, H = 96 };
     sc_error err = {0};
     sc_stress_scene scene;
-    sc_test_ok(sc_stress_planes(&scene, 1, 0.5f, true, W, H, &err), &err);
-    float *pos = scene.objects[0].mesh.positions;
-    for (int v = 0; v < 4; ++v)
-        pos[3 * v] *= 0.6f, pos[3 * v + 1] *= 0.6f;
+    sc_test_stress_plane(&scene, W, H, 0.6f, 0.6f);
     scene.objects[0].material.roughness = 0.15f; /* a sharp GGX highlight of the headlight */
     sc_stereo_stress_renderer r = {gpu, &scene, {.no_fxaa = true, .background = {0.1f, 0.3f, 0.2f}}};
     sc_camera cam = scene.camera;
