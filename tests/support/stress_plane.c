@@ -1,6 +1,6 @@
-#include "support/stress_plane.h"
+#include "stress_plane.h"
 
-#include "support/test_util.h"
+#include "test_util.h"
 
 void sc_test_stress_plane(sc_stress_scene *scene, int w, int h, float sx, float sy)
 {
