@@ -685,9 +685,11 @@ sc_status step_curve(step_reader *r, int idx, int depth, const double *p0, const
         double t1[3], t2[3];
         if ((st = trim_points(r, idx, l, 2, basis, t1)) || (st = trim_points(r, idx, l, 3, basis, t2)))
             return st;
-        /* Against the basis (sense_agreement .F.): from trim_2 back to trim_1 reversed. */
-        int agrees = strcmp(agree, "F") != 0;
-        return step_curve(r, basis, depth + 1, agrees ? t1 : t2, agrees ? t2 : t1, agrees, out);
+        /* The trimmed curve runs from trim_1 to trim_2, against the basis for sense_agreement
+         * .F. (ISO 10303-42 trimmed_curve: decreasing parameter): the basis from trim_2 to trim_1,
+         * reversed. (bm2_pe_t4-B.stp: TRIMMED_CURVE(circle, 90, 0, .F.) is the quarter arc from
+         * 90 down to 0 degrees, not three quarters from 0 up to 90.) */
+        return step_curve(r, basis, depth + 1, t1, t2, strcmp(agree, "F") != 0, out);
     } else if (step_has(r, idx, STEP_T_COMPOSITE_CURVE)) {
         int segs, n;
         if ((st = step_list(f, idx, l, 1, &segs, &n)))

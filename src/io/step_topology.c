@@ -478,6 +478,32 @@ static sc_status drop_z(step_reader *r, int idx, step_curves *l, int first)
     return SC_OK;
 }
 
+/* Whether a segment's file parameter curve uv->c[first..] runs between the ends of its 3D curve
+ * on the surface (pcurves_meet). bm2_pe_t4-B.stp gives a sphere's latitudes as 270..360 degrees,
+ * outside the standard's -90..90: mapped, those curves miss the sphere, and the 3D curve is
+ * projected instead. A segment that is a bare PCURVE has no 3D curve to check against. */
+static int segment_meets(step_reader *r, const sc_loop_builder *lb, const step_uv_map *map, const segment *sg,
+                         const step_curves *uv, int first)
+{
+    if (step_has(r, sg->parent, STEP_T_PCURVE))
+        return 1;
+    step_curves c3 = {0};
+    sc_error *keep = r->f->err;
+    r->f->err = NULL;
+    int meets = 0;
+    if (step_curve(r, sg->parent, 1, NULL, NULL, sg->same, &c3) == SC_OK && c3.n > 0) {
+        double t0, t1, p0[3], p1[3];
+        sc_nurbs_curve_domain(&c3.c[0], &t0, &t1);
+        sc_nurbs_curve_eval(&c3.c[0], t0, p0);
+        sc_nurbs_curve_domain(&c3.c[c3.n - 1], &t0, &t1);
+        sc_nurbs_curve_eval(&c3.c[c3.n - 1], t1, p1);
+        meets = pcurves_meet(r, lb, map, uv, first, p0, p1);
+    }
+    r->f->err = keep;
+    sc_curve_list_free(&c3);
+    return meets;
+}
+
 /* The domain's boundary as an outer loop (a CURVE_BOUNDED_SURFACE with implicit_outer). */
 static sc_status domain_loop(step_reader *r, int idx, const sc_nurbs_surface *s, step_curves *uv)
 {
@@ -549,12 +575,20 @@ static sc_status curve_bounded_face(step_reader *r, int idx, int reversed, sc_fa
             const segment *sg = &segs.s[j];
             int first = uv.n;
             /* The file's parameter curve where the surface's parameters are known (a plane's
-             * are its frame's), else the projection of the 3D curve. */
-            if (sg->c2d >= 0 && (surf.plane || surf.file_uv)) {
+             * are its frame's) and it runs between its 3D curve's ends, else the projection of
+             * the 3D curve. */
+            int project = !(sg->c2d >= 0 && (surf.plane || surf.file_uv));
+            if (!project) {
                 if ((st = step_curve(r, sg->c2d, 1, NULL, NULL, sg->same, &uv)) == SC_OK &&
                     (st = drop_z(r, idx, &uv, first)) == SC_OK && !surf.plane)
                     st = step_map_pieces(r, idx, &surf.map, lb.tol_uv, &uv, first);
-            } else {
+                if (st == SC_OK && !surf.plane && !segment_meets(r, &lb, &surf.map, sg, &uv, first)) {
+                    while (uv.n > first)
+                        sc_nurbs_curve_free(&uv.c[--uv.n]);
+                    project = 1;
+                }
+            }
+            if (project) {
                 step_curves c3 = {0};
                 st = step_curve(r, sg->parent, 1, NULL, NULL, sg->same, &c3);
                 for (int m = 0; st == SC_OK && m < c3.n; ++m)
@@ -705,6 +739,7 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
         uses.n = 0;
     }
     /* Vertex loops' points bound the surface too; they follow every loop's pieces in `all`. */
+    const int n_vertex_loops = points.n;
     for (int i = 0; st == SC_OK && i < points.n; ++i)
         if (sc_curve_list_push(&all, &points.c[i]) != SC_OK)
             st = step_fail(f, idx, SC_ERR_NOMEM, "out of memory");
@@ -715,6 +750,7 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
     memset(&lb, 0, sizeof lb);
     if (st == SC_OK)
         st = face_surface(r, idx, si, &all, &surf, &lb, &topo);
+    int any_outer = 0; /* an edge or poly loop taken as the outer one */
     for (int i = 0, start = 0, ustart = 0; st == SC_OK && i < k;
          start = loop_end[i], ustart = use_end[i], ++i) {
         if (loop_end[i] == start && use_end[i] == ustart)
@@ -736,12 +772,31 @@ sc_status step_face_build(step_reader *r, int idx, int reversed, sc_face *face)
         if (st == SC_OK && uv.n > 0) {
             /* No FACE_OUTER_BOUND at all: the first bound is the outer one. */
             int outer = loop_outer[i] || (i == 0 && !loop_outer[0]);
+            any_outer |= outer;
             lb.vertex_slack = vertex_slack(&uses, ustart, use_end[i], &all);
+            /* The face lies to the left of its bounds seen against its normal (ISO 10303-42
+             * face_bound), the surface's when same_sense: an outer bound runs counterclockwise
+             * in (u,v) then. Only a declared outer bound, or a face's only one, is known to be
+             * outer. */
+            lb.orientation = loop_outer[i] || nb == 1 ? (same ? 1 : -1) : 0;
             st = sc_loop_finish(&lb, uv.c, uv.n, outer, face, f->err);
             if (st != SC_OK)
                 st = step_blame(f, idx, st);
         }
         sc_curve_list_free(&uv);
+    }
+    /* Bounds that are points and holes, no outer edge loop, on a closed surface
+     * (bug32596_abc_0_13.step #179: a surface of revolution closed at both poles, its two
+     * VERTEX_LOOPs the poles, three circles the holes): the face is the whole surface but the
+     * holes, and the domain's boundary is its outer loop. */
+    if (st == SC_OK && !any_outer && n_vertex_loops > 0 && !surf.plane &&
+        (topo.closed[0] || topo.closed[1])) {
+        step_curves dl = {0};
+        lb.orientation = 0;
+        if ((st = domain_loop(r, idx, &lb.s, &dl)) == SC_OK &&
+            (st = sc_loop_finish(&lb, dl.c, dl.n, 1, face, f->err)) != SC_OK)
+            st = step_blame(f, idx, st);
+        sc_curve_list_free(&dl);
     }
     st = face_finish(r, idx, st, &lb, &surf, face);
     r->tol = tol;

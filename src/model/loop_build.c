@@ -224,9 +224,11 @@ static int nearly_closed(sc_loop_builder *lb, int k)
  * period, it is centred). Its copy shifted by one period covers the part of the face beyond
  * the seam; under the even-odd rule the two together classify every domain point as the face
  * does. (Splitting the curves at the seam would keep them inside the domain; the copy is
- * exact and needs no root finding.) */
-static sc_status seam_copy(sc_loop_builder *lb, const sc_trim_loop *loop, const double period[2],
-                           sc_trim_loop *copy)
+ * exact and needs no root finding.) A loop across both seams of a torus (bug28414: a patch
+ * around the corner of the domain) has a part beyond each seam and one beyond both: three
+ * copies, shifted in u, in v, and in both. copies[0..2] get them (n_curves 0: none). */
+static sc_status seam_copies(sc_loop_builder *lb, const sc_trim_loop *loop, const double period[2],
+                             sc_trim_loop copies[3])
 {
     double lo[2], hi[2], box[2][2] = {{INFINITY, -INFINITY}, {INFINITY, -INFINITY}};
     sc_nurbs_surface_domain(&lb->s, &lo[0], &hi[0], &lo[1], &hi[1]);
@@ -237,27 +239,31 @@ static sc_status seam_copy(sc_loop_builder *lb, const sc_trim_loop *loop, const 
                 box[k][0] = fmin(box[k][0], x), box[k][1] = fmax(box[k][1], x);
             }
     double shift[2] = {0, 0};
-    int any = 0;
     for (int k = 0; k < 2; ++k) {
         if (!(period[k] > 0))
             continue;
         if (box[k][1] > hi[k] + lb->tol_uv)
-            shift[k] = -period[k], any = 1;
+            shift[k] = -period[k];
         else if (box[k][0] < lo[k] - lb->tol_uv)
-            shift[k] = period[k], any = 1;
+            shift[k] = period[k];
     }
-    if (!any)
-        return SC_OK;
-    copy->outer = loop->outer;
-    copy->curves = sc_calloc((size_t)loop->n_curves, sizeof *copy->curves);
-    if (!copy->curves)
-        return SC_ERR_NOMEM;
-    for (int i = 0; i < loop->n_curves; ++i) {
-        if (sc_nurbs_curve_copy(&copy->curves[i], &loop->curves[i]) != SC_OK)
+    /* mask bit k: shifted in direction k. */
+    for (int mask = 1; mask < 4; ++mask) {
+        if (((mask & 1) && shift[0] == 0) || ((mask & 2) && shift[1] == 0))
+            continue;
+        sc_trim_loop *copy = &copies[mask - 1];
+        copy->outer = loop->outer;
+        copy->curves = sc_calloc((size_t)loop->n_curves, sizeof *copy->curves);
+        if (!copy->curves)
             return SC_ERR_NOMEM;
-        copy->n_curves++;
-        for (int k = 0; k < 2; ++k)
-            shift_curve(&copy->curves[i], k, shift[k]);
+        for (int i = 0; i < loop->n_curves; ++i) {
+            if (sc_nurbs_curve_copy(&copy->curves[i], &loop->curves[i]) != SC_OK)
+                return SC_ERR_NOMEM;
+            copy->n_curves++;
+            for (int k = 0; k < 2; ++k)
+                if (mask & (1 << k))
+                    shift_curve(&copy->curves[i], k, shift[k]);
+        }
     }
     return SC_OK;
 }
@@ -272,6 +278,64 @@ static double winding(const sc_curve_list *l, int n, int k, const double period[
     curve_ends(&l->c[n - 1], al, bl);
     double off = bl[k] - a0[k], m = round(off / period[k]);
     return fabs(off - m * period[k]) > SC_LOOP_MAX_GAP_FRACTION * diag ? 0 : m;
+}
+
+/* Twice the signed area of the closed polygon through 16 points of each curve of l[0..n-1]
+ * (the junctions joined straight): positive when the loop runs counterclockwise. */
+static double signed_area(const sc_curve_list *l, int n)
+{
+    double a = 0, first[2], prev[2];
+    for (int i = 0; i < n; ++i) {
+        double t0, t1;
+        sc_nurbs_curve_domain(&l->c[i], &t0, &t1);
+        for (int j = 0; j <= 16; ++j) {
+            double q[2];
+            sc_nurbs_curve_eval(&l->c[i], t0 + (t1 - t0) * j / 16, q);
+            if (i == 0 && j == 0)
+                memcpy(first, q, sizeof q);
+            else
+                a += prev[0] * q[1] - q[0] * prev[1];
+            memcpy(prev, q, sizeof q);
+        }
+    }
+    return a + prev[0] * first[1] - first[0] * prev[1];
+}
+
+/* A loop whose curves meet across poles only (two meridians of a sphere, bridged along both
+ * poles) can run on either side of the seam: from junction j on, its curves may lie a period
+ * to the left or to the right, and each choice bounds a different face (a 90 or a 270 degree
+ * lune). Where the direction of the loop is known (lb->orientation) and the loop as built runs
+ * the other way, the curves from j on move by the period that gives the direction the file
+ * states, the smaller region where both do (trj3_s1-ct-203.stp, #1677). */
+static void orient_across_poles(sc_loop_builder *lb, sc_curve_list *l, int n, int j, const double period[2])
+{
+    double a0[2], b0[2], al[2], bl[2];
+    curve_ends(&l->c[0], a0, b0);
+    curve_ends(&l->c[n - 1], al, bl);
+    if (!(dist2(bl, a0) <= lb->tol_uv) && !bridge_is_degenerate(lb, bl, a0))
+        return; /* the loop does not close across a pole as well */
+    double area = signed_area(l, n);
+    if (!(area * lb->orientation < 0))
+        return;
+    for (int k = 0; k < 2; ++k) {
+        if (!(period[k] > 0))
+            continue;
+        double best = INFINITY, best_shift = 0;
+        for (int s = -1; s <= 1; s += 2) {
+            for (int i = j; i < n; ++i)
+                shift_curve(&l->c[i], k, s * period[k]);
+            double a = signed_area(l, n);
+            if (a * lb->orientation > 0 && fabs(a) < best)
+                best = fabs(a), best_shift = s * period[k];
+            for (int i = j; i < n; ++i)
+                shift_curve(&l->c[i], k, -s * period[k]);
+        }
+        if (best_shift != 0) {
+            for (int i = j; i < n; ++i)
+                shift_curve(&l->c[i], k, best_shift);
+            return;
+        }
+    }
 }
 
 /* Orients and closes the loop (see the file comment) and adds it to the face. l is consumed.
@@ -294,26 +358,39 @@ static sc_status finish_loop(sc_loop_builder *lb, sc_curve_list *l, int outer, s
         double a0[2], b0[2], a1[2], b1[2];
         curve_ends(&l->c[0], a0, b0);
         curve_ends(&l->c[1], a1, b1);
+        /* A curve that already chains within the tolerance keeps the direction it was given,
+         * and so does a closed one (a full circle ends where it starts): for them distances
+         * cannot decide (two meridians between a sphere's poles chain either way), rounding
+         * would, at random. */
         double keep = fmin(surface_dist(lb, b0, a1), surface_dist(lb, b0, b1));
         double flip = fmin(surface_dist(lb, a0, a1), surface_dist(lb, a0, b1));
-        if (flip < keep)
+        if (flip < keep && !(keep <= lb->tol) && !(surface_dist(lb, a0, b0) <= lb->tol))
             sc_nurbs_curve_reverse(&l->c[0]);
     }
+    int pole_junction = -1; /* the first junction bridged along a pole, where no period applied */
     for (int i = 1; i < n; ++i) {
         double pa[2], pb[2], ca[2], cb[2];
         curve_ends(&l->c[i - 1], pa, pb);
         curve_ends(&l->c[i], ca, cb);
-        if (surface_dist(lb, pb, cb) < surface_dist(lb, pb, ca)) {
+        if (surface_dist(lb, pb, cb) < surface_dist(lb, pb, ca) && !(surface_dist(lb, pb, ca) <= lb->tol) &&
+            !(surface_dist(lb, ca, cb) <= lb->tol)) {
             sc_nurbs_curve_reverse(&l->c[i]);
             memcpy(ca, cb, sizeof ca);
         }
         /* Across a pole the loop runs along the degenerate edge: no period applies there. */
-        if (dist2(pb, ca) <= lb->tol_uv || bridge_is_degenerate(lb, pb, ca))
+        if (dist2(pb, ca) <= lb->tol_uv)
             continue;
+        if (bridge_is_degenerate(lb, pb, ca)) {
+            if (pole_junction < 0)
+                pole_junction = i;
+            continue;
+        }
         for (int k = 0; k < 2; ++k)
             if (period[k] > 0)
                 shift_curve(&l->c[i], k, -period[k] * round((ca[k] - pb[k]) / period[k]));
     }
+    if (pole_junction > 0 && lb->orientation != 0)
+        orient_across_poles(lb, l, n, pole_junction, period);
     /* A loop that comes back whole periods off winds around the surface; on a surface with a
      * pole (a cone's apex) the face boundary then runs along the pole: the curves after the
      * first junction that lies on a pole move by those periods and the pole is bridged. */
@@ -325,10 +402,13 @@ static sc_status finish_loop(sc_loop_builder *lb, sc_curve_list *l, int outer, s
         if (m == 0)
             continue;
         /* The junction nearest to a pole; exports round apexes off the axis (6-digit data),
-         * so "near" is up to the loosest fit tolerance, 1e4 times the trim tolerance. */
+         * so "near" is up to the loosest fit tolerance, 1e4 times the trim tolerance. j = n is
+         * the closing junction (last curve to first): a loop that starts at the pole
+         * (trj6_k1-ec-214.stp: a dome's seam, its rim, the seam back) is bridged there and
+         * nothing moves. */
         int best = -1;
         double best_e = 1e4 * lb->tol;
-        for (int j = 1; j < n; ++j) {
+        for (int j = 1; j <= n; ++j) {
             double q[2], qe[2], cand[2];
             curve_ends(&l->c[j - 1], qe, q);
             memcpy(cand, q, sizeof cand);
@@ -429,15 +509,17 @@ static sc_status finish_loop(sc_loop_builder *lb, sc_curve_list *l, int outer, s
             lb->n_bridged++;
     }
     free(junction);
-    sc_trim_loop copy = {0};
-    sc_status st = seam_copy(lb, &loop, period, &copy);
+    sc_trim_loop copies[3] = {{0}};
+    sc_status st = seam_copies(lb, &loop, period, copies);
     if (st == SC_OK && sc_face_add_loop(face, &loop) != SC_OK)
         st = SC_ERR_NOMEM;
-    if (st == SC_OK && copy.n_curves && sc_face_add_loop(face, &copy) != SC_OK)
-        st = SC_ERR_NOMEM;
+    for (int c = 0; c < 3; ++c)
+        if (st == SC_OK && copies[c].n_curves && sc_face_add_loop(face, &copies[c]) != SC_OK)
+            st = SC_ERR_NOMEM;
     if (st != SC_OK) {
         free_curve_array(loop.curves, loop.n_curves);
-        free_curve_array(copy.curves, copy.n_curves);
+        for (int c = 0; c < 3; ++c)
+            free_curve_array(copies[c].curves, copies[c].n_curves);
         return sc_error_set(err, st, NULL, 0, -1, "out of memory");
     }
     return SC_OK;

@@ -35,6 +35,11 @@ typedef struct sc_loop_builder {
      * the file's vertex tolerance, not a missing edge, and is bridged whatever its size in the
      * domain. */
     double vertex_slack;
+    /* How the next loop runs in the (u,v) plane, as the file says (set by the reader before
+     * sc_loop_finish): +1 counterclockwise (the face to its left, seen against
+     * dS/du x dS/dv), -1 clockwise, 0 unknown. Decides only where the file leaves the choice
+     * free: which side of a seam a loop runs that meets it only at poles (a sphere's lune). */
+    int orientation;
 } sc_loop_builder;
 
 /* Takes ownership of *s (zeroed). tol > 0 in model units. */
