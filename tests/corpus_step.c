@@ -8,10 +8,10 @@
  *
  * Issue #11 asks for >= 95 % equal counts, which is the assertion (302 of 316 reached, 95.6 %:
  * room for one big file going over the CPU limit on a loaded machine; the residue by category
- * in bench/RESULTS.md). "Every face of those renders": for the
- * files whose counts match, every face's trimmed domain must have area and the file's total
- * area is compared with OCCT's; both are reported per file (EMPTY / AREA lines), not asserted
- * yet (the residue is listed in bench/RESULTS.md). Each file is
+ * in bench/RESULTS.md). "Every face of those renders": for the files whose counts match, every
+ * face's trimmed domain must have area and the file's total area must be within
+ * AREA_TOLERANCE of OCCT's, except for the files AREA_DIFFERENCES lists with their reasons
+ * (EMPTY / AREA lines report each failure). Each file is
  * imported in a child process with a CPU-time limit, so a file whose import is slow cannot push
  * the suite past its time budget; it counts as a mismatch. */
 #include "support/face_area.h"
@@ -46,10 +46,38 @@ typedef struct result {
     double import_cpu, area_cpu; /* seconds of CPU time in the child */
 } result;
 
-/* The area check: cells per direction of the first grid, and of the finer one a face gets when
- * the first sees nothing inside (thin faces). */
+/* The area check: cells per direction of the first grid, and at most of the finer one a face
+ * gets when the first sees fewer than AREA_MIN_INSIDE cells inside (thin faces, and faces small
+ * in the box of their loops: bug28414's torus patch around the domain's corner, 24 cells of
+ * 576, measured +16 % on the first grid and +0.6 % on the 160^2 one). */
 #define AREA_TOLERANCE 0.03 /* relative, on a file's total area */
-enum { AREA_GRID = 24, AREA_GRID_FINE = 160, AREA_CPU_SECONDS = 20 };
+enum { AREA_GRID = 24, AREA_GRID_FINE = 160, AREA_MIN_INSIDE = 100, AREA_CPU_SECONDS = 20 };
+
+/* The matched files that may fail the area checks, each with the reason (bench/RESULTS.md,
+ * "Every face renders"); any other file with a face without sampled area, or with a total area
+ * more than AREA_TOLERANCE off OCCT's, fails the test. */
+typedef struct known_difference {
+    const char *file; /* base name */
+    const char *why;
+} known_difference;
+
+static const known_difference AREA_DIFFERENCES[] = {
+    {"trj3_s1-db-214.stp",
+     "sphere face #3850 (a lune with a bite): its seam edge #3765 has no parameter curve (the "
+     "SURFACE_CURVE names the sphere twice), so only the loop's orientation says on which side of "
+     "the seam the face lies; ours takes that side (the 90-degree lune, 108 mm^2), OCCT the other "
+     "(344 mm^2)"},
+};
+
+static const char *known_why(const known_difference *list, int n, const char *path)
+{
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    for (int i = 0; i < n; ++i)
+        if (strcmp(list[i].file, base) == 0)
+            return list[i].why;
+    return NULL;
+}
 
 /* Every face's trimmed area (a face renders only where its trimmed domain has area), summed in
  * square millimetres; faces with none are counted. Runs in the child after the import, with
@@ -75,8 +103,11 @@ static void face_areas(const sc_model *m, result *out)
     for (int i = 0; i < m->n_faces; ++i) {
         int in = 0;
         double a = sc_test_face_area(&m->faces[i], AREA_GRID, &in);
-        if (in == 0)
-            a = sc_test_face_area(&m->faces[i], AREA_GRID_FINE, &in);
+        if (in < AREA_MIN_INSIDE) {
+            /* A grid that puts about 4 x AREA_MIN_INSIDE cells inside (at most the fine one). */
+            int fine = in > 0 ? AREA_GRID * (int)ceil(sqrt(4.0 * AREA_MIN_INSIDE / in)) : AREA_GRID_FINE;
+            a = sc_test_face_area(&m->faces[i], fine < AREA_GRID_FINE ? fine : AREA_GRID_FINE, &in);
+        }
         if (in == 0 && out->empty_faces++ == 0)
             out->empty_entity = m->faces[i].entity;
         out->area += a > 0 ? a * mm2 : 0;
@@ -250,7 +281,8 @@ static void test_corpus_step(void **state)
             equal, read, read ? 100.0 * equal / read : 0.0, 100.0 * FACE_COUNT_FLOOR);
         /* Every face of the matched files renders: its trimmed domain has area, and the file's
          * total area is OCCT's. */
-        int measured = 0, area_ok = 0, empty_files = 0, empty_faces = 0;
+        int measured = 0, area_ok = 0, empty_files = 0, empty_faces = 0, unexplained = 0;
+        const int n_known = (int)(sizeof AREA_DIFFERENCES / sizeof AREA_DIFFERENCES[0]);
         for (int i = 0; i < n; ++i) {
             if (res[i].occt < 0 || !res[i].ok || res[i].faces != res[i].occt)
                 continue;
@@ -260,23 +292,34 @@ static void test_corpus_step(void **state)
                 continue;
             }
             measured++;
+            const char *why = known_why(AREA_DIFFERENCES, n_known, paths[i]);
             if (res[i].empty_faces) {
                 empty_files++, empty_faces += res[i].empty_faces;
-                print_message("EMPTY %s: %d faces without trimmed area, the first #%d\n", paths[i],
-                              res[i].empty_faces, res[i].empty_entity);
+                unexplained += !why;
+                print_message("EMPTY %s: %d faces without trimmed area, the first #%d%s%s\n", paths[i],
+                              res[i].empty_faces, res[i].empty_entity, why ? "; known: " : "",
+                              why ? why : "");
             }
             double rel = fabs(res[i].area - res[i].occt_area) / fmax(res[i].occt_area, 1e-300);
-            if (rel <= AREA_TOLERANCE)
+            if (rel <= AREA_TOLERANCE) {
                 area_ok++;
-            else
-                print_message("AREA %s: ours %.6g mm^2, OCCT %.6g (%+.1f %%)\n", paths[i], res[i].area,
-                              res[i].occt_area, 100.0 * (res[i].area - res[i].occt_area) / res[i].occt_area);
+                if (why)
+                    print_message("AREA %s: listed as a known difference but within %.0f %% now\n", paths[i],
+                                  100.0 * AREA_TOLERANCE);
+            } else {
+                unexplained += !why;
+                print_message("AREA %s: ours %.6g mm^2, OCCT %.6g (%+.1f %%)%s%s\n", paths[i], res[i].area,
+                              res[i].occt_area, 100.0 * (res[i].area - res[i].occt_area) / res[i].occt_area,
+                              why ? "; known: " : "", why ? why : "");
+            }
         }
         print_message("areas of the %d matched files measured: %d within %.0f %% of OCCT's; %d files with %d "
                       "faces without trimmed area\n",
                       measured, area_ok, 100.0 * AREA_TOLERANCE, empty_files, empty_faces);
+        print_message("%d matched files fail an area check without a listed reason\n", unexplained);
         assert_true(read > 0);
         assert_true(equal >= FACE_COUNT_FLOOR * read);
+        assert_int_equal(unexplained, 0);
     }
     free(res);
     sc_test_free_list(paths, n);
