@@ -11,7 +11,9 @@
  *  - per-face materials (scene "faces"): on samples/bracket.igs the most visible face gets a red
  *    material — every pixel of it has that albedo, every other pixel the albedo it had without;
  *    with alpha 0.5 that face's fragments leave the G-buffer (A-buffer); a range past the model's
- *    faces or a face material with a program is refused with a message. */
+ *    faces or a face material with a program is refused with a message;
+ *  - roughness exactly 0 is a value (sc_material_desc.roughness_set, a scene file's key), not the
+ *    "unset" default 0.5, on the NURBS and mesh renderers. */
 #include "support/test_util.h"
 
 #include "io/png_write.h"
@@ -471,6 +473,77 @@ static void test_nurbs_roughness_metalness(void **state)
     sc_scene_destroy(scene), sc_scene_destroy(plain);
 }
 
+/* Roughness exactly 0 (a perfect mirror) is a value, not "unset": with sc_material_desc's
+ * roughness_set, and from a scene file's "roughness": 0, every covered G-buffer pixel of the
+ * bracket (NURBS renderer) and of samples/knot.obj (mesh renderer) holds roughness 0; the same
+ * desc without the flag keeps the documented default 0.5 (127 or 128 in the RG8 channel). Without
+ * the flag's handling the first two cases read 128 and fail. Scenes stay alive until the end (see
+ * fresh_renderer). */
+static void check_roughness(fixture *fx, sc_scene *scene, int want_lo, int want_hi, const char *what)
+{
+    sc_error err = {0};
+    sc_camera cam;
+    camera_for(scene, &cam);
+    const sc_frame *frame = NULL;
+    sc_test_ok(sc_renderer_render(fx->renderer, scene, &cam, &frame, &err), &err);
+    static uint8_t rm[2 * W * H];
+    static int ids[2 * W * H];
+    const sc_gbuffer *gb = sc_frame_gbuffer(frame);
+    sc_test_ok(sc_gbuffer_read(gb, SC_GBUFFER_MATERIAL, rm, sizeof rm, &err), &err);
+    sc_test_ok(sc_gbuffer_read(gb, SC_GBUFFER_IDS, ids, sizeof ids, &err), &err);
+    int covered = 0;
+    for (int i = 0; i < W * H; ++i) {
+        if (ids[2 * i] < 0)
+            continue;
+        covered++;
+        if (rm[2 * i] < want_lo || rm[2 * i] > want_hi)
+            fail_msg("%s: pixel %d: roughness %d / 255, want %d..%d", what, i, rm[2 * i], want_lo, want_hi);
+    }
+    print_message("%s: %d covered pixels, roughness %d..%d / 255\n", what, covered, want_lo, want_hi);
+    assert_true(covered > 100);
+}
+
+static void test_roughness_zero_is_set(void **state)
+{
+    fixture *fx = *state;
+    sc_error err = {0};
+    const char *files[2] = {"samples/bracket.igs", "samples/knot.obj"};
+    enum { N = 4 };
+    sc_scene *scenes[N] = {NULL};
+    for (int f = 0; f < 2; ++f)
+        for (int set = 0; set < 2; ++set) {
+            sc_scene **s = &scenes[2 * f + set];
+            sc_test_ok(sc_scene_create(NULL, s, &err), &err);
+            sc_material_id mid = 0;
+            sc_test_ok(
+                sc_scene_add_material(
+                    *s, &(sc_material_desc){.color = {0.8f, 0.6f, 0.3f}, .roughness_set = set}, &mid, &err),
+                &err);
+            char path[PATH_MAX + 32];
+            snprintf(path, sizeof path, "%s/%s", fx->root, files[f]);
+            sc_object_id id = 0;
+            sc_test_ok(sc_scene_add(*s, &(sc_object_desc){.file = path, .material = mid}, &id, &err), &err);
+            char what[64];
+            snprintf(what, sizeof what, "%s, roughness 0%s", files[f], set ? " set" : " unset");
+            check_roughness(fx, *s, set ? 0 : 127, set ? 0 : 128, what);
+        }
+    char json[1024];
+    snprintf(json, sizeof json,
+             "{\"materials\": {\"mirror\": {\"color\": [0.8, 0.6, 0.3], \"roughness\": 0}},\n"
+             " \"objects\": [{\"file\": \"%s/samples/bracket.igs\", \"material\": \"mirror\"}]}\n",
+             fx->root);
+    const char *path = temp_file(2, json);
+    sc_scene *from_file = NULL;
+    sc_test_ok(sc_scene_create(NULL, &from_file, &err), &err);
+    sc_status st = sc_scene_load_json(from_file, path, NULL, NULL, &err);
+    remove(path);
+    sc_test_ok(st, &err);
+    check_roughness(fx, from_file, 0, 0, "scene file, \"roughness\": 0");
+    sc_scene_destroy(from_file);
+    for (int i = 0; i < N; ++i)
+        sc_scene_destroy(scenes[i]);
+}
+
 /* The isosurface renderer's opaque twin (render/frame.c): the beam's von Mises isosurface at 12
  * with a material that scales alpha by a uniform. At opacity 1 the second frame speculates and
  * equals the first (A-buffer path) byte for byte; at opacity 0.5 the speculative frame misses, is
@@ -540,6 +613,7 @@ int main(void)
         cmocka_unit_test_setup(test_uniform_change_next_frame, fresh_renderer),
         cmocka_unit_test_setup(test_mesh_base_color_texture, fresh_renderer),
         cmocka_unit_test_setup(test_nurbs_roughness_metalness, fresh_renderer),
+        cmocka_unit_test_setup(test_roughness_zero_is_set, fresh_renderer),
         cmocka_unit_test_setup(test_isosurface_twin, fresh_renderer),
         cmocka_unit_test_setup(test_per_face_material, fresh_renderer),
     };

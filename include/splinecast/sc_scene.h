@@ -105,8 +105,12 @@ typedef struct sc_object_info {
 typedef struct sc_material_desc {
     float color[3];  /* linear RGB albedo; all zero with alpha 0 = the default mid grey */
     float alpha;     /* opacity (0, 1]; 0 = 1 */
-    float roughness; /* 0 = 0.5 */
+    float roughness; /* 0..1; 0 = 0.5 unless roughness_set */
     float metalness; /* 0..1 */
+    /* true: roughness is taken as given, 0 included (a perfect mirror); false (zero-initialised):
+     * a roughness of 0 means "unset" and takes the default 0.5. A scene file's "roughness" key
+     * sets it. */
+    bool roughness_set;
     /* A programmable material (sc_material.h) whose stages run after the values above, or NULL.
      * With one and color all zero, models keep their files' colours as the default albedo. The
      * scene does not own it: keep it alive while the scene uses it (sc_scene_load_json's

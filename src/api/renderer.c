@@ -247,7 +247,7 @@ static bool update_iso_values(gpu_object *g, const sc_scene_object *o, sc_error 
 
 static sc_surface_face_material face_material(const sc_material_desc *m)
 {
-    return m ? (sc_surface_face_material){m->alpha > 0 ? m->alpha : 1, m->roughness > 0 ? m->roughness : 0.5f,
+    return m ? (sc_surface_face_material){m->alpha > 0 ? m->alpha : 1, sc_scene_material_roughness(m),
                                           m->metalness}
              : (sc_surface_face_material){1, 0.5f, 0};
 }
@@ -311,7 +311,7 @@ static sc_status create_impl(sc_renderer *r, sc_scene *scene, const sc_scene_obj
             const bool no_color = m->program && !m->color[0] && !m->color[1] && !m->color[2];
             memcpy(d.material.albedo, no_color ? grey.albedo : m->color, sizeof d.material.albedo);
             d.material.alpha = m->alpha > 0 ? m->alpha : 1;
-            d.material.roughness = m->roughness > 0 ? m->roughness : 0.5f;
+            d.material.roughness = sc_scene_material_roughness(m);
             d.material.metalness = m->metalness;
         }
         return sc_mesh_renderer_create(r->frame, &o->mesh, &d, (sc_mesh_renderer **)&g->impl, err);

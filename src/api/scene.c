@@ -146,6 +146,11 @@ const sc_material_desc *sc_scene_material(const sc_scene *s, sc_material_id id)
     return NULL;
 }
 
+float sc_scene_material_roughness(const sc_material_desc *m)
+{
+    return m->roughness_set || m->roughness > 0 ? m->roughness : 0.5f;
+}
+
 /* Per-face materials name existing constant materials and faces the model has. */
 static sc_status check_faces(const sc_scene *s, const sc_scene_object *o, const sc_object_desc *d,
                              sc_error *err)

@@ -139,7 +139,7 @@ static sc_status load_materials(const ctx *c, sc_scene *s, const cJSON *m, named
             d.alpha = (float)x;
         if (st == SC_OK && (k = cJSON_GetObjectItemCaseSensitive(e, "roughness")) &&
             (st = number(c, k, where, &x)) == SC_OK)
-            d.roughness = (float)x;
+            d.roughness = (float)x, d.roughness_set = true;
         if (st == SC_OK && (k = cJSON_GetObjectItemCaseSensitive(e, "metalness")) &&
             (st = number(c, k, where, &x)) == SC_OK)
             d.metalness = (float)x;

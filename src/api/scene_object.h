@@ -39,6 +39,9 @@ sc_scene_object *sc_scene_object_list(sc_scene *scene, int *n);
 sc_scene_object *sc_scene_object_find(sc_scene *scene, sc_object_id id);
 /* The material an object refers to, or NULL (its own colours). */
 const sc_material_desc *sc_scene_material(const sc_scene *scene, sc_material_id id);
+/* The roughness a material gives its surfaces: as given where roughness_set or not 0, else the
+ * default 0.5 (sc_material_desc). */
+float sc_scene_material_roughness(const sc_material_desc *m);
 /* Makes the scene destroy m with itself (materials loaded from a scene file); on failure m is
  * destroyed at once. */
 sc_status sc_scene_own_material(sc_scene *scene, sc_material *m, sc_error *err);
