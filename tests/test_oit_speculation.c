@@ -12,7 +12,9 @@
  *    without transparent fragments ends the wait;
  *  - no twin where speculation cannot pay: a constant alpha below 1, a material that never
  *    writes alpha; a material that discards has one (no early depth write is forced);
- *  - only visible transparency misses: a transparent quad hidden behind an opaque one does not. */
+ *  - only visible transparency misses: a transparent quad hidden behind an opaque one does not;
+ *  - the NURBS renderer: twins with AA off (trimming discards), and with coverage AA for an opaque
+ *    material, whose frames speculate while no edge is in view. */
 #include "support/eye_camera.h"
 #include "support/test_gpu.h"
 #include "support/test_util.h"
@@ -21,6 +23,7 @@
 #include "render/frame.h"
 #include "render/material/material.h"
 #include "render/mesh/mesh_renderer.h"
+#include "render/surface/estimate.h"
 #include "render/surface/surface_renderer.h"
 #include "splinecast/sc_model.h"
 
@@ -324,13 +327,124 @@ static void test_nurbs_twin(void **state)
     sc_test_gpu_assert_clean(gpu);
 }
 
+/* Coverage AA (docs/abuffer.md "Opaque-only frames"): the NURBS renderer's coverage makes
+ * partially covered fragments at silhouettes and trim edges only, so an opaque material there gets
+ * twins too. samples/sphere.igs (one untrimmed face) at 64 x 64, no material program:
+ *  - every compiled bin's program has the A-buffer SSBOs among its active resources, its twin none;
+ *  - a close-up from 2 radii (the silhouette at 30 degrees, outside the 30-degree view) shows no
+ *    edge: the first frame's A-buffer stays empty, the next frames speculate — no A-buffer program
+ *    drawn, so the frame neither clears nor walks the lists — and equal it byte for byte;
+ *  - the whole sphere in view: the speculative frame meets the silhouette's partial pixels (a
+ *    miss), is drawn again, and equals byte for byte a fresh frame that never speculated, whose
+ *    A-buffer holds the silhouette's fragments. Had the twin taken them for opaque, the image
+ *    would have an aliased silhouette and differ;
+ *  - while the silhouette stays in view no frame speculates (edge geometry has no countdown), and
+ *    the first close-up frame with an empty A-buffer lets the next one speculate again. */
+static void test_nurbs_coverage_twin(void **state)
+{
+    sc_gpu_context *gpu = sc_test_gpu(state);
+    sc_error err = {0};
+    sc_model *model = NULL;
+    if (sc_model_load("samples/sphere.igs", NULL, &model, &err) != SC_OK)
+        fail_msg("%s:%d: %s", err.file, err.line, err.message);
+    sc_model_stats ms;
+    sc_model_compute_stats(model, &ms);
+    const sc_vec3 c = sc_v3_scale(sc_v3_add(ms.bounds.min, ms.bounds.max), 0.5);
+    const double radius = 0.5 * (ms.bounds.max.x - ms.bounds.min.x);
+    sc_camera close, whole;
+    assert_int_equal(sc_camera_look_at(sc_v3_add(c, sc_v3(0.3 * radius, 0.2 * radius, 2 * radius)), c,
+                                       sc_v3(0, 1, 0), W, H, &close, &err),
+                     SC_OK);
+    assert_int_equal(sc_camera_view("iso", c, radius, W, H, &whole, &err), SC_OK);
+    const sc_frame_desc fd = {.width = W, .height = H, .no_fxaa = true, .shading = SC_SHADING_UNLIT};
+    const sc_surface_renderer_desc d = {.trim = SC_TRIM_KD, .aa = SC_AA_COVERAGE};
+    sc_frame *frame[2] = {NULL, NULL};
+    sc_surface_renderer *surface[2] = {NULL, NULL};
+    for (int k = 0; k < 2; ++k) {
+        assert_int_equal(sc_frame_create(gpu, &fd, &frame[k], &err), SC_OK);
+        if (sc_surface_renderer_create(frame[k], model, &d, &surface[k], &err) != SC_OK)
+            fail_msg("%s:%d: %s", err.file, err.line, err.message);
+        assert_int_equal(sc_surface_renderer_add_to_frame(surface[k], frame[k], &err), SC_OK);
+    }
+    assert_true(sc_surface_renderer_transparent(surface[0]) && sc_surface_renderer_speculative(surface[0]));
+    static const char *const blocks[] = {"sc_abuffer_pixels", "sc_abuffer_nodes", "sc_abuffer_counters"};
+    int bins = 0;
+    for (int b = 0; b < SC_SURFACE_BINS; ++b) {
+        const GLuint p = sc_surface_renderer_program(surface[0], b, false),
+                     twin = sc_surface_renderer_program(surface[0], b, true);
+        assert_true(!p == !twin); /* a twin for every compiled bin */
+        if (!p)
+            continue;
+        bins++;
+        assert_true(sc_test_program_has_ssbo(p, "sc_abuffer_nodes"));
+        for (size_t i = 0; i < sizeof blocks / sizeof blocks[0]; ++i)
+            if (sc_test_program_has_ssbo(twin, blocks[i]))
+                fail_msg("bin %d: the coverage twin has the A-buffer block %s", b, blocks[i]);
+    }
+    assert_true(bins > 0);
+    uint8_t *first = malloc(BYTES), *img = malloc(BYTES), *ref = malloc(BYTES);
+    sc_frame_set_camera(frame[0], &close);
+    assert_int_equal(sc_frame_render(frame[0], &err), SC_OK);
+    assert_false(sc_frame_speculating(frame[0]));
+    assert_true(sc_frame_abuffer_used(frame[0]));
+    assert_int_equal(sc_frame_abuffer(frame[0])->last_needed, 0); /* no edge in the close-up */
+    assert_int_equal(sc_frame_read_color(frame[0], first, BYTES, &err), SC_OK);
+    for (int k = 0; k < 2; ++k) {
+        assert_int_equal(sc_frame_render(frame[0], &err), SC_OK);
+        assert_true(sc_frame_speculating(frame[0]));
+        assert_false(sc_frame_abuffer_used(frame[0]));
+        assert_int_equal(sc_frame_read_color(frame[0], img, BYTES, &err), SC_OK);
+        assert_memory_equal(first, img, BYTES);
+    }
+    assert_int_equal(sc_frame_speculation_misses(frame[0]), 0);
+    static int ids[2 * W * H];
+    assert_int_equal(sc_gbuffer_read(sc_frame_gbuffer(frame[0]), SC_GBUFFER_IDS, ids, sizeof ids, &err),
+                     SC_OK);
+    for (int i = 0; i < W * H; ++i) /* the sphere fills the close-up: no background pixel */
+        assert_true(ids[2 * i] >= 0);
+    sc_frame_set_camera(frame[0], &whole);
+    assert_int_equal(sc_frame_render(frame[0], &err), SC_OK);
+    assert_int_equal(sc_frame_speculation_misses(frame[0]), 1);
+    assert_true(sc_frame_abuffer_used(frame[0]));
+    assert_int_equal(sc_frame_read_color(frame[0], img, BYTES, &err), SC_OK);
+    sc_frame_set_camera(frame[1], &whole);
+    assert_int_equal(sc_frame_render(frame[1], &err), SC_OK);
+    assert_false(sc_frame_speculating(frame[1]));
+    const uint32_t edge_fragments = sc_frame_abuffer(frame[1])->last_needed;
+    assert_int_equal(sc_frame_read_color(frame[1], ref, BYTES, &err), SC_OK);
+    print_message("coverage twin: %d bins; whole view: %u silhouette fragments in the A-buffer, miss redraw "
+                  "vs never speculated: max diff %d / 255\n",
+                  bins, edge_fragments, max_diff(img, ref));
+    assert_true(edge_fragments > 20);
+    assert_memory_equal(img, ref, BYTES);
+    /* Edges stay in view: no countdown retries (each would miss and draw the frame twice) ... */
+    for (int k = 0; k < 6; ++k) {
+        assert_int_equal(sc_frame_render(frame[0], &err), SC_OK);
+        assert_false(sc_frame_speculating(frame[0]));
+    }
+    assert_int_equal(sc_frame_speculation_misses(frame[0]), 1);
+    /* ... until a frame whose A-buffer stayed empty: the close-up again. */
+    sc_frame_set_camera(frame[0], &close);
+    assert_int_equal(sc_frame_render(frame[0], &err), SC_OK);
+    assert_false(sc_frame_speculating(frame[0]));
+    assert_int_equal(sc_frame_render(frame[0], &err), SC_OK);
+    assert_true(sc_frame_speculating(frame[0]));
+    assert_int_equal(sc_frame_read_color(frame[0], img, BYTES, &err), SC_OK);
+    assert_memory_equal(first, img, BYTES);
+    assert_int_equal(sc_frame_speculation_misses(frame[0]), 1);
+    free(first), free(img), free(ref);
+    for (int k = 0; k < 2; ++k)
+        sc_surface_renderer_destroy(surface[k]), sc_frame_destroy(frame[k]);
+    sc_model_destroy(model);
+    sc_test_gpu_assert_clean(gpu);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_speculation),
-        cmocka_unit_test(test_discarding_twin),
-        cmocka_unit_test(test_hidden_transparency),
-        cmocka_unit_test(test_nurbs_twin),
+        cmocka_unit_test(test_speculation),         cmocka_unit_test(test_discarding_twin),
+        cmocka_unit_test(test_hidden_transparency), cmocka_unit_test(test_nurbs_twin),
+        cmocka_unit_test(test_nurbs_coverage_twin),
     };
     return cmocka_run_group_tests(tests, sc_test_gpu_setup, sc_test_gpu_teardown);
 }

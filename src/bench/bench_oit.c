@@ -48,8 +48,9 @@ static double pass_ms(sc_pipeline *pl, const char *name)
 }
 
 /* What a bench frame draws: a stress scene of meshes, or (model set) a NURBS model drawn by the
- * surface renderer without AA — coverage AA makes partial fragments in every frame, which no
- * opaque twin could speculate away — with the stress scene's `program` as its material. */
+ * surface renderer without AA — coverage AA makes partial fragments wherever an edge is in view,
+ * as in this whole-part view, so its frames would not speculate — with the stress scene's
+ * `program` as its material. */
 typedef struct oit_scene {
     sc_stress_scene *stress;
     const sc_model *model;

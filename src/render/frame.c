@@ -14,6 +14,7 @@ typedef struct geometry {
     void *renderer;
     bool transparent; /* its programs may write the A-buffer */
     bool speculative; /* it has opaque-speculative twins of them (sc_frame_speculating) */
+    bool edges;       /* its partial fragments come from edge coverage (sc_frame_add_edge_geometry) */
 } geometry;
 
 struct sc_frame {
@@ -63,13 +64,24 @@ struct sc_frame {
  * (frame_end), and a frame that met one is drawn again at once with the A-buffer programs, so
  * the speculation never shows. After a miss the frame waits 1, 2, 4 .. SPECULATION_MAX_WAIT
  * frames before it speculates again: a scene that stays transparent pays one extra geometry
- * pass in that many frames. */
+ * pass in that many frames. Edge coverage is the exception: a view that shows one edge shows it
+ * in the next frame too, so a countdown would miss again and again (bench aa's coverage frames
+ * would draw twice at frames 1, 3, 6, 11 ..); with such geometry in the frame, speculation waits
+ * for a frame whose A-buffer stayed empty (a close-up, edges out of view). */
 #define SPECULATION_MAX_WAIT 64
 
 static bool has_speculative(const sc_frame *f)
 {
     for (size_t i = 0; i < f->geometry_count; ++i)
         if (f->geometries[i].speculative)
+            return true;
+    return false;
+}
+
+static bool has_edges(const sc_frame *f)
+{
+    for (size_t i = 0; i < f->geometry_count; ++i)
+        if (f->geometries[i].edges)
             return true;
     return false;
 }
@@ -165,9 +177,10 @@ static sc_status pass_abuffer(void *user, bool *restart, sc_error *err)
         return st;
     if (!f->speculating && !*restart && !f->redrawing && has_speculative(f)) {
         /* The first frame, or waiting after a miss; a frame with no transparent fragment at
-         * all (nothing allocated or rejected) ends the wait at once. */
+         * all (nothing allocated or rejected) ends the wait at once, and with edge geometry
+         * only such a frame does. */
         const bool none = f->abuffer.last_needed == 0 && f->abuffer.last_rejected == 0;
-        f->speculation_wait = none ? 0 : f->speculation_wait - 1;
+        f->speculation_wait = none ? 0 : has_edges(f) ? f->speculation_wait : f->speculation_wait - 1;
     }
     return SC_OK;
 }
@@ -393,25 +406,30 @@ void sc_frame_destroy(sc_frame *f)
 }
 
 static sc_status add(sc_frame *f, sc_geometry_draw_fn draw, void *renderer, bool transparent,
-                     bool speculative, sc_error *err)
+                     bool speculative, bool edges, sc_error *err)
 {
     if (!draw)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "geometry without a draw function");
     if (sc_grow((void **)&f->geometries, &f->geometry_capacity, f->geometry_count + 1, sizeof(geometry)))
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory adding geometry");
-    f->geometries[f->geometry_count++] = (geometry){draw, renderer, transparent, speculative};
+    f->geometries[f->geometry_count++] = (geometry){draw, renderer, transparent, speculative, edges};
     return SC_OK;
 }
 
 sc_status sc_frame_add_geometry(sc_frame *f, sc_geometry_draw_fn draw, void *renderer, sc_error *err)
 {
-    return add(f, draw, renderer, true, false, err);
+    return add(f, draw, renderer, true, false, false, err);
 }
 
 sc_status sc_frame_add_speculative_geometry(sc_frame *f, sc_geometry_draw_fn draw, void *renderer,
                                             sc_error *err)
 {
-    return add(f, draw, renderer, true, true, err);
+    return add(f, draw, renderer, true, true, false, err);
+}
+
+sc_status sc_frame_add_edge_geometry(sc_frame *f, sc_geometry_draw_fn draw, void *renderer, sc_error *err)
+{
+    return add(f, draw, renderer, true, true, true, err);
 }
 
 bool sc_frame_speculating(const sc_frame *f)
@@ -426,7 +444,7 @@ unsigned sc_frame_speculation_misses(const sc_frame *f)
 
 sc_status sc_frame_add_opaque_geometry(sc_frame *f, sc_geometry_draw_fn draw, void *renderer, sc_error *err)
 {
-    return add(f, draw, renderer, false, false, err);
+    return add(f, draw, renderer, false, false, false, err);
 }
 
 bool sc_frame_abuffer_used(const sc_frame *f)

@@ -72,6 +72,12 @@ sc_status sc_frame_add_opaque_geometry(sc_frame *frame, sc_geometry_draw_fn draw
  * (SC_MATERIAL_SPECULATIVE 1): it draws the twin while sc_frame_speculating (frame.c). */
 sc_status sc_frame_add_speculative_geometry(sc_frame *frame, sc_geometry_draw_fn draw, void *renderer,
                                             sc_error *err);
+/* The same for speculative geometry whose partial fragments come from edge coverage (the NURBS
+ * renderer's coverage / supersampled AA): most views show an edge, so while any such geometry is
+ * in the frame it speculates only after a frame whose A-buffer stayed empty, never on a
+ * countdown after a miss (frame.c). */
+sc_status sc_frame_add_edge_geometry(sc_frame *frame, sc_geometry_draw_fn draw, void *renderer,
+                                     sc_error *err);
 /* During the geometry pass: whether speculative geometry draws its opaque twin; afterwards:
  * whether the last frame was drawn so (false after a miss, which drew it again). */
 bool sc_frame_speculating(const sc_frame *frame);

@@ -238,7 +238,7 @@ sc_status sc_material_splice_build(const sc_material_splice_desc *d, sc_material
         return sc_error_set(err, SC_ERR_NOMEM, m ? m->file : NULL, 0, -1,
                             "out of memory splicing a material");
     }
-    out->transparent = d->renderer_transparent ||
+    out->transparent = d->renderer_transparent || d->renderer_edges ||
                        (d->constant && sc_constant_material_transparent(d->constant)) ||
                        (m && m->writes_alpha);
     const bool displaced = m && m->stage[SC_STAGE_DISPLACEMENT].line_count > 0;
@@ -249,7 +249,8 @@ sc_status sc_material_splice_build(const sc_material_splice_desc *d, sc_material
     out->defines[2] = (sc_shader_define){.name = "SC_MATERIAL_DISCARDS", .value = discards ? "1" : "0"};
     out->defines[3] = (sc_shader_define){.name = "SC_MATERIAL_SPECULATIVE", .value = "0"};
     /* Worth a speculative twin only where alpha < 1 is a run-time outcome: not for a constant
-     * alpha below 1 or renderer coverage, which would make every frame miss. */
+     * alpha below 1 or a renderer's own transparency, which would make every frame miss. Edge
+     * coverage is one: a view without visible edges (a close-up, edges hidden) has none. */
     out->speculative = out->transparent && !d->renderer_transparent &&
                        !(d->constant && sc_constant_material_transparent(d->constant));
     return SC_OK;

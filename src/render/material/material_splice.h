@@ -26,8 +26,13 @@ enum { SC_MATERIAL_PLACEHOLDER_COUNT = 5, SC_MATERIAL_DEFINE_COUNT = 4 };
 typedef struct sc_material_splice_desc {
     const sc_constant_material *constant; /* NULL: the renderer sets albedo etc. itself */
     const sc_material *program;           /* NULL: no programmable stages */
-    /* The renderer itself produces alpha < 1 (coverage anti-aliasing, transparent isosurfaces). */
+    /* The renderer itself produces alpha < 1 (transparent isosurfaces, faces of alpha < 1). */
     bool renderer_transparent;
+    /* The renderer produces alpha < 1 only in pixels an edge covers partially (the NURBS
+     * renderer's coverage or supersampled AA at silhouettes and trim edges): the A-buffer path is
+     * compiled in, but a frame that shows no edge needs none of it, so an otherwise opaque
+     * material may speculate (docs/abuffer.md "Opaque-only frames"). */
+    bool renderer_edges;
 } sc_material_splice_desc;
 
 typedef struct sc_material_splice {
@@ -35,8 +40,9 @@ typedef struct sc_material_splice {
     sc_shader_line_map maps[SC_MATERIAL_PLACEHOLDER_COUNT];
     sc_shader_define defines[SC_MATERIAL_DEFINE_COUNT];
     bool transparent; /* the A-buffer path is compiled in */
-    /* The material may write alpha < 1 but need not: a renderer that never discards by itself
-     * may compile an opaque-speculative twin (sc_material_splice_speculate, frame.c). */
+    /* Alpha < 1 is a run-time outcome (the material may write it, or edge coverage makes it):
+     * the renderer may compile an opaque-speculative twin (sc_material_splice_speculate,
+     * frame.c). */
     bool speculative;
     char *text[SC_MATERIAL_PLACEHOLDER_COUNT];
     int *lines[SC_MATERIAL_PLACEHOLDER_COUNT];

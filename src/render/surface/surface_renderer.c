@@ -94,10 +94,28 @@ bool sc_surface_renderer_transparent(const sc_surface_renderer *r)
     return r->transparent;
 }
 
+bool sc_surface_renderer_speculative(const sc_surface_renderer *r)
+{
+    return r->splice.speculative;
+}
+
+GLuint sc_surface_renderer_program(const sc_surface_renderer *r, int bin, bool twin)
+{
+    if (bin < 0 || bin >= SC_SURFACE_BINS)
+        return 0;
+    return twin ? r->tess_twin[bin] : r->tess_program[bin];
+}
+
+static int aa_mode(const sc_surface_renderer *r)
+{
+    return r->desc.aa == SC_AA_COVERAGE ? 1 : r->desc.aa == SC_AA_SUPERSAMPLE ? 2 : 0;
+}
+
 sc_status sc_surface_renderer_add_to_frame(sc_surface_renderer *r, sc_frame *frame, sc_error *err)
 {
     if (r->splice.speculative)
-        return sc_frame_add_speculative_geometry(frame, sc_surface_renderer_draw, r, err);
+        return (aa_mode(r) != 0 ? sc_frame_add_edge_geometry
+                                : sc_frame_add_speculative_geometry)(frame, sc_surface_renderer_draw, r, err);
     return (r->transparent ? sc_frame_add_geometry
                            : sc_frame_add_opaque_geometry)(frame, sc_surface_renderer_draw, r, err);
 }
@@ -171,11 +189,6 @@ static sc_status upload_coverage_table(sc_surface_renderer *r, sc_error *err)
     return st;
 }
 
-static int aa_mode(const sc_surface_renderer *r)
-{
-    return r->desc.aa == SC_AA_COVERAGE ? 1 : r->desc.aa == SC_AA_SUPERSAMPLE ? 2 : 0;
-}
-
 /* The estimation program, and the defines of the tessellation programs (the frame's A-buffer
  * variant, trim method, AA mode and samples; SC_TRIMMED is set per bin). */
 static sc_status compile(sc_surface_renderer *r, const sc_frame *frame, bool faces_transparent, sc_error *err)
@@ -187,12 +200,13 @@ static sc_status compile(sc_surface_renderer *r, const sc_frame *frame, bool fac
     r->defines[SC_ABUFFER_DEFINE_COUNT] = (sc_shader_define){"SC_TRIM_METHOD", r->define_values[0]};
     r->defines[SC_ABUFFER_DEFINE_COUNT + 1] = (sc_shader_define){"SC_AA_MODE", r->define_values[1]};
     r->defines[SC_ABUFFER_DEFINE_COUNT + 2] = (sc_shader_define){"SC_AA_SAMPLES", r->define_values[2]};
-    /* Coverage and supersampled trimming make partially covered fragments of any material, and
-     * so do faces of a transparent material. */
-    sc_status st = sc_material_splice_build(
-        &(sc_material_splice_desc){.program = r->desc.program,
-                                   .renderer_transparent = aa_mode(r) != 0 || faces_transparent},
-        &r->splice, err);
+    /* Coverage and supersampled trimming make partially covered fragments of any material, at
+     * edges only; faces of a transparent material make transparent fragments everywhere. */
+    sc_status st =
+        sc_material_splice_build(&(sc_material_splice_desc){.program = r->desc.program,
+                                                            .renderer_transparent = faces_transparent,
+                                                            .renderer_edges = aa_mode(r) != 0},
+                                 &r->splice, err);
     if (st != SC_OK)
         return st;
     memcpy(r->defines + SC_ABUFFER_DEFINE_COUNT + 4, r->splice.defines, sizeof r->splice.defines);

@@ -72,8 +72,16 @@ void sc_surface_renderer_destroy(sc_surface_renderer *r);
 /* Whether its program has the A-buffer path: with coverage or supersampled anti-aliasing, or a
  * material that writes alpha (else add it with sc_frame_add_opaque_geometry). */
 bool sc_surface_renderer_transparent(const sc_surface_renderer *r);
+/* Whether it has opaque-speculative twins of its programs (render/frame.c): its material may
+ * write alpha, or coverage / supersampled AA makes partial fragments at edges (and no face has a
+ * constant alpha below 1). */
+bool sc_surface_renderer_speculative(const sc_surface_renderer *r);
+/* The tessellation program of a bin (render/surface/estimate.h), or its twin; 0 where not
+ * compiled (tests inspect their active resources). */
+GLuint sc_surface_renderer_program(const sc_surface_renderer *r, int bin, bool twin);
 /* Adds it to the frame the way its programs need: speculative (a material that may write alpha,
- * drawn by opaque twins while the frame speculates, render/frame.c), A-buffer or opaque. */
+ * or edge coverage, drawn by opaque twins while the frame speculates, render/frame.c), A-buffer
+ * or opaque. */
 sc_status sc_surface_renderer_add_to_frame(sc_surface_renderer *renderer, sc_frame *frame, sc_error *err);
 /* An sc_geometry_draw_fn: pass it with the renderer to sc_frame_add_geometry. */
 sc_status sc_surface_renderer_draw(void *renderer, const sc_frame *frame, sc_error *err);
