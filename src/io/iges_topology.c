@@ -28,6 +28,7 @@ typedef struct face_ctx {
     iges_surface *surf; /* its parameter maps (the NURBS itself is lb.s) */
     sc_loop_builder lb;
     int model_space; /* build 142 loops from their model-space curves */
+    int rebuildable; /* the 142 loop being built used a parameter curve beside a model curve */
 } face_ctx;
 
 /* --- parameter-space curves -------------------------------------------------------------- */
@@ -245,6 +246,7 @@ static sc_status curve_on_surface(face_ctx *fc, int idx, sc_curve_list *loop)
     if ((st = iges_ptr(f, idx, 3, &bptr)) || (st = iges_ptr(f, idx, 4, &cptr)))
         return st;
     if (bptr >= 0 && !(fc->model_space && cptr >= 0)) {
+        fc->rebuildable = cptr >= 0;
         int first = loop->n;
         st = add_pcurve(fc, bptr, 0, loop);
         if (st == SC_OK)
@@ -419,6 +421,7 @@ static sc_status add_loop(face_ctx *fc, loop_fn fn, int loop_idx, int outer, sc_
     sc_curve_list l = {0};
     sc_iges_stats before = fc->f->stats ? *fc->f->stats : (sc_iges_stats){0};
     int loosened = fc->lb.loosened_fits;
+    fc->rebuildable = 0;
     sc_status st = fn(fc, loop_idx, &l);
     if (st == SC_OK)
         st = finish_loop(fc, &l, outer, face);
@@ -428,8 +431,10 @@ static sc_status add_loop(face_ctx *fc, loop_fn fn, int loop_idx, int outer, sc_
         fc->lb.loosened_fits = loosened;
     }
     /* Parameter curves that do not close although the model curves do (seen in exports
-     * whose pcurves run along a pole twice): the loop is rebuilt from the model curves. */
-    if (st == SC_ERR_INVALID && fn == curve_on_surface && !fc->model_space) {
+     * whose pcurves run along a pole twice): the loop is rebuilt from the model curves. A loop
+     * without such a choice would be rebuilt the same way (two fuzzed faces: the same failing
+     * fits twice, half of their 1 s imports). */
+    if (st == SC_ERR_INVALID && fn == curve_on_surface && !fc->model_space && fc->rebuildable) {
         fc->model_space = 1;
         st = fn(fc, loop_idx, &l);
         if (st == SC_OK)
