@@ -9,7 +9,8 @@
 
 #include <string.h>
 
-#define MAX_NEWTON   64
+#define MAX_NEWTON 64
+/* Bound of the backtracking: each cut is by 0.1 to 0.5, and it stops below a 1e-13 step. */
 #define MAX_HALVINGS 40
 /* Coarse start grid: points per direction, per control point, within bounds. */
 #define GRID_PER_CTRL 4
@@ -70,15 +71,28 @@ static void grid_start(const sc_nurbs_surface *s, const sc_surface_topology *top
 
 /* Newton step delta solving H delta = -g (returns 2), or the damped Gauss–Newton step when H is
  * not positive definite (returns 1). Returns 0 when no descent direction exists (zero
- * Jacobian). */
+ * Jacobian). A parameter with fixed[k] set stays where it is (delta[k] = 0) and the step solves
+ * for the other one alone. Writes the slope g . delta of |S - p|^2 / 2 along the step. */
 static int newton_step(double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1][3], const double p[3],
-                       double delta[2])
+                       const int fixed[2], double delta[2], double *slope)
 {
     double r[3] = {D[0][0][0] - p[0], D[0][0][1] - p[1], D[0][0][2] - p[2]};
     const double *Su = D[1][0], *Sv = D[0][1];
     double g[2] = {dot3(r, Su), dot3(r, Sv)};
     double J00 = dot3(Su, Su), J01 = dot3(Su, Sv), J11 = dot3(Sv, Sv);
     double H00 = J00 + dot3(r, D[2][0]), H01 = J01 + dot3(r, D[1][1]), H11 = J11 + dot3(r, D[0][2]);
+    if (fixed[0] && fixed[1])
+        return 0;
+    if (fixed[0] || fixed[1]) {
+        /* One free parameter: H01 drops out, and "definite" is the sign of one entry. */
+        int k = fixed[0] ? 1 : 0;
+        double h = k ? H11 : H00, j = k ? J11 : J00;
+        int newton = h > 1e-12 * j;
+        double a = newton ? h : j * (1 + 1e-9);
+        delta[k] = -g[k] / a, delta[1 - k] = 0;
+        *slope = g[k] * delta[k];
+        return isfinite(delta[k]) && a > 0 ? 1 + newton : 0;
+    }
     double det = H00 * H11 - H01 * H01;
     int newton = H00 > 0 && det > 1e-12 * H00 * H11;
     if (!newton) {
@@ -92,29 +106,64 @@ static int newton_step(double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1][
     }
     delta[0] = -(H11 * g[0] - H01 * g[1]) / det;
     delta[1] = -(H00 * g[1] - H01 * g[0]) / det;
+    *slope = g[0] * delta[0] + g[1] * delta[1];
     return isfinite(delta[0]) && isfinite(delta[1]) ? 1 + newton : 0;
 }
 
-/* Line-searched Newton from cur (updated) towards the foot point of p; returns the distance. */
+/* Parameters held at a bound of an open direction because the distance falls outwards there
+ * (the gradient points inwards): the minimum is constrained, and a step in that parameter would
+ * only be clamped back. Without this, the clamped step is not the Newton step of the free
+ * parameter, and the line search cut it to a few 1e-5 per iteration (a fuzzed curve along the
+ * edge v = v0 of its surface: 75 % of the inversions ended in a failed search of 40 halvings). */
+static void active_bounds(double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1][3], const double p[3],
+                          const domain *dm, const double cur[2], int fixed[2])
+{
+    double r[3] = {D[0][0][0] - p[0], D[0][0][1] - p[1], D[0][0][2] - p[2]};
+    const double g[2] = {dot3(r, D[1][0]), dot3(r, D[0][1])};
+    for (int k = 0; k < 2; ++k)
+        fixed[k] = !dm->closed[k] && ((cur[k] <= dm->lo[k] && g[k] > 0) || (cur[k] >= dm->hi[k] && g[k] < 0));
+}
+
+/* Line-searched Newton from cur (updated) towards the foot point of p; returns the distance.
+ * The line search backtracks by quadratic interpolation of the squared distance (Nocedal &
+ * Wright §3.5; the factor kept within [0.1, 0.5]) and starts each iteration at twice the step
+ * the previous one accepted: where one full step overshoots (beyond a crease of the surface, far
+ * from the foot point) the next one does too, and halving from 1 every time cost about 12
+ * surface evaluations per iteration there. A full step is still tried first after any
+ * accepted full step, so convergence near the foot point stays quadratic. */
 static double newton(const sc_nurbs_surface *s, const domain *dm, const double p[3], double cur[2])
 {
-    double d = dist_at(s, cur, p), p_norm = sqrt(dot3(p, p));
+    double d = dist_at(s, cur, p), p_norm = sqrt(dot3(p, p)), alpha = 1;
     for (int it = 0; it < MAX_NEWTON && d > 0; ++it) {
-        double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1][3], delta[2];
+        double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1][3], delta[2], slope;
+        int fixed[2];
         sc_nurbs_surface_derivs(s, cur[0], cur[1], 2, D);
-        int kind = newton_step(D, p, delta);
+        active_bounds(D, p, dm, cur, fixed);
+        int kind = newton_step(D, p, fixed, delta, &slope);
         if (!kind)
             break;
-        double alpha = 1, next[2], dn = d;
+        /* A trial step below this fraction of the domain moves S by rounding only. */
+        const double reach = fmax(fabs(delta[0]) / (dm->hi[0] - dm->lo[0] + fabs(cur[0])),
+                                  fabs(delta[1]) / (dm->hi[1] - dm->lo[1] + fabs(cur[1])));
+        double next[2], dn = d;
         int accepted = 0;
-        for (int h = 0; h < MAX_HALVINGS && !accepted; ++h, alpha *= 0.5) {
+        alpha = fmin(1, 2 * alpha);
+        for (int h = 0; h < MAX_HALVINGS && !accepted; ++h) {
             next[0] = to_domain(dm, 0, cur[0] + alpha * delta[0]);
             next[1] = to_domain(dm, 1, cur[1] + alpha * delta[1]);
             dn = dist_at(s, next, p);
             /* Near the minimum the distance is flat to second order, so it stops resolving the
              * foot point at about sqrt(eps); a full Newton step that keeps the distance within
              * rounding is taken anyway, and converges quadratically. */
-            accepted = dn < d || (h == 0 && kind == 2 && dn <= d + 1e-14 * (d + p_norm));
+            accepted = dn < d || (alpha == 1 && kind == 2 && dn <= d + 1e-14 * (d + p_norm));
+            if (accepted)
+                break;
+            if (alpha * reach < 1e-13)
+                break;
+            /* Minimiser of the quadratic through f(0), f'(0) = slope and f(alpha), f = dist^2/2. */
+            double excess = 0.5 * (dn * dn - d * d) - slope * alpha;
+            double shrink = excess > 0 ? -slope * alpha / (2 * excess) : 0.5;
+            alpha *= fmin(0.5, fmax(0.1, shrink));
         }
         if (!accepted)
             break; /* at a (possibly constrained) minimum up to rounding */
