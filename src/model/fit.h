@@ -76,6 +76,16 @@ sc_status sc_surface_invert_topo(const sc_nurbs_surface *s, const sc_surface_top
 sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, double tol,
                         sc_nurbs_curve *out2d, double *max_err, sc_error *err);
 
+/* sc_pcurve_fit at tol, or where tol cannot be met, at looser tolerances up to loosest: each
+ * try starts where the last got stuck (10 x its tolerance, or twice the deviation it reached),
+ * at most 4 more. The inverted samples are kept from one try to the next (a continuation that
+ * meets the looser tolerance is what a fit from scratch would use), so a loosened try costs
+ * the samples it adds. Writes the tolerance met to tol_met (INFINITY on failure); err and
+ * max_err are those of the last try. */
+sc_status sc_pcurve_fit_loosened(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, double tol,
+                                 double loosest, sc_nurbs_curve *out2d, double *max_err, double *tol_met,
+                                 sc_error *err);
+
 /* Offset surface S(u,v) + d * N(u,v) (IGES 140) as a fitted B-spline surface over the same
  * domain, within tol (model units). N = dS/du x dS/dv normalised (IGES 140's sense; flip d for
  * a reversed face); where it vanishes (a pole) the normal of a neighbouring point is used.

@@ -112,20 +112,11 @@ sc_status sc_loop_pcurve(sc_loop_builder *lb, const sc_nurbs_curve *c3, sc_nurbs
     if (!(lb->tol > 0) || !isfinite(lb->tol))
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "trim tolerance %g is not a positive number",
                             lb->tol);
-    double max_err, tol = lb->tol, loosest = 1e4 * lb->tol;
-    for (int step = 0; step < 5; ++step) {
-        if (sc_pcurve_fit(&lb->s, c3, tol, out, &max_err, err) == SC_OK) {
-            lb->loosened_fits += step > 0;
-            return SC_OK;
-        }
-        if (!(tol < loosest))
-            break;
-        /* The next try starts where this one got stuck (each try at the control-point limit
-         * is expensive). */
-        double next = isfinite(max_err) ? fmax(10 * tol, 2 * max_err) : 10 * tol;
-        tol = fmin(next, loosest);
-    }
-    return SC_ERR_INVALID;
+    double loosest = isfinite(1e4 * lb->tol) ? 1e4 * lb->tol : lb->tol, tol_met;
+    if (sc_pcurve_fit_loosened(&lb->s, c3, lb->tol, loosest, out, NULL, &tol_met, err) != SC_OK)
+        return SC_ERR_INVALID;
+    lb->loosened_fits += tol_met > lb->tol;
+    return SC_OK;
 }
 
 static void curve_ends(const sc_nurbs_curve *c, double a[2], double b[2])

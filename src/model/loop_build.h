@@ -1,7 +1,7 @@
 /* Building a face's trim loops from the curves a CAD file gives for its boundary, independent
  * of the file format (IGES and STEP readers share it): parameter-space curves of model-space
- * edges (exact on planes, fitted with sc_pcurve_fit elsewhere, with a bounded loosening of the
- * tolerance) and loop closing — orientation by model-space distances, unwrapping across seams,
+ * edges (exact on planes, fitted with sc_pcurve_fit_loosened elsewhere, with a bounded loosening
+ * of the tolerance) and loop closing — orientation by model-space distances, unwrapping across seams,
  * bridging along poles, snapping and bridging of small gaps (model/model.h invariants).
  *
  *   sc_loop_builder b;
@@ -45,9 +45,9 @@ sc_status sc_loop_builder_init_plane(sc_loop_builder *b, const double origin[3],
 void sc_loop_builder_free(sc_loop_builder *b);
 
 /* Parameter-space curve of model-space curve c3 (dim 3) on the builder's surface: exact for a
- * plane (affine image of the control points); otherwise sc_pcurve_fit at tol, loosened x10 at
- * most four times (1e4 x tol) for exports whose curves are only near their surface. Every try
- * is bounded; a non-finite tolerance or deviation ends the retries. err gets the fit's message. */
+ * plane (affine image of the control points); otherwise sc_pcurve_fit_loosened from tol, loosened
+ * at most four times up to 1e4 x tol for exports whose curves are only near their surface.
+ * Every try is bounded; a non-finite tolerance ends the retries. err gets the fit's message. */
 sc_status sc_loop_pcurve(sc_loop_builder *b, const sc_nurbs_curve *c3, sc_nurbs_curve *out, sc_error *err);
 
 /* Orients and closes curves[0..n-1] (dim 2, in the surface's domain, consumed: the array's

@@ -29,6 +29,8 @@
 #define TABLE_MAX      8193
 /* Refits with a tighter 2D tolerance before giving up. */
 #define MAX_REFITS 8
+/* Looser tolerances sc_pcurve_fit_loosened tries after the first. */
+#define MAX_LOOSENINGS 4
 /* Global restarts (a grid search over the whole surface, hundreds of evaluations) one fit may
  * make where the continuation misses the tolerance. A curve on its surface needs a few (the
  * IGES corpus at most 2 per fit); a curve that wanders off it can ask for one at nearly every
@@ -37,25 +39,42 @@
  * fit fails with the distance found. */
 #define MAX_GRID_RESTARTS 16
 
+/* The inversions of one fit sample, kept for every later request of its parameter. The
+ * continuation does not depend on the tolerance; the grid restart is decided per tolerance
+ * tried, where the continuation misses it and the restart budget allows, once per try (as a
+ * fit from scratch at that tolerance decides it on its first request), and computed once. So
+ * every try sees the samples a fit from scratch would. */
+typedef struct memo_entry {
+    uint64_t key;      /* the bits of t */
+    double uv0[2], d0; /* continuation from the table's guess, unwrapped against it */
+    double uvr[2], dr; /* grid restart, unwrapped likewise (restarted) */
+    double g[2];       /* the guess (a pole sample's free parameter) */
+    int try_;          /* the try whose restart decision `allow` is (-1: none yet) */
+    unsigned char used, restarted, allow;
+} memo_entry;
+
 typedef struct pcurve_ctx {
     const sc_nurbs_surface *s;
     const sc_nurbs_curve *c3;
     sc_surface_topology topo;
     double lo[2], hi[2], t0, t1;
     double tol;
-    int n;         /* table size */
-    double *uv;    /* n unwrapped parameter pairs, at t0 + (t1 - t0) * i / (n - 1) */
-    double fail_t; /* first parameter where an inversion missed tol (NaN if none) */
+    int n;                  /* table size */
+    double *uv;             /* n unwrapped parameter pairs, at t0 + (t1 - t0) * i / (n - 1) */
+    int table_ok;           /* uv holds a table built at a tolerance <= tol */
+    int table_restarts;     /* grid restarts its building made */
+    double table_restart_d; /* the least continuation distance among them (INFINITY: none) */
+    int try_;               /* tolerances tried so far */
+    double fail_t;          /* first parameter where an inversion missed tol (NaN if none) */
     double fail_d;
-    int grid_restarts; /* made so far (MAX_GRID_RESTARTS) */
-    /* Every value pcurve_fn computed, by the bits of t: the fit re-samples the same parameters
-     * in every refinement round (the spans it did not split) and every refit starts from the
-     * same breakpoints, so most samples are asked for many times. Open addressing, load <= 1/2;
-     * cap 0 while nothing is stored (or memory ran out: then nothing is cached). */
+    int grid_restarts; /* made so far at this tolerance (MAX_GRID_RESTARTS) */
+    /* Every sample pcurve_fn inverted, by the bits of t: the fit re-samples the same parameters
+     * in every refinement round (the spans it did not split), every refit starts from the same
+     * breakpoints, and every loosened tolerance from the same table, so most samples are asked
+     * for many times. Open addressing, load <= 1/2; cap 0 while nothing is stored (or memory
+     * ran out: then nothing is cached). Valid for one table: cleared when it is rebuilt. */
     size_t memo_cap, memo_n;
-    uint64_t *memo_key;
-    double *memo_uv; /* 2 per slot; NaN pairs for failed samples */
-    unsigned char *memo_used;
+    memo_entry *memo;
 } pcurve_ctx;
 
 static double period(const pcurve_ctx *pc, int d)
@@ -106,21 +125,37 @@ static int free_param(const pcurve_ctx *pc, const double uv[2])
     return -1;
 }
 
+/* Inverts p starting from guess (NULL: from the grid); writes the result unwrapped against ref
+ * (NULL: as found). */
+static double invert_from(const pcurve_ctx *pc, const double p[3], const double *guess, const double *ref,
+                          double uv[2])
+{
+    double d = INFINITY;
+    if (sc_surface_invert_topo(pc->s, &pc->topo, p, guess, uv, &d) != SC_OK)
+        return INFINITY;
+    if (ref)
+        for (int k = 0; k < 2; ++k)
+            uv[k] = unwrap(pc, k, uv[k], ref[k]);
+    return d;
+}
+
+/* Whether a continuation that missed tol may restart from the grid (it lost the branch, or
+ * never had it). */
+static int may_restart(pcurve_ctx *pc)
+{
+    return pc->grid_restarts++ < MAX_GRID_RESTARTS;
+}
+
 /* Inverts c3(t) starting from the unwrapped guess g; writes the unwrapped result. */
 static double invert_near(pcurve_ctx *pc, const double p[3], const double *g, double uv[2])
 {
-    double d = INFINITY;
-    if (sc_surface_invert_topo(pc->s, &pc->topo, p, g, uv, &d) != SC_OK)
-        return INFINITY;
-    if (g && !(d <= pc->tol) && pc->grid_restarts++ < MAX_GRID_RESTARTS) {
-        /* The continuation lost the branch (or never had it): restart from the grid. */
-        double uv2[2], d2;
-        if (sc_surface_invert_topo(pc->s, &pc->topo, p, NULL, uv2, &d2) == SC_OK && d2 < d)
+    double d = invert_from(pc, p, g, g, uv);
+    if (g && isfinite(d) && !(d <= pc->tol) && may_restart(pc)) {
+        pc->table_restart_d = fmin(pc->table_restart_d, d);
+        double uv2[2], d2 = invert_from(pc, p, NULL, g, uv2);
+        if (d2 < d)
             uv[0] = uv2[0], uv[1] = uv2[1], d = d2;
     }
-    if (g)
-        for (int k = 0; k < 2; ++k)
-            uv[k] = unwrap(pc, k, uv[k], g[k]);
     return d;
 }
 
@@ -142,7 +177,7 @@ static size_t memo_slot(const pcurve_ctx *pc, uint64_t key)
     h ^= h >> 27, h *= 0x94d049bb133111ebull;
     h ^= h >> 31;
     size_t i = (size_t)h & (pc->memo_cap - 1);
-    while (pc->memo_used[i] && pc->memo_key[i] != key)
+    while (pc->memo[i].used && pc->memo[i].key != key)
         i = (i + 1) & (pc->memo_cap - 1);
     return i;
 }
@@ -156,8 +191,8 @@ static uint64_t memo_key(double t)
 
 static void memo_free(pcurve_ctx *pc)
 {
-    free(pc->memo_key), free(pc->memo_uv), free(pc->memo_used);
-    pc->memo_key = NULL, pc->memo_uv = NULL, pc->memo_used = NULL;
+    free(pc->memo);
+    pc->memo = NULL;
     pc->memo_cap = pc->memo_n = 0;
 }
 
@@ -167,26 +202,43 @@ static int memo_grow(pcurve_ctx *pc)
     pcurve_ctx old = *pc;
     pc->memo_cap = old.memo_cap ? 2 * old.memo_cap : 1024;
     pc->memo_n = 0;
-    pc->memo_key = sc_calloc(pc->memo_cap, sizeof(uint64_t));
-    pc->memo_uv = sc_calloc(2 * pc->memo_cap, sizeof(double));
-    pc->memo_used = sc_calloc(pc->memo_cap, 1);
-    if (!pc->memo_key || !pc->memo_uv || !pc->memo_used) {
+    pc->memo = sc_calloc(pc->memo_cap, sizeof *pc->memo);
+    if (!pc->memo) {
         memo_free(pc);
         memo_free(&old);
         return -1;
     }
     for (size_t i = 0; i < old.memo_cap; ++i) {
-        if (!old.memo_used[i])
+        if (!old.memo[i].used)
             continue;
-        size_t j = memo_slot(pc, old.memo_key[i]);
-        pc->memo_used[j] = 1, pc->memo_key[j] = old.memo_key[i], pc->memo_n++;
-        memcpy(pc->memo_uv + 2 * j, old.memo_uv + 2 * i, 2 * sizeof(double));
+        pc->memo[memo_slot(pc, old.memo[i].key)] = old.memo[i];
+        pc->memo_n++;
     }
     memo_free(&old);
     return 0;
 }
 
-static void pcurve_eval(pcurve_ctx *pc, double t, double *out);
+/* The entry of sample t, inverted (continuation only) on first use; scratch holds it where
+ * nothing can be cached. */
+static memo_entry *sample_at(pcurve_ctx *pc, double t, memo_entry *scratch)
+{
+    const uint64_t key = memo_key(t);
+    if (pc->memo_cap) {
+        size_t i = memo_slot(pc, key);
+        if (pc->memo[i].used)
+            return &pc->memo[i];
+    }
+    double p[3];
+    *scratch = (memo_entry){.key = key, .used = 1, .try_ = -1};
+    sc_nurbs_curve_eval(pc->c3, t, p);
+    table_guess(pc, t, scratch->g);
+    scratch->d0 = invert_from(pc, p, scratch->g, scratch->g, scratch->uv0);
+    if ((2 * (pc->memo_n + 1) > pc->memo_cap && memo_grow(pc) != 0) || !pc->memo_cap)
+        return scratch;
+    size_t i = memo_slot(pc, key);
+    pc->memo[i] = *scratch, pc->memo_n++;
+    return &pc->memo[i];
+}
 
 /* The fit's deviation in model space: how far the fitted (u,v) puts the surface point from the
  * sample's. */
@@ -200,38 +252,29 @@ static double pcurve_metric(void *vctx, double t, const double *want, const doub
     return dist3(p, q);
 }
 
-/* The function sc_fit_curve approximates, through the cache. A sample that cannot be inverted
- * within tol becomes NaN, which makes the fit fail; pcurve_ctx keeps where and by how much for
- * the message. */
+/* The function sc_fit_curve approximates: the inversion of c3(t) from the table's interpolated
+ * guess, through the cache. A sample that cannot be inverted within tol becomes NaN, which
+ * makes the fit fail; pcurve_ctx keeps where and by how much for the message. */
 static void pcurve_fn(void *vctx, double t, double *out)
 {
     pcurve_ctx *pc = vctx;
-    const uint64_t key = memo_key(t);
-    if (pc->memo_cap) {
-        size_t i = memo_slot(pc, key);
-        if (pc->memo_used[i]) {
-            memcpy(out, pc->memo_uv + 2 * i, 2 * sizeof(double));
-            return;
-        }
+    memo_entry scratch, *e = sample_at(pc, t, &scratch);
+    const int missed = !(e->d0 <= pc->tol);
+    if (missed && e->try_ != pc->try_)
+        e->try_ = pc->try_, e->allow = isfinite(e->d0) && may_restart(pc);
+    if (missed && e->allow && !e->restarted) {
+        double p[3];
+        sc_nurbs_curve_eval(pc->c3, t, p);
+        e->dr = invert_from(pc, p, NULL, e->g, e->uvr);
+        e->restarted = 1;
     }
-    pcurve_eval(pc, t, out);
-    if ((2 * (pc->memo_n + 1) > pc->memo_cap && memo_grow(pc) != 0) || !pc->memo_cap)
-        return;
-    size_t i = memo_slot(pc, key);
-    pc->memo_used[i] = 1, pc->memo_key[i] = key, pc->memo_n++;
-    memcpy(pc->memo_uv + 2 * i, out, 2 * sizeof(double));
-}
-
-/* One sample: inversion of c3(t) from the table's interpolated guess. */
-static void pcurve_eval(pcurve_ctx *pc, double t, double *out)
-{
-    double p[3], g[2];
-    sc_nurbs_curve_eval(pc->c3, t, p);
-    table_guess(pc, t, g);
-    double d = invert_near(pc, p, g, out);
+    double d = e->d0;
+    memcpy(out, e->uv0, 2 * sizeof(double));
+    if (missed && e->allow && e->dr < d)
+        d = e->dr, memcpy(out, e->uvr, 2 * sizeof(double));
     int fp = free_param(pc, out);
     if (fp >= 0)
-        out[fp] = g[fp];
+        out[fp] = e->g[fp];
     if (!(d <= pc->tol)) {
         if (isnan(pc->fail_t))
             pc->fail_t = t, pc->fail_d = d;
@@ -463,17 +506,102 @@ static sc_status collect_breaks(pcurve_ctx *pc, double **t_out, int **m_out, int
     return SC_OK;
 }
 
+/* One attempt at pc->tol: the table (kept from a tighter tolerance where that one was built,
+ * since its samples meet this one too), the breakpoints, the fit and its refits into out2d.
+ * Writes the deviation reached: the 3D one of the last refit, or the distance of the sample that
+ * missed tol; INFINITY where the fit itself failed. */
+static sc_status fit_at_tol(pcurve_ctx *pc, sc_nurbs_curve *out2d, double *dev_out, sc_error *err)
+{
+    const double tol = pc->tol;
+    pc->fail_t = NAN;
+    *dev_out = INFINITY;
+    sc_status st;
+    /* The table is the one a build at this tolerance would make unless one of its restarts
+     * replaced a continuation that meets this tolerance: a build here keeps that continuation
+     * (stagnant-deviation.igs: the restart at the tighter tolerance went to another branch,
+     * and only the loosened table's continuous one can be fitted). */
+    if (!(pc->table_ok && tol < pc->table_restart_d)) {
+        memo_free(pc); /* its guesses came from another table */
+        pc->grid_restarts = 0, pc->table_ok = 0, pc->table_restart_d = INFINITY;
+        if ((st = build_table(pc, err)) != SC_OK) {
+            *dev_out = pc->fail_d;
+            return st;
+        }
+        if (!(max_speed(pc) > 0))
+            return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "pcurve: surface has no parametric extent");
+        pc->table_ok = 1, pc->table_restarts = pc->grid_restarts;
+    }
+    pc->grid_restarts = pc->table_restarts; /* the budget of a fit from scratch */
+    pc->try_++;
+    /* Half the budget for the fit: the samples themselves may sit up to tol off the surface
+     * only if c3 does, which the refits below then expose. */
+    double tol_fit = 0.5 * tol, dev = INFINITY;
+    int max_ctrl = 8 * pc->c3->n_ctrl < 1024 ? 1024 : 8 * pc->c3->n_ctrl;
+    double *brk = NULL;
+    int *mult = NULL, n_brk = 0;
+    if ((st = collect_breaks(pc, &brk, &mult, &n_brk, err)) != SC_OK)
+        return st;
+    /* A curve across a dense net of surface knot lines starts with many breakpoints (a
+     * trj10_b2-oc-214.stp edge: 1244 control points' worth); the limit leaves them room to refine. */
+    int need = PCURVE_DEGREE + 1;
+    for (int i = 0; i < n_brk; ++i)
+        need += mult[i];
+    max_ctrl = max_ctrl < 2 * need ? 2 * need : max_ctrl;
+    for (int attempt = 0; attempt < MAX_REFITS; ++attempt) {
+        double fit_err;
+        sc_nurbs_curve_free(out2d);
+        st = sc_fit_curve_metric(pcurve_fn, pcurve_metric, pc, 2, pc->t0, pc->t1, PCURVE_DEGREE, brk, mult,
+                                 n_brk, tol_fit, max_ctrl, out2d, &fit_err, err);
+        if (st != SC_OK) {
+            if (!isnan(pc->fail_t))
+                st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                                  "pcurve: curve is %.3g from the surface at t=%.9g (tolerance %.3g)",
+                                  pc->fail_d, pc->fail_t, tol);
+            else
+                sc_error_prefix(err, "pcurve");
+            break;
+        }
+        /* Ten times the fit's own sampling density (it fits PCURVE_DEGREE + 2 points per span). */
+        int n_check = 10 * (PCURVE_DEGREE + 2) * out2d->n_ctrl;
+        n_check = n_check < 4 * pc->n ? 4 * pc->n : n_check;
+        dev = deviation_3d(pc, out2d, n_check);
+        if (dev <= tol)
+            break;
+        tol_fit *= fmin(0.5, 0.8 * tol / dev);
+    }
+    if (st == SC_OK && !(dev <= tol))
+        st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                          "pcurve: 3D deviation %.3g > tolerance %.3g after %d refits", dev, tol, MAX_REFITS);
+    if (st != SC_OK && !isnan(pc->fail_t))
+        dev = pc->fail_d;
+    if (st != SC_OK)
+        sc_nurbs_curve_free(out2d);
+    free(brk), free(mult);
+    *dev_out = dev;
+    return st;
+}
+
 sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, double tol,
                         sc_nurbs_curve *out2d, double *max_err, sc_error *err)
+{
+    return sc_pcurve_fit_loosened(s, c3, tol, tol, out2d, max_err, NULL, err);
+}
+
+sc_status sc_pcurve_fit_loosened(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, double tol,
+                                 double loosest, sc_nurbs_curve *out2d, double *max_err, double *tol_met,
+                                 sc_error *err)
 {
     if (out2d)
         memset(out2d, 0, sizeof *out2d);
     if (max_err)
         *max_err = INFINITY;
+    if (tol_met)
+        *tol_met = INFINITY;
     if (!s || !c3 || !out2d)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "pcurve: missing surface, curve or output");
-    if (!(tol > 0) || !isfinite(tol))
-        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "pcurve: tolerance %g must be positive", tol);
+    if (!(tol > 0) || !isfinite(tol) || !(loosest >= tol) || !isfinite(loosest))
+        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
+                            "pcurve: tolerance %g (loosest %g) must be positive and finite", tol, loosest);
     if (c3->dim != 3)
         return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "pcurve: model-space curve has dim %d, not 3",
                             c3->dim);
@@ -493,68 +621,20 @@ sc_status sc_pcurve_fit(const sc_nurbs_surface *s, const sc_nurbs_curve *c3, dou
     pc.uv = sc_calloc(2 * (size_t)pc.n, sizeof(double));
     if (!pc.uv)
         return sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "pcurve: out of memory");
-    st = build_table(&pc, err);
-    if (st != SC_OK) {
-        if (max_err)
-            *max_err = pc.fail_d;
-        free(pc.uv);
-        return st;
-    }
-    double speed = max_speed(&pc);
-    if (!(speed > 0)) {
-        free(pc.uv);
-        return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "pcurve: surface has no parametric extent");
-    }
-    /* Half the budget for the fit: the samples themselves may sit up to tol off the surface
-     * only if c3 does, which the refits below then expose. */
-    double tol_fit = 0.5 * tol, dev = INFINITY;
-    int max_ctrl = 8 * c3->n_ctrl < 1024 ? 1024 : 8 * c3->n_ctrl;
-    double *brk = NULL;
-    int *mult = NULL, n_brk = 0;
-    st = collect_breaks(&pc, &brk, &mult, &n_brk, err);
-    if (st != SC_OK) {
-        free(pc.uv);
-        memo_free(&pc);
-        return st;
-    }
-    /* A curve across a dense net of surface knot lines starts with many breakpoints (a
-     * trj10_b2-oc-214.stp edge: 1244 control points' worth); the limit leaves them room to refine. */
-    int need = PCURVE_DEGREE + 1;
-    for (int i = 0; i < n_brk; ++i)
-        need += mult[i];
-    max_ctrl = max_ctrl < 2 * need ? 2 * need : max_ctrl;
-    for (int attempt = 0; attempt < MAX_REFITS; ++attempt) {
-        double fit_err;
-        sc_nurbs_curve_free(out2d);
-        st = sc_fit_curve_metric(pcurve_fn, pcurve_metric, &pc, 2, pc.t0, pc.t1, PCURVE_DEGREE, brk, mult,
-                                 n_brk, tol_fit, max_ctrl, out2d, &fit_err, err);
-        if (st != SC_OK) {
-            if (!isnan(pc.fail_t))
-                st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
-                                  "pcurve: curve is %.3g from the surface at t=%.9g (tolerance %.3g)",
-                                  pc.fail_d, pc.fail_t, tol);
-            else
-                sc_error_prefix(err, "pcurve");
+    double dev = INFINITY;
+    for (int step = 0; step <= MAX_LOOSENINGS; ++step) {
+        st = fit_at_tol(&pc, out2d, &dev, err);
+        if (st == SC_OK || st == SC_ERR_NOMEM || !(pc.tol < loosest))
             break;
-        }
-        /* Ten times the fit's own sampling density (it fits PCURVE_DEGREE + 2 points per span). */
-        int n_check = 10 * (PCURVE_DEGREE + 2) * out2d->n_ctrl;
-        n_check = n_check < 4 * pc.n ? 4 * pc.n : n_check;
-        dev = deviation_3d(&pc, out2d, n_check);
-        if (dev <= tol)
-            break;
-        tol_fit *= fmin(0.5, 0.8 * tol / dev);
+        /* The next try starts where this one got stuck. */
+        double next = isfinite(dev) ? fmax(10 * pc.tol, 2 * dev) : 10 * pc.tol;
+        pc.tol = fmin(next, loosest);
     }
-    if (st == SC_OK && !(dev <= tol))
-        st = sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1,
-                          "pcurve: 3D deviation %.3g > tolerance %.3g after %d refits", dev, tol, MAX_REFITS);
-    if (st != SC_OK && !isnan(pc.fail_t))
-        dev = pc.fail_d;
-    if (st != SC_OK)
-        sc_nurbs_curve_free(out2d);
+    if (st == SC_OK && tol_met)
+        *tol_met = pc.tol;
     if (max_err)
         *max_err = dev;
-    free(brk), free(mult), free(pc.uv);
+    free(pc.uv);
     memo_free(&pc);
     return st;
 }
