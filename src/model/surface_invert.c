@@ -133,7 +133,7 @@ static void active_bounds(double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 
  * accepted full step, so convergence near the foot point stays quadratic. */
 static double newton(const sc_nurbs_surface *s, const domain *dm, const double p[3], double cur[2])
 {
-    double d = dist_at(s, cur, p), p_norm = sqrt(dot3(p, p)), alpha = 1;
+    double d = dist_at(s, cur, p), p_norm = sqrt(dot3(p, p)), alpha = 1, flat_step = INFINITY;
     for (int it = 0; it < MAX_NEWTON && d > 0; ++it) {
         double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1][3], delta[2], slope;
         int fixed[2];
@@ -175,7 +175,22 @@ static double newton(const sc_nurbs_surface *s, const domain *dm, const double p
          * surface, 56 of 64 iterations were such noise). */
         double step = fmax(fabs(next[0] - cur[0]) / (dm->hi[0] - dm->lo[0] + fabs(cur[0])),
                            fabs(next[1] - cur[1]) / (dm->hi[1] - dm->lo[1] + fabs(cur[1])));
-        int flat = d - dn <= 1e-14 * (d + p_norm) && step <= 1e-9;
+        const int level = d - dn <= 1e-14 * (d + p_norm), flat = level && step <= 1e-9;
+        /* A step that does not lower the distance beyond rounding is taken for the quadratic
+         * convergence of full steps, so the next such step is far shorter; one that is not is
+         * an oscillation (across a knot line where the surface is only C0, with the minimum on
+         * it: 64 iterations between two points 3e-8 apart on a fuzzed face), and the better
+         * point is kept. */
+        if (level) {
+            if (step > 0.5 * flat_step) {
+                if (dn < d)
+                    cur[0] = next[0], cur[1] = next[1], d = dn;
+                break;
+            }
+            flat_step = step;
+        } else {
+            flat_step = INFINITY;
+        }
         cur[0] = next[0], cur[1] = next[1], d = dn;
         if (!(step > 1e-15) || flat)
             break;
