@@ -235,13 +235,12 @@ static void test_fit_gives_up_early(void **state)
  * and 3.4 s CPU). Now the fit gives up on its rate of progress, and the face is skipped, named.
  * The first file's warning names the give-up; the second's face fails later, at its loop, as it
  * did before (it checks that the outcome is unchanged: its time is the benchmark's business).
- * (About 1 s each in a release build, 10x that under ASan: too slow for the timed fuzz run's
- * seeds in tests/fuzz-regressions/, hence here.) */
+ * Both are also replayed, under a CPU-time limit, by test_fuzz_regressions. */
 static void test_fit_fuzzed_iges_gives_up(void **state)
 {
     (void)state;
-    const char *files[] = {"tests/data/pcurve-fit/slow-convergence.igs",
-                           "tests/data/pcurve-fit/stagnant-deviation.igs"};
+    const char *files[] = {"tests/fuzz-regressions/iges/pcurve-fit-slow-convergence.igs",
+                           "tests/fuzz-regressions/iges/pcurve-fit-stagnant-deviation.igs"};
     const char *reasons[] = {"falling too slowly", "trim loop not closed"};
     for (int i = 0; i < 2; ++i) {
         sc_model *m = NULL;

@@ -62,7 +62,8 @@ static void test_replay(void **state)
                 fail_msg("cannot read %s", path);
             /* A hang ends the test: 10 s of the process's CPU time (SIGPROF), not of the wall
              * clock, which a loaded machine stretches many times over for the same work (the
-             * slowest input takes 1 s of CPU in the -O0 ASan build). */
+             * slowest input, iges/pcurve-fit-stagnant-deviation.igs, takes 1.8 s of CPU in the
+             * -O0 ASan build). */
             struct itimerval limit = {.it_value = {.tv_sec = 10}}, off = {0};
             setitimer(ITIMER_PROF, &limit, NULL);
             sc_fuzz_targets[t].run(data, size);
