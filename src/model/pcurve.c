@@ -40,9 +40,10 @@
 #define MAX_GRID_RESTARTS 16
 
 /* The inversions of one fit sample, kept for every later request of its parameter. The
- * continuation is made once, whatever the tolerance; the grid restart is decided per tolerance
+ * continuation does not depend on the tolerance; the grid restart is decided per tolerance
  * tried, where the continuation misses it and the restart budget allows, once per try (as a
- * fit from scratch at that tolerance decides it on its first request), and computed once. */
+ * fit from scratch at that tolerance decides it on its first request), and computed once. So
+ * every try sees the samples a fit from scratch would. */
 typedef struct memo_entry {
     uint64_t key;      /* the bits of t */
     double uv0[2], d0; /* continuation from the table's guess, unwrapped against it */
@@ -64,10 +65,7 @@ typedef struct pcurve_ctx {
     int table_restarts;     /* grid restarts its building made */
     double table_restart_d; /* the least continuation distance among them (INFINITY: none) */
     int try_;               /* tolerances tried so far */
-    double table_tol;       /* the tolerance the table was built at */
-    int near_ok;            /* near_t, near_uv: the last sample asked for, continued within table_tol */
-    double near_t, near_uv[2];
-    double fail_t; /* first parameter where an inversion missed tol (NaN if none) */
+    double fail_t;          /* first parameter where an inversion missed tol (NaN if none) */
     double fail_d;
     int grid_restarts; /* made so far at this tolerance (MAX_GRID_RESTARTS) */
     /* Every sample pcurve_fn inverted, by the bits of t: the fit re-samples the same parameters
@@ -221,12 +219,7 @@ static int memo_grow(pcurve_ctx *pc)
 }
 
 /* The entry of sample t, inverted (continuation only) on first use; scratch holds it where
- * nothing can be cached. Newton starts from the last sample asked for when that one is within a
- * table interval and was continued within the table's tolerance, moved by the table's
- * difference between the two parameters: the fit asks for its check points in order, every
- * other one known from the last round, so the start is a hundredth of a span away instead of up
- * to a table interval (a fuzzed face: 9.2 -> 5.2 Newton iterations per sample). The table's
- * guess stays the unwrapping reference and a pole sample's free parameter. */
+ * nothing can be cached. */
 static memo_entry *sample_at(pcurve_ctx *pc, double t, memo_entry *scratch)
 {
     const uint64_t key = memo_key(t);
@@ -235,18 +228,11 @@ static memo_entry *sample_at(pcurve_ctx *pc, double t, memo_entry *scratch)
         if (pc->memo[i].used)
             return &pc->memo[i];
     }
-    double p[3], start[2];
+    double p[3];
     *scratch = (memo_entry){.key = key, .used = 1, .try_ = -1};
     sc_nurbs_curve_eval(pc->c3, t, p);
     table_guess(pc, t, scratch->g);
-    memcpy(start, scratch->g, sizeof start);
-    if (pc->near_ok && fabs(t - pc->near_t) <= (pc->t1 - pc->t0) / (pc->n - 1)) {
-        double gn[2];
-        table_guess(pc, pc->near_t, gn);
-        for (int k = 0; k < 2; ++k)
-            start[k] = pc->near_uv[k] + (scratch->g[k] - gn[k]);
-    }
-    scratch->d0 = invert_from(pc, p, start, scratch->g, scratch->uv0);
+    scratch->d0 = invert_from(pc, p, scratch->g, scratch->g, scratch->uv0);
     if ((2 * (pc->memo_n + 1) > pc->memo_cap && memo_grow(pc) != 0) || !pc->memo_cap)
         return scratch;
     size_t i = memo_slot(pc, key);
@@ -273,9 +259,6 @@ static void pcurve_fn(void *vctx, double t, double *out)
 {
     pcurve_ctx *pc = vctx;
     memo_entry scratch, *e = sample_at(pc, t, &scratch);
-    pc->near_ok = e->d0 <= pc->table_tol;
-    if (pc->near_ok)
-        pc->near_t = t, memcpy(pc->near_uv, e->uv0, sizeof pc->near_uv);
     const int missed = !(e->d0 <= pc->tol);
     if (missed && e->try_ != pc->try_)
         e->try_ = pc->try_, e->allow = isfinite(e->d0) && may_restart(pc);
@@ -539,7 +522,6 @@ static sc_status fit_at_tol(pcurve_ctx *pc, sc_nurbs_curve *out2d, double *dev_o
      * and only the loosened table's continuous one can be fitted). */
     if (!(pc->table_ok && tol < pc->table_restart_d)) {
         memo_free(pc); /* its guesses came from another table */
-        pc->near_ok = 0;
         pc->grid_restarts = 0, pc->table_ok = 0, pc->table_restart_d = INFINITY;
         if ((st = build_table(pc, err)) != SC_OK) {
             *dev_out = pc->fail_d;
@@ -547,7 +529,7 @@ static sc_status fit_at_tol(pcurve_ctx *pc, sc_nurbs_curve *out2d, double *dev_o
         }
         if (!(max_speed(pc) > 0))
             return sc_error_set(err, SC_ERR_INVALID, NULL, 0, -1, "pcurve: surface has no parametric extent");
-        pc->table_ok = 1, pc->table_restarts = pc->grid_restarts, pc->table_tol = tol;
+        pc->table_ok = 1, pc->table_restarts = pc->grid_restarts;
     }
     pc->grid_restarts = pc->table_restarts; /* the budget of a fit from scratch */
     pc->try_++;
