@@ -318,6 +318,65 @@ static void test_sliver_and_skip(void **state)
     sc_model_free(&m);
 }
 
+/* A CURVE_BOUNDED_SURFACE in a geometric set: the octant x, y, z > 0 of the sphere of radius 2
+ * (area 4 pi 2^2 / 8 = 2 pi), bounded by the equator's quarter and two meridian quarters, as
+ * bm2_pe_t4-B.stp writes it: one meridian is TRIMMED_CURVE(circle, pi/2, 0, .F.) (from the pole
+ * down: the quarter arc, not the other three quarters), and the parameter curves give the
+ * latitude a turn too high (2 pi .. 5 pi/2, outside the sphere's -pi/2 .. pi/2), so they miss
+ * the sphere and the 3D curves are projected instead. */
+static void test_curve_bounded_octant(void **state)
+{
+    (void)state;
+    const char *data =
+        "#1=CARTESIAN_POINT('',(0.,0.,0.));\n#2=DIRECTION('',(0.,0.,1.));\n#3=DIRECTION('',(1.,0.,0.));\n"
+        "#4=DIRECTION('',(0.,1.,0.));\n#5=DIRECTION('',(0.,-1.,0.));\n"
+        "#6=AXIS2_PLACEMENT_3D('',#1,#2,#3);\n#7=SPHERICAL_SURFACE('',#6,2.);\n"
+        "#10=CIRCLE('',#6,2.);\n#11=TRIMMED_CURVE('',#10,(PARAMETER_VALUE(0.)),(PARAMETER_VALUE(1."
+        "5707963267949)),"
+        ".T.,.PARAMETER.);\n"
+        "#12=AXIS2_PLACEMENT_3D('',#1,#3,#4);\n#13=CIRCLE('',#12,2.);\n"
+        "#14=TRIMMED_CURVE('',#13,(PARAMETER_VALUE(1.5707963267949)),(PARAMETER_VALUE(0.)),.F.,.PARAMETER.);"
+        "\n"
+        "#15=AXIS2_PLACEMENT_3D('',#1,#5,#3);\n#16=CIRCLE('',#15,2.);\n"
+        "#17=TRIMMED_CURVE('',#16,(PARAMETER_VALUE(0.)),(PARAMETER_VALUE(1.5707963267949)),.T.,.PARAMETER.);"
+        "\n"
+        "#20=(GEOMETRIC_REPRESENTATION_CONTEXT(2)PARAMETRIC_REPRESENTATION_CONTEXT()REPRESENTATION_CONTEXT(''"
+        ",''));"
+        "\n"
+        "#21=DIRECTION('',(1.,0.));\n#22=DIRECTION('',(0.,1.));\n#23=DIRECTION('',(0.,-1.));\n"
+        "#24=VECTOR('',#21,1.5707963267949);\n#25=VECTOR('',#22,1.5707963267949);\n"
+        "#26=VECTOR('',#23,1.5707963267949);\n"
+        "#27=CARTESIAN_POINT('',(0.,6.28318530717959));\n#28=CARTESIAN_POINT('',(1.5707963267949,6."
+        "28318530717959));"
+        "\n#29=CARTESIAN_POINT('',(0.,7.85398163397448));\n"
+        "#30=LINE('',#27,#24);\n#31=LINE('',#28,#25);\n#32=LINE('',#29,#26);\n"
+        "#33=TRIMMED_CURVE('',#30,(PARAMETER_VALUE(0.)),(PARAMETER_VALUE(1.)),.T.,.PARAMETER.);\n"
+        "#34=TRIMMED_CURVE('',#31,(PARAMETER_VALUE(0.)),(PARAMETER_VALUE(1.)),.T.,.PARAMETER.);\n"
+        "#35=TRIMMED_CURVE('',#32,(PARAMETER_VALUE(0.)),(PARAMETER_VALUE(1.)),.T.,.PARAMETER.);\n"
+        "#36=DEFINITIONAL_REPRESENTATION('',(#33),#20);\n#37=DEFINITIONAL_REPRESENTATION('',(#34),#20);\n"
+        "#38=DEFINITIONAL_REPRESENTATION('',(#35),#20);\n"
+        "#39=PCURVE('',#7,#36);\n#40=PCURVE('',#7,#37);\n#41=PCURVE('',#7,#38);\n"
+        "#42=SURFACE_CURVE('',#11,(#39),.PCURVE_S1.);\n#43=SURFACE_CURVE('',#14,(#40),.PCURVE_S1.);\n"
+        "#44=SURFACE_CURVE('',#17,(#41),.PCURVE_S1.);\n"
+        "#45=COMPOSITE_CURVE_SEGMENT(.CONTINUOUS.,.T.,#42);\n#46=COMPOSITE_CURVE_SEGMENT(.CONTINUOUS.,.F.,#"
+        "43);\n"
+        "#47=COMPOSITE_CURVE_SEGMENT(.CONTINUOUS.,.F.,#44);\n"
+        "#48=OUTER_BOUNDARY_CURVE('',(#45,#46,#47),.F.);\n#49=CURVE_BOUNDED_SURFACE('',#7,(#48),.F.);\n"
+        "#50=GEOMETRIC_SET('',(#49));\n#90=(LENGTH_UNIT()NAMED_UNIT(*)SI_UNIT(.MILLI.,.METRE.));\n"
+        "#91=(NAMED_UNIT(*)PLANE_ANGLE_UNIT()SI_UNIT($,.RADIAN.));\n"
+        "#92=(GEOMETRIC_REPRESENTATION_CONTEXT(3)GLOBAL_UNIT_ASSIGNED_CONTEXT((#90,#91))"
+        "REPRESENTATION_CONTEXT('',''));\n"
+        "#51=GEOMETRICALLY_BOUNDED_SURFACE_SHAPE_REPRESENTATION('',(#50),#92);\n";
+    sc_model m;
+    read_ok(data, NULL, &m);
+    assert_int_equal(m.n_faces, 1);
+    int in = 0;
+    double area = sc_test_face_area(&m.faces[0], 160, &in);
+    print_message("octant area %.6g (2 pi = %.6g)\n", area, 2 * 3.14159265358979);
+    assert_true(fabs(area - 2 * 3.14159265358979) <= 1e-2 * 2 * 3.14159265358979);
+    sc_model_free(&m);
+}
+
 static void test_errors(void **state)
 {
     (void)state;
@@ -450,6 +509,7 @@ int main(void)
         cmocka_unit_test(test_assembly_units_colour),
         cmocka_unit_test(test_two_products_one_shape),
         cmocka_unit_test(test_sliver_and_skip),
+        cmocka_unit_test(test_curve_bounded_octant),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
