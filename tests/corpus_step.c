@@ -64,9 +64,10 @@ typedef struct known_difference {
 static const known_difference AREA_DIFFERENCES[] = {
     {"trj3_s1-db-214.stp",
      "sphere face #3850 (a lune with a bite): its seam edge #3765 has no parameter curve (the "
-     "SURFACE_CURVE names the sphere twice), so only the loop's orientation says on which side of "
-     "the seam the face lies; ours takes that side (the 90-degree lune, 108 mm^2), OCCT the other "
-     "(344 mm^2)"},
+     "SURFACE_CURVE names the sphere twice), so the loop's orientation says on which side of the "
+     "seam the face lies; ours takes that side (the 90-degree lune, 108 mm^2, the mirror image of "
+     "its neighbour #3760 across #3765 on the same sphere, 108 mm^2 in both readers), OCCT the "
+     "other (344 mm^2, overlapping #3760)"},
 };
 
 static const char *known_why(const known_difference *list, int n, const char *path)
