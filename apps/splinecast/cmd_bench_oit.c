@@ -12,14 +12,14 @@
 static void usage(FILE *f)
 {
     fprintf(f, "usage: splinecast bench oit [--size N] [--frames N] [--planes N] [--tubes N] [--svg FILE]\n"
-               "                            [--only table|overhead|planes] [--append FILE]\n"
+               "                            [--only table|overhead|planes|lights] [--append FILE]\n"
                "  --size N        N x N pixels (default 128)\n"
                "  --frames N      timed frames per row, median reported (default 3)\n"
                "  --planes N      Fig. 5.10 sweep up to N planes (default 64)\n"
                "  --tubes N       hairball tubes (default 1500)\n"
                "  --svg FILE      write the Fig. 5.10 plot as SVG\n"
                "  --only SECTION  run one section: table (Table 5.1), overhead (opaque-only, §5.6),\n"
-               "                  planes (Fig. 5.10); repeatable; default all\n"
+               "                  planes (Fig. 5.10), lights (§5.5.3); repeatable; default all\n"
                "  --append FILE   append the tables with machine, date and GL renderer\n");
 }
 
@@ -57,13 +57,14 @@ int sc_bench_oit(int argc, char **argv)
         if (!strcmp(o, "--svg"))
             d.svg = v, known = true;
         else if (!strcmp(o, "--only")) {
-            static const char *const names[] = {"table", "overhead", "planes"};
+            static const char *const names[] = {"table", "overhead", "planes", "lights"};
             unsigned bit = 0;
-            for (unsigned k = 0; k < 3; ++k)
+            for (unsigned k = 0; k < 4; ++k)
                 if (!strcmp(v, names[k]))
-                    bit = 1u << k; /* SC_BENCH_OIT_TABLE, _OVERHEAD, _PLANES */
+                    bit = 1u << k; /* SC_BENCH_OIT_TABLE, _OVERHEAD, _PLANES, _LIGHTS */
             if (!bit) {
-                fprintf(stderr, "splinecast bench oit: --only wants table, overhead or planes, got '%s'\n",
+                fprintf(stderr,
+                        "splinecast bench oit: --only wants table, overhead, planes or lights, got '%s'\n",
                         v);
                 return 2;
             }

@@ -105,7 +105,10 @@ SC_API sc_status sc_bench_iso_run(const sc_bench_iso_desc *desc, sc_error *err);
  * scene's transparent fragments; then Fig. 5.10 — draw time of 1..max_planes view-filling planes
  * front to back and back to front, opacity 0.3 and 0.6, saturation 0.99, with the default
  * early-terminating pre-sort — as a table and an SVG plot; then the hairball ratio pre-sort with
- * early termination / PostSort (thesis 58.0 / 780.4 ms); then the lights table (§5.5.3–5.5.4):
+ * early termination / PostSort (thesis 58.0 / 780.4 ms); §5.6's opaque-only overhead (alpha
+ * forced to 1.0 against the A-buffer path compiled out; the two variants' frames interleaved,
+ * GPU, wall and process CPU time, with the per-frame ratios' median and quartiles); then the
+ * lights table (§5.5.3–5.5.4):
  * the glass gallery under 1, 32, 256 and 1024 point lights, PBR, whole-frame GPU ms with the
  * light grid (the probe's rasterisation) and without culling (src/bench/bench_oit_lights.c). */
 typedef struct sc_bench_oit_desc {
@@ -118,8 +121,13 @@ typedef struct sc_bench_oit_desc {
     sc_bench_output output;
 } sc_bench_oit_desc;
 /* sc_bench_oit_desc.sections: Table 5.1 with the hairball ratio, §5.6's opaque-only overhead,
- * Fig. 5.10's plane sweep. */
-enum { SC_BENCH_OIT_TABLE = 1u, SC_BENCH_OIT_OVERHEAD = 2u, SC_BENCH_OIT_PLANES = 4u };
+ * Fig. 5.10's plane sweep, the lights table. */
+enum {
+    SC_BENCH_OIT_TABLE = 1u,
+    SC_BENCH_OIT_OVERHEAD = 2u,
+    SC_BENCH_OIT_PLANES = 4u,
+    SC_BENCH_OIT_LIGHTS = 8u
+};
 SC_API sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err);
 
 /* Thesis-size models (Table 3.1 class): for each size a model generated from the project's own

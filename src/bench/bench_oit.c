@@ -39,6 +39,10 @@ typedef struct oit_times {
     double wall;           /* ms: CPU wall time of the frame to glFinish */
 } oit_times;
 
+/* One timed frame's values: the GPU ms of four passes and of all, wall ms to glFinish, and the
+ * process's CPU ms (all threads: llvmpipe rasterises on its own). */
+enum { T_CLEAR, T_GEOMETRY, T_RESOLVE, T_COMPOSITE, T_TOTAL, T_WALL, T_CPU, N_T };
+
 static double pass_ms(sc_pipeline *pl, const char *name)
 {
     for (int i = 0; i < sc_pipeline_pass_count(pl); ++i)
@@ -80,54 +84,80 @@ static void scene_detach(oit_scene *s)
     s->surface = NULL;
 }
 
+/* A frame of the scene with one strategy, its warm-up frame drawn (which also grows the pool). */
+static sc_status frame_open(sc_gpu_context *gpu, oit_scene *s, sc_abuffer_insert insert, float saturation,
+                            int size, sc_frame **out, sc_error *err)
+{
+    const sc_frame_desc fd = {.width = size,
+                              .height = size,
+                              .insert = insert,
+                              .abuffer_saturation = saturation,
+                              .no_fxaa = true,
+                              .shading = SC_SHADING_UNLIT,
+                              .max_restarts = 4,
+                              .background = {0.1f, 0.1f, 0.1f}};
+    sc_status st = sc_frame_create(gpu, &fd, out, err);
+    if (st == SC_OK)
+        st = scene_attach(s, *out, err);
+    if (st == SC_OK)
+        st = sc_frame_render(*out, err);
+    return st;
+}
+
+static void frame_close(oit_scene *s, sc_frame *frame)
+{
+    scene_detach(s);
+    sc_frame_destroy(frame);
+}
+
+/* Draws one timed frame into t[N_T]. llvmpipe runs a pass's vertex stage when it is issued and
+ * rasterises when the scene is flushed, so its timestamps split the work between passes only
+ * roughly (the "clear" pass also holds the geometry's vertex processing and binning); the wall
+ * time to glFinish is the whole frame's cost, and its CPU time the part a loaded machine does not
+ * inflate. */
+static sc_status frame_time(sc_frame *frame, double t[N_T], sc_error *err)
+{
+    static const char *const names[T_TOTAL] = {"clear", "geometry", "abuffer", "composite"};
+    glFinish();
+    const double t0 = sc_clock_now(), c0 = sc_clock_cpu();
+    sc_status st = sc_frame_render(frame, err);
+    glFinish();
+    t[T_WALL] = 1e3 * (sc_clock_now() - t0);
+    t[T_CPU] = 1e3 * (sc_clock_cpu() - c0);
+    sc_pipeline *pl = sc_frame_pipeline(frame);
+    for (int k = 0; k < T_TOTAL; ++k)
+        t[k] = pass_ms(pl, names[k]);
+    t[T_TOTAL] = 0;
+    for (int i = 0; i < sc_pipeline_pass_count(pl); ++i)
+        t[T_TOTAL] += sc_pipeline_pass_enabled(pl, i) ? sc_pipeline_pass_ms(pl, i) : 0;
+    return st;
+}
+
 /* Renders the scene with one strategy: warm-up, then `frames` timed frames. */
 static sc_status measure(sc_gpu_context *gpu, oit_scene *s, sc_abuffer_insert insert, float saturation,
                          int size, int frames, oit_times *out, sc_error *err)
 {
     sc_frame *frame = NULL;
-    sc_frame_desc fd = {.width = size,
-                        .height = size,
-                        .insert = insert,
-                        .abuffer_saturation = saturation,
-                        .no_fxaa = true,
-                        .shading = SC_SHADING_UNLIT,
-                        .max_restarts = 4,
-                        .background = {0.1f, 0.1f, 0.1f}};
-    enum { CLEAR, GEOMETRY, RESOLVE, COMPOSITE, TOTAL, WALL, N_T };
-    static const char *const names[TOTAL] = {"clear", "geometry", "abuffer", "composite"};
     double *t = calloc((size_t)frames * N_T, sizeof *t);
-    sc_status st = t ? sc_frame_create(gpu, &fd, &frame, err)
+    sc_status st = t ? frame_open(gpu, s, insert, saturation, size, &frame, err)
                      : sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
-    if (st == SC_OK)
-        st = scene_attach(s, frame, err);
-    if (st == SC_OK)
-        st = sc_frame_render(frame, err);
     for (int f = 0; st == SC_OK && f < frames; ++f) {
-        /* llvmpipe runs a pass's vertex stage when it is issued and rasterises when the scene is
-         * flushed, so its timestamps split the work between passes only roughly; the wall time
-         * to glFinish is the whole frame's cost. */
-        glFinish();
-        const double t0 = sc_clock_now();
-        st = sc_frame_render(frame, err);
-        glFinish();
-        t[WALL * frames + f] = 1e3 * (sc_clock_now() - t0);
-        sc_pipeline *pl = sc_frame_pipeline(frame);
-        for (int k = 0; k < TOTAL; ++k)
-            t[k * frames + f] = pass_ms(pl, names[k]);
-        for (int i = 0; i < sc_pipeline_pass_count(pl); ++i)
-            t[TOTAL * frames + f] += sc_pipeline_pass_enabled(pl, i) ? sc_pipeline_pass_ms(pl, i) : 0;
+        double v[N_T];
+        st = frame_time(frame, v, err);
+        for (int k = 0; k < N_T; ++k)
+            t[k * frames + f] = v[k];
     }
     if (st == SC_OK)
-        *out = (oit_times){.first = sc_bench_median(t + GEOMETRY * frames, frames),
-                           .second = sc_bench_median(t + COMPOSITE * frames, frames),
-                           .clear = sc_bench_median(t + CLEAR * frames, frames),
-                           .resolve = sc_bench_median(t + RESOLVE * frames, frames),
+        *out = (oit_times){.first = sc_bench_median(t + T_GEOMETRY * frames, frames),
+                           .second = sc_bench_median(t + T_COMPOSITE * frames, frames),
+                           .clear = sc_bench_median(t + T_CLEAR * frames, frames),
+                           .resolve = sc_bench_median(t + T_RESOLVE * frames, frames),
                            .stored = sc_frame_abuffer(frame)->last_needed,
-                           .total = sc_bench_median(t + TOTAL * frames, frames),
-                           .wall = sc_bench_median(t + WALL * frames, frames)};
+                           .total = sc_bench_median(t + T_TOTAL * frames, frames),
+                           .wall = sc_bench_median(t + T_WALL * frames, frames)};
     free(t);
-    scene_detach(s);
-    sc_frame_destroy(frame);
+    if (frame)
+        frame_close(s, frame);
     if (st != SC_OK)
         sc_error_prefix(err, "bench oit, %s, %s", s->stress->name, sc_abuffer_insert_name(insert));
     return st;
@@ -205,64 +235,124 @@ static sc_status nurbs_scene(oit_scene *s, sc_model **model, int size, sc_error 
                           &s->camera, err);
 }
 
+/* The overhead's scene `which` (0 gallery, 1 hairball, 2 the NURBS part) as two identical copies,
+ * one per variant; the NURBS copies share one model (*model). */
+static sc_status overhead_scenes(int which, int size, int tubes, sc_stress_scene s[2], oit_scene os[2],
+                                 sc_model **model, sc_error *err)
+{
+    sc_status st = SC_OK;
+    for (int k = 0; st == SC_OK && k < 2; ++k) {
+        os[k] = (oit_scene){.stress = &s[k]};
+        if (which == 0)
+            st = sc_stress_gallery(&s[k], 8, 1.0f, size, size, err);
+        else if (which == 1)
+            st = sc_stress_hairball(&s[k], tubes, 1.0f, 1, size, size, err);
+        else if (k == 0)
+            st = nurbs_scene(&os[0], model, size, err);
+        else {
+            memcpy(s[1].name, s[0].name, sizeof s[1].name);
+            os[1].model = os[0].model, os[1].camera = os[0].camera;
+        }
+    }
+    return st;
+}
+
+/* "+m % (paired +p %, IQR lo .. hi)": the overhead of variant 0 over variant 1 as the ratio of
+ * their medians, and the median and quartiles of the frame-by-frame ratios of the interleaved
+ * frames (t0[i] against t1[i], drawn one right after the other). */
+static void overhead_cell(double *t0, double *t1, int n, char *out, size_t size)
+{
+    double *r = calloc((size_t)n, sizeof *r);
+    if (!r) {
+        snprintf(out, size, "?");
+        return;
+    }
+    for (int i = 0; i < n; ++i)
+        r[i] = t1[i] > 0 ? 100.0 * (t0[i] / t1[i] - 1.0) : 0.0;
+    const double lo = sc_bench_quantile(r, n, 0.25), hi = sc_bench_quantile(r, n, 0.75);
+    const double paired = sc_bench_median(r, n);
+    const double m0 = sc_bench_median(t0, n), m1 = sc_bench_median(t1, n);
+    snprintf(out, size, "%+.1f %% (paired %+.1f %%, IQR %+.1f .. %+.1f)",
+             m1 > 0 ? 100.0 * (m0 / m1 - 1.0) : 0.0, paired, lo, hi);
+    free(r);
+}
+
 /* §5.6's opaque-only overhead: a scene with every surface opaque, drawn (a) with a material that
- * forces alpha to 1.0 — it assigns sc_alpha, so the A-buffer path is compiled in and the frame
- * clears, resolves and walks the A-buffer — and (b) with the constant material, whose programs
- * have no A-buffer path and whose frame skips the A-buffer. Whole-frame GPU time, median of the
- * frames, a and b alternated three times to spread the machine's load. Three scenes: the glass
- * gallery with opaque panes (little geometry: the per-pixel costs show), the hairball with
- * opaque tubes (geometry-bound) and a trimmed NURBS part (samples/bracket.igs, the surface
- * renderer, AA off; its "triangles" column gives its faces). */
+ * forces alpha to 1.0 — it assigns sc_alpha, so the A-buffer path is compiled in (and its opaque
+ * twin speculates) — and (b) with the constant material, whose programs have no A-buffer path and
+ * whose frame skips the A-buffer. Both frames live side by side and their timed frames alternate
+ * (a b, b a, ...: 3 x `frames` each), so a change in the machine's load falls on both alike; the
+ * overhead is given as the ratio of the medians and as the median and quartiles of the per-frame
+ * ratios of neighbouring frames. Three scenes: the glass gallery with opaque panes (little
+ * geometry: the per-pixel costs show), the hairball with opaque tubes (geometry-bound) and a
+ * trimmed NURBS part (samples/bracket.igs, the surface renderer, AA off; its "triangles" column
+ * gives its faces). */
 static sc_status opaque_overhead(sc_gpu_context *gpu, const sc_bench_oit_desc *a, FILE *out, FILE *log,
                                  sc_error *err)
 {
+    enum { ROUNDS = 3 };
+    const int n = ROUNDS * a->frames;
     sc_material *forced = NULL;
     sc_status st = sc_material_parse("{\"name\": \"alpha_forced\", \"visibility\": [\"sc_alpha *= 1.0;\"]}",
                                      "bench-oit-forced-alpha", NULL, &forced, err);
+    double *t =
+        st == SC_OK ? calloc((size_t)2 * N_T * (size_t)n, sizeof *t) : NULL; /* [variant][value][frame] */
+    if (st == SC_OK && !t)
+        st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
     if (st == SC_OK)
         sc_bench_emit(
             out, log,
             "\nOpaque-only overhead (§5.6), PreSortCS, whole frame and per pass (ms, median of %d "
-            "frames, median of 3 alternating runs):\n\n| scene | triangles | variant | clear | "
-            "geometry | abuffer | composite | GPU sum | wall |\n|---|---|---|---|---|---|---|---|---|\n",
-            a->frames);
+            "frames per variant, the variants' frames interleaved; CPU: the process's CPU time, "
+            "all threads; on llvmpipe the \"clear\" timer also holds the geometry's vertex "
+            "processing and binning):\n\n| scene | triangles | variant | clear | geometry | abuffer "
+            "| composite | GPU sum | wall | CPU |\n|---|---|---|---|---|---|---|---|---|---|\n",
+            n);
     for (int scene = 0; st == SC_OK && scene < 3; ++scene) {
-        sc_stress_scene s = {0};
-        oit_scene os = {.stress = &s};
+        sc_stress_scene s[2];
+        oit_scene os[2];
+        sc_frame *frame[2] = {NULL, NULL};
         sc_model *model = NULL;
-        if (scene < 2)
-            st = scene == 0 ? sc_stress_gallery(&s, 8, 1.0f, a->size, a->size, err)
-                            : sc_stress_hairball(&s, a->tubes, 1.0f, 1, a->size, a->size, err);
-        else
-            st = nurbs_scene(&os, &model, a->size, err);
-        enum { ROUNDS = 3 };
-        double ms[2][6][ROUNDS] = {{{0}}}; /* [forced, compiled out][clear .. wall][round] */
-        for (int round = 0; st == SC_OK && round < ROUNDS; ++round)
-            for (int k = 0; st == SC_OK && k < 2; ++k) {
-                s.program = k == 0 ? forced : NULL;
-                oit_times r = {0};
-                st =
-                    measure(gpu, &os, SC_ABUFFER_INSERT_CRITICAL_SECTION, 0.98f, a->size, a->frames, &r, err);
-                const double v[6] = {r.clear, r.first, r.resolve, r.second, r.total, r.wall};
-                for (int c = 0; c < 6; ++c)
-                    ms[k][c][round] = v[c];
+        memset(s, 0, sizeof s);
+        st = overhead_scenes(scene, a->size, a->tubes, s, os, &model, err);
+        for (int k = 0; st == SC_OK && k < 2; ++k) {
+            s[k].program = k == 0 ? forced : NULL;
+            st = frame_open(gpu, &os[k], SC_ABUFFER_INSERT_CRITICAL_SECTION, 0.98f, a->size, &frame[k], err);
+        }
+        for (int i = 0; st == SC_OK && i < n; ++i)
+            for (int j = 0; st == SC_OK && j < 2; ++j) {
+                const int k = i % 2 ? 1 - j : j;
+                double v[N_T];
+                st = frame_time(frame[k], v, err);
+                for (int c = 0; c < N_T; ++c)
+                    t[((size_t)k * N_T + (size_t)c) * (size_t)n + (size_t)i] = v[c];
             }
-        double med[2][6];
-        for (int k = 0; st == SC_OK && k < 2; ++k)
-            for (int c = 0; c < 6; ++c)
-                med[k][c] = sc_bench_median(ms[k][c], ROUNDS);
-        for (int k = 0; st == SC_OK && k < 2; ++k)
-            sc_bench_emit(out, log, "| %s | %zu | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", s.name,
-                          model ? (size_t)model->n_faces : sc_stress_scene_triangles(&s),
-                          k == 0 ? "alpha forced 1.0 (A-buffer path compiled in)" : "compiled out", med[k][0],
-                          med[k][1], med[k][2], med[k][3], med[k][4], med[k][5]);
+        char cell[3][96];
+        for (int c = 0; st == SC_OK && c < 3; ++c) { /* GPU sum, wall, CPU; before the medians sort */
+            const size_t col = (size_t)(T_TOTAL + c) * (size_t)n;
+            overhead_cell(t + col, t + (size_t)N_T * (size_t)n + col, n, cell[c], sizeof cell[c]);
+        }
+        for (int k = 0; st == SC_OK && k < 2; ++k) {
+            double med[N_T];
+            for (int c = 0; c < N_T; ++c)
+                med[c] = sc_bench_median(t + ((size_t)k * N_T + (size_t)c) * (size_t)n, n);
+            sc_bench_emit(out, log, "| %s | %zu | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n",
+                          s[k].name, model ? (size_t)model->n_faces : sc_stress_scene_triangles(&s[k]),
+                          k == 0 ? "alpha forced 1.0 (A-buffer path compiled in)" : "compiled out",
+                          med[T_CLEAR], med[T_GEOMETRY], med[T_RESOLVE], med[T_COMPOSITE], med[T_TOTAL],
+                          med[T_WALL], med[T_CPU]);
+        }
         if (st == SC_OK)
-            sc_bench_emit(out, log, "| %s | | overhead of the whole frame | | | | | %+.1f %% | %+.1f %% |\n",
-                          s.name, med[1][4] > 0 ? 100.0 * (med[0][4] / med[1][4] - 1.0) : 0.0,
-                          med[1][5] > 0 ? 100.0 * (med[0][5] / med[1][5] - 1.0) : 0.0);
-        sc_stress_scene_free(&s);
+            sc_bench_emit(out, log, "| %s | | overhead of the whole frame | | | | | %s | %s | %s |\n",
+                          s[0].name, cell[0], cell[1], cell[2]);
+        for (int k = 0; k < 2; ++k) {
+            if (frame[k])
+                frame_close(&os[k], frame[k]);
+            sc_stress_scene_free(&s[k]);
+        }
         sc_model_destroy(model);
     }
+    free(t);
     sc_material_destroy(forced);
     return st;
 }
@@ -413,7 +503,7 @@ sc_status sc_bench_oit_run(const sc_bench_oit_desc *desc, sc_error *err)
         st = table51(gpu, &a, out, log, note, err);
     if (st == SC_OK && (sections & SC_BENCH_OIT_OVERHEAD))
         st = opaque_overhead(gpu, &a, out, log, err);
-    if (st == SC_OK)
+    if (st == SC_OK && (sections & SC_BENCH_OIT_LIGHTS))
         st = sc_bench_oit_lights(gpu, a.size, a.frames, out, log, err);
     if (st == SC_OK && (sections & SC_BENCH_OIT_PLANES))
         st = planes_sweep(gpu, &a, out, log, note, err);
