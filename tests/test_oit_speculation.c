@@ -330,7 +330,8 @@ static void test_nurbs_twin(void **state)
 /* Coverage AA (docs/abuffer.md "Opaque-only frames"): the NURBS renderer's coverage makes
  * partially covered fragments at silhouettes and trim edges only, so an opaque material there gets
  * twins too. samples/sphere.igs (one untrimmed face) at 64 x 64, no material program:
- *  - every compiled bin's program has the A-buffer SSBOs among its active resources, its twin none;
+ *  - every compiled bin's program has the A-buffer SSBOs among its active resources, its twin none
+ *    (and the supersampled-trimming AA mode has such twins too);
  *  - a close-up from 2 radii (the silhouette at 30 degrees, outside the 30-degree view) shows no
  *    edge: the first frame's A-buffer stays empty, the next frames speculate — no A-buffer program
  *    drawn, so the frame neither clears nor walks the lists — and equal it byte for byte;
@@ -382,6 +383,19 @@ static void test_nurbs_coverage_twin(void **state)
                 fail_msg("bin %d: the coverage twin has the A-buffer block %s", b, blocks[i]);
     }
     assert_true(bins > 0);
+    /* Supersampled trim classification makes partial fragments at trim edges only: twins too. */
+    sc_surface_renderer *ss = NULL;
+    if (sc_surface_renderer_create(
+            frame[1], model,
+            &(sc_surface_renderer_desc){.trim = SC_TRIM_KD, .aa = SC_AA_SUPERSAMPLE, .aa_samples = 2}, &ss,
+            &err) != SC_OK)
+        fail_msg("%s:%d: %s", err.file, err.line, err.message);
+    assert_true(sc_surface_renderer_speculative(ss));
+    for (int b = 0; b < SC_SURFACE_BINS; ++b)
+        if (sc_surface_renderer_program(ss, b, true))
+            assert_false(
+                sc_test_program_has_ssbo(sc_surface_renderer_program(ss, b, true), "sc_abuffer_nodes"));
+    sc_surface_renderer_destroy(ss);
     uint8_t *first = malloc(BYTES), *img = malloc(BYTES), *ref = malloc(BYTES);
     sc_frame_set_camera(frame[0], &close);
     assert_int_equal(sc_frame_render(frame[0], &err), SC_OK);
