@@ -52,13 +52,15 @@ static double pass_ms(sc_pipeline *pl, const char *name)
 }
 
 /* What a bench frame draws: a stress scene of meshes, or (model set) a NURBS model drawn by the
- * surface renderer without AA — coverage AA makes partial fragments wherever an edge is in view,
- * as in this whole-part view, so its frames would not speculate — with the stress scene's
- * `program` as its material. */
+ * surface renderer with the stress scene's `program` as its material — without AA, or with
+ * coverage AA (which makes partial fragments wherever an edge is in view); no_twin adds it as
+ * plain A-buffer geometry, so that every frame takes the A-buffer path, as coverage AA did before
+ * it had opaque twins. */
 typedef struct oit_scene {
     sc_stress_scene *stress;
     const sc_model *model;
     sc_camera camera;
+    bool coverage, no_twin;
     sc_surface_renderer *surface;
 } oit_scene;
 
@@ -66,10 +68,12 @@ static sc_status scene_attach(oit_scene *s, sc_frame *frame, sc_error *err)
 {
     if (!s->model)
         return sc_stress_scene_attach(s->stress, frame, err);
-    const sc_surface_renderer_desc d = {.trim = SC_TRIM_KD, .aa = SC_AA_NONE, .program = s->stress->program};
+    const sc_surface_renderer_desc d = {
+        .trim = SC_TRIM_KD, .aa = s->coverage ? SC_AA_COVERAGE : SC_AA_NONE, .program = s->stress->program};
     sc_status st = sc_surface_renderer_create(frame, s->model, &d, &s->surface, err);
     if (st == SC_OK)
-        st = sc_surface_renderer_add_to_frame(s->surface, frame, err);
+        st = s->no_twin ? sc_frame_add_geometry(frame, sc_surface_renderer_draw, s->surface, err)
+                        : sc_surface_renderer_add_to_frame(s->surface, frame, err);
     sc_frame_set_camera(frame, &s->camera);
     return st;
 }
@@ -235,8 +239,26 @@ static sc_status nurbs_scene(oit_scene *s, sc_model **model, int size, sc_error 
                           &s->camera, err);
 }
 
-/* The overhead's scene `which` (0 gallery, 1 hairball, 2 the NURBS part) as two identical copies,
- * one per variant; the NURBS copies share one model (*model). */
+/* The overhead's coverage-AA scene: samples/sphere.igs (one untrimmed face) from 2 radii, its
+ * silhouette outside the 30-degree view — a close-up in which no edge is visible. */
+static sc_status sphere_closeup(oit_scene *s, sc_model **model, int size, sc_error *err)
+{
+    snprintf(s->stress->name, sizeof s->stress->name, "sphere close-up (NURBS)");
+    sc_status st = sc_model_load("samples/sphere.igs", NULL, model, err);
+    if (st != SC_OK)
+        return st;
+    sc_model_stats ms;
+    sc_model_compute_stats(*model, &ms);
+    const sc_vec3 c = sc_v3_scale(sc_v3_add(ms.bounds.min, ms.bounds.max), 0.5);
+    const double r = 0.5 * (ms.bounds.max.x - ms.bounds.min.x);
+    s->model = *model, s->coverage = true;
+    return sc_camera_look_at(sc_v3_add(c, sc_v3(0.3 * r, 0.2 * r, 2 * r)), c, sc_v3(0, 1, 0), size, size,
+                             &s->camera, err);
+}
+
+/* The overhead's scene `which` (0 gallery, 1 hairball, 2 the NURBS part, 3 the sphere close-up
+ * under coverage AA) as two identical copies, one per variant; the NURBS copies share one model
+ * (*model). */
 static sc_status overhead_scenes(int which, int size, int tubes, sc_stress_scene s[2], oit_scene os[2],
                                  sc_model **model, sc_error *err)
 {
@@ -248,10 +270,11 @@ static sc_status overhead_scenes(int which, int size, int tubes, sc_stress_scene
         else if (which == 1)
             st = sc_stress_hairball(&s[k], tubes, 1.0f, 1, size, size, err);
         else if (k == 0)
-            st = nurbs_scene(&os[0], model, size, err);
+            st =
+                which == 2 ? nurbs_scene(&os[0], model, size, err) : sphere_closeup(&os[0], model, size, err);
         else {
             memcpy(s[1].name, s[0].name, sizeof s[1].name);
-            os[1].model = os[0].model, os[1].camera = os[0].camera;
+            os[1].model = os[0].model, os[1].camera = os[0].camera, os[1].coverage = os[0].coverage;
         }
     }
     return st;
@@ -286,7 +309,9 @@ static void overhead_cell(double *t0, double *t1, int n, char *out, size_t size)
  * ratios of neighbouring frames. Three scenes: the glass gallery with opaque panes (little
  * geometry: the per-pixel costs show), the hairball with opaque tubes (geometry-bound) and a
  * trimmed NURBS part (samples/bracket.igs, the surface renderer, AA off; its "triangles" column
- * gives its faces). */
+ * gives its faces). A fourth row measures the coverage-AA twins: the sphere close-up (no edge in
+ * view) in the default opaque material, (a) drawn through the A-buffer path every frame, as
+ * before coverage AA had twins, against (b) its twin. */
 static sc_status opaque_overhead(sc_gpu_context *gpu, const sc_bench_oit_desc *a, FILE *out, FILE *log,
                                  sc_error *err)
 {
@@ -308,15 +333,16 @@ static sc_status opaque_overhead(sc_gpu_context *gpu, const sc_bench_oit_desc *a
             "processing and binning):\n\n| scene | triangles | variant | clear | geometry | abuffer "
             "| composite | GPU sum | wall | CPU |\n|---|---|---|---|---|---|---|---|---|---|\n",
             n);
-    for (int scene = 0; st == SC_OK && scene < 3; ++scene) {
+    for (int scene = 0; st == SC_OK && scene < 4; ++scene) {
         sc_stress_scene s[2];
         oit_scene os[2];
         sc_frame *frame[2] = {NULL, NULL};
         sc_model *model = NULL;
         memset(s, 0, sizeof s);
         st = overhead_scenes(scene, a->size, a->tubes, s, os, &model, err);
+        os[0].no_twin = scene == 3; /* the coverage scene: both opaque, A-buffer path vs twin */
         for (int k = 0; st == SC_OK && k < 2; ++k) {
-            s[k].program = k == 0 ? forced : NULL;
+            s[k].program = k == 0 && scene < 3 ? forced : NULL;
             st = frame_open(gpu, &os[k], SC_ABUFFER_INSERT_CRITICAL_SECTION, 0.98f, a->size, &frame[k], err);
         }
         for (int i = 0; st == SC_OK && i < n; ++i)
@@ -336,11 +362,14 @@ static sc_status opaque_overhead(sc_gpu_context *gpu, const sc_bench_oit_desc *a
             double med[N_T];
             for (int c = 0; c < N_T; ++c)
                 med[c] = sc_bench_median(t + ((size_t)k * N_T + (size_t)c) * (size_t)n, n);
-            sc_bench_emit(out, log, "| %s | %zu | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n",
-                          s[k].name, model ? (size_t)model->n_faces : sc_stress_scene_triangles(&s[k]),
-                          k == 0 ? "alpha forced 1.0 (A-buffer path compiled in)" : "compiled out",
-                          med[T_CLEAR], med[T_GEOMETRY], med[T_RESOLVE], med[T_COMPOSITE], med[T_TOTAL],
-                          med[T_WALL], med[T_CPU]);
+            sc_bench_emit(
+                out, log, "| %s | %zu | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", s[k].name,
+                model ? (size_t)model->n_faces : sc_stress_scene_triangles(&s[k]),
+                scene == 3 ? (k == 0 ? "coverage AA, A-buffer path every frame" : "coverage AA, opaque twin")
+                : k == 0   ? "alpha forced 1.0 (A-buffer path compiled in)"
+                           : "compiled out",
+                med[T_CLEAR], med[T_GEOMETRY], med[T_RESOLVE], med[T_COMPOSITE], med[T_TOTAL], med[T_WALL],
+                med[T_CPU]);
         }
         if (st == SC_OK)
             sc_bench_emit(out, log, "| %s | | overhead of the whole frame | | | | | %s | %s | %s |\n",
