@@ -224,34 +224,24 @@ static void write_svg(const char *path, const sweep *sw, const char *strategy, i
     fclose(f);
 }
 
-/* The overhead's NURBS scene: samples/bracket.igs seen from the "iso" view, filling the frame. */
-static sc_status nurbs_scene(oit_scene *s, sc_model **model, int size, sc_error *err)
+/* The overhead's NURBS scenes: samples/bracket.igs seen from the "iso" view, filling the frame
+ * (AA off); or (closeup) samples/sphere.igs, one untrimmed face, under coverage AA from 2 radii,
+ * its silhouette outside the 30-degree view — a close-up in which no edge is visible. */
+static sc_status nurbs_scene(oit_scene *s, bool closeup, sc_model **model, int size, sc_error *err)
 {
-    snprintf(s->stress->name, sizeof s->stress->name, "bracket (NURBS)");
-    sc_status st = sc_model_load("samples/bracket.igs", NULL, model, err);
+    snprintf(s->stress->name, sizeof s->stress->name,
+             closeup ? "sphere close-up (NURBS)" : "bracket (NURBS)");
+    sc_status st = sc_model_load(closeup ? "samples/sphere.igs" : "samples/bracket.igs", NULL, model, err);
     if (st != SC_OK)
         return st;
     sc_model_stats ms;
     sc_model_compute_stats(*model, &ms);
     const sc_vec3 c = sc_v3_scale(sc_v3_add(ms.bounds.min, ms.bounds.max), 0.5);
-    s->model = *model;
-    return sc_camera_view("iso", c, 0.5 * sc_v3_len(sc_v3_sub(ms.bounds.max, ms.bounds.min)), size, size,
-                          &s->camera, err);
-}
-
-/* The overhead's coverage-AA scene: samples/sphere.igs (one untrimmed face) from 2 radii, its
- * silhouette outside the 30-degree view — a close-up in which no edge is visible. */
-static sc_status sphere_closeup(oit_scene *s, sc_model **model, int size, sc_error *err)
-{
-    snprintf(s->stress->name, sizeof s->stress->name, "sphere close-up (NURBS)");
-    sc_status st = sc_model_load("samples/sphere.igs", NULL, model, err);
-    if (st != SC_OK)
-        return st;
-    sc_model_stats ms;
-    sc_model_compute_stats(*model, &ms);
-    const sc_vec3 c = sc_v3_scale(sc_v3_add(ms.bounds.min, ms.bounds.max), 0.5);
+    s->model = *model, s->coverage = closeup;
+    if (!closeup)
+        return sc_camera_view("iso", c, 0.5 * sc_v3_len(sc_v3_sub(ms.bounds.max, ms.bounds.min)), size, size,
+                              &s->camera, err);
     const double r = 0.5 * (ms.bounds.max.x - ms.bounds.min.x);
-    s->model = *model, s->coverage = true;
     return sc_camera_look_at(sc_v3_add(c, sc_v3(0.3 * r, 0.2 * r, 2 * r)), c, sc_v3(0, 1, 0), size, size,
                              &s->camera, err);
 }
@@ -270,8 +260,7 @@ static sc_status overhead_scenes(int which, int size, int tubes, sc_stress_scene
         else if (which == 1)
             st = sc_stress_hairball(&s[k], tubes, 1.0f, 1, size, size, err);
         else if (k == 0)
-            st =
-                which == 2 ? nurbs_scene(&os[0], model, size, err) : sphere_closeup(&os[0], model, size, err);
+            st = nurbs_scene(&os[0], which == 3, model, size, err);
         else {
             memcpy(s[1].name, s[0].name, sizeof s[1].name);
             os[1].model = os[0].model, os[1].camera = os[0].camera, os[1].coverage = os[0].coverage;
