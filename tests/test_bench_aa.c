@@ -5,11 +5,13 @@
  * from none to ssaa:2 and from ssaa:2 to ssaa:4. */
 #include "support/test_util.h"
 
+#include "io/png_read.h"
 #include "splinecast/sc_bench.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 /* PSNR column of the table row named `mode` ("| mode | rmse | psnr | ssim | ms |"). */
@@ -62,6 +64,48 @@ static void test_bench_aa_runs(void **state)
     assert_non_null(strstr(text, "coverage against ssaa:4: "));
 }
 
+/* --dump: every mode's image and error image are written; the reference's error image is black
+ * (it is compared with itself) and none's is not (binary trimming misses the edges' partial
+ * pixels), so the error images show differences and nothing else. */
+static void test_bench_aa_dump(void **state)
+{
+    (void)state;
+    char dir[512];
+    snprintf(dir, sizeof dir, "%s/sc_bench_aa_dump_%ld", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp",
+             (long)getpid());
+    assert_int_equal(mkdir(dir, 0700), 0);
+    sc_error err = {0};
+    const sc_bench_aa_desc d = {.size = 32,
+                                .frames = 1,
+                                .reference = 4,
+                                .trim_only = 1,
+                                .dump_dir = dir,
+                                .output = {.out = tmpfile()}};
+    assert_non_null(d.output.out);
+    if (sc_bench_aa_run(&d, &err) != SC_OK)
+        fail_msg("bench aa: %s", err.message);
+    fclose(d.output.out);
+    const char *modes[] = {"reference", "none", "fxaa", "ss:2", "ss:4", "ssaa:2", "ssaa:4", "coverage"};
+    long error_sum[2] = {0, 0};
+    for (int m = 0; m < 8; ++m)
+        for (int e = 0; e < 2; ++e) {
+            char path[1024];
+            snprintf(path, sizeof path, "%s/trimtest-%s%s.png", dir, modes[m], e ? "-err" : "");
+            int w = 0, h = 0;
+            uint8_t *px = NULL;
+            if (sc_png_read(path, &w, &h, &px, &err) != SC_OK)
+                fail_msg("%s: %s", path, err.message);
+            assert_true(w == 32 && h == 32);
+            for (int i = 0; e && m < 2 && i < w * h; ++i)
+                error_sum[m] += px[4 * i] + px[4 * i + 1] + px[4 * i + 2];
+            free(px);
+            unlink(path);
+        }
+    rmdir(dir);
+    print_message("error image sums: reference %ld, none %ld\n", error_sum[0], error_sum[1]);
+    assert_true(error_sum[0] == 0 && error_sum[1] > 0);
+}
+
 static void test_bench_aa_usage(void **state)
 {
     (void)state;
@@ -76,6 +120,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bench_aa_runs),
+        cmocka_unit_test(test_bench_aa_dump),
         cmocka_unit_test(test_bench_aa_usage),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,14 +1,17 @@
 /* Silhouette coverage (src/render/surface/silhouette.c, shaders/surface/silhouette.glsl):
  *  1. GLSL and C agree on the same random inputs (orientation, cosine, shading normal, contour
- *     edge line up to float rounding; coverage within the table's texture filtering, 0.02);
+ *     edge line, outward normal up to float rounding; coverage within the table's texture
+ *     filtering, 0.02); the outward normal against the sphere's closed form;
  *  2. the contour-edge classification on a fold's cosine field, and the line's coverage against
  *     the exact box-filtered half-plane area (sc_coverage_exact);
  *  3. independent oracle: the sphere sample at 64² against a 16x16 supersampled render (1024²
  *     without AA, box-filtered in linear light): on the silhouette band (pixels within one pixel
  *     of a covered/background change in the render without AA), --aa coverage must reduce the
- *     squared error of --aa none to less than 0.1 of it (0.04 with the exact contour of
- *     contour.h; 0.42 with the tessellated outline's edge). Without silhouette AA (coverage = 1 at
- *     contours) the two images are the same and the test fails;
+ *     squared error of --aa none to less than 0.035 of it (0.015 with the exact contour of
+ *     contour.h and outward shading normals; 0.052 with normals oriented by the triangle's
+ *     eye-facing side, sc_silhouette_outward's case; 0.42 with the tessellated outline's edge).
+ *     Without silhouette AA (coverage = 1 at contours) the two images are the same and the test
+ *     fails;
  *  4. independent oracle: the sphere seen from a camera aimed at its centre projects to a circle,
  *     so every pixel's exact coverage is the area of the pixel inside it (integrated on 64 x 64
  *     points per pixel against the circle's closed form); rendered unlit on black, the image's
@@ -38,7 +41,7 @@ static void test_glsl_matches_c(void **state)
     sc_test_gpu(state);
     enum { Q = 4096 };
     sc_rng rng = {2026121801};
-    float *q = calloc(28 * Q, sizeof(float)), *res = calloc(12 * Q, sizeof(float));
+    float *q = calloc(28 * Q, sizeof(float)), *res = calloc(16 * Q, sizeof(float));
     for (int i = 0; i < Q; ++i) {
         float *f = q + 28 * i;
         sc_vec3 n = random_dir(&rng), p = random_dir(&rng), g = random_dir(&rng);
@@ -54,6 +57,8 @@ static void test_glsl_matches_c(void **state)
             f[20 + k] = (float)sc_rng_range(&rng, -0.05, 0.4);
         f[24] = (float)(100 + sc_rng_range(&rng, -5, 5));
         f[25] = (float)(50 + sc_rng_range(&rng, -5, 5));
+        f[26] = (float)sc_rng_range(&rng, 50, 500),
+        f[27] = (float)sc_rng_range(&rng, 50, 500); /* P00 W, P11 H */
     }
     sc_error err = {0};
     GLuint prog = 0;
@@ -72,7 +77,7 @@ static void test_glsl_matches_c(void **state)
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     sc_gpu_buffer bin, bout;
     assert_int_equal(sc_gpu_buffer_create(&bin, sizeof(float) * 28 * Q, q, &err), SC_OK);
-    assert_int_equal(sc_gpu_buffer_create(&bout, sizeof(float) * 12 * Q, NULL, &err), SC_OK);
+    assert_int_equal(sc_gpu_buffer_create(&bout, sizeof(float) * 16 * Q, NULL, &err), SC_OK);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, bin.id);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, bout.id);
     glUseProgram(prog);
@@ -82,11 +87,11 @@ static void test_glsl_matches_c(void **state)
     glUniform1ui(glGetUniformLocation(prog, "u_count"), Q);
     glDispatchCompute((Q + 63) / 64, 1, 1);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-    assert_int_equal(sc_gpu_buffer_read(&bout, 0, sizeof(float) * 12 * Q, res, &err), SC_OK);
+    assert_int_equal(sc_gpu_buffer_read(&bout, 0, sizeof(float) * 16 * Q, res, &err), SC_OK);
     double worst_vec = 0, worst_cov = 0, worst_line = 0;
-    int contour = 0, fractional = 0, flag_differs = 0;
+    int contour = 0, fractional = 0, flag_differs = 0, flipped = 0;
     for (int i = 0; i < Q; ++i) {
-        const float *f = q + 28 * i, *r = res + 12 * i;
+        const float *f = q + 28 * i, *r = res + 16 * i;
         sc_vec3 n = sc_v3(f[0], f[1], f[2]), p = sc_v3(f[4], f[5], f[6]), g = sc_v3(f[8], f[9], f[10]);
         sc_vec3 o = sc_silhouette_orient(n, p, g), sn = sc_silhouette_shading_normal(o, p);
         const double s[6] = {f[12], f[13], f[14], f[15], f[16], f[17]}, c[3] = {f[20], f[21], f[22]};
@@ -103,15 +108,20 @@ static void test_glsl_matches_c(void **state)
         }
         contour += is_contour;
         fractional += cov > 0 && cov < 1;
+        const double scale[2] = {f[26], f[27]};
+        sc_vec3 out = sc_silhouette_outward(o, line, scale);
+        flipped += is_contour && sc_v3_dot(out, o) < 0;
+        worst_vec =
+            fmax(worst_vec, fmax(fabs(r[12] - out.x), fmax(fabs(r[13] - out.y), fabs(r[14] - out.z))));
         worst_cov = fmax(worst_cov, fabs(r[7] - cov));
         for (int k = 0; k < 2; ++k)
             worst_line = fmax(worst_line, fabs(r[8 + k] - line[k]));
         worst_line = fmax(worst_line, fabs(r[10] - line[2]) / 200.0); /* relative to |s| ~ 100 px */
     }
-    print_message("GLSL vs C over %d queries (%d contour edges, %d fractional coverages, %d flags differ): "
-                  "vectors %.3g, line %.3g, coverage %.3g\n",
-                  Q, contour, fractional, flag_differs, worst_vec, worst_line, worst_cov);
-    assert_true(contour > Q / 20 && fractional > Q / 50);
+    print_message("GLSL vs C over %d queries (%d contour edges, %d fractional coverages, %d flags differ, "
+                  "%d normals flipped outwards): vectors %.3g, line %.3g, coverage %.3g\n",
+                  Q, contour, fractional, flag_differs, flipped, worst_vec, worst_line, worst_cov);
+    assert_true(contour > Q / 20 && fractional > Q / 50 && flipped > contour / 10 && flipped < contour);
     assert_true(flag_differs <= Q / 500);
     assert_true(worst_vec < 1e-5);
     assert_true(worst_line < 1e-5);
@@ -121,6 +131,40 @@ static void test_glsl_matches_c(void **state)
     glDeleteProgram(prog);
     sc_gpu_buffer_destroy(&bin), sc_gpu_buffer_destroy(&bout);
     free(q), free(res);
+}
+
+/* The outward orientation on the sphere's closed form: at a contour point of a sphere seen from
+ * the origin the outward normal is n = (x - centre) / R, and the covered side of the contour
+ * (the disc) lies towards the centre's image; both n and -n go in, n must come out, for points
+ * all around the contour (perspective: pixel scale P00 W = P11 H = 200 here, any positive
+ * scale gives the same signs). Without the flip -n would come out for half the inputs. */
+static void test_outward_normal_on_the_sphere(void **state)
+{
+    (void)state;
+    const sc_vec3 centre = sc_v3(0.3, -0.2, -5);
+    const double R = 1, f = 200, D = sc_v3_len(centre), r = sqrt(D * D - R * R);
+    const double scale[2] = {f, f};
+    int checked = 0;
+    for (int k = 0; k < 32; ++k) {
+        /* a contour point: on the sphere with (x - centre).x = 0, i.e. |x| = r, angle R / D off centre */
+        const double a = 2 * 3.141592653589793 * k / 32;
+        sc_vec3 w = sc_v3_norm(centre), u = sc_v3_norm(sc_v3_cross(w, sc_v3(0, 1, 0))), v = sc_v3_cross(u, w);
+        sc_vec3 dir =
+            sc_v3_add(sc_v3_scale(w, r / D),
+                      sc_v3_scale(sc_v3_add(sc_v3_scale(u, cos(a)), sc_v3_scale(v, sin(a))), R / D));
+        sc_vec3 x = sc_v3_scale(dir, r), n = sc_v3_scale(sc_v3_sub(x, centre), 1 / R);
+        /* window positions (pixels, origin at the optical axis) of x and of the centre */
+        const double wx = -f * x.x / x.z, wy = -f * x.y / x.z, cx = -f * centre.x / centre.z,
+                     cy = -f * centre.y / centre.z;
+        double lx = cx - wx, ly = cy - wy, ll = hypot(lx, ly);
+        const double line[3] = {lx / ll, ly / ll, -(lx * wx + ly * wy) / ll};
+        for (int s = -1; s <= 1; s += 2) {
+            sc_vec3 o = sc_silhouette_outward(sc_v3_scale(n, s), line, scale);
+            assert_true(sc_v3_dot(o, n) > 0.999);
+            ++checked;
+        }
+    }
+    assert_int_equal(checked, 64);
 }
 
 /* The classification: a triangle over the cosine field c = sqrt(max(x0 - x, 0) / 10) of a fold
@@ -208,7 +252,7 @@ static void test_sphere_against_supersampling(void **state)
     print_message("sphere %dx%d, %d ring pixels: squared error none %.4f, coverage %.4f (ratio %.2f)\n", N, N,
                   ring, e_none, e_cov, e_cov / e_none);
     assert_true(ring > 50);
-    assert_true(e_cov < 0.1 * e_none);
+    assert_true(e_cov < 0.035 * e_none);
     free(ref);
     sc_test_scene_free(&ref_s), sc_test_scene_free(&none), sc_test_scene_free(&cov);
     sc_model_destroy(m);
@@ -306,6 +350,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_glsl_matches_c),
+        cmocka_unit_test(test_outward_normal_on_the_sphere),
         cmocka_unit_test(test_contour_edge_and_coverage),
         cmocka_unit_test(test_sphere_against_supersampling),
         cmocka_unit_test(test_sphere_alpha_is_the_exact_disc_coverage),

@@ -19,7 +19,7 @@
 static void usage(FILE *f)
 {
     fprintf(f, "usage: splinecast bench aa [FILE] [--size N] [--zoom Z] [--frames N] [--reference K]\n"
-               "                           [--trim-only] [--append FILE]\n"
+               "                           [--trim-only] [--append FILE] [--dump DIR]\n"
                "  FILE            trim-edge scene (default samples/trimtest.igs), top view close-up;\n"
                "                  then the silhouette scenes samples/sphere.igs, samples/torus.igs and\n"
                "                  ../shared/data/iges/hammer.iges (iso view)\n"
@@ -29,7 +29,9 @@ static void usage(FILE *f)
                "  --reference K   the reference is the scene at K times the size, no AA, box-filtered\n"
                "                  (K x K supersampling of the whole image; default 16, size x K <= 8192)\n"
                "  --trim-only     only the trim-edge scene\n"
-               "  --append FILE   append the tables with machine, date and GL renderer\n");
+               "  --append FILE   append the tables with machine, date and GL renderer\n"
+               "  --dump DIR      write each scene's reference, each mode's image and its error image\n"
+               "                  (x8, red: brighter, blue: darker than the reference) to DIR\n");
 }
 
 static int parse_int(const char *s, int lo, int hi, int *out)
@@ -64,6 +66,8 @@ int sc_bench_aa(int argc, char **argv)
             bad = sc_cli_parse_double(v, &d.zoom) || !(d.zoom >= 1 && d.zoom <= 1e6), ++i;
         else if (!strcmp(o, "--append") && v)
             d.output.append = v, ++i;
+        else if (!strcmp(o, "--dump") && v)
+            d.dump_dir = v, ++i;
         else if (o[0] != '-')
             d.model = o;
         else {

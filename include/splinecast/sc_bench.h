@@ -76,6 +76,8 @@ typedef struct sc_bench_aa_desc {
     int reference;     /* K x K supersampled reference; 0 = 16 (2..16, size * K <= 8192) */
     int trim_only;     /* 1: only the trim-edge scene */
     const char *samples_dir; /* sphere.igs and torus.igs; NULL = "samples" */
+    const char *dump_dir;    /* non-NULL: each mode's image and its error image against the
+                              * reference as PNGs in this (existing) folder */
     sc_bench_output output;
 } sc_bench_aa_desc;
 SC_API sc_status sc_bench_aa_run(const sc_bench_aa_desc *desc, sc_error *err);

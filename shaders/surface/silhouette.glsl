@@ -67,6 +67,14 @@ float sc_silhouette_coverage(vec3 line, vec2 q, sampler2D table)
     return sc_coverage_table_lookup(table, d, atan(min(a.x, a.y), max(a.x, a.y)));
 }
 
+// n flipped, if needed, so that its screen trace points away from the covered side of the contour
+// line (line.xy points towards it); pixel_scale = (P00 W, P11 H). The sheet beyond the contour is
+// oriented inwards by its eye-facing side; at the contour both sheets share the outward sign.
+vec3 sc_silhouette_outward(vec3 n, vec3 line, vec2 pixel_scale)
+{
+    return dot(n.xy / pixel_scale, line.xy) > 0.0 ? -n : n;
+}
+
 // Unit shading normal: n normalised and bent towards v = -p until n.v >= SC_SILHOUETTE_MIN_COSINE.
 vec3 sc_silhouette_shading_normal(vec3 n, vec3 p)
 {

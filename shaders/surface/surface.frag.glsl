@@ -82,9 +82,11 @@ float trim_coverage(uint face_offset, vec2 p, mat2 J, bool search)
 // edge that is none, or the contour runs into one) the pixel is treated as without silhouette
 // AA: the triangle's own fragments are covered, the fin's are not. Fragments more than
 // SC_SILHOUETTE_SEARCH_BAND pixels inside the triangle's contour edge are covered without a
-// search: the edge is a chord of the contour, within a fraction of a pixel of it.
+// search: the edge is a chord of the contour, within a fraction of a pixel of it. Where it
+// succeeds the shading normal n is made to point away from the covered side
+// (sc_silhouette_outward): the sheet beyond the contour would be shaded as the inside.
 #define SC_SILHOUETTE_SEARCH_BAND (SC_COVERAGE_D_MAX + 1.0)
-float silhouette_coverage()
+float silhouette_coverage(inout vec3 n)
 {
     const bool fin = (vtx.flags & SC_SILHOUETTE_FIN) != 0u;
     bool search = vtx.edge != vec3(0.0, 0.0, 1.0) && dot(vtx.edge.xy, gl_FragCoord.xy) + vtx.edge.z < SC_SILHOUETTE_SEARCH_BAND;
@@ -98,8 +100,10 @@ float silhouette_coverage()
         vec2 st = (vtx.uv - P.domain.xz) / (P.domain.yw - P.domain.xz);
         sc_contour_view view = sc_contour_view(u_model_view, u_projection, u_viewport);
         vec3 line = vtx.edge;
-        if (sc_contour_line(P.info.x, int(P.info.y & 0xffffu), int(P.info.y >> 16), view, st, gl_FragCoord.xy, line))
+        if (sc_contour_line(P.info.x, int(P.info.y & 0xffffu), int(P.info.y >> 16), view, st, gl_FragCoord.xy, line)) {
             coverage = sc_silhouette_coverage(line, gl_FragCoord.xy, u_coverage_table);
+            n = sc_silhouette_outward(n, line, vec2(u_projection[0][0], u_projection[1][1]) * u_viewport);
+        }
     }
     return coverage;
 }
@@ -111,7 +115,7 @@ void main()
     mat2 J = mat2(dFdx(vtx.uv), dFdy(vtx.uv)); // eq. 3.3
     vec3 n = sc_silhouette_orient(vtx.normal, vtx.position, cross(dFdx(vtx.position), dFdy(vtx.position)));
 #if SC_AA_MODE == 1
-    coverage = silhouette_coverage();
+    coverage = silhouette_coverage(n);
 #endif
 #if SC_TRIMMED
     // Independent edges: the product. In the silhouette's band (coverage < 1: the fins and the

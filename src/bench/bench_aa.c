@@ -24,6 +24,7 @@
 
 #include "bench/bench_median.h"
 #include "core/error.h"
+#include "io/png_write.h"
 #include "model/model.h"
 #include "render/frame.h"
 #include "render/image_metrics.h"
@@ -142,6 +143,43 @@ static void print_table(FILE *f, const sc_bench_aa_desc *a, const aa_scene *sc, 
             cov->psnr - ss4->psnr, ss4->ms > 0 ? cov->ms / ss4->ms : 0.0);
 }
 
+/* --dump: the mode's image and its error image beside it, DIR/<scene>-<mode>.png and
+ * DIR/<scene>-<mode>-err.png: per pixel the largest channel difference to the reference times
+ * 8, red where the image is brighter, blue where darker (to find where a mode loses PSNR). */
+static sc_status dump_mode(const char *dir, const char *scene, const char *mode, const uint8_t *img,
+                           const uint8_t *ref, int n, sc_error *err)
+{
+    char slug[64], path[1024];
+    size_t k = 0;
+    for (const char *c = strrchr(scene, ' ') ? strrchr(scene, ' ') + 1 : scene;
+         *c && *c != '.' && k + 1 < sizeof slug; ++c)
+        slug[k++] = *c;
+    slug[k] = 0;
+    snprintf(path, sizeof path, "%s/%s-%s.png", dir, slug, mode);
+    sc_status st = sc_png_write(path, n, n, 4, img, true, err);
+    size_t px = (size_t)n * (size_t)n;
+    uint8_t *e = st == SC_OK ? malloc(px * 4) : NULL;
+    if (st == SC_OK && !e)
+        st = sc_error_set(err, SC_ERR_NOMEM, NULL, 0, -1, "out of memory");
+    for (size_t i = 0; e && i < px; ++i) {
+        int d = 0, sum = 0;
+        for (int c = 0; c < 3; ++c) {
+            int v = (int)img[4 * i + c] - (int)ref[4 * i + c];
+            d = abs(v) > abs(d) ? v : d;
+            sum += v;
+        }
+        int a = abs(d) * 8 > 255 ? 255 : abs(d) * 8;
+        e[4 * i] = (uint8_t)(sum > 0 ? a : 0), e[4 * i + 1] = 0, e[4 * i + 2] = (uint8_t)(sum > 0 ? 0 : a);
+        e[4 * i + 3] = 255;
+    }
+    if (e) {
+        snprintf(path, sizeof path, "%s/%s-%s-err.png", dir, slug, mode);
+        st = sc_png_write(path, n, n, 4, e, true, err);
+    }
+    free(e);
+    return st;
+}
+
 /* One scene: the reference, then every mode; prints its table (and adds it to `log`). */
 static sc_status run_scene(sc_gpu_context *gpu, const sc_bench_aa_desc *a, const aa_scene *sc, FILE *out,
                            FILE *log, sc_error *err)
@@ -174,11 +212,15 @@ static sc_status run_scene(sc_gpu_context *gpu, const sc_bench_aa_desc *a, const
         st = render_mode(gpu, model, &cam_big, &k_modes[0], 1, big, &ref_ms, err);
     if (st == SC_OK)
         sc_image_downsample_rgba8(big, n, n, k, ref);
+    if (st == SC_OK && a->dump_dir)
+        st = dump_mode(a->dump_dir, sc->name, "reference", ref, ref, n, err);
     for (int m = 0; st == SC_OK && m < N_MODES; ++m) {
         double ms = 0;
         st = render_mode(gpu, model, &cam, &k_modes[m], a->frames, img, &ms, err);
         if (st == SC_OK)
             rows[m] = compare(img, ref, n, n, ms, la, lb);
+        if (st == SC_OK && a->dump_dir)
+            st = dump_mode(a->dump_dir, sc->name, k_modes[m].name, img, ref, n, err);
     }
     if (st == SC_OK) {
         print_table(out, a, sc, rows, ref_ms);

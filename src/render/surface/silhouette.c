@@ -46,6 +46,12 @@ double sc_silhouette_coverage(const double line[3], double qx, double qy, const 
     return sc_coverage_table_lookup(t, d, atan2(fmin(ax, ay), fmax(ax, ay)));
 }
 
+sc_vec3 sc_silhouette_outward(sc_vec3 n, const double line[3], const double pixel_scale[2])
+{
+    const double inward = n.x / pixel_scale[0] * line[0] + n.y / pixel_scale[1] * line[1];
+    return inward > 0 ? sc_v3_scale(n, -1) : n;
+}
+
 sc_vec3 sc_silhouette_shading_normal(sc_vec3 n, sc_vec3 p)
 {
     sc_vec3 nn = sc_v3_norm(n), v = sc_v3_norm(sc_v3_scale(p, -1));

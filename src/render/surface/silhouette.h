@@ -58,6 +58,16 @@ bool sc_silhouette_contour_edge(const double s[6], const double c[3], int i, dou
 /* Box-filtered coverage of the pixel centred at q by the inside of the line; 1 a pixel or more
  * inside. */
 double sc_silhouette_coverage(const double line[3], double qx, double qy, const sc_coverage_table *t);
+/* n flipped, if needed, so that its screen trace points away from the covered side of the contour
+ * line (n, -n.w) (contour.h: line[0..1] points towards the covered side); pixel_scale =
+ * (P00 W, P11 H), the projection's x and y scale times the viewport (the screen trace of a
+ * tangent plane with eye-space normal n has pixel-space normal (n.x / P00 W, n.y / P11 H)).
+ * Why: both sheets of the fold are rasterised, and orienting by the triangle's eye-facing side
+ * gives the sheet beyond the contour the inward normal; its fragment can lie in front of the
+ * near sheet's in the contour's partially covered pixels and shaded the silhouette like the
+ * inside (the torus of bench aa: 6 of its 10 worst pixels). At the contour the normal lies in
+ * the screen plane's direction away from the surface, so that is the sign both sheets share. */
+sc_vec3 sc_silhouette_outward(sc_vec3 n, const double line[3], const double pixel_scale[2]);
 /* Unit shading normal: n normalised and bent towards v = -p until n.v >= SC_SILHOUETTE_MIN_COSINE. */
 sc_vec3 sc_silhouette_shading_normal(sc_vec3 n, sc_vec3 p);
 
