@@ -17,6 +17,10 @@ vec2 sc_pixel = vec2(0.0); // window coordinates of the pixel centre (gl_FragCoo
 // The eye sees the surface's back (its own orientation: mesh winding, NURBS face normal) — for
 // section caps; sc_normal itself may have been turned towards the eye.
 bool sc_back_facing = false;
+// The coverage in sc_alpha is that of the surface's own contour (render/surface's silhouette
+// coverage): partial fragments of one object along one contour are correlated even where faces
+// meet there, so the compositor merges them across faces (composite.glsl).
+bool sc_contour_coverage = false;
 // Set by a material's `discard` (spliced as "sc_material_discarded = true; return;", which compute
 // stages can run too); the submit step then drops the fragment.
 bool sc_material_discarded = false;

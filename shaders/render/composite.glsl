@@ -15,11 +15,13 @@ bool sc_composite_fragment(sc_fragment_record f);
 // Front-to-back blending stops when less than this transmittance is left (below 8-bit output
 // precision). Early-termination strategies stop at the saturation threshold instead (below).
 #define SC_COMPOSITE_MIN_TRANSMITTANCE (1.0 / 1024.0)
-// Consecutive fragments of one object and face within this relative depth of each other are one
-// surface whose partial coverages are correlated. Generous on purpose: at a silhouette the sheet
-// before the contour and the one behind it (both rasterised, two-sided) can be 10-20 % apart in
-// depth within one pixel at coarse tessellation (the sphere of tests/test_silhouette.c at 64²),
-// and both carry the same contour coverage.
+// Consecutive fragments of one object and face — or of one object, both with contour coverage
+// (sc_contour_coverage: faces meeting along a contour each carry that contour's coverage) —
+// within this relative depth of each other are one surface whose partial coverages are
+// correlated (C reference: sc_abuffer_same_surface, src/render/abuffer_reference.h). Generous
+// on purpose: at a silhouette the sheet before the contour and the one behind it (both
+// rasterised, two-sided) can be 10-20 % apart in depth within one pixel at coarse tessellation
+// (the sphere of tests/test_silhouette.c at 64²), and both carry the same contour coverage.
 #define SC_COMPOSITE_SAME_SURFACE 0.25
 
 layout(binding = 0) uniform sampler2D sc_gb_depth;
@@ -57,6 +59,7 @@ bool saturated = false;
 // The surface the last blended fragment belongs to (object, face, depth) and the coverage its
 // fragments in this pixel reached so far (see sc_composite_fragment()).
 ivec2 group_ids = ivec2(-1, -1);
+bool group_contour = false;
 float group_depth = 0.0;
 float group_alpha = 0.0;
 
@@ -67,10 +70,13 @@ float group_alpha = 0.0;
 bool sc_composite_fragment(sc_fragment_record f)
 {
     vec4 aa = unpackUnorm4x8(f.albedo_alpha);
-    vec2 material = unpackUnorm4x8(f.material).xy;
+    vec4 material_contour = unpackUnorm4x8(f.material);
+    vec2 material = material_contour.xy;
+    bool contour = material_contour.z > 0.5;
     vec3 c = shade(f.depth, sc_oct_decode(unpackSnorm2x16(f.normal)), aa.rgb, material);
     float a = aa.a;
-    if (ivec2(f.object_id, f.face_id) == group_ids && f.depth - group_depth <= SC_COMPOSITE_SAME_SURFACE * f.depth) {
+    if (f.object_id == group_ids.x && (f.face_id == group_ids.y || (contour && group_contour)) &&
+        f.depth - group_depth <= SC_COMPOSITE_SAME_SURFACE * f.depth) {
         // Two partial fragments of one surface at one depth (the sheets meeting at a contour,
         // two triangles' shares of an edge) cover correlated parts of the pixel: together they
         // cover max(a1, a2), not a1 + (1 - a1) a2.
@@ -81,6 +87,7 @@ bool sc_composite_fragment(sc_fragment_record f)
         group_ids = ivec2(f.object_id, f.face_id);
         group_alpha = a;
     }
+    group_contour = contour;
     group_depth = f.depth;
     if (saturated)
         a = 1.0;

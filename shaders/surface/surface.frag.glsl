@@ -117,6 +117,7 @@ void main()
 #if SC_AA_MODE == 1
     coverage = silhouette_coverage(n);
 #endif
+    const float contour_coverage = coverage;
 #if SC_TRIMMED
     // Independent edges: the product. In the silhouette's band (coverage < 1: the fins and the
     // pixels inside the contour edge) the surface is seen at a grazing angle, where J and with it
@@ -140,6 +141,7 @@ void main()
     // Coverage within float noise of 1 counts as fully covered, so interior fragments keep the
     // G-buffer path (and early depth) instead of filling the A-buffer.
     sc_alpha = (coverage >= 0.999 ? 1.0 : coverage) * face_albedo.a;
+    sc_contour_coverage = contour_coverage < 0.999;
     sc_pixel = gl_FragCoord.xy;
     sc_back_facing = dot(vtx.normal, vtx.position) > 0.0;
     @invoke_material@

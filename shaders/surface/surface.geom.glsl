@@ -1,7 +1,8 @@
 #version 450
 // Tessellation pass, geometry stage (--aa coverage only; silhouette coverage, issue #12 §1):
-// each triangle passes through unchanged, and along each of its edges that lies within a pixel
-// of the surface's contour a fin one pixel wide is added outwards. Rasterisation only creates
+// each triangle passes through unchanged, and along its contour edge (the first of its edges that
+// lies within a pixel of the surface's contour, the one whose line its own fragments carry) a fin
+// one pixel wide is added outwards. Rasterisation only creates
 // fragments whose centre lies in a triangle, so without the fin the pixels just outside the
 // silhouette — those the surface covers by less than half — would get no fragment and stay
 // background (the tessellated silhouette is where coverage would have to start, not end). Fin
@@ -10,8 +11,12 @@
 // silhouette.glsl's coverage falls to 0 across the fin; what lies beyond is discarded there.
 // Fins of neighbouring contour triangles overlap near shared vertices; the composite merges
 // partial fragments of one face at one depth as correlated coverage (composite.glsl).
+// One fin per triangle, not one per contour edge: measured in bench aa (128², 16x16 supersampled
+// reference, 2026-12-18) it gains PSNR on all three silhouette scenes (sphere 55.30 -> 56.26 dB,
+// torus 45.80 -> 46.78, hammer 40.01 -> 40.18; why the second fin hurt was not analysed), and
+// llvmpipe runs the emitting code of every fin for every triangle (masked), so fewer fins cost less.
 layout(triangles) in;
-layout(triangle_strip, max_vertices = 15) out;
+layout(triangle_strip, max_vertices = 7) out;
 
 #include "surface/vertex.glsl"
 #include "surface/silhouette.glsl"
@@ -85,9 +90,8 @@ void main()
     emit(vec3(0, 1, 0));
     emit(vec3(0, 0, 1));
     EndPrimitive();
-    for (int i = 0; i < 3; ++i) {
-        if (!contour[i])
-            continue;
+    int i = contour[0] ? 0 : contour[1] ? 1 : contour[2] ? 2 : -1;
+    if (i >= 0) {
         int j = (i + 1) % 3;
         edge = lines[i];
         fin = SC_SILHOUETTE_FIN;

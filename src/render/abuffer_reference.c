@@ -25,22 +25,23 @@ void sc_abuffer_reference_pixel(sc_abuffer_fragment *frags, size_t n, float opaq
     qsort(frags, n, sizeof *frags, compare);
     float acc[3] = {0, 0, 0}, transmittance = 1.0f;
     bool saturated = false;
-    /* The compositor's surface grouping: consecutive partial fragments of one (object, face)
-     * within SC_ABUFFER_SAME_SURFACE relative depth cover max(a1, a2) together. */
+    /* The compositor's surface grouping: consecutive partial fragments of one surface
+     * (sc_abuffer_same_surface) cover max(a1, a2) together. */
     int group_object = -1, group_face = -1;
+    bool group_contour = false;
     float group_depth = 0.0f, group_alpha = 0.0f;
     for (size_t i = 0; i < n && frags[i].depth < opaque_depth; ++i) {
         const sc_abuffer_fragment *f = &frags[i];
         float alpha = f->alpha;
-        if (f->object_id == group_object && f->face_id == group_face &&
-            f->depth - group_depth <= SC_ABUFFER_SAME_SURFACE * f->depth) {
+        if (sc_abuffer_same_surface(group_object, group_face, group_contour, group_depth, f->object_id,
+                                    f->face_id, f->contour, f->depth)) {
             float merged = alpha > group_alpha ? alpha : group_alpha;
             alpha = group_alpha < 1.0f ? (merged - group_alpha) / (1.0f - group_alpha) : 0.0f;
             group_alpha = merged;
         } else {
             group_object = f->object_id, group_face = f->face_id, group_alpha = alpha;
         }
-        group_depth = f->depth;
+        group_depth = f->depth, group_contour = f->contour;
         if (saturated)
             alpha = 1.0f;
         for (int c = 0; c < 3; ++c)
@@ -64,5 +65,6 @@ sc_abuffer_fragment sc_abuffer_fragment_of(const sc_abuffer_record *r)
     for (int c = 0; c < 3; ++c)
         f.rgb[c] = (float)((r->albedo_alpha >> (8 * c)) & 0xffu) / 255.0f;
     f.alpha = (float)(r->albedo_alpha >> 24) / 255.0f;
+    f.contour = ((r->material >> 16) & 0xffu) > 127u;
     return f;
 }

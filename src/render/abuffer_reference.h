@@ -20,7 +20,21 @@ typedef struct sc_abuffer_fragment {
     float depth; /* linear eye depth */
     int object_id, face_id;
     float rgb[3], alpha;
+    bool contour; /* the alpha is contour coverage (byte 2 of the record's material word) */
 } sc_abuffer_fragment;
+
+/* Whether a fragment (object, face, contour flag, depth) continues the surface group whose last
+ * fragment was (g_object, g_face, g_contour, g_depth), as composite.glsl groups them: the same
+ * object, the same face — or both with contour coverage (sc_contour_coverage: where faces meet
+ * along a contour, each face's fragment carries that contour's coverage of the pixel, so they
+ * overlap rather than add; corpus hammer.iges in bench aa, 40.2 -> 42.1 dB) — and within
+ * SC_ABUFFER_SAME_SURFACE relative depth. */
+static inline bool sc_abuffer_same_surface(int g_object, int g_face, bool g_contour, float g_depth,
+                                           int object, int face, bool contour, float depth)
+{
+    return object == g_object && (face == g_face || (contour && g_contour)) &&
+           depth - g_depth <= SC_ABUFFER_SAME_SURFACE * depth;
+}
 
 typedef struct sc_abuffer_blend_rule {
     bool early_termination; /* the "*" strategies */
@@ -35,8 +49,8 @@ sc_abuffer_blend_rule sc_abuffer_blend_rule_of(sc_abuffer_insert insert, float s
  *   without early termination until the transmittance drops to SC_ABUFFER_MIN_TRANSMITTANCE;
  *   with it, once the accumulated opacity reaches the saturation, the next fragment (or back)
  *   counts as opaque and ends the pixel (Fig. 5.6).
- * Consecutive fragments of one surface (same object and face, depth within
- * SC_ABUFFER_SAME_SURFACE) merge their coverage to the maximum, as the compositor does.
+ * Consecutive fragments of one surface (sc_abuffer_same_surface) merge their coverage to the
+ * maximum, as the compositor does.
  * Writes the linear colour to out. */
 void sc_abuffer_reference_pixel(sc_abuffer_fragment *frags, size_t n, float opaque_depth, const float back[3],
                                 sc_abuffer_blend_rule rule, float out[3]);

@@ -135,6 +135,7 @@ static void add_pixel(const sc_frame *frame, sc_abuffer_record *recs, size_t n, 
         qsort(recs, n, sizeof *recs, by_depth);
     sc_warp_fragment *g = NULL; /* the current surface group */
     float group_depth = 0;
+    bool group_contour = false;
     for (size_t i = 0; i < n; ++i) {
         const sc_abuffer_record *r = &recs[i];
         if (!(r->depth > 0))
@@ -142,8 +143,9 @@ static void add_pixel(const sc_frame *frame, sc_abuffer_record *recs, size_t n, 
         const sc_warp_surface in = shade_record(frame, r, x, y);
         const float *rgb = in.src_shade;
         const float a = unorm8(r->albedo_alpha, 3);
-        if (g && g->object_id == r->object_id && g->face_id == r->face_id &&
-            r->depth - group_depth <= SC_ABUFFER_SAME_SURFACE * r->depth) {
+        const bool contour = unorm8(r->material, 2) > 0.5f;
+        if (g && sc_abuffer_same_surface(g->object_id, g->face_id, group_contour, group_depth, r->object_id,
+                                         r->face_id, contour, r->depth)) {
             const float merged = fmaxf(g->alpha, a);
             if (merged > 0)
                 for (int c = 0; c < 3; ++c)
@@ -156,7 +158,7 @@ static void add_pixel(const sc_frame *frame, sc_abuffer_record *recs, size_t n, 
             memcpy(g->rgb, rgb, sizeof g->rgb);
         }
         memcpy(g->src_rgb, g->rgb, sizeof g->rgb);
-        group_depth = r->depth;
+        group_depth = r->depth, group_contour = contour;
     }
 }
 
