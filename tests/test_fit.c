@@ -652,6 +652,86 @@ static void test_pcurve_near_pole(void **state)
     sc_nurbs_curve_free(&pc), sc_nurbs_curve_free(&c3), sc_nurbs_surface_free(&sph);
 }
 
+/* A roof: two planes (degree 1 in u, the knot u = 0.5 of multiplicity 1 = the degree) meeting at
+ * the ridge x = 1, z = 1. Seen from above the ridge the distance has a corner there, with its
+ * minimum on it: Newton from either face aims across the ridge, and its failed steps are cut
+ * back to land on it, exactly (the line search used to creep up to it, ending 1e-12 short). Not
+ * checked: v, which the inversion leaves short of 0.5 (it stops on the ridge; holding u on it
+ * while v converges lost two faces of trj3_s1-al-214.stp, whose fits then fell too slowly).
+ * Below the rim of a cylinder the foot point is on the boundary v = 0 (closed form). */
+static void test_invert_crease_and_bound(void **state)
+{
+    (void)state;
+    sc_nurbs_surface roof;
+    assert_int_equal(sc_nurbs_surface_init(&roof, 1, 1, 3, 2), SC_OK);
+    const double ku[] = {0, 0, 0.5, 1, 1}, kv[] = {0, 0, 1, 1}, z[] = {0, 1, 0};
+    memcpy(roof.knots_u, ku, sizeof ku), memcpy(roof.knots_v, kv, sizeof kv);
+    for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 3; ++i) {
+            double *P = roof.ctrl + 3 * (j * 3 + i);
+            P[0] = i, P[1] = 2 * j, P[2] = z[i];
+            roof.weights[j * 3 + i] = 1;
+        }
+    const double p[3] = {1, 1, 3}, guesses[][2] = {{0.2, 0.3}, {0.9, 0.7}, {0.45, 0.5}};
+    for (int g = 0; g < 3; ++g) {
+        double uv[2], d;
+        assert_int_equal(sc_surface_invert(&roof, p, guesses[g], uv, &d), SC_OK);
+        if (uv[0] != 0.5 || !(d < 2.1))
+            fail_msg("roof from (%g, %g): uv (%.17g, %.17g), d %.17g; want u = 0.5", guesses[g][0],
+                     guesses[g][1], uv[0], uv[1], d);
+    }
+    sc_nurbs_surface_free(&roof);
+    sc_nurbs_surface cyl;
+    make_cylinder(&cyl, 2, 3);
+    for (int k = 0; k < 8; ++k) {
+        const double th = 0.3 + 0.7 * k, q[3] = {3 * cos(th), 3 * sin(th), -1},
+                     foot[3] = {2 * cos(th), 2 * sin(th), 0};
+        double uv[2], d, S[3];
+        assert_int_equal(sc_surface_invert(&cyl, q, NULL, uv, &d), SC_OK);
+        sc_nurbs_surface_eval(&cyl, uv[0], uv[1], S);
+        double off =
+            sqrt((S[0] - foot[0]) * (S[0] - foot[0]) + (S[1] - foot[1]) * (S[1] - foot[1]) + S[2] * S[2]);
+        if (uv[1] != 0 || off > 1e-12 || fabs(d - sqrt(2.0)) > 1e-12)
+            fail_msg("below the rim at %g: v %.17g, foot off by %.3g, d %.17g", th, uv[1], off, d);
+    }
+    sc_nurbs_surface_free(&cyl);
+}
+
+/* sc_pcurve_fit_loosened keeps the table and the inverted samples from one tolerance to the
+ * next; what it returns must be what a fit from scratch at the tolerance it met returns, to the
+ * bit. An exact circle (turned so that its parametrisation differs from the cylinder's) just
+ * inside tol of a cylinder, radially: every sample meets tol, so the table is built and kept,
+ * but the 3D deviation is the offset plus the fit's own, which its refits cannot bring under
+ * tol; 10 tol is met from the same table and samples. */
+static void test_pcurve_loosened_exact(void **state)
+{
+    (void)state;
+    sc_nurbs_surface cyl;
+    sc_nurbs_curve c3, loose, fresh;
+    const double tol = 1e-6, turn = 0.3;
+    make_cylinder(&cyl, 2, 3);
+    make_circle(&c3, 2 + (1 - 1e-7) * tol, 1.5, 1);
+    for (int i = 0; i < c3.n_ctrl; ++i) {
+        double *P = c3.ctrl + 3 * i, x = P[0], y = P[1];
+        P[0] = cos(turn) * x - sin(turn) * y, P[1] = sin(turn) * x + cos(turn) * y;
+    }
+    double e_loose, e_fresh, tol_met;
+    sc_error err = {0};
+    assert_int_equal(sc_pcurve_fit(&cyl, &c3, tol, &fresh, &e_fresh, &err), SC_ERR_INVALID);
+    assert_non_null(strstr(err.message, "3D deviation")); /* the table was built: the fit failed */
+    assert_int_equal(sc_pcurve_fit_loosened(&cyl, &c3, tol, 1e4 * tol, &loose, &e_loose, &tol_met, &err),
+                     SC_OK);
+    print_message("loosened from %g to %.3g: %d control points\n", tol, tol_met, loose.n_ctrl);
+    assert_true(tol_met > tol && tol_met <= 1e4 * tol && e_loose <= tol_met);
+    assert_int_equal(sc_pcurve_fit(&cyl, &c3, tol_met, &fresh, &e_fresh, &err), SC_OK);
+    assert_int_equal(loose.n_ctrl, fresh.n_ctrl);
+    assert_memory_equal(loose.knots, fresh.knots, sizeof(double) * (size_t)(loose.n_ctrl + loose.degree + 1));
+    assert_memory_equal(loose.ctrl, fresh.ctrl, sizeof(double) * 2 * (size_t)loose.n_ctrl);
+    assert_true(e_loose == e_fresh);
+    sc_nurbs_curve_free(&loose), sc_nurbs_curve_free(&fresh), sc_nurbs_curve_free(&c3);
+    sc_nurbs_surface_free(&cyl);
+}
+
 static void test_pcurve_bad_input(void **state)
 {
     (void)state;
@@ -888,6 +968,8 @@ int main(void)
         cmocka_unit_test(test_topology),
         cmocka_unit_test(test_invert_closed_form),
         cmocka_unit_test(test_invert_from_pole),
+        cmocka_unit_test(test_invert_crease_and_bound),
+        cmocka_unit_test(test_pcurve_loosened_exact),
         cmocka_unit_test(test_pcurve_circle_on_cylinder),
         cmocka_unit_test(test_pcurve_across_seam),
         cmocka_unit_test(test_pcurve_polyline),

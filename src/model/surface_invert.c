@@ -69,6 +69,87 @@ static void grid_start(const sc_nurbs_surface *s, const sc_surface_topology *top
         }
 }
 
+/* Creases: knot lines of multiplicity >= the degree where the control net kinks. There the
+ * surface is only C0 in that parameter, and the distance has a corner no Newton model sees (a
+ * fold, a fuzzed knot vector). A knot of full multiplicity whose net is straight across it
+ * (the double knots of a rational circle) is no crease: the surface is smooth there.
+ * kn/p/n: the knots, degree and control-point count of direction k. */
+typedef struct knot_dir {
+    const sc_nurbs_surface *s;
+    int k;
+    const double *kn;
+    int p, n;
+} knot_dir;
+
+static knot_dir knots_of(const sc_nurbs_surface *s, int k)
+{
+    return k ? (knot_dir){s, 1, s->knots_v, s->degree_v, s->n_v}
+             : (knot_dir){s, 0, s->knots_u, s->degree_u, s->n_u};
+}
+
+/* Whether the net kinks across the knot run starting at index i of multiplicity m (>= p): the
+ * surface passes through control row i - 1 there, and its one-sided derivatives point along
+ * the legs to rows i - 2 and i (P&T eq. 3.9 with the rational quotient rule: the weights scale
+ * them, the directions stay). */
+static int net_kinks(const knot_dir *kd, int i, int m)
+{
+    if (m > kd->p || i < 2 || i >= kd->n)
+        return 1; /* a discontinuity, or a leg missing */
+    const sc_nurbs_surface *s = kd->s;
+    const int rows = kd->k ? s->n_u : s->n_v;
+    for (int r = 0; r < rows; ++r) {
+        const double *P[3];
+        for (int j = 0; j < 3; ++j) {
+            int c = i - 2 + j;
+            P[j] = s->ctrl + 3 * (kd->k ? c * s->n_u + r : r * s->n_u + c);
+        }
+        double a[3], b[3], x[3];
+        for (int d = 0; d < 3; ++d)
+            a[d] = P[1][d] - P[0][d], b[d] = P[2][d] - P[1][d];
+        x[0] = a[1] * b[2] - a[2] * b[1], x[1] = a[2] * b[0] - a[0] * b[2], x[2] = a[0] * b[1] - a[1] * b[0];
+        if (dot3(a, b) < 0 || dot3(x, x) > 1e-12 * dot3(a, a) * dot3(b, b))
+            return 1;
+    }
+    return 0;
+}
+
+/* First inner knot index i (p < i < n) with kn[i] >= x, or n. */
+static int inner_lower_bound(const knot_dir *kd, double x)
+{
+    int lo = kd->p + 1, hi = kd->n;
+    while (lo < hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (kd->kn[mid] < x)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* Multiplicity of the inner knot at index i. */
+static int run_length(const knot_dir *kd, int i)
+{
+    int m = 1;
+    while (i + m < kd->n && kd->kn[i + m] == kd->kn[i])
+        ++m;
+    return m;
+}
+
+/* The crease knot strictly between a and b nearest to a (NAN if none). */
+static double crease_between(const knot_dir *kd, double a, double b)
+{
+    double lo = fmin(a, b), hi = fmax(a, b), best = NAN;
+    for (int i = inner_lower_bound(kd, lo); i < kd->n && kd->kn[i] < hi;) {
+        int m = run_length(kd, i);
+        if (kd->kn[i] > lo && m >= kd->p && (isnan(best) || fabs(kd->kn[i] - a) < fabs(best - a)) &&
+            net_kinks(kd, i, m))
+            best = kd->kn[i];
+        i += m;
+    }
+    return best;
+}
+
 /* Newton step delta solving H delta = -g (returns 2), or the damped Gauss–Newton step when H is
  * not positive definite (returns 1). Returns 0 when no descent direction exists (zero
  * Jacobian). A parameter with fixed[k] set stays where it is (delta[k] = 0) and the step solves
@@ -133,7 +214,7 @@ static void active_bounds(double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 
  * accepted full step, so convergence near the foot point stays quadratic. */
 static double newton(const sc_nurbs_surface *s, const domain *dm, const double p[3], double cur[2])
 {
-    double d = dist_at(s, cur, p), p_norm = sqrt(dot3(p, p)), alpha = 1, flat_step = INFINITY;
+    double d = dist_at(s, cur, p), p_norm = sqrt(dot3(p, p)), alpha = 1;
     for (int it = 0; it < MAX_NEWTON && d > 0; ++it) {
         double D[SC_NURBS_MAX_DERIV + 1][SC_NURBS_MAX_DERIV + 1][3], delta[2], slope;
         int fixed[2];
@@ -145,12 +226,14 @@ static double newton(const sc_nurbs_surface *s, const domain *dm, const double p
         /* A trial step below this fraction of the domain moves S by rounding only. */
         const double reach = fmax(fabs(delta[0]) / (dm->hi[0] - dm->lo[0] + fabs(cur[0])),
                                   fabs(delta[1]) / (dm->hi[1] - dm->lo[1] + fabs(cur[1])));
-        double next[2], dn = d;
-        int accepted = 0;
+        double next[2], dn = d, land = NAN;
+        int accepted = 0, land_k = -1;
         alpha = fmin(1, 2 * alpha);
         for (int h = 0; h < MAX_HALVINGS && !accepted; ++h) {
             next[0] = to_domain(dm, 0, cur[0] + alpha * delta[0]);
             next[1] = to_domain(dm, 1, cur[1] + alpha * delta[1]);
+            if (land_k >= 0)
+                next[land_k] = land; /* exactly on the crease, not a rounding off it */
             dn = dist_at(s, next, p);
             /* Near the minimum the distance is flat to second order, so it stops resolving the
              * foot point at about sqrt(eps); a full Newton step that keeps the distance within
@@ -160,6 +243,22 @@ static double newton(const sc_nurbs_surface *s, const domain *dm, const double p
                 break;
             if (alpha * reach < 1e-13)
                 break;
+            /* A failed step across a crease is cut back to land on it: the distance has a
+             * corner there that the interpolation below would only approach. */
+            double c = NAN;
+            int ck = -1;
+            for (int k = 0; k < 2; ++k) {
+                const knot_dir kd = knots_of(s, k);
+                double to = cur[k] + alpha * delta[k];
+                double ck_val = to >= dm->lo[k] && to <= dm->hi[k] ? crease_between(&kd, cur[k], to) : NAN;
+                if (!isnan(ck_val) && (isnan(c) || (ck_val - cur[k]) / delta[k] < (c - cur[ck]) / delta[ck]))
+                    c = ck_val, ck = k;
+            }
+            land_k = -1;
+            if (ck >= 0) {
+                alpha = (c - cur[ck]) / delta[ck], land = c, land_k = ck;
+                continue;
+            }
             /* Minimiser of the quadratic through f(0), f'(0) = slope and f(alpha), f = dist^2/2. */
             double excess = 0.5 * (dn * dn - d * d) - slope * alpha;
             double shrink = excess > 0 ? -slope * alpha / (2 * excess) : 0.5;
@@ -175,22 +274,7 @@ static double newton(const sc_nurbs_surface *s, const domain *dm, const double p
          * surface, 56 of 64 iterations were such noise). */
         double step = fmax(fabs(next[0] - cur[0]) / (dm->hi[0] - dm->lo[0] + fabs(cur[0])),
                            fabs(next[1] - cur[1]) / (dm->hi[1] - dm->lo[1] + fabs(cur[1])));
-        const int level = d - dn <= 1e-14 * (d + p_norm), flat = level && step <= 1e-9;
-        /* A step that does not lower the distance beyond rounding is taken for the quadratic
-         * convergence of full steps, so the next such step is far shorter; one that is not is
-         * an oscillation (across a knot line where the surface is only C0, with the minimum on
-         * it: 64 iterations between two points 3e-8 apart on a fuzzed face), and the better
-         * point is kept. */
-        if (level) {
-            if (step > 0.5 * flat_step) {
-                if (dn < d)
-                    cur[0] = next[0], cur[1] = next[1], d = dn;
-                break;
-            }
-            flat_step = step;
-        } else {
-            flat_step = INFINITY;
-        }
+        int flat = d - dn <= 1e-14 * (d + p_norm) && step <= 1e-9;
         cur[0] = next[0], cur[1] = next[1], d = dn;
         if (!(step > 1e-15) || flat)
             break;
