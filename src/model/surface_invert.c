@@ -255,9 +255,9 @@ static double newton(const sc_nurbs_surface *s, const domain *dm, const double p
                     c = ck_val, ck = k;
             }
             land_k = -1;
-            if (ck >= 0) {
+            if (ck >= 0 && (c - cur[ck]) / delta[ck] < 0.999 * alpha) {
                 alpha = (c - cur[ck]) / delta[ck], land = c, land_k = ck;
-                continue;
+                continue; /* a shorter step each time: a failed landing is not repeated */
             }
             /* Minimiser of the quadratic through f(0), f'(0) = slope and f(alpha), f = dist^2/2. */
             double excess = 0.5 * (dn * dn - d * d) - slope * alpha;
