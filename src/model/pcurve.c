@@ -45,13 +45,16 @@
  * fit from scratch at that tolerance decides it on its first request), and computed once. So
  * every try sees the samples a fit from scratch would. */
 typedef struct memo_entry {
-    uint64_t key;      /* the bits of t */
-    double uv0[2], d0; /* continuation from the table's guess, unwrapped against it */
-    double uvr[2], dr; /* grid restart, unwrapped likewise (restarted) */
-    double g[2];       /* the guess (a pole sample's free parameter) */
-    int try_;          /* the try whose restart decision `allow` is (-1: none yet) */
-    unsigned char used, restarted, allow;
+    uint64_t key;        /* the bits of t */
+    double uv0[2], d0;   /* continuation from the table's guess, unwrapped against it */
+    int try_;            /* the try whose restart decision `allow` is (-1: none yet) */
+    signed char restart; /* its grid restart in pcurve_ctx.restart_* (-1: not made) */
+    signed char fp0;     /* free_param of uv0 */
+    unsigned char used, allow;
 } memo_entry;
+
+/* Grid restarts one table's samples may make: MAX_GRID_RESTARTS per try, each kept. */
+#define MAX_KEPT_RESTARTS (MAX_GRID_RESTARTS * (MAX_LOOSENINGS + 1))
 
 typedef struct pcurve_ctx {
     const sc_nurbs_surface *s;
@@ -75,6 +78,8 @@ typedef struct pcurve_ctx {
      * ran out: then nothing is cached). Valid for one table: cleared when it is rebuilt. */
     size_t memo_cap, memo_n;
     memo_entry *memo;
+    int n_restarts; /* restart_uv/_d used: grid restarts of memo samples, unwrapped like uv0 */
+    double restart_uv[MAX_KEPT_RESTARTS][2], restart_d[MAX_KEPT_RESTARTS];
 } pcurve_ctx;
 
 static double period(const pcurve_ctx *pc, int d)
@@ -194,27 +199,29 @@ static void memo_free(pcurve_ctx *pc)
     free(pc->memo);
     pc->memo = NULL;
     pc->memo_cap = pc->memo_n = 0;
+    pc->n_restarts = 0;
 }
 
-/* Doubles the table (first use: 1024 slots); on failure the cache is dropped, not an error. */
+/* Doubles the table (first use: 256 slots); on failure the cache is dropped, not an error. */
 static int memo_grow(pcurve_ctx *pc)
 {
-    pcurve_ctx old = *pc;
-    pc->memo_cap = old.memo_cap ? 2 * old.memo_cap : 1024;
+    memo_entry *old = pc->memo;
+    size_t old_cap = pc->memo_cap;
+    pc->memo_cap = old_cap ? 2 * old_cap : 256;
     pc->memo_n = 0;
     pc->memo = sc_calloc(pc->memo_cap, sizeof *pc->memo);
     if (!pc->memo) {
+        free(old);
         memo_free(pc);
-        memo_free(&old);
         return -1;
     }
-    for (size_t i = 0; i < old.memo_cap; ++i) {
-        if (!old.memo[i].used)
+    for (size_t i = 0; i < old_cap; ++i) {
+        if (!old[i].used)
             continue;
-        pc->memo[memo_slot(pc, old.memo[i].key)] = old.memo[i];
+        pc->memo[memo_slot(pc, old[i].key)] = old[i];
         pc->memo_n++;
     }
-    memo_free(&old);
+    free(old);
     return 0;
 }
 
@@ -228,11 +235,12 @@ static memo_entry *sample_at(pcurve_ctx *pc, double t, memo_entry *scratch)
         if (pc->memo[i].used)
             return &pc->memo[i];
     }
-    double p[3];
-    *scratch = (memo_entry){.key = key, .used = 1, .try_ = -1};
+    double p[3], g[2];
+    *scratch = (memo_entry){.key = key, .used = 1, .try_ = -1, .restart = -1};
     sc_nurbs_curve_eval(pc->c3, t, p);
-    table_guess(pc, t, scratch->g);
-    scratch->d0 = invert_from(pc, p, scratch->g, scratch->g, scratch->uv0);
+    table_guess(pc, t, g);
+    scratch->d0 = invert_from(pc, p, g, g, scratch->uv0);
+    scratch->fp0 = (signed char)free_param(pc, scratch->uv0);
     if ((2 * (pc->memo_n + 1) > pc->memo_cap && memo_grow(pc) != 0) || !pc->memo_cap)
         return scratch;
     size_t i = memo_slot(pc, key);
@@ -262,19 +270,26 @@ static void pcurve_fn(void *vctx, double t, double *out)
     const int missed = !(e->d0 <= pc->tol);
     if (missed && e->try_ != pc->try_)
         e->try_ = pc->try_, e->allow = isfinite(e->d0) && may_restart(pc);
-    if (missed && e->allow && !e->restarted) {
+    double g[2];
+    if (missed && e->allow && e->restart < 0 && pc->n_restarts < MAX_KEPT_RESTARTS) {
         double p[3];
+        const int r = pc->n_restarts++;
         sc_nurbs_curve_eval(pc->c3, t, p);
-        e->dr = invert_from(pc, p, NULL, e->g, e->uvr);
-        e->restarted = 1;
+        table_guess(pc, t, g);
+        pc->restart_d[r] = invert_from(pc, p, NULL, g, pc->restart_uv[r]);
+        e->restart = (signed char)r;
     }
     double d = e->d0;
+    int fp = e->fp0;
     memcpy(out, e->uv0, 2 * sizeof(double));
-    if (missed && e->allow && e->dr < d)
-        d = e->dr, memcpy(out, e->uvr, 2 * sizeof(double));
-    int fp = free_param(pc, out);
-    if (fp >= 0)
-        out[fp] = e->g[fp];
+    if (missed && e->allow && e->restart >= 0 && pc->restart_d[e->restart] < d) {
+        d = pc->restart_d[e->restart], memcpy(out, pc->restart_uv[e->restart], 2 * sizeof(double));
+        fp = free_param(pc, out);
+    }
+    if (fp >= 0) {
+        table_guess(pc, t, g);
+        out[fp] = g[fp];
+    }
     if (!(d <= pc->tol)) {
         if (isnan(pc->fail_t))
             pc->fail_t = t, pc->fail_d = d;
