@@ -312,8 +312,10 @@ static void orient_across_poles(sc_loop_builder *lb, sc_curve_list *l, int n, in
     double a0[2], b0[2], al[2], bl[2];
     curve_ends(&l->c[0], a0, b0);
     curve_ends(&l->c[n - 1], al, bl);
-    if (!(dist2(bl, a0) <= lb->tol_uv) && !bridge_is_degenerate(lb, bl, a0))
-        return; /* the loop does not close across a pole as well */
+    /* Only a loop that closes across a pole as well: moving its curves from j on by a period
+     * leaves it closed. */
+    if (!(dist2(bl, a0) > lb->tol_uv && bridge_is_degenerate(lb, bl, a0)))
+        return;
     double area = signed_area(l, n);
     if (!(area * lb->orientation < 0))
         return;
