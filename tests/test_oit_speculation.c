@@ -330,8 +330,9 @@ static void test_nurbs_twin(void **state)
 /* Coverage AA (docs/abuffer.md "Opaque-only frames"): the NURBS renderer's coverage makes
  * partially covered fragments at silhouettes and trim edges only, so an opaque material there gets
  * twins too. samples/sphere.igs (one untrimmed face) at 64 x 64, no material program:
- *  - every compiled bin's program has the A-buffer SSBOs among its active resources, its twin none
- *    (and the supersampled-trimming AA mode has such twins too);
+ *  - no twin is compiled before the first speculative frame; then every twin's bin program has
+ *    the A-buffer SSBOs among its active resources and the twin none (the supersampled-trimming
+ *    AA mode has such twins too);
  *  - a close-up from 2 radii (the silhouette at 30 degrees, outside the 30-degree view) shows no
  *    edge: the first frame's A-buffer stays empty, the next frames speculate — no A-buffer program
  *    drawn, so the frame neither clears nor walks the lists — and equal it byte for byte;
@@ -341,6 +342,26 @@ static void test_nurbs_twin(void **state)
  *    would have an aliased silhouette and differ;
  *  - while the silhouette stays in view no frame speculates (edge geometry has no countdown), and
  *    the first close-up frame with an empty A-buffer lets the next one speculate again. */
+/* Every compiled twin of r: its bin's program has the A-buffer path, the twin has no A-buffer
+ * SSBO among its active resources. Returns how many twins there are. */
+static int check_twins(const sc_surface_renderer *r)
+{
+    static const char *const blocks[] = {"sc_abuffer_pixels", "sc_abuffer_nodes", "sc_abuffer_counters"};
+    int twins = 0;
+    for (int b = 0; b < SC_SURFACE_BINS; ++b) {
+        const GLuint p = sc_surface_renderer_program(r, b, false),
+                     twin = sc_surface_renderer_program(r, b, true);
+        if (!twin)
+            continue;
+        twins++;
+        assert_true(p && sc_test_program_has_ssbo(p, "sc_abuffer_nodes"));
+        for (size_t i = 0; i < sizeof blocks / sizeof blocks[0]; ++i)
+            if (sc_test_program_has_ssbo(twin, blocks[i]))
+                fail_msg("bin %d: the coverage twin has the A-buffer block %s", b, blocks[i]);
+    }
+    return twins;
+}
+
 static void test_nurbs_coverage_twin(void **state)
 {
     sc_gpu_context *gpu = sc_test_gpu(state);
@@ -368,34 +389,8 @@ static void test_nurbs_coverage_twin(void **state)
         assert_int_equal(sc_surface_renderer_add_to_frame(surface[k], frame[k], &err), SC_OK);
     }
     assert_true(sc_surface_renderer_transparent(surface[0]) && sc_surface_renderer_speculative(surface[0]));
-    static const char *const blocks[] = {"sc_abuffer_pixels", "sc_abuffer_nodes", "sc_abuffer_counters"};
-    int bins = 0;
-    for (int b = 0; b < SC_SURFACE_BINS; ++b) {
-        const GLuint p = sc_surface_renderer_program(surface[0], b, false),
-                     twin = sc_surface_renderer_program(surface[0], b, true);
-        assert_true(!p == !twin); /* a twin for every compiled bin */
-        if (!p)
-            continue;
-        bins++;
-        assert_true(sc_test_program_has_ssbo(p, "sc_abuffer_nodes"));
-        for (size_t i = 0; i < sizeof blocks / sizeof blocks[0]; ++i)
-            if (sc_test_program_has_ssbo(twin, blocks[i]))
-                fail_msg("bin %d: the coverage twin has the A-buffer block %s", b, blocks[i]);
-    }
-    assert_true(bins > 0);
-    /* Supersampled trim classification makes partial fragments at trim edges only: twins too. */
-    sc_surface_renderer *ss = NULL;
-    if (sc_surface_renderer_create(
-            frame[1], model,
-            &(sc_surface_renderer_desc){.trim = SC_TRIM_KD, .aa = SC_AA_SUPERSAMPLE, .aa_samples = 2}, &ss,
-            &err) != SC_OK)
-        fail_msg("%s:%d: %s", err.file, err.line, err.message);
-    assert_true(sc_surface_renderer_speculative(ss));
-    for (int b = 0; b < SC_SURFACE_BINS; ++b)
-        if (sc_surface_renderer_program(ss, b, true))
-            assert_false(
-                sc_test_program_has_ssbo(sc_surface_renderer_program(ss, b, true), "sc_abuffer_nodes"));
-    sc_surface_renderer_destroy(ss);
+    for (int b = 0; b < SC_SURFACE_BINS; ++b) /* twins are compiled at the first speculative frame */
+        assert_int_equal(sc_surface_renderer_program(surface[0], b, true), 0);
     uint8_t *first = malloc(BYTES), *img = malloc(BYTES), *ref = malloc(BYTES);
     sc_frame_set_camera(frame[0], &close);
     assert_int_equal(sc_frame_render(frame[0], &err), SC_OK);
@@ -411,11 +406,29 @@ static void test_nurbs_coverage_twin(void **state)
         assert_memory_equal(first, img, BYTES);
     }
     assert_int_equal(sc_frame_speculation_misses(frame[0]), 0);
+    const int bins = check_twins(surface[0]);
+    assert_true(bins > 0);
     static int ids[2 * W * H];
     assert_int_equal(sc_gbuffer_read(sc_frame_gbuffer(frame[0]), SC_GBUFFER_IDS, ids, sizeof ids, &err),
                      SC_OK);
     for (int i = 0; i < W * H; ++i) /* the sphere fills the close-up: no background pixel */
         assert_true(ids[2 * i] >= 0);
+    /* Supersampled trim classification makes partial fragments at trim edges only: twins too. */
+    sc_frame *ss_frame = NULL;
+    sc_surface_renderer *ss = NULL;
+    assert_int_equal(sc_frame_create(gpu, &fd, &ss_frame, &err), SC_OK);
+    if (sc_surface_renderer_create(
+            ss_frame, model,
+            &(sc_surface_renderer_desc){.trim = SC_TRIM_KD, .aa = SC_AA_SUPERSAMPLE, .aa_samples = 2}, &ss,
+            &err) != SC_OK)
+        fail_msg("%s:%d: %s", err.file, err.line, err.message);
+    assert_int_equal(sc_surface_renderer_add_to_frame(ss, ss_frame, &err), SC_OK);
+    sc_frame_set_camera(ss_frame, &close);
+    for (int k = 0; k < 2; ++k)
+        assert_int_equal(sc_frame_render(ss_frame, &err), SC_OK);
+    assert_true(sc_frame_speculating(ss_frame) && check_twins(ss) > 0);
+    sc_surface_renderer_destroy(ss);
+    sc_frame_destroy(ss_frame);
     sc_frame_set_camera(frame[0], &whole);
     assert_int_equal(sc_frame_render(frame[0], &err), SC_OK);
     assert_int_equal(sc_frame_speculation_misses(frame[0]), 1);

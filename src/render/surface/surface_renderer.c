@@ -319,11 +319,14 @@ sc_status sc_surface_renderer_create(const sc_frame *frame, const sc_model *mode
     if (st == SC_OK)
         st = compile(r, frame, faces_transparent, err);
     /* the bins the model's patches can fall into, compiled now so that a shader error shows at
-     * creation (bins a view never needs are not compiled) */
+     * creation (bins a view never needs are not compiled). The twins of coverage / supersampled
+     * AA are compiled at their first speculative frame instead: most frames show an edge and
+     * never draw them (a single `render` of samples/bracket.igs spent ~7 % more CPU compiling
+     * them), and they splice the same material code as the programs just compiled. */
     for (int b = 0; st == SC_OK && b < SC_SURFACE_BINS; ++b)
         if (bins_used >> b & 1) {
             st = bin_program(r, (unsigned)b, false, err);
-            if (st == SC_OK && r->splice.speculative)
+            if (st == SC_OK && r->splice.speculative && aa_mode(r) == 0)
                 st = bin_program(r, (unsigned)b, true, err);
         }
     if (st == SC_OK)

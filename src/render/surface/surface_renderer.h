@@ -77,7 +77,8 @@ bool sc_surface_renderer_transparent(const sc_surface_renderer *r);
  * constant alpha below 1). */
 bool sc_surface_renderer_speculative(const sc_surface_renderer *r);
 /* The tessellation program of a bin (render/surface/estimate.h), or its twin; 0 where not
- * compiled (tests inspect their active resources). */
+ * compiled (yet: coverage-AA twins are compiled at their first speculative frame). Tests inspect
+ * their active resources. */
 GLuint sc_surface_renderer_program(const sc_surface_renderer *r, int bin, bool twin);
 /* Adds it to the frame the way its programs need: speculative (a material that may write alpha,
  * or edge coverage, drawn by opaque twins while the frame speculates, render/frame.c), A-buffer
