@@ -109,10 +109,16 @@ static int make_queries(const scene *s, sc_rng *rng, float *q, int cap)
     return n;
 }
 
-static bool c_line(const scene *s, const float *f, double line[3])
+static bool c_line(const scene *s, const float *f, double line[3], double *fold_rate)
 {
     const double q[2] = {f[4], f[5]};
-    return sc_contour_line(&s->patches[(int)f[0]], &s->view, f[1], f[2], q, line);
+    return sc_contour_line(&s->patches[(int)f[0]], &s->view, f[1], f[2], q, line, fold_rate);
+}
+
+static int by_value(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
 }
 
 static void test_sphere_contour_is_the_exact_circle(void **state)
@@ -132,22 +138,37 @@ static void test_sphere_contour_is_the_exact_circle(void **state)
         enum { CAP = 4000 };
         float *q = calloc(8 * CAP, sizeof(float));
         int n = make_queries(&s, &rng, q, CAP), found = 0;
-        double worst = 0;
+        /* the fold rate c^2 / delta at the contour: along a ray at angle b from the centre's
+         * direction c^2 = 1 - (D sin b / R)^2 and the image radius is f tan b, so at the contour
+         * (sin b = R / D) it is 2 D cos^3 b / (R f); orthographic: c^2 = 1 - (x / radius)^2, 2 / radius */
+        const double cb = sqrt(1 - (40.0 / dist) * (40.0 / dist));
+        const double rate = ortho ? 2 / radius : 2 * dist * cb * cb * cb / (40.0 * fpx);
+        double worst = 0, worst_rate = 0, *rate_err = calloc((size_t)n, sizeof(double));
         for (int i = 0; i < n; ++i) {
             const float *f = q + 8 * i;
-            double line[3];
-            if (!c_line(&s, f, line))
+            double line[3], fold_rate;
+            if (!c_line(&s, f, line, &fold_rate))
                 continue;
             ++found; /* signed: positive inside the disc */
             double d = line[0] * f[4] + line[1] * f[5] + line[2];
             worst = fmax(worst, fabs(d - (radius - hypot(f[4] - ctr[0], f[5] - ctr[1]))));
+            worst_rate = fmax(worst_rate, fabs(fold_rate / rate - 1));
+            rate_err[found - 1] = fabs(fold_rate / rate - 1);
         }
+        qsort(rate_err, (size_t)found, sizeof *rate_err, by_value);
+        const double median_rate = found ? rate_err[found / 2] : 1.0;
+        free(rate_err);
         print_message(
-            "sphere, %s: contour radius %.3f px, %d of %d searches found it, |d - exact| <= %.2g px\n",
-            ortho ? "orthographic" : "perspective", radius, found, n, worst);
+            "sphere, %s: contour radius %.3f px, %d of %d searches found it, |d - exact| <= %.2g px, "
+            "fold rate %.4g/px: relative error median %.2g, worst %.2g\n",
+            ortho ? "orthographic" : "perspective", radius, found, n, worst, rate, median_rate, worst_rate);
         /* the misses are the poles' degenerate normals (st = 0 or 1 in v) */
         assert_true(n > 500 && found > 0.95 * n);
         assert_true(worst < 1e-4);
+        /* the side samples sit 0.02 in the parameters off the contour along the cosine's
+         * parameter gradient, which near the poles maps to a skewed screen direction: the rate is
+         * a first-order estimate (the shading cosine takes its square root) */
+        assert_true(median_rate < 0.05 && worst_rate < 0.5);
         free(q);
         scene_free(&s);
     }
@@ -190,11 +211,11 @@ static void test_glsl_matches_c(void **state)
             glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
             assert_int_equal(sc_gpu_buffer_read(&bout, 0, sizeof(float) * 8 * (size_t)n, res, &err), SC_OK);
             int found = 0, differ = 0;
-            double worst_n = 0, worst_d = 0, worst_c = 0;
+            double worst_n = 0, worst_d = 0, worst_c = 0, worst_r = 0;
             for (int i = 0; i < n; ++i) {
                 const float *f = q + 8 * i, *r = res + 8 * i;
-                double line[3];
-                bool ok = c_line(&s, f, line);
+                double line[3], fold_rate = 0;
+                bool ok = c_line(&s, f, line, &fold_rate);
                 if (ok != (r[3] != 0)) {
                     ++differ;
                     continue;
@@ -205,20 +226,22 @@ static void test_glsl_matches_c(void **state)
                 worst_c =
                     fmax(worst_c, fabs(r[4] - sc_contour_cosine(&s.patches[(int)f[0]], &s.view, f[1], f[2])));
                 worst_n = fmax(worst_n, fmax(fabs(r[0] - line[0]), fabs(r[1] - line[1])));
+                worst_r = fmax(worst_r, fabs(r[5] - fold_rate) / fmax(fold_rate, 1e-3));
                 const double dc = line[0] * f[4] + line[1] * f[5] + line[2],
                              dg = r[0] * f[4] + r[1] * f[5] + r[2];
                 worst_d = fmax(worst_d, fabs(dg - dc));
             }
             print_message("%s, %s: %d queries, %d found by both, %d flags differ: cosine %.2g, normal %.2g, "
-                          "distance %.2g px\n",
+                          "distance %.2g px, fold rate %.2g (relative)\n",
                           models[mi], ortho ? "orthographic" : "perspective", n, found, differ, worst_c,
-                          worst_n, worst_d);
+                          worst_n, worst_d, worst_r);
             /* the torus's misses: its contour ends in cusps and runs into its hidden part */
             assert_true(n > 300 && found > (mi == 0 ? 0.9 : 0.75) * n);
             assert_true(differ <= n / 100);
             assert_true(worst_c < 1e-5);
             assert_true(worst_n < 1e-3);
             assert_true(worst_d < 5e-3);
+            assert_true(worst_r < 0.1); /* c^2 ~ 1e-3 over offsets ~ 0.03 px, in float */
             sc_test_gpu_assert_clean(sc_test_gpu(state));
             sc_gpu_buffer_destroy(&bp), sc_gpu_buffer_destroy(&bpts), sc_gpu_buffer_destroy(&bin),
                 sc_gpu_buffer_destroy(&bout);

@@ -7,9 +7,10 @@
  *  3. independent oracle: the sphere sample at 64² against a 16x16 supersampled render (1024²
  *     without AA, box-filtered in linear light): on the silhouette band (pixels within one pixel
  *     of a covered/background change in the render without AA), --aa coverage must reduce the
- *     squared error of --aa none to less than 0.035 of it (0.015 with the exact contour of
- *     contour.h and outward shading normals; 0.052 with normals oriented by the triangle's
- *     eye-facing side, sc_silhouette_outward's case; 0.42 with the tessellated outline's edge).
+ *     squared error of --aa none to less than 0.035 of it (0.0138 with the exact contour of
+ *     contour.h, outward shading normals and the covered part's cosine; 0.0152 with the
+ *     centre's; 0.052 with normals oriented by the triangle's eye-facing side,
+ *     sc_silhouette_outward's case; 0.42 with the tessellated outline's edge).
  *     Without silhouette AA (coverage = 1 at contours) the two images are the same and the test
  *     fails;
  *  4. independent oracle: the sphere seen from a camera aimed at its centre projects to a circle,
@@ -58,7 +59,10 @@ static void test_glsl_matches_c(void **state)
         f[24] = (float)(100 + sc_rng_range(&rng, -5, 5));
         f[25] = (float)(50 + sc_rng_range(&rng, -5, 5));
         f[26] = (float)sc_rng_range(&rng, 50, 500),
-        f[27] = (float)sc_rng_range(&rng, 50, 500); /* P00 W, P11 H */
+        f[27] = (float)sc_rng_range(&rng, 50, 500);   /* P00 W, P11 H */
+        f[11] = (float)sc_rng_range(&rng, 1e-3, 0.5); /* the shading normal's minimum cosine */
+        f[19] = (float)sc_rng_range(&rng, 0, 1),
+        f[23] = (float)sc_rng_range(&rng, 0, 0.5); /* coverage, rate */
     }
     sc_error err = {0};
     GLuint prog = 0;
@@ -93,7 +97,7 @@ static void test_glsl_matches_c(void **state)
     for (int i = 0; i < Q; ++i) {
         const float *f = q + 28 * i, *r = res + 16 * i;
         sc_vec3 n = sc_v3(f[0], f[1], f[2]), p = sc_v3(f[4], f[5], f[6]), g = sc_v3(f[8], f[9], f[10]);
-        sc_vec3 o = sc_silhouette_orient(n, p, g), sn = sc_silhouette_shading_normal(o, p);
+        sc_vec3 o = sc_silhouette_orient(n, p, g), sn = sc_silhouette_shading_normal(o, p, f[11]);
         const double s[6] = {f[12], f[13], f[14], f[15], f[16], f[17]}, c[3] = {f[20], f[21], f[22]};
         double line[3];
         bool is_contour = sc_silhouette_contour_edge(s, c, (int)f[18], line);
@@ -113,6 +117,7 @@ static void test_glsl_matches_c(void **state)
         flipped += is_contour && sc_v3_dot(out, o) < 0;
         worst_vec =
             fmax(worst_vec, fmax(fabs(r[12] - out.x), fmax(fabs(r[13] - out.y), fabs(r[14] - out.z))));
+        worst_vec = fmax(worst_vec, fabs(r[15] - sc_silhouette_covered_cosine(f[23], f[19])));
         worst_cov = fmax(worst_cov, fabs(r[7] - cov));
         for (int k = 0; k < 2; ++k)
             worst_line = fmax(worst_line, fabs(r[8 + k] - line[k]));

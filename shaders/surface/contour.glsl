@@ -65,11 +65,14 @@ bool sc_contour_sample(uint base, int du, int dv, sc_contour_view view, vec2 st,
 
 // Newton from st to the contour point whose screen position is the foot of the pixel centre q;
 // true with `line` = the contour's screen tangent there in silhouette.glsl's form (n, -n.w), n
-// the unit normal towards the covered side; false (line untouched) when the search fails.
-bool sc_contour_line(uint base, int du, int dv, sc_contour_view view, vec2 st, vec2 q, inout vec3 line)
+// the unit normal towards the covered side, and fold_rate the rate c^2 / delta (per pixel) inside;
+// false (line untouched) when the search fails.
+bool sc_contour_line(uint base, int du, int dv, sc_contour_view view, vec2 st, vec2 q, inout vec3 line,
+                     out float fold_rate)
 {
     const float h = SC_CONTOUR_STEP;
     float c0, n0, n_start = 0.0, a = 0.0, b = 0.0;
+    fold_rate = 0.0;
     vec2 w0, m0;
     for (int it = 0; it < SC_CONTOUR_NEWTON_STEPS; ++it) {
         float c1, c2, n1, n2;
@@ -105,6 +108,9 @@ bool sc_contour_line(uint base, int du, int dv, sc_contour_view view, vec2 st, v
         return false;
     vec2 m = fold < 0.0 ? -m0 : m0;
     line = vec3(m, -dot(m, w0));
+    // c^2 / delta on both sheets, averaged: both side samples lie inside by their offset along m
+    float dp = dot(m, wp - w0), dm = dot(m, wm - w0);
+    fold_rate = dp > 0.0 && dm > 0.0 ? 0.5 * (cp * cp / dp + cm * cm / dm) : 0.0;
     return true;
 }
 

@@ -75,14 +75,23 @@ vec3 sc_silhouette_outward(vec3 n, vec3 line, vec2 pixel_scale)
     return dot(n.xy / pixel_scale, line.xy) > 0.0 ? -n : n;
 }
 
-// Unit shading normal: n normalised and bent towards v = -p until n.v >= SC_SILHOUETTE_MIN_COSINE.
-vec3 sc_silhouette_shading_normal(vec3 n, vec3 p)
+// The cosine a partially covered silhouette pixel is shaded with: the mean (2/3) sqrt(r a) of c
+// over its covered part (c^2 = r delta inside a fold, coverage a), clamped.
+#define SC_SILHOUETTE_MAX_SHADE_COSINE 0.5
+float sc_silhouette_covered_cosine(float fold_rate, float coverage)
+{
+    float c = 2.0 / 3.0 * sqrt(max(fold_rate * coverage, 0.0));
+    return min(max(c, SC_SILHOUETTE_MIN_COSINE), SC_SILHOUETTE_MAX_SHADE_COSINE);
+}
+
+// Unit shading normal: n normalised and bent towards v = -p until n.v >= min_cosine.
+vec3 sc_silhouette_shading_normal(vec3 n, vec3 p, float min_cosine)
 {
     vec3 nn = normalize(n), v = normalize(-p);
     float nv = dot(nn, v);
-    if (nv >= SC_SILHOUETTE_MIN_COSINE)
+    if (nv >= min_cosine)
         return nn;
-    return normalize(nn + (SC_SILHOUETTE_MIN_COSINE - nv) * v);
+    return normalize(nn + (min_cosine - nv) * v);
 }
 
 #endif

@@ -84,9 +84,11 @@ float trim_coverage(uint face_offset, vec2 p, mat2 J, bool search)
 // SC_SILHOUETTE_SEARCH_BAND pixels inside the triangle's contour edge are covered without a
 // search: the edge is a chord of the contour, within a fraction of a pixel of it. Where it
 // succeeds the shading normal n is made to point away from the covered side
-// (sc_silhouette_outward): the sheet beyond the contour would be shaded as the inside.
+// (sc_silhouette_outward): the sheet beyond the contour would be shaded as the inside; and a
+// partially covered one is shaded with the mean cosine of its covered part
+// (sc_silhouette_covered_cosine), not the grazing one at its centre.
 #define SC_SILHOUETTE_SEARCH_BAND (SC_COVERAGE_D_MAX + 1.0)
-float silhouette_coverage(inout vec3 n)
+float silhouette_coverage(inout vec3 n, inout float shade_cosine)
 {
     const bool fin = (vtx.flags & SC_SILHOUETTE_FIN) != 0u;
     bool search = vtx.edge != vec3(0.0, 0.0, 1.0) && dot(vtx.edge.xy, gl_FragCoord.xy) + vtx.edge.z < SC_SILHOUETTE_SEARCH_BAND;
@@ -100,9 +102,12 @@ float silhouette_coverage(inout vec3 n)
         vec2 st = (vtx.uv - P.domain.xz) / (P.domain.yw - P.domain.xz);
         sc_contour_view view = sc_contour_view(u_model_view, u_projection, u_viewport);
         vec3 line = vtx.edge;
-        if (sc_contour_line(P.info.x, int(P.info.y & 0xffffu), int(P.info.y >> 16), view, st, gl_FragCoord.xy, line)) {
+        float fold_rate;
+        if (sc_contour_line(P.info.x, int(P.info.y & 0xffffu), int(P.info.y >> 16), view, st, gl_FragCoord.xy, line,
+                            fold_rate)) {
             coverage = sc_silhouette_coverage(line, gl_FragCoord.xy, u_coverage_table);
             n = sc_silhouette_outward(n, line, vec2(u_projection[0][0], u_projection[1][1]) * u_viewport);
+            shade_cosine = coverage < 1.0 ? sc_silhouette_covered_cosine(fold_rate, coverage) : shade_cosine;
         }
     }
     return coverage;
@@ -110,12 +115,12 @@ float silhouette_coverage(inout vec3 n)
 
 void main()
 {
-    float coverage = 1.0;
+    float coverage = 1.0, shade_cosine = SC_SILHOUETTE_MIN_COSINE;
     // Derivatives outside any branch: they need uniform control flow.
     mat2 J = mat2(dFdx(vtx.uv), dFdy(vtx.uv)); // eq. 3.3
     vec3 n = sc_silhouette_orient(vtx.normal, vtx.position, cross(dFdx(vtx.position), dFdy(vtx.position)));
 #if SC_AA_MODE == 1
-    coverage = silhouette_coverage(n);
+    coverage = silhouette_coverage(n, shade_cosine);
 #endif
     const float contour_coverage = coverage;
 #if SC_TRIMMED
@@ -129,7 +134,7 @@ void main()
     if (coverage <= 0.0)
         discard;
     sc_position = vtx.position;
-    sc_normal = sc_silhouette_shading_normal(n, vtx.position);
+    sc_normal = sc_silhouette_shading_normal(n, vtx.position, shade_cosine);
     sc_uv = vtx.uv;
     sc_face_id = int(vtx.face);
     sc_object_id = u_object_id;

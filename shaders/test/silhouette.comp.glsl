@@ -3,11 +3,11 @@
 // tests/test_silhouette.c compares them with the C reference (src/render/surface/silhouette.c).
 layout(local_size_x = 64) in;
 #include "surface/silhouette.glsl"
-// per query, 7 vec4: n, p, g (xyz); screen triangle s0 s1 | s2, edge index; cosines c0 c1 c2; pixel q,
-// pixel scale (P00 W, P11 H)
+// per query, 7 vec4: n, p, g (xyz), the shading normal's minimum cosine (g.w); screen triangle
+// s0 s1 | s2, edge index, a coverage; cosines c0 c1 c2, a fold rate; pixel q, pixel scale (P00 W, P11 H)
 layout(std430, binding = 0) readonly buffer queries_buf { vec4 queries[]; };
 // per query, 4 vec4: oriented n + cosine; shading normal + coverage of q by the edge's line;
-// line + contour flag; the oriented n made outward by the line
+// line + contour flag; the oriented n made outward by the line, the covered cosine
 layout(std430, binding = 1) writeonly buffer results_buf { vec4 results[]; };
 uniform uint u_count;
 uniform sampler2D u_table;
@@ -25,7 +25,7 @@ void main()
     vec3 line;
     bool contour = sc_silhouette_contour_edge(s, c, int(q[4].z), line);
     results[4u * i] = vec4(o, sc_silhouette_cosine(q[1].xyz, o));
-    results[4u * i + 1u] = vec4(sc_silhouette_shading_normal(o, q[1].xyz), sc_silhouette_coverage(line, q[6].xy, u_table));
+    results[4u * i + 1u] = vec4(sc_silhouette_shading_normal(o, q[1].xyz, q[2].w), sc_silhouette_coverage(line, q[6].xy, u_table));
     results[4u * i + 2u] = vec4(line, contour ? 1.0 : 0.0);
-    results[4u * i + 3u] = vec4(sc_silhouette_outward(o, line, q[6].zw), 0.0);
+    results[4u * i + 3u] = vec4(sc_silhouette_outward(o, line, q[6].zw), sc_silhouette_covered_cosine(q[5].w, q[4].w));
 }

@@ -63,7 +63,7 @@ static bool sample(const sc_bezier_surface *patch, const sc_contour_view *view, 
 }
 
 bool sc_contour_line(const sc_bezier_surface *patch, const sc_contour_view *view, double s, double t,
-                     const double q[2], double line[3])
+                     const double q[2], double line[3], double *fold_rate)
 {
     const double h = SC_CONTOUR_STEP, lo = -SC_CONTOUR_MARGIN, hi = 1 + SC_CONTOUR_MARGIN;
     double c0, w0[2], m0[2], n0, n_start = 0, a = 0, b = 0;
@@ -104,5 +104,9 @@ bool sc_contour_line(const sc_bezier_surface *patch, const sc_contour_view *view
     if (fold < 0)
         m0[0] = -m0[0], m0[1] = -m0[1];
     line[0] = m0[0], line[1] = m0[1], line[2] = -(m0[0] * w0[0] + m0[1] * w0[1]);
+    /* c^2 / delta on both sheets, averaged: both side samples lie inside by their offset along n */
+    const double dp = m0[0] * (wp[0] - w0[0]) + m0[1] * (wp[1] - w0[1]);
+    const double dm = m0[0] * (wm[0] - w0[0]) + m0[1] * (wm[1] - w0[1]);
+    *fold_rate = dp > 0 && dm > 0 ? 0.5 * (cp * cp / dp + cm * cm / dm) : 0.0;
     return true;
 }

@@ -61,10 +61,13 @@ double sc_contour_cosine(const sc_bezier_surface *patch, const sc_contour_view *
  * (GL window coordinates: y up) on the contour: a 2 x 2 Newton on (c, tau.(w - q)), w the point's
  * window position and tau the screen tangent, frozen per step. On success `line` is the contour's
  * screen tangent there in silhouette.h's form (n, -n.w), n the unit normal towards the covered
- * side, so that n.q + line[2] is q's signed distance to the contour. False (line untouched) when
+ * side, so that n.q + line[2] is q's signed distance to the contour, and *fold_rate the rate
+ * c^2 / delta (per pixel) at which the squared cosine grows with the distance delta inside the
+ * contour (a fold: c^2 ~ 2 delta / rho; from the covered-side samples, no extra evaluation; 0
+ * where a side sample does not lie inside). False (line untouched) when
  * Newton leaves the patch's margin, meets a degenerate normal, finds no fold (SC_CONTOUR_MIN_FOLD), ends with
  * |c| above the tolerance or at a vanishing normal (SC_CONTOUR_MIN_NORMAL). */
 bool sc_contour_line(const sc_bezier_surface *patch, const sc_contour_view *view, double s, double t,
-                     const double q[2], double line[3]);
+                     const double q[2], double line[3], double *fold_rate);
 
 #endif

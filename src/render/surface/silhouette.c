@@ -52,11 +52,17 @@ sc_vec3 sc_silhouette_outward(sc_vec3 n, const double line[3], const double pixe
     return inward > 0 ? sc_v3_scale(n, -1) : n;
 }
 
-sc_vec3 sc_silhouette_shading_normal(sc_vec3 n, sc_vec3 p)
+double sc_silhouette_covered_cosine(double fold_rate, double coverage)
+{
+    const double c = 2.0 / 3.0 * sqrt(fmax(fold_rate * coverage, 0.0));
+    return fmin(fmax(c, SC_SILHOUETTE_MIN_COSINE), SC_SILHOUETTE_MAX_SHADE_COSINE);
+}
+
+sc_vec3 sc_silhouette_shading_normal(sc_vec3 n, sc_vec3 p, double min_cosine)
 {
     sc_vec3 nn = sc_v3_norm(n), v = sc_v3_norm(sc_v3_scale(p, -1));
     double nv = sc_v3_dot(nn, v);
-    if (nv >= SC_SILHOUETTE_MIN_COSINE)
+    if (nv >= min_cosine)
         return nn;
-    return sc_v3_norm(sc_v3_add(nn, sc_v3_scale(v, SC_SILHOUETTE_MIN_COSINE - nv)));
+    return sc_v3_norm(sc_v3_add(nn, sc_v3_scale(v, min_cosine - nv)));
 }

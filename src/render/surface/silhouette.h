@@ -68,7 +68,18 @@ double sc_silhouette_coverage(const double line[3], double qx, double qy, const 
  * inside (the torus of bench aa: 6 of its 10 worst pixels). At the contour the normal lies in
  * the screen plane's direction away from the surface, so that is the sign both sheets share. */
 sc_vec3 sc_silhouette_outward(sc_vec3 n, const double line[3], const double pixel_scale[2]);
-/* Unit shading normal: n normalised and bent towards v = -p until n.v >= SC_SILHOUETTE_MIN_COSINE. */
-sc_vec3 sc_silhouette_shading_normal(sc_vec3 n, sc_vec3 p);
+/* The cosine a partially covered silhouette pixel is shaded with: the mean of c over the covered
+ * part, not c at the pixel centre (near 0 at the contour, and bent to the minimum beyond it,
+ * which shaded silhouette pixels as grazing as the contour itself). Near a fold c^2 grows
+ * linearly with the distance delta inside, c^2 = r delta (r = fold_rate, contour.h), and the
+ * covered part of a pixel of coverage a reaches about a pixels inside, so the mean is
+ * (2/3) sqrt(r a). Clamped to [SC_SILHOUETTE_MIN_COSINE, SC_SILHOUETTE_MAX_SHADE_COSINE]: above
+ * it the curvature radius is a few pixels, where the fold model says little. bench aa (128²,
+ * against 16x16 supersampling): sphere 56.26 -> 57.66 dB, torus 46.78 -> 48.05, hammer
+ * 42.15 -> 42.93. */
+#define SC_SILHOUETTE_MAX_SHADE_COSINE 0.5
+double sc_silhouette_covered_cosine(double fold_rate, double coverage);
+/* Unit shading normal: n normalised and bent towards v = -p until n.v >= min_cosine. */
+sc_vec3 sc_silhouette_shading_normal(sc_vec3 n, sc_vec3 p, double min_cosine);
 
 #endif
