@@ -141,10 +141,12 @@ static sc_status read_ints(reader *r, const xmlNode *node, const char *what, int
     }
     for (size_t i = 0; i < *count; ++i) {
         if (v[i] != floor(v[i]) || fabs(v[i]) > 1e9) {
+            /* The message needs the value: read it before the array is freed. */
+            const double bad = v[i];
             free(v), free(*out);
-            *out = NULL;
+            *out = NULL, *count = 0;
             return sc_error_set(r->err, SC_ERR_PARSE, r->file, line_of(node), -1,
-                                "%s: value %zu (%g) is not an integer", what, i, v[i]);
+                                "%s: value %zu (%g) is not an integer", what, i, bad);
         }
         (*out)[i] = (int)v[i];
     }
