@@ -65,6 +65,6 @@ sc_abuffer_fragment sc_abuffer_fragment_of(const sc_abuffer_record *r)
     for (int c = 0; c < 3; ++c)
         f.rgb[c] = (float)((r->albedo_alpha >> (8 * c)) & 0xffu) / 255.0f;
     f.alpha = (float)(r->albedo_alpha >> 24) / 255.0f;
-    f.contour = ((r->material >> 16) & 0xffu) > 127u;
+    f.contour = sc_abuffer_record_contour(r);
     return f;
 }

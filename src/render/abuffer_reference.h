@@ -58,4 +58,11 @@ void sc_abuffer_reference_pixel(sc_abuffer_fragment *frags, size_t n, float opaq
 /* A read-back record as the compositor sees it (unpackUnorm4x8 of albedo|alpha). */
 sc_abuffer_fragment sc_abuffer_fragment_of(const sc_abuffer_record *r);
 
+/* Whether a record's alpha is contour coverage: byte 2 of its material word, set by the surface
+ * shader's sc_contour_coverage (composite.glsl reads it as unpackUnorm4x8(material).z > 0.5). */
+static inline bool sc_abuffer_record_contour(const sc_abuffer_record *r)
+{
+    return ((r->material >> 16) & 0xffu) > 127u;
+}
+
 #endif

@@ -143,7 +143,7 @@ static void add_pixel(const sc_frame *frame, sc_abuffer_record *recs, size_t n, 
         const sc_warp_surface in = shade_record(frame, r, x, y);
         const float *rgb = in.src_shade;
         const float a = unorm8(r->albedo_alpha, 3);
-        const bool contour = unorm8(r->material, 2) > 0.5f;
+        const bool contour = sc_abuffer_record_contour(r);
         if (g && sc_abuffer_same_surface(g->object_id, g->face_id, group_contour, group_depth, r->object_id,
                                          r->face_id, contour, r->depth)) {
             const float merged = fmaxf(g->alpha, a);
